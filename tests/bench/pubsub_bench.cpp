@@ -1,6 +1,7 @@
 // Pub/sub latency and throughput: harc against raw Fast DDS (DataWriter/DataReader with the
 // same QoS) and against ZeroMQ PUB/SUB (the old walker's transport), side by side in one run,
-// same process and two processes, for 64 B, 4 KiB and 256 KiB samples.
+// same process and two processes, for 64 B, 4 KiB and 256 KiB samples; harc both with the
+// default executor hand-over and with inline_when_idle delivery.
 //
 //   pubsub_bench [--quick] [--rounds N] [--json FILE]
 // Each case runs N rounds (default 3), the implementations interleaved within a round so that
@@ -96,6 +97,10 @@ struct Spec {
   int port = 0;
 };
 constexpr uint64_t kWarmup = 50;
+// `harc`: the subscription callback runs on the component's executor (the default);
+// `harc-inline`: SubscriptionOptions::inline_when_idle, on the DDS thread when idle.
+const std::string kHarcInline = "harc-inline";
+bool is_harc(const std::string& impl) { return impl == "harc" || impl == kHarcInline; }
 
 // ---- subscribers -------------------------------------------------------------------------
 
@@ -108,11 +113,12 @@ class Subscriber {
 
 class HarcSubscriber final : public Subscriber {
  public:
-  HarcSubscriber(harc::Context& ctx) : container_(ctx) {
+  HarcSubscriber(harc::Context& ctx, bool inline_when_idle) : container_(ctx) {
     auto& probe = container_.add_as<harc::testing::Probe>("bench_sub");
-    sub_ = probe.create_subscription<Payload>("/bench", kQos, [this](const Payload& p) {
-      recorder.on_sample(p.seq(), p.sent_ns(), kWarmup);
-    });
+    harc::SubscriptionOptions options;
+    options.inline_when_idle = inline_when_idle;
+    sub_ = probe.create_subscription<Payload>(
+        "/bench", kQos, [this](const Payload& p) { recorder.on_sample(p.seq(), p.sent_ns(), kWarmup); }, options);
     container_.start();
   }
   bool ready() override { return sub_.matched_count() > 0; }
@@ -272,7 +278,7 @@ Result run_case(const Spec& s, bool same_process, const std::string& self) {
   fdds::DataWriter* writer = nullptr;
   std::unique_ptr<zmq::socket_t> zpub;
 
-  if (s.impl == "harc") {
+  if (is_harc(s.impl)) {
     harc::ContextOptions o;
     o.domain_id = s.domain;
     o.process_name = "bench_pub";
@@ -280,7 +286,7 @@ Result run_case(const Spec& s, bool same_process, const std::string& self) {
     pub_container = std::make_unique<harc::Container>(*ctx);
     auto& probe = pub_container->add_as<harc::testing::Probe>("bench_pub");
     harc_pub = probe.create_publisher<Payload>("/bench", kQos);
-    if (same_process) local = std::make_unique<HarcSubscriber>(*ctx);
+    if (same_process) local = std::make_unique<HarcSubscriber>(*ctx, s.impl == kHarcInline);
     send = [&](uint64_t seq) {
       payload.seq(seq);
       payload.sent_ns(steady_ns());
@@ -357,12 +363,12 @@ int run_subscriber(const Spec& s) {
   std::unique_ptr<RawDds> dds;
   zmq::context_t zctx(1);
   std::unique_ptr<Subscriber> sub;
-  if (s.impl == "harc") {
+  if (is_harc(s.impl)) {
     harc::ContextOptions o;
     o.domain_id = s.domain;
     o.process_name = "bench_sub";
     ctx = std::make_unique<harc::Context>(o);
-    sub = std::make_unique<HarcSubscriber>(*ctx);
+    sub = std::make_unique<HarcSubscriber>(*ctx, s.impl == kHarcInline);
   } else if (s.impl == "dds") {
     dds = std::make_unique<RawDds>(s.domain);
     sub = std::make_unique<DdsSubscriber>(*dds);
@@ -428,7 +434,7 @@ int main(int argc, char** argv) {
                                                             {64, 0, 20000}, {4096, 0, 20000}};
   std::ostringstream json;
   json << "[\n";
-  std::printf("%-6s %-8s %7s %-7s %9s %9s %9s %12s %9s %9s\n", "impl", "size", "rate", "mode", "p50_us", "p99_us",
+  std::printf("%-11s %-8s %7s %-7s %9s %9s %9s %12s %9s %9s\n", "impl", "size", "rate", "mode", "p50_us", "p99_us",
               "lost", "recv_rate_hz", "p50/dds", "p99/dds");
   int base_domain = 60 + getpid() % 40;
   int port = 42000 + getpid() % 1000;
@@ -437,7 +443,7 @@ int main(int argc, char** argv) {
     for (bool same : {true, false}) {
       std::map<std::string, std::vector<Result>> runs;
       for (int round = 0; round < rounds; ++round) {
-        for (const std::string impl : {"dds", "harc", "zmq"}) {
+        for (const std::string impl : {"dds", "harc", "harc-inline", "zmq"}) {
           Spec s{impl, load.size, load.count, load.rate, base_domain++ % 200, port++};
           runs[impl].push_back(run_case(s, same, exe));
         }
@@ -454,11 +460,11 @@ int main(int argc, char** argv) {
         }
         results[impl] = median;
       }
-      for (const std::string impl : {"harc", "dds", "zmq"}) {
+      for (const std::string impl : {"harc", "harc-inline", "dds", "zmq"}) {
         const Result& r = results[impl];
         const Result& d = results["dds"];
         const double q50 = d.p50 > 0 ? r.p50 / d.p50 : 0, q99 = d.p99 > 0 ? r.p99 / d.p99 : 0;
-        std::printf("%-6s %-8zu %7.0f %-7s %9.1f %9.1f %9llu %12.0f %9.2f %9.2f\n", impl.c_str(), load.size, load.rate,
+        std::printf("%-11s %-8zu %7.0f %-7s %9.1f %9.1f %9llu %12.0f %9.2f %9.2f\n", impl.c_str(), load.size, load.rate,
                     same ? "same" : "2-proc", r.p50, r.p99, static_cast<unsigned long long>(r.sent - std::min(r.sent, r.received)),
                     r.rate_hz, q50, q99);
         std::fflush(stdout);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <mutex>
 #include <set>
 #include <thread>
 
@@ -186,6 +187,72 @@ TEST(RuntimeIntegration, IncompatibleQosAndMissedDeadlinesAreReported) {
 
 namespace harc {
 namespace {
+
+// inline_when_idle: with the subscriber's executor idle the callback runs on the delivering
+// thread (nobody spins here); with it busy the samples queue and run after, in order, never
+// overlapping the busy callback.
+TEST(RuntimeIntegration, InlineSubscriptionRunsWhenIdleAndQueuesWhenBusy) {
+  Context ctx(testing::test_context_options());
+  Container c(ctx);
+  auto& pub_side = c.add_as<testing::Probe>("pub_side");
+  auto& sub_side = c.add_as<testing::Probe>("sub_side");
+  auto pub = pub_side.create_publisher<std_msgs::msg::String>("/inline", qos::reliable(100));
+  std::mutex m;
+  std::vector<std::string> seen;
+  std::atomic<bool> busy{false};
+  std::atomic<int> overlaps{0};
+  SubscriptionOptions options;
+  options.inline_when_idle = true;
+  auto sub = sub_side.create_subscription<std_msgs::msg::String>(
+      "/inline", qos::reliable(100),
+      [&](const std_msgs::msg::String& msg) {
+        if (busy) overlaps++;
+        std::lock_guard<std::mutex> lock(m);
+        seen.push_back(msg.data());
+      },
+      options);
+  c.activate();
+  ASSERT_TRUE(c.spin_until([&] { return pub.matched_count() > 0 && sub.matched_count() > 0; }, 5s));
+  c.spin_some();
+  auto count = [&] {
+    std::lock_guard<std::mutex> lock(m);
+    return seen.size();
+  };
+  auto wait_without_spinning = [&](size_t n) {
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (count() < n && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(1ms);
+    return count() >= n;
+  };
+  auto say = [&](const std::string& text) {
+    std_msgs::msg::String msg;
+    msg.data(text);
+    pub.publish(msg);
+  };
+  say("idle-1");
+  say("idle-2");
+  ASSERT_TRUE(wait_without_spinning(2));
+
+  // Hold the subscriber's executor in a callback of its own, on another thread.
+  std::atomic<bool> release{false};
+  sub_side.executor().post([&] {
+    busy = true;
+    while (!release) std::this_thread::sleep_for(1ms);
+    busy = false;
+  });
+  std::thread spinner([&] { sub_side.executor().spin_once(5s); });
+  while (!busy) std::this_thread::yield();
+  say("busy-1");
+  say("busy-2");
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(count(), 2u);   // queued, not run beside the busy callback
+  release = true;
+  spinner.join();
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (count() < 4 && std::chrono::steady_clock::now() < deadline) sub_side.executor().spin_once(10ms);
+  std::lock_guard<std::mutex> lock(m);
+  EXPECT_EQ(seen, (std::vector<std::string>{"idle-1", "idle-2", "busy-1", "busy-2"}));
+  EXPECT_EQ(overlaps.load(), 0);
+}
 
 // A handle kept past its component's end must not reach into the destroyed component: DDS
 // events (a missed deadline on a control topic here) keep arriving for the kept writer.

@@ -6,7 +6,8 @@
 //             /can/devices           harc_msgs/CanDevices   reliable, 2 Hz
 //             /can/rx, /can/tx       can_msgs/Frame         sensor, only with debug_frames
 // Topics in:  /walker/wheels/torque_cmd  harc_msgs/SteeringTorque  control (deadline and
-//             liveliness = watchdog): a lost publisher stops the torque at once.
+//             liveliness = watchdog): a lost publisher stops the torque at once. Delivered
+//             inline_when_idle: the command goes to the bus without a thread hand-over.
 // Services:   ~/enable, ~/disable, ~/fault_reset   std_srvs/Trigger
 // A device file problem is a ConfigError (harc run exits with status 2).
 #include <harc/msg/can.hpp>
@@ -54,6 +55,9 @@ class CanBridge final : public Component {
       tx_pub_ = create_publisher<can_msgs::msg::Frame>("/can/tx", qos::sensor(50));
     }
     SubscriptionOptions options;
+    // The command's way to the bus is the bridge's latency budget (p99 <= 0.5 ms): run it on
+    // the DDS thread when the executor is idle rather than waking the executor thread.
+    options.inline_when_idle = true;
     options.on_deadline_missed = [this] { count("torque_cmd_deadline_missed"); };
     options.on_liveliness_changed = [this](bool alive) {
       if (alive) return;

@@ -1,6 +1,7 @@
 #pragma once
 // Internal POSIX helpers shared by the socket transports.
 #include <netinet/in.h>
+#include <sys/socket.h>
 
 #include <cerrno>
 #include <cstdint>
@@ -16,6 +17,18 @@ sockaddr_in make_sockaddr(const std::string& host, uint16_t port);
 
 /// Sets O_NONBLOCK. @throws TransportError.
 void set_nonblocking(int fd);
+
+/// Now on the steady clock, in ns: the clock of CanFrame::timestamp_ns.
+int64_t steady_now_ns();
+
+/// Asks the kernel to stamp each received datagram or frame (SO_TIMESTAMPNS).
+/// @throws TransportError.
+void enable_rx_timestamps(int fd);
+
+/// When the message `msg` (from recvmsg) reached the kernel, on the steady clock: its
+/// SCM_TIMESTAMPNS stamp (CLOCK_REALTIME) re-based by its age, so that a receive thread
+/// woken late still reports the arrival time. `steady_now_ns()` when there is no stamp.
+int64_t arrival_steady_ns(const msghdr& msg);
 
 /// Calls `op` (returns ssize_t, sets errno) again while it fails with ENOBUFS/EAGAIN, at most
 /// `retries` times with a short pause (the kernel queue drains in well under a millisecond

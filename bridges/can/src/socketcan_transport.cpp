@@ -205,13 +205,7 @@ std::size_t SocketCanTransport::receive(std::vector<CanFrame>& out,
       ++counters_.rx_malformed;
       continue;
     }
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
-        timespec ts;
-        std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-        f.timestamp_ns = static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-      }
-    }
+    f.timestamp_ns = internal::arrival_steady_ns(msg);
     out.push_back(f);
     ++got;
   }

@@ -15,12 +15,6 @@ namespace harc::can {
 namespace {
 constexpr auto kReconnectPeriod = std::chrono::milliseconds(200);
 
-int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
 bool write_all(int fd, const uint8_t* p, std::size_t n) {
   while (n > 0) {
     const ssize_t w = ::send(fd, p, n, MSG_NOSIGNAL);
@@ -170,7 +164,7 @@ std::size_t TcpTransport::receive(std::vector<CanFrame>& out, std::chrono::milli
       ++counters_.rx_malformed;
       close_connection_locked(decoder_.error());
     }
-    const int64_t t = steady_ns();
+    const int64_t t = internal::steady_now_ns();
     for (std::size_t k = before; k < out.size(); ++k) out[k].timestamp_ns = t;
     got += out.size() - before;
   }

@@ -13,14 +13,6 @@
 
 namespace harc::can {
 
-namespace {
-int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
-
 UdpTransport::UdpTransport(const std::string& bind_address, uint16_t bind_port,
                            std::vector<UdpEndpoint> peers)
     : bind_address_(bind_address), peers_(std::move(peers)) {
@@ -40,6 +32,14 @@ UdpTransport::UdpTransport(const std::string& bind_address, uint16_t bind_port,
                          internal::errno_text(e));
   }
   internal::set_nonblocking(fd_);
+  try {
+    internal::enable_rx_timestamps(fd_);
+  } catch (const TransportError&) {
+    ::close(fd_);
+    fd_ = -1;
+    throw;
+  }
+  for (std::size_t i = 0; i < peers_.size(); ++i) send_order_.push_back(i);
   sockaddr_in got{};
   socklen_t len = sizeof got;
   ::getsockname(fd_, reinterpret_cast<sockaddr*>(&got), &len);
@@ -85,21 +85,37 @@ SendResult UdpTransport::send(const CanFrame& f) {
   }
   std::lock_guard<std::mutex> lock(tx_mutex_);
   const std::vector<uint8_t> pkt = cannelloni::encode_packet(tx_seq_++, &f, 1);
+  // One sendmmsg for every peer, those heard from first: on a bus of a few live nodes in
+  // many slots, the live ones get the frame before the kernel answers the free slots.
+  iovec iov{const_cast<uint8_t*>(pkt.data()), pkt.size()};
+  std::vector<mmsghdr> msgs(peers_.size());
+  for (std::size_t k = 0; k < send_order_.size(); ++k) {
+    msghdr& h = msgs[k].msg_hdr;
+    h.msg_name = peer_addrs_.data() + send_order_[k] * sizeof(sockaddr_in);
+    h.msg_namelen = sizeof(sockaddr_in);
+    h.msg_iov = &iov;
+    h.msg_iovlen = 1;
+  }
   bool any_error = false;
-  for (std::size_t i = 0; i < peers_.size(); ++i) {
-    const auto* addr = reinterpret_cast<const sockaddr*>(peer_addrs_.data() + i * sizeof(sockaddr_in));
+  std::size_t done = 0;
+  while (done < msgs.size()) {
     uint64_t retried = 0;
     const long n = internal::retry_on_full(
-        [&] { return ::sendto(fd_, pkt.data(), pkt.size(), 0, addr, sizeof(sockaddr_in)); }, 5,
+        [&] { return ::sendmmsg(fd_, msgs.data() + done, static_cast<unsigned>(msgs.size() - done), 0); }, 5,
         retried);
     counters_.tx_retries += retried;
-    // ECONNREFUSED reports an ICMP "port unreachable" from an earlier datagram to a free
-    // bus slot: expected on a bus, not an error.
-    if (n < 0 && errno != ECONNREFUSED) {
-      any_error = true;
-      set_last_error("sendto " + peers_[i].host + ":" + std::to_string(peers_[i].port) + ": " +
-                     internal::errno_text(errno));
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+      continue;
     }
+    // The first datagram of the rest failed. ECONNREFUSED reports an ICMP "port
+    // unreachable" from an earlier datagram to a free bus slot: expected on a bus.
+    if (errno != ECONNREFUSED) {
+      any_error = true;
+      const auto& p = peers_[send_order_[done]];
+      set_last_error("sendto " + p.host + ":" + std::to_string(p.port) + ": " + internal::errno_text(errno));
+    }
+    ++done;
   }
   if (any_error && peers_.size() == 1) {
     ++counters_.tx_failed;
@@ -109,18 +125,37 @@ SendResult UdpTransport::send(const CanFrame& f) {
   return SendResult::kSent;
 }
 
+void UdpTransport::heard_from(const sockaddr_in& from) {
+  for (std::size_t k = 0; k < send_order_.size(); ++k) {
+    const auto* a = reinterpret_cast<const sockaddr_in*>(peer_addrs_.data() + send_order_[k] * sizeof(sockaddr_in));
+    if (a->sin_port != from.sin_port || a->sin_addr.s_addr != from.sin_addr.s_addr) continue;
+    if (k < live_peers_) return;   // already in front
+    std::swap(send_order_[k], send_order_[live_peers_]);
+    ++live_peers_;
+    return;
+  }
+}
+
 std::size_t UdpTransport::receive(std::vector<CanFrame>& out, std::chrono::milliseconds timeout) {
   pollfd p{fd_, POLLIN, 0};
   const int r = ::poll(&p, 1, static_cast<int>(timeout.count()));
   if (r <= 0) return 0;
   std::size_t got = 0;
   uint8_t buf[65536];
+  alignas(cmsghdr) char ctrl[CMSG_SPACE(sizeof(timespec))];
   for (int i = 0; i < 256; ++i) {
     sockaddr_in from{};
-    socklen_t flen = sizeof from;
-    const ssize_t n = ::recvfrom(fd_, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &flen);
+    iovec iov{buf, sizeof buf};
+    msghdr msg{};
+    msg.msg_name = &from;
+    msg.msg_namelen = sizeof from;
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = ctrl;
+    msg.msg_controllen = sizeof ctrl;
+    const ssize_t n = ::recvmsg(fd_, &msg, 0);
     if (n < 0) break;
-    const int64_t t = steady_ns();
+    const int64_t t = internal::arrival_steady_ns(msg);
     cannelloni::DecodedPacket pkt = cannelloni::decode_packet(buf, static_cast<std::size_t>(n));
     if (pkt.status != cannelloni::DecodeStatus::kOk) {
       ++counters_.rx_malformed;
@@ -129,7 +164,10 @@ std::size_t UdpTransport::receive(std::vector<CanFrame>& out, std::chrono::milli
     if (pkt.opcode != cannelloni::kOpData) continue;
     const uint32_t src = (static_cast<uint32_t>(ntohl(from.sin_addr.s_addr)) << 16) ^ ntohs(from.sin_port);
     auto it = rx_seq_.find(src);
-    if (it != rx_seq_.end() && static_cast<uint8_t>(it->second + 1) != pkt.seq) {
+    if (it == rx_seq_.end()) {
+      std::lock_guard<std::mutex> lock(tx_mutex_);
+      heard_from(from);
+    } else if (static_cast<uint8_t>(it->second + 1) != pkt.seq) {
       ++counters_.rx_sequence_gaps;
     }
     rx_seq_[src] = pkt.seq;

@@ -98,6 +98,47 @@ TEST(UdpBus, ThreeNodesHearEachOtherButNotThemselves) {
   EXPECT_EQ(n4->stats().rx_sequence_gaps, 0u);
 }
 
+// The frame's timestamp is when it reached the socket, not when the receiver got round to
+// reading it: a receiver that reads 50 ms late still reports the arrival time.
+TEST(UdpBus, TimestampIsTheArrivalTimeNotTheReadTime) {
+  const uint16_t base = testing::free_port_range(3);
+  ASSERT_NE(base, 0);
+  auto tx = UdpTransport::open_bus("127.0.0.1", base, 3);
+  auto rx = UdpTransport::open_bus("127.0.0.1", base, 3);
+  const auto now_ns = [] {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  };
+  const int64_t before = now_ns();
+  ASSERT_EQ(tx->send(CanFrame::make(0x181, {1, 2})), SendResult::kSent);
+  const int64_t after = now_ns();
+  std::this_thread::sleep_for(50ms);
+  const auto got = receive_n(*rx, 1);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_GE(got[0].timestamp_ns, before);
+  EXPECT_LT(got[0].timestamp_ns, after + 20'000'000) << "stamped at read time, not arrival";
+}
+
+// A sender puts nodes it has heard from ahead of free slots (they are the ones waiting).
+TEST(UdpBus, EveryLiveNodeHearsEveryFrameWhateverTheSlotOrder) {
+  const uint16_t base = testing::free_port_range(6);
+  ASSERT_NE(base, 0);
+  auto a = UdpTransport::open_bus("127.0.0.1", base, 6);
+  auto b = UdpTransport::open_bus("127.0.0.1", base, 6);
+  auto c = UdpTransport::open_bus("127.0.0.1", base, 6);
+  ASSERT_EQ(c->send(CanFrame::make(0x700 + 3, {5})), SendResult::kSent);   // a and b hear c
+  ASSERT_EQ(receive_n(*a, 1).size(), 1u);
+  ASSERT_EQ(receive_n(*b, 1).size(), 1u);
+  for (int i = 0; i < 20; ++i) ASSERT_EQ(a->send(CanFrame::make(0x181, {static_cast<uint8_t>(i)})), SendResult::kSent);
+  const auto at_b = receive_n(*b, 20), at_c = receive_n(*c, 20);
+  ASSERT_EQ(at_b.size(), 20u);
+  ASSERT_EQ(at_c.size(), 20u);
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_EQ(at_b[i].data[0], i);
+    EXPECT_EQ(at_c[i].data[0], i);
+  }
+  EXPECT_EQ(a->stats().tx_failed, 0u);
+}
+
 TEST(UdpTransport, MalformedPacketsAndGapsAreCounted) {
   const uint16_t base = testing::free_port_range(2);
   ASSERT_NE(base, 0);

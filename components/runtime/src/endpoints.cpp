@@ -1,5 +1,6 @@
-// DDS endpoints behind the typed handles. Listener threads never run component code: they
-// post a drain of the reader to the component's executor (at most one pending at a time).
+// DDS endpoints behind the typed handles. Listener threads run no component code: they post
+// a drain of the reader to the component's executor (at most one pending at a time), unless
+// the subscription opted into inline_when_idle and the executor is idle.
 
 #include "qos_fastdds.hpp"
 
@@ -180,6 +181,7 @@ class ReaderImpl final : public Reader,
       drain_pending_ = true;
     }
     if (!post) return;
+    if (options_.inline_when_idle && env_.executor.run_if_idle([this] { drain(); })) return;
     env_.executor.post([weak = weak_from_this()] {
       if (auto self = weak.lock()) self->drain();
     });

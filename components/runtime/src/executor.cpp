@@ -4,6 +4,22 @@
 
 namespace harc {
 
+namespace {
+/// Names the running thread while callbacks run (cleared on every exit path).
+class RunnerMark {
+ public:
+  explicit RunnerMark(std::atomic<std::thread::id>& runner) : runner_(runner) {
+    runner_.store(std::this_thread::get_id());
+  }
+  ~RunnerMark() { runner_.store(std::thread::id()); }
+  RunnerMark(const RunnerMark&) = delete;
+  RunnerMark& operator=(const RunnerMark&) = delete;
+
+ private:
+  std::atomic<std::thread::id>& runner_;
+};
+}  // namespace
+
 Executor::Executor() = default;
 
 Executor::~Executor() { stop(); }
@@ -15,6 +31,19 @@ void Executor::post(std::function<void()> work) {
     queue_.push_back(std::move(work));
   }
   cv_.notify_one();
+}
+
+bool Executor::run_if_idle(const std::function<void()>& work) {
+  // A callback of this executor that publishes may be delivered to, on its own thread.
+  if (runner_.load() == std::this_thread::get_id()) return false;
+  std::unique_lock<std::mutex> running(running_, std::try_to_lock);
+  if (!running.owns_lock()) return false;
+  if (stop_) return true;   // stopped: the work is dropped, as post() would drop it
+  const RunnerMark mark(runner_);
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  record(std::chrono::steady_clock::now() - start);
+  return true;
 }
 
 int Executor::add_timer(const Clock& clock, Duration period, std::function<void()> callback) {
@@ -75,6 +104,7 @@ Executor::Stats Executor::take_stats() {
 
 size_t Executor::run_ready() {
   std::lock_guard<std::mutex> running(running_);
+  const RunnerMark mark(runner_);
   std::deque<std::function<void()>> work;
   std::vector<std::pair<int, std::function<void()>>> due;
   {

@@ -71,7 +71,7 @@ fdds::DataWriterQos to_writer_qos(const Qos& q) {
   fill(q, out);
   // Synchronous publishing keeps latency low; large samples are fragmented by the transport.
   out.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-  out.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  out.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   if (q.reliability == Qos::Reliability::kReliable) {
     // Fast heartbeats so that a lost fragment is repaired within a control period.
     out.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
@@ -82,7 +82,7 @@ fdds::DataWriterQos to_writer_qos(const Qos& q) {
 fdds::DataReaderQos to_reader_qos(const Qos& q) {
   fdds::DataReaderQos out = fdds::DATAREADER_QOS_DEFAULT;
   fill(q, out);
-  out.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  out.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   return out;
 }
 

@@ -77,5 +77,63 @@ TEST(Executor, StatsCountCallbacks) {
   EXPECT_GE(s.callback_max_ms, 0.0);
 }
 
+TEST(Executor, RunIfIdleRunsHereWhenNothingElseRuns) {
+  Executor e;
+  std::thread::id ran_on;
+  EXPECT_TRUE(e.run_if_idle([&] { ran_on = std::this_thread::get_id(); }));
+  EXPECT_EQ(ran_on, std::this_thread::get_id());
+  EXPECT_EQ(e.take_stats().callbacks, 1u);
+}
+
+TEST(Executor, RunIfIdleRefusesWhileACallbackRuns) {
+  Executor e;
+  std::atomic<bool> inside{false}, release{false};
+  e.post([&] {
+    inside = true;
+    while (!release) std::this_thread::yield();
+  });
+  std::thread spinner([&] { e.spin_some(); });
+  while (!inside) std::this_thread::yield();
+  bool ran = false;
+  EXPECT_FALSE(e.run_if_idle([&] { ran = true; }));   // must not wait, must not overlap
+  EXPECT_FALSE(ran);
+  release = true;
+  spinner.join();
+  EXPECT_TRUE(e.run_if_idle([&] { ran = true; }));
+  EXPECT_TRUE(ran);
+}
+
+TEST(Executor, RunIfIdleFromInsideOwnCallbackRefuses) {
+  // A callback that publishes can be delivered to on its own thread: that must queue.
+  Executor e;
+  bool nested_ran = false, refused = false;
+  e.post([&] { refused = !e.run_if_idle([&] { nested_ran = true; }); });
+  e.spin_some();
+  EXPECT_TRUE(refused);
+  EXPECT_FALSE(nested_ran);
+  EXPECT_TRUE(e.run_if_idle([&] { refused = !e.run_if_idle([] {}); }));
+  EXPECT_TRUE(refused);
+}
+
+TEST(Executor, RunIfIdleNeverOverlapsWithTheSpinningThread) {
+  Executor e;
+  std::atomic<int> inside{0}, overlaps{0}, done{0};
+  auto body = [&] {
+    if (inside.fetch_add(1) != 0) overlaps++;
+    std::this_thread::yield();
+    inside.fetch_sub(1);
+    done++;
+  };
+  for (int i = 0; i < 1000; ++i) e.post(body);
+  std::thread spinner([&] { while (done < 2000) e.spin_once(1ms); });
+  int inline_runs = 0;
+  while (inline_runs < 1000) {
+    if (e.run_if_idle(body)) ++inline_runs;
+    else e.post([] {});   // keep the spinner busy so both paths interleave
+  }
+  spinner.join();
+  EXPECT_EQ(overlaps.load(), 0);
+}
+
 }  // namespace
 }  // namespace harc

@@ -6,7 +6,10 @@
 // 127.0.0.1:20000, 8 slots). Each node binds the first free port of the range and sends
 // every frame, one cannelloni packet per frame, to all other ports of the range, so any
 // number of nodes up to `slots` — in one process or many — hear each other with no hub and
-// no configuration. Like a real bus, a sender does not receive its own frames.
+// no configuration. Like a real bus, a sender does not receive its own frames. Received
+// frames carry the kernel's arrival time (SO_TIMESTAMPNS) on the steady clock.
+#include <netinet/in.h>
+
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -48,7 +51,12 @@ class UdpTransport final : public CanTransport {
   uint16_t local_port_ = 0;
   std::string bind_address_;
   std::vector<UdpEndpoint> peers_;
+  /// Moves `from` to the front of send_order_ (first datagram from it). Holds tx_mutex_.
+  void heard_from(const sockaddr_in& from);
+
   std::vector<uint8_t> peer_addrs_;  // packed sockaddr_in, one per peer
+  std::vector<std::size_t> send_order_;  // indices into peers_: heard-from peers first
+  std::size_t live_peers_ = 0;           // how many of send_order_ we have heard from
   std::string description_;
   std::mutex tx_mutex_;
   uint8_t tx_seq_ = 0;

@@ -1,7 +1,8 @@
 #pragma once
 // A component's executor: a queue of work and a set of timers, run by one thread at a time,
-// so that a component's callbacks never run concurrently. DDS listener threads only post()
-// work here. Tests drive it deterministically with spin_some() / spin_until().
+// so that a component's callbacks never run concurrently. DDS listener threads post() work
+// here; a subscription that opted in may instead run_if_idle() on the delivering thread,
+// still one callback at a time. Tests drive it deterministically with spin_some().
 
 #include <harc/runtime/clock.hpp>
 
@@ -12,6 +13,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <thread>
 
 namespace harc {
 
@@ -32,6 +34,12 @@ class Executor {
 
   /// Queues work to run on the executor's thread. Thread-safe; never blocks on callbacks.
   void post(std::function<void()> work);
+
+  /// Runs `work` on the calling thread if no callback of this executor is running (never
+  /// waits for one), under the same one-at-a-time guarantee as the executor's own thread.
+  /// Returns false, having run nothing, when the executor is busy; the caller then post()s.
+  /// An exception from `work` propagates to the caller.
+  bool run_if_idle(const std::function<void()>& work);
 
   /// Adds a periodic timer on `clock` (which must outlive the timer); first due one period
   /// after now. Missed periods are skipped, not replayed (as rclcpp does). Returns its id.
@@ -71,6 +79,7 @@ class Executor {
   std::atomic<bool> stop_{false};
   bool woken_ = false;
   std::mutex running_;  // held while callbacks run: one thread at a time
+  std::atomic<std::thread::id> runner_{};  // the thread holding running_ (re-entry check)
   std::mutex stats_mutex_;
   uint64_t callbacks_ = 0;
   uint64_t window_count_ = 0;

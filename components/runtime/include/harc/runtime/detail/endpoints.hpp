@@ -29,6 +29,13 @@ struct SubscriptionOptions {
   std::function<void()> on_deadline_missed;
   /// A matched publisher's liveliness changed; `alive` is false when none is alive.
   std::function<void(bool alive)> on_liveliness_changed;
+  /// Runs the message callback on the DDS thread that delivered the sample whenever the
+  /// component's executor is idle, and queues it to the executor otherwise. The callback
+  /// still never runs concurrently with the component's other callbacks. This saves the
+  /// thread hand-over (about 15 us across processes, see docs/benchmarks.md) and is meant
+  /// for short, non-blocking callbacks on control paths: while it runs, the DDS thread
+  /// delivers nothing else in this process.
+  bool inline_when_idle = false;
 };
 
 namespace detail {
