@@ -3,6 +3,8 @@
 # Every component and simulator that exists, mirroring the robot's split into processes:
 # the BeagleBone's CAN bridge and the walker's CAN simulator, the UR bridge and the UR
 # controller simulator, and the human side (skeleton player and forecaster).
+# The bridges and simulators carry small samples only: their processes run with a 1 MiB
+# shared-memory segment instead of 8 MiB (7 MB less resident memory, docs/architecture.md).
 # Look at it from another terminal: `build/bin/harc node list`, `build/bin/harc topic list -v`,
 # `build/bin/harc topic hz /ur/joint_states`, `build/bin/harc topic echo /walker/wheels/state`.
 name: sim
@@ -16,20 +18,24 @@ processes:
   # bridge that the BeagleBone runs on the robot.
   - name: walker_sim
     host: local
+    env: {HARC_SHM_SEGMENT_KIB: "1024"}
     components: [walker_can_sim]
     respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
   - name: can
     host: local
+    env: {HARC_SHM_SEGMENT_KIB: "1024"}
     components: [can_bridge]
     depends_on: [walker_sim]
     respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
   # The arm: a UR5e controller simulator speaking RTDE, primary/secondary and External Control.
   - name: ur_sim
     host: local
+    env: {HARC_SHM_SEGMENT_KIB: "1024"}
     components: [ur_sim]
     respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
   - name: ur
     host: local
+    env: {HARC_SHM_SEGMENT_KIB: "1024"}
     components: [ur_bridge]
     depends_on: [ur_sim]
     respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}

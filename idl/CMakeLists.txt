@@ -45,7 +45,7 @@ add_custom_command(
 list(APPEND generated_sources ${fastddsgen_outputs})
 file(CONFIGURE OUTPUT ${gen_dir}/harc_idl_domains.inc CONTENT "${domains_inc}")
 
-add_library(harc_msgs STATIC ${generated_sources} src/type_registry.cpp)
+add_library(harc_msgs SHARED ${generated_sources} src/type_registry.cpp)
 add_library(harc::msgs ALIAS harc_msgs)
 target_include_directories(harc_msgs SYSTEM PUBLIC ${gen_dir})
 target_include_directories(harc_msgs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

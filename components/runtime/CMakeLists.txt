@@ -1,6 +1,6 @@
 # The framework every component links: context, component base, pub/sub, services, timers,
 # clocks, parameters, executor, registry, container.
-harc_library(harc_runtime ALIAS harc::runtime
+harc_library(harc_runtime SHARED ALIAS harc::runtime
   SOURCES
     src/clock.cpp
     src/component.cpp
@@ -11,14 +11,16 @@ harc_library(harc_runtime ALIAS harc::runtime
     src/logger.cpp
     src/names.cpp
     src/parameters.cpp
+    src/plugin_loader.cpp
     src/qos.cpp
     src/registry.cpp
     src/signals.cpp
     src/testing.cpp
-  DEPS harc::msgs fastrtps fastcdr yaml-cpp Threads::Threads)
+  DEPS harc::msgs fastrtps fastcdr yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
 
 harc_test(runtime_parameters_test SOURCES test/parameters_test.cpp DEPS harc::runtime)
 harc_test(runtime_names_test SOURCES test/names_test.cpp DEPS harc::runtime)
 harc_test(runtime_qos_test SOURCES test/qos_test.cpp DEPS harc::runtime)
+harc_test(runtime_context_options_test SOURCES test/context_options_test.cpp DEPS harc::runtime)
 harc_test(runtime_executor_test SOURCES test/executor_test.cpp DEPS harc::runtime)
 harc_test(runtime_service_test SOURCES test/service_test.cpp DEPS harc::runtime)

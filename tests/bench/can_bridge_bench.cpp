@@ -1,6 +1,6 @@
 // DDS torque command -> CAN frame on the bus: one-way latency through can_bridge, p50/p99,
 // at 100 Hz and 1 kHz command rates, with the bridge in the benchmark's process and in a
-// process of its own (whose resident memory is reported too).
+// process of its own, `harc run can_bridge` (whose resident memory is reported too).
 //
 //   can_bridge_bench [--quick] [--json FILE]
 // The walker simulator (walker_can_sim) keeps the drives enabled; a sniffer node on the same
@@ -21,6 +21,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <filesystem>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -263,25 +265,21 @@ Result bus_hop(uint16_t base, double rate_hz, std::size_t n) {
   return r;
 }
 
-// The bridge alone in a child process, as `harc run can_bridge` would run it.
-[[noreturn]] void bridge_child(const std::string& bus, int domain) {
-  harc::ContextOptions o = harc::testing::test_context_options();
-  o.domain_id = domain;
-  o.process_name = "can_bridge";
-  harc::Context ctx(o);
-  harc::ParameterOverrides p;
-  harc::add_parameter_override("can_bridge.transport:=" + bus, p);
-  harc::Container c(ctx, p);
-  c.add("can_bridge");
-  c.start();
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGTERM);
-  sigprocmask(SIG_BLOCK, &set, nullptr);
-  int sig = 0;
-  sigwait(&set, &sig);
-  c.stop();
-  std::_Exit(0);
+// The bridge alone in a process of its own, started as deploy/sim.yaml starts it: `harc run
+// can_bridge` (which loads only the can_bridge plugin), with the deployment's 1 MiB
+// shared-memory segment (HARC_SHM_SEGMENT_KIB, see deploy/sim.yaml).
+pid_t start_bridge_process(const std::string& bus, int domain) {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string harc = (exe.parent_path().parent_path() / "bin" / "harc").string();
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  setenv("HARC_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+  setenv("HARC_SHM_SEGMENT_KIB", "1024", 0);
+  const std::string transport = "can_bridge.transport:=" + bus;
+  execl(harc.c_str(), harc.c_str(), "run", "can_bridge", "-p", transport.c_str(), static_cast<char*>(nullptr));
+  std::fprintf(stderr, "can_bridge_bench: cannot run %s: %s\n", harc.c_str(), std::strerror(errno));
+  std::_Exit(127);
 }
 
 void print(const Result& r) {
@@ -305,11 +303,9 @@ int main(int argc, char** argv) {
   std::vector<Result> results;
   long rss = -1, hwm = -1;
 
-  // Two processes first: fork before this process has any DDS thread.
   const uint16_t base2 = static_cast<uint16_t>(base1 == 0 ? 0 : harc::can::testing::free_port_range(8));
   const std::string bus2 = "udp-bus:127.0.0.1:" + std::to_string(base2) + "/8";
-  const pid_t child = only.empty() || only == "two" ? fork() : -1;
-  if (child == 0) bridge_child(bus2, (domain + 1) % 233);
+  const pid_t child = only.empty() || only == "two" ? start_bridge_process(bus2, (domain + 1) % 233) : -1;
   if (child > 0) {
     Bench b(bus2, false, (domain + 1) % 233);
     if (!b.enable()) {

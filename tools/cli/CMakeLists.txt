@@ -1,11 +1,11 @@
-# The `harc` executable: subcommands (one <name>_command.cpp each) and every component.
+# The `harc` executable: subcommands (one <name>_command.cpp each); components are plugins
+# it loads by name (lib/harc/<name>.so, see tools/cmake/harc.cmake).
 add_executable(harc
   main.cpp
   run_command.cpp)
 target_include_directories(harc PRIVATE include)
 target_link_libraries(harc PRIVATE harc::runtime)
 target_compile_options(harc PRIVATE ${HARC_WARNINGS})
-set_property(GLOBAL APPEND PROPERTY HARC_COMPONENT_CONSUMERS harc)
 
 # Introspection, launch and bag subcommands (issue 3).
 target_sources(harc PRIVATE topic_command.cpp bag_command.cpp launch_command.cpp node_command.cpp param_command.cpp)

@@ -85,7 +85,7 @@ RunArgs parse(const std::vector<std::string>& args) {
   for (const auto& [instance, params] : r.overrides) {
     bool here = false;
     for (const auto& [type, inst] : r.components) here = here || inst == instance;
-    if (!here && ComponentRegistry::instance().find(instance) == nullptr) {
+    if (!here && !ComponentRegistry::instance().known(instance)) {
       throw ConfigError(params.begin()->second.source + ": unknown component '" + instance +
                         "' (not run in this process and not a registered component)");
     }

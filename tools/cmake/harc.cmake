@@ -1,6 +1,7 @@
 # Helper functions for the repeated library / component / test stanzas, so that a module's
 # CMakeLists.txt lists its sources and dependencies and nothing else.
 
+set(HARC_CMAKE_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(HARC_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror)
 
 # Sanitizers instrument harc's own code (every target made by the helpers below and `harc`);
@@ -10,11 +11,16 @@ if(HARC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# harc_library(<name> [ALIAS ns::name] SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
-# A static library whose public headers live in <module>/include.
+# harc_library(<name> [SHARED] [ALIAS ns::name] SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
+# A library whose public headers live in <module>/include; static unless SHARED (the
+# runtime and the messages are shared: component plugins and the process must see one copy).
 function(harc_library name)
-  cmake_parse_arguments(A "" "ALIAS" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
-  add_library(${name} STATIC ${A_SOURCES})
+  cmake_parse_arguments(A "SHARED" "ALIAS" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  if(A_SHARED)
+    add_library(${name} SHARED ${A_SOURCES})
+  else()
+    add_library(${name} STATIC ${A_SOURCES})
+  endif()
   target_include_directories(${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_link_libraries(${name} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
@@ -25,8 +31,10 @@ function(harc_library name)
 endfunction()
 
 # harc_component(<registered name> SOURCES ... [DEPS ...])
-# A component library: its HARC_REGISTER_COMPONENT lines must survive linking, so it is
-# linked whole-archive into the `harc` container (see harc_finalize).
+# A component, built twice over one set of objects: a static library that tests and
+# benchmarks link whole-archive (its HARC_REGISTER_COMPONENT line must survive linking), and
+# a plugin, lib/harc/<name>.so, that `harc run <name>` loads on demand, so that a process
+# maps the libraries of the components it runs and no others.
 function(harc_component name)
   cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
   set(target harc_component_${name})
@@ -34,6 +42,15 @@ function(harc_component name)
   target_link_libraries(${target} PUBLIC harc::runtime ${A_DEPS})
   target_compile_options(${target} PRIVATE ${HARC_WARNINGS})
   set_property(GLOBAL APPEND PROPERTY HARC_COMPONENT_TARGETS ${target})
+
+  set(plugin harc_plugin_${name})
+  add_library(${plugin} MODULE ${HARC_CMAKE_DIR}/component_plugin.cpp)
+  target_link_libraries(${plugin} PRIVATE harc::runtime "$<LINK_LIBRARY:WHOLE_ARCHIVE,${target}>")
+  target_compile_options(${plugin} PRIVATE ${HARC_WARNINGS})
+  set_target_properties(${plugin} PROPERTIES
+    PREFIX "" OUTPUT_NAME ${name}
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/harc)
+  set_property(GLOBAL APPEND PROPERTY HARC_COMPONENT_PLUGINS ${plugin})
 endfunction()
 
 # harc_link_components(<target>): link every registered component into <target>
@@ -86,10 +103,15 @@ function(harc_benchmark name)
 endfunction()
 
 # Called once at the end of the top-level CMakeLists: every target that asked for the
-# components gets all of them, whichever directory registered them first.
+# components gets all of them, whichever directory registered them first; the `harc`
+# executable gets every plugin built with it.
 function(harc_finalize)
   get_property(consumers GLOBAL PROPERTY HARC_COMPONENT_CONSUMERS)
   foreach(t IN LISTS consumers)
     harc_link_components(${t})
   endforeach()
+  get_property(plugins GLOBAL PROPERTY HARC_COMPONENT_PLUGINS)
+  if(TARGET harc AND plugins)
+    add_dependencies(harc ${plugins})
+  endif()
 endfunction()

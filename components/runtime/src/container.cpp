@@ -35,8 +35,10 @@ Component& Container::add(const std::string& type, const std::string& instance_n
   if (factory == nullptr) {
     std::string hint;
     for (const auto& n : ComponentRegistry::instance().closest(type)) hint += (hint.empty() ? "" : ", ") + n;
+    std::string path;
+    for (const auto& d : component_plugin_path()) path += (path.empty() ? "" : ":") + d;
     throw ConfigError("unknown component '" + type + "'" + (hint.empty() ? "" : " (did you mean: " + hint + "?)") +
-                      "; `harc run --list` shows the registered ones");
+                      "; `harc run --list` shows the available ones (plugins are searched in " + path + ")");
   }
   ComponentContext ctx = make_context(type, instance);
   std::unique_ptr<Component> component = (*factory)(ctx);

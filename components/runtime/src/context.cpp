@@ -131,6 +131,41 @@ int resolve_domain_id(std::optional<int> explicit_id) {
   return id;
 }
 
+std::optional<size_t> resolve_shm_segment_bytes(std::optional<size_t> explicit_bytes) {
+  std::optional<size_t> bytes = explicit_bytes;
+  std::string source = "shm_segment_bytes";
+  if (!bytes) {
+    const char* env = std::getenv("HARC_SHM_SEGMENT_KIB");
+    if (env == nullptr || *env == '\0') return std::nullopt;
+    char* end = nullptr;
+    const long long kib = std::strtoll(env, &end, 10);
+    if (*end != '\0' || kib < 0) {
+      throw ConfigError(std::string("HARC_SHM_SEGMENT_KIB: expected a size in KiB, got '") + env + "'");
+    }
+    bytes = static_cast<size_t>(kib) * 1024;
+    source = "HARC_SHM_SEGMENT_KIB";
+  }
+  constexpr size_t kMin = 64u << 10, kMax = size_t{1} << 30;
+  if (*bytes < kMin || *bytes > kMax) {
+    throw ConfigError(source + ": shared-memory segment of " + std::to_string(*bytes / 1024) +
+                      " KiB out of range [64 KiB, 1 GiB]");
+  }
+  return bytes;
+}
+
+namespace {
+constexpr size_t kDefaultShmSegmentBytes = 8u << 20;
+
+/// Applies `bytes` to the SHM transports of `pq` (a profile's, or harc's own).
+void set_shm_segment(fdds::DomainParticipantQos& pq, size_t bytes) {
+  for (auto& t : pq.transport().user_transports) {
+    if (auto shm = std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
+      shm->segment_size(static_cast<uint32_t>(bytes));
+    }
+  }
+}
+}  // namespace
+
 struct SimClockFeed {
   std::unique_ptr<ClockListener> listener;
   fdds::DataReader* reader = nullptr;
@@ -158,12 +193,12 @@ Context::Context(ContextOptions options)
     if (options.participant_profile.empty()) factory->get_default_participant_qos(pq);
   } else {
     factory->get_default_participant_qos(pq);
-    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->segment_size(static_cast<uint32_t>(options.shm_segment_bytes));
-    pq.transport().user_transports.push_back(shm);
+    pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
     pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
     pq.transport().use_builtin_transports = false;
+    set_shm_segment(pq, kDefaultShmSegmentBytes);
   }
+  if (const auto bytes = resolve_shm_segment_bytes(options.shm_segment_bytes)) set_shm_segment(pq, *bytes);
   pq.name(process_name_);
   // Generic tools (harc topic echo, bag) resolve types they were not built with over TypeLookup.
   pq.wire_protocol().builtin.typelookup_config.use_server = true;

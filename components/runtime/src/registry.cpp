@@ -1,6 +1,8 @@
 #include <harc/runtime/error.hpp>
 #include <harc/runtime/registry.hpp>
 
+#include "plugin_loader.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -29,6 +31,7 @@ ComponentRegistry& ComponentRegistry::instance() {
 }
 
 bool ComponentRegistry::add(const std::string& name, ComponentFactory factory) {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (!factories_.emplace(name, std::move(factory)).second) {
     std::fprintf(stderr, "harc: component name '%s' registered twice\n", name.c_str());
     std::abort();
@@ -36,20 +39,43 @@ bool ComponentRegistry::add(const std::string& name, ComponentFactory factory) {
   return true;
 }
 
-const ComponentFactory* ComponentRegistry::find(const std::string& name) const {
+const ComponentFactory* ComponentRegistry::lookup(const std::string& name) const {
+  std::lock_guard<std::mutex> lock(mutex_);
   auto it = factories_.find(name);
+  // std::map nodes are stable: the pointer outlives the lock.
   return it == factories_.end() ? nullptr : &it->second;
 }
 
+const ComponentFactory* ComponentRegistry::find(const std::string& name) {
+  if (const ComponentFactory* f = lookup(name)) return f;
+  std::lock_guard<std::mutex> load(load_mutex_);
+  if (const ComponentFactory* f = lookup(name)) return f;   // loaded meanwhile
+  const std::string file = detail::find_component_plugin(name);
+  if (file.empty()) return nullptr;
+  detail::load_component_plugin(file);   // its static initialiser calls add()
+  const ComponentFactory* f = lookup(name);
+  if (f == nullptr) throw ConfigError(file + ": loaded, but it registers no component named '" + name + "'");
+  return f;
+}
+
+bool ComponentRegistry::known(const std::string& name) const {
+  return lookup(name) != nullptr || !detail::find_component_plugin(name).empty();
+}
+
 std::vector<std::string> ComponentRegistry::names() const {
-  std::vector<std::string> out;
-  for (const auto& [name, f] : factories_) out.push_back(name);
+  std::vector<std::string> out = detail::list_component_plugins();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [name, f] : factories_) out.push_back(name);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
 std::vector<std::string> ComponentRegistry::closest(const std::string& name, size_t max) const {
   std::vector<std::pair<size_t, std::string>> scored;
-  for (const auto& [n, f] : factories_) scored.emplace_back(edit_distance(name, n), n);
+  for (const auto& n : names()) scored.emplace_back(edit_distance(name, n), n);
   std::sort(scored.begin(), scored.end());
   std::vector<std::string> out;
   for (const auto& [d, n] : scored) {

@@ -127,9 +127,11 @@ TEST(Executor, RunIfIdleNeverOverlapsWithTheSpinningThread) {
   for (int i = 0; i < 1000; ++i) e.post(body);
   std::thread spinner([&] { while (done < 2000) e.spin_once(1ms); });
   int inline_runs = 0;
+  // While the spinner works through the posted bodies, inline attempts fail or slip in
+  // between two of its callbacks; once it is idle they all succeed.
   while (inline_runs < 1000) {
     if (e.run_if_idle(body)) ++inline_runs;
-    else e.post([] {});   // keep the spinner busy so both paths interleave
+    else std::this_thread::yield();
   }
   spinner.join();
   EXPECT_EQ(overlaps.load(), 0);

@@ -34,8 +34,9 @@ struct ContextOptions {
   std::string participant_profile;
   ClockType clock = ClockType::kSystem;
   /// Shared-memory segment per participant; must hold the largest sample with headroom
-  /// (256 KiB samples at 100 Hz need several MiB).
-  size_t shm_segment_bytes = 8u << 20;
+  /// (256 KiB samples at 100 Hz need several MiB). Default: $HARC_SHM_SEGMENT_KIB, else
+  /// 8 MiB. Either one also overrides the segment size of an XML profile's SHM transport.
+  std::optional<size_t> shm_segment_bytes;
 };
 
 class Context {
@@ -71,5 +72,9 @@ class Context {
 
 /// Resolves the domain id: explicit value, else $HARC_DOMAIN_ID, else 0. Throws ConfigError.
 int resolve_domain_id(std::optional<int> explicit_id);
+
+/// The shared-memory segment size: explicit value, else $HARC_SHM_SEGMENT_KIB (KiB), else
+/// nullopt (8 MiB, or what an XML profile says). Throws ConfigError outside 64 KiB .. 1 GiB.
+std::optional<size_t> resolve_shm_segment_bytes(std::optional<size_t> explicit_bytes);
 
 }  // namespace harc
