@@ -188,9 +188,9 @@ TEST(RuntimeIntegration, IncompatibleQosAndMissedDeadlinesAreReported) {
 namespace harc {
 namespace {
 
-// inline_when_idle: with the subscriber's executor idle the callback runs on the delivering
-// thread (nobody spins here); with it busy the samples queue and run after, in order, never
-// overlapping the busy callback.
+// inline_when_idle: before the component is activated samples wait for its executor; then,
+// with the executor idle, the callback runs on the delivering thread (nobody spins); with it
+// busy the samples queue and run after, in order, never overlapping the busy callback.
 TEST(RuntimeIntegration, InlineSubscriptionRunsWhenIdleAndQueuesWhenBusy) {
   Context ctx(testing::test_context_options());
   Container c(ctx);
@@ -211,26 +211,34 @@ TEST(RuntimeIntegration, InlineSubscriptionRunsWhenIdleAndQueuesWhenBusy) {
         seen.push_back(msg.data());
       },
       options);
-  c.activate();
-  ASSERT_TRUE(c.spin_until([&] { return pub.matched_count() > 0 && sub.matched_count() > 0; }, 5s));
-  c.spin_some();
   auto count = [&] {
     std::lock_guard<std::mutex> lock(m);
     return seen.size();
-  };
-  auto wait_without_spinning = [&](size_t n) {
-    const auto deadline = std::chrono::steady_clock::now() + 5s;
-    while (count() < n && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(1ms);
-    return count() >= n;
   };
   auto say = [&](const std::string& text) {
     std_msgs::msg::String msg;
     msg.data(text);
     pub.publish(msg);
   };
+  // Not activated yet: a sample must wait for the executor, never run on a half-built component.
+  const auto match_deadline = std::chrono::steady_clock::now() + 5s;
+  while ((pub.matched_count() == 0 || sub.matched_count() == 0) && std::chrono::steady_clock::now() < match_deadline) {
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_GT(sub.matched_count(), 0);
+  say("before-activate");
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(count(), 0u);
+  c.activate();
+  ASSERT_TRUE(c.spin_until([&] { return count() == 1; }, 5s));
+  auto wait_without_spinning = [&](size_t n) {
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (count() < n && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(1ms);
+    return count() >= n;
+  };
   say("idle-1");
   say("idle-2");
-  ASSERT_TRUE(wait_without_spinning(2));
+  ASSERT_TRUE(wait_without_spinning(3));
 
   // Hold the subscriber's executor in a callback of its own, on another thread.
   std::atomic<bool> release{false};
@@ -244,13 +252,13 @@ TEST(RuntimeIntegration, InlineSubscriptionRunsWhenIdleAndQueuesWhenBusy) {
   say("busy-1");
   say("busy-2");
   std::this_thread::sleep_for(50ms);
-  EXPECT_EQ(count(), 2u);   // queued, not run beside the busy callback
+  EXPECT_EQ(count(), 3u);   // queued, not run beside the busy callback
   release = true;
   spinner.join();
   const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (count() < 4 && std::chrono::steady_clock::now() < deadline) sub_side.executor().spin_once(10ms);
+  while (count() < 5 && std::chrono::steady_clock::now() < deadline) sub_side.executor().spin_once(10ms);
   std::lock_guard<std::mutex> lock(m);
-  EXPECT_EQ(seen, (std::vector<std::string>{"idle-1", "idle-2", "busy-1", "busy-2"}));
+  EXPECT_EQ(seen, (std::vector<std::string>{"before-activate", "idle-1", "idle-2", "busy-1", "busy-2"}));
   EXPECT_EQ(overlaps.load(), 0);
 }
 

@@ -48,7 +48,12 @@ Component& Container::add(const std::string& type, const std::string& instance_n
 }
 
 void Container::activate() {
-  for (; activated_ < components_.size(); ++activated_) components_[activated_]->on_activate();
+  for (; activated_ < components_.size(); ++activated_) {
+    Component& c = *components_[activated_];
+    c.on_activate();
+    // Only now may DDS threads run its inline_when_idle callbacks: it is fully built.
+    c.executor().allow_run_if_idle();
+  }
 }
 
 void Container::start() {

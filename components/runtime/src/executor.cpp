@@ -34,6 +34,7 @@ void Executor::post(std::function<void()> work) {
 }
 
 bool Executor::run_if_idle(const std::function<void()>& work) {
+  if (!run_if_idle_allowed_.load(std::memory_order_acquire)) return false;
   // A callback of this executor that publishes may be delivered to, on its own thread.
   if (runner_.load() == std::this_thread::get_id()) return false;
   std::unique_lock<std::mutex> running(running_, std::try_to_lock);

@@ -80,6 +80,9 @@ TEST(Executor, StatsCountCallbacks) {
 TEST(Executor, RunIfIdleRunsHereWhenNothingElseRuns) {
   Executor e;
   std::thread::id ran_on;
+  EXPECT_FALSE(e.run_if_idle([&] { ran_on = std::this_thread::get_id(); })) << "not allowed yet";
+  EXPECT_EQ(ran_on, std::thread::id());
+  e.allow_run_if_idle();
   EXPECT_TRUE(e.run_if_idle([&] { ran_on = std::this_thread::get_id(); }));
   EXPECT_EQ(ran_on, std::this_thread::get_id());
   EXPECT_EQ(e.take_stats().callbacks, 1u);
@@ -87,6 +90,7 @@ TEST(Executor, RunIfIdleRunsHereWhenNothingElseRuns) {
 
 TEST(Executor, RunIfIdleRefusesWhileACallbackRuns) {
   Executor e;
+  e.allow_run_if_idle();
   std::atomic<bool> inside{false}, release{false};
   e.post([&] {
     inside = true;
@@ -106,6 +110,7 @@ TEST(Executor, RunIfIdleRefusesWhileACallbackRuns) {
 TEST(Executor, RunIfIdleFromInsideOwnCallbackRefuses) {
   // A callback that publishes can be delivered to on its own thread: that must queue.
   Executor e;
+  e.allow_run_if_idle();
   bool nested_ran = false, refused = false;
   e.post([&] { refused = !e.run_if_idle([&] { nested_ran = true; }); });
   e.spin_some();
@@ -117,6 +122,7 @@ TEST(Executor, RunIfIdleFromInsideOwnCallbackRefuses) {
 
 TEST(Executor, RunIfIdleNeverOverlapsWithTheSpinningThread) {
   Executor e;
+  e.allow_run_if_idle();
   std::atomic<int> inside{0}, overlaps{0}, done{0};
   auto body = [&] {
     if (inside.fetch_add(1) != 0) overlaps++;

@@ -37,9 +37,13 @@ class Executor {
 
   /// Runs `work` on the calling thread if no callback of this executor is running (never
   /// waits for one), under the same one-at-a-time guarantee as the executor's own thread.
-  /// Returns false, having run nothing, when the executor is busy; the caller then post()s.
-  /// An exception from `work` propagates to the caller.
+  /// Returns false, having run nothing, when the executor is busy or allow_run_if_idle()
+  /// has not been called yet; the caller then post()s. An exception from `work` propagates.
   bool run_if_idle(const std::function<void()>& work);
+  /// Lets run_if_idle() run work from now on. The container calls it once the component
+  /// is constructed and activated: before that, a listener thread must not run callbacks
+  /// of a half-built component.
+  void allow_run_if_idle() { run_if_idle_allowed_.store(true, std::memory_order_release); }
 
   /// Adds a periodic timer on `clock` (which must outlive the timer); first due one period
   /// after now. Missed periods are skipped, not replayed (as rclcpp does). Returns its id.
@@ -80,6 +84,7 @@ class Executor {
   bool woken_ = false;
   std::mutex running_;  // held while callbacks run: one thread at a time
   std::atomic<std::thread::id> runner_{};  // the thread holding running_ (re-entry check)
+  std::atomic<bool> run_if_idle_allowed_{false};
   std::mutex stats_mutex_;
   uint64_t callbacks_ = 0;
   uint64_t window_count_ = 0;
