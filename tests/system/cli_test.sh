@@ -58,6 +58,14 @@ check "pub --once publishes" 0 'publishing #1: \{"data":"from the cli"\}' -- "$H
 wait $echo_pid
 check "echo received what pub sent" 0 "^data: from the cli$" -- cat "$work/echo_pub.out"
 
+# pub --qos control offers a deadline and liveliness lease (what a watchdog-guarded
+# subscriber such as the CAN bridge's torque command requests)
+"$HARC" topic pub /cli_test/control std_msgs/msg/String '{data: cmd}' --qos control:20 --rate 100 -n 600 >/dev/null 2>&1 &
+control_pid=$!
+check "pub --qos control offers deadline and lease" 0 'qos: reliable, volatile, deadline 0.02 s, liveliness automatic 0.02 s' -- "$HARC" topic info /cli_test/control --wait 3
+kill -INT "$control_pid" 2>/dev/null; wait "$control_pid" 2>/dev/null
+check "pub --qos control with a bad deadline" 2 'the deadline is milliseconds in \[1, 60000\]' -- "$HARC" topic pub /x std_msgs/msg/String '{}' --qos control:0
+
 # A best-effort writer next to the listener's reliable reader: topic info names the policy.
 "$HARC" topic pub /chatter std_msgs/msg/String '{data: best effort}' --qos sensor --rate 5 -n 40 >/dev/null 2>&1 &
 be_pub=$!

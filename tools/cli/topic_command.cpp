@@ -8,7 +8,10 @@
 #include <harc/runtime/names.hpp>
 #include <harc/runtime/signals.hpp>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <cstdlib>
 #include <condition_variable>
 #include <deque>
 #include <fstream>
@@ -30,7 +33,7 @@ constexpr const char* kUsage =
     "       harc topic hz TOPIC [--window N] [--duration S]\n"
     "       harc topic bw TOPIC [--window N] [--duration S]\n"
     "       harc topic delay TOPIC [--window N] [--duration S]\n"
-    "       harc topic pub TOPIC TYPE YAML [--rate HZ | --once] [-n N] [--qos reliable|sensor|latched]\n"
+    "       harc topic pub TOPIC TYPE YAML [--rate HZ | --once] [-n N] [--qos reliable|sensor|latched|control[:MS]]\n"
     "common options: --domain N, --wait S (discovery time, default 2 s)\n"
     "TOPIC is a ROS-style name (/walker/odom); TYPE is pkg/msg/Name or a wire name;\n"
     "YAML is the message (`harc topic pub TOPIC TYPE --template` prints its shape).\n";
@@ -305,6 +308,8 @@ int meter(const Args& a, const std::string& what) {
   return count > 0 ? 0 : 1;
 }
 
+// The runtime's presets by name; control[:MS] as qos::control (reliable, deadline and
+// automatic liveliness MS, default 50), so that a terminal can feed a control topic.
 QosSummary qos_named(const std::string& name) {
   QosSummary q;
   if (name == "reliable") {
@@ -312,8 +317,20 @@ QosSummary qos_named(const std::string& name) {
   } else if (name == "latched") {
     q.reliability = QosSummary::Reliability::kReliable;
     q.durability = QosSummary::Durability::kTransientLocal;
+  } else if (name == "control" || name.rfind("control:", 0) == 0) {
+    double ms = 50;
+    if (name.size() > 8) {
+      char* end = nullptr;
+      ms = std::strtod(name.c_str() + 8, &end);
+      if (*end != '\0' || !(ms >= 1 && ms <= 60000)) {
+        throw UsageError("--qos " + name + ": the deadline is milliseconds in [1, 60000]");
+      }
+    }
+    q.reliability = QosSummary::Reliability::kReliable;
+    q.deadline_s = ms / 1e3;
+    q.liveliness_lease_s = std::max(ms, 10.0) / 1e3;
   } else if (name != "sensor") {
-    throw UsageError("--qos: '" + name + "' is not one of reliable, sensor, latched");
+    throw UsageError("--qos: '" + name + "' is not one of reliable, sensor, latched, control[:MS]");
   }
   return q;
 }
@@ -359,7 +376,12 @@ int pub(const Args& a) {
   const double rate = a.number("--rate", 1.0, 0.001, 100000.0);
   const long long n = once ? 1 : a.integer("-n", 0, 0, 1LL << 40);
   Session s(session_options(a, "pub"));
-  auto pub = s.advertise(topic, type, qos_named(a.value("--qos").value_or("reliable")), 10);
+  const QosSummary qos = qos_named(a.value("--qos").value_or("reliable"));
+  if (std::isfinite(qos.deadline_s) && !once && 1.0 / rate > qos.deadline_s) {
+    std::cerr << "harc topic pub: warning: --rate " << rate << " Hz misses the " << qos.deadline_s * 1e3
+              << " ms deadline; subscribers will report it (and a watchdog may stop its actuator)\n";
+  }
+  auto pub = s.advertise(topic, type, qos, 10);
   // Give subscribers a moment to match, so a single message is not published into the void.
   const auto match_deadline = Clock::now() + wait_option(a);
   while (pub->matched() == 0 && Clock::now() < match_deadline && !shutdown_requested()) {

@@ -20,51 +20,41 @@ PrimaryReadResult PrimaryClient::read() {
     out.closed = true;
     return out;
   }
-  net::IoResult r;
-  while ((r = net::read_available(socket_, &buf_)) == net::IoResult::kOk) {
+  const net::StreamEnd end = net::read_frames<primary::Frame>(socket_, &buf_, primary::next_frame,
+                                                               [&](const primary::Frame& f) { decode_one(f, &out); });
+  if (end == net::StreamEnd::kMalformed) {
+    ++out.rejected;
+    out.errors.push_back("primary: malformed packet size, resetting the connection");
   }
-  size_t pos = 0;
-  while (true) {
-    primary::Frame f;
-    size_t used = 0;
-    const auto st = primary::next_frame(buf_.data() + pos, buf_.size() - pos, &f, &used);
-    if (st == primary::Status::kIncomplete) break;
-    if (st == primary::Status::kMalformed) {
-      ++out.rejected;
-      out.errors.push_back("primary: malformed packet size, resetting the connection");
-      out.closed = true;
-      disconnect();
-      return out;
-    }
-    pos += used;
-    if (f.type == primary::kRobotState) {
-      primary::RobotState s;
-      if (primary::parse_robot_state(f, &s) != primary::Status::kOk) {
-        ++out.rejected;
-        out.errors.push_back("primary: truncated robot state");
-      } else if (s.mode) {
-        out.mode = s.mode;
-      }
-    } else if (f.type == primary::kRobotMessage) {
-      primary::RobotMessage m;
-      if (primary::parse_robot_message(f, &m) != primary::Status::kOk) {
-        ++out.rejected;
-        out.errors.push_back("primary: truncated robot message");
-      } else if (m.version) {
-        out.version = m.version;
-      } else if (m.message_type == primary::kTextMessage) {
-        out.texts.push_back(m.text);
-      }
-    } else {
-      ++out.skipped;
-    }
-  }
-  buf_.erase(buf_.begin(), buf_.begin() + static_cast<long>(pos));
-  if (r == net::IoResult::kClosed || r == net::IoResult::kError) {
+  if (end != net::StreamEnd::kOpen) {
     out.closed = true;
     disconnect();
   }
   return out;
+}
+
+void PrimaryClient::decode_one(const primary::Frame& f, PrimaryReadResult* out) {
+  if (f.type == primary::kRobotState) {
+    primary::RobotState s;
+    if (primary::parse_robot_state(f, &s) != primary::Status::kOk) {
+      ++out->rejected;
+      out->errors.push_back("primary: truncated robot state");
+    } else if (s.mode) {
+      out->mode = s.mode;
+    }
+  } else if (f.type == primary::kRobotMessage) {
+    primary::RobotMessage m;
+    if (primary::parse_robot_message(f, &m) != primary::Status::kOk) {
+      ++out->rejected;
+      out->errors.push_back("primary: truncated robot message");
+    } else if (m.version) {
+      out->version = m.version;
+    } else if (m.message_type == primary::kTextMessage) {
+      out->texts.push_back(m.text);
+    }
+  } else {
+    ++out->skipped;
+  }
 }
 
 bool PrimaryClient::send_script(std::string script, std::chrono::milliseconds timeout) {

@@ -168,27 +168,13 @@ RtdeReadResult RtdeClient::read() {
     out.closed = true;
     return out;
   }
-  net::IoResult r;
-  while ((r = net::read_available(socket_, &buf_)) == net::IoResult::kOk) {
+  const net::StreamEnd end = net::read_frames<rtde::Frame>(socket_, &buf_, rtde::next_frame,
+                                                            [&](const rtde::Frame& f) { decode_one(f, &out); });
+  if (end == net::StreamEnd::kMalformed) {
+    ++out.rejected;
+    out.errors.push_back("malformed package size: resetting the RTDE connection");
   }
-  size_t pos = 0;
-  while (true) {
-    rtde::Frame f;
-    size_t used = 0;
-    const auto st = rtde::next_frame(buf_.data() + pos, buf_.size() - pos, &f, &used);
-    if (st == rtde::Status::kIncomplete) break;
-    if (st == rtde::Status::kMalformed) {
-      ++out.rejected;
-      out.errors.push_back("malformed package size: resetting the RTDE connection");
-      out.closed = true;
-      disconnect();
-      return out;
-    }
-    decode_one(f, &out);
-    pos += used;
-  }
-  buf_.erase(buf_.begin(), buf_.begin() + static_cast<long>(pos));
-  if (r == net::IoResult::kClosed || r == net::IoResult::kError) {
+  if (end != net::StreamEnd::kOpen) {
     out.closed = true;
     disconnect();
   }

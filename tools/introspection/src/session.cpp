@@ -431,6 +431,8 @@ void apply(const QosSummary& s, int depth, Qos& q) {
   q.history().depth = depth;
   q.deadline().period = duration(s.deadline_s);
   q.liveliness().lease_duration = duration(s.liveliness_lease_s);
+  // A writer asserts well inside a finite lease (as the runtime's control QoS does).
+  if (std::isfinite(s.liveliness_lease_s)) q.liveliness().announcement_period = duration(s.liveliness_lease_s / 3);
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
 

@@ -32,6 +32,8 @@ class PrimaryClient {
   bool send_script(std::string script, std::chrono::milliseconds timeout);
 
  private:
+  void decode_one(const primary::Frame& f, PrimaryReadResult* out);
+
   net::Socket socket_;
   std::vector<uint8_t> buf_;
 };

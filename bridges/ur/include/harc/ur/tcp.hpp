@@ -57,6 +57,33 @@ bool write_all(const Socket& s, const uint8_t* data, size_t size, std::chrono::m
 inline bool write_all(const Socket& s, const std::vector<uint8_t>& d, std::chrono::milliseconds timeout) {
   return write_all(s, d.data(), d.size(), timeout);
 }
+/// How a read_frames() call left the stream.
+enum class StreamEnd { kOpen, kClosed, kMalformed };
+
+/// Reads what `s` has now into `*buf`, then hands every complete frame to `on_frame`, as cut
+/// by a codec's `Status next_frame(const uint8_t*, size_t, Frame*, size_t* used)` (RTDE and
+/// primary share that contract); an incomplete tail stays in `*buf` for the next call.
+/// kMalformed at the first frame whose size field is impossible (the stream cannot be
+/// resynchronised: the caller drops the connection); kClosed on EOF or a socket error.
+template <class Frame, class NextFrame, class OnFrame>
+StreamEnd read_frames(const Socket& s, std::vector<uint8_t>* buf, NextFrame next_frame, OnFrame on_frame) {
+  IoResult r;
+  while ((r = read_available(s, buf)) == IoResult::kOk) {
+  }
+  size_t pos = 0;
+  while (true) {
+    Frame f;
+    size_t used = 0;
+    const auto st = next_frame(buf->data() + pos, buf->size() - pos, &f, &used);
+    if (st == decltype(st)::kIncomplete) break;
+    if (st == decltype(st)::kMalformed) return StreamEnd::kMalformed;
+    on_frame(f);
+    pos += used;
+  }
+  buf->erase(buf->begin(), buf->begin() + static_cast<long>(pos));
+  return r == IoResult::kClosed || r == IoResult::kError ? StreamEnd::kClosed : StreamEnd::kOpen;
+}
+
 /// Waits until one of `fds` is readable (or has an error) or `timeout` passes.
 /// @return number of ready descriptors; 0 on timeout. Negative descriptors are ignored.
 int wait_readable(const std::vector<int>& fds, std::chrono::microseconds timeout);
