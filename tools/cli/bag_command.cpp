@@ -351,21 +351,9 @@ int play(const Args& a) {
 }
 
 int bag_main(const std::vector<std::string>& argv) {
+  install_shutdown_handlers();
   try {
-    Args a(argv, kFlags, kOptions);
-    if (a.flag("-h") || a.flag("--help") || a.positionals().empty()) {
-      std::cout << kUsage;
-      return a.positionals().empty() && !a.flag("-h") && !a.flag("--help") ? 2 : 0;
-    }
-    install_shutdown_handlers();
-    const auto& sub = a.positionals()[0];
-    if (sub == "record") return record(a);
-    if (sub == "play") return play(a);
-    if (sub == "info") return info(a);
-    throw UsageError("unknown subcommand '" + sub + "' (record, play, info)");
-  } catch (const UsageError& e) {
-    std::cerr << "harc bag: " << e.what() << "\n" << kUsage;
-    return 2;
+    return run_subcommand("bag", argv, kFlags, kOptions, kUsage, {{"record", record}, {"play", play}, {"info", info}});
   } catch (const BagError& e) {
     std::cerr << "harc bag: " << e.what() << "\n";
     return 1;

@@ -193,20 +193,8 @@ int info(const Args& a) {
 }
 
 int node_main(const std::vector<std::string>& argv) {
-  try {
-    Args a(argv, {"-v", "--json", "-h", "--help"}, {"--domain", "--wait"});
-    if (a.flag("-h") || a.flag("--help") || a.positionals().empty()) {
-      std::cout << kUsage;
-      return a.positionals().empty() && !a.flag("-h") && !a.flag("--help") ? 2 : 0;
-    }
-    const auto& sub = a.positionals()[0];
-    if (sub == "list") return list(a);
-    if (sub == "info") return info(a);
-    throw UsageError("unknown subcommand '" + sub + "' (list, info)");
-  } catch (const UsageError& e) {
-    std::cerr << "harc node: " << e.what() << "\n" << kUsage;
-    return 2;
-  }
+  return run_subcommand("node", argv, {"-v", "--json", "-h", "--help"}, {"--domain", "--wait"}, kUsage,
+                        {{"list", list}, {"info", info}});
 }
 
 }  // namespace

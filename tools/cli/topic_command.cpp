@@ -411,24 +411,11 @@ int pub(const Args& a) {
 }
 
 int topic_main(const std::vector<std::string>& argv) {
-  try {
-    Args a(argv, kFlags, kOptions);
-    if (a.flag("-h") || a.flag("--help") || a.positionals().empty()) {
-      std::cout << kUsage;
-      return a.positionals().empty() && !a.flag("-h") && !a.flag("--help") ? 2 : 0;
-    }
-    install_shutdown_handlers();
-    const auto& sub = a.positionals()[0];
-    if (sub == "list") return list(a);
-    if (sub == "info") return info(a);
-    if (sub == "echo") return echo(a);
-    if (sub == "hz" || sub == "bw" || sub == "delay") return meter(a, sub);
-    if (sub == "pub") return pub(a);
-    throw UsageError("unknown subcommand '" + sub + "' (list, info, echo, hz, bw, delay, pub)");
-  } catch (const UsageError& e) {
-    std::cerr << "harc topic: " << e.what() << "\n" << kUsage;
-    return 2;
-  }
+  install_shutdown_handlers();
+  const auto meter_as = [](const char* what) { return [what](const Args& a) { return meter(a, what); }; };
+  return run_subcommand("topic", argv, kFlags, kOptions, kUsage,
+                        {{"list", list}, {"info", info}, {"echo", echo}, {"hz", meter_as("hz")},
+                         {"bw", meter_as("bw")}, {"delay", meter_as("delay")}, {"pub", pub}});
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "harc/introspection/cli_args.hpp"
 
 #include <cmath>
+#include <iostream>
 
 namespace harc::introspection {
 
@@ -90,6 +91,29 @@ long long Args::integer(const std::string& name, long long fallback, long long m
 std::optional<int> Args::domain() const {
   if (!value("--domain")) return std::nullopt;
   return static_cast<int>(integer("--domain", 0, 0, 232));
+}
+
+int run_subcommand(const std::string& command, const std::vector<std::string>& argv,
+                   const std::set<std::string>& flags, const std::set<std::string>& options,
+                   const std::string& usage, const std::vector<Subcommand>& subcommands) {
+  try {
+    Args a(argv, flags, options);
+    const bool help = a.flag("-h") || a.flag("--help");
+    if (help || a.positionals().empty()) {
+      std::cout << usage;
+      return help ? 0 : 2;
+    }
+    const auto& name = a.positionals()[0];
+    std::string known;
+    for (const auto& sub : subcommands) {
+      if (sub.name == name) return sub.run(a);
+      known += (known.empty() ? "" : ", ") + sub.name;
+    }
+    throw UsageError("unknown subcommand '" + name + "' (" + known + ")");
+  } catch (const UsageError& e) {
+    std::cerr << "harc " << command << ": " << e.what() << "\n" << usage;
+    return 2;
+  }
 }
 
 }  // namespace harc::introspection

@@ -2,6 +2,7 @@
 // Small argument parser shared by the `harc topic|node|param|bag|launch` subcommands:
 // flags (-v, --json), options with values (--rate 10, -n 5, --rate=10), positionals.
 // Misuse throws UsageError, which commands turn into exit status 2 with one line on stderr.
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -38,5 +39,19 @@ class Args {
   std::multimap<std::string, std::string> options_;
   std::vector<std::string> positionals_;
 };
+
+/// One subcommand of `harc <command>` (`list` of `harc topic`) and what runs it.
+struct Subcommand {
+  std::string name;
+  std::function<int(const Args&)> run;
+};
+
+/// `harc <command> SUB ...`: parses `argv` (what follows the command's name) and runs the
+/// subcommand named by the first positional. -h/--help prints `usage` (status 0), no
+/// subcommand prints it (status 2); a UsageError, from parsing or from the subcommand,
+/// prints "harc <command>: <why>" and the usage (status 2). Other exceptions propagate.
+int run_subcommand(const std::string& command, const std::vector<std::string>& argv,
+                   const std::set<std::string>& flags, const std::set<std::string>& options,
+                   const std::string& usage, const std::vector<Subcommand>& subcommands);
 
 }  // namespace harc::introspection
