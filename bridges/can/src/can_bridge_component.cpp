@@ -2,7 +2,8 @@
 //
 // Parameters: device_file (deploy/walker/walker_can.yaml), transport (overrides the device
 // file's bus.transport), debug_frames (raw /can/rx and /can/tx).
-// Topics out: /walker/wheels/state   harc_msgs/WheelState   sensor, at the SYNC rate
+// Topics out: /walker/wheels/state   harc_msgs/WheelState   sensor, at the SYNC rate and at
+//                                                            once when torque goes on or off
 //             /can/devices           harc_msgs/CanDevices   reliable, 2 Hz
 //             /can/rx, /can/tx       can_msgs/Frame         sensor, only with debug_frames
 // Topics in:  /walker/wheels/torque_cmd  harc_msgs/SteeringTorque  control (deadline and
@@ -91,7 +92,7 @@ class CanBridge final : public Component {
     create_timer(tick, [this] {
       const bool synced = drives_->tick(now_ns());
       flush();
-      if (synced) state_pub_.publish(to_msg(drives_->wheel_state(), now_ns()));
+      if (synced) publish_state();
     });
     create_timer(std::chrono::milliseconds(500), [this] { devices_pub_.publish(to_msg(*drives_, now_ns())); });
   }
@@ -145,10 +146,19 @@ class CanBridge final : public Component {
         case Event::Level::kError: report_error(e.text); break;
       }
     }
+    // Torque going off (a trip, bus-off, a lost drive) is told at once, not at the next SYNC.
+    if (drives_->wheel_state().enabled != published_enabled_) publish_state();
+  }
+
+  void publish_state() {
+    const WheelValues w = drives_->wheel_state();
+    published_enabled_ = w.enabled;
+    state_pub_.publish(to_msg(w, now_ns()));
   }
 
   DeviceConfig cfg_;
   bool debug_frames_ = false;
+  bool published_enabled_ = false;   // `enabled` of the last /walker/wheels/state
   std::unique_ptr<WalkerDrives> drives_;
   std::unique_ptr<CanTransport> transport_;
   TransportPump pump_;

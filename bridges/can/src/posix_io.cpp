@@ -4,7 +4,10 @@
 #include <fcntl.h>
 #include <time.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 
 #include "harc/can/error.hpp"
 
@@ -40,19 +43,51 @@ void enable_rx_timestamps(int fd) {
   }
 }
 
+namespace {
+int64_t realtime_ns() {
+  timespec t;
+  clock_gettime(CLOCK_REALTIME, &t);
+  return static_cast<int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
+
+/// steady - realtime. Read as a pair of realtime reads around a steady one; a pair more than
+/// 20 us apart (the thread was preempted in between) would shift every stamp by the delay,
+/// so the offset is kept from the tightest pair and only replaced, once a second, by a
+/// tight one (the two clocks drift apart only by wall-clock steps and slewing).
+int64_t steady_minus_realtime() {
+  static std::atomic<int64_t> offset{0};
+  static std::atomic<int64_t> measured_at{INT64_MIN};   // steady ns; INT64_MIN: never
+  const int64_t now = steady_now_ns();
+  const int64_t last = measured_at.load(std::memory_order_acquire);
+  if (last != INT64_MIN && now - last < 1000000000) return offset.load(std::memory_order_relaxed);
+  int64_t best = 0, best_gap = INT64_MAX;
+  for (int attempt = 0; attempt < 8 && best_gap >= 20000; ++attempt) {
+    const int64_t r1 = realtime_ns();
+    const int64_t st = steady_now_ns();
+    const int64_t r2 = realtime_ns();
+    if (r2 - r1 < best_gap) {
+      best_gap = r2 - r1;
+      best = st - (r1 + (r2 - r1) / 2);
+    }
+  }
+  if (best_gap < 20000 || last == INT64_MIN) {
+    offset.store(best, std::memory_order_relaxed);
+    measured_at.store(now, std::memory_order_release);
+  }
+  return offset.load(std::memory_order_relaxed);
+}
+}  // namespace
+
 int64_t arrival_steady_ns(const msghdr& msg) {
-  const int64_t steady = steady_now_ns();
   for (const cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(const_cast<msghdr*>(&msg), const_cast<cmsghdr*>(c))) {
     if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
     timespec stamp;
     std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
-    timespec real;
-    clock_gettime(CLOCK_REALTIME, &real);
-    const int64_t age = (static_cast<int64_t>(real.tv_sec) - stamp.tv_sec) * 1000000000 + (real.tv_nsec - stamp.tv_nsec);
-    // A stamp from the future (the wall clock stepped back) says nothing: use now.
-    return age >= 0 ? steady - age : steady;
+    const int64_t arrival = steady_minus_realtime() + static_cast<int64_t>(stamp.tv_sec) * 1000000000 + stamp.tv_nsec;
+    // A stamp in the future (the wall clock stepped back meanwhile) says nothing: use now.
+    return std::min(arrival, steady_now_ns());
   }
-  return steady;
+  return steady_now_ns();
 }
 
 }  // namespace harc::can::internal

@@ -28,6 +28,8 @@ void enable_rx_timestamps(int fd);
 /// When the message `msg` (from recvmsg) reached the kernel, on the steady clock: its
 /// SCM_TIMESTAMPNS stamp (CLOCK_REALTIME) re-based by its age, so that a receive thread
 /// woken late still reports the arrival time. `steady_now_ns()` when there is no stamp.
+/// (Linux enables stamping stack-wide from a work queue after the first socket asks, so the
+/// first datagrams of a freshly started machine may carry their read time instead.)
 int64_t arrival_steady_ns(const msghdr& msg);
 
 /// Calls `op` (returns ssize_t, sets errno) again while it fails with ENOBUFS/EAGAIN, at most

@@ -105,6 +105,10 @@ TEST(UdpBus, TimestampIsTheArrivalTimeNotTheReadTime) {
   ASSERT_NE(base, 0);
   auto tx = UdpTransport::open_bus("127.0.0.1", base, 3);
   auto rx = UdpTransport::open_bus("127.0.0.1", base, 3);
+  // Linux turns receive stamping on for the whole stack from a work queue after the first
+  // socket asks for it; until then it stamps at read time. Long-running nodes never see
+  // that; a test on a fresh machine gives the work queue a moment.
+  std::this_thread::sleep_for(300ms);
   const auto now_ns = [] {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
   };
