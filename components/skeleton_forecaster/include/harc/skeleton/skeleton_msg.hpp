@@ -2,13 +2,11 @@
 // Conversions between the skeleton core's values and the /human/skeleton and
 // /human/skeleton_forecast messages (idl/skeleton.idl). Shared by skeleton_forecaster and
 // skeleton_player; the only place that knows both.
-// Eigen before any Fast DDS generated header: the generated *TypeObject.h files put
-// `using namespace eprosima::fastrtps::types;` at global scope, whose operator==(enum,
-// ReturnCode_t) makes Eigen's enum comparisons ambiguous when Eigen is parsed after it.
+#include <harc/msg/skeleton.hpp>
+
 #include "harc/skeleton/forecaster.hpp"
 #include "harc/skeleton/online.hpp"
-// (keep this order)
-#include <harc/msg/skeleton.hpp>
+
 #include <string>
 
 namespace harc::skeleton {
