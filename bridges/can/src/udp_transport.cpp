@@ -40,6 +40,13 @@ UdpTransport::UdpTransport(const std::string& bind_address, uint16_t bind_port,
     throw;
   }
   for (std::size_t i = 0; i < peers_.size(); ++i) send_order_.push_back(i);
+  send_msgs_.resize(peers_.size());
+  for (auto& m : send_msgs_) {
+    m.msg_hdr.msg_namelen = sizeof(sockaddr_in);
+    m.msg_hdr.msg_iov = &send_iov_;
+    m.msg_hdr.msg_iovlen = 1;
+  }
+  address_send_msgs();
   sockaddr_in got{};
   socklen_t len = sizeof got;
   ::getsockname(fd_, reinterpret_cast<sockaddr*>(&got), &len);
@@ -87,15 +94,8 @@ SendResult UdpTransport::send(const CanFrame& f) {
   const std::vector<uint8_t> pkt = cannelloni::encode_packet(tx_seq_++, &f, 1);
   // One sendmmsg for every peer, those heard from first: on a bus of a few live nodes in
   // many slots, the live ones get the frame before the kernel answers the free slots.
-  iovec iov{const_cast<uint8_t*>(pkt.data()), pkt.size()};
-  std::vector<mmsghdr> msgs(peers_.size());
-  for (std::size_t k = 0; k < send_order_.size(); ++k) {
-    msghdr& h = msgs[k].msg_hdr;
-    h.msg_name = peer_addrs_.data() + send_order_[k] * sizeof(sockaddr_in);
-    h.msg_namelen = sizeof(sockaddr_in);
-    h.msg_iov = &iov;
-    h.msg_iovlen = 1;
-  }
+  send_iov_ = iovec{const_cast<uint8_t*>(pkt.data()), pkt.size()};
+  std::vector<mmsghdr>& msgs = send_msgs_;
   bool any_error = false;
   std::size_t done = 0;
   while (done < msgs.size()) {
@@ -132,7 +132,14 @@ void UdpTransport::heard_from(const sockaddr_in& from) {
     if (k < live_peers_) return;   // already in front
     std::swap(send_order_[k], send_order_[live_peers_]);
     ++live_peers_;
+    address_send_msgs();
     return;
+  }
+}
+
+void UdpTransport::address_send_msgs() {
+  for (std::size_t k = 0; k < send_order_.size(); ++k) {
+    send_msgs_[k].msg_hdr.msg_name = peer_addrs_.data() + send_order_[k] * sizeof(sockaddr_in);
   }
 }
 

@@ -433,7 +433,9 @@ void apply(const QosSummary& s, int depth, Qos& q) {
   q.liveliness().lease_duration = duration(s.liveliness_lease_s);
   // A writer asserts well inside a finite lease (as the runtime's control QoS does).
   if (std::isfinite(s.liveliness_lease_s)) q.liveliness().announcement_period = duration(s.liveliness_lease_s / 3);
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  // As the runtime's endpoints: payloads as samples need them, not the type's maximum size
+  // preallocated (242 KB for CanDevices) per history slot.
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
 }
 
 class RawReader final : public Session::Subscription, public dds::DataReaderListener {

@@ -9,6 +9,7 @@
 // no configuration. Like a real bus, a sender does not receive its own frames. Received
 // frames carry the kernel's arrival time (SO_TIMESTAMPNS) on the steady clock.
 #include <netinet/in.h>
+#include <sys/socket.h>
 
 #include <cstdint>
 #include <map>
@@ -53,10 +54,14 @@ class UdpTransport final : public CanTransport {
   std::vector<UdpEndpoint> peers_;
   /// Moves `from` to the front of send_order_ (first datagram from it). Holds tx_mutex_.
   void heard_from(const sockaddr_in& from);
+  /// Points send_msgs_ at the peers in send_order_. Holds tx_mutex_ (or constructing).
+  void address_send_msgs();
 
   std::vector<uint8_t> peer_addrs_;  // packed sockaddr_in, one per peer
   std::vector<std::size_t> send_order_;  // indices into peers_: heard-from peers first
   std::size_t live_peers_ = 0;           // how many of send_order_ we have heard from
+  std::vector<mmsghdr> send_msgs_;       // one per peer, in send_order_; built once, guarded by tx_mutex_
+  iovec send_iov_{};                     // the packet being sent, shared by send_msgs_
   std::string description_;
   std::mutex tx_mutex_;
   uint8_t tx_seq_ = 0;
