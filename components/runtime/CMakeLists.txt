@@ -1,3 +1,5 @@
+add_subdirectory(base)
+
 # The framework every component links: context, component base, pub/sub, services, timers,
 # clocks, parameters, executor, registry, container.
 harc_library(harc_runtime SHARED ALIAS harc::runtime
@@ -9,6 +11,7 @@ harc_library(harc_runtime SHARED ALIAS harc::runtime
     src/endpoints.cpp
     src/executor.cpp
     src/logger.cpp
+    src/msg_time.cpp
     src/names.cpp
     src/parameters.cpp
     src/plugin_loader.cpp
@@ -16,7 +19,7 @@ harc_library(harc_runtime SHARED ALIAS harc::runtime
     src/registry.cpp
     src/signals.cpp
     src/testing.cpp
-  DEPS harc::msgs fastrtps fastcdr yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
+  DEPS harc::base harc::msgs fastrtps fastcdr yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
 
 harc_test(runtime_parameters_test SOURCES test/parameters_test.cpp DEPS harc::runtime)
 harc_test(runtime_names_test SOURCES test/names_test.cpp DEPS harc::runtime)

@@ -35,7 +35,7 @@ harc_test(skeleton_core_test
 harc_test(skeleton_dct_mlp_test SOURCES test/dct_mlp_test.cpp DEPS harc::skeleton_dl)
 
 # Message conversions shared with tools/skeleton_player; then the component.
-harc_library(harc_skeleton_msg ALIAS harc::skeleton_msg SOURCES src/skeleton_msg.cpp DEPS harc::skeleton harc::msgs)
+harc_library(harc_skeleton_msg ALIAS harc::skeleton_msg SOURCES src/skeleton_msg.cpp DEPS harc::skeleton harc::msgs harc::runtime)
 harc_component(skeleton_forecaster SOURCES src/skeleton_forecaster_component.cpp DEPS harc::skeleton_dl harc::skeleton_msg)
 target_compile_definitions(harc_component_skeleton_forecaster PRIVATE
   HARC_SKELETON_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")

@@ -22,7 +22,6 @@ namespace {
 
 using namespace harc::launch;
 using harc::introspection::Args;
-using harc::introspection::UsageError;
 
 constexpr const char* kUsage =
     "usage: harc launch FILE.yaml [--host NAME | --all] [--dry-run] [--runtime-dir DIR]\n"

@@ -14,7 +14,6 @@ namespace harc::cli {
 namespace {
 
 using harc::introspection::Args;
-using harc::introspection::UsageError;
 
 constexpr const char* kUsage =
     "usage: harc param list NODE\n"

@@ -12,7 +12,7 @@ if(HARC_SANITIZE)
 endif()
 
 # harc_library(<name> [SHARED] [ALIAS ns::name] SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
-# A library whose public headers live in <module>/include; static unless SHARED (the
+# A library whose public headers live in <module>/include, linked to harc::base; static unless SHARED (the
 # runtime and the messages are shared: component plugins and the process must see one copy).
 function(harc_library name)
   cmake_parse_arguments(A "SHARED" "ALIAS" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
@@ -24,6 +24,10 @@ function(harc_library name)
   target_include_directories(${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_link_libraries(${name} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
+  # Every library stands on harc::base (errors, time, YAML, diagnostics).
+  if(NOT name STREQUAL "harc_base")
+    target_link_libraries(${name} PUBLIC harc::base)
+  endif()
   target_compile_options(${name} PRIVATE ${HARC_WARNINGS})
   if(A_ALIAS)
     add_library(${A_ALIAS} ALIAS ${name})

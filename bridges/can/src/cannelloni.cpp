@@ -43,7 +43,7 @@ FrameParse parse_frame(const uint8_t* p, std::size_t n, CanFrame& f, std::size_t
 std::size_t encoded_size(const CanFrame& f) { return 5 + (f.fd ? 1 : 0) + payload_bytes(f); }
 
 void append_frame(std::vector<uint8_t>& out, const CanFrame& f) {
-  if (auto bad = validate(f)) throw Error("cannelloni: cannot encode frame: " + *bad);
+  if (auto bad = validate(f)) throw InvalidArgument("cannelloni: cannot encode frame: " + *bad);
   const std::size_t at = out.size();
   out.resize(at + encoded_size(f));
   uint8_t* p = out.data() + at;
@@ -56,7 +56,7 @@ void append_frame(std::vector<uint8_t>& out, const CanFrame& f) {
 
 std::vector<uint8_t> encode_packet(uint8_t seq, const CanFrame* frames, std::size_t n,
                                    uint8_t opcode) {
-  if (n > 0xFFFF) throw Error("cannelloni: a packet holds at most 65535 frames");
+  if (n > 0xFFFF) throw InvalidArgument("cannelloni: a packet holds at most 65535 frames");
   std::vector<uint8_t> out(kHeaderSize);
   out[0] = kVersion;
   out[1] = opcode;

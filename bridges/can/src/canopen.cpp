@@ -112,7 +112,7 @@ std::string describe_emcy(uint16_t code) {
 }
 
 CanFrame sdo_download(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, uint8_t size) {
-  if (size < 1 || size > 4) throw Error("SDO expedited download carries 1..4 bytes, not " + std::to_string(size));
+  if (size < 1 || size > 4) throw InvalidArgument("SDO expedited download carries 1..4 bytes, not " + std::to_string(size));
   CanFrame f = CanFrame::make(sdo_request_id(node), {0, 0, 0, 0, 0, 0, 0, 0});
   // ccs=1, n = 4 - size, e=1, s=1: 0x23 | (n << 2)
   f.data[0] = static_cast<uint8_t>(0x23 | ((4 - size) << 2));

@@ -1,14 +1,9 @@
 #include "msg_conversion.hpp"
 
+#include <harc/runtime/msg_time.hpp>
 namespace harc::can {
 
-builtin_interfaces::msg::dds_::Time_ to_stamp(Nanos t) {
-  builtin_interfaces::msg::dds_::Time_ s;
-  const int64_t ns = t.count();
-  s.sec(static_cast<int32_t>(ns / 1000000000));
-  s.nanosec(static_cast<uint32_t>(ns % 1000000000));
-  return s;
-}
+builtin_interfaces::msg::dds_::Time_ to_stamp(Nanos t) { return harc::to_msg(Time(t.count())); }
 
 harc_msgs::msg::WheelState to_msg(const WheelValues& w, Nanos stamp) {
   harc_msgs::msg::WheelState m;
@@ -32,7 +27,7 @@ harc_msgs::msg::WheelState to_msg(const WheelValues& w, Nanos stamp) {
 
 WheelValues from_msg(const harc_msgs::msg::WheelState& m) {
   WheelValues w;
-  w.stamp = Nanos(static_cast<int64_t>(m.header().stamp().sec()) * 1000000000 + m.header().stamp().nanosec());
+  w.stamp = harc::from_msg(m.header().stamp()).since_epoch();
   w.alpha = {m.alpha_right(), m.alpha_left()};
   w.alpha_rate = {m.alpha_rate_right(), m.alpha_rate_left()};
   w.wheel_speed = {m.wheel_speed_right(), m.wheel_speed_left()};

@@ -2,7 +2,7 @@
 // Core values -> IDL messages for the can_bridge component (the DDS side of the shell).
 #include <harc/msg/can.hpp>
 #include <harc/msg/walker.hpp>
-#include <harc/runtime/time.hpp>
+#include <harc/base/time.hpp>
 
 #include "harc/can/walker_drives.hpp"
 

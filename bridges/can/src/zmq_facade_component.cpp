@@ -10,7 +10,7 @@
 #include <harc/msg/common.hpp>
 #include <harc/msg/walker.hpp>
 #include <harc/runtime/component.hpp>
-#include <harc/runtime/error.hpp>
+#include <harc/base/check.hpp>
 
 #include <zmq.hpp>
 

@@ -32,11 +32,11 @@ const char* to_string(MotionMode m) {
 }
 
 MotionSupervisor::MotionSupervisor(SupervisorConfig config) : config_(config) {
-  if (config_.command_timeout.count() <= 0) throw std::invalid_argument("command_timeout must be > 0");
+  if (config_.command_timeout.count() <= 0) throw harc::InvalidArgument("command_timeout must be > 0");
   for (size_t j = 0; j < 6; ++j)
     if (!(config_.limits.min_position[j] < config_.limits.max_position[j]))
-      throw std::invalid_argument("joint " + std::to_string(j) + ": min_position must be < max_position");
-  if (!(config_.limits.max_velocity > 0)) throw std::invalid_argument("max_velocity must be > 0");
+      throw harc::InvalidArgument("joint " + std::to_string(j) + ": min_position must be < max_position");
+  if (!(config_.limits.max_velocity > 0)) throw harc::InvalidArgument("max_velocity must be > 0");
   config_.read_timeout_ms = std::clamp<int32_t>(config_.read_timeout_ms, 2, 200);
 }
 

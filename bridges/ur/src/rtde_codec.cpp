@@ -17,17 +17,17 @@ ByteWriter start_package(PackageType type) {
 }
 
 std::vector<uint8_t> finish(ByteWriter& w) {
-  if (w.size() > 0xFFFF) throw std::invalid_argument("RTDE package exceeds 65535 bytes");
+  if (w.size() > 0xFFFF) throw harc::InvalidArgument("RTDE package exceeds 65535 bytes");
   w.patch_u16(0, static_cast<uint16_t>(w.size()));
   return w.take();
 }
 
 std::string join_names(const std::vector<std::string>& names) {
-  if (names.empty()) throw std::invalid_argument("RTDE recipe needs at least one name");
+  if (names.empty()) throw harc::InvalidArgument("RTDE recipe needs at least one name");
   std::string out;
   for (const auto& n : names) {
     if (n.empty() || n.find(',') != std::string::npos)
-      throw std::invalid_argument("RTDE recipe name '" + n + "' is empty or contains ','");
+      throw harc::InvalidArgument("RTDE recipe name '" + n + "' is empty or contains ','");
     if (!out.empty()) out += ',';
     out += n;
   }
@@ -212,7 +212,7 @@ std::vector<uint8_t> encode_text_message(const TextMessage& m, int protocol_vers
   auto w = start_package(PackageType::kTextMessage);
   if (protocol_version >= 2) {
     if (m.message.size() > 255 || m.source.size() > 255)
-      throw std::invalid_argument("RTDE text message or source longer than 255 bytes");
+      throw harc::InvalidArgument("RTDE text message or source longer than 255 bytes");
     w.u8(static_cast<uint8_t>(m.message.size()));
     w.bytes(m.message);
     w.u8(static_cast<uint8_t>(m.source.size()));
@@ -337,13 +337,13 @@ size_t Recipe::payload_size(bool has_id) const {
 
 std::vector<uint8_t> encode_data(const Recipe& recipe, const std::vector<Value>& values, bool has_id) {
   if (values.size() != recipe.types.size())
-    throw std::invalid_argument("RTDE data: " + std::to_string(values.size()) + " values for a recipe of " +
+    throw harc::InvalidArgument("RTDE data: " + std::to_string(values.size()) + " values for a recipe of " +
                                 std::to_string(recipe.types.size()));
   auto w = start_package(PackageType::kDataPackage);
   if (has_id) w.u8(recipe.id);
   for (size_t i = 0; i < values.size(); ++i) {
     if (type_of(values[i]) != recipe.types[i])
-      throw std::invalid_argument("RTDE data: value " + std::to_string(i) + " is " +
+      throw harc::InvalidArgument("RTDE data: value " + std::to_string(i) + " is " +
                                   std::string(to_string(type_of(values[i]))) + ", recipe says " +
                                   std::string(to_string(recipe.types[i])));
     std::visit(

@@ -10,7 +10,6 @@
 
 #include <cerrno>
 #include <cstring>
-#include <system_error>
 
 namespace harc::ur::net {
 namespace {
@@ -85,15 +84,15 @@ Socket connect_tcp(const std::string& host, uint16_t port, std::chrono::millisec
 Listener Listener::bind(const std::string& host, uint16_t port) {
   sockaddr_in addr;
   if (!resolve(host, port, &addr))
-    throw std::system_error(EINVAL, std::generic_category(), "bad IPv4 address '" + host + "'");
+    throw InvalidArgument("bad IPv4 address '" + host + "'");
   Listener l;
   l.socket_ = Socket(::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
-  if (!l.socket_.valid()) throw std::system_error(errno, std::generic_category(), "socket");
+  if (!l.socket_.valid()) throw IoError(std::string("socket: ") + std::strerror(errno));
   int one = 1;
   setsockopt(l.socket_.fd(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   if (::bind(l.socket_.fd(), reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
-    throw std::system_error(errno, std::generic_category(), "bind " + host + ":" + std::to_string(port));
-  if (::listen(l.socket_.fd(), 8) != 0) throw std::system_error(errno, std::generic_category(), "listen");
+    throw IoError("bind " + host + ":" + std::to_string(port) + ": " + std::strerror(errno));
+  if (::listen(l.socket_.fd(), 8) != 0) throw IoError(std::string("listen: ") + std::strerror(errno));
   fcntl(l.socket_.fd(), F_SETFL, fcntl(l.socket_.fd(), F_GETFL, 0) | O_NONBLOCK);
   socklen_t len = sizeof addr;
   getsockname(l.socket_.fd(), reinterpret_cast<sockaddr*>(&addr), &len);

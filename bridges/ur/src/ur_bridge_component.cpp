@@ -1,5 +1,7 @@
 #include "harc/ur/ur_bridge_component.hpp"
 
+#include <harc/runtime/msg_time.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -11,12 +13,7 @@ namespace {
 
 Nanos steady_now() { return duration_cast<Nanos>(steady_clock::now().time_since_epoch()); }
 
-builtin_interfaces::msg::Time to_stamp(Time t) {
-  builtin_interfaces::msg::Time s;
-  s.sec(static_cast<int32_t>(t.nanoseconds() / 1000000000));
-  s.nanosec(static_cast<uint32_t>(t.nanoseconds() % 1000000000));
-  return s;
-}
+builtin_interfaces::msg::Time to_stamp(Time t) { return harc::to_msg(t); }
 
 /// Rotation vector (axis × angle) → unit quaternion.
 geometry_msgs::msg::Quaternion quaternion(double rx, double ry, double rz) {
@@ -143,13 +140,7 @@ void UrBridge::io_loop() {
     const auto r = driver_->process(steady_now());
     for (const auto& s : r.states) publish_state(s, stamp);
     if (r.status) publish_status(*r.status, stamp);
-    for (const auto& l : r.logs) {
-      switch (l.level) {
-        case LogLevel::kInfo: log().info(l.text); break;
-        case LogLevel::kWarn: log().warn(l.text); break;
-        case LogLevel::kError: report_error(l.text); break;
-      }
-    }
+    log().write(r.logs);  // errors among them show as last_error in /harc/health
     for (auto res : r.trajectory_results) {
       if (res == ec::TrajectoryResult::kSuccess) log().info("trajectory finished");
       else log().warn("trajectory ", res == ec::TrajectoryResult::kCanceled ? "canceled" : "failed");
@@ -226,7 +217,7 @@ void UrBridge::on_trajectory(const trajectory_msgs::msg::JointTrajectory& msg) {
     }
     for (size_t j = 0; j < 6; ++j) w.positions.push_back(p.positions()[index[j]]);
     for (size_t j = 0; j < p.velocities().size(); ++j) w.velocities.push_back(p.velocities()[index[j]]);
-    w.time_from_start = p.time_from_start().sec() + p.time_from_start().nanosec() * 1e-9;
+    w.time_from_start = to_seconds(harc::from_msg(p.time_from_start()));
     points.push_back(std::move(w));
   }
   const auto st = driver_->trajectory(points, steady_now());

@@ -149,10 +149,10 @@ TEST_F(SupervisorTest, InfeasibleOrBadTrajectoriesRejected) {
 TEST(SupervisorConfigTest, RejectsBadConfigAndClampsTimeout) {
   SupervisorConfig c;
   c.command_timeout = Nanos(0);
-  EXPECT_THROW(MotionSupervisor{c}, std::invalid_argument);
+  EXPECT_THROW(MotionSupervisor{c}, harc::InvalidArgument);
   c = SupervisorConfig{};
   c.limits.min_position[1] = 7;
-  EXPECT_THROW(MotionSupervisor{c}, std::invalid_argument);
+  EXPECT_THROW(MotionSupervisor{c}, harc::InvalidArgument);
   c = SupervisorConfig{};
   c.read_timeout_ms = 1000;
   EXPECT_EQ(MotionSupervisor{c}.config().read_timeout_ms, 200);

@@ -133,7 +133,7 @@ TEST(RtdeM, LengthBytesBeyondPayloadRejected) {
   EXPECT_EQ(decode_text_message(frame_of(cut), 2, &m), Status::kTruncated);
   const Bytes extra = cat({{0x00, 0x09, 0x4D, 0x01}, str("a"), {0x00, 0x03, 0xFF, 0xFF}});
   EXPECT_EQ(decode_text_message(frame_of(extra), 2, &m), Status::kOversize);
-  EXPECT_THROW(encode_text_message({std::string(256, 'x'), "", MessageLevel::kInfo}, 2), std::invalid_argument);
+  EXPECT_THROW(encode_text_message({std::string(256, 'x'), "", MessageLevel::kInfo}, 2), harc::InvalidArgument);
 }
 
 TEST(RtdeO, SetupOutputsVersion2CarriesFrequency) {
@@ -154,8 +154,8 @@ TEST(RtdeO, SetupOutputsVersion1HasNoFrequency) {
 }
 
 TEST(RtdeO, BadNamesRejected) {
-  EXPECT_THROW(encode_setup_outputs({0, {}}, 2), std::invalid_argument);
-  EXPECT_THROW(encode_setup_outputs({0, {"a,b"}}, 2), std::invalid_argument);
+  EXPECT_THROW(encode_setup_outputs({0, {}}, 2), harc::InvalidArgument);
+  EXPECT_THROW(encode_setup_outputs({0, {"a,b"}}, 2), harc::InvalidArgument);
   OutputSetupRequest r;
   EXPECT_EQ(decode_setup_outputs(frame_of(cat({{0x00, 0x0B, 0x4F}, be_double(1.0)})), 2, &r), Status::kTruncated);
   EXPECT_EQ(decode_setup_outputs(frame_of(cat({{0x00, 0x06, 0x4F}, str("a,,")})), 1, &r), Status::kTruncated);
@@ -281,8 +281,8 @@ TEST(RtdeU, WrongIdOrLengthIsRecipeMismatch) {
             Status::kRecipeMismatch);
   EXPECT_EQ(decode_data(frame_of(cat({{0x00, 0x0D, 0x55, 0x01}, be_double(2.0), {0}})), recipe, true, &decoded),
             Status::kRecipeMismatch);
-  EXPECT_THROW(encode_data(recipe, {int32_t{1}}, true), std::invalid_argument);
-  EXPECT_THROW(encode_data(recipe, {}, true), std::invalid_argument);
+  EXPECT_THROW(encode_data(recipe, {int32_t{1}}, true), harc::InvalidArgument);
+  EXPECT_THROW(encode_data(recipe, {}, true), harc::InvalidArgument);
 }
 
 TEST(RtdeU, NanDecodesAsNanForTheCallerToReject) {

@@ -35,5 +35,5 @@ TEST(Tcp, RefusedAndBadAddressAreErrorsNotThrows) {
   EXPECT_FALSE(err.empty());
   EXPECT_FALSE(connect_tcp("not-an-ip", 1, 100ms, &err).valid());
   EXPECT_NE(err.find("bad IPv4"), std::string::npos);
-  EXPECT_THROW(Listener::bind("nope", 0), std::system_error);
+  EXPECT_THROW(Listener::bind("nope", 0), harc::InvalidArgument);
 }

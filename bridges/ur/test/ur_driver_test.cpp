@@ -53,7 +53,7 @@ struct Runner {
   explicit Runner(UrDriver& driver) : d(driver) {}
   UrDriver& d;
   std::vector<StateSample> states;
-  std::vector<LogLine> logs;
+  std::vector<Diagnostic> logs;
   std::vector<ec::TrajectoryResult> results;
   std::vector<UrStatus> statuses;
   bool until(const std::function<bool()>& pred, milliseconds timeout) {

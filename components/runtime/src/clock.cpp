@@ -1,5 +1,5 @@
 #include <harc/runtime/clock.hpp>
-#include <harc/runtime/error.hpp>
+#include <harc/base/check.hpp>
 
 #include <algorithm>
 

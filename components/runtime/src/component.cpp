@@ -1,4 +1,5 @@
 #include <harc/runtime/component.hpp>
+#include <harc/runtime/msg_time.hpp>
 #include <harc/runtime/names.hpp>
 
 #include <harc/msg/system.hpp>
@@ -6,13 +7,6 @@
 namespace harc {
 
 namespace {
-
-builtin_interfaces::msg::Time to_msg(Time t) {
-  builtin_interfaces::msg::Time m;
-  m.sec(static_cast<int32_t>(t.nanoseconds() / 1000000000));
-  m.nanosec(static_cast<uint32_t>(t.nanoseconds() % 1000000000));
-  return m;
-}
 
 harc_msgs::msg::ParameterDescriptor to_msg(const ParameterDescriptor& d, const ParameterValue& v) {
   harc_msgs::msg::ParameterDescriptor m;

@@ -1,6 +1,7 @@
 #include <harc/runtime/context.hpp>
+#include <harc/runtime/msg_time.hpp>
 #include <harc/runtime/detail/dds_node.hpp>
-#include <harc/runtime/error.hpp>
+#include <harc/base/check.hpp>
 #include <harc/runtime/names.hpp>
 
 #include <harc/msg/system.hpp>
@@ -107,7 +108,7 @@ class ClockListener final : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      clock_.set(Time(static_cast<int64_t>(msg.clock().sec()) * 1000000000 + msg.clock().nanosec()));
+      clock_.set(from_msg(msg.clock()));
     }
   }
 

@@ -7,7 +7,7 @@
 #include <harc/runtime/context.hpp>
 #include <harc/runtime/detail/dds_node.hpp>
 #include <harc/runtime/detail/endpoints.hpp>
-#include <harc/runtime/error.hpp>
+#include <harc/base/check.hpp>
 #include <harc/runtime/executor.hpp>
 #include <harc/runtime/logger.hpp>
 #include <harc/runtime/names.hpp>
@@ -35,7 +35,7 @@ using eprosima::fastrtps::rtps::WriteParams;
 namespace {
 
 Time to_time(const eprosima::fastrtps::rtps::Time_t& t) {
-  return Time(static_cast<int64_t>(t.seconds()) * 1000000000 + t.nanosec());
+  return join_seconds(t.seconds(), t.nanosec());
 }
 
 /// Owns a TopicDataType-allocated sample.

@@ -39,14 +39,6 @@ const char* label(LogLevel level) {
 
 }  // namespace
 
-LogLevel parse_log_level(const std::string& text) {
-  if (text == "debug") return LogLevel::kDebug;
-  if (text == "info") return LogLevel::kInfo;
-  if (text == "warn" || text == "warning") return LogLevel::kWarn;
-  if (text == "error") return LogLevel::kError;
-  throw ConfigError("log level: expected debug|info|warn|error, got '" + text + "'");
-}
-
 Logger::Logger(std::string name) : name_(std::move(name)) {}
 
 void Logger::set_threshold(LogLevel level) { threshold_storage() = static_cast<int>(level); }
@@ -55,6 +47,10 @@ LogLevel Logger::threshold() { return static_cast<LogLevel>(threshold_storage().
 void Logger::set_sink(std::function<void(LogLevel, const std::string&)> sink) {
   std::lock_guard<std::mutex> lock(sink_mutex_);
   sink_ = std::move(sink);
+}
+
+void Logger::write(const std::vector<Diagnostic>& diagnostics) {
+  for (const auto& d : diagnostics) write(d.level, d.text);
 }
 
 void Logger::write(LogLevel level, const std::string& message) {

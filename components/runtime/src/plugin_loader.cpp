@@ -1,6 +1,6 @@
 #include "plugin_loader.hpp"
 
-#include <harc/runtime/error.hpp>
+#include <harc/base/check.hpp>
 #include <harc/runtime/registry.hpp>
 
 #include <dlfcn.h>

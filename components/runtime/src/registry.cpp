@@ -1,4 +1,4 @@
-#include <harc/runtime/error.hpp>
+#include <harc/base/check.hpp>
 #include <harc/runtime/registry.hpp>
 
 #include "plugin_loader.hpp"

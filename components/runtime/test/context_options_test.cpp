@@ -1,6 +1,6 @@
 // Process-context options resolved from the environment.
 #include <harc/runtime/context.hpp>
-#include <harc/runtime/error.hpp>
+#include <harc/base/check.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 #include "../src/qos_fastdds.hpp"
 
-#include <harc/runtime/error.hpp>
+#include <harc/base/check.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,16 +1,14 @@
 #include "harc/skeleton/skeleton_msg.hpp"
 
+#include <harc/runtime/msg_time.hpp>
+
 #include <cmath>
 
 namespace harc::skeleton {
 
-double stamp_seconds(const std_msgs::msg::Header& h) { return h.stamp().sec() + 1e-9 * h.stamp().nanosec(); }
+double stamp_seconds(const std_msgs::msg::Header& h) { return from_msg(h.stamp()).seconds(); }
 
-void set_stamp(std_msgs::msg::Header& h, double seconds) {
-  const double sec = std::floor(seconds);
-  h.stamp().sec(static_cast<std::int32_t>(sec));
-  h.stamp().nanosec(static_cast<std::uint32_t>(std::min(999999999.0, std::round((seconds - sec) * 1e9))));
-}
+void set_stamp(std_msgs::msg::Header& h, double seconds) { h.stamp(to_msg(Time::from_seconds(seconds))); }
 
 RawSkeleton from_msg(const harc_msgs::msg::Skeleton& msg) {
   RawSkeleton s;

@@ -10,7 +10,7 @@ namespace harc::bag {
 PlaybackClock::PlaybackClock(uint64_t first_log_time, TimePoint start, double rate)
     : first_(first_log_time), start_(start), rate_(rate) {
   if (!(std::isfinite(rate) && rate > 0.0)) {
-    throw std::invalid_argument("playback rate must be a finite number > 0, got " + std::to_string(rate));
+    throw harc::InvalidArgument("playback rate must be a finite number > 0, got " + std::to_string(rate));
   }
 }
 

@@ -23,9 +23,9 @@ TEST(PlaybackClock, KeepsRecordedSpacingScaledByRate) {
 
 TEST(PlaybackClock, RejectsBadRates) {
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_THROW(PlaybackClock(0, t0, 0.0), std::invalid_argument);
-  EXPECT_THROW(PlaybackClock(0, t0, -1.0), std::invalid_argument);
-  EXPECT_THROW(PlaybackClock(0, t0, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(PlaybackClock(0, t0, 0.0), harc::InvalidArgument);
+  EXPECT_THROW(PlaybackClock(0, t0, -1.0), harc::InvalidArgument);
+  EXPECT_THROW(PlaybackClock(0, t0, std::nan("")), harc::InvalidArgument);
 }
 
 TEST(TimingStats, AbsoluteErrors) {

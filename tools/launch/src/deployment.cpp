@@ -13,7 +13,7 @@
 namespace harc::launch {
 
 DeploymentError::DeploymentError(std::string file, int line, const std::string& message)
-    : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+    : ConfigError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
                          message),
       file_(std::move(file)),
       line_(line),

@@ -93,7 +93,7 @@ Supervisor::Supervisor(std::vector<ChildSpec> children, SupervisorOptions option
     c.spec = std::move(spec);
     children_.push_back(std::move(c));
   }
-  if (pipe(wake_) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  if (pipe(wake_) != 0) throw IoError(std::string("pipe: ") + std::strerror(errno));
   set_nonblocking_cloexec(wake_[0]);
   set_nonblocking_cloexec(wake_[1]);
   if (!options_.on_line) {

@@ -10,8 +10,9 @@
 // Topics out: /walker/sim/truth  sensor_msgs/JointState  sensor, 100 Hz — the simulator's
 //             ground truth (steer_right, steer_left, rear_right, rear_left: rad, rad/s, N·m).
 #include <harc/msg/common.hpp>
+#include <harc/runtime/msg_time.hpp>
 #include <harc/runtime/component.hpp>
-#include <harc/runtime/error.hpp>
+#include <harc/base/check.hpp>
 
 #include <cstdlib>
 #include <sstream>
@@ -159,9 +160,7 @@ class WalkerCanSim final : public Component {
 
   void publish_truth() {
     sensor_msgs::msg::JointState m;
-    const int64_t ns = now().nanoseconds();
-    m.header().stamp().sec(static_cast<int32_t>(ns / 1000000000));
-    m.header().stamp().nanosec(static_cast<uint32_t>(ns % 1000000000));
+    m.header().stamp(to_msg(now()));
     m.name({"steer_right", "steer_left", "rear_right", "rear_left"});
     m.position({sim_->angle(0), sim_->angle(1), 0.0, 0.0});
     m.velocity({sim_->rate(0), sim_->rate(1), sim_->wheel_speed(0), sim_->wheel_speed(1)});

@@ -1,27 +1,21 @@
 #pragma once
-// One exception base for the CAN library: broken caller contracts and unusable
-// configuration throw these; expected runtime outcomes (SDO abort, lost frame) are values.
-#include <stdexcept>
-#include <string>
+// The CAN library's exceptions, on harc's one hierarchy (harc/base/error.hpp): unusable
+// configuration and transports throw these; expected runtime outcomes (SDO abort, lost
+// frame) are values.
+#include <harc/base/error.hpp>
 
 namespace harc::can {
 
-/// Base of every exception thrown by harc::can.
-class Error : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 /// A device file that cannot be used; what() names the file, line and field.
-class DeviceFileError : public Error {
+class DeviceFileError : public ConfigError {
  public:
-  using Error::Error;
+  using ConfigError::ConfigError;
 };
 
 /// A transport that cannot be opened (socket, bind, bad URI); what() carries errno text.
-class TransportError : public Error {
+class TransportError : public IoError {
  public:
-  using Error::Error;
+  using IoError::IoError;
 };
 
 }  // namespace harc::can

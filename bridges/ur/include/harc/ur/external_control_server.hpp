@@ -14,7 +14,7 @@ namespace harc::ur {
 /// Answers `request_program\n` with the program, then closes that connection.
 class ScriptSender {
  public:
-  /// @throws std::system_error when the port cannot be bound.
+  /// @throws harc::IoError when the port cannot be bound.
   ScriptSender(const std::string& bind_host, uint16_t port);
   /// The program served from now on (it names ports known only after binding).
   void set_program(std::string program) { program_ = std::move(program); }

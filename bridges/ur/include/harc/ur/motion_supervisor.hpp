@@ -11,6 +11,8 @@
 //    (protective stop and worse) forget every command: nothing moves until a new command
 //    arrives after that moment.
 // Issue 5, "Safety and faults"; DESIGN.md, safety invariants.
+#include <harc/base/error.hpp>
+
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -75,7 +77,7 @@ struct SupervisorCounters {
 
 class MotionSupervisor {
  public:
-  /// @throws std::invalid_argument for a non-positive command_timeout or inverted limits.
+  /// @throws harc::InvalidArgument for a non-positive command_timeout or inverted limits.
   explicit MotionSupervisor(SupervisorConfig config);
 
   /// Latest robot state (actual q for the servo step check, safety mode for stops).

@@ -10,6 +10,8 @@
 //
 // Every decoder returns a Status and writes its result through a pointer; nothing throws on
 // wire input. Encoders take values and return the whole package including the header.
+#include <harc/base/error.hpp>
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -102,7 +104,7 @@ struct TextMessage {
   std::string source;  ///< empty in protocol 1
   MessageLevel level = MessageLevel::kInfo;
 };
-/// @throws std::invalid_argument when message or source exceed 255 bytes (v2 length byte).
+/// @throws harc::InvalidArgument when message or source exceed 255 bytes (v2 length byte).
 std::vector<uint8_t> encode_text_message(const TextMessage& m, int protocol_version);
 Status decode_text_message(const Frame& f, int protocol_version, TextMessage* m);
 
@@ -111,10 +113,10 @@ struct OutputSetupRequest {
   double frequency = 0.0;  ///< Hz; protocol 2 only; 0 = controller maximum
   std::vector<std::string> names;
 };
-/// @throws std::invalid_argument for an empty name list or a name containing ','.
+/// @throws harc::InvalidArgument for an empty name list or a name containing ','.
 std::vector<uint8_t> encode_setup_outputs(const OutputSetupRequest& r, int protocol_version);
 Status decode_setup_outputs(const Frame& f, int protocol_version, OutputSetupRequest* r);
-/// @throws std::invalid_argument for an empty name list or a name containing ','.
+/// @throws harc::InvalidArgument for an empty name list or a name containing ','.
 std::vector<uint8_t> encode_setup_inputs(const std::vector<std::string>& names);
 Status decode_setup_inputs(const Frame& f, std::vector<std::string>* names);
 
@@ -145,7 +147,7 @@ struct Recipe {
   /// Payload bytes of a data package (recipe id byte included when `has_id`).
   size_t payload_size(bool has_id) const;
 };
-/// @throws std::invalid_argument when values do not match the recipe's types.
+/// @throws harc::InvalidArgument when values do not match the recipe's types.
 std::vector<uint8_t> encode_data(const Recipe& r, const std::vector<Value>& values, bool has_id);
 /// kRecipeMismatch for a wrong recipe id or length; kTruncated / kOversize are reported as
 /// kRecipeMismatch too, because the recipe defines the length.

@@ -2,6 +2,8 @@
 // Plain POSIX TCP for the UR sockets: non-blocking sockets, poll() for waiting, TCP_NODELAY
 // (every UR message is small and latency-bound), MSG_NOSIGNAL so a closed peer is an error
 // value rather than SIGPIPE. Shared by the bridge and the controller simulator.
+#include <harc/base/error.hpp>
+
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -34,7 +36,7 @@ Socket connect_tcp(const std::string& host, uint16_t port, std::chrono::millisec
 /// A listening socket. Port 0 binds an ephemeral port (tests run in parallel).
 class Listener {
  public:
-  /// @throws std::system_error when the address cannot be bound.
+  /// @throws harc::IoError when the address cannot be bound.
   static Listener bind(const std::string& host, uint16_t port);
   Listener() = default;
   uint16_t port() const { return port_; }

@@ -10,6 +10,8 @@
 // control program (when connected), so commands go out at the controller rate. A silent
 // bridge therefore also stops the arm: the robot program's read times out after
 // `read_timeout_ms` and stops (stopj).
+#include <harc/base/diagnostics.hpp>
+
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -72,11 +74,6 @@ struct UrStatus {
   bool operator!=(const UrStatus& o) const { return !(*this == o); }
 };
 
-enum class LogLevel { kInfo, kWarn, kError };
-struct LogLine {
-  LogLevel level;
-  std::string text;
-};
 
 struct DriverCounters {
   int64_t rtde_packets = 0;
@@ -99,14 +96,14 @@ struct StateSample {
 
 struct PollResult {
   std::vector<StateSample> states;
-  std::vector<LogLine> logs;
+  std::vector<Diagnostic> logs;
   std::optional<UrStatus> status;  ///< set when the status changed in this poll
   std::vector<ec::TrajectoryResult> trajectory_results;
 };
 
 class UrDriver {
  public:
-  /// Binds the External Control servers. @throws std::system_error if a port is taken.
+  /// Binds the External Control servers. @throws harc::IoError if a port is taken.
   explicit UrDriver(UrDriverConfig config);
   ~UrDriver();
 

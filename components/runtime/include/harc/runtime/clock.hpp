@@ -3,7 +3,7 @@
 // hosts: the default, as ROS time is), or simulated (advanced by /clock messages, so that
 // tests run faster than real time and repeat exactly).
 
-#include <harc/runtime/time.hpp>
+#include <harc/base/time.hpp>
 
 #include <functional>
 #include <mutex>

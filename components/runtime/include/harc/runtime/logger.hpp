@@ -2,19 +2,16 @@
 // A logger that names its component: `[WARN] [1718.204] [can_bridge]: heartbeat lost`.
 // Lines go to stderr; the last error is kept for /harc/health. Thread-safe.
 
-#include <harc/runtime/error.hpp>
+#include <harc/base/diagnostics.hpp>
+#include <harc/base/error.hpp>
 
 #include <atomic>
 #include <functional>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace harc {
-
-enum class LogLevel { kDebug = 0, kInfo = 1, kWarn = 2, kError = 3 };
-
-/// Parses "debug" | "info" | "warn" | "error"; throws ConfigError otherwise.
-LogLevel parse_log_level(const std::string& text);
 
 class Logger {
  public:
@@ -26,6 +23,8 @@ class Logger {
   template <class... Args> void error(Args&&... a) { write(LogLevel::kError, str(std::forward<Args>(a)...)); }
 
   void write(LogLevel level, const std::string& message);
+  /// Writes what a core reported (harc::Diagnostics::take()), each line at its level.
+  void write(const std::vector<Diagnostic>& diagnostics);
   const std::string& name() const { return name_; }
 
   /// Process-wide threshold (default info, or HARC_LOG_LEVEL).

@@ -8,7 +8,7 @@
 // the parameter: a wrong type, a value out of range, a parameter the component never declared
 // — never a silent default.
 
-#include <harc/runtime/error.hpp>
+#include <harc/base/check.hpp>
 
 #include <cstdint>
 #include <functional>

@@ -7,7 +7,7 @@
 //            length, so that a silent or vanished publisher is detected by its subscribers
 // Mapping to Fast DDS lives in qos.cpp (to_writer_qos / to_reader_qos).
 
-#include <harc/runtime/time.hpp>
+#include <harc/base/time.hpp>
 
 #include <optional>
 #include <string>

@@ -2,7 +2,7 @@
 // Clean shutdown on SIGINT / SIGTERM: the handler only sets a flag and wakes waiters; the
 // process then stops its components and deletes every DDS entity on the main thread.
 
-#include <harc/runtime/time.hpp>
+#include <harc/base/time.hpp>
 
 namespace harc {
 

@@ -2,14 +2,15 @@
 // One exception base for the skeleton forecaster library: every caller-input error (bad file,
 // wrong layout, NaN, empty training set, model of another version) is a SkeletonError whose
 // message carries the offending values.
-#include <stdexcept>
+#include <harc/base/error.hpp>
+
 #include <string>
 
 namespace harc::skeleton {
 
-class SkeletonError : public std::runtime_error {
+class SkeletonError : public Error {
  public:
-  explicit SkeletonError(const std::string& what) : std::runtime_error(what) {}
+  explicit SkeletonError(const std::string& what) : Error(what) {}
 };
 
 }  // namespace harc::skeleton

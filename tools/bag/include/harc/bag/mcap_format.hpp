@@ -7,6 +7,8 @@
 // Message), Data End, summary (Schema, Channel, Statistics, Chunk Index groups), Summary
 // Offset records, Footer, magic. Record = opcode u8, content length u64, content.
 #include <cstdint>
+#include <harc/base/error.hpp>
+
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -15,9 +17,9 @@
 namespace harc::bag {
 
 /// Unreadable or inconsistent bag files, and I/O failures.
-class BagError : public std::runtime_error {
+class BagError : public FormatError {
  public:
-  using std::runtime_error::runtime_error;
+  using FormatError::FormatError;
 };
 
 inline constexpr uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};

@@ -1,6 +1,8 @@
 #pragma once
 // Playback timing: when a recorded message is due on the wall clock, and how far the
 // actual send times were from that (the figure `harc bag play` reports).
+#include <harc/base/error.hpp>
+
 #include <chrono>
 #include <cstdint>
 #include <vector>
@@ -11,7 +13,7 @@ class PlaybackClock {
  public:
   using TimePoint = std::chrono::steady_clock::time_point;
   /// @param first_log_time ns log time that plays at `start`; @param rate speed factor
-  /// (2 = twice as fast). @throws std::invalid_argument unless rate is finite and > 0.
+  /// (2 = twice as fast). @throws harc::InvalidArgument unless rate is finite and > 0.
   PlaybackClock(uint64_t first_log_time, TimePoint start, double rate);
   /// Wall time at which a message with `log_time` is due (messages before the first play
   /// at once).

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <harc/base/error.hpp>
+
 #include "harc/introspection/type_desc.hpp"
 #include "harc/introspection/value.hpp"
 
@@ -16,9 +18,10 @@ namespace YAML { class Node; }
 
 namespace harc::introspection {
 
-class CodecError : public std::runtime_error {
+/// Bytes or YAML that do not fit the type.
+class CodecError : public FormatError {
  public:
-  using std::runtime_error::runtime_error;
+  using FormatError::FormatError;
 };
 
 /// @throws CodecError for a short buffer, an unknown encapsulation, a string without its

@@ -1,7 +1,9 @@
 #pragma once
 // Small argument parser shared by the `harc topic|node|param|bag|launch` subcommands:
 // flags (-v, --json), options with values (--rate 10, -n 5, --rate=10), positionals.
-// Misuse throws UsageError, which commands turn into exit status 2 with one line on stderr.
+// Misuse throws harc::UsageError, which commands turn into exit status 2 with one line on stderr.
+#include <harc/base/error.hpp>
+
 #include <functional>
 #include <map>
 #include <optional>
@@ -11,11 +13,6 @@
 #include <vector>
 
 namespace harc::introspection {
-
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 class Args {
  public:

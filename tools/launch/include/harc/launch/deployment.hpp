@@ -28,7 +28,7 @@
 namespace harc::launch {
 
 /// A malformed or inconsistent deployment file. what() reads "FILE:LINE: message".
-class DeploymentError : public std::runtime_error {
+class DeploymentError : public ConfigError {
  public:
   DeploymentError(std::string file, int line, const std::string& message);
   const std::string& file() const { return file_; }

@@ -3,7 +3,7 @@
 // code uses Publisher<Msg>, create_subscription, create_service and Client<Srv>.
 
 #include <harc/runtime/qos.hpp>
-#include <harc/runtime/time.hpp>
+#include <harc/base/time.hpp>
 
 #include <functional>
 #include <memory>

@@ -55,7 +55,7 @@ struct SimSnapshot {
 
 class UrControllerSim {
  public:
-  /// Binds every port. @throws std::system_error when one is taken.
+  /// Binds every port. @throws harc::IoError when one is taken.
   explicit UrControllerSim(SimConfig config);
   ~UrControllerSim();
   UrControllerSim(const UrControllerSim&) = delete;
