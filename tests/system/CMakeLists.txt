@@ -5,6 +5,14 @@ if(TARGET runtime_processes_test)
   add_dependencies(runtime_processes_test harc)
 endif()
 
+# Every component's configuration errors: exit 2, one line naming component and parameter.
+harc_test(component_config_errors_test SOURCES component_config_errors_test.cpp
+  DEPS harc::runtime LABELS system COMPONENTS TIMEOUT 300)
+if(TARGET component_config_errors_test)
+  target_compile_definitions(component_config_errors_test PRIVATE HARC_BINARY="$<TARGET_FILE:harc>")
+  add_dependencies(component_config_errors_test harc)
+endif()
+
 # Links Fast DDS only — no harc generated code — to prove that types are discoverable.
 harc_test(wire_compat_test SOURCES wire_compat_test.cpp DEPS fastrtps fastcdr LABELS system TIMEOUT 60)
 if(TARGET wire_compat_test)

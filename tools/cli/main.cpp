@@ -1,4 +1,5 @@
 // `harc`: the command line and the component container in one executable.
+#include <harc/base/error.hpp>
 #include <harc/cli/command.hpp>
 
 #include <cstdio>
@@ -43,7 +44,8 @@ int main(int argc, char** argv) {
   try {
     return it->second.main(std::vector<std::string>(argv + 2, argv + argc));
   } catch (const std::exception& e) {
+    // One line; 2 for configuration and usage errors, 1 for the rest (harc/base/error.hpp).
     std::fprintf(stderr, "harc %s: %s\n", name.c_str(), e.what());
-    return 1;
+    return harc::exit_status_for(e);
   }
 }

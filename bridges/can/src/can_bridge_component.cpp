@@ -32,20 +32,21 @@ class CanBridge final : public Component {
  public:
   explicit CanBridge(ComponentContext& ctx) : Component(ctx) {
     const auto file = declare_parameter<std::string>("device_file", "deploy/walker/walker_can.yaml",
-                                                     "CAN device file (nodes, PDO mapping, scaling, limits)");
+                                                     "CAN device file (nodes, PDO mapping, scaling, limits)",
+                                                     file_path());
     const auto transport = declare_parameter<std::string>(
         "transport", "", "CAN transport URI overriding the device file's bus.transport "
                          "(socketcan:can0, udp-bus:127.0.0.1:20000/8, tcp-client:host:port, ...)");
     debug_frames_ = declare_parameter<bool>("debug_frames", false, "publish raw frames on /can/rx and /can/tx");
     if (listing_only()) return;  // `harc run --list`: parameters only, no files
-    try {
-      cfg_ = load_device_file(file);
-      if (!transport.empty()) {
+    cfg_ = load_device_file(file);  // a DeviceFileError (ConfigError) names file:line:col
+    if (!transport.empty()) {
+      try {
         parse_transport_uri(transport);
-        cfg_.transport = transport;
+      } catch (const TransportError& e) {
+        parameter_error("transport", e.what());
       }
-    } catch (const Error& e) {
-      throw ConfigError(std::string("can_bridge: ") + e.what());
+      cfg_.transport = transport;
     }
     drives_ = std::make_unique<WalkerDrives>(cfg_);
 

@@ -32,7 +32,7 @@ Component::Component(ComponentContext& ctx)
       type_(ctx.type),
       listing_only_(ctx.listing_only),
       logger_(ctx.instance),
-      parameters_(ctx.instance, ctx.overrides),
+      parameters_(ctx.instance, ctx.overrides, ctx.listing_only),
       started_(wall_clock_.now()) {
   logger_.set_sink([this](LogLevel level, const std::string& message) {
     if (level < LogLevel::kError) return;
@@ -93,6 +93,10 @@ std::map<std::string, int64_t> Component::counters() const {
 }
 
 void Component::report_error(const std::string& what) { logger_.error(what); }
+
+void Component::parameter_error(const std::string& name, const std::string& why) const {
+  throw ConfigError("component '" + instance_ + "': parameter '" + name + "': " + why);
+}
 
 Timer Component::create_timer(Duration period, std::function<void()> callback) {
   HARC_THROW_UNLESS(period.count() > 0, period.count());

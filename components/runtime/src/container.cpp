@@ -4,6 +4,30 @@
 #include <thread>
 
 namespace harc {
+namespace {
+
+// A component that cannot be built or started is a configuration error of that component,
+// whatever its core threw: one line naming the instance (and type), exit status 2. Messages
+// that already name the component (parameter errors) are passed on as they are.
+[[noreturn]] void rethrow_as_config_error(const std::string& instance, const std::string& type,
+                                          const char* stage) {
+  const std::string who = "component '" + instance + "'";
+  auto wrap = [&](const std::string& what) {
+    if (what.find(who) != std::string::npos) return what;
+    return who + (type != instance ? " (" + type + ")" : std::string()) + ": " + what;
+  };
+  try {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const ConfigError& e) {
+    throw ConfigError(wrap(e.what()));
+  } catch (const std::exception& e) {
+    throw ConfigError(wrap(std::string(stage) + ": " + e.what()));
+  }
+}
+
+}  // namespace
 
 Container::Container(Context& context, ParameterOverrides overrides)
     : context_(context), overrides_(std::move(overrides)) {}
@@ -41,7 +65,12 @@ Component& Container::add(const std::string& type, const std::string& instance_n
                       "; `harc run --list` shows the available ones (plugins are searched in " + path + ")");
   }
   ComponentContext ctx = make_context(type, instance);
-  std::unique_ptr<Component> component = (*factory)(ctx);
+  std::unique_ptr<Component> component;
+  try {
+    component = (*factory)(ctx);
+  } catch (...) {
+    rethrow_as_config_error(instance, type, "cannot be configured");
+  }
   Component& ref = *component;
   adopt(std::move(component));
   return ref;
@@ -50,7 +79,11 @@ Component& Container::add(const std::string& type, const std::string& instance_n
 void Container::activate() {
   for (; activated_ < components_.size(); ++activated_) {
     Component& c = *components_[activated_];
-    c.on_activate();
+    try {
+      c.on_activate();
+    } catch (...) {
+      rethrow_as_config_error(c.name(), c.type_name(), "cannot start");
+    }
     // Only now may DDS threads run its inline_when_idle callbacks: it is fully built.
     c.executor().allow_run_if_idle();
   }

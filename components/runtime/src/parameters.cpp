@@ -1,8 +1,16 @@
 #include <harc/runtime/parameters.hpp>
 
+#include <harc/base/yaml.hpp>
+
 #include <yaml-cpp/yaml.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -25,40 +33,27 @@ std::string quote(const std::string& s) {
   return e.c_str();
 }
 
-// Scalars as yaml-cpp sees them, with exact type checks (yaml-cpp's as<> is too forgiving:
-// it reads "1" as a bool and "1e3" as an int).
+// Scalars with exact type checks (yaml-cpp's as<> is too forgiving: it reads "1" as a bool
+// and "1e3" as an int); the rules are harc::yaml's, quoted scalars are strings.
 bool scalar_bool(const YAML::Node& n, bool& out) {
-  const std::string& s = n.Scalar();
-  if (s == "true" || s == "True" || s == "TRUE") { out = true; return true; }
-  if (s == "false" || s == "False" || s == "FALSE") { out = false; return true; }
-  return false;
+  const auto v = yaml::parse_bool(n.Scalar());
+  if (!v || n.Tag() == "!") return false;
+  out = *v;
+  return true;
 }
 
 bool scalar_int(const YAML::Node& n, int64_t& out) {
-  const std::string& s = n.Scalar();
-  if (s.empty() || n.Tag() == "!") return false;   // quoted scalars are strings
-  size_t pos = 0;
-  try {
-    out = std::stoll(s, &pos, 0);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return pos == s.size();
+  const auto v = yaml::parse_int(n.Scalar());
+  if (!v || n.Tag() == "!") return false;
+  out = *v;
+  return true;
 }
 
 bool scalar_double(const YAML::Node& n, double& out) {
-  const std::string& s = n.Scalar();
-  if (s.empty() || n.Tag() == "!") return false;
-  if (s == ".nan" || s == ".NaN" || s == "nan" || s == "NaN") { out = std::nan(""); return true; }
-  if (s == ".inf" || s == "inf") { out = std::numeric_limits<double>::infinity(); return true; }
-  if (s == "-.inf" || s == "-inf") { out = -std::numeric_limits<double>::infinity(); return true; }
-  size_t pos = 0;
-  try {
-    out = std::stod(s, &pos);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return pos == s.size();
+  const auto v = yaml::parse_double(n.Scalar(), /*allow_non_finite=*/true);
+  if (!v || n.Tag() == "!") return false;
+  out = *v;
+  return true;
 }
 
 std::string describe_node(const YAML::Node& n) {
@@ -70,6 +65,16 @@ std::string describe_node(const YAML::Node& n) {
 
 [[noreturn]] void fail(const std::string& context, const std::string& what) {
   throw ConfigError(context + ": " + what);
+}
+
+// A file parameter names a readable regular file (or is empty: "none").
+void check_file(const ParameterValue& value, const std::string& context) {
+  const auto* path = std::get_if<std::string>(&value);
+  if (path == nullptr || path->empty()) return;
+  struct stat st {};
+  if (::stat(path->c_str(), &st) != 0) fail(context, "file '" + *path + "': " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) fail(context, "'" + *path + "' is not a regular file");
+  if (::access(path->c_str(), R_OK) != 0) fail(context, "file '" + *path + "' is not readable");
 }
 
 void check_range(double v, const ParameterOptions& o, const std::string& context) {
@@ -139,9 +144,9 @@ ParameterValue parse_parameter(const std::string& yaml, ParameterType type, cons
                                const std::string& context) {
   YAML::Node n;
   try {
-    n = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    fail(context, "malformed YAML value '" + yaml + "': " + e.msg);
+    n = yaml::load_string(yaml, "value").raw();
+  } catch (const ConfigError&) {
+    fail(context, "malformed YAML value '" + yaml + "'");
   }
   const std::string expected = std::string("expected ") + to_string(type) + ", got ";
   switch (type) {
@@ -162,9 +167,17 @@ ParameterValue parse_parameter(const std::string& yaml, ParameterType type, cons
       check_range(v, options, context);
       return v;
     }
-    case ParameterType::kString:
+    case ParameterType::kString: {
       if (!n.IsScalar()) fail(context, expected + describe_node(n));
-      return n.Scalar();
+      const std::string& v = n.Scalar();
+      if (!options.choices.empty() &&
+          std::find(options.choices.begin(), options.choices.end(), v) == options.choices.end()) {
+        std::string list;
+        for (const auto& c : options.choices) list += (list.empty() ? "" : ", ") + c;
+        fail(context, "'" + v + "' is not one of: " + list);
+      }
+      return v;
+    }
     case ParameterType::kDoubleArray: {
       auto v = parse_list<double>(n, "numbers", context, scalar_double);
       for (double x : v) check_range(x, options, context);
@@ -185,31 +198,23 @@ ParameterValue parse_parameter(const std::string& yaml, ParameterType type, cons
 }
 
 ParameterOverrides load_parameter_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot read parameter file");
-  YAML::Node root;
-  try {
-    root = YAML::Load(in);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
-  }
-  auto where = [&](const YAML::Node& n) { return path + ":" + std::to_string(n.Mark().line + 1); };
+  const yaml::Node root = yaml::load_file(path);
+  auto where = [&](const yaml::Node& n) { return path + ":" + std::to_string(n.line()); };
   ParameterOverrides out;
-  if (root.IsNull()) return out;
-  if (!root.IsMap()) throw ConfigError(where(root) + ": expected a map of component instances to parameter maps");
-  for (const auto& component : root) {
-    const std::string instance = component.first.as<std::string>();
-    YAML::Node params = component.second;
-    if (params.IsMap() && params["ros__parameters"]) params = params["ros__parameters"];
-    if (params.IsNull()) continue;
-    if (!params.IsMap()) {
-      throw ConfigError(where(component.second) + ": component '" + instance +
-                        "': expected a map of parameter names to values, got " + describe_node(params));
+  if (root.is_null()) return out;
+  if (!root.is_map()) throw ConfigError(where(root) + ": expected a map of component instances to parameter maps");
+  for (const auto& [instance, component] : root.entries()) {
+    yaml::Node params = component;
+    if (params.is_map() && params.has("ros__parameters")) params = params.at("ros__parameters");
+    if (params.is_null()) continue;
+    if (!params.is_map()) {
+      throw ConfigError(where(component) + ": component '" + instance +
+                        "': expected a map of parameter names to values, got " + params.describe());
     }
-    for (const auto& p : params) {
-      YAML::Emitter e;
-      e << YAML::Flow << p.second;
-      out[instance][p.first.as<std::string>()] = ParameterOverride{e.c_str(), where(p.first)};
+    const auto entries = params.entries();
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      out[instance][entries[i].first] =
+          ParameterOverride{entries[i].second.to_flow_text(), where(params.key_node(i))};
     }
   }
   return out;
@@ -225,8 +230,9 @@ void add_parameter_override(const std::string& assignment, ParameterOverrides& i
       ParameterOverride{assignment.substr(eq + 2), "-p " + assignment};
 }
 
-ParameterStore::ParameterStore(std::string component, std::map<std::string, ParameterOverride> overrides)
-    : component_(std::move(component)), overrides_(std::move(overrides)) {}
+ParameterStore::ParameterStore(std::string component, std::map<std::string, ParameterOverride> overrides,
+                               bool listing_only)
+    : component_(std::move(component)), overrides_(std::move(overrides)), listing_only_(listing_only) {}
 
 std::string ParameterStore::context(const std::string& name, const std::string& source) const {
   return (source.empty() ? std::string() : source + ": ") + "component '" + component_ + "': parameter '" + name + "'";
@@ -243,6 +249,9 @@ ParameterValue ParameterStore::declare(const ParameterDescriptor& d, const Param
   } else {
     // The default must satisfy the declared range too: a component bug, reported as such.
     parse_parameter(to_yaml(default_value), d.type, d.options, context(d.name, "default value"));
+  }
+  if (d.options.file && !listing_only_) {
+    check_file(value, context(d.name, it != overrides_.end() ? it->second.source : std::string()));
   }
   entries_[d.name] = Entry{d, value, nullptr, nullptr};
   order_.push_back(d.name);
@@ -261,6 +270,7 @@ std::optional<std::string> ParameterStore::set(const std::string& name, const st
     if (e.descriptor.options.read_only) return context(name, "") + " is read-only (it takes effect at start-up)";
     try {
       value = parse_parameter(yaml, e.descriptor.type, e.descriptor.options, context(name, ""));
+      if (e.descriptor.options.file) check_file(value, context(name, ""));
     } catch (const ConfigError& err) {
       return std::string(err.what());
     }

@@ -27,9 +27,11 @@ namespace harc::skeleton {
 class SkeletonForecasterComponent final : public harc::Component {
  public:
   explicit SkeletonForecasterComponent(harc::ComponentContext& ctx) : Component(ctx) {
-    method_name_ = declare_parameter("method", "gmm", "zero_velocity | constant_velocity | gmm | dct_mlp");
+    method_name_ = declare_parameter("method", "gmm", "forecasting method",
+                                     harc::one_of({"zero_velocity", "constant_velocity", "gmm", "dct_mlp"}));
     std::string model = declare_parameter("model_file", "",
-                                          "model for gmm / dct_mlp; empty: the committed default in " HARC_SKELETON_MODEL_DIR);
+                                          "model for gmm / dct_mlp; empty: the committed default in " HARC_SKELETON_MODEL_DIR,
+                                          harc::file_path());
     const int threads = declare_parameter("threads", 1, "libtorch threads (dct_mlp)", harc::range(1, 16));
     OnlineConfig oc;
     oc.fps = declare_parameter("fps", 30.0, "skeleton frame rate, Hz (the models are trained at 30)", harc::range(25, 35));

@@ -18,7 +18,8 @@ namespace harc::skeleton {
 class SkeletonPlayer final : public harc::Component {
  public:
   explicit SkeletonPlayer(harc::ComponentContext& ctx) : Component(ctx) {
-    const std::string file = declare_parameter("file", "", "skeleton file to play; empty: generate a synthetic operator");
+    const std::string file = declare_parameter("file", "", "skeleton file to play; empty: generate a synthetic operator",
+                                                harc::file_path());
     const bool ha4m = declare_parameter("ha4m", false, "file is an HA4M-style Azure Kinect export");
     const int seed = declare_parameter("seed", 7, "synthetic generator seed", harc::range(0, 1e9));
     const int subject = declare_parameter("subject", 3, "synthetic subject index (3, 7, … are test subjects)", harc::range(0, 1000));

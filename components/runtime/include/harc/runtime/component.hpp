@@ -160,6 +160,9 @@ class Component {
   std::map<std::string, int64_t> counters() const;
   /// Logs an error and shows it as last_error (state degraded) in /harc/health.
   void report_error(const std::string& what);
+  /// Throws the ConfigError of a parameter whose value a core refused:
+  /// "component 'x': parameter 'name': why" (the process exits 2).
+  [[noreturn]] void parameter_error(const std::string& name, const std::string& why) const;
   /// Stops the executor and deletes every DDS endpoint (the container calls it before
   /// destroying the component; idempotent).
   void shutdown();

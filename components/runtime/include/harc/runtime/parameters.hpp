@@ -40,14 +40,24 @@ struct ParameterOptions {
   std::optional<double> min;   ///< inclusive; numbers and every element of number arrays
   std::optional<double> max;   ///< inclusive
   bool read_only = true;       ///< false: `harc param set` may change it at run time
+  std::vector<std::string> choices;   ///< strings: the value must be one of these
+  /// Strings: a path that must name a readable regular file when not empty (checked when the
+  /// parameter is declared or set, not in listing mode).
+  bool file = false;
 
   /// Marks the parameter as changeable at run time: range(0, 1).dynamic().
   ParameterOptions dynamic() const { ParameterOptions o = *this; o.read_only = false; return o; }
 };
 
 /// An inclusive range: declare_parameter("watchdog_ms", 50.0, "...", harc::range(5, 1000)).
-inline ParameterOptions range(double min, double max) { return ParameterOptions{min, max, true}; }
-inline ParameterOptions at_least(double min) { return ParameterOptions{min, std::nullopt, true}; }
+inline ParameterOptions range(double min, double max) { return ParameterOptions{min, max, true, {}, false}; }
+inline ParameterOptions at_least(double min) { return ParameterOptions{min, std::nullopt, true, {}, false}; }
+/// A string from a fixed set: declare_parameter("method", "gmm", "...", harc::one_of({"gmm", "knn"})).
+inline ParameterOptions one_of(std::vector<std::string> choices) {
+  return ParameterOptions{std::nullopt, std::nullopt, true, std::move(choices), false};
+}
+/// A path to an existing file (or empty): declare_parameter("model_file", "", "...", harc::file_path()).
+inline ParameterOptions file_path() { return ParameterOptions{std::nullopt, std::nullopt, true, {}, true}; }
 
 struct ParameterDescriptor {
   std::string name;
@@ -81,7 +91,10 @@ class ParameterStore {
  public:
   using Validator = std::function<std::optional<std::string>(const ParameterValue&)>;
 
-  ParameterStore(std::string component, std::map<std::string, ParameterOverride> overrides);
+  /// `listing_only`: the component is only being listed (`harc run --list`); file
+  /// parameters are not checked for existence.
+  ParameterStore(std::string component, std::map<std::string, ParameterOverride> overrides,
+                 bool listing_only = false);
 
   /// Declares a parameter; returns the override if one was given, else the default.
   /// Throws ConfigError (bad override, out-of-range default) or InvalidArgument (declared twice).
@@ -115,6 +128,7 @@ class ParameterStore {
 
   std::string component_;
   std::map<std::string, ParameterOverride> overrides_;
+  bool listing_only_ = false;
   mutable std::mutex mutex_;
   std::map<std::string, Entry> entries_;
   std::vector<std::string> order_;
