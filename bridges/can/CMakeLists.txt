@@ -24,6 +24,7 @@ harc_library(harc_canopen ALIAS harc::canopen
     src/pdo.cpp
     src/encoder.cpp
     src/device_file.cpp
+    src/bus_monitor.cpp
     src/walker_drives.cpp
   DEPS harc::can_transport yaml-cpp)
 
@@ -32,6 +33,7 @@ harc_test(can_sdo_client_test SOURCES test/sdo_client_test.cpp DEPS harc::canope
 harc_test(can_cia402_test SOURCES test/cia402_test.cpp DEPS harc::canopen)
 harc_test(can_pdo_test SOURCES test/pdo_test.cpp DEPS harc::canopen)
 harc_test(can_device_file_test SOURCES test/device_file_test.cpp DEPS harc::canopen)
+harc_test(can_bus_monitor_test SOURCES test/bus_monitor_test.cpp DEPS harc::canopen)
 # Runs the master against the simulated bus (tools/sim/walker_can) on simulated time.
 harc_test(can_walker_drives_test SOURCES test/walker_drives_test.cpp DEPS harc::canopen harc::walker_can_sim)
 

@@ -10,25 +10,7 @@ namespace harc::can {
 
 using canopen::NmtState;
 
-const char* to_string(BusState s) {
-  switch (s) {
-    case BusState::kActive: return "error active";
-    case BusState::kWarning: return "error warning";
-    case BusState::kPassive: return "error passive";
-    case BusState::kBusOff: return "bus-off";
-  }
-  return "?";
-}
-
 namespace {
-constexpr Nanos kLoadWindow{1'000'000'000};
-
-// Approximate bits on the wire (frame overhead + data + ~20 % stuffing), for bus load.
-uint64_t frame_bits(const CanFrame& f) {
-  const uint64_t base = f.extended ? 67 : 47;
-  return (base + 8u * (f.rtr ? 0 : f.len)) * 6 / 5;
-}
-
 std::string ms_text(Nanos d) { return std::to_string(d.count() / 1000000) + " ms"; }
 }  // namespace
 
@@ -36,7 +18,8 @@ WalkerDrives::WalkerDrives(DeviceConfig cfg)
     : cfg_(std::move(cfg)),
       sdo_(cfg_.sdo_timeout, cfg_.sdo_retries),
       encoders_{IncrementalEncoder(cfg_.encoders[0].counts_per_rev, cfg_.encoders[0].direction),
-                IncrementalEncoder(cfg_.encoders[1].counts_per_rev, cfg_.encoders[1].direction)} {
+                IncrementalEncoder(cfg_.encoders[1].counts_per_rev, cfg_.encoders[1].direction)},
+      bus_(cfg_.bitrate) {
   for (int i = 0; i < 2; ++i) {
     nodes_[i].label = cfg_.drives[i].label;
     nodes_[i].node_id = cfg_.drives[i].node_id;
@@ -49,10 +32,7 @@ WalkerDrives::WalkerDrives(DeviceConfig cfg)
 void WalkerDrives::event(Event::Level l, std::string text) { events_.push_back({l, std::move(text)}); }
 
 void WalkerDrives::emit(const CanFrame& f) {
-  if (bus_.state == BusState::kBusOff) return;  // a bus-off controller sends nothing
-  tx_.push_back(f);
-  ++bus_.frames_tx;
-  load_bits_ += frame_bits(f);
+  if (bus_.on_tx(f)) tx_.push_back(f);  // a bus-off controller sends nothing
 }
 
 std::vector<CanFrame> WalkerDrives::take_tx() {
@@ -73,7 +53,7 @@ void WalkerDrives::start(Nanos now) {
   started_ = true;
   next_sync_ = now + cfg_.sync_period;
   next_heartbeat_ = now;
-  load_window_start_ = now;
+  bus_.start(now);
   for (int i = 0; i < 4; ++i) configure_node(i, now);
 }
 
@@ -179,7 +159,7 @@ void WalkerDrives::handle_sdo_results(Nanos now) {
 }
 
 bool WalkerDrives::torque_active() const {
-  return enable_requested_ && !inhibited_ && armed_ && bus_.state != BusState::kBusOff &&
+  return enable_requested_ && !inhibited_ && armed_ && !bus_.bus_off() &&
          nodes_[0].drive == DriveState::kOperationEnabled &&
          nodes_[1].drive == DriveState::kOperationEnabled && nodes_[0].configured &&
          nodes_[1].configured;
@@ -298,7 +278,7 @@ ServiceResult WalkerDrives::enable(Nanos now) {
       return {false, n.label + " drive is in fault; call fault_reset first"};
     }
   }
-  if (bus_.state == BusState::kBusOff) return {false, "bus is off; waiting for the controller to restart"};
+  if (bus_.bus_off()) return {false, "bus is off; waiting for the controller to restart"};
   enable_requested_ = true;
   inhibited_ = false;
   armed_ = false;  // the watchdog arms with the first command after enable
@@ -343,44 +323,26 @@ ServiceResult WalkerDrives::fault_reset(Nanos now) {
 }
 
 void WalkerDrives::handle_error_frame(const CanFrame& f, Nanos now) {
-  if (f.len >= 8) {
-    bus_.tx_error_count = f.data[6];
-    bus_.rx_error_count = f.data[7];
-  }
-  if (f.id & err::kBusOff) {
-    if (bus_.state != BusState::kBusOff) {
+  switch (bus_.on_error_frame(f)) {
+    case BusEvent::kBusOff:
       count("bus_off");
       trip("bus-off", now);
       tx_.clear();
-      bus_.state = BusState::kBusOff;
+      bus_.enter_bus_off();
       for (int i = 0; i < 4; ++i) {
         sdo_.cancel(nodes_[i].node_id);
         configuring_[i] = false;
         nodes_[i].configured = false;
       }
       event(Event::Level::kError, "bus-off: transmission stopped until the controller restarts");
-    }
-    return;
-  }
-  if (f.id & err::kRestarted || ((f.id & err::kCtrl) && (f.data[1] & err::kCtrlActive))) {
-    if (bus_.state == BusState::kBusOff) {
-      bus_.state = BusState::kActive;
+      break;
+    case BusEvent::kRestarted:
       event(Event::Level::kWarn, "bus restarted after bus-off: reconfiguring every node; torque stays off until enable");
       for (int i = 0; i < 4; ++i) configure_node(i, now);
-    } else {
-      bus_.state = BusState::kActive;
-    }
-    return;
-  }
-  if (f.id & err::kCtrl && bus_.state != BusState::kBusOff) {
-    const uint8_t d1 = f.data[1];
-    if (d1 & (err::kCtrlRxPassive | err::kCtrlTxPassive)) {
-      bus_.state = BusState::kPassive;
-      count("bus_error_passive");
-    } else if (d1 & (err::kCtrlRxWarning | err::kCtrlTxWarning)) {
-      bus_.state = BusState::kWarning;
-      count("bus_error_warning");
-    }
+      break;
+    case BusEvent::kPassive: count("bus_error_passive"); break;
+    case BusEvent::kWarning: count("bus_error_warning"); break;
+    case BusEvent::kNone: break;
   }
 }
 
@@ -418,13 +380,12 @@ void WalkerDrives::handle_tpdo(int i, const PdoConfig& p, const CanFrame& f, Nan
 }
 
 void WalkerDrives::on_frame(const CanFrame& f, Nanos now) {
-  ++bus_.frames_rx;
-  load_bits_ += frame_bits(f);
+  bus_.on_rx(f);
   if (f.error) {
     handle_error_frame(f, now);
     return;
   }
-  if (bus_.state == BusState::kBusOff) return;
+  if (bus_.bus_off()) return;
   const canopen::CobId c = canopen::classify(f);
   // TPDOs first: they may use non-default COB-IDs.
   for (int i = 0; i < 4; ++i) {
@@ -503,7 +464,7 @@ void WalkerDrives::on_frame(const CanFrame& f, Nanos now) {
 
 bool WalkerDrives::tick(Nanos now) {
   if (!started_) start(now);
-  if (bus_.state != BusState::kBusOff) {
+  if (!bus_.bus_off()) {
     std::vector<CanFrame> sdo_tx;
     sdo_.poll(now, sdo_tx);
     for (const auto& f : sdo_tx) emit(f);
@@ -555,13 +516,8 @@ bool WalkerDrives::tick(Nanos now) {
       ctl_[d].goal = DriveGoal::kDisabled;
     }
   }
-  if (now - load_window_start_ >= kLoadWindow) {
-    const double secs = std::chrono::duration<double>(now - load_window_start_).count();
-    bus_.load = std::min(1.0, static_cast<double>(load_bits_) / (cfg_.bitrate * secs));
-    load_bits_ = 0;
-    load_window_start_ = now;
-  }
-  if (now >= next_heartbeat_ && bus_.state != BusState::kBusOff) {
+  bus_.tick(now);
+  if (now >= next_heartbeat_ && !bus_.bus_off()) {
     emit(canopen::heartbeat(cfg_.master_node_id, NmtState::kOperational));
     next_heartbeat_ = now + cfg_.master_heartbeat;
   }

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "harc/can/bus_monitor.hpp"
 #include "harc/can/canopen.hpp"
 #include "harc/can/cia402.hpp"
 #include "harc/can/device_file.hpp"
@@ -33,9 +34,6 @@
 #include "harc/can/transport.hpp"
 
 namespace harc::can {
-
-enum class BusState : uint8_t { kActive = 0, kWarning = 1, kPassive = 2, kBusOff = 3 };
-const char* to_string(BusState s);
 
 struct EmcyEvent {
   Nanos stamp{0};
@@ -67,15 +65,6 @@ struct WheelValues {
   std::array<int64_t, 2> ticks{};          ///< rear encoders, accumulated counts
   std::array<DriveState, 2> drive_state{};
   bool enabled = false;                    ///< torque is being applied
-};
-
-struct BusStatus {
-  BusState state = BusState::kActive;
-  uint32_t tx_error_count = 0;
-  uint32_t rx_error_count = 0;
-  double load = 0.0;  ///< 0..1 over the last second
-  uint64_t frames_rx = 0;
-  uint64_t frames_tx = 0;
 };
 
 struct ServiceResult {
@@ -117,7 +106,7 @@ class WalkerDrives {
   WheelValues wheel_state() const { return wheel_; }
   /// right drive, left drive, rear_right encoder, rear_left encoder.
   const std::array<NodeStatus, 4>& nodes() const { return nodes_; }
-  BusStatus bus() const { return bus_; }
+  BusStatus bus() const { return bus_.status(); }
   /// Rejections and safety events by reason (wrong_dlc, unknown_cob_id, torque_nan, ...).
   const std::map<std::string, uint64_t>& counters() const { return counters_; }
   bool torque_active() const;
@@ -151,7 +140,7 @@ class WalkerDrives {
   std::array<DriveCtl, 2> ctl_;
   std::array<IncrementalEncoder, 2> encoders_;
   WheelValues wheel_;
-  BusStatus bus_;
+  BusMonitor bus_;
   std::map<std::string, uint64_t> counters_;
   std::vector<CanFrame> tx_;
   std::vector<Event> events_;
@@ -166,8 +155,6 @@ class WalkerDrives {
   Nanos last_sync_{0};
   Nanos next_heartbeat_{0};
   bool rpdo_sent_since_sync_ = false;
-  uint64_t load_bits_ = 0;
-  Nanos load_window_start_{0};
 };
 
 }  // namespace harc::can
