@@ -24,6 +24,8 @@ harc_library(harc_canopen ALIAS harc::canopen
     src/pdo.cpp
     src/encoder.cpp
     src/device_file.cpp
+    src/node_manager.cpp
+    src/torque_supervisor.cpp
     src/bus_monitor.cpp
     src/walker_drives.cpp
   DEPS harc::can_transport yaml-cpp)

@@ -7,6 +7,11 @@
 // enable()/disable()/fault_reset() service calls, tick() at least once per SYNC period.
 // Output: take_tx() — the frames to put on the bus, in order.
 //
+// A facade over three parts with one job each: NodeManager (node life cycle: SDO
+// configuration, heartbeats, boot-up, EMCY history), TorqueSupervisor (the safety state
+// and torque), BusMonitor (bus state, load, counts). It routes frames to them, turns their
+// decisions into RPDOs, SYNC and the master heartbeat, and keeps events and counters.
+//
 // Safety (shared/DESIGN.md invariants):
 //  * watchdog: no valid command for `watchdog` after the first one since enable -> torque 0
 //    at once and the configured stop; torque only comes back after an explicit enable();
@@ -19,9 +24,7 @@
 //  * bus-off: both torques 0, nothing sent until the controller restarts, then every node
 //    is reconfigured (statusword and NMT state read again); never re-enabled by itself.
 #include <array>
-#include <deque>
 #include <map>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,30 +32,11 @@
 #include "harc/can/canopen.hpp"
 #include "harc/can/cia402.hpp"
 #include "harc/can/device_file.hpp"
-#include "harc/can/encoder.hpp"
-#include "harc/can/sdo_client.hpp"
+#include "harc/can/node_manager.hpp"
+#include "harc/can/torque_supervisor.hpp"
 #include "harc/can/transport.hpp"
 
 namespace harc::can {
-
-struct EmcyEvent {
-  Nanos stamp{0};
-  canopen::Emcy emcy;
-};
-
-struct NodeStatus {
-  std::string label;
-  uint8_t node_id = 0;
-  bool is_drive = false;
-  canopen::NmtState nmt = canopen::NmtState::kUnknown;
-  DriveState drive = DriveState::kUnknown;
-  uint16_t statusword = 0;
-  std::optional<Nanos> last_heartbeat;
-  bool configured = false;   ///< SDO configuration done and NMT start sent
-  bool lost = false;         ///< heartbeat timed out
-  std::deque<EmcyEvent> emcy;
-  std::string last_error;
-};
 
 /// Index 0 = right, 1 = left throughout.
 struct WheelValues {
@@ -105,7 +89,7 @@ class WalkerDrives {
 
   WheelValues wheel_state() const { return wheel_; }
   /// right drive, left drive, rear_right encoder, rear_left encoder.
-  const std::array<NodeStatus, 4>& nodes() const { return nodes_; }
+  const std::array<NodeStatus, 4>& nodes() const { return nodes_.statuses(); }
   BusStatus bus() const { return bus_.status(); }
   /// Rejections and safety events by reason (wrong_dlc, unknown_cob_id, torque_nan, ...).
   const std::map<std::string, uint64_t>& counters() const { return counters_; }
@@ -113,44 +97,34 @@ class WalkerDrives {
   const DeviceConfig& config() const { return cfg_; }
 
  private:
-  struct DriveCtl {
-    DriveGoal goal = DriveGoal::kDisabled;
-    uint16_t last_cw = 0;
-    double desired = 0.0;  // N·m after clamp
-    double applied = 0.0;  // N·m after slew
-  };
-  void configure_node(int i, Nanos now);
-  void node_lost(int i, const std::string& why, Nanos now);
-  void trip(const std::string& why, Nanos now);  // both torques 0, drives disabled
-  void send_rpdos(Nanos now);
-  void handle_sdo_results(Nanos now);
-  void handle_tpdo(int i, const PdoConfig& p, const CanFrame& f, Nanos now);
+  void configure(ManagedNode& n, Nanos now);
+  void poll_sdo(Nanos now);
+  void node_lost(ManagedNode& n, const std::string& why, Nanos now);
+  void trip(const std::string& why);  // both torques 0, drives disabled
+  void send_rpdos();
+  void handle_drive_tpdo(int drive, const PdoConfig& p, const CanFrame& f);
+  void handle_encoder_tpdo(int encoder, const PdoConfig& p, const CanFrame& f);
+  void handle_heartbeat(ManagedNode& n, const CanFrame& f, Nanos now);
+  void handle_emcy(ManagedNode& n, const CanFrame& f, Nanos now);
   void handle_error_frame(const CanFrame& f, Nanos now);
+  void run_watchdog(Nanos now);
+  DriveInputs drive_inputs() const;
   void count(const std::string& what, uint64_t n = 1) { counters_[what] += n; }
   void emit(const CanFrame& f);
+  void emit(const std::vector<CanFrame>& frames);
   void event(Event::Level l, std::string text);
   int16_t to_permille(int drive, double tau) const;
 
   DeviceConfig cfg_;
-  SdoClient sdo_;
-  std::array<NodeStatus, 4> nodes_;
-  std::array<bool, 4> configuring_{};
-  std::array<bool, 4> config_failed_{};
-  std::array<Nanos, 4> retry_at_{};
-  std::array<DriveCtl, 2> ctl_;
-  std::array<IncrementalEncoder, 2> encoders_;
-  WheelValues wheel_;
+  NodeManager nodes_;
+  TorqueSupervisor supervisor_;
   BusMonitor bus_;
+  WheelValues wheel_;
   std::map<std::string, uint64_t> counters_;
   std::vector<CanFrame> tx_;
   std::vector<Event> events_;
 
   bool started_ = false;
-  bool enable_requested_ = false;
-  bool inhibited_ = false;   // watchdog with zero_torque stop: enabled but no torque
-  bool armed_ = false;       // a command arrived since enable
-  Nanos last_command_{0};
-  Nanos last_slew_{0};
   Nanos next_sync_{0};
   Nanos last_sync_{0};
   Nanos next_heartbeat_{0};
