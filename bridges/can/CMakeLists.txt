@@ -36,6 +36,8 @@ harc_test(can_cia402_test SOURCES test/cia402_test.cpp DEPS harc::canopen)
 harc_test(can_pdo_test SOURCES test/pdo_test.cpp DEPS harc::canopen)
 harc_test(can_device_file_test SOURCES test/device_file_test.cpp DEPS harc::canopen)
 harc_test(can_bus_monitor_test SOURCES test/bus_monitor_test.cpp DEPS harc::canopen)
+harc_test(can_node_manager_test SOURCES test/node_manager_test.cpp DEPS harc::canopen)
+harc_test(can_torque_supervisor_test SOURCES test/torque_supervisor_test.cpp DEPS harc::canopen)
 # Runs the master against the simulated bus (tools/sim/walker_can) on simulated time.
 harc_test(can_walker_drives_test SOURCES test/walker_drives_test.cpp DEPS harc::canopen harc::walker_can_sim)
 
