@@ -3,8 +3,9 @@
 // device-file text. Not part of the CMake build (needs clang); run as in docs/can.md:
 //   clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -Ibridges/can/include \
 //     bridges/can/test/fuzz_can_input.cpp bridges/can/src/{frame,cannelloni,canopen,pdo,\
-//     sdo_client,cia402,encoder,device_file,walker_drives,transport,udp_transport,\
-//     tcp_transport,socketcan_transport,posix_io}.cpp -lyaml-cpp -lpthread -o /tmp/fuzz_can
+//     sdo_client,cia402,encoder,device_file,node_manager,torque_supervisor,bus_monitor,\
+//     walker_drives,transport,udp_transport,tcp_transport,socketcan_transport,posix_io}.cpp \
+//     -lyaml-cpp -lpthread -o /tmp/fuzz_can
 //   /tmp/fuzz_can -max_total_time=60   (from the repository root: it reads the device file)
 #include <cstdint>
 #include <memory>
