@@ -51,7 +51,7 @@ void MotionSupervisor::forget_commands() {
   mode_ = MotionMode::kIdle;
 }
 
-void MotionSupervisor::on_state(const RobotState& s, Nanos /*now*/) {
+void MotionSupervisor::on_state(const RobotState& s, Duration /*now*/) {
   const bool was_stopping = state_ && is_stopping_safety_mode(state_->safety_mode);
   state_ = s;
   if (is_stopping_safety_mode(s.safety_mode) && !was_stopping) {
@@ -60,7 +60,7 @@ void MotionSupervisor::on_state(const RobotState& s, Nanos /*now*/) {
   }
 }
 
-int MotionSupervisor::on_program_connected(Nanos /*now*/) {
+int MotionSupervisor::on_program_connected(Duration /*now*/) {
   program_connected_ = true;
   forget_commands();
   cancel_pending_ = false;  // a fresh program has no trajectory to cancel
@@ -69,7 +69,7 @@ int MotionSupervisor::on_program_connected(Nanos /*now*/) {
   return aborted;
 }
 
-int MotionSupervisor::on_program_disconnected(Nanos /*now*/) {
+int MotionSupervisor::on_program_disconnected(Duration /*now*/) {
   program_connected_ = false;
   forget_commands();
   cancel_pending_ = false;
@@ -78,19 +78,19 @@ int MotionSupervisor::on_program_disconnected(Nanos /*now*/) {
   return aborted;
 }
 
-void MotionSupervisor::on_stream_restarted(Nanos /*now*/) {
+void MotionSupervisor::on_stream_restarted(Duration /*now*/) {
   state_.reset();
   forget_commands();
 }
 
-void MotionSupervisor::on_trajectory_result(ec::TrajectoryResult /*r*/, Nanos /*now*/) {
+void MotionSupervisor::on_trajectory_result(ec::TrajectoryResult /*r*/, Duration /*now*/) {
   if (trajectories_in_flight_ > 0) --trajectories_in_flight_;
   ++counters_.trajectories_finished;
   if (trajectories_in_flight_ == 0 && pending_points_.empty() && mode_ == MotionMode::kTrajectory)
     mode_ = MotionMode::kIdle;
 }
 
-CommandStatus MotionSupervisor::servo(const std::vector<double>& q, Nanos now) {
+CommandStatus MotionSupervisor::servo(const std::vector<double>& q, Duration now) {
   if (q.size() != 6) return reject(CommandStatus::kWrongSize);
   for (double v : q)
     if (!std::isfinite(v)) return reject(CommandStatus::kNotFinite);
@@ -108,7 +108,7 @@ CommandStatus MotionSupervisor::servo(const std::vector<double>& q, Nanos now) {
   return CommandStatus::kAccepted;
 }
 
-CommandStatus MotionSupervisor::trajectory(const std::vector<Waypoint>& points, Nanos /*now*/) {
+CommandStatus MotionSupervisor::trajectory(const std::vector<Waypoint>& points, Duration /*now*/) {
   if (points.empty()) return reject(CommandStatus::kWrongSize);
   const auto& lim = config_.limits;
   for (const auto& p : points) {
@@ -156,9 +156,9 @@ CommandStatus MotionSupervisor::trajectory(const std::vector<Waypoint>& points, 
   return CommandStatus::kAccepted;
 }
 
-void MotionSupervisor::stop(Nanos /*now*/) { forget_commands(); }
+void MotionSupervisor::stop(Duration /*now*/) { forget_commands(); }
 
-MotionSupervisor::Output MotionSupervisor::tick(Nanos now) {
+MotionSupervisor::Output MotionSupervisor::tick(Duration now) {
   Output out;
   const int32_t timeout = config_.read_timeout_ms;
   if (cancel_pending_) {

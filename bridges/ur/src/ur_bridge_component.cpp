@@ -11,7 +11,7 @@ using namespace std::chrono;
 
 namespace {
 
-Nanos steady_now() { return duration_cast<Nanos>(steady_clock::now().time_since_epoch()); }
+Duration steady_now() { return duration_cast<Duration>(steady_clock::now().time_since_epoch()); }
 
 builtin_interfaces::msg::Time to_stamp(Time t) { return harc::to_msg(t); }
 
@@ -96,7 +96,7 @@ UrBridge::UrBridge(ComponentContext& ctx) : Component(ctx) {
         if (st != CommandStatus::kAccepted) {
           count("servo_rejected");
           // At 500 Hz a bad stream would flood the log: one line per reason change or second.
-          const Nanos t = steady_now();
+          const Duration t = steady_now();
           ++rejected_since_log_;
           if (st != last_rejection_ || t - last_rejection_log_ > seconds(1)) {
             log().warn("servo setpoint rejected: ", to_string(st), " (", rejected_since_log_, " since last report)");

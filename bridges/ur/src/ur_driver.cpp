@@ -70,12 +70,12 @@ UrDriver::UrDriver(UrDriverConfig config)
 
 UrDriver::~UrDriver() = default;
 
-void UrDriver::fail(Backoff* b, Nanos now) {
+void UrDriver::fail(Backoff* b, Duration now) {
   b->delay = b->delay.count() == 0 ? config_.reconnect_min : std::min(b->delay * 2, config_.reconnect_max);
   b->next = now + b->delay;
 }
 
-void UrDriver::service_rtde(Nanos now, PollResult* out) {
+void UrDriver::service_rtde(Duration now, PollResult* out) {
   if (!rtde_.connected()) {
     if (now < rtde_backoff_.next) return;
     std::string error;
@@ -141,7 +141,7 @@ void UrDriver::service_rtde(Nanos now, PollResult* out) {
   }
 }
 
-void UrDriver::service_primary(Nanos now, PollResult* out) {
+void UrDriver::service_primary(Duration now, PollResult* out) {
   if (config_.primary_port == 0) return;
   if (!primary_.connected()) {
     if (now < primary_backoff_.next) return;
@@ -168,7 +168,7 @@ void UrDriver::service_primary(Nanos now, PollResult* out) {
   if (r.closed) fail(&primary_backoff_, now);
 }
 
-void UrDriver::send_headless(Nanos now, PollResult* out) {
+void UrDriver::send_headless(Duration now, PollResult* out) {
   if (!config_.headless || reverse_.connected() || now < next_headless_send_ || !rtde_.connected()) return;
   next_headless_send_ = now + config_.headless_retry;
   std::string error;
@@ -182,7 +182,7 @@ void UrDriver::send_headless(Nanos now, PollResult* out) {
   }
 }
 
-void UrDriver::service_links(Nanos now, PollResult* out) {
+void UrDriver::service_links(Duration now, PollResult* out) {
   const int served = sender_.poll();
   const auto rev = reverse_.poll();
   const auto traj = trajectory_.poll();
@@ -225,7 +225,7 @@ void UrDriver::service_links(Nanos now, PollResult* out) {
   in.erase(in.begin(), in.begin() + static_cast<long>(pos));
 }
 
-void UrDriver::send_cycle(Nanos now, PollResult* out) {
+void UrDriver::send_cycle(Duration now, PollResult* out) {
   MotionSupervisor::Output cycle;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -294,7 +294,7 @@ bool UrDriver::set_speed_fraction(double fraction) {
   return true;
 }
 
-PollResult UrDriver::process(Nanos now) {
+PollResult UrDriver::process(Duration now) {
   PollResult out;
   service_links(now, &out);
   service_rtde(now, &out);
@@ -306,26 +306,26 @@ PollResult UrDriver::process(Nanos now) {
   return out;
 }
 
-CommandStatus UrDriver::servo(const std::vector<double>& q, Nanos now) {
+CommandStatus UrDriver::servo(const std::vector<double>& q, Duration now) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto s = supervisor_.servo(q, now);
   counters_.supervisor = supervisor_.counters();
   return s;
 }
 
-CommandStatus UrDriver::trajectory(const std::vector<Waypoint>& points, Nanos now) {
+CommandStatus UrDriver::trajectory(const std::vector<Waypoint>& points, Duration now) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto s = supervisor_.trajectory(points, now);
   counters_.supervisor = supervisor_.counters();
   return s;
 }
 
-void UrDriver::stop(Nanos now) {
+void UrDriver::stop(Duration now) {
   std::lock_guard<std::mutex> lock(mutex_);
   supervisor_.stop(now);
 }
 
-void UrDriver::stop_servo(Nanos now) {
+void UrDriver::stop_servo(Duration now) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (supervisor_.mode() == MotionMode::kServo) supervisor_.stop(now);
 }

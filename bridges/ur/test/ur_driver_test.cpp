@@ -13,12 +13,14 @@
 #include "harc/ur_sim/ur_controller_sim.hpp"
 
 using namespace harc::ur;
+using harc::Diagnostic;
+using harc::Duration;
 using namespace std::chrono;
 using namespace std::chrono_literals;
 
 namespace {
 
-Nanos mono() { return duration_cast<Nanos>(steady_clock::now().time_since_epoch()); }
+Duration mono() { return duration_cast<Duration>(steady_clock::now().time_since_epoch()); }
 
 UrDriverConfig driver_config(uint16_t rtde, uint16_t primary) {
   UrDriverConfig c;

@@ -6,9 +6,9 @@
 
 namespace harc::skeleton {
 
-double stamp_seconds(const std_msgs::msg::Header& h) { return from_msg(h.stamp()).seconds(); }
+double stamp_seconds(const std_msgs::msg::Header& h) { return harc::from_msg(h.stamp()).seconds(); }
 
-void set_stamp(std_msgs::msg::Header& h, double seconds) { h.stamp(to_msg(Time::from_seconds(seconds))); }
+void set_stamp(std_msgs::msg::Header& h, double seconds) { h.stamp(harc::to_msg(Time::from_seconds(seconds))); }
 
 RawSkeleton from_msg(const harc_msgs::msg::Skeleton& msg) {
   RawSkeleton s;

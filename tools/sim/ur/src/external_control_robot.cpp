@@ -98,7 +98,7 @@ std::optional<ProgramEndpoints> parse_program(const std::string& script) {
   return ep;
 }
 
-ExternalControlRobot::ExternalControlRobot(std::string sender_host, uint16_t sender_port, Nanos fetch_retry)
+ExternalControlRobot::ExternalControlRobot(std::string sender_host, uint16_t sender_port, Duration fetch_retry)
     : sender_host_(std::move(sender_host)), sender_port_(sender_port), fetch_retry_(fetch_retry) {}
 
 void ExternalControlRobot::fds(std::vector<int>* out) const {
@@ -106,7 +106,7 @@ void ExternalControlRobot::fds(std::vector<int>* out) const {
     if (s->valid()) out->push_back(s->fd());
 }
 
-bool ExternalControlRobot::start_program(const std::string& script, Nanos now, std::string* why) {
+bool ExternalControlRobot::start_program(const std::string& script, Duration now, std::string* why) {
   const auto ep = parse_program(script);
   if (!ep) {
     *why = "program has no reverse_socket socket_open";
@@ -146,7 +146,7 @@ void ExternalControlRobot::halt(Ur5eArm* arm, const std::string& /*why*/) {
   mode_ = -1;
 }
 
-void ExternalControlRobot::try_fetch(Nanos now, std::vector<std::string>* texts) {
+void ExternalControlRobot::try_fetch(Duration now, std::vector<std::string>* texts) {
   if (sender_port_ == 0) return;
   if (!fetch_.valid()) {
     if (now < next_fetch_) return;
@@ -232,7 +232,7 @@ void ExternalControlRobot::handle_reverse(const int32_t* w, Ur5eArm* arm, std::v
   mode_ = mode;
 }
 
-void ExternalControlRobot::step(Nanos now, Ur5eArm* arm, std::vector<std::string>* texts) {
+void ExternalControlRobot::step(Duration now, Ur5eArm* arm, std::vector<std::string>* texts) {
   if (!running_) {
     try_fetch(now, texts);
     return;

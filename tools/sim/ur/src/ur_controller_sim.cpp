@@ -8,7 +8,7 @@ namespace harc::ur_sim {
 using namespace std::chrono;
 
 namespace {
-Nanos mono_now() { return duration_cast<Nanos>(steady_clock::now().time_since_epoch()); }
+Duration mono_now() { return duration_cast<Duration>(steady_clock::now().time_since_epoch()); }
 }  // namespace
 
 UrControllerSim::UrControllerSim(SimConfig config)
@@ -25,12 +25,12 @@ UrControllerSim::~UrControllerSim() { stop(); }
 void UrControllerSim::start() {
   if (running_.exchange(true)) return;
   thread_ = std::thread([this] {
-    const Nanos period = duration_cast<Nanos>(duration<double>(1.0 / cycle_hz_));
-    Nanos next = mono_now();
+    const Duration period = duration_cast<Duration>(duration<double>(1.0 / cycle_hz_));
+    Duration next = mono_now();
     while (running_) {
       step(mono_now());
       next += period;
-      const Nanos now = mono_now();
+      const Duration now = mono_now();
       if (now > next + period) {  // late: skip ahead rather than burst (newest data only)
         std::lock_guard<std::mutex> lock(mutex_);
         ++overruns_;
@@ -52,7 +52,7 @@ void UrControllerSim::emit(const std::string& text, uint8_t level) {
   rtde_.broadcast_text(text, "ur_sim", level);
 }
 
-void UrControllerSim::step(Nanos now) {
+void UrControllerSim::step(Duration now) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (start_.count() == 0) {
     start_ = now;

@@ -57,7 +57,7 @@ void CanopenSlave::reset_communication() {
   add_profile_objects();
 }
 
-void CanopenSlave::power_on(Nanos now, std::vector<CanFrame>& tx) {
+void CanopenSlave::power_on(Duration now, std::vector<CanFrame>& tx) {
   reset_communication();
   nmt_ = kPreOperational;
   CanFrame boot = frame(0x700u + node_id_, 1);
@@ -82,7 +82,7 @@ bool CanopenSlave::pdo_valid(bool transmit, int n) const {
   return (static_cast<uint32_t>(od_.get(static_cast<uint16_t>((transmit ? 0x1800 : 0x1400) + n), 1)) & 0x80000000u) == 0;
 }
 
-void CanopenSlave::on_frame(const CanFrame& f, Nanos now, std::vector<CanFrame>& tx) {
+void CanopenSlave::on_frame(const CanFrame& f, Duration now, std::vector<CanFrame>& tx) {
   if (f.extended || f.error || f.rtr) return;
   if (f.id == 0x000) return handle_nmt(f, now, tx);
   if (nmt_ == kStopped) return;  // only NMT (and heartbeat production) while stopped
@@ -118,7 +118,7 @@ void CanopenSlave::on_frame(const CanFrame& f, Nanos now, std::vector<CanFrame>&
   }
 }
 
-void CanopenSlave::handle_nmt(const CanFrame& f, Nanos now, std::vector<CanFrame>& tx) {
+void CanopenSlave::handle_nmt(const CanFrame& f, Duration now, std::vector<CanFrame>& tx) {
   if (f.len != 2 || (f.data[1] != 0 && f.data[1] != node_id_)) return;
   switch (f.data[0]) {
     case 0x01: nmt_ = kOperational; break;
@@ -130,7 +130,7 @@ void CanopenSlave::handle_nmt(const CanFrame& f, Nanos now, std::vector<CanFrame
   }
 }
 
-void CanopenSlave::handle_rpdo(int n, const CanFrame& f, Nanos now, std::vector<CanFrame>& tx) {
+void CanopenSlave::handle_rpdo(int n, const CanFrame& f, Duration now, std::vector<CanFrame>& tx) {
   if (nmt_ != kOperational) return;
   const uint16_t map = static_cast<uint16_t>(0x1600 + n);
   std::size_t bits = 0;
@@ -150,7 +150,7 @@ void CanopenSlave::handle_rpdo(int n, const CanFrame& f, Nanos now, std::vector<
   }
 }
 
-void CanopenSlave::apply_rpdo(int n, const CanFrame& f, Nanos now, std::vector<CanFrame>& tx) {
+void CanopenSlave::apply_rpdo(int n, const CanFrame& f, Duration now, std::vector<CanFrame>& tx) {
   const uint16_t map = static_cast<uint16_t>(0x1600 + n);
   const int count = static_cast<int>(od_.get(map, 0));
   std::size_t bit = 0;
@@ -167,7 +167,7 @@ void CanopenSlave::apply_rpdo(int n, const CanFrame& f, Nanos now, std::vector<C
   }
 }
 
-void CanopenSlave::send_tpdo(int n, Nanos now, std::vector<CanFrame>& tx) {
+void CanopenSlave::send_tpdo(int n, Duration now, std::vector<CanFrame>& tx) {
   before_tpdo(now);
   const uint16_t map = static_cast<uint16_t>(0x1A00 + n);
   const int count = static_cast<int>(od_.get(map, 0));
@@ -213,7 +213,7 @@ uint32_t CanopenSlave::sdo_write_check(uint16_t index, uint8_t sub, uint32_t val
   return 0;
 }
 
-void CanopenSlave::handle_sdo(const CanFrame& f, Nanos now, std::vector<CanFrame>& tx) {
+void CanopenSlave::handle_sdo(const CanFrame& f, Duration now, std::vector<CanFrame>& tx) {
   ++sdo_requests_;
   if (f.len != 8) return;  // not an SDO request; CiA 301 says ignore
   const uint8_t cmd = f.data[0];
@@ -256,8 +256,8 @@ void CanopenSlave::handle_sdo(const CanFrame& f, Nanos now, std::vector<CanFrame
   abort_with(kAbortCommand);
 }
 
-void CanopenSlave::tick(Nanos now, std::vector<CanFrame>& tx) {
-  const auto producer = Nanos(static_cast<int64_t>(od_.get(0x1017, 0)) * 1000000);
+void CanopenSlave::tick(Duration now, std::vector<CanFrame>& tx) {
+  const auto producer = Duration(static_cast<int64_t>(od_.get(0x1017, 0)) * 1000000);
   if (producer.count() > 0 && now >= next_heartbeat_) {
     CanFrame hb = frame(0x700u + node_id_, 1);
     hb.data[0] = nmt_;
@@ -265,7 +265,7 @@ void CanopenSlave::tick(Nanos now, std::vector<CanFrame>& tx) {
     next_heartbeat_ = now + producer;
   }
   const auto consumer = static_cast<uint32_t>(od_.get(0x1016, 1));
-  const Nanos consumer_time(static_cast<int64_t>(consumer & 0xFFFF) * 1000000);
+  const Duration consumer_time(static_cast<int64_t>(consumer & 0xFFFF) * 1000000);
   if (consumer_time.count() > 0 && master_heard_ && !master_lost_ &&
       now - last_master_heartbeat_ > consumer_time) {
     master_lost_ = true;
@@ -275,7 +275,7 @@ void CanopenSlave::tick(Nanos now, std::vector<CanFrame>& tx) {
   if (nmt_ == kOperational) {
     for (int n = 0; n < 4; ++n) {
       const uint8_t type = static_cast<uint8_t>(od_.get(static_cast<uint16_t>(0x1800 + n), 2));
-      const auto timer = Nanos(static_cast<int64_t>(od_.get(static_cast<uint16_t>(0x1800 + n), 5)) * 1000000);
+      const auto timer = Duration(static_cast<int64_t>(od_.get(static_cast<uint16_t>(0x1800 + n), 5)) * 1000000);
       if (!pdo_valid(true, n) || type < 254 || timer.count() == 0) continue;
       if (now >= next_event_[n]) {
         send_tpdo(n, now, tx);

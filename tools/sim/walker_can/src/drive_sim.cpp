@@ -11,7 +11,7 @@ namespace {
 constexpr uint16_t kRemote = 0x0200;       // statusword bit 9
 constexpr uint16_t kVoltage = 0x0010;      // bit 4: voltage enabled
 constexpr int8_t kCyclicSyncTorque = 10;
-constexpr Nanos kQuickStopSettle{50'000'000};  // options 1..3: disabled after the stop
+constexpr Duration kQuickStopSettle{50'000'000};  // options 1..3: disabled after the stop
 }  // namespace
 
 DriveSim::DriveSim(uint8_t node_id, std::string name, double rated_torque_nm, double counts_per_rad)
@@ -67,7 +67,7 @@ void DriveSim::set_feedback(double angle, double rate, double torque_nm) {
   torque_ = torque_nm;
 }
 
-void DriveSim::before_tpdo(Nanos /*now*/) {
+void DriveSim::before_tpdo(Duration /*now*/) {
   auto& o = od();
   o.set(0x6041, 0, statusword());
   o.set(0x6061, 0, o.get(0x6060));
@@ -76,18 +76,18 @@ void DriveSim::before_tpdo(Nanos /*now*/) {
   o.set(0x6077, 0, std::llround(torque_ / rated_ * 1000.0));
 }
 
-void DriveSim::inject_fault(uint16_t code, Nanos /*now*/, std::vector<CanFrame>& tx) {
+void DriveSim::inject_fault(uint16_t code, Duration /*now*/, std::vector<CanFrame>& tx) {
   state_ = DriveState::kFaultReactionActive;
   fault_pending_ = true;
   send_emcy(code, 0x01 | ((code >> 8) == 0x23 ? 0x02 : 0) | ((code >> 12) == 4 ? 0x08 : 0), tx);
 }
 
-void DriveSim::quick_stop(Nanos now) {
+void DriveSim::quick_stop(Duration now) {
   state_ = DriveState::kQuickStopActive;
   quick_stop_since_ = now;
 }
 
-void DriveSim::apply_controlword(uint16_t cw, Nanos now) {
+void DriveSim::apply_controlword(uint16_t cw, Duration now) {
   const bool rising_reset = (cw & 0x80) && !(last_cw_ & 0x80);
   last_cw_ = cw;
   const bool shutdown = (cw & 0x87) == 0x06;
@@ -129,11 +129,11 @@ void DriveSim::apply_controlword(uint16_t cw, Nanos now) {
   }
 }
 
-void DriveSim::on_write(uint16_t index, uint8_t /*sub*/, Nanos now, std::vector<CanFrame>& /*tx*/) {
+void DriveSim::on_write(uint16_t index, uint8_t /*sub*/, Duration now, std::vector<CanFrame>& /*tx*/) {
   if (index == 0x6040) apply_controlword(static_cast<uint16_t>(od().get(0x6040)), now);
 }
 
-void DriveSim::on_sync(Nanos now, std::vector<CanFrame>& /*tx*/) {
+void DriveSim::on_sync(Duration now, std::vector<CanFrame>& /*tx*/) {
   if (state_ == DriveState::kFaultReactionActive && fault_pending_) {
     state_ = DriveState::kFault;  // fault reaction takes one cycle here
     fault_pending_ = false;
@@ -144,7 +144,7 @@ void DriveSim::on_sync(Nanos now, std::vector<CanFrame>& /*tx*/) {
   }
 }
 
-void DriveSim::on_master_lost(Nanos now, std::vector<CanFrame>& /*tx*/) {
+void DriveSim::on_master_lost(Duration now, std::vector<CanFrame>& /*tx*/) {
   switch (static_cast<int16_t>(od().get(0x6007))) {
     case 1:  // fault; the 0x8130 EMCY has already been sent
       state_ = DriveState::kFaultReactionActive;
@@ -167,6 +167,6 @@ void EncoderSim::add_profile_objects() {
   od().add(0x6030, 1, 2, 0, false, true, true);
 }
 
-void EncoderSim::before_tpdo(Nanos /*now*/) { od().set(0x6004, 0, counts_); }
+void EncoderSim::before_tpdo(Duration /*now*/) { od().set(0x6004, 0, counts_); }
 
 }  // namespace harc::walker_can_sim

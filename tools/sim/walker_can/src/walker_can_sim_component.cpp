@@ -25,7 +25,7 @@ namespace harc::walker_can_sim {
 
 namespace {
 struct ScheduledFault {
-  Nanos at{0};
+  Duration at{0};
   std::string kind;
   std::vector<double> args;
   std::string text;
@@ -38,7 +38,7 @@ ScheduledFault parse_fault(const std::string& text) {
   if (!(in >> t >> f.kind) || t < 0) {
     throw ConfigError("walker_can_sim: fault '" + text + "': expected \"<t_s> <kind> [args]\"");
   }
-  f.at = Nanos(static_cast<int64_t>(t * 1e9));
+  f.at = Duration(static_cast<int64_t>(t * 1e9));
   std::string a;
   while (in >> a) {
     char* end = nullptr;
@@ -129,10 +129,10 @@ class WalkerCanSim final : public Component {
   }
 
  private:
-  Nanos now_ns() const { return Nanos(now().nanoseconds()); }
+  Duration now_ns() const { return Duration(now().nanoseconds()); }
 
   void step() {
-    const Nanos t = now_ns();
+    const Duration t = now_ns();
     while (next_fault_ < faults_.size() && t - start_ >= faults_[next_fault_].at) {
       apply(faults_[next_fault_++], t);
     }
@@ -140,10 +140,10 @@ class WalkerCanSim final : public Component {
     flush();
   }
 
-  void apply(const ScheduledFault& f, Nanos t) {
+  void apply(const ScheduledFault& f, Duration t) {
     log().warn("injecting fault: ", f.text);
     count("faults_injected");
-    const auto secs = [](double s) { return Nanos(static_cast<int64_t>(s * 1e9)); };
+    const auto secs = [](double s) { return Duration(static_cast<int64_t>(s * 1e9)); };
     if (f.kind == "heartbeat_loss") sim_->inject_heartbeat_loss(static_cast<uint8_t>(f.args[0]), secs(f.args[1]), t);
     else if (f.kind == "emcy") sim_->inject_emcy(static_cast<uint8_t>(f.args[0]), static_cast<uint16_t>(f.args[1]), t);
     else if (f.kind == "bus_off") sim_->inject_bus_off(secs(f.args[0]), t);
@@ -174,7 +174,7 @@ class WalkerCanSim final : public Component {
   can::TransportPump pump_;
   std::vector<ScheduledFault> faults_;
   std::size_t next_fault_ = 0;
-  Nanos start_{0};
+  Duration start_{0};
   Publisher<sensor_msgs::msg::JointState> truth_pub_;
 };
 

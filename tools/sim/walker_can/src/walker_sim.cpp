@@ -34,14 +34,14 @@ CanopenSlave* WalkerSim::node(uint8_t id) {
   return nullptr;
 }
 
-bool WalkerSim::silent(uint8_t id, Nanos now) const { return silent_until_[id & 0x7F] > now; }
+bool WalkerSim::silent(uint8_t id, Duration now) const { return silent_until_[id & 0x7F] > now; }
 
-void WalkerSim::queue(std::vector<CanFrame>& frames, Nanos now) {
+void WalkerSim::queue(std::vector<CanFrame>& frames, Duration now) {
   for (auto& f : frames) out_.emplace_back(now + delay_, f);
   frames.clear();
 }
 
-void WalkerSim::start(Nanos now) {
+void WalkerSim::start(Duration now) {
   sim_time_ = now;
   started_ = true;
   std::vector<CanFrame> tx;
@@ -58,7 +58,7 @@ void WalkerSim::refresh_feedback() {
   }
 }
 
-void WalkerSim::advance(Nanos now) {
+void WalkerSim::advance(Duration now) {
   if (!started_) start(now);
   if (now <= sim_time_) return;
   const double dt = std::chrono::duration<double>(now - sim_time_).count();
@@ -77,7 +77,7 @@ void WalkerSim::advance(Nanos now) {
   refresh_feedback();
 }
 
-void WalkerSim::on_frame(const CanFrame& f, Nanos now) {
+void WalkerSim::on_frame(const CanFrame& f, Duration now) {
   advance(now);
   if (bus_off()) return;  // the bridge's controller is off the bus: nothing reaches us
   ++frames_in_;
@@ -87,16 +87,16 @@ void WalkerSim::on_frame(const CanFrame& f, Nanos now) {
   queue(tx, now);
 }
 
-void WalkerSim::tick(Nanos now) {
+void WalkerSim::tick(Duration now) {
   advance(now);
   std::vector<CanFrame> tx;
   if (bus_off() && now >= bus_off_until_) {
-    bus_off_until_ = Nanos(0);
+    bus_off_until_ = Duration(0);
     tx.push_back(error_frame(kErrRestarted | kErrCtrl, 0x40 /* back to error active */, 0, 0));
   }
   for (int id = 0; id < 128; ++id) {
     if (silent_until_[id].count() > 0 && now >= silent_until_[id]) {
-      silent_until_[id] = Nanos(0);
+      silent_until_[id] = Duration(0);
       if (CanopenSlave* n = node(static_cast<uint8_t>(id))) n->power_on(now, tx);  // it comes back rebooted
     }
   }
@@ -110,7 +110,7 @@ void WalkerSim::tick(Nanos now) {
   queue(tx, now);
 }
 
-std::vector<CanFrame> WalkerSim::take_tx(Nanos now) {
+std::vector<CanFrame> WalkerSim::take_tx(Duration now) {
   std::vector<CanFrame> out;
   while (!out_.empty() && out_.front().first <= now) {
     out.push_back(out_.front().second);
@@ -119,12 +119,12 @@ std::vector<CanFrame> WalkerSim::take_tx(Nanos now) {
   return out;
 }
 
-void WalkerSim::inject_heartbeat_loss(uint8_t node_id, Nanos duration, Nanos now) {
+void WalkerSim::inject_heartbeat_loss(uint8_t node_id, Duration duration, Duration now) {
   advance(now);
   silent_until_[node_id & 0x7F] = now + duration;
 }
 
-void WalkerSim::inject_emcy(uint8_t node_id, uint16_t code, Nanos now) {
+void WalkerSim::inject_emcy(uint8_t node_id, uint16_t code, Duration now) {
   advance(now);
   std::vector<CanFrame> tx;
   for (auto& d : drives_) {
@@ -136,14 +136,14 @@ void WalkerSim::inject_emcy(uint8_t node_id, uint16_t code, Nanos now) {
   queue(tx, now);
 }
 
-void WalkerSim::inject_bus_off(Nanos duration, Nanos now) {
+void WalkerSim::inject_bus_off(Duration duration, Duration now) {
   advance(now);
   std::vector<CanFrame> tx{error_frame(kErrBusOff | kErrCtrl, 0x20 /* TX passive */, 255, 0)};
   queue(tx, now);
   bus_off_until_ = now + duration;
 }
 
-void WalkerSim::inject_malformed(Nanos now) {
+void WalkerSim::inject_malformed(Duration now) {
   std::vector<CanFrame> tx;
   const uint8_t d = p_.drive_ids[0];
   CanFrame tpdo = CanFrame::make(0x180u + d, {0x37, 0x02, 0x00, 0x00, 0x00});  // 5 bytes: wrong DLC

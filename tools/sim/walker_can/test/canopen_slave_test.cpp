@@ -12,7 +12,7 @@ using can::CanFrame;
 struct Bench {
   DriveSim drive{1, "drive", 1.0, 1000.0};
   std::vector<CanFrame> tx;
-  Nanos t{0};
+  Duration t{0};
   std::vector<CanFrame> send(const CanFrame& f) {
     tx.clear();
     drive.on_frame(f, t, tx);

@@ -12,6 +12,7 @@
 //    arrives after that moment.
 // Issue 5, "Safety and faults"; DESIGN.md, safety invariants.
 #include <harc/base/error.hpp>
+#include <harc/base/time.hpp>
 
 #include <array>
 #include <chrono>
@@ -24,8 +25,6 @@
 
 namespace harc::ur {
 
-using Nanos = std::chrono::nanoseconds;
-
 /// Joint position limits [rad] and speed limit [rad/s]; defaults are the UR5e's
 /// (±360°, elbow ±180° as planners use it, 180°/s; ur-protocols.md).
 struct JointLimits {
@@ -37,7 +36,7 @@ struct JointLimits {
 };
 
 struct SupervisorConfig {
-  Nanos command_timeout = std::chrono::milliseconds(100);  ///< servo silence that stops the arm
+  Duration command_timeout = std::chrono::milliseconds(100);  ///< servo silence that stops the arm
   int32_t read_timeout_ms = 20;      ///< robot-side reverse read timeout, clamped to [2, 200]
   double max_servo_step = 0.5;       ///< largest |setpoint − actual q| accepted [rad]
   double speed_tolerance = 1.05;     ///< trajectory segment speed may reach limit × this
@@ -81,22 +80,22 @@ class MotionSupervisor {
   explicit MotionSupervisor(SupervisorConfig config);
 
   /// Latest robot state (actual q for the servo step check, safety mode for stops).
-  void on_state(const RobotState& s, Nanos now);
+  void on_state(const RobotState& s, Duration now);
   /// The control program connected its reverse socket (fresh start or reconnect).
   /// @return trajectories that were running on the old program (now aborted, never to
   ///         report a result).
-  int on_program_connected(Nanos now);
-  int on_program_disconnected(Nanos now);
+  int on_program_connected(Duration now);
+  int on_program_disconnected(Duration now);
   /// The RTDE stream (re)started: stale commands are forgotten too.
-  void on_stream_restarted(Nanos now);
-  void on_trajectory_result(ec::TrajectoryResult r, Nanos now);
+  void on_stream_restarted(Duration now);
+  void on_trajectory_result(ec::TrajectoryResult r, Duration now);
 
-  CommandStatus servo(const std::vector<double>& q, Nanos now);
+  CommandStatus servo(const std::vector<double>& q, Duration now);
   /// Validates against the latest actual q (first segment included) and replaces any running
   /// trajectory (the old one is cancelled first).
-  CommandStatus trajectory(const std::vector<Waypoint>& points, Nanos now);
+  CommandStatus trajectory(const std::vector<Waypoint>& points, Duration now);
   /// Cancels any motion; the arm stops and holds until a new command.
-  void stop(Nanos now);
+  void stop(Duration now);
 
   struct Output {
     ec::ReverseMessage reverse;
@@ -105,7 +104,7 @@ class MotionSupervisor {
   };
   /// The message for this controller cycle. Call once per received state while a program
   /// is connected.
-  Output tick(Nanos now);
+  Output tick(Duration now);
 
   MotionMode mode() const { return mode_; }
   bool program_connected() const { return program_connected_; }
@@ -122,7 +121,7 @@ class MotionSupervisor {
   bool program_connected_ = false;
   std::optional<RobotState> state_;
   std::array<double, 6> servo_target_{};
-  Nanos last_servo_{0};
+  Duration last_servo_{0};
   std::vector<ec::TrajectoryPoint> pending_points_;  ///< trajectory waiting to be started
   bool cancel_pending_ = false;
   int trajectories_in_flight_ = 0;

@@ -49,7 +49,7 @@ class UrBridge final : public Component {
   std::thread io_;
   DriverCounters reported_;
   CommandStatus last_rejection_ = CommandStatus::kAccepted;  // servo callback only
-  Nanos last_rejection_log_{0};
+  Duration last_rejection_log_{0};
   int64_t rejected_since_log_ = 0;
 };
 

@@ -50,9 +50,9 @@ struct UrDriverConfig {
   /// connected (at most every `headless_retry`), instead of waiting for the robot to fetch
   /// it from the script sender.
   bool headless = false;
-  Nanos headless_retry = std::chrono::seconds(2);
-  Nanos reconnect_min = std::chrono::milliseconds(100);
-  Nanos reconnect_max = std::chrono::seconds(5);
+  Duration headless_retry = std::chrono::seconds(2);
+  Duration reconnect_min = std::chrono::milliseconds(100);
+  Duration reconnect_max = std::chrono::seconds(5);
   std::chrono::milliseconds io_timeout{1000};
   SupervisorConfig supervisor;
   ControlScriptParams script;  ///< host/ports are overwritten from the fields above
@@ -91,7 +91,7 @@ struct DriverCounters {
 
 struct StateSample {
   RobotState state;
-  Nanos received;  ///< `now` of the poll() that read it
+  Duration received;  ///< `now` of the poll() that read it
 };
 
 struct PollResult {
@@ -112,18 +112,18 @@ class UrDriver {
   /// Services every socket once without waiting: (re)connects with backoff, reads RTDE /
   /// primary / robot links, serves program requests, writes the reverse message for a new
   /// state. `now` is a monotonic time used for backoff and the command watchdog.
-  PollResult process(Nanos now);
+  PollResult process(Duration now);
   /// wait() then process(now).
-  PollResult poll(std::chrono::microseconds max_wait, Nanos now) {
+  PollResult poll(std::chrono::microseconds max_wait, Duration now) {
     wait(max_wait);
     return process(now);
   }
 
-  CommandStatus servo(const std::vector<double>& q, Nanos now);
-  CommandStatus trajectory(const std::vector<Waypoint>& points, Nanos now);
-  void stop(Nanos now);
+  CommandStatus servo(const std::vector<double>& q, Duration now);
+  CommandStatus trajectory(const std::vector<Waypoint>& points, Duration now);
+  void stop(Duration now);
   /// Stops a servo stream only (its publisher went silent); a running trajectory goes on.
-  void stop_servo(Nanos now);
+  void stop_servo(Duration now);
   /// Sets the controller's speed slider (0..1) over RTDE inputs; the trajectory and servo
   /// speed on the robot scale with it. @return false for a value outside [0, 1] or NaN.
   bool set_speed_fraction(double fraction);
@@ -142,16 +142,16 @@ class UrDriver {
 
  private:
   struct Backoff {
-    Nanos next{0};
-    Nanos delay{0};
+    Duration next{0};
+    Duration delay{0};
   };
-  void service_rtde(Nanos now, PollResult* out);
-  void service_primary(Nanos now, PollResult* out);
-  void service_links(Nanos now, PollResult* out);
-  void send_cycle(Nanos now, PollResult* out);
-  void send_headless(Nanos now, PollResult* out);
+  void service_rtde(Duration now, PollResult* out);
+  void service_primary(Duration now, PollResult* out);
+  void service_links(Duration now, PollResult* out);
+  void send_cycle(Duration now, PollResult* out);
+  void send_headless(Duration now, PollResult* out);
   void send_speed_fraction(PollResult* out);
-  void fail(Backoff* b, Nanos now);
+  void fail(Backoff* b, Duration now);
   void update_status(PollResult* out);
 
   UrDriverConfig config_;
@@ -163,7 +163,7 @@ class UrDriver {
   RobotLink trajectory_;
   RobotLink script_command_;
   Backoff rtde_backoff_, primary_backoff_;
-  Nanos next_headless_send_{0};
+  Duration next_headless_send_{0};
   bool rtde_was_connected_ = false;
   double last_timestamp_ = -1;  // controller timestamp of the previous package
 

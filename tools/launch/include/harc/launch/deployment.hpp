@@ -18,6 +18,8 @@
 //
 // parse_deployment() is pure (text in, model out); every error names file:line and what
 // was expected there, so an operator fixes the file without reading code.
+#include <harc/base/error.hpp>
+
 #include <cstdint>
 #include <map>
 #include <optional>

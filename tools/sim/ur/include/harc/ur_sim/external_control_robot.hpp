@@ -5,6 +5,8 @@
 // message (8 × int32) per cycle with the timeout word 0 sets, and on a timeout, a closed
 // socket or mode STOPPED stop the arm and halt. Forward mode reads the announced number of
 // 21-word trajectory points and answers one int32 result on the trajectory socket.
+#include <harc/base/time.hpp>
+
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -18,7 +20,6 @@ namespace harc::ur_sim {
 
 namespace net = harc::ur::net;
 
-using Nanos = std::chrono::nanoseconds;
 
 struct ProgramEndpoints {
   std::string host;
@@ -42,17 +43,17 @@ class ExternalControlRobot {
  public:
   /// @param sender_host/sender_port where the URCap fetches the program; port 0 disables
   ///        fetching (programs then arrive over the primary interface only).
-  ExternalControlRobot(std::string sender_host, uint16_t sender_port, Nanos fetch_retry);
+  ExternalControlRobot(std::string sender_host, uint16_t sender_port, Duration fetch_retry);
 
   /// Starts a program (from the script sender or the primary interface). Returns false and
   /// sets `*why` when it has no reverse socket_open or the connection fails.
-  bool start_program(const std::string& script, Nanos now, std::string* why);
+  bool start_program(const std::string& script, Duration now, std::string* why);
   /// Stops the program and the arm (stopj).
   void halt(Ur5eArm* arm, const std::string& why);
 
   /// One controller cycle: fetch when idle, read reverse/trajectory/script sockets, command
   /// the arm, enforce the read timeout. Events worth a text message go to `*texts`.
-  void step(Nanos now, Ur5eArm* arm, std::vector<std::string>* texts);
+  void step(Duration now, Ur5eArm* arm, std::vector<std::string>* texts);
 
   bool running() const { return running_; }
   int32_t control_mode() const { return mode_; }
@@ -63,22 +64,22 @@ class ExternalControlRobot {
   bool ft_zeroed() const { return ft_zeroed_; }
 
  private:
-  void try_fetch(Nanos now, std::vector<std::string>* texts);
+  void try_fetch(Duration now, std::vector<std::string>* texts);
   void handle_reverse(const int32_t* w, Ur5eArm* arm, std::vector<std::string>* texts);
   void finish_trajectory(int32_t result);
 
   std::string sender_host_;
   uint16_t sender_port_;
-  Nanos fetch_retry_;
-  Nanos next_fetch_{0};
+  Duration fetch_retry_;
+  Duration next_fetch_{0};
   net::Socket fetch_;              // program request in progress (never blocks the cycle)
   std::vector<uint8_t> fetch_buf_;
-  Nanos fetch_deadline_{0};
+  Duration fetch_deadline_{0};
   bool running_ = false;
   net::Socket reverse_, trajectory_, script_command_;
   std::vector<uint8_t> reverse_buf_, trajectory_buf_, script_buf_;
-  Nanos last_message_{0};
-  Nanos timeout_{std::chrono::seconds(1)};  // the program's first read waits 1 s
+  Duration last_message_{0};
+  Duration timeout_{std::chrono::seconds(1)};  // the program's first read waits 1 s
   int32_t mode_ = -1;
   int32_t points_expected_ = 0;
   std::vector<SimPoint> points_;

@@ -31,7 +31,7 @@ struct SimConfig {
   /// Where the External Control URCap fetches its program; port 0 = never fetch.
   std::string script_sender_host = "127.0.0.1";
   uint16_t script_sender_port = 50002;
-  Nanos fetch_retry = std::chrono::milliseconds(500);
+  Duration fetch_retry = std::chrono::milliseconds(500);
   bool remote_control = true;  ///< e-Series: scripts over primary only in remote control
   double boot_time_s = 60;     ///< controller `timestamp` at simulator start
 };
@@ -65,7 +65,7 @@ class UrControllerSim {
   void start();
   void stop();
   /// One controller cycle at monotonic time `now` (the thread calls this).
-  void step(Nanos now);
+  void step(Duration now);
 
   uint16_t rtde_port() const { return rtde_.port(); }
   uint16_t primary_port() const { return primary_.primary_port(); }
@@ -91,9 +91,9 @@ class UrControllerSim {
   ControllerInputs inputs_;
   int32_t safety_mode_ = 1;
   double speed_scaling_;
-  Nanos start_{0};
-  Nanos last_step_{0};
-  Nanos last_primary_{0};
+  Duration start_{0};
+  Duration last_step_{0};
+  Duration last_primary_{0};
   int64_t cycles_ = 0, overruns_ = 0;
   int64_t cycle_index_ = -1;  // controller cycles since start (timestamp source)
   std::vector<std::string> texts_;

@@ -20,25 +20,25 @@ class DriveSim final : public CanopenSlave {
   /// The model reports the steering angle and rate (rad, rad/s) and the torque it applied.
   void set_feedback(double angle, double rate, double torque_nm);
   /// Fault injection: fault reaction, EMCY `code`, then Fault until a fault reset.
-  void inject_fault(uint16_t code, Nanos now, std::vector<CanFrame>& tx);
+  void inject_fault(uint16_t code, Duration now, std::vector<CanFrame>& tx);
 
  protected:
-  void on_sync(Nanos now, std::vector<CanFrame>& tx) override;
-  void on_write(uint16_t index, uint8_t sub, Nanos now, std::vector<CanFrame>& tx) override;
-  void on_master_lost(Nanos now, std::vector<CanFrame>& tx) override;
-  void before_tpdo(Nanos now) override;
+  void on_sync(Duration now, std::vector<CanFrame>& tx) override;
+  void on_write(uint16_t index, uint8_t sub, Duration now, std::vector<CanFrame>& tx) override;
+  void on_master_lost(Duration now, std::vector<CanFrame>& tx) override;
+  void before_tpdo(Duration now) override;
   void add_profile_objects() override;
 
  private:
-  void apply_controlword(uint16_t cw, Nanos now);
-  void quick_stop(Nanos now);
+  void apply_controlword(uint16_t cw, Duration now);
+  void quick_stop(Duration now);
 
   double rated_;
   double counts_per_rad_;
   can::DriveState state_ = can::DriveState::kNotReadyToSwitchOn;
   uint16_t last_cw_ = 0;
   bool fault_pending_ = false;
-  Nanos quick_stop_since_{0};
+  Duration quick_stop_since_{0};
   double angle_ = 0, rate_ = 0, torque_ = 0;
 };
 
@@ -49,7 +49,7 @@ class EncoderSim final : public CanopenSlave {
   void set_counts(uint32_t counts) { counts_ = counts; }
 
  protected:
-  void before_tpdo(Nanos now) override;
+  void before_tpdo(Duration now) override;
   void add_profile_objects() override;
 
  private:

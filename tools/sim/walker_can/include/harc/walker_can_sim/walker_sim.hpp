@@ -31,12 +31,12 @@ class WalkerSim {
   explicit WalkerSim(WalkerSimParams p = {});
 
   /// Powers every node on (boot-up messages).
-  void start(Nanos now);
-  void on_frame(const CanFrame& f, Nanos now);
+  void start(Duration now);
+  void on_frame(const CanFrame& f, Duration now);
   /// Advances the physics to `now` and runs the nodes' timers.
-  void tick(Nanos now);
+  void tick(Duration now);
   /// Frames whose (possibly delayed) release time has come.
-  std::vector<CanFrame> take_tx(Nanos now);
+  std::vector<CanFrame> take_tx(Duration now);
 
   // --- the user ---
   void set_hand_torque(double right_nm, double left_nm) { hand_ = {right_nm, left_nm}; }
@@ -44,17 +44,17 @@ class WalkerSim {
 
   // --- fault injection ---
   /// Node goes silent (no frames out, none heard) for `duration`, then reboots.
-  void inject_heartbeat_loss(uint8_t node, Nanos duration, Nanos now);
+  void inject_heartbeat_loss(uint8_t node, Duration duration, Duration now);
   /// Drive fault with EMCY `code` (e.g. 0x2310 over-current, 0x4210 over-temperature).
-  void inject_emcy(uint8_t node, uint16_t code, Nanos now);
+  void inject_emcy(uint8_t node, uint16_t code, Duration now);
   /// The bridge's controller goes bus-off for `duration`: an error frame (CAN_ERR_BUSOFF),
   /// nothing exchanged, then CAN_ERR_RESTARTED. The drives lose the master heartbeat.
-  void inject_bus_off(Nanos duration, Nanos now);
+  void inject_bus_off(Duration duration, Duration now);
   /// A burst of bad frames: TPDO with a wrong DLC, an unknown COB-ID, a 2-byte heartbeat,
   /// a 3-byte EMCY, a short SDO response.
-  void inject_malformed(Nanos now);
+  void inject_malformed(Duration now);
   /// Every frame the simulator sends leaves `delay` later.
-  void set_delay(Nanos delay) { delay_ = delay; }
+  void set_delay(Duration delay) { delay_ = delay; }
 
   // --- state, for tests and the component ---
   const DriveSim& drive(int i) const { return *drives_[i]; }
@@ -69,9 +69,9 @@ class WalkerSim {
 
  private:
   CanopenSlave* node(uint8_t id);
-  bool silent(uint8_t id, Nanos now) const;
-  void advance(Nanos now);
-  void queue(std::vector<CanFrame>& frames, Nanos now);
+  bool silent(uint8_t id, Duration now) const;
+  void advance(Duration now);
+  void queue(std::vector<CanFrame>& frames, Duration now);
   void refresh_feedback();
 
   WalkerSimParams p_;
@@ -84,12 +84,12 @@ class WalkerSim {
   std::array<double, 2> wheel_counts_{0, 0};
   double v_ = 0.0;
   double yaw_rate_ = 0.0;
-  Nanos sim_time_{0};
+  Duration sim_time_{0};
   bool started_ = false;
-  std::array<Nanos, 128> silent_until_{};
-  Nanos bus_off_until_{0};
-  Nanos delay_{0};
-  std::deque<std::pair<Nanos, CanFrame>> out_;
+  std::array<Duration, 128> silent_until_{};
+  Duration bus_off_until_{0};
+  Duration delay_{0};
+  std::deque<std::pair<Duration, CanFrame>> out_;
   uint64_t frames_in_ = 0;
 };
 
