@@ -6,6 +6,7 @@ harc_library(harc_runtime SHARED ALIAS harc::runtime
     src/component.cpp
     src/container.cpp
     src/context.cpp
+    src/participant.cpp
     src/endpoints.cpp
     src/executor.cpp
     src/logger.cpp
@@ -22,5 +23,6 @@ harc_test(runtime_parameters_test SOURCES test/parameters_test.cpp DEPS harc::ru
 harc_test(runtime_names_test SOURCES test/names_test.cpp DEPS harc::runtime)
 harc_test(runtime_qos_test SOURCES test/qos_test.cpp DEPS harc::runtime)
 harc_test(runtime_context_options_test SOURCES test/context_options_test.cpp DEPS harc::runtime)
+harc_test(runtime_participant_test SOURCES test/participant_test.cpp DEPS harc::runtime)
 harc_test(runtime_executor_test SOURCES test/executor_test.cpp DEPS harc::runtime)
 harc_test(runtime_service_test SOURCES test/service_test.cpp DEPS harc::runtime)

@@ -3,11 +3,13 @@
 // it (several participants per process are a known source of shutdown hangs), and the
 // process clock.
 //
-// The participant carries, as propagated properties, what introspection needs:
+// The participant is made by create_participant() (participant.hpp), as the command-line
+// tools' is, and carries, as propagated properties, what introspection needs:
 //   harc.host, harc.process, harc.pid, harc.components (comma-separated instance names)
 // and ROS 2's `enclave=/;` user data.
 
 #include <harc/runtime/clock.hpp>
+#include <harc/runtime/participant.hpp>   // resolve_domain_id, resolve_shm_segment_bytes
 
 #include <memory>
 #include <optional>
@@ -69,12 +71,5 @@ class Context {
   std::unique_ptr<detail::DdsNode> dds_;
   std::unique_ptr<SimClockFeed> sim_feed_;
 };
-
-/// Resolves the domain id: explicit value, else $HARC_DOMAIN_ID, else 0. Throws ConfigError.
-int resolve_domain_id(std::optional<int> explicit_id);
-
-/// The shared-memory segment size: explicit value, else $HARC_SHM_SEGMENT_KIB (KiB), else
-/// nullopt (8 MiB, or what an XML profile says). Throws ConfigError outside 64 KiB .. 1 GiB.
-std::optional<size_t> resolve_shm_segment_bytes(std::optional<size_t> explicit_bytes);
 
 }  // namespace harc

@@ -1,0 +1,134 @@
+#include <harc/runtime/participant.hpp>
+
+#include <harc/runtime/error.hpp>
+
+#include <harc/msg/type_registry.hpp>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+
+namespace harc {
+
+namespace fdds = eprosima::fastdds::dds;
+
+int resolve_domain_id(std::optional<int> explicit_id) {
+  int id = 0;
+  if (explicit_id) {
+    id = *explicit_id;
+  } else if (const char* env = std::getenv("HARC_DOMAIN_ID"); env != nullptr && *env != '\0') {
+    char* end = nullptr;
+    const long v = std::strtol(env, &end, 10);
+    if (*end != '\0') throw ConfigError(std::string("HARC_DOMAIN_ID: expected an integer, got '") + env + "'");
+    id = static_cast<int>(v);
+  }
+  if (id < 0 || id > 232) throw ConfigError("domain id " + std::to_string(id) + " out of range [0, 232]");
+  return id;
+}
+
+std::optional<size_t> resolve_shm_segment_bytes(std::optional<size_t> explicit_bytes) {
+  std::optional<size_t> bytes = explicit_bytes;
+  std::string source = "shm_segment_bytes";
+  if (!bytes) {
+    const char* env = std::getenv("HARC_SHM_SEGMENT_KIB");
+    if (env == nullptr || *env == '\0') return std::nullopt;
+    char* end = nullptr;
+    const long long kib = std::strtoll(env, &end, 10);
+    if (*end != '\0' || kib < 0) {
+      throw ConfigError(std::string("HARC_SHM_SEGMENT_KIB: expected a size in KiB, got '") + env + "'");
+    }
+    bytes = static_cast<size_t>(kib) * 1024;
+    source = "HARC_SHM_SEGMENT_KIB";
+  }
+  constexpr size_t kMin = 64u << 10, kMax = size_t{1} << 30;
+  if (*bytes < kMin || *bytes > kMax) {
+    throw ConfigError(source + ": shared-memory segment of " + std::to_string(*bytes / 1024) +
+                      " KiB out of range [64 KiB, 1 GiB]");
+  }
+  return bytes;
+}
+
+std::string host_name() {
+  if (const char* env = std::getenv("HARC_HOST"); env != nullptr && *env != '\0') return env;
+  char buf[256] = {0};
+  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
+  return buf;
+}
+
+namespace {
+
+constexpr size_t kDefaultShmSegmentBytes = 8u << 20;
+
+/// Applies `bytes` to the SHM transports of `pq` (a profile's, or harc's own).
+void set_shm_segment(fdds::DomainParticipantQos& pq, size_t bytes) {
+  for (auto& t : pq.transport().user_transports) {
+    if (auto shm = std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
+      shm->segment_size(static_cast<uint32_t>(bytes));
+    }
+  }
+}
+
+eprosima::fastrtps::Duration_t to_dds(Duration d) {
+  const int64_t ns = d.count();
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000));
+}
+
+}  // namespace
+
+fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
+  return create_participant(options, nullptr, fdds::StatusMask::all());
+}
+
+fdds::DomainParticipant* create_participant(const ParticipantOptions& options, fdds::DomainParticipantListener* listener,
+                                            const fdds::StatusMask& mask) {
+  if (options.domain_id < 0 || options.domain_id > 232) {
+    throw ConfigError("domain id " + std::to_string(options.domain_id) + " out of range [0, 232]");
+  }
+  // Every harc TypeObject is bound before the participant exists: Fast DDS 2.9 resolves the
+  // type information of discovered endpoints on its own threads from the first announcement
+  // (and crashes building a DynamicType whose nested type is not in the local factory).
+  harc::msg::TypeRegistry::instance().register_all_type_objects();
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos pq;
+  if (!options.profile_file.empty()) {
+    if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
+      throw ConfigError(options.profile_file + ": cannot load Fast DDS XML profiles");
+    }
+    if (!options.participant_profile.empty() &&
+        factory->get_participant_qos_from_profile(options.participant_profile, pq) != ReturnCode_t::RETCODE_OK) {
+      throw ConfigError(options.profile_file + ": no participant profile '" + options.participant_profile + "'");
+    }
+    if (options.participant_profile.empty()) factory->get_default_participant_qos(pq);
+  } else {
+    factory->get_default_participant_qos(pq);
+    pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+    pq.transport().use_builtin_transports = false;
+    set_shm_segment(pq, kDefaultShmSegmentBytes);
+  }
+  if (const auto bytes = resolve_shm_segment_bytes(options.shm_segment_bytes)) set_shm_segment(pq, *bytes);
+  pq.name(options.name);
+  pq.wire_protocol().builtin.typelookup_config.use_server = options.type_lookup.server;
+  pq.wire_protocol().builtin.typelookup_config.use_client = options.type_lookup.client;
+  // A peer that vanishes without saying goodbye is forgotten after this lease.
+  pq.wire_protocol().builtin.discovery_config.leaseDuration = to_dds(options.discovery.lease);
+  pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
+      to_dds(options.discovery.announcement_period);
+  auto& props = pq.properties().properties();
+  for (const auto& [name, value] : options.properties) props.emplace_back(name, value, true);
+  const std::string enclave = "enclave=/;";
+  pq.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
+
+  fdds::DomainParticipant* participant = factory->create_participant(options.domain_id, pq, listener, mask);
+  if (participant == nullptr) {
+    throw DdsError("cannot create the DDS participant on domain " + std::to_string(options.domain_id));
+  }
+  return participant;
+}
+
+}  // namespace harc
