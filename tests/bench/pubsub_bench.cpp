@@ -8,7 +8,7 @@
 // machine noise hits all of them alike; the table reports the median round.
 // Latency is one-way, from the publisher's steady clock to the subscriber's (one host, so the
 // clocks are the same). The publisher sends at a fixed rate; lost samples are counted.
-#include "../../components/runtime/src/qos_fastdds.hpp"
+#include <harc/runtime/qos_fastdds.hpp>
 
 #include <harc/msg/system.hpp>
 #include <harc/runtime/testing.hpp>
@@ -155,7 +155,7 @@ class DdsSubscriber final : public Subscriber, public fdds::DataReaderListener {
  public:
   DdsSubscriber(RawDds& dds) {
     auto* s = dds.participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    reader_ = s->create_datareader(dds.topic, harc::detail::to_reader_qos(kQos), this);
+    reader_ = s->create_datareader(dds.topic, harc::to_reader_qos(kQos), this);
   }
   ~DdsSubscriber() override { reader_->set_listener(nullptr); }
   bool ready() override {
@@ -296,7 +296,7 @@ Result run_case(const Spec& s, bool same_process, const std::string& self) {
   } else if (s.impl == "dds") {
     dds = std::make_unique<RawDds>(s.domain);
     auto* p = dds->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    writer = p->create_datawriter(dds->topic, harc::detail::to_writer_qos(kQos));
+    writer = p->create_datawriter(dds->topic, harc::to_writer_qos(kQos));
     if (same_process) local = std::make_unique<DdsSubscriber>(*dds);
     send = [&](uint64_t seq) {
       payload.seq(seq);

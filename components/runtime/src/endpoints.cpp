@@ -2,8 +2,6 @@
 // a drain of the reader to the component's executor (at most one pending at a time), unless
 // the subscription opted into inline_when_idle and the executor is idle.
 
-#include "qos_fastdds.hpp"
-
 #include <harc/runtime/context.hpp>
 #include <harc/runtime/detail/dds_node.hpp>
 #include <harc/runtime/detail/endpoints.hpp>
@@ -11,6 +9,7 @@
 #include <harc/runtime/executor.hpp>
 #include <harc/runtime/logger.hpp>
 #include <harc/runtime/names.hpp>
+#include <harc/runtime/qos_fastdds.hpp>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>

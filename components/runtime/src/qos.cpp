@@ -1,6 +1,5 @@
-#include "qos_fastdds.hpp"
-
 #include <harc/runtime/error.hpp>
+#include <harc/runtime/qos_fastdds.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -30,7 +29,6 @@ Qos control(Duration deadline) {
 }
 }  // namespace qos
 
-namespace detail {
 namespace {
 
 eprosima::fastrtps::Duration_t to_dds(Duration d) {
@@ -117,5 +115,4 @@ Qos from_fastdds(const fdds::ReliabilityQosPolicy& reliability, const fdds::Dura
   return q;
 }
 
-}  // namespace detail
 }  // namespace harc

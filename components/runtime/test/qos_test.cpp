@@ -1,6 +1,5 @@
-#include "../src/qos_fastdds.hpp"
-
 #include <harc/runtime/error.hpp>
+#include <harc/runtime/qos_fastdds.hpp>
 
 #include <gtest/gtest.h>
 
@@ -10,7 +9,7 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 
 TEST(Qos, SensorIsBestEffortKeepLast) {
-  const auto w = detail::to_writer_qos(qos::sensor(7));
+  const auto w = to_writer_qos(qos::sensor(7));
   EXPECT_EQ(w.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS);
   EXPECT_EQ(w.durability().kind, fdds::VOLATILE_DURABILITY_QOS);
   EXPECT_EQ(w.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
@@ -18,14 +17,14 @@ TEST(Qos, SensorIsBestEffortKeepLast) {
 }
 
 TEST(Qos, LatchedIsReliableTransientLocalDepthOne) {
-  const auto r = detail::to_reader_qos(qos::latched());
+  const auto r = to_reader_qos(qos::latched());
   EXPECT_EQ(r.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(r.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
   EXPECT_EQ(r.history().depth, 1);
 }
 
 TEST(Qos, ControlCarriesDeadlineAndLiveliness) {
-  const auto w = detail::to_writer_qos(qos::control(20ms));
+  const auto w = to_writer_qos(qos::control(20ms));
   EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(w.deadline().period, eprosima::fastrtps::Duration_t(0, 20000000));
   EXPECT_EQ(w.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
@@ -35,16 +34,16 @@ TEST(Qos, ControlCarriesDeadlineAndLiveliness) {
 
 TEST(Qos, KeepAllAndRoundTrip) {
   const Qos q = qos::reliable(0).with_deadline(5ms);
-  const auto r = detail::to_reader_qos(q);
+  const auto r = to_reader_qos(q);
   EXPECT_EQ(r.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
-  const Qos back = detail::from_fastdds(r.reliability(), r.durability(), r.history(), r.deadline(), r.liveliness());
+  const Qos back = from_fastdds(r.reliability(), r.durability(), r.history(), r.deadline(), r.liveliness());
   EXPECT_EQ(back.describe(), q.describe());
   EXPECT_EQ(back.describe(), "reliable, volatile, keep_all, deadline 5 ms");
 }
 
 TEST(Qos, PolicyNames) {
-  EXPECT_STREQ(detail::policy_name(fdds::RELIABILITY_QOS_POLICY_ID), "RELIABILITY");
-  EXPECT_STREQ(detail::policy_name(fdds::DURABILITY_QOS_POLICY_ID), "DURABILITY");
+  EXPECT_STREQ(policy_name(fdds::RELIABILITY_QOS_POLICY_ID), "RELIABILITY");
+  EXPECT_STREQ(policy_name(fdds::DURABILITY_QOS_POLICY_ID), "DURABILITY");
 }
 
 }  // namespace

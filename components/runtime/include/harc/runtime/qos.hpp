@@ -5,7 +5,7 @@
 //   latched  reliable, transient local, keep last 1         (maps, goals, status)
 //   control  reliable, keep last 1, a deadline and an automatic liveliness lease of the same
 //            length, so that a silent or vanished publisher is detected by its subscribers
-// Mapping to Fast DDS lives in qos.cpp (to_writer_qos / to_reader_qos).
+// Mapping to Fast DDS: qos_fastdds.hpp (one mapping for the runtime and the tools).
 
 #include <harc/runtime/time.hpp>
 
