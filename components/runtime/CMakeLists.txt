@@ -15,6 +15,7 @@ harc_library(harc_runtime SHARED ALIAS harc::runtime
     src/plugin_loader.cpp
     src/qos.cpp
     src/registry.cpp
+    src/service_endpoints.cpp
     src/signals.cpp
     src/testing.cpp
   DEPS harc::msgs fastrtps fastcdr yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
