@@ -11,6 +11,6 @@ harc_library(harc_introspection_codec ALIAS harc::introspection_codec
 harc_test(cdr_codec_test SOURCES test/cdr_codec_test.cpp DEPS harc::introspection_codec)
 
 harc_library(harc_introspection ALIAS harc::introspection
-  SOURCES src/dds_types.cpp src/session.cpp src/cli_support.cpp
+  SOURCES src/dds_types.cpp src/session.cpp src/type_lookup.cpp src/cli_support.cpp
   DEPS harc::introspection_core harc::introspection_codec harc::runtime harc::msgs fastrtps)
 harc_test(dds_types_test SOURCES test/dds_types_test.cpp DEPS harc::introspection)

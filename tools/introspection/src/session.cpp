@@ -17,11 +17,7 @@
 #include <harc/runtime/context.hpp>
 #include <unistd.h>
 
-#include <fastrtps/types/TypeObjectFactory.h>
-
 #include <atomic>
-#include <condition_variable>
-#include <map>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -29,10 +25,13 @@
 #include <stdexcept>
 #include <thread>
 
+#include "harc/introspection/type_lookup.hpp"
+
 namespace harc::introspection {
 
 namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
+namespace xt = eprosima::fastrtps::types;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
@@ -102,14 +101,6 @@ QosSummary reader_qos_for(const std::vector<Endpoint>& writers) {
   return q;
 }
 
-// Type information advertised by writers, and get_types replies (identifier, object).
-struct Session::TypeLookupState {
-  std::mutex m;
-  std::condition_variable cv;
-  std::map<std::string, eprosima::fastrtps::types::TypeInformation> infos;   // by type name
-  std::vector<std::pair<eprosima::fastrtps::types::TypeIdentifier, eprosima::fastrtps::types::TypeObject>> replies;
-};
-
 class Session::Listener : public dds::DomainParticipantListener {
  public:
   explicit Listener(Session& s) : s_(s) {}
@@ -167,8 +158,7 @@ class Session::Listener : public dds::DomainParticipantListener {
     e.qos = summarize(info.info.m_qos);
     e.has_type_information = info.info.has_type_information() || info.info.has_type();
     if (info.info.has_type_information() && info.info.type_information().assigned()) {
-      std::lock_guard<std::mutex> lk(s_.lookup_->m);
-      s_.lookup_->infos[e.type_name] = info.info.type_information().type_information;
+      s_.lookup_->advertised(e.type_name, info.info.type_information().type_information);
     }
     s_.graph_.upsert_endpoint(std::move(e));
   }
@@ -179,11 +169,7 @@ class Session::Listener : public dds::DomainParticipantListener {
                          eprosima::fastrtps::types::DynamicType_ptr) override {
     // get_types replies arrive with no topic name; discovery-time TypeObjects are ignored.
     if (topic.size() != 0 || !identifier || !object) return;
-    {
-      std::lock_guard<std::mutex> lk(s_.lookup_->m);
-      s_.lookup_->replies.emplace_back(*identifier, *object);
-    }
-    s_.lookup_->cv.notify_all();
+    s_.lookup_->reply(*identifier, *object);
   }
 
   void on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
@@ -209,7 +195,7 @@ class Session::Listener : public dds::DomainParticipantListener {
 };
 
 Session::Session(SessionOptions options)
-    : listener_(std::make_unique<Listener>(*this)), lookup_(std::make_unique<TypeLookupState>()) {
+    : listener_(std::make_unique<Listener>(*this)), lookup_(std::make_unique<TypeLookup>()) {
   domain_id_ = resolve_domain_id(options.domain_id);
   auto* factory = dds::DomainParticipantFactory::get_instance();
   std::string profile = options.profile_file;
@@ -268,114 +254,9 @@ Session::~Session() {
   }
 }
 
-namespace {
-
-namespace xt = eprosima::fastrtps::types;
-
-// The hashed (complete) identifiers `id` refers to: itself, or a collection's elements.
-void hashed_ids(const xt::TypeIdentifier& id, std::vector<xt::TypeIdentifier>* out) {
-  switch (id._d()) {
-    case xt::EK_COMPLETE: out->push_back(id); break;
-    case xt::TI_PLAIN_SEQUENCE_SMALL: hashed_ids(*id.seq_sdefn().element_identifier(), out); break;
-    case xt::TI_PLAIN_SEQUENCE_LARGE: hashed_ids(*id.seq_ldefn().element_identifier(), out); break;
-    case xt::TI_PLAIN_ARRAY_SMALL: hashed_ids(*id.array_sdefn().element_identifier(), out); break;
-    case xt::TI_PLAIN_ARRAY_LARGE: hashed_ids(*id.array_ldefn().element_identifier(), out); break;
-    default: break;   // primitives and strings need nothing
-  }
-}
-
-// Name and referenced identifiers of a complete TypeObject.
-std::string walk(const xt::TypeObject& obj, std::vector<xt::TypeIdentifier>* refs) {
-  const auto& c = obj.complete();
-  switch (c._d()) {
-    case xt::TK_STRUCTURE: {
-      const auto& st = c.struct_type();
-      hashed_ids(st.header().base_type(), refs);
-      for (const auto& m : st.member_seq()) hashed_ids(m.common().member_type_id(), refs);
-      return st.header().detail().type_name();
-    }
-    case xt::TK_ALIAS:
-      hashed_ids(c.alias_type().body().common().related_type(), refs);
-      return c.alias_type().header().detail().type_name();
-    case xt::TK_ENUM: return c.enumerated_type().header().detail().type_name();
-    default: return {};
-  }
-}
-
-}  // namespace
-
 xt::DynamicType_ptr Session::resolve_remote_type(const std::string& type_name, std::chrono::milliseconds timeout,
                                                  std::string* why) {
-  auto* factory = xt::TypeObjectFactory::get_instance();
-  xt::TypeIdentifier root;
-  {
-    std::lock_guard<std::mutex> lk(lookup_->m);
-    auto it = lookup_->infos.find(type_name);
-    if (it == lookup_->infos.end()) {
-      if (why) *why = "no writer of " + type_name + " advertised TypeInformation";
-      return xt::DynamicType_ptr();
-    }
-    root = it->second.complete().typeid_with_size().type_id();
-  }
-  if (root._d() != xt::EK_COMPLETE) {
-    if (why) *why = "the TypeInformation of " + type_name + " carries no complete type identifier";
-    return xt::DynamicType_ptr();
-  }
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  std::vector<xt::TypeIdentifier> wanted{root};
-  int round_trips = 0;
-  while (!wanted.empty()) {
-    xt::TypeIdentifierSeq request;
-    for (const auto& id : wanted) {
-      if (!factory->get_type_object(&id)) request.push_back(id);
-    }
-    std::vector<xt::TypeIdentifier> next;
-    if (!request.empty()) {
-      ++round_trips;
-      participant_->get_types(request);
-      std::unique_lock<std::mutex> lk(lookup_->m);
-      // Wait until every requested identifier has come back (or time runs out).
-      const auto all_back = [&] {
-        for (const auto& id : request) {
-          bool found = false;
-          for (const auto& [rid, robj] : lookup_->replies) found = found || rid == id;
-          if (!found) return false;
-        }
-        return true;
-      };
-      if (!lookup_->cv.wait_until(lk, deadline, all_back)) {
-        if (why) *why = "TypeLookup for " + type_name + " got no complete answer within " +
-                        std::to_string(timeout.count()) + " ms (" + std::to_string(round_trips) + " requests)";
-        return xt::DynamicType_ptr();
-      }
-      for (const auto& [rid, robj] : lookup_->replies) {
-        std::vector<xt::TypeIdentifier> refs;
-        const auto name = walk(robj, &refs);
-        if (name.empty() || factory->get_type_object(&rid)) continue;
-        factory->add_type_object(name, &rid, &robj);
-        next.insert(next.end(), refs.begin(), refs.end());
-      }
-      lookup_->replies.clear();
-    } else {
-      // Known already: still walk it, its members may be unknown.
-      for (const auto& id : wanted) walk(*factory->get_type_object(&id), &next);
-      if (round_trips == 0 && next.empty()) break;
-      std::vector<xt::TypeIdentifier> unknown;
-      for (const auto& id : next) {
-        if (!factory->get_type_object(&id)) unknown.push_back(id);
-      }
-      next = unknown;
-    }
-    wanted = next;
-  }
-  const auto* obj = factory->get_type_object(&root);
-  if (!obj) {
-    if (why) *why = "TypeLookup returned no TypeObject for " + type_name;
-    return xt::DynamicType_ptr();
-  }
-  auto dyn = factory->build_dynamic_type(type_name, &root, obj);
-  if (!dyn && why) *why = "Fast DDS could not build a dynamic type for " + type_name;
-  return dyn;
+  return lookup_->resolve(*participant_, type_name, timeout, why);
 }
 
 void Session::settle(std::chrono::milliseconds wait, const std::function<bool(const Graph&)>& done) {

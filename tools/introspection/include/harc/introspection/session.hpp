@@ -21,6 +21,8 @@ class DomainParticipant;
 
 namespace harc::introspection {
 
+class TypeLookup;
+
 struct SessionOptions {
   std::optional<int> domain_id;   ///< default: $HARC_DOMAIN_ID, else 0
   std::string profile_file;       ///< default: $HARC_DDS_PROFILE ("" = built-in transports)
@@ -81,11 +83,9 @@ class Session {
                                          const QosSummary& qos, int depth);
 
   /// Resolves a type this binary does not link over TypeLookup, from the TypeInformation
-  /// its writers advertised: requests the complete TypeObjects of the type and of every
-  /// type it refers to (walking members, bases, aliases and collection elements, in as many
-  /// round trips as needed — 2.9's dependent_typeids are not transitive), adds them to the
-  /// TypeObjectFactory and builds the DynamicType. Returns nullptr and sets `why` when no
-  /// writer advertised TypeInformation or the replies did not arrive within `timeout`.
+  /// its writers advertised (TypeLookup::resolve, type_lookup.hpp). Returns nullptr and
+  /// sets `why` when no writer advertised TypeInformation or the replies did not arrive
+  /// within `timeout`.
   eprosima::fastrtps::types::DynamicType_ptr resolve_remote_type(const std::string& type_name,
                                                                  std::chrono::milliseconds timeout,
                                                                  std::string* why);
@@ -100,8 +100,7 @@ class Session {
   std::unique_ptr<Listener> listener_;
   mutable std::mutex mutex_;
   Graph graph_;
-  struct TypeLookupState;
-  std::unique_ptr<TypeLookupState> lookup_;
+  std::unique_ptr<TypeLookup> lookup_;
 };
 
 }  // namespace harc::introspection
