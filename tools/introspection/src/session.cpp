@@ -10,16 +10,13 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <harc/msg/type_registry.hpp>
-#include <harc/runtime/context.hpp>
+#include <harc/runtime/participant.hpp>
 #include <unistd.h>
 
 #include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -197,53 +194,22 @@ class Session::Listener : public dds::DomainParticipantListener {
 Session::Session(SessionOptions options)
     : listener_(std::make_unique<Listener>(*this)), lookup_(std::make_unique<TypeLookup>()) {
   domain_id_ = resolve_domain_id(options.domain_id);
-  auto* factory = dds::DomainParticipantFactory::get_instance();
-  std::string profile = options.profile_file;
-  if (profile.empty()) {
-    if (const char* env = std::getenv("HARC_DDS_PROFILE"); env && *env) profile = env;
+  ParticipantOptions po;
+  po.domain_id = domain_id_;
+  po.name = options.tool_name;
+  po.profile_file = options.profile_file;
+  if (po.profile_file.empty()) {
+    if (const char* env = std::getenv("HARC_DDS_PROFILE"); env && *env) po.profile_file = env;
   }
-  dds::DomainParticipantQos pq;
-  if (!profile.empty()) {
-    if (factory->load_XML_profiles_file(profile) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error(profile + ": cannot load the Fast DDS XML profile");
-    }
-    factory->get_default_participant_qos(pq);
-  } else {
-    factory->get_default_participant_qos(pq);
-    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->segment_size(8u << 20);
-    pq.transport().user_transports.push_back(shm);
-    pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-    pq.transport().use_builtin_transports = false;
-    pq.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(10, 0);
-    pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(2, 0);
-  }
-  pq.name(options.tool_name);
-  // Answer TypeLookup for what pub/play advertise, like every harc process.
-  pq.wire_protocol().builtin.typelookup_config.use_server = true;
-  pq.wire_protocol().builtin.typelookup_config.use_client = true;   // resolve_remote_type()
-  auto& props = pq.properties().properties();
-  char host[256] = {0};
-  if (const char* env = std::getenv("HARC_HOST"); env && *env) {
-    std::snprintf(host, sizeof host, "%s", env);   // set by harc launch: the deployment's name
-  } else {
-    gethostname(host, sizeof host - 1);
-  }
-  props.emplace_back("harc.host", host, true);
-  props.emplace_back("harc.process", options.tool_name, true);
-  props.emplace_back("harc.pid", std::to_string(getpid()), true);
-  props.emplace_back("harc.tool", "1", true);
-  const std::string enclave = "enclave=/;";
-  pq.user_data().data_vec(std::vector<rtps::octet>(enclave.begin(), enclave.end()));
-  // Fast DDS builds a DynamicType from every TypeObject a remote writer advertises (for
-  // on_type_discovery) and crashes in 2.9 when a nested type is not in the local factory:
-  // bind harc's own TypeObjects first.
-  msg::TypeRegistry::instance().register_all_type_objects();
-  dds::StatusMask mask = dds::StatusMask::none();
-  participant_ = factory->create_participant(domain_id_, pq, listener_.get(), mask);
-  if (!participant_) {
-    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id_));
-  }
+  po.properties = {{"harc.host", host_name()},
+                   {"harc.process", options.tool_name},
+                   {"harc.pid", std::to_string(getpid())},
+                   {"harc.tool", "1"}};
+  // Answer TypeLookup for what pub/play advertise, like every harc process, and ask for
+  // the types this binary does not link (resolve_remote_type()).
+  po.type_lookup.server = true;
+  po.type_lookup.client = true;
+  participant_ = create_participant(po, listener_.get(), dds::StatusMask::none());
 }
 
 Session::~Session() {

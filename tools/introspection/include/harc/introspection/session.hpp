@@ -1,8 +1,9 @@
 #pragma once
 // A command-line tool's view of a DDS domain: one participant (marked harc.tool so node
 // listings skip it) whose listener keeps a Graph of everything discovered, plus raw
-// subscriptions and publications on any topic by wire type name. The tool participant
-// uses the same transports as harc processes (UDPv4 + shared memory), or the XML profile
+// subscriptions and publications on any topic by wire type name. The tool participant is
+// made by the runtime's create_participant() (harc/runtime/participant.hpp), as a harc
+// process's is: the same transports, $HARC_SHM_SEGMENT_KIB and errors, with the XML profile
 // in $HARC_DDS_PROFILE — what `harc launch` hands its children — so it discovers the same
 // peers they do.
 #include <chrono>
@@ -42,8 +43,8 @@ QosSummary reader_qos_for(const std::vector<Endpoint>& writers);
 
 class Session {
  public:
-  /// @throws std::runtime_error when the participant cannot be created (bad domain, bad
-  /// profile file).
+  /// @throws ConfigError (bad domain, profile file, $HARC_SHM_SEGMENT_KIB) or DdsError, as
+  /// create_participant().
   explicit Session(SessionOptions options = {});
   ~Session();
   Session(const Session&) = delete;
