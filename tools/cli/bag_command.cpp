@@ -82,9 +82,9 @@ class RecordQueue {
   std::atomic<uint64_t> dropped_{0};
 };
 
-std::string qos_metadata(const QosSummary& q) {
-  return std::string(q.reliability == QosSummary::Reliability::kReliable ? "reliable" : "best_effort") + "," +
-         (q.durability >= QosSummary::Durability::kTransientLocal ? "transient_local" : "volatile");
+std::string qos_metadata(const Qos& q) {
+  return std::string(q.reliability == Qos::Reliability::kReliable ? "reliable" : "best_effort") + "," +
+         (q.durability == Qos::Durability::kTransientLocal ? "transient_local" : "volatile");
 }
 
 int record(const Args& a) {
@@ -131,7 +131,7 @@ int record(const Args& a) {
       if (t.topic == "rt/rosout" || t.publishers == 0) continue;
       const auto type = writer_type(g, t.topic);
       const auto eps = g.endpoints(t.topic);
-      const auto qos = reader_qos_for(eps);
+      const auto qos = reader_qos_for(eps, 1000);
       uint16_t channel = 0;
       {
         std::lock_guard<std::mutex> lk(writer_mutex);
@@ -147,7 +147,7 @@ int record(const Args& a) {
                                      {{"dds_topic", t.topic}, {"dds_type", type}, {"qos", qos_metadata(qos)}});
       }
       channels[t.topic] = channel;
-      subs[t.topic] = session.subscribe(t.topic, type, qos, 1000, [&queue, channel](RawSample&& s) {
+      subs[t.topic] = session.subscribe(t.topic, type, qos, [&queue, channel](RawSample&& s) {
         queue.push(Pending{channel, std::move(s)});
       });
       std::cerr << "recording " << display_topic(t.topic) << " [" << display_type(type) << "]"
@@ -256,12 +256,11 @@ int info(const Args& a) {
 }
 
 // ------------------------------------------------------------------ play
-QosSummary qos_from_metadata(const std::map<std::string, std::string>& md) {
-  QosSummary q;
-  q.reliability = QosSummary::Reliability::kReliable;   // the safe default: delivers to any reader
+Qos qos_from_metadata(const std::map<std::string, std::string>& md) {
+  Qos q = qos::reliable(100);   // the safe default: delivers to any reader
   if (auto it = md.find("qos"); it != md.end()) {
-    if (it->second.rfind("best_effort", 0) == 0) q.reliability = QosSummary::Reliability::kBestEffort;
-    if (it->second.find("transient_local") != std::string::npos) q.durability = QosSummary::Durability::kTransientLocal;
+    if (it->second.rfind("best_effort", 0) == 0) q.best_effort();
+    if (it->second.find("transient_local") != std::string::npos) q.transient_local();
   }
   return q;
 }
@@ -301,7 +300,7 @@ int play(const Args& a) {
     }
     std::string dds_topic = to_dds_topic(c.topic);
     if (auto it = c.metadata.find("dds_topic"); it != c.metadata.end()) dds_topic = it->second;
-    pubs[id] = session.advertise(dds_topic, type, qos_from_metadata(c.metadata), 100);
+    pubs[id] = session.advertise(dds_topic, type, qos_from_metadata(c.metadata));
   }
   if (pubs.empty()) {
     std::cerr << "harc bag play: nothing to play (no channel selected)\n";

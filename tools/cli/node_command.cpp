@@ -51,8 +51,8 @@ std::map<std::string, NodeView> collect(const Args& a, const std::string& tool) 
   std::string why;
   const auto type = resolve_type("harc_msgs::msg::dds_::Health_", &why);
   if (type) {
-    QosSummary q;   // best effort, volatile: matches the sensor QoS health is published with
-    sub = s.subscribe("rt/harc/health", "harc_msgs::msg::dds_::Health_", q, 100, [&](RawSample&& r) {
+    // Best effort, volatile: matches the sensor QoS health is published with.
+    sub = s.subscribe("rt/harc/health", "harc_msgs::msg::dds_::Health_", qos::sensor(100), [&](RawSample&& r) {
       try {
         auto v = decode_cdr(*type, r.data.data(), r.data.size());
         auto node = select(v, "node");

@@ -164,8 +164,8 @@ int open_tap(Tap& tap, const Args& a, const std::string& what) {
   tap.graph = discover(*tap.session, a, tap.topic);
   tap.type = writer_type(tap.graph, tap.topic);
   if (tap.type.empty()) return unknown_topic(std::cerr, tap.graph, tap.topic);
-  const auto qos = reader_qos_for(tap.graph.endpoints(tap.topic));
-  tap.sub = tap.session->subscribe(tap.topic, tap.type, qos, 100, [&tap](RawSample&& s) {
+  const auto qos = reader_qos_for(tap.graph.endpoints(tap.topic), 100);
+  tap.sub = tap.session->subscribe(tap.topic, tap.type, qos, [&tap](RawSample&& s) {
     {
       std::lock_guard<std::mutex> g(tap.m);
       tap.queue.push_back(std::move(s));
@@ -308,15 +308,15 @@ int meter(const Args& a, const std::string& what) {
   return count > 0 ? 0 : 1;
 }
 
-// The runtime's presets by name; control[:MS] as qos::control (reliable, deadline and
-// automatic liveliness MS, default 50), so that a terminal can feed a control topic.
-QosSummary qos_named(const std::string& name) {
-  QosSummary q;
+// The runtime's presets by name; control[:MS] is qos::control (reliable, deadline MS,
+// default 50, and the preset's liveliness lease), so that a terminal can feed a control
+// topic. The tool's writer keeps the last 10 samples whatever the preset.
+Qos qos_named(const std::string& name) {
+  Qos q;
   if (name == "reliable") {
-    q.reliability = QosSummary::Reliability::kReliable;
+    q = qos::reliable();
   } else if (name == "latched") {
-    q.reliability = QosSummary::Reliability::kReliable;
-    q.durability = QosSummary::Durability::kTransientLocal;
+    q = qos::latched();
   } else if (name == "control" || name.rfind("control:", 0) == 0) {
     double ms = 50;
     if (name.size() > 8) {
@@ -326,13 +326,13 @@ QosSummary qos_named(const std::string& name) {
         throw UsageError("--qos " + name + ": the deadline is milliseconds in [1, 60000]");
       }
     }
-    q.reliability = QosSummary::Reliability::kReliable;
-    q.deadline_s = ms / 1e3;
-    q.liveliness_lease_s = std::max(ms, 10.0) / 1e3;
-  } else if (name != "sensor") {
+    q = qos::control(Duration(std::llround(ms * 1e6)));
+  } else if (name == "sensor") {
+    q = qos::sensor();
+  } else {
     throw UsageError("--qos: '" + name + "' is not one of reliable, sensor, latched, control[:MS]");
   }
-  return q;
+  return q.keep_last(10);
 }
 
 int pub(const Args& a) {
@@ -376,12 +376,12 @@ int pub(const Args& a) {
   const double rate = a.number("--rate", 1.0, 0.001, 100000.0);
   const long long n = once ? 1 : a.integer("-n", 0, 0, 1LL << 40);
   Session s(session_options(a, "pub"));
-  const QosSummary qos = qos_named(a.value("--qos").value_or("reliable"));
-  if (std::isfinite(qos.deadline_s) && !once && 1.0 / rate > qos.deadline_s) {
-    std::cerr << "harc topic pub: warning: --rate " << rate << " Hz misses the " << qos.deadline_s * 1e3
+  const Qos qos = qos_named(a.value("--qos").value_or("reliable"));
+  if (qos.deadline && !once && 1.0 / rate > to_seconds(*qos.deadline)) {
+    std::cerr << "harc topic pub: warning: --rate " << rate << " Hz misses the " << to_seconds(*qos.deadline) * 1e3
               << " ms deadline; subscribers will report it (and a watchdog may stop its actuator)\n";
   }
-  auto pub = s.advertise(topic, type, qos, 10);
+  auto pub = s.advertise(topic, type, qos);
   // Give subscribers a moment to match, so a single message is not published into the void.
   const auto match_deadline = Clock::now() + wait_option(a);
   while (pub->matched() == 0 && Clock::now() < match_deadline && !shutdown_requested()) {

@@ -129,13 +129,11 @@ int main(int argc, char** argv) {
   SessionOptions so;
   so.tool_name = "bag_bench";
   Session session(so);
-  QosSummary reliable;
-  reliable.reliability = QosSummary::Reliability::kReliable;
   // One second of history on each writer: a reliable writer with KEEP_LAST overwrites what a
   // stalled reader has not acknowledged, and on this shared 2-core machine the recorder can
   // stall for over 100 ms.
-  auto small = session.advertise("rt/bench/small", kType, reliable, 1000);
-  auto large = session.advertise("rt/bench/large", kType, reliable, 100);
+  auto small = session.advertise("rt/bench/small", kType, harc::qos::reliable(1000));
+  auto large = session.advertise("rt/bench/large", kType, harc::qos::reliable(100));
   const auto match_deadline = Clock::now() + std::chrono::seconds(20);
   while ((small->matched() == 0 || large->matched() == 0) && Clock::now() < match_deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -208,9 +206,7 @@ int main(int argc, char** argv) {
   // ---- 2. play -------------------------------------------------------------------------------
   std::mutex m;
   std::map<uint64_t, int64_t> arrival_small;
-  QosSummary rq;
-  rq.reliability = QosSummary::Reliability::kReliable;
-  auto sub = session.subscribe("rt/bench/small", kType, rq, 1000, [&](RawSample&& s) {
+  auto sub = session.subscribe("rt/bench/small", kType, harc::qos::reliable(1000), [&](RawSample&& s) {
     std::lock_guard<std::mutex> g(m);
     arrival_small.emplace(seq_of(s.data.data(), s.data.size()),
                           std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count());

@@ -13,6 +13,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <harc/msg/type_registry.hpp>
 #include <harc/runtime/participant.hpp>
+#include <harc/runtime/qos_fastdds.hpp>
 #include <unistd.h>
 
 #include <atomic>
@@ -44,37 +45,26 @@ std::string guid_text(const rtps::GUID_t& g) {
   return os.str();
 }
 
-double seconds(const eprosima::fastrtps::Duration_t& d) {
-  if (d == eprosima::fastrtps::c_TimeInfinite) return std::numeric_limits<double>::infinity();
-  return static_cast<double>(d.seconds) + static_cast<double>(d.nanosec) * 1e-9;
-}
-
+// What discovery reports of a remote endpoint: the policies harc::Qos has, read by the
+// runtime's one mapping, plus those only discovery carries (durability beyond transient
+// local, manual liveliness kinds, ownership, partitions).
 template <class RtpsQos>
 QosSummary summarize(const RtpsQos& q) {
-  QosSummary s;
-  s.reliability = q.m_reliability.kind == dds::RELIABLE_RELIABILITY_QOS ? QosSummary::Reliability::kReliable
-                                                                         : QosSummary::Reliability::kBestEffort;
+  QosSummary s = summary_of(from_fastdds(q.m_reliability, q.m_durability, dds::HistoryQosPolicy(), q.m_deadline,
+                                         q.m_liveliness));
   switch (q.m_durability.kind) {
-    case dds::VOLATILE_DURABILITY_QOS: s.durability = QosSummary::Durability::kVolatile; break;
-    case dds::TRANSIENT_LOCAL_DURABILITY_QOS: s.durability = QosSummary::Durability::kTransientLocal; break;
     case dds::TRANSIENT_DURABILITY_QOS: s.durability = QosSummary::Durability::kTransient; break;
     case dds::PERSISTENT_DURABILITY_QOS: s.durability = QosSummary::Durability::kPersistent; break;
+    default: break;
   }
   switch (q.m_liveliness.kind) {
     case dds::AUTOMATIC_LIVELINESS_QOS: s.liveliness = QosSummary::Liveliness::kAutomatic; break;
     case dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS: s.liveliness = QosSummary::Liveliness::kManualByParticipant; break;
     case dds::MANUAL_BY_TOPIC_LIVELINESS_QOS: s.liveliness = QosSummary::Liveliness::kManualByTopic; break;
   }
-  s.deadline_s = seconds(q.m_deadline.period);
-  s.liveliness_lease_s = seconds(q.m_liveliness.lease_duration);
   s.exclusive_ownership = q.m_ownership.kind == dds::EXCLUSIVE_OWNERSHIP_QOS;
   for (auto it = q.m_partition.begin(); it != q.m_partition.end(); ++it) s.partitions.push_back(it->name());
   return s;
-}
-
-eprosima::fastrtps::Duration_t duration(double s) {
-  if (std::isinf(s)) return eprosima::fastrtps::c_TimeInfinite;
-  return eprosima::fastrtps::Duration_t(s);
 }
 
 int64_t now_ns() {
@@ -84,8 +74,23 @@ int64_t now_ns() {
 
 }  // namespace
 
-QosSummary reader_qos_for(const std::vector<Endpoint>& writers) {
-  QosSummary q;
+QosSummary summary_of(const Qos& qos) {
+  const auto seconds = [](const std::optional<Duration>& d) {
+    return d ? static_cast<double>(d->count()) / 1e9 : std::numeric_limits<double>::infinity();
+  };
+  QosSummary s;
+  s.reliability = qos.reliability == Qos::Reliability::kReliable ? QosSummary::Reliability::kReliable
+                                                                 : QosSummary::Reliability::kBestEffort;
+  s.durability = qos.durability == Qos::Durability::kTransientLocal ? QosSummary::Durability::kTransientLocal
+                                                                    : QosSummary::Durability::kVolatile;
+  s.liveliness = QosSummary::Liveliness::kAutomatic;
+  s.deadline_s = seconds(qos.deadline);
+  s.liveliness_lease_s = seconds(qos.liveliness_lease);
+  return s;
+}
+
+Qos reader_qos_for(const std::vector<Endpoint>& writers, int depth) {
+  Qos q = qos::sensor(depth);
   bool any = false, all_reliable = true, all_latched = true;
   for (const auto& w : writers) {
     if (!w.is_writer) continue;
@@ -93,8 +98,8 @@ QosSummary reader_qos_for(const std::vector<Endpoint>& writers) {
     all_reliable = all_reliable && w.qos.reliability == QosSummary::Reliability::kReliable;
     all_latched = all_latched && w.qos.durability >= QosSummary::Durability::kTransientLocal;
   }
-  if (any && all_reliable) q.reliability = QosSummary::Reliability::kReliable;
-  if (any && all_latched) q.durability = QosSummary::Durability::kTransientLocal;
+  if (any && all_reliable) q.reliable();
+  if (any && all_latched) q.transient_local();
   return q;
 }
 
@@ -268,32 +273,12 @@ dds::Topic* topic_for(dds::DomainParticipant* p, const std::string& name, const 
   return t;
 }
 
-template <class Qos>
-void apply(const QosSummary& s, int depth, Qos& q) {
-  q.reliability().kind = s.reliability == QosSummary::Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
-                                                                               : dds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = s.durability >= QosSummary::Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                                 : dds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = depth;
-  q.deadline().period = duration(s.deadline_s);
-  q.liveliness().lease_duration = duration(s.liveliness_lease_s);
-  // A writer asserts well inside a finite lease (as the runtime's control QoS does).
-  if (std::isfinite(s.liveliness_lease_s)) q.liveliness().announcement_period = duration(s.liveliness_lease_s / 3);
-  // As the runtime's endpoints: payloads as samples need them, not the type's maximum size
-  // preallocated (242 KB for CanDevices) per history slot.
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
-}
-
 class RawReader final : public Session::Subscription, public dds::DataReaderListener {
  public:
-  RawReader(dds::DomainParticipant* p, dds::Topic* topic, const QosSummary& qos, int depth,
-            std::function<void(RawSample&&)> cb)
+  RawReader(dds::DomainParticipant* p, dds::Topic* topic, const Qos& qos, std::function<void(RawSample&&)> cb)
       : participant_(p), callback_(std::move(cb)) {
     subscriber_ = p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
-    apply(qos, depth, rq);
-    reader_ = subscriber_ ? subscriber_->create_datareader(topic, rq, this) : nullptr;
+    reader_ = subscriber_ ? subscriber_->create_datareader(topic, to_reader_qos(qos), this) : nullptr;
     if (!reader_) throw std::runtime_error("cannot create a reader on " + topic->get_name());
   }
   ~RawReader() override {
@@ -332,11 +317,9 @@ class RawReader final : public Session::Subscription, public dds::DataReaderList
 
 class RawWriter final : public Session::Publication {
  public:
-  RawWriter(dds::DomainParticipant* p, dds::Topic* topic, const QosSummary& qos, int depth) : participant_(p) {
+  RawWriter(dds::DomainParticipant* p, dds::Topic* topic, const Qos& qos) : participant_(p) {
     publisher_ = p->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
-    apply(qos, depth, wq);
-    writer_ = publisher_ ? publisher_->create_datawriter(topic, wq) : nullptr;
+    writer_ = publisher_ ? publisher_->create_datawriter(topic, to_writer_qos(qos)) : nullptr;
     if (!writer_) throw std::runtime_error("cannot create a writer on " + topic->get_name());
   }
   ~RawWriter() override {
@@ -361,16 +344,16 @@ class RawWriter final : public Session::Publication {
 }  // namespace
 
 std::unique_ptr<Session::Subscription> Session::subscribe(const std::string& dds_topic, const std::string& type_name,
-                                                          const QosSummary& qos, int depth,
+                                                          const Qos& qos,
                                                           std::function<void(RawSample&&)> on_sample) {
   auto* t = topic_for(participant_, dds_topic, type_name, false);
-  return std::make_unique<RawReader>(participant_, t, qos, depth, std::move(on_sample));
+  return std::make_unique<RawReader>(participant_, t, qos, std::move(on_sample));
 }
 
 std::unique_ptr<Session::Publication> Session::advertise(const std::string& dds_topic, const std::string& type_name,
-                                                         const QosSummary& qos, int depth) {
+                                                         const Qos& qos) {
   auto* t = topic_for(participant_, dds_topic, type_name, true);
-  return std::make_unique<RawWriter>(participant_, t, qos, depth);
+  return std::make_unique<RawWriter>(participant_, t, qos);
 }
 
 }  // namespace harc::introspection

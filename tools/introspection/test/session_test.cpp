@@ -1,5 +1,6 @@
-// The tool session on the runtime's participant builder: it honours the same environment
-// and reports the same errors as a harc process.
+// The tool session on the runtime's participant builder and QoS mapping: it honours the
+// same environment as a harc process, and what discovery reports of an endpoint created
+// with a preset is that preset's summary.
 #include "harc/introspection/session.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -61,6 +62,66 @@ TEST(Session, BadProfileIsAConfigErrorNamingTheFile) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/tool-profile.xml"), std::string::npos) << e.what();
   }
+}
+
+void expect_same(const QosSummary& got, const QosSummary& want, const std::string& what) {
+  EXPECT_EQ(got.reliability, want.reliability) << what;
+  EXPECT_EQ(got.durability, want.durability) << what;
+  EXPECT_EQ(got.liveliness, want.liveliness) << what;
+  EXPECT_DOUBLE_EQ(got.deadline_s, want.deadline_s) << what;
+  EXPECT_DOUBLE_EQ(got.liveliness_lease_s, want.liveliness_lease_s) << what;
+  EXPECT_EQ(got.exclusive_ownership, want.exclusive_ownership) << what;
+  EXPECT_EQ(got.partitions, want.partitions) << what;
+  EXPECT_EQ(got.describe(), want.describe()) << what;
+}
+
+TEST(Session, DiscoveredQosOfEachPresetIsThePresetsSummary) {
+  const std::map<std::string, Qos> presets = {
+      {"sensor", qos::sensor()},          {"reliable", qos::reliable()},
+      {"latched", qos::latched()},        {"control_20ms", qos::control(20ms)},
+      {"control_2ms", qos::control(2ms)},   // lease max(2 ms, 10 ms): the preset's rule
+  };
+  const std::string type = "std_msgs::msg::dds_::String_";
+  auto o = options("harc session_test endpoints");
+  Session endpoints(o);
+  o.tool_name = "harc session_test observer";
+  Session observer(o);
+  std::vector<std::unique_ptr<Session::Publication>> pubs;
+  std::vector<std::unique_ptr<Session::Subscription>> subs;
+  for (const auto& [name, q] : presets) {
+    pubs.push_back(endpoints.advertise("rt/session_test/" + name, type, q));
+    subs.push_back(endpoints.subscribe("rt/session_test/" + name, type, q, [](RawSample&&) {}));
+  }
+  const auto count = [&](const Graph& g) {
+    std::size_t n = 0;
+    for (const auto& [name, q] : presets) n += g.endpoints("rt/session_test/" + name).size();
+    return n;
+  };
+  observer.settle(std::chrono::seconds(10), [&](const Graph& g) { return count(g) == 2 * presets.size(); });
+  const auto g = observer.graph();
+  ASSERT_EQ(count(g), 2 * presets.size());
+  for (const auto& [name, q] : presets) {
+    for (const auto& e : g.endpoints("rt/session_test/" + name)) {
+      expect_same(e.qos, summary_of(q), name + (e.is_writer ? " writer" : " reader"));
+    }
+  }
+  EXPECT_DOUBLE_EQ(summary_of(qos::control(2ms)).liveliness_lease_s, 0.01);
+  EXPECT_DOUBLE_EQ(summary_of(qos::control(20ms)).liveliness_lease_s, 0.02);
+}
+
+TEST(Session, ReaderQosFollowsTheWriters) {
+  Endpoint reliable_latched, best_effort;
+  reliable_latched.is_writer = best_effort.is_writer = true;
+  reliable_latched.qos = summary_of(qos::latched());
+  best_effort.qos = summary_of(qos::sensor());
+  const Qos both = reader_qos_for({reliable_latched, best_effort}, 100);
+  EXPECT_EQ(both.reliability, Qos::Reliability::kBestEffort);
+  EXPECT_EQ(both.durability, Qos::Durability::kVolatile);
+  EXPECT_EQ(both.depth, 100);
+  const Qos latched = reader_qos_for({reliable_latched}, 7);
+  EXPECT_EQ(latched.reliability, Qos::Reliability::kReliable);
+  EXPECT_EQ(latched.durability, Qos::Durability::kTransientLocal);
+  EXPECT_EQ(latched.depth, 7);
 }
 
 }  // namespace

@@ -5,13 +5,16 @@
 // made by the runtime's create_participant() (harc/runtime/participant.hpp), as a harc
 // process's is: the same transports, $HARC_SHM_SEGMENT_KIB and errors, with the XML profile
 // in $HARC_DDS_PROFILE — what `harc launch` hands its children — so it discovers the same
-// peers they do.
+// peers they do. Endpoint QoS is a harc::Qos through the runtime's one mapping
+// (harc/runtime/qos_fastdds.hpp).
 #include <chrono>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+
+#include <harc/runtime/qos.hpp>
 
 #include "harc/introspection/dds_types.hpp"
 #include "harc/introspection/graph.hpp"
@@ -37,9 +40,14 @@ struct RawSample {
   int64_t reception_ns = 0;   ///< when it arrived here (system clock)
 };
 
-/// Reader QoS that matches the writers discovered on a topic: reliable only if they all
-/// are, transient local only if they all are (so latched topics deliver their history).
-QosSummary reader_qos_for(const std::vector<Endpoint>& writers);
+/// What an endpoint created with `qos` offers or requests, as discovery reports it (the
+/// discovered endpoints' summaries are this plus the policies harc::Qos does not express).
+QosSummary summary_of(const Qos& qos);
+
+/// Reader QoS that matches the writers discovered on a topic: keep last `depth`, reliable
+/// only if they all are, transient local only if they all are (so latched topics deliver
+/// their history).
+Qos reader_qos_for(const std::vector<Endpoint>& writers, int depth);
 
 class Session {
  public:
@@ -65,11 +73,11 @@ class Session {
     virtual uint64_t received() const = 0;
     virtual uint64_t lost() const = 0;
   };
-  /// Subscribes to a DDS topic with the given wire type name; `on_sample` runs on a DDS
-  /// thread. @throws std::runtime_error if the reader cannot be created.
+  /// Subscribes to a DDS topic with the given wire type name and QoS (history depth
+  /// included); `on_sample` runs on a DDS thread.
+  /// @throws std::runtime_error if the reader cannot be created.
   std::unique_ptr<Subscription> subscribe(const std::string& dds_topic, const std::string& type_name,
-                                          const QosSummary& qos, int depth,
-                                          std::function<void(RawSample&&)> on_sample);
+                                          const Qos& qos, std::function<void(RawSample&&)> on_sample);
 
   class Publication {
    public:
@@ -81,7 +89,7 @@ class Session {
   /// @param advertise_type register the linked TypeObject (harc types) so that generic
   /// readers elsewhere can print what this tool publishes.
   std::unique_ptr<Publication> advertise(const std::string& dds_topic, const std::string& type_name,
-                                         const QosSummary& qos, int depth);
+                                         const Qos& qos);
 
   /// Resolves a type this binary does not link over TypeLookup, from the TypeInformation
   /// its writers advertised (TypeLookup::resolve, type_lookup.hpp). Returns nullptr and
