@@ -1,6 +1,6 @@
-#include "qos_fastdds.hpp"
-
 #include <harc/base/check.hpp>
+#include <harc/runtime/dds_time.hpp>
+#include <harc/runtime/qos_fastdds.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -30,18 +30,7 @@ Qos control(Duration deadline) {
 }
 }  // namespace qos
 
-namespace detail {
 namespace {
-
-eprosima::fastrtps::Duration_t to_dds(Duration d) {
-  const int64_t ns = d.count();
-  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000),
-                                        static_cast<uint32_t>(ns % 1000000000));
-}
-
-Duration from_dds(const eprosima::fastrtps::Duration_t& d) {
-  return Duration(static_cast<int64_t>(d.seconds) * 1000000000 + d.nanosec);
-}
 
 template <class DdsQos>
 void fill(const Qos& q, DdsQos& out) {
@@ -117,5 +106,4 @@ Qos from_fastdds(const fdds::ReliabilityQosPolicy& reliability, const fdds::Dura
   return q;
 }
 
-}  // namespace detail
 }  // namespace harc

@@ -1,5 +1,7 @@
 #include "harc/introspection/session.hpp"
 
+#include <harc/base/error.hpp>
+#include <harc/runtime/dds_time.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -10,29 +12,26 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <harc/msg/type_registry.hpp>
-#include <harc/runtime/context.hpp>
+#include <harc/runtime/participant.hpp>
+#include <harc/runtime/qos_fastdds.hpp>
 #include <unistd.h>
 
-#include <fastrtps/types/TypeObjectFactory.h>
-
 #include <atomic>
-#include <condition_variable>
-#include <map>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "harc/introspection/type_lookup.hpp"
+
 namespace harc::introspection {
 
 namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
+namespace xt = eprosima::fastrtps::types;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
@@ -48,37 +47,26 @@ std::string guid_text(const rtps::GUID_t& g) {
   return os.str();
 }
 
-double seconds(const eprosima::fastrtps::Duration_t& d) {
-  if (d == eprosima::fastrtps::c_TimeInfinite) return std::numeric_limits<double>::infinity();
-  return static_cast<double>(d.seconds) + static_cast<double>(d.nanosec) * 1e-9;
-}
-
+// What discovery reports of a remote endpoint: the policies harc::Qos has, read by the
+// runtime's one mapping, plus those only discovery carries (durability beyond transient
+// local, manual liveliness kinds, ownership, partitions).
 template <class RtpsQos>
 QosSummary summarize(const RtpsQos& q) {
-  QosSummary s;
-  s.reliability = q.m_reliability.kind == dds::RELIABLE_RELIABILITY_QOS ? QosSummary::Reliability::kReliable
-                                                                         : QosSummary::Reliability::kBestEffort;
+  QosSummary s = summary_of(from_fastdds(q.m_reliability, q.m_durability, dds::HistoryQosPolicy(), q.m_deadline,
+                                         q.m_liveliness));
   switch (q.m_durability.kind) {
-    case dds::VOLATILE_DURABILITY_QOS: s.durability = QosSummary::Durability::kVolatile; break;
-    case dds::TRANSIENT_LOCAL_DURABILITY_QOS: s.durability = QosSummary::Durability::kTransientLocal; break;
     case dds::TRANSIENT_DURABILITY_QOS: s.durability = QosSummary::Durability::kTransient; break;
     case dds::PERSISTENT_DURABILITY_QOS: s.durability = QosSummary::Durability::kPersistent; break;
+    default: break;
   }
   switch (q.m_liveliness.kind) {
     case dds::AUTOMATIC_LIVELINESS_QOS: s.liveliness = QosSummary::Liveliness::kAutomatic; break;
     case dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS: s.liveliness = QosSummary::Liveliness::kManualByParticipant; break;
     case dds::MANUAL_BY_TOPIC_LIVELINESS_QOS: s.liveliness = QosSummary::Liveliness::kManualByTopic; break;
   }
-  s.deadline_s = seconds(q.m_deadline.period);
-  s.liveliness_lease_s = seconds(q.m_liveliness.lease_duration);
   s.exclusive_ownership = q.m_ownership.kind == dds::EXCLUSIVE_OWNERSHIP_QOS;
   for (auto it = q.m_partition.begin(); it != q.m_partition.end(); ++it) s.partitions.push_back(it->name());
   return s;
-}
-
-eprosima::fastrtps::Duration_t duration(double s) {
-  if (std::isinf(s)) return eprosima::fastrtps::c_TimeInfinite;
-  return eprosima::fastrtps::Duration_t(s);
 }
 
 int64_t now_ns() {
@@ -88,8 +76,23 @@ int64_t now_ns() {
 
 }  // namespace
 
-QosSummary reader_qos_for(const std::vector<Endpoint>& writers) {
-  QosSummary q;
+QosSummary summary_of(const Qos& qos) {
+  const auto seconds = [](const std::optional<Duration>& d) {
+    return d ? static_cast<double>(d->count()) / 1e9 : std::numeric_limits<double>::infinity();
+  };
+  QosSummary s;
+  s.reliability = qos.reliability == Qos::Reliability::kReliable ? QosSummary::Reliability::kReliable
+                                                                 : QosSummary::Reliability::kBestEffort;
+  s.durability = qos.durability == Qos::Durability::kTransientLocal ? QosSummary::Durability::kTransientLocal
+                                                                    : QosSummary::Durability::kVolatile;
+  s.liveliness = QosSummary::Liveliness::kAutomatic;
+  s.deadline_s = seconds(qos.deadline);
+  s.liveliness_lease_s = seconds(qos.liveliness_lease);
+  return s;
+}
+
+Qos reader_qos_for(const std::vector<Endpoint>& writers, int depth) {
+  Qos q = qos::sensor(depth);
   bool any = false, all_reliable = true, all_latched = true;
   for (const auto& w : writers) {
     if (!w.is_writer) continue;
@@ -97,18 +100,10 @@ QosSummary reader_qos_for(const std::vector<Endpoint>& writers) {
     all_reliable = all_reliable && w.qos.reliability == QosSummary::Reliability::kReliable;
     all_latched = all_latched && w.qos.durability >= QosSummary::Durability::kTransientLocal;
   }
-  if (any && all_reliable) q.reliability = QosSummary::Reliability::kReliable;
-  if (any && all_latched) q.durability = QosSummary::Durability::kTransientLocal;
+  if (any && all_reliable) q.reliable();
+  if (any && all_latched) q.transient_local();
   return q;
 }
-
-// Type information advertised by writers, and get_types replies (identifier, object).
-struct Session::TypeLookupState {
-  std::mutex m;
-  std::condition_variable cv;
-  std::map<std::string, eprosima::fastrtps::types::TypeInformation> infos;   // by type name
-  std::vector<std::pair<eprosima::fastrtps::types::TypeIdentifier, eprosima::fastrtps::types::TypeObject>> replies;
-};
 
 class Session::Listener : public dds::DomainParticipantListener {
  public:
@@ -167,8 +162,7 @@ class Session::Listener : public dds::DomainParticipantListener {
     e.qos = summarize(info.info.m_qos);
     e.has_type_information = info.info.has_type_information() || info.info.has_type();
     if (info.info.has_type_information() && info.info.type_information().assigned()) {
-      std::lock_guard<std::mutex> lk(s_.lookup_->m);
-      s_.lookup_->infos[e.type_name] = info.info.type_information().type_information;
+      s_.lookup_->advertised(e.type_name, info.info.type_information().type_information);
     }
     s_.graph_.upsert_endpoint(std::move(e));
   }
@@ -179,11 +173,7 @@ class Session::Listener : public dds::DomainParticipantListener {
                          eprosima::fastrtps::types::DynamicType_ptr) override {
     // get_types replies arrive with no topic name; discovery-time TypeObjects are ignored.
     if (topic.size() != 0 || !identifier || !object) return;
-    {
-      std::lock_guard<std::mutex> lk(s_.lookup_->m);
-      s_.lookup_->replies.emplace_back(*identifier, *object);
-    }
-    s_.lookup_->cv.notify_all();
+    s_.lookup_->reply(*identifier, *object);
   }
 
   void on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
@@ -209,55 +199,24 @@ class Session::Listener : public dds::DomainParticipantListener {
 };
 
 Session::Session(SessionOptions options)
-    : listener_(std::make_unique<Listener>(*this)), lookup_(std::make_unique<TypeLookupState>()) {
+    : listener_(std::make_unique<Listener>(*this)), lookup_(std::make_unique<TypeLookup>()) {
   domain_id_ = resolve_domain_id(options.domain_id);
-  auto* factory = dds::DomainParticipantFactory::get_instance();
-  std::string profile = options.profile_file;
-  if (profile.empty()) {
-    if (const char* env = std::getenv("HARC_DDS_PROFILE"); env && *env) profile = env;
+  ParticipantOptions po;
+  po.domain_id = domain_id_;
+  po.name = options.tool_name;
+  po.profile_file = options.profile_file;
+  if (po.profile_file.empty()) {
+    if (const char* env = std::getenv("HARC_DDS_PROFILE"); env && *env) po.profile_file = env;
   }
-  dds::DomainParticipantQos pq;
-  if (!profile.empty()) {
-    if (factory->load_XML_profiles_file(profile) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error(profile + ": cannot load the Fast DDS XML profile");
-    }
-    factory->get_default_participant_qos(pq);
-  } else {
-    factory->get_default_participant_qos(pq);
-    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->segment_size(8u << 20);
-    pq.transport().user_transports.push_back(shm);
-    pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-    pq.transport().use_builtin_transports = false;
-    pq.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(10, 0);
-    pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(2, 0);
-  }
-  pq.name(options.tool_name);
-  // Answer TypeLookup for what pub/play advertise, like every harc process.
-  pq.wire_protocol().builtin.typelookup_config.use_server = true;
-  pq.wire_protocol().builtin.typelookup_config.use_client = true;   // resolve_remote_type()
-  auto& props = pq.properties().properties();
-  char host[256] = {0};
-  if (const char* env = std::getenv("HARC_HOST"); env && *env) {
-    std::snprintf(host, sizeof host, "%s", env);   // set by harc launch: the deployment's name
-  } else {
-    gethostname(host, sizeof host - 1);
-  }
-  props.emplace_back("harc.host", host, true);
-  props.emplace_back("harc.process", options.tool_name, true);
-  props.emplace_back("harc.pid", std::to_string(getpid()), true);
-  props.emplace_back("harc.tool", "1", true);
-  const std::string enclave = "enclave=/;";
-  pq.user_data().data_vec(std::vector<rtps::octet>(enclave.begin(), enclave.end()));
-  // Fast DDS builds a DynamicType from every TypeObject a remote writer advertises (for
-  // on_type_discovery) and crashes in 2.9 when a nested type is not in the local factory:
-  // bind harc's own TypeObjects first.
-  msg::TypeRegistry::instance().register_all_type_objects();
-  dds::StatusMask mask = dds::StatusMask::none();
-  participant_ = factory->create_participant(domain_id_, pq, listener_.get(), mask);
-  if (!participant_) {
-    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id_));
-  }
+  po.properties = {{"harc.host", host_name()},
+                   {"harc.process", options.tool_name},
+                   {"harc.pid", std::to_string(getpid())},
+                   {"harc.tool", "1"}};
+  // Answer TypeLookup for what pub/play advertise, like every harc process, and ask for
+  // the types this binary does not link (resolve_remote_type()).
+  po.type_lookup.server = true;
+  po.type_lookup.client = true;
+  participant_ = create_participant(po, listener_.get(), dds::StatusMask::none());
 }
 
 Session::~Session() {
@@ -268,114 +227,9 @@ Session::~Session() {
   }
 }
 
-namespace {
-
-namespace xt = eprosima::fastrtps::types;
-
-// The hashed (complete) identifiers `id` refers to: itself, or a collection's elements.
-void hashed_ids(const xt::TypeIdentifier& id, std::vector<xt::TypeIdentifier>* out) {
-  switch (id._d()) {
-    case xt::EK_COMPLETE: out->push_back(id); break;
-    case xt::TI_PLAIN_SEQUENCE_SMALL: hashed_ids(*id.seq_sdefn().element_identifier(), out); break;
-    case xt::TI_PLAIN_SEQUENCE_LARGE: hashed_ids(*id.seq_ldefn().element_identifier(), out); break;
-    case xt::TI_PLAIN_ARRAY_SMALL: hashed_ids(*id.array_sdefn().element_identifier(), out); break;
-    case xt::TI_PLAIN_ARRAY_LARGE: hashed_ids(*id.array_ldefn().element_identifier(), out); break;
-    default: break;   // primitives and strings need nothing
-  }
-}
-
-// Name and referenced identifiers of a complete TypeObject.
-std::string walk(const xt::TypeObject& obj, std::vector<xt::TypeIdentifier>* refs) {
-  const auto& c = obj.complete();
-  switch (c._d()) {
-    case xt::TK_STRUCTURE: {
-      const auto& st = c.struct_type();
-      hashed_ids(st.header().base_type(), refs);
-      for (const auto& m : st.member_seq()) hashed_ids(m.common().member_type_id(), refs);
-      return st.header().detail().type_name();
-    }
-    case xt::TK_ALIAS:
-      hashed_ids(c.alias_type().body().common().related_type(), refs);
-      return c.alias_type().header().detail().type_name();
-    case xt::TK_ENUM: return c.enumerated_type().header().detail().type_name();
-    default: return {};
-  }
-}
-
-}  // namespace
-
 xt::DynamicType_ptr Session::resolve_remote_type(const std::string& type_name, std::chrono::milliseconds timeout,
                                                  std::string* why) {
-  auto* factory = xt::TypeObjectFactory::get_instance();
-  xt::TypeIdentifier root;
-  {
-    std::lock_guard<std::mutex> lk(lookup_->m);
-    auto it = lookup_->infos.find(type_name);
-    if (it == lookup_->infos.end()) {
-      if (why) *why = "no writer of " + type_name + " advertised TypeInformation";
-      return xt::DynamicType_ptr();
-    }
-    root = it->second.complete().typeid_with_size().type_id();
-  }
-  if (root._d() != xt::EK_COMPLETE) {
-    if (why) *why = "the TypeInformation of " + type_name + " carries no complete type identifier";
-    return xt::DynamicType_ptr();
-  }
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  std::vector<xt::TypeIdentifier> wanted{root};
-  int round_trips = 0;
-  while (!wanted.empty()) {
-    xt::TypeIdentifierSeq request;
-    for (const auto& id : wanted) {
-      if (!factory->get_type_object(&id)) request.push_back(id);
-    }
-    std::vector<xt::TypeIdentifier> next;
-    if (!request.empty()) {
-      ++round_trips;
-      participant_->get_types(request);
-      std::unique_lock<std::mutex> lk(lookup_->m);
-      // Wait until every requested identifier has come back (or time runs out).
-      const auto all_back = [&] {
-        for (const auto& id : request) {
-          bool found = false;
-          for (const auto& [rid, robj] : lookup_->replies) found = found || rid == id;
-          if (!found) return false;
-        }
-        return true;
-      };
-      if (!lookup_->cv.wait_until(lk, deadline, all_back)) {
-        if (why) *why = "TypeLookup for " + type_name + " got no complete answer within " +
-                        std::to_string(timeout.count()) + " ms (" + std::to_string(round_trips) + " requests)";
-        return xt::DynamicType_ptr();
-      }
-      for (const auto& [rid, robj] : lookup_->replies) {
-        std::vector<xt::TypeIdentifier> refs;
-        const auto name = walk(robj, &refs);
-        if (name.empty() || factory->get_type_object(&rid)) continue;
-        factory->add_type_object(name, &rid, &robj);
-        next.insert(next.end(), refs.begin(), refs.end());
-      }
-      lookup_->replies.clear();
-    } else {
-      // Known already: still walk it, its members may be unknown.
-      for (const auto& id : wanted) walk(*factory->get_type_object(&id), &next);
-      if (round_trips == 0 && next.empty()) break;
-      std::vector<xt::TypeIdentifier> unknown;
-      for (const auto& id : next) {
-        if (!factory->get_type_object(&id)) unknown.push_back(id);
-      }
-      next = unknown;
-    }
-    wanted = next;
-  }
-  const auto* obj = factory->get_type_object(&root);
-  if (!obj) {
-    if (why) *why = "TypeLookup returned no TypeObject for " + type_name;
-    return xt::DynamicType_ptr();
-  }
-  auto dyn = factory->build_dynamic_type(type_name, &root, obj);
-  if (!dyn && why) *why = "Fast DDS could not build a dynamic type for " + type_name;
-  return dyn;
+  return lookup_->resolve(*participant_, type_name, timeout, why);
 }
 
 void Session::settle(std::chrono::milliseconds wait, const std::function<bool(const Graph&)>& done) {
@@ -412,42 +266,22 @@ dds::Topic* topic_for(dds::DomainParticipant* p, const std::string& name, const 
       }
     }
     if (raw.register_type(p) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("cannot register type " + type_name);
+      throw DdsError("cannot register type " + type_name);
     }
   }
   if (auto* d = p->lookup_topicdescription(name)) return static_cast<dds::Topic*>(d);
   auto* t = p->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
-  if (!t) throw std::runtime_error("cannot create topic " + name + " of type " + type_name);
+  if (!t) throw DdsError("cannot create topic " + name + " of type " + type_name);
   return t;
-}
-
-template <class Qos>
-void apply(const QosSummary& s, int depth, Qos& q) {
-  q.reliability().kind = s.reliability == QosSummary::Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
-                                                                               : dds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = s.durability >= QosSummary::Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                                 : dds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = depth;
-  q.deadline().period = duration(s.deadline_s);
-  q.liveliness().lease_duration = duration(s.liveliness_lease_s);
-  // A writer asserts well inside a finite lease (as the runtime's control QoS does).
-  if (std::isfinite(s.liveliness_lease_s)) q.liveliness().announcement_period = duration(s.liveliness_lease_s / 3);
-  // As the runtime's endpoints: payloads as samples need them, not the type's maximum size
-  // preallocated (242 KB for CanDevices) per history slot.
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
 }
 
 class RawReader final : public Session::Subscription, public dds::DataReaderListener {
  public:
-  RawReader(dds::DomainParticipant* p, dds::Topic* topic, const QosSummary& qos, int depth,
-            std::function<void(RawSample&&)> cb)
+  RawReader(dds::DomainParticipant* p, dds::Topic* topic, const Qos& qos, std::function<void(RawSample&&)> cb)
       : participant_(p), callback_(std::move(cb)) {
     subscriber_ = p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
-    apply(qos, depth, rq);
-    reader_ = subscriber_ ? subscriber_->create_datareader(topic, rq, this) : nullptr;
-    if (!reader_) throw std::runtime_error("cannot create a reader on " + topic->get_name());
+    reader_ = subscriber_ ? subscriber_->create_datareader(topic, to_reader_qos(qos), this) : nullptr;
+    if (!reader_) throw DdsError("cannot create a reader on " + topic->get_name());
   }
   ~RawReader() override {
     reader_->set_listener(nullptr);
@@ -465,7 +299,7 @@ class RawReader final : public Session::Subscription, public dds::DataReaderList
       ++received_;
       RawSample s;
       s.data = std::move(data);
-      s.source_ns = static_cast<int64_t>(info.source_timestamp.seconds()) * 1000000000 + info.source_timestamp.nanosec();
+      s.source_ns = from_dds(info.source_timestamp).nanoseconds();
       s.reception_ns = now_ns();
       callback_(std::move(s));
       data = RawBytes();
@@ -485,12 +319,10 @@ class RawReader final : public Session::Subscription, public dds::DataReaderList
 
 class RawWriter final : public Session::Publication {
  public:
-  RawWriter(dds::DomainParticipant* p, dds::Topic* topic, const QosSummary& qos, int depth) : participant_(p) {
+  RawWriter(dds::DomainParticipant* p, dds::Topic* topic, const Qos& qos) : participant_(p) {
     publisher_ = p->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
-    apply(qos, depth, wq);
-    writer_ = publisher_ ? publisher_->create_datawriter(topic, wq) : nullptr;
-    if (!writer_) throw std::runtime_error("cannot create a writer on " + topic->get_name());
+    writer_ = publisher_ ? publisher_->create_datawriter(topic, to_writer_qos(qos)) : nullptr;
+    if (!writer_) throw DdsError("cannot create a writer on " + topic->get_name());
   }
   ~RawWriter() override {
     publisher_->delete_datawriter(writer_);
@@ -514,16 +346,16 @@ class RawWriter final : public Session::Publication {
 }  // namespace
 
 std::unique_ptr<Session::Subscription> Session::subscribe(const std::string& dds_topic, const std::string& type_name,
-                                                          const QosSummary& qos, int depth,
+                                                          const Qos& qos,
                                                           std::function<void(RawSample&&)> on_sample) {
   auto* t = topic_for(participant_, dds_topic, type_name, false);
-  return std::make_unique<RawReader>(participant_, t, qos, depth, std::move(on_sample));
+  return std::make_unique<RawReader>(participant_, t, qos, std::move(on_sample));
 }
 
 std::unique_ptr<Session::Publication> Session::advertise(const std::string& dds_topic, const std::string& type_name,
-                                                         const QosSummary& qos, int depth) {
+                                                         const Qos& qos) {
   auto* t = topic_for(participant_, dds_topic, type_name, true);
-  return std::make_unique<RawWriter>(participant_, t, qos, depth);
+  return std::make_unique<RawWriter>(participant_, t, qos);
 }
 
 }  // namespace harc::introspection

@@ -1,16 +1,20 @@
 #pragma once
 // A command-line tool's view of a DDS domain: one participant (marked harc.tool so node
 // listings skip it) whose listener keeps a Graph of everything discovered, plus raw
-// subscriptions and publications on any topic by wire type name. The tool participant
-// uses the same transports as harc processes (UDPv4 + shared memory), or the XML profile
+// subscriptions and publications on any topic by wire type name. The tool participant is
+// made by the runtime's create_participant() (harc/runtime/participant.hpp), as a harc
+// process's is: the same transports, $HARC_SHM_SEGMENT_KIB and errors, with the XML profile
 // in $HARC_DDS_PROFILE — what `harc launch` hands its children — so it discovers the same
-// peers they do.
+// peers they do. Endpoint QoS is a harc::Qos through the runtime's one mapping
+// (harc/runtime/qos_fastdds.hpp).
 #include <chrono>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+
+#include <harc/runtime/qos.hpp>
 
 #include "harc/introspection/dds_types.hpp"
 #include "harc/introspection/graph.hpp"
@@ -20,6 +24,8 @@ class DomainParticipant;
 }
 
 namespace harc::introspection {
+
+class TypeLookup;
 
 struct SessionOptions {
   std::optional<int> domain_id;   ///< default: $HARC_DOMAIN_ID, else 0
@@ -34,14 +40,19 @@ struct RawSample {
   int64_t reception_ns = 0;   ///< when it arrived here (system clock)
 };
 
-/// Reader QoS that matches the writers discovered on a topic: reliable only if they all
-/// are, transient local only if they all are (so latched topics deliver their history).
-QosSummary reader_qos_for(const std::vector<Endpoint>& writers);
+/// What an endpoint created with `qos` offers or requests, as discovery reports it (the
+/// discovered endpoints' summaries are this plus the policies harc::Qos does not express).
+QosSummary summary_of(const Qos& qos);
+
+/// Reader QoS that matches the writers discovered on a topic: keep last `depth`, reliable
+/// only if they all are, transient local only if they all are (so latched topics deliver
+/// their history).
+Qos reader_qos_for(const std::vector<Endpoint>& writers, int depth);
 
 class Session {
  public:
-  /// @throws std::runtime_error when the participant cannot be created (bad domain, bad
-  /// profile file).
+  /// @throws ConfigError (bad domain, profile file, $HARC_SHM_SEGMENT_KIB) or DdsError, as
+  /// create_participant().
   explicit Session(SessionOptions options = {});
   ~Session();
   Session(const Session&) = delete;
@@ -62,11 +73,11 @@ class Session {
     virtual uint64_t received() const = 0;
     virtual uint64_t lost() const = 0;
   };
-  /// Subscribes to a DDS topic with the given wire type name; `on_sample` runs on a DDS
-  /// thread. @throws std::runtime_error if the reader cannot be created.
+  /// Subscribes to a DDS topic with the given wire type name and QoS (history depth
+  /// included); `on_sample` runs on a DDS thread.
+  /// @throws harc::DdsError if the reader cannot be created.
   std::unique_ptr<Subscription> subscribe(const std::string& dds_topic, const std::string& type_name,
-                                          const QosSummary& qos, int depth,
-                                          std::function<void(RawSample&&)> on_sample);
+                                          const Qos& qos, std::function<void(RawSample&&)> on_sample);
 
   class Publication {
    public:
@@ -78,14 +89,12 @@ class Session {
   /// @param advertise_type register the linked TypeObject (harc types) so that generic
   /// readers elsewhere can print what this tool publishes.
   std::unique_ptr<Publication> advertise(const std::string& dds_topic, const std::string& type_name,
-                                         const QosSummary& qos, int depth);
+                                         const Qos& qos);
 
   /// Resolves a type this binary does not link over TypeLookup, from the TypeInformation
-  /// its writers advertised: requests the complete TypeObjects of the type and of every
-  /// type it refers to (walking members, bases, aliases and collection elements, in as many
-  /// round trips as needed — 2.9's dependent_typeids are not transitive), adds them to the
-  /// TypeObjectFactory and builds the DynamicType. Returns nullptr and sets `why` when no
-  /// writer advertised TypeInformation or the replies did not arrive within `timeout`.
+  /// its writers advertised (TypeLookup::resolve, type_lookup.hpp). Returns nullptr and
+  /// sets `why` when no writer advertised TypeInformation or the replies did not arrive
+  /// within `timeout`.
   eprosima::fastrtps::types::DynamicType_ptr resolve_remote_type(const std::string& type_name,
                                                                  std::chrono::milliseconds timeout,
                                                                  std::string* why);
@@ -100,8 +109,7 @@ class Session {
   std::unique_ptr<Listener> listener_;
   mutable std::mutex mutex_;
   Graph graph_;
-  struct TypeLookupState;
-  std::unique_ptr<TypeLookupState> lookup_;
+  std::unique_ptr<TypeLookup> lookup_;
 };
 
 }  // namespace harc::introspection
