@@ -44,9 +44,9 @@ order=$(grep -o "\(first\|last\): stopping" "$work/out.log" | tr '\n' ' ')
 [ "$order" = "last: stopping first: stopping " ] || fail "stop order was '$order' (expected last, then first)"
 grep -q "^\[last\] last stopping$" "$work/out.log" || fail "last did not get SIGINT"
 grep -q "^\[first\] first stopping$" "$work/out.log" || fail "first did not get SIGINT"
-# A malformed file: file:line and the expected shape, exit 2.
+# A malformed file: file:line:col and the expected shape, exit 2.
 printf 'hosts:\n  local: {address: 127.0.0.1}\nprocesses:\n  - name: p\n    components: x\n    respawn: {policy: sometimes}\n' > "$work/bad.yaml"
 err=$("$HARC" launch "$work/bad.yaml" 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "bad file: exit $rc"
-echo "$err" | grep -q "bad.yaml:6: process 'p' respawn: policy 'sometimes' is not one of never, on_failure, always" || fail "bad file message: $err"
+echo "$err" | grep -q "bad.yaml:6:23: process 'p' respawn: policy 'sometimes' is not one of never, on_failure, always" || fail "bad file message: $err"
 echo "launch respawn test: OK"

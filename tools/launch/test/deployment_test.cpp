@@ -3,6 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+
 namespace harc::launch {
 namespace {
 
@@ -174,6 +180,58 @@ TEST(Deployment, LoadNamesAMissingFile) {
   } catch (const DeploymentError& e) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/dir/file.yaml: cannot read"));
   }
+}
+
+TEST(Deployment, ErrorsNameFileLineAndColumn) {
+  // A check of the deployment's own, in its words, at the value it is about.
+  auto e = error_of(
+      "hosts:\n  local: {address: 127.0.0.1}\nprocesses:\n  - name: p\n    components: x\n"
+      "    respawn: {policy: sometimes}\n");
+  EXPECT_STREQ(e.what(),
+               "deploy/x.yaml:6:23: process 'p' respawn: policy 'sometimes' is not one of never, "
+               "on_failure, always");
+  EXPECT_EQ(e.line(), 6);
+  EXPECT_EQ(e.column(), 23);
+  // One of harc::yaml's checks (numbers, keys, shapes), named by its path in the file.
+  e = error_of("domain_id: 300\nhosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n");
+  EXPECT_STREQ(e.what(), "deploy/x.yaml:1:12: domain_id: 300 is out of range [0, 232]");
+  EXPECT_EQ(e.file(), "deploy/x.yaml");
+  EXPECT_EQ(e.column(), 12);
+  EXPECT_EQ(e.message(), "domain_id: 300 is out of range [0, 232]");
+}
+
+TEST(Deployment, StrictScalars) {
+  const std::string rest = "hosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n";
+  EXPECT_EQ(parse_deployment("domain_id: 010\n" + rest).domain_id, 10);   // decimal, not octal
+  EXPECT_THAT(error_of("domain_id: \"7\"\n" + rest).message(), HasSubstr("expected an integer"));
+  EXPECT_THAT(error_of("discovery: {shared_memory: yes}\n" + rest).message(),
+              HasSubstr("expected true or false"));
+  // The one-word form of server discovery needs a host too.
+  EXPECT_THAT(error_of("discovery: server\n" + rest).message(), HasSubstr("needs 'host: NAME'"));
+}
+
+// Only a regular file of bounded size is read: a device or a FIFO must not hang the
+// launcher or fill its memory.
+TEST(Deployment, LoadRefusesDevicesAndFifos) {
+  try {
+    load_deployment("/dev/zero");
+    FAIL() << "no error";
+  } catch (const DeploymentError& e) {
+    EXPECT_EQ(e.file(), "/dev/zero");
+    EXPECT_THAT(e.what(), HasSubstr("/dev/zero: cannot read the deployment file: not a regular file"));
+  }
+  char dir[] = "/tmp/harc_deployment_testXXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string fifo = std::string(dir) + "/deploy.yaml";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    load_deployment(fifo);   // no writer: a blocking open would wait forever
+    ADD_FAILURE() << "no error";
+  } catch (const DeploymentError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(fifo + ": cannot read the deployment file: not a regular file"));
+  }
+  std::remove(fifo.c_str());
+  ::rmdir(dir);
 }
 
 }  // namespace

@@ -16,8 +16,9 @@
 //       respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 8000}
 //       depends_on: [can]
 //
-// parse_deployment() is pure (text in, model out); every error names file:line and what
-// was expected there, so an operator fixes the file without reading code.
+// parse_deployment() is pure (text in, model out); every error names file:line:col and what
+// was expected there, so an operator fixes the file without reading code. The file is read
+// with harc::yaml (bounded, strict: unknown keys, quoted numbers and yes/no are errors).
 #include <harc/base/error.hpp>
 
 #include <cstdint>
@@ -29,17 +30,22 @@
 
 namespace harc::launch {
 
-/// A malformed or inconsistent deployment file. what() reads "FILE:LINE: message".
+/// A malformed or inconsistent deployment file. what() reads "FILE:LINE:COL: message" (as
+/// every harc::yaml error), "FILE:LINE: message" without a column, "FILE: message" without a
+/// line.
 class DeploymentError : public ConfigError {
  public:
   DeploymentError(std::string file, int line, const std::string& message);
+  DeploymentError(std::string file, int line, int column, const std::string& message);
   const std::string& file() const { return file_; }
-  int line() const { return line_; }   ///< 1-based; 0 when the error is not tied to a line
+  int line() const { return line_; }       ///< 1-based; 0 when the error is not tied to a line
+  int column() const { return column_; }   ///< 1-based; 0 when unknown
   const std::string& message() const { return message_; }
 
  private:
   std::string file_;
   int line_;
+  int column_;
   std::string message_;
 };
 
@@ -107,11 +113,13 @@ struct Deployment {
 /// Parses and validates deployment text.
 /// @param text YAML text; @param file name used in error messages and to resolve relative
 /// parameter paths (its directory).
-/// @throws DeploymentError with file:line for YAML syntax errors, wrong shapes, unknown
+/// @throws DeploymentError with file:line:col for YAML syntax errors, wrong shapes, unknown
 /// keys, unknown hosts/dependencies, duplicate names, dependency cycles, bad values.
 Deployment parse_deployment(const std::string& text, const std::string& file = "<string>");
 
-/// Reads and parses a file. @throws DeploymentError (also when the file cannot be read).
+/// Reads (harc::yaml::load_file: a regular file of bounded size, so a FIFO or /dev/zero is
+/// an error, not a hang) and parses a file. @throws DeploymentError (also when the file
+/// cannot be read).
 Deployment load_deployment(const std::string& path);
 
 /// The processes of `host` (all hosts when empty) in start order: dependencies first,
