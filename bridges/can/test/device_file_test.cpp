@@ -1,8 +1,11 @@
 #include "harc/can/device_file.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -106,6 +109,62 @@ TEST(DeviceFile, BadValuesAndTyposAreRejected) {
   e = error_of("bus:\n  transport: udp-bus:127.0.0.1:20000\n");
   EXPECT_NE(e.find("drives: missing"), std::string::npos) << e;
   EXPECT_THROW(load_device_file("/nonexistent/walker_can.yaml"), DeviceFileError);
+}
+
+TEST(DeviceFile, MessagesNameFileLineColumnAndField) {
+  EXPECT_EQ(error_of(replace(shipped_text(), "node_id: 3", "node_id: 200")),
+            "walker_can.yaml:59:14: encoders.rear_right.node_id: 200 is out of range [1, 127]");
+  EXPECT_EQ(error_of(replace(shipped_text(), "watchdog_ms: 50", "watchdog_ms: fifty")),
+            "walker_can.yaml:19:16: safety.watchdog_ms: expected a number, got 'fifty'");
+  EXPECT_EQ(error_of(replace(shipped_text(), "reject_torque_nm: 5.0", "reject_torque_nm: 0.5")),
+            "walker_can.yaml:27:23: drives.right.reject_torque_nm: must be at least max_torque_nm");
+  // Left out, a value takes its default; a check it then fails points at its map.
+  EXPECT_EQ(error_of(replace(shipped_text(), "    heartbeat_ms: 20\n    heartbeat_timeout_ms: 60\n    quick_stop_option: 2",
+                             "    heartbeat_ms: 70\n    quick_stop_option: 2")),
+            "walker_can.yaml:23:5: drives.right.heartbeat_timeout_ms: must exceed heartbeat_ms");
+}
+
+TEST(DeviceFile, IntegersAreDecimalOrHexAndNeverQuoted) {
+  // A COB-ID in hex, as in the CANopen tables; 010 is ten (YAML 1.2), not octal eight.
+  const DeviceConfig c = parse_device_file(
+      replace(replace(shipped_text(), "{number: 2, transmission: 1, map: [velocity_actual]}",
+                      "{number: 2, cob_id: 0x2A1, transmission: 010, map: [velocity_actual]}"),
+              "emcy_history: 8", "emcy_history: 0x10"),
+      "walker_can.yaml");
+  EXPECT_EQ(c.drives[0].tpdos[1].cob_id, 0x2A1u);
+  EXPECT_EQ(c.drives[0].tpdos[1].transmission_type, 10);
+  EXPECT_EQ(c.emcy_history, 16);
+  std::string e = error_of(replace(shipped_text(), "node_id: 3", "node_id: 3.5"));
+  EXPECT_NE(e.find("encoders.rear_right.node_id: expected an integer, got '3.5'"), std::string::npos) << e;
+  e = error_of(replace(shipped_text(), "node_id: 3", "node_id: \"3\""));
+  EXPECT_NE(e.find("expected an integer"), std::string::npos) << e;
+  e = error_of(replace(shipped_text(), "counts_per_rev: 4096", "counts_per_rev: \"4096\""));
+  EXPECT_NE(e.find("encoders.rear_right.counts_per_rev: expected a number"), std::string::npos) << e;
+  e = error_of(replace(shipped_text(), "counts_per_rev: 4096", "counts_per_rev: .inf"));
+  EXPECT_NE(e.find("encoders.rear_right.counts_per_rev: must be finite"), std::string::npos) << e;
+}
+
+// Only a regular file of bounded size is read: the bridge must neither hang on a FIFO nor
+// fill its memory from /dev/zero.
+TEST(DeviceFile, LoadRefusesDevicesAndFifos) {
+  auto load_error = [](const std::string& path) -> std::string {
+    try {
+      load_device_file(path);
+    } catch (const DeviceFileError& e) {
+      return e.what();
+    }
+    return "(no DeviceFileError)";
+  };
+  EXPECT_EQ(load_error("/dev/zero"), "/dev/zero: not a regular file");
+  char dir[] = "/tmp/harc_device_file_testXXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string fifo = std::string(dir) + "/walker_can.yaml";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(load_error(fifo), fifo + ": not a regular file");   // no writer: must not block
+  std::remove(fifo.c_str());
+  ::rmdir(dir);
+  EXPECT_NE(load_error("/nonexistent/walker_can.yaml").find("/nonexistent/walker_can.yaml: cannot open"),
+            std::string::npos);
 }
 
 TEST(DeviceFile, ObjectTable) {
