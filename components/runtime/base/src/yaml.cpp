@@ -29,15 +29,9 @@ bool all_digits(const std::string& s, std::size_t from, int base) {
   return true;
 }
 
-}  // namespace
-
-std::optional<bool> parse_bool(const std::string& s) {
-  if (s == "true" || s == "True" || s == "TRUE") return true;
-  if (s == "false" || s == "False" || s == "FALSE") return false;
-  return std::nullopt;
-}
-
-std::optional<int64_t> parse_int(const std::string& text) {
+// [+-] then decimal, 0x… hex or 0o… octal digits, read into 64 bits; nullopt when malformed
+// or larger than 2^64 - 1.
+std::optional<std::pair<bool, unsigned long long>> parse_magnitude(const std::string& text) {
   std::size_t i = 0;
   bool negative = false;
   if (i < text.size() && (text[i] == '-' || text[i] == '+')) negative = text[i++] == '-';
@@ -53,6 +47,21 @@ std::optional<int64_t> parse_int(const std::string& text) {
   errno = 0;
   const unsigned long long magnitude = std::strtoull(text.c_str() + i, nullptr, base);
   if (errno == ERANGE) return std::nullopt;
+  return std::make_pair(negative, magnitude);
+}
+
+}  // namespace
+
+std::optional<bool> parse_bool(const std::string& s) {
+  if (s == "true" || s == "True" || s == "TRUE") return true;
+  if (s == "false" || s == "False" || s == "FALSE") return false;
+  return std::nullopt;
+}
+
+std::optional<int64_t> parse_int(const std::string& text) {
+  const auto m = parse_magnitude(text);
+  if (!m) return std::nullopt;
+  const auto [negative, magnitude] = *m;
   constexpr auto kMax = static_cast<unsigned long long>(std::numeric_limits<int64_t>::max());
   if (negative) {
     if (magnitude > kMax + 1) return std::nullopt;
@@ -61,6 +70,12 @@ std::optional<int64_t> parse_int(const std::string& text) {
   }
   if (magnitude > kMax) return std::nullopt;
   return static_cast<int64_t>(magnitude);
+}
+
+std::optional<uint64_t> parse_uint(const std::string& text) {
+  const auto m = parse_magnitude(text);
+  if (!m || m->first) return std::nullopt;
+  return static_cast<uint64_t>(m->second);
 }
 
 std::optional<double> parse_double(const std::string& s, bool allow_non_finite) {

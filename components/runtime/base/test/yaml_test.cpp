@@ -84,6 +84,18 @@ TEST(YamlTest, IntegerOverflowIsNotAnInteger) {
   EXPECT_FALSE(parse_double(" 1").has_value());
 }
 
+TEST(YamlTest, UnsignedIntegersReachTwoToTheSixtyFour) {
+  EXPECT_EQ(parse_uint("18446744073709551615"), std::numeric_limits<uint64_t>::max());
+  EXPECT_EQ(parse_uint("0xFFFFFFFFFFFFFFFF"), std::numeric_limits<uint64_t>::max());
+  EXPECT_FALSE(parse_uint("18446744073709551616").has_value());
+  EXPECT_EQ(parse_uint("010"), 10u);
+  EXPECT_EQ(parse_uint("+0o17"), 15u);
+  EXPECT_FALSE(parse_uint("-1").has_value());
+  EXPECT_FALSE(parse_uint("-0").has_value());
+  EXPECT_FALSE(parse_uint("1.0").has_value());
+  EXPECT_FALSE(parse_uint("").has_value());
+}
+
 TEST(YamlTest, SyntaxErrorsCarryLineAndColumn) {
   EXPECT_THAT(message_of([] { load_string("a: [1, 2\nb: 3\n", "bad.yaml"); }),
               StartsWith("bad.yaml:"));

@@ -123,6 +123,8 @@ Node load_string(const std::string& text, const std::string& source);
 /// Return nullopt when `text` is not of that type.
 std::optional<bool> parse_bool(const std::string& text);
 std::optional<int64_t> parse_int(const std::string& text);
+/// As parse_int, over [0, 2^64 - 1] (a uint64 field); no sign but '+'.
+std::optional<uint64_t> parse_uint(const std::string& text);
 std::optional<double> parse_double(const std::string& text, bool allow_non_finite = false);
 
 }  // namespace harc::yaml
