@@ -1,5 +1,6 @@
 #include "harc/introspection/cdr_codec.hpp"
 
+#include <harc/base/yaml.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -161,7 +162,9 @@ class Encoder {
       case Kind::kBool: {
         bool v = false;
         if (present) {
-          if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) fail(n, path, "expected true or false");
+          const auto b = n.IsScalar() ? yaml::parse_bool(n.Scalar()) : std::nullopt;
+          if (!b) fail(n, path, "expected true or false");
+          v = *b;
         }
         put<uint8_t>(v ? 1 : 0);
         return;
@@ -270,59 +273,41 @@ class Encoder {
     if (!n.IsScalar()) fail(n, path, "expected a plain value");
     return n.Scalar();
   }
+  // Scalars read as harc::yaml reads them (parameters, deployment and device files): integers
+  // decimal, 0x… hex or 0o… octal ("010" is ten), booleans true/false.
   static double real(const YAML::Node& n, const std::string& path) {
     const auto s = scalar(n, path);
-    for (const char* special : {".nan", ".NaN", ".NAN", ".inf", ".Inf", "-.inf", "+.inf", "-.Inf"}) {
-      if (s == special) fail(n, path, "non-finite value '" + s + "' rejected");
-    }
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != s.size()) fail(n, path, "expected a number, got '" + s + "'");
-    if (!std::isfinite(v)) fail(n, path, "non-finite value '" + s + "' rejected");
-    return v;
+    const auto v = yaml::parse_double(s, true);
+    if (!v) fail(n, path, "expected a number, got '" + s + "'");
+    if (!std::isfinite(*v)) fail(n, path, "non-finite value '" + s + "' rejected");
+    return *v;
   }
   template <class T>
   static T int_in(const YAML::Node& n, const std::string& path, bool present) {
     if (!present) return 0;
     const auto s = scalar(n, path);
-    std::size_t used = 0;
-    long long v = 0;
-    try {
-      v = std::stoll(s, &used, 0);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != s.size()) fail(n, path, "expected an integer, got '" + s + "'");
-    if (v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) {
+    const auto v = yaml::parse_int(s);
+    if (!v) fail(n, path, "expected an integer, got '" + s + "'");
+    if (*v < std::numeric_limits<T>::min() || *v > std::numeric_limits<T>::max()) {
       fail(n, path, s + " is out of range [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
                         std::to_string(std::numeric_limits<T>::max()) + "]");
     }
-    return static_cast<T>(v);
+    return static_cast<T>(*v);
   }
   template <class T>
   static T uint_in(const YAML::Node& n, const std::string& path, bool present) {
     if (!present) return 0;
     const auto s = scalar(n, path);
-    std::size_t used = 0;
-    unsigned long long v = 0;
-    try {
-      if (!s.empty() && s[0] == '-') throw std::out_of_range("negative");
-      v = std::stoull(s, &used, 0);
-    } catch (const std::out_of_range&) {
+    const auto v = yaml::parse_uint(s);
+    const auto out_of_range = [&] {
       fail(n, path, s + " is out of range [0, " + std::to_string(std::numeric_limits<T>::max()) + "]");
-    } catch (const std::exception&) {
-      used = 0;
+    };
+    if (!v) {
+      if (const auto negative = yaml::parse_int(s); negative && *negative < 0) out_of_range();
+      fail(n, path, "expected an unsigned integer, got '" + s + "'");
     }
-    if (used == 0 || used != s.size()) fail(n, path, "expected an unsigned integer, got '" + s + "'");
-    if (v > std::numeric_limits<T>::max()) {
-      fail(n, path, s + " is out of range [0, " + std::to_string(std::numeric_limits<T>::max()) + "]");
-    }
-    return static_cast<T>(v);
+    if (*v > std::numeric_limits<T>::max()) out_of_range();
+    return static_cast<T>(*v);
   }
   template <class T>
   void put(T v) {

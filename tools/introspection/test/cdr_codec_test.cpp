@@ -95,6 +95,41 @@ TEST(CdrCodec, BadYamlNamesTheFieldAndLine) {
   EXPECT_THAT(err("- 1"), HasSubstr("the shape is: {stamp: {sec: 0, nanosec: 0}"));
 }
 
+// Scalars read as harc::yaml reads parameter files: "010" is ten, 0x… is hex, booleans are
+// true/false, and the whole uint64 range is there.
+TEST(CdrCodec, ScalarsFollowTheStrictYamlRules) {
+  auto t = std::make_shared<TypeDesc>();
+  t->name = "Scalars";
+  t->members = {{"u", prim(K::kUInt64)}, {"i", prim(K::kInt32)}, {"b", prim(K::kBool)}, {"f", prim(K::kFloat64)}};
+  const auto decoded = [&](const std::string& text) {
+    const auto bytes = encode_cdr_yaml(*t, text);
+    return decode_cdr(*t, bytes.data(), bytes.size());
+  };
+  const auto err = [&](const std::string& text) {
+    try {
+      encode_cdr_yaml(*t, text, "<pub>");
+    } catch (const CodecError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  auto v = decoded("{u: 18446744073709551615, i: 010, b: true, f: 010}");
+  EXPECT_EQ(select(v, "u")->u, std::numeric_limits<uint64_t>::max());
+  EXPECT_EQ(select(v, "i")->i, 10);
+  EXPECT_DOUBLE_EQ(select(v, "f")->f, 10.0);
+  v = decoded("{u: 0x1F, i: -0x10, f: 1.5e3}");
+  EXPECT_EQ(select(v, "u")->u, 31u);
+  EXPECT_EQ(select(v, "i")->i, -16);
+  EXPECT_DOUBLE_EQ(select(v, "f")->f, 1500.0);
+  EXPECT_THAT(err("b: yes"), HasSubstr("b: expected true or false"));
+  EXPECT_THAT(err("u: -1"), HasSubstr("u: -1 is out of range [0, 18446744073709551615]"));
+  EXPECT_THAT(err("u: 1.0"), HasSubstr("u: expected an unsigned integer, got '1.0'"));
+  EXPECT_THAT(err("i: 2147483648"), HasSubstr("i: 2147483648 is out of range [-2147483648, 2147483647]"));
+  EXPECT_THAT(err("i: 12abc"), HasSubstr("i: expected an integer, got '12abc'"));
+  EXPECT_THAT(err("f: inf"), HasSubstr("non-finite value 'inf' rejected"));
+  EXPECT_THAT(err("f: 1e999"), HasSubstr("f: expected a number, got '1e999'"));
+}
+
 TEST(CdrCodec, MalformedPayloadsAreRejectedNotOverread) {
   const auto t = sample_type();
   auto good = encode_cdr_yaml(*t, "name: hello\nxs: [1, 2, 3]");
