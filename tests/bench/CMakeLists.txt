@@ -3,14 +3,20 @@ if(HARC_ZMQ)
   harc_benchmark(pubsub_bench SOURCES pubsub_bench.cpp DEPS harc::runtime PkgConfig::ZMQ)
 endif()
 # DDS torque command -> CAN frame through can_bridge, p50/p99 at 100 Hz and 1 kHz; bridge RSS.
-harc_benchmark(can_bridge_bench SOURCES can_bridge_bench.cpp DEPS harc::runtime harc::can_transport COMPONENTS)
+# With HARC_ZMQ also through the ZeroMQ facade.
+set(can_bench_components walker_can_sim can_bridge)
+if(HARC_ZMQ)
+  list(APPEND can_bench_components can_zmq_facade)
+endif()
+harc_benchmark(can_bridge_bench SOURCES can_bridge_bench.cpp DEPS harc::runtime harc::can_transport
+  COMPONENTS ${can_bench_components})
 if(HARC_ZMQ AND TARGET can_bridge_bench)
   target_link_libraries(can_bridge_bench PRIVATE PkgConfig::ZMQ)
   target_compile_definitions(can_bridge_bench PRIVATE HARC_BENCH_ZMQ)
 endif()
 # UR: RTDE packet received -> DDS sample delivered at 500 Hz; codec micro-benchmark.
 harc_benchmark(ur_bridge_bench SOURCES ur_bridge_bench.cpp
-  DEPS harc::runtime harc::msgs harc::ur_io harc::ur_sim_core COMPONENTS)
+  DEPS harc::runtime harc::msgs harc::ur_io harc::ur_sim_core COMPONENTS ur_bridge)
 harc_benchmark(ur_codec_bench SOURCES ur_codec_bench.cpp DEPS harc::ur_protocol benchmark::benchmark)
 # Skeleton forecaster latency (issue 6), every method side by side.
 if(TARGET harc::skeleton_dl)

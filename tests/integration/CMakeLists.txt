@@ -1,18 +1,21 @@
 # Several components in one process over real DDS.
 harc_test(runtime_integration_test SOURCES runtime_integration_test.cpp
-  DEPS harc::runtime LABELS integration COMPONENTS)
+  DEPS harc::runtime LABELS integration COMPONENTS demo_talker demo_listener)
 # can_bridge + walker_can_sim on simulated time over the user-space CAN bus.
 harc_test(can_bridge_integration_test SOURCES can_bridge_test.cpp
-  DEPS harc::runtime harc::canopen LABELS integration COMPONENTS TIMEOUT 300)
+  DEPS harc::runtime harc::canopen LABELS integration COMPONENTS walker_can_sim can_bridge TIMEOUT 300)
 if(HARC_ZMQ)
   harc_test(can_zmq_facade_integration_test SOURCES can_zmq_facade_test.cpp
-    DEPS harc::runtime harc::canopen PkgConfig::ZMQ LABELS integration COMPONENTS TIMEOUT 300)
+    DEPS harc::runtime harc::canopen PkgConfig::ZMQ LABELS integration
+    COMPONENTS walker_can_sim can_bridge can_zmq_facade TIMEOUT 300)
 endif()
 # ur_bridge + ur_sim over loopback TCP.
 harc_test(ur_bridge_integration_test SOURCES ur_bridge_test.cpp
-  DEPS harc::runtime harc::msgs harc::ur_io harc::ur_sim_core COMPONENTS LABELS integration TIMEOUT 180)
+  DEPS harc::runtime harc::msgs harc::ur_io harc::ur_sim_core COMPONENTS ur_sim ur_bridge
+  LABELS integration TIMEOUT 180)
 # skeleton_player + skeleton_forecaster (issue 6).
 if(TARGET harc_component_skeleton_forecaster)
   harc_test(skeleton_forecast_integration_test SOURCES skeleton_forecast_integration_test.cpp
-    DEPS harc::runtime harc::msgs LABELS integration COMPONENTS TIMEOUT 180)
+    DEPS harc::runtime harc::msgs LABELS integration COMPONENTS skeleton_player skeleton_forecaster
+    TIMEOUT 180)
 endif()

@@ -53,28 +53,36 @@ function(harc_component name)
   set_property(GLOBAL APPEND PROPERTY HARC_COMPONENT_PLUGINS ${plugin})
 endfunction()
 
-# harc_link_components(<target>): link every registered component into <target>
-# (the container executable, and integration tests that run components in one process).
+# harc_link_components(<target> [<component> ...]): link the named registered components
+# (`harc_component` names, e.g. can_bridge) into <target> whole-archive, so that their
+# HARC_REGISTER_COMPONENT lines survive linking; with no names, every registered component
+# (what the container executable did before components became plugins). The link is made in
+# harc_finalize(), so a component may be registered by a directory processed later; a name
+# that no directory registered is an error there.
 function(harc_link_components target)
-  get_property(components GLOBAL PROPERTY HARC_COMPONENT_TARGETS)
-  foreach(c IN LISTS components)
-    target_link_libraries(${target} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${c}>")
-  endforeach()
+  if(ARGN)
+    set_property(TARGET ${target} APPEND PROPERTY HARC_LINKED_COMPONENTS ${ARGN})
+  else()
+    set_property(TARGET ${target} PROPERTY HARC_LINKED_COMPONENTS_ALL TRUE)
+  endif()
+  set_property(GLOBAL APPEND PROPERTY HARC_COMPONENT_CONSUMERS ${target})
 endfunction()
 
-# harc_test(<name> SOURCES ... [DEPS ...] [LABELS ...] [COMPONENTS] [TIMEOUT s])
-# A GoogleTest executable registered with ctest; COMPONENTS links every component in.
+# harc_test(<name> SOURCES ... [DEPS ...] [LABELS ...] [COMPONENTS <component> ...] [TIMEOUT s])
+# A GoogleTest executable registered with ctest. COMPONENTS names the components the test runs
+# in its own process (`Container::add("can_bridge")` needs `COMPONENTS can_bridge`); each is
+# linked whole-archive, and no others.
 function(harc_test name)
   if(NOT HARC_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(A "COMPONENTS" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;LABELS;COMPONENTS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${HARC_WARNINGS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   if(A_COMPONENTS)
-    set_property(GLOBAL APPEND PROPERTY HARC_COMPONENT_CONSUMERS ${name})
+    harc_link_components(${name} ${A_COMPONENTS})
   endif()
   if(NOT A_LABELS)
     set(A_LABELS unit)
@@ -87,28 +95,51 @@ function(harc_test name)
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endfunction()
 
-# harc_benchmark(<name> SOURCES ... [DEPS ...] [COMPONENTS])
+# harc_benchmark(<name> SOURCES ... [DEPS ...] [COMPONENTS <component> ...])
+# COMPONENTS as for harc_test.
 function(harc_benchmark name)
   if(NOT HARC_BUILD_BENCHMARKS)
     return()
   endif()
-  cmake_parse_arguments(A "COMPONENTS" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS;COMPONENTS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_DEPS})
   target_compile_options(${name} PRIVATE ${HARC_WARNINGS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   if(A_COMPONENTS)
-    set_property(GLOBAL APPEND PROPERTY HARC_COMPONENT_CONSUMERS ${name})
+    harc_link_components(${name} ${A_COMPONENTS})
   endif()
 endfunction()
 
-# Called once at the end of the top-level CMakeLists: every target that asked for the
-# components gets all of them, whichever directory registered them first; the `harc`
-# executable gets every plugin built with it.
+# Called once at the end of the top-level CMakeLists: every target that asked for components
+# (harc_link_components, harc_test/harc_benchmark COMPONENTS) gets the ones it named, whichever
+# directory registered them; the `harc` executable links none and depends on every plugin, so
+# that `harc run NAME` finds NAME's plugin after any build of `harc`.
 function(harc_finalize)
+  get_property(components GLOBAL PROPERTY HARC_COMPONENT_TARGETS)
   get_property(consumers GLOBAL PROPERTY HARC_COMPONENT_CONSUMERS)
+  list(REMOVE_DUPLICATES consumers)
   foreach(t IN LISTS consumers)
-    harc_link_components(${t})
+    get_property(all TARGET ${t} PROPERTY HARC_LINKED_COMPONENTS_ALL)
+    get_property(names TARGET ${t} PROPERTY HARC_LINKED_COMPONENTS)
+    if(all)
+      set(wanted ${components})
+    else()
+      set(wanted "")
+      list(REMOVE_DUPLICATES names)
+      foreach(n IN LISTS names)
+        if(NOT "harc_component_${n}" IN_LIST components)
+          list(TRANSFORM components REPLACE "^harc_component_" "" OUTPUT_VARIABLE known)
+          list(JOIN known ", " known)
+          message(FATAL_ERROR "${t}: COMPONENTS names '${n}', which no harc_component() "
+                              "registered in this configuration (registered: ${known})")
+        endif()
+        list(APPEND wanted harc_component_${n})
+      endforeach()
+    endif()
+    foreach(c IN LISTS wanted)
+      target_link_libraries(${t} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${c}>")
+    endforeach()
   endforeach()
   get_property(plugins GLOBAL PROPERTY HARC_COMPONENT_PLUGINS)
   if(TARGET harc AND plugins)
