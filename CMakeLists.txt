@@ -11,6 +11,7 @@ endif()
 option(HARC_BUILD_TESTS "Build unit, integration and system tests" ON)
 option(HARC_BUILD_BENCHMARKS "Build benchmarks (tests/bench)" ON)
 option(HARC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(HARC_FUZZ "Build the libFuzzer targets, clang only (tools/run-fuzzers)" OFF)
 # ZeroMQ only where compatibility with the old BeagleBone services (or the benchmark against
 # them) is wanted; the bridge profile leaves it out by default.
 if(HARC_PROFILE STREQUAL "bridge")
@@ -61,8 +62,9 @@ if(HARC_BUILD_TESTS OR HARC_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
 
-# The `harc` executable links every registered component; it is created last so that it
-# sees all of them (see tools/cmake/harc.cmake).
+# Links each test and benchmark with the components it names (COMPONENTS) and makes `harc`
+# depend on every component plugin; last, so that every component is registered by now
+# (see tools/cmake/harc.cmake).
 if(COMMAND harc_finalize)
   harc_finalize()
 endif()

@@ -35,6 +35,10 @@ harc_test(can_device_file_test SOURCES test/device_file_test.cpp DEPS harc::cano
 # Runs the master against the simulated bus (tools/sim/walker_can) on simulated time.
 harc_test(can_walker_drives_test SOURCES test/walker_drives_test.cpp DEPS harc::canopen harc::walker_can_sim)
 
+# libFuzzer on everything the bridge reads from outside: cannelloni packets and streams, frames
+# into a running master, device-file text (HARC_FUZZ builds only: tools/run-fuzzers).
+harc_fuzzer(can_input_fuzz SOURCES test/fuzz_can_input.cpp DEPS harc::canopen)
+
 # Core values <-> IDL messages, shared by the bridge and the ZeroMQ facade.
 harc_library(harc_can_msg_conversion ALIAS harc::can_msg_conversion
   SOURCES src/msg_conversion.cpp

@@ -20,6 +20,9 @@ harc_test(ur_tcp_test SOURCES test/tcp_test.cpp DEPS harc::ur_io)
 harc_test(ur_motion_supervisor_test SOURCES test/motion_supervisor_test.cpp DEPS harc::ur_driver)
 # UrDriver against the controller simulator over loopback TCP.
 harc_test(ur_driver_test SOURCES test/ur_driver_test.cpp DEPS harc::ur_driver harc::ur_sim_core TIMEOUT 120)
+# libFuzzer on the RTDE and primary-interface parsers (HARC_FUZZ builds only: tools/run-fuzzers).
+harc_fuzzer(ur_rtde_fuzz SOURCES fuzz/rtde_fuzz.cpp DEPS harc::ur_protocol ARGS -max_len=4096)
+harc_fuzzer(ur_primary_fuzz SOURCES fuzz/primary_fuzz.cpp DEPS harc::ur_protocol ARGS -max_len=4096)
 
 # The DDS shell: topics and parameters onto UrDriver.
 harc_component(ur_bridge SOURCES src/ur_bridge_component.cpp DEPS harc::ur_driver harc::msgs)

@@ -11,6 +11,19 @@ if(HARC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Fuzzing (tools/run-fuzzers): a separate build with clang, where every harc target is
+# compiled with libFuzzer's coverage instrumentation and ASan + UBSan, and harc_fuzzer()
+# targets are linked with libFuzzer's main. GCC (the main compiler) has no libFuzzer.
+if(HARC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HARC_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++), "
+                        "not ${CMAKE_CXX_COMPILER_ID}: see tools/run-fuzzers")
+  endif()
+  list(APPEND HARC_WARNINGS -fsanitize=fuzzer-no-link,address,undefined
+       -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # harc_library(<name> [SHARED] [ALIAS ns::name] SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
 # A library whose public headers live in <module>/include; static unless SHARED (the
 # runtime and the messages are shared: component plugins and the process must see one copy).
@@ -111,6 +124,35 @@ function(harc_benchmark name)
   endif()
 endfunction()
 
+# harc_fuzzer(<name> SOURCES ... [DEPS ...] [CORPUS dir] [ARGS ...])
+# A libFuzzer target (LLVMFuzzerTestOneInput, no main), built only with -DHARC_FUZZ=ON (clang)
+# as fuzz/<name>. tools/run-fuzzers builds and runs every one for a bounded time from the
+# repository root (a fuzzer may read deploy/ files), with the seed inputs in CORPUS (relative to
+# the current source dir; optional) and the extra libFuzzer ARGS (e.g. -max_len=4096).
+function(harc_fuzzer name)
+  cmake_parse_arguments(A "" "CORPUS" "SOURCES;DEPS;ARGS" ${ARGN})
+  if(NOT HARC_FUZZ)
+    return()
+  endif()
+  add_executable(${name} ${A_SOURCES})
+  target_link_libraries(${name} PRIVATE ${A_DEPS})
+  target_compile_options(${name} PRIVATE ${HARC_WARNINGS})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  set(corpus "")
+  if(A_CORPUS)
+    get_filename_component(corpus ${A_CORPUS} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+    if(NOT IS_DIRECTORY ${corpus})
+      message(FATAL_ERROR "harc_fuzzer(${name}): CORPUS ${corpus} is not a directory")
+    endif()
+  endif()
+  list(JOIN A_ARGS " " args)
+  # One line per fuzzer, tab-separated: name, binary, seed corpus ("" if none), libFuzzer args.
+  set_property(GLOBAL APPEND_STRING PROPERTY HARC_FUZZER_MANIFEST
+               "${name}\t$<TARGET_FILE:${name}>\t${corpus}\t${args}\n")
+  set_property(GLOBAL APPEND PROPERTY HARC_FUZZERS ${name})
+endfunction()
+
 # Called once at the end of the top-level CMakeLists: every target that asked for components
 # (harc_link_components, harc_test/harc_benchmark COMPONENTS) gets the ones it named, whichever
 # directory registered them; the `harc` executable links none and depends on every plugin, so
@@ -144,5 +186,13 @@ function(harc_finalize)
   get_property(plugins GLOBAL PROPERTY HARC_COMPONENT_PLUGINS)
   if(TARGET harc AND plugins)
     add_dependencies(harc ${plugins})
+  endif()
+  # Fuzz builds: `harc_fuzzers` builds every fuzzer; fuzz/fuzzers.tsv lists them for
+  # tools/run-fuzzers.
+  get_property(fuzzers GLOBAL PROPERTY HARC_FUZZERS)
+  if(HARC_FUZZ)
+    get_property(manifest GLOBAL PROPERTY HARC_FUZZER_MANIFEST)
+    file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/fuzz/fuzzers.tsv CONTENT "${manifest}")
+    add_custom_target(harc_fuzzers DEPENDS ${fuzzers})
   endif()
 endfunction()

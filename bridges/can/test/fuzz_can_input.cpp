@@ -1,11 +1,8 @@
 // libFuzzer target for everything the bridge reads from outside: cannelloni packets and
 // streams, CAN frames into the CANopen master (PDO, SDO, EMCY, heartbeat, error frames), and
-// device-file text. Not part of the CMake build (needs clang); run as in docs/can.md:
-//   clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -Ibridges/can/include \
-//     bridges/can/test/fuzz_can_input.cpp bridges/can/src/{frame,cannelloni,canopen,pdo,\
-//     sdo_client,cia402,encoder,device_file,walker_drives,transport,udp_transport,\
-//     tcp_transport,socketcan_transport,posix_io}.cpp -lyaml-cpp -lpthread -o /tmp/fuzz_can
-//   /tmp/fuzz_can -max_total_time=60   (from the repository root: it reads the device file)
+// device-file text. Built as `can_input_fuzz` by harc_fuzzer (clang, -DHARC_FUZZ=ON) and run
+// from the repository root (it reads the device file) by tools/run-fuzzers:
+//   tools/run-fuzzers 60 build-fuzz can_input_fuzz
 #include <cstdint>
 #include <memory>
 #include <string>
