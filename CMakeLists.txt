@@ -28,6 +28,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# compile_commands.json, for clang-tidy (tools/lint) and editors.
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/tools/cmake)
 include(harc)
@@ -60,6 +62,17 @@ add_subdirectory(bridges)
 add_subdirectory(tools)
 if(HARC_BUILD_TESTS OR HARC_BUILD_BENCHMARKS)
   add_subdirectory(tests)
+endif()
+
+# Style that enforces itself (tools/lint): `ctest -L lint`. lint_format checks every tracked
+# C++ file against .clang-format, lint_tidy runs .clang-tidy over the production code with this
+# build's compile_commands.json. A missing clang-format / clang-tidy skips (exit 77).
+if(HARC_BUILD_TESTS)
+  add_test(NAME lint_format COMMAND ${CMAKE_SOURCE_DIR}/tools/lint --format)
+  add_test(NAME lint_tidy COMMAND ${CMAKE_SOURCE_DIR}/tools/lint --tidy ${CMAKE_BINARY_DIR})
+  set_tests_properties(lint_format lint_tidy PROPERTIES LABELS lint SKIP_RETURN_CODE 77)
+  set_tests_properties(lint_format PROPERTIES TIMEOUT 120)
+  set_tests_properties(lint_tidy PROPERTIES TIMEOUT 900)
 endif()
 
 # Links each test and benchmark with the components it names (COMPONENTS) and makes `harc`

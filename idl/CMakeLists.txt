@@ -45,6 +45,8 @@ add_custom_command(
 list(APPEND generated_sources ${fastddsgen_outputs})
 file(CONFIGURE OUTPUT ${gen_dir}/harc_idl_domains.inc CONTENT "${domains_inc}")
 
+# The generated code alone, without compiling it: what tools/lint needs for clang-tidy.
+add_custom_target(harc_msgs_generated DEPENDS ${generated_sources})
 add_library(harc_msgs SHARED ${generated_sources} src/type_registry.cpp)
 add_library(harc::msgs ALIAS harc_msgs)
 target_include_directories(harc_msgs SYSTEM PUBLIC ${gen_dir})
