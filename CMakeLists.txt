@@ -11,6 +11,7 @@ endif()
 option(HARC_BUILD_TESTS "Build unit, integration and system tests" ON)
 option(HARC_BUILD_BENCHMARKS "Build benchmarks (tests/bench)" ON)
 option(HARC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(HARC_FUZZ "Build the libFuzzer targets, clang only (tools/run-fuzzers)" OFF)
 # ZeroMQ only where compatibility with the old BeagleBone services (or the benchmark against
 # them) is wanted; the bridge profile leaves it out by default.
 if(HARC_PROFILE STREQUAL "bridge")
@@ -27,6 +28,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# compile_commands.json, for clang-tidy (tools/lint) and editors.
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/tools/cmake)
 include(harc)
@@ -61,8 +64,20 @@ if(HARC_BUILD_TESTS OR HARC_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
 
-# The `harc` executable links every registered component; it is created last so that it
-# sees all of them (see tools/cmake/harc.cmake).
+# Style that enforces itself (tools/lint): `ctest -L lint`. lint_format checks every tracked
+# C++ file against .clang-format, lint_tidy runs .clang-tidy over the production code with this
+# build's compile_commands.json. A missing clang-format / clang-tidy skips (exit 77).
+if(HARC_BUILD_TESTS)
+  add_test(NAME lint_format COMMAND ${CMAKE_SOURCE_DIR}/tools/lint --format)
+  add_test(NAME lint_tidy COMMAND ${CMAKE_SOURCE_DIR}/tools/lint --tidy ${CMAKE_BINARY_DIR})
+  set_tests_properties(lint_format lint_tidy PROPERTIES LABELS lint SKIP_RETURN_CODE 77)
+  set_tests_properties(lint_format PROPERTIES TIMEOUT 120)
+  set_tests_properties(lint_tidy PROPERTIES TIMEOUT 900)
+endif()
+
+# Links each test and benchmark with the components it names (COMPONENTS) and makes `harc`
+# depend on every component plugin; last, so that every component is registered by now
+# (see tools/cmake/harc.cmake).
 if(COMMAND harc_finalize)
   harc_finalize()
 endif()
