@@ -7,7 +7,7 @@ endif()
 
 # Every component's configuration errors: exit 2, one line naming component and parameter.
 harc_test(component_config_errors_test SOURCES component_config_errors_test.cpp
-  DEPS harc::runtime LABELS system COMPONENTS TIMEOUT 300)
+  DEPS harc::runtime LABELS system TIMEOUT 300)
 if(TARGET component_config_errors_test)
   target_compile_definitions(component_config_errors_test PRIVATE HARC_BINARY="$<TARGET_FILE:harc>")
   add_dependencies(component_config_errors_test harc)

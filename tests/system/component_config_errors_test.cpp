@@ -1,4 +1,4 @@
-// Every registered component, every declared parameter: a configuration mistake is a
+// Every component (loaded as `harc run` loads it, from its plugin), every declared parameter: a configuration mistake is a
 // ConfigError that names the component and the parameter, and `harc run` turns it into one
 // line on stderr and exit status 2. This is the container's rule (components/runtime
 // container.cpp, parameters.cpp), so a component added later is covered without a line here.

@@ -15,7 +15,7 @@ const char* to_string(BusState s) {
 }
 
 namespace {
-constexpr Nanos kLoadWindow{1'000'000'000};
+constexpr Duration kLoadWindow{1'000'000'000};
 
 // Approximate bits on the wire (frame overhead + data + ~20 % stuffing), for bus load.
 uint64_t frame_bits(const CanFrame& f) {
@@ -26,7 +26,7 @@ uint64_t frame_bits(const CanFrame& f) {
 
 BusMonitor::BusMonitor(uint32_t bitrate) : bitrate_(bitrate) {}
 
-void BusMonitor::start(Nanos now) { load_window_start_ = now; }
+void BusMonitor::start(Duration now) { load_window_start_ = now; }
 
 void BusMonitor::on_rx(const CanFrame& f) {
   ++status_.frames_rx;
@@ -65,7 +65,7 @@ BusEvent BusMonitor::on_error_frame(const CanFrame& f) {
   return BusEvent::kNone;
 }
 
-void BusMonitor::tick(Nanos now) {
+void BusMonitor::tick(Duration now) {
   if (now - load_window_start_ >= kLoadWindow) {
     const double secs = std::chrono::duration<double>(now - load_window_start_).count();
     status_.load = std::min(1.0, static_cast<double>(load_bits_) / (bitrate_ * secs));

@@ -74,7 +74,7 @@ class CanBridge final : public Component {
           flush();
         },
         options);
-    auto service = [this](const char* name, ServiceResult (WalkerDrives::*fn)(Nanos)) {
+    auto service = [this](const char* name, ServiceResult (WalkerDrives::*fn)(Duration)) {
       create_service<std_srvs::srv::Trigger>(name, [this, fn](const std_srvs::srv::Trigger::Request&) {
         const ServiceResult r = ((*drives_).*fn)(now_ns());
         flush();
@@ -89,7 +89,7 @@ class CanBridge final : public Component {
     service("~/fault_reset", &WalkerDrives::fault_reset);
     // The core's cycle runs at the SYNC period; calling it at a tenth of the watchdog (at
     // most the SYNC period) makes the watchdog trip within 10 % of its time.
-    const Nanos tick = std::max<Nanos>(std::chrono::milliseconds(1), std::min<Nanos>(cfg_.sync_period, cfg_.watchdog / 10));
+    const Duration tick = std::max<Duration>(std::chrono::milliseconds(1), std::min<Duration>(cfg_.sync_period, cfg_.watchdog / 10));
     create_timer(tick, [this] {
       const bool synced = drives_->tick(now_ns());
       flush();
@@ -110,7 +110,7 @@ class CanBridge final : public Component {
     log().info("CAN bus on ", transport_->describe(), ", device file ", cfg_.source);
     pump_.start(*transport_, [this](std::vector<CanFrame>&& batch) {
       executor().post([this, frames = std::move(batch)] {
-        const Nanos t = now_ns();
+        const Duration t = now_ns();
         for (const CanFrame& f : frames) {
           if (debug_frames_) rx_pub_.publish(to_msg(f, t));
           drives_->on_frame(f, t);
@@ -125,7 +125,7 @@ class CanBridge final : public Component {
   }
 
  private:
-  Nanos now_ns() const { return Nanos(now().nanoseconds()); }
+  Duration now_ns() const { return Duration(now().nanoseconds()); }
 
   // Puts what the core produced on the bus and turns its events into logs and counters.
   void flush() {
@@ -140,13 +140,7 @@ class CanBridge final : public Component {
         }
       }
     }
-    for (const Event& e : drives_->take_events()) {
-      switch (e.level) {
-        case Event::Level::kInfo: log().info(e.text); break;
-        case Event::Level::kWarn: log().warn(e.text); break;
-        case Event::Level::kError: report_error(e.text); break;
-      }
-    }
+    log().write(drives_->take_events());  // errors show as last_error in /harc/health
     // Torque going off (a trip, bus-off, a lost drive) is told at once, not at the next SYNC.
     if (drives_->wheel_state().enabled != published_enabled_) publish_state();
   }

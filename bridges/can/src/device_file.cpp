@@ -79,9 +79,9 @@ T integer(const yaml::Node& map, const char* key, T fallback, int64_t lo, int64_
   return static_cast<T>(map.get_int(key, fallback, lo, hi));
 }
 
-Nanos ms(const yaml::Node& map, const char* key, Nanos fallback, double lo, double hi) {
+Duration ms(const yaml::Node& map, const char* key, Duration fallback, double lo, double hi) {
   const double v = real(map, key, static_cast<double>(fallback.count()) / 1e6, lo, hi);
-  return Nanos(static_cast<int64_t>(std::llround(v * 1e6)));
+  return Duration(static_cast<int64_t>(std::llround(v * 1e6)));
 }
 
 PdoEntry parse_entry(const yaml::Node& n) {
@@ -233,7 +233,7 @@ DeviceConfig parse_root(const yaml::Node& root) {
       }
     }
   };
-  auto hb = [&](const yaml::Node& n, Nanos& period, Nanos& timeout) {
+  auto hb = [&](const yaml::Node& n, Duration& period, Duration& timeout) {
     period = ms(n, "heartbeat_ms", period, 1, 65535);
     timeout = ms(n, "heartbeat_timeout_ms", timeout, 1, 65535);
     if (timeout <= period) value_or_map(n, "heartbeat_timeout_ms").fail("must exceed heartbeat_ms");

@@ -13,7 +13,7 @@ void IncrementalEncoder::reset() {
   speed_ = 0.0;
 }
 
-void IncrementalEncoder::update(uint32_t raw, Nanos sample_time) {
+void IncrementalEncoder::update(uint32_t raw, Duration sample_time) {
   if (!have_) {
     have_ = true;
     last_raw_ = raw;

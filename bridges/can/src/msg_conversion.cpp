@@ -3,9 +3,9 @@
 #include <harc/runtime/msg_time.hpp>
 namespace harc::can {
 
-builtin_interfaces::msg::dds_::Time_ to_stamp(Nanos t) { return harc::to_msg(Time(t.count())); }
+builtin_interfaces::msg::dds_::Time_ to_stamp(Duration t) { return harc::to_msg(Time(t.count())); }
 
-harc_msgs::msg::WheelState to_msg(const WheelValues& w, Nanos stamp) {
+harc_msgs::msg::WheelState to_msg(const WheelValues& w, Duration stamp) {
   harc_msgs::msg::WheelState m;
   m.header().stamp(to_stamp(stamp));
   m.header().frame_id("walker");
@@ -38,7 +38,7 @@ WheelValues from_msg(const harc_msgs::msg::WheelState& m) {
   return w;
 }
 
-harc_msgs::msg::CanDevices to_msg(const WalkerDrives& d, Nanos now) {
+harc_msgs::msg::CanDevices to_msg(const WalkerDrives& d, Duration now) {
   harc_msgs::msg::CanDevices m;
   m.header().stamp(to_stamp(now));
   for (const NodeStatus& n : d.nodes()) {
@@ -77,7 +77,7 @@ harc_msgs::msg::CanDevices to_msg(const WalkerDrives& d, Nanos now) {
   return m;
 }
 
-can_msgs::msg::Frame to_msg(const CanFrame& f, Nanos stamp) {
+can_msgs::msg::Frame to_msg(const CanFrame& f, Duration stamp) {
   can_msgs::msg::Frame m;
   m.header().stamp(to_stamp(stamp));
   m.id(f.id);

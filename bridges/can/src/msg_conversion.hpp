@@ -8,11 +8,11 @@
 
 namespace harc::can {
 
-builtin_interfaces::msg::dds_::Time_ to_stamp(Nanos t);
-harc_msgs::msg::WheelState to_msg(const WheelValues& w, Nanos stamp);
+builtin_interfaces::msg::dds_::Time_ to_stamp(Duration t);
+harc_msgs::msg::WheelState to_msg(const WheelValues& w, Duration stamp);
 WheelValues from_msg(const harc_msgs::msg::WheelState& m);
-harc_msgs::msg::CanDevices to_msg(const WalkerDrives& d, Nanos now);
+harc_msgs::msg::CanDevices to_msg(const WalkerDrives& d, Duration now);
 /// Classic frames only (can_msgs/Frame has 8 data bytes); FD frames are cut at 8.
-can_msgs::msg::Frame to_msg(const CanFrame& f, Nanos stamp);
+can_msgs::msg::Frame to_msg(const CanFrame& f, Duration stamp);
 
 }  // namespace harc::can

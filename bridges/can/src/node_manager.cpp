@@ -97,7 +97,7 @@ EncoderNode* NodeManager::as_encoder(ManagedNode& n) {
   return nullptr;
 }
 
-void NodeManager::configure(ManagedNode& n, Nanos now, std::vector<CanFrame>& tx) {
+void NodeManager::configure(ManagedNode& n, Duration now, std::vector<CanFrame>& tx) {
   const NodeConfig& c = n.config;
   const uint8_t id = c.node_id;
   sdo_.cancel(id);
@@ -120,9 +120,9 @@ void NodeManager::configure(ManagedNode& n, Nanos now, std::vector<CanFrame>& tx
   for (const SdoRequest& r : c.readback) sdo_.enqueue(r);
 }
 
-bool NodeManager::on_sdo_response(const CanFrame& f, Nanos now) { return sdo_.on_frame(f, now); }
+bool NodeManager::on_sdo_response(const CanFrame& f, Duration now) { return sdo_.on_frame(f, now); }
 
-SdoOutcome NodeManager::poll(Nanos now, std::vector<CanFrame>& tx) {
+SdoOutcome NodeManager::poll(Duration now, std::vector<CanFrame>& tx) {
   sdo_.poll(now, tx);
   SdoOutcome out;
   for (const SdoResult& r : sdo_.take_results()) {
@@ -162,7 +162,7 @@ SdoOutcome NodeManager::poll(Nanos now, std::vector<CanFrame>& tx) {
   return out;
 }
 
-std::optional<Nanos> NodeManager::heartbeat_overdue(const ManagedNode& n, Nanos now) const {
+std::optional<Duration> NodeManager::heartbeat_overdue(const ManagedNode& n, Duration now) const {
   const NodeStatus& s = *n.status;
   if (s.configured && s.last_heartbeat && now - *s.last_heartbeat > n.config.heartbeat_timeout) {
     return now - *s.last_heartbeat;
@@ -170,11 +170,11 @@ std::optional<Nanos> NodeManager::heartbeat_overdue(const ManagedNode& n, Nanos 
   return std::nullopt;
 }
 
-bool NodeManager::retry_due(const ManagedNode& n, Nanos now) const {
+bool NodeManager::retry_due(const ManagedNode& n, Duration now) const {
   return !n.status->configured && !n.configuring && now >= n.retry_at;
 }
 
-void NodeManager::mark_lost(ManagedNode& n, const std::string& why, Nanos now) {
+void NodeManager::mark_lost(ManagedNode& n, const std::string& why, Duration now) {
   NodeStatus& s = *n.status;
   s.lost = true;
   s.configured = false;
@@ -187,7 +187,7 @@ void NodeManager::mark_lost(ManagedNode& n, const std::string& why, Nanos now) {
   if (EncoderNode* e = as_encoder(n)) e->counter.reset();
 }
 
-HeartbeatVerdict NodeManager::on_heartbeat(ManagedNode& n, NmtState state, Nanos now) {
+HeartbeatVerdict NodeManager::on_heartbeat(ManagedNode& n, NmtState state, Duration now) {
   NodeStatus& s = *n.status;
   s.last_heartbeat = now;
   s.nmt = state;
@@ -200,7 +200,7 @@ HeartbeatVerdict NodeManager::on_heartbeat(ManagedNode& n, NmtState state, Nanos
   return HeartbeatVerdict::kNone;
 }
 
-void NodeManager::record_emcy(ManagedNode& n, const canopen::Emcy& e, Nanos now) {
+void NodeManager::record_emcy(ManagedNode& n, const canopen::Emcy& e, Duration now) {
   std::deque<EmcyEvent>& h = n.status->emcy;
   h.push_back({now, e});
   while (static_cast<int>(h.size()) > emcy_history_) h.pop_front();

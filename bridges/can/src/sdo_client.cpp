@@ -15,7 +15,7 @@ std::string label(const SdoRequest& r) {
 }
 }  // namespace
 
-SdoClient::SdoClient(Nanos timeout, int retries) : timeout_(timeout), retries_(retries) {}
+SdoClient::SdoClient(Duration timeout, int retries) : timeout_(timeout), retries_(retries) {}
 
 void SdoClient::enqueue(const SdoRequest& r) { nodes_[r.node].queue.push_back(r); }
 
@@ -34,7 +34,7 @@ void SdoClient::finish(uint8_t node, SdoResult r) {
   results_.push_back(std::move(r));
 }
 
-bool SdoClient::on_frame(const CanFrame& f, Nanos /*now*/) {
+bool SdoClient::on_frame(const CanFrame& f, Duration /*now*/) {
   const canopen::CobId c = canopen::classify(f);
   if (c.function != canopen::Function::kSdoResponse) return false;
   auto it = nodes_.find(c.node);
@@ -70,7 +70,7 @@ bool SdoClient::on_frame(const CanFrame& f, Nanos /*now*/) {
   return true;
 }
 
-void SdoClient::poll(Nanos now, std::vector<CanFrame>& tx) {
+void SdoClient::poll(Duration now, std::vector<CanFrame>& tx) {
   for (auto& [id, n] : nodes_) {
     if (n.in_flight && now - n.sent_at >= timeout_) {
       if (n.attempts <= retries_) {

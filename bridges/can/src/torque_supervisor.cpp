@@ -29,7 +29,7 @@ bool TorqueSupervisor::torque_active(const DriveInputs& drives) const {
   return enable_requested_ && !inhibited_ && armed_ && drives.ready();
 }
 
-void TorqueSupervisor::slew(Nanos now) {
+void TorqueSupervisor::slew(Duration now) {
   const double dt = std::chrono::duration<double>(now - last_slew_).count();
   last_slew_ = now;
   for (int d = 0; d < 2; ++d) {
@@ -39,7 +39,7 @@ void TorqueSupervisor::slew(Nanos now) {
 }
 
 TorqueCommandResult TorqueSupervisor::command(const std::array<double, 2>& tau, const DriveInputs& drives,
-                                              Nanos now) {
+                                              Duration now) {
   TorqueCommandResult r;
   if (!std::isfinite(tau[0]) || !std::isfinite(tau[1])) {
     r.verdict = TorqueVerdict::kRejectedNotFinite;
@@ -69,7 +69,7 @@ TorqueCommandResult TorqueSupervisor::command(const std::array<double, 2>& tau, 
   return r;
 }
 
-bool TorqueSupervisor::command_stream_lost(Nanos now) {
+bool TorqueSupervisor::command_stream_lost(Duration now) {
   if (!enable_requested_ || inhibited_) return false;
   last_command_ = now - cfg_.watchdog;  // the next watchdog check sees a stale stream
   armed_ = true;
@@ -85,7 +85,7 @@ std::optional<EnableRefusal> TorqueSupervisor::check_enable(const DriveInputs& d
   return std::nullopt;
 }
 
-void TorqueSupervisor::enable(Nanos now) {
+void TorqueSupervisor::enable(Duration now) {
   enable_requested_ = true;
   inhibited_ = false;
   armed_ = false;  // the watchdog arms with the first command after enable
@@ -131,7 +131,7 @@ std::array<bool, 2> TorqueSupervisor::fault_reset(const DriveInputs& drives) {
   return reset;
 }
 
-std::optional<Nanos> TorqueSupervisor::watchdog_expired(Nanos now) const {
+std::optional<Duration> TorqueSupervisor::watchdog_expired(Duration now) const {
   if (enable_requested_ && !inhibited_ && armed_ && now - last_command_ >= cfg_.watchdog) return now - last_command_;
   return std::nullopt;
 }
@@ -150,7 +150,7 @@ void TorqueSupervisor::settle_fault_resets(const DriveInputs& drives) {
   }
 }
 
-void TorqueSupervisor::cycle(const DriveInputs& drives, Nanos now) {
+void TorqueSupervisor::cycle(const DriveInputs& drives, Duration now) {
   if (torque_active(drives)) {
     slew(now);
   } else {

@@ -10,7 +10,7 @@ namespace harc::can {
 using canopen::NmtState;
 
 namespace {
-std::string ms_text(Nanos d) { return std::to_string(d.count() / 1000000) + " ms"; }
+std::string ms_text(Duration d) { return std::to_string(d.count() / 1000000) + " ms"; }
 
 CommandStatus to_command_status(TorqueVerdict v) {
   switch (v) {
@@ -33,7 +33,7 @@ const char* sdo_counter(SdoResult::Status s) {
 WalkerDrives::WalkerDrives(DeviceConfig cfg)
     : cfg_(std::move(cfg)), nodes_(cfg_), supervisor_(torque_supervisor_config(cfg_)), bus_(cfg_.bitrate) {}
 
-void WalkerDrives::event(Event::Level l, std::string text) { events_.push_back({l, std::move(text)}); }
+void WalkerDrives::event(LogLevel l, std::string text) { events_.report(l, std::move(text)); }
 
 void WalkerDrives::emit(const CanFrame& f) {
   if (bus_.on_tx(f)) tx_.push_back(f);  // a bus-off controller sends nothing
@@ -49,15 +49,11 @@ std::vector<CanFrame> WalkerDrives::take_tx() {
   return out;
 }
 
-std::vector<Event> WalkerDrives::take_events() {
-  std::vector<Event> out;
-  out.swap(events_);
-  return out;
-}
+std::vector<Diagnostic> WalkerDrives::take_events() { return events_.take(); }
 
 void WalkerDrives::note_send_failure(SendResult r) { count(std::string("tx_") + (r == SendResult::kQueueFull ? "queue_full" : "failed")); }
 
-void WalkerDrives::start(Nanos now) {
+void WalkerDrives::start(Duration now) {
   started_ = true;
   next_sync_ = now + cfg_.sync_period;
   next_heartbeat_ = now;
@@ -65,24 +61,24 @@ void WalkerDrives::start(Nanos now) {
   for (ManagedNode* n : nodes_.all()) configure(*n, now);
 }
 
-void WalkerDrives::configure(ManagedNode& n, Nanos now) {
+void WalkerDrives::configure(ManagedNode& n, Duration now) {
   std::vector<CanFrame> tx;
   nodes_.configure(n, now, tx);
   emit(tx);
 }
 
 // Next SDO requests out, results applied; says what happened.
-void WalkerDrives::poll_sdo(Nanos now) {
+void WalkerDrives::poll_sdo(Duration now) {
   std::vector<CanFrame> tx;
   const SdoOutcome o = nodes_.poll(now, tx);
   emit(tx);
   for (SdoResult::Status s : o.failed) count(sdo_counter(s));
   for (const SdoOutcome::Failure& f : o.configuration_failed) {
-    event(Event::Level::kError, f.node->config.label + ": configuration failed: " + f.message +
+    event(LogLevel::kError, f.node->config.label + ": configuration failed: " + f.message +
                                     "; retrying every " + ms_text(cfg_.boot_retry));
   }
   for (const ManagedNode* n : o.configured) {
-    event(Event::Level::kInfo, n->config.label + " (node " + std::to_string(n->config.node_id) +
+    event(LogLevel::kInfo, n->config.label + " (node " + std::to_string(n->config.node_id) +
                                    ") configured and started");
   }
 }
@@ -124,22 +120,22 @@ void WalkerDrives::trip(const std::string& why) {
   const bool was = supervisor_.trip();
   wheel_.tau_applied = {0.0, 0.0};
   wheel_.enabled = false;
-  event(Event::Level::kError, "torque zeroed on both drives: " + why +
+  event(LogLevel::kError, "torque zeroed on both drives: " + why +
                                   (was ? "; call enable to resume" : ""));
   send_rpdos();  // zero torque + disable voltage on the bus now, not at the next cycle
 }
 
-void WalkerDrives::node_lost(ManagedNode& n, const std::string& why, Nanos now) {
+void WalkerDrives::node_lost(ManagedNode& n, const std::string& why, Duration now) {
   nodes_.mark_lost(n, why, now);
   count("heartbeat_lost");
   if (n.is_drive()) {
     trip(n.config.label + " drive " + why);
   } else {
-    event(Event::Level::kError, n.config.label + " encoder " + why);
+    event(LogLevel::kError, n.config.label + " encoder " + why);
   }
 }
 
-CommandStatus WalkerDrives::command_torque(double tau_right, double tau_left, Nanos now) {
+CommandStatus WalkerDrives::command_torque(double tau_right, double tau_left, Duration now) {
   const TorqueCommandResult r = supervisor_.command({tau_right, tau_left}, drive_inputs(), now);
   if (r.verdict == TorqueVerdict::kRejectedNotFinite) count("torque_not_finite");
   if (r.verdict == TorqueVerdict::kRejectedRange) count("torque_out_of_range");
@@ -153,13 +149,13 @@ CommandStatus WalkerDrives::command_torque(double tau_right, double tau_left, Na
   return to_command_status(r.verdict);
 }
 
-void WalkerDrives::command_stream_lost(Nanos now) {
+void WalkerDrives::command_stream_lost(Duration now) {
   if (!supervisor_.command_stream_lost(now)) return;
   count("command_liveliness_lost");
   tick(now);  // sees the stale stream
 }
 
-ServiceResult WalkerDrives::enable(Nanos now) {
+ServiceResult WalkerDrives::enable(Duration now) {
   if (const auto refused = supervisor_.check_enable(drive_inputs())) {
     const NodeStatus& n = *nodes_.drives()[refused->drive].status;
     std::string why;
@@ -174,20 +170,20 @@ ServiceResult WalkerDrives::enable(Nanos now) {
     return {false, why};
   }
   supervisor_.enable(now);
-  event(Event::Level::kInfo, "enable requested");
+  event(LogLevel::kInfo, "enable requested");
   send_rpdos();
   return {true, "enabling both drives (cyclic synchronous torque); torque follows the first command"};
 }
 
-ServiceResult WalkerDrives::disable(Nanos /*now*/) {
+ServiceResult WalkerDrives::disable(Duration /*now*/) {
   supervisor_.disable();
   wheel_.tau_applied = {0.0, 0.0};
-  event(Event::Level::kInfo, "disabled");
+  event(LogLevel::kInfo, "disabled");
   send_rpdos();
   return {true, "both drives disabled"};
 }
 
-ServiceResult WalkerDrives::fault_reset(Nanos now) {
+ServiceResult WalkerDrives::fault_reset(Duration now) {
   const std::array<bool, 2> reset = supervisor_.fault_reset(drive_inputs());
   bool any = false;
   for (int d = 0; d < 2; ++d) {
@@ -198,13 +194,13 @@ ServiceResult WalkerDrives::fault_reset(Nanos now) {
     }
     if (n.status->lost) nodes_.retry_now(n, now);  // try to bring a lost node back now
   }
-  event(Event::Level::kInfo, any ? "fault reset sent" : "fault reset: no drive in fault");
+  event(LogLevel::kInfo, any ? "fault reset sent" : "fault reset: no drive in fault");
   send_rpdos();
   return {true, any ? "fault reset sent; call enable once the drives report switch on disabled"
                     : "no drive in fault"};
 }
 
-void WalkerDrives::handle_error_frame(const CanFrame& f, Nanos now) {
+void WalkerDrives::handle_error_frame(const CanFrame& f, Duration now) {
   switch (bus_.on_error_frame(f)) {
     case BusEvent::kBusOff:
       count("bus_off");
@@ -212,10 +208,10 @@ void WalkerDrives::handle_error_frame(const CanFrame& f, Nanos now) {
       tx_.clear();
       bus_.enter_bus_off();
       nodes_.stop_all();
-      event(Event::Level::kError, "bus-off: transmission stopped until the controller restarts");
+      event(LogLevel::kError, "bus-off: transmission stopped until the controller restarts");
       break;
     case BusEvent::kRestarted:
-      event(Event::Level::kWarn, "bus restarted after bus-off: reconfiguring every node; torque stays off until enable");
+      event(LogLevel::kWarn, "bus restarted after bus-off: reconfiguring every node; torque stays off until enable");
       for (ManagedNode* n : nodes_.all()) configure(*n, now);
       break;
     case BusEvent::kPassive: count("bus_error_passive"); break;
@@ -265,7 +261,7 @@ void WalkerDrives::handle_encoder_tpdo(int e, const PdoConfig& p, const CanFrame
   }
 }
 
-void WalkerDrives::handle_heartbeat(ManagedNode& n, const CanFrame& f, Nanos now) {
+void WalkerDrives::handle_heartbeat(ManagedNode& n, const CanFrame& f, Duration now) {
   const auto s = canopen::decode_heartbeat(f);
   if (!s) {
     count("heartbeat_malformed");
@@ -277,14 +273,14 @@ void WalkerDrives::handle_heartbeat(ManagedNode& n, const CanFrame& f, Nanos now
       configure(n, now);
       break;
     case HeartbeatVerdict::kHeardAgain:
-      event(Event::Level::kWarn, n.config.label + " heard again: reconfiguring");
+      event(LogLevel::kWarn, n.config.label + " heard again: reconfiguring");
       configure(n, now);
       break;
     case HeartbeatVerdict::kNone: break;
   }
 }
 
-void WalkerDrives::handle_emcy(ManagedNode& n, const CanFrame& f, Nanos now) {
+void WalkerDrives::handle_emcy(ManagedNode& n, const CanFrame& f, Duration now) {
   const auto e = canopen::decode_emcy(f);
   if (!e) {
     count("emcy_malformed");
@@ -296,11 +292,11 @@ void WalkerDrives::handle_emcy(ManagedNode& n, const CanFrame& f, Nanos now) {
   if (e->code != 0 && n.is_drive()) {
     trip(text);
   } else {
-    event(e->code ? Event::Level::kError : Event::Level::kInfo, text);
+    event(e->code ? LogLevel::kError : LogLevel::kInfo, text);
   }
 }
 
-void WalkerDrives::on_frame(const CanFrame& f, Nanos now) {
+void WalkerDrives::on_frame(const CanFrame& f, Duration now) {
   bus_.on_rx(f);
   if (f.error) {
     handle_error_frame(f, now);
@@ -352,7 +348,7 @@ void WalkerDrives::on_frame(const CanFrame& f, Nanos now) {
 }
 
 // Watchdog: a command stream that started after enable must keep coming.
-void WalkerDrives::run_watchdog(Nanos now) {
+void WalkerDrives::run_watchdog(Duration now) {
   const auto silence = supervisor_.watchdog_expired(now);
   if (!silence) return;
   count("watchdog_trips");
@@ -361,7 +357,7 @@ void WalkerDrives::run_watchdog(Nanos now) {
     case WatchdogStop::kZeroTorque:
       supervisor_.inhibit();
       wheel_.tau_applied = {0.0, 0.0};
-      event(Event::Level::kError, why + ": torque 0; call enable to resume");
+      event(LogLevel::kError, why + ": torque 0; call enable to resume");
       send_rpdos();
       break;
     case WatchdogStop::kQuickStop:
@@ -375,7 +371,7 @@ void WalkerDrives::run_watchdog(Nanos now) {
   }
 }
 
-bool WalkerDrives::tick(Nanos now) {
+bool WalkerDrives::tick(Duration now) {
   if (!started_) start(now);
   if (!bus_.bus_off()) {
     poll_sdo(now);

@@ -62,19 +62,19 @@ TEST(BusMonitor, ErrorActiveAfterBusOffCountsAsRestart) {
 
 TEST(BusMonitor, LoadIsBitsOverTheLastSecond) {
   BusMonitor m(500000);
-  m.start(Nanos(0));
+  m.start(Duration(0));
   const CanFrame f = CanFrame::make(0x181, {0, 0, 0, 0, 0, 0, 0, 0});  // (47 + 64) * 1.2 = 133 bits
   for (int k = 0; k < 1000; ++k) {
     m.on_rx(f);
     ASSERT_TRUE(m.on_tx(f));
   }
-  m.tick(Nanos(999'000'000));
+  m.tick(Duration(999'000'000));
   EXPECT_EQ(m.status().load, 0.0) << "window not closed yet";
-  m.tick(Nanos(1'000'000'000));
+  m.tick(Duration(1'000'000'000));
   EXPECT_NEAR(m.status().load, 2000.0 * 133 / 500000, 1e-9);
   EXPECT_EQ(m.status().frames_rx, 1000u);
   EXPECT_EQ(m.status().frames_tx, 1000u);
-  m.tick(Nanos(2'000'000'000));
+  m.tick(Duration(2'000'000'000));
   EXPECT_EQ(m.status().load, 0.0) << "a quiet second";
   EXPECT_STREQ(to_string(BusState::kBusOff), "bus-off");
 }

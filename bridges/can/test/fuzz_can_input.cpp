@@ -13,6 +13,7 @@
 #include "harc/can/walker_drives.hpp"
 
 using namespace harc::can;
+using harc::Duration;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const DeviceConfig cfg = load_device_file("deploy/walker/walker_can.yaml");
@@ -24,11 +25,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // A UDP packet, then its frames into a running master, with time moving on.
     const auto pkt = cannelloni::decode_packet(data, size);
     WalkerDrives d(cfg);
-    Nanos t{0};
+    Duration t{0};
     d.start(t);
     d.enable(t);
     for (const auto& f : pkt.frames) {
-      t += Nanos(3'000'000);
+      t += Duration(3'000'000);
       d.on_frame(f, t);
       d.command_torque(static_cast<double>(f.data[0]) / 100.0 - 1.0, static_cast<double>(f.data[1]) / 100.0 - 1.0, t);
       d.tick(t);

@@ -57,7 +57,7 @@ TEST(NodeManager, SilentNodeFailsConfigurationOnceAndIsRetried) {
   std::vector<CanFrame> tx;
   m.configure(enc, 0ms, tx);
   SdoOutcome o;
-  for (Nanos t = 0ms; t < 1s && o.configuration_failed.empty(); t += 10ms) o = m.poll(t, tx);
+  for (Duration t = 0ms; t < 1s && o.configuration_failed.empty(); t += 10ms) o = m.poll(t, tx);
   ASSERT_EQ(o.configuration_failed.size(), 1u);
   EXPECT_EQ(o.configuration_failed[0].node, &enc);
   EXPECT_FALSE(enc.configuring);
@@ -100,10 +100,10 @@ TEST(NodeManager, EmcyHistoryKeepsTheLastOnes) {
   DeviceConfig cfg = shipped();
   cfg.emcy_history = 3;
   NodeManager m(cfg);
-  for (uint16_t k = 1; k <= 5; ++k) m.record_emcy(m.drives()[0], canopen::Emcy{k, 0, {}}, Nanos(k));
+  for (uint16_t k = 1; k <= 5; ++k) m.record_emcy(m.drives()[0], canopen::Emcy{k, 0, {}}, Duration(k));
   ASSERT_EQ(m.statuses()[0].emcy.size(), 3u);
   EXPECT_EQ(m.statuses()[0].emcy.front().emcy.code, 3);
-  EXPECT_EQ(m.statuses()[0].emcy.back().stamp, Nanos(5));
+  EXPECT_EQ(m.statuses()[0].emcy.back().stamp, Duration(5));
 }
 
 TEST(NodeManager, StopAllUnconfiguresEveryNode) {

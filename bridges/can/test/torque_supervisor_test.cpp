@@ -27,7 +27,7 @@ DriveInputs ready() {
 
 // Enabled at t = 0 with both drives ready.
 struct Enabled {
-  Enabled() { s.enable(Nanos(0)); }
+  Enabled() { s.enable(Duration(0)); }
   TorqueSupervisor s{config()};
 };
 

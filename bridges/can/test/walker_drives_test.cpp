@@ -21,9 +21,9 @@ struct Loop {
   explicit Loop(DeviceConfig cfg = shipped()) : master(cfg) { sim.start(t); master.start(t); }
   WalkerDrives master;
   WalkerSim sim;
-  Nanos t{0};
+  Duration t{0};
   bool bus_cut = false;  // frames from the master lost (the bridge went silent)
-  std::vector<std::pair<Nanos, CanFrame>> master_tx;  // what the master put on the bus
+  std::vector<std::pair<Duration, CanFrame>> master_tx;  // what the master put on the bus
   int syncs = 0;
 
   void flush() {
@@ -38,20 +38,20 @@ struct Loop {
       if (tx.empty() && rx.empty()) break;
     }
   }
-  void step(Nanos dt = 1ms, bool tick_master = true) {
+  void step(Duration dt = 1ms, bool tick_master = true) {
     t += dt;
     sim.tick(t);
     if (tick_master && master.tick(t)) ++syncs;
     flush();
   }
-  void run(Nanos d, bool tick_master = true) {
-    const Nanos end = t + d;
+  void run(Duration d, bool tick_master = true) {
+    const Duration end = t + d;
     while (t < end) step(1ms, tick_master);
   }
   // Commands at `period` for duration d.
-  void command_for(Nanos d, double r, double l, Nanos period = 10ms) {
-    const Nanos end = t + d;
-    Nanos next = t;
+  void command_for(Duration d, double r, double l, Duration period = 10ms) {
+    const Duration end = t + d;
+    Duration next = t;
     while (t < end) {
       if (t >= next) {
         master.command_torque(r, l, t);
@@ -132,13 +132,13 @@ TEST(WalkerDrives, WatchdogZeroesTorqueWithin50To60ms) {
   l.run(300ms);
   l.enable_and_wait();
   l.command_for(200ms, 0.4, 0.4);
-  Nanos last_sent = Nanos(0);
+  Duration last_sent = Duration(0);
   for (auto it = l.master_tx.rbegin(); it != l.master_tx.rend(); ++it) {
     if (it->second.id == 0x201 && (it->second.data[2] | (it->second.data[3] << 8)) == 400) { last_sent = it->first; break; }
   }
   l.run(100ms);
   // First zero-torque RPDO after the last 400 per-mille one.
-  Nanos zero_at{-1};
+  Duration zero_at{-1};
   for (const auto& [when, f] : l.master_tx) {
     if (when > last_sent && f.id == 0x201 && f.data[2] == 0 && f.data[3] == 0) { zero_at = when; break; }
   }

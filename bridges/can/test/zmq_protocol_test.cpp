@@ -37,7 +37,7 @@ TEST(ZmqProtocol, RejectsMalformedRequestsWithReasons) {
 
 TEST(ZmqProtocol, FormatsWheelState) {
   WheelValues w;
-  w.stamp = Nanos(1'500'000'000);
+  w.stamp = Duration(1'500'000'000);
   w.alpha = {0.1, -0.2};
   w.ticks = {42, -7};
   w.drive_state = {DriveState::kOperationEnabled, DriveState::kFault};

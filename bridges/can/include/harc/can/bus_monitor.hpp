@@ -35,7 +35,7 @@ class BusMonitor {
   explicit BusMonitor(uint32_t bitrate);
 
   /// Opens the first load window.
-  void start(Nanos now);
+  void start(Duration now);
   /// Counts a frame heard on the bus (error frames included, also during bus-off).
   void on_rx(const CanFrame& f);
   /// Counts a frame the master puts on the bus. Returns false in bus-off: a bus-off
@@ -47,7 +47,7 @@ class BusMonitor {
   BusEvent on_error_frame(const CanFrame& f);
   void enter_bus_off() { status_.state = BusState::kBusOff; }
   /// Closes the load window once it is a second old.
-  void tick(Nanos now);
+  void tick(Duration now);
 
   bool bus_off() const { return status_.state == BusState::kBusOff; }
   const BusStatus& status() const { return status_; }
@@ -56,7 +56,7 @@ class BusMonitor {
   uint32_t bitrate_;
   BusStatus status_;
   uint64_t load_bits_ = 0;
-  Nanos load_window_start_{0};
+  Duration load_window_start_{0};
 };
 
 }  // namespace harc::can

@@ -2,6 +2,8 @@
 // CANopen CiA 301 services the walker master needs, as frame codecs: NMT, SYNC, heartbeat,
 // EMCY, expedited SDO (see shared/reference/can-canopen.md for the tables). Data bytes are
 // little-endian. Decoders never throw: a malformed frame is a value saying so.
+#include <harc/base/time.hpp>
+
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -9,11 +11,6 @@
 #include <string>
 
 #include "harc/can/frame.hpp"
-
-namespace harc::can {
-/// Time on the caller's clock (component clock; simulated in tests).
-using Nanos = std::chrono::nanoseconds;
-}  // namespace harc::can
 
 namespace harc::can::canopen {
 

@@ -12,7 +12,7 @@ class IncrementalEncoder {
   /// @param counts_per_rev counts per revolution (> 0); @param direction +1 / -1.
   IncrementalEncoder(double counts_per_rev, int direction);
   /// Feeds one raw reading taken at `sample_time`. The first reading sets the origin.
-  void update(uint32_t raw, Nanos sample_time);
+  void update(uint32_t raw, Duration sample_time);
   void reset();
   int64_t ticks() const { return ticks_; }           ///< accumulated, direction applied
   double angle_rad() const;                          ///< ticks as wheel angle
@@ -24,7 +24,7 @@ class IncrementalEncoder {
   int direction_;
   bool have_ = false;
   uint32_t last_raw_ = 0;
-  Nanos last_time_{0};
+  Duration last_time_{0};
   int64_t ticks_ = 0;
   double speed_ = 0.0;
 };

@@ -19,7 +19,7 @@
 namespace harc::can {
 
 struct EmcyEvent {
-  Nanos stamp{0};
+  Duration stamp{0};
   canopen::Emcy emcy;
 };
 
@@ -30,7 +30,7 @@ struct NodeStatus {
   canopen::NmtState nmt = canopen::NmtState::kUnknown;
   DriveState drive = DriveState::kUnknown;
   uint16_t statusword = 0;
-  std::optional<Nanos> last_heartbeat;
+  std::optional<Duration> last_heartbeat;
   bool configured = false;   ///< SDO configuration done and NMT start sent
   bool lost = false;         ///< heartbeat timed out
   std::deque<EmcyEvent> emcy;
@@ -42,8 +42,8 @@ struct NodeStatus {
 struct NodeConfig {
   std::string label;
   uint8_t node_id = 0;
-  Nanos heartbeat_period{0};        ///< written to 0x1017
-  Nanos heartbeat_timeout{0};       ///< lost after this long without a heartbeat
+  Duration heartbeat_period{0};        ///< written to 0x1017
+  Duration heartbeat_timeout{0};       ///< lost after this long without a heartbeat
   std::vector<PdoConfig> rpdos;     ///< drives only: the master's unused RPDOs are disabled
   std::vector<PdoConfig> tpdos;
   std::vector<SdoRequest> setup;    ///< after 0x1017, before the PDOs (a drive's mode, options)
@@ -55,7 +55,7 @@ struct ManagedNode {
   NodeConfig config;
   NodeStatus* status = nullptr;
   bool configuring = false;  ///< SDO configuration sequence queued or in flight
-  Nanos retry_at{0};         ///< next configuration attempt while not configured
+  Duration retry_at{0};         ///< next configuration attempt while not configured
   bool is_drive() const { return status->is_drive; }
   /// The node's TPDO that `f` is, or nullptr.
   const PdoConfig* tpdo_of(const CanFrame& f) const;
@@ -113,33 +113,33 @@ class NodeManager {
   /// (Re)starts the node's configuration: drops its SDO transfers, marks it unconfigured,
   /// resets an encoder's count, appends NMT pre-operational to `tx` (PDO mapping may only
   /// change outside Operational) and queues the SDO sequence.
-  void configure(ManagedNode& n, Nanos now, std::vector<CanFrame>& tx);
+  void configure(ManagedNode& n, Duration now, std::vector<CanFrame>& tx);
   /// Feeds an SDO response. Returns false when no transfer expected it (a stray).
-  bool on_sdo_response(const CanFrame& f, Nanos now);
+  bool on_sdo_response(const CanFrame& f, Duration now);
   /// Sends due SDO requests and retries, applies the results (a drive's statusword; a
   /// failed sequence waits for boot_retry; a finished one gets NMT start); appends to `tx`.
-  SdoOutcome poll(Nanos now, std::vector<CanFrame>& tx);
+  SdoOutcome poll(Duration now, std::vector<CanFrame>& tx);
 
   /// How long the node has been silent, when it is configured and over its heartbeat timeout.
-  std::optional<Nanos> heartbeat_overdue(const ManagedNode& n, Nanos now) const;
+  std::optional<Duration> heartbeat_overdue(const ManagedNode& n, Duration now) const;
   /// Not configured, not configuring, and its retry time has come.
-  bool retry_due(const ManagedNode& n, Nanos now) const;
+  bool retry_due(const ManagedNode& n, Duration now) const;
   /// Brings the retry forward to `now` (a fault reset tries a lost node again at once).
-  void retry_now(ManagedNode& n, Nanos now) { n.retry_at = now; }
+  void retry_now(ManagedNode& n, Duration now) { n.retry_at = now; }
   /// Heartbeat timed out: lost, unconfigured, NMT and drive state unknown, encoder count
   /// reset, transfers dropped; retried after boot_retry. `why` becomes last_error.
-  void mark_lost(ManagedNode& n, const std::string& why, Nanos now);
+  void mark_lost(ManagedNode& n, const std::string& why, Duration now);
   /// Records a heartbeat's state at `now` and says what it means.
-  HeartbeatVerdict on_heartbeat(ManagedNode& n, canopen::NmtState s, Nanos now);
+  HeartbeatVerdict on_heartbeat(ManagedNode& n, canopen::NmtState s, Duration now);
   /// Appends to the node's EMCY history (the last `emcy_history` kept).
-  void record_emcy(ManagedNode& n, const canopen::Emcy& e, Nanos now);
+  void record_emcy(ManagedNode& n, const canopen::Emcy& e, Duration now);
   /// Bus-off: every transfer dropped, every node unconfigured (reconfigured on restart).
   void stop_all();
 
  private:
   EncoderNode* as_encoder(ManagedNode& n);
 
-  Nanos boot_retry_;
+  Duration boot_retry_;
   int emcy_history_;
   SdoClient sdo_;
   std::array<NodeStatus, 4> status_;

@@ -34,16 +34,16 @@ struct SdoResult {
 class SdoClient {
  public:
   /// @param timeout per attempt; @param retries extra attempts after a timeout.
-  SdoClient(Nanos timeout, int retries);
+  SdoClient(Duration timeout, int retries);
 
   void enqueue(const SdoRequest& r);
   /// Drops the node's queue and in-flight transfer (node lost or reset).
   void cancel(uint8_t node);
   /// Consumes an SDO response frame (0x580 + node). Returns false if not ours
   /// (unexpected node, index mismatch: counted as stray).
-  bool on_frame(const CanFrame& f, Nanos now);
+  bool on_frame(const CanFrame& f, Duration now);
   /// Sends next requests and retries, and fails timed-out ones; appends frames to `tx`.
-  void poll(Nanos now, std::vector<CanFrame>& tx);
+  void poll(Duration now, std::vector<CanFrame>& tx);
   /// Results completed since the last call, in completion order.
   std::vector<SdoResult> take_results();
   /// True when the node has nothing queued or in flight.
@@ -54,11 +54,11 @@ class SdoClient {
   struct Node {
     std::deque<SdoRequest> queue;
     bool in_flight = false;
-    Nanos sent_at{0};
+    Duration sent_at{0};
     int attempts = 0;
   };
   void finish(uint8_t node, SdoResult r);
-  Nanos timeout_;
+  Duration timeout_;
   int retries_;
   std::map<uint8_t, Node> nodes_;
   std::vector<SdoResult> results_;

@@ -30,7 +30,7 @@ struct TorqueLimits {
 
 struct TorqueSupervisorConfig {
   std::array<TorqueLimits, 2> limits;
-  Nanos watchdog{Nanos(50'000'000)};  ///< longest gap between valid commands once armed
+  Duration watchdog{Duration(50'000'000)};  ///< longest gap between valid commands once armed
 };
 /// The device file's drive limits and watchdog.
 TorqueSupervisorConfig torque_supervisor_config(const DeviceConfig& cfg);
@@ -69,15 +69,15 @@ class TorqueSupervisor {
   /// A torque command (N·m) at `now`: validated, clamped, then (when torque is active)
   /// slewed towards since the last slew step. A valid command feeds the watchdog, and the
   /// first one after enable arms it.
-  TorqueCommandResult command(const std::array<double, 2>& tau, const DriveInputs& drives, Nanos now);
+  TorqueCommandResult command(const std::array<double, 2>& tau, const DriveInputs& drives, Duration now);
   /// The command publisher is gone: makes the watchdog expire at `now`. Returns false (and
   /// changes nothing) unless torque is enabled and not inhibited.
-  bool command_stream_lost(Nanos now);
+  bool command_stream_lost(Duration now);
 
   /// nullopt when enable() may be called: both drives configured and out of fault, bus on.
   std::optional<EnableRefusal> check_enable(const DriveInputs& drives) const;
   /// Both goals kEnabled, torque 0; the watchdog arms with the next command.
-  void enable(Nanos now);
+  void enable(Duration now);
   /// Both goals kDisabled, torque 0.
   void disable();
   /// Torque 0, both goals kDisabled (a pending fault reset is kept), enable needed.
@@ -91,13 +91,13 @@ class TorqueSupervisor {
   std::array<bool, 2> fault_reset(const DriveInputs& drives);
 
   /// Time since the last valid command when the watchdog has expired at `now`.
-  std::optional<Nanos> watchdog_expired(Nanos now) const;
+  std::optional<Duration> watchdog_expired(Duration now) const;
   /// The first drive in fault while enable is requested (the caller trips).
   std::optional<int> faulted_drive(const DriveInputs& drives) const;
   /// A drive out of fault after a fault reset goes back to kDisabled.
   void settle_fault_resets(const DriveInputs& drives);
   /// The SYNC step: slew towards the command while torque is active, else applied torque 0.
-  void cycle(const DriveInputs& drives, Nanos now);
+  void cycle(const DriveInputs& drives, Duration now);
 
   bool torque_active(const DriveInputs& drives) const;
   /// N·m the drives should get now (after clamp and slew); meaningful while torque_active().
@@ -106,15 +106,15 @@ class TorqueSupervisor {
   bool enable_requested() const { return enable_requested_; }
 
  private:
-  void slew(Nanos now);
+  void slew(Duration now);
   void zero() { desired_ = applied_ = {0.0, 0.0}; }
 
   TorqueSupervisorConfig cfg_;
   bool enable_requested_ = false;
   bool inhibited_ = false;  // watchdog with zero_torque stop: enabled but no torque
   bool armed_ = false;      // a command arrived since enable
-  Nanos last_command_{0};
-  Nanos last_slew_{0};
+  Duration last_command_{0};
+  Duration last_slew_{0};
   std::array<double, 2> desired_{};  // N·m after clamp
   std::array<double, 2> applied_{};  // N·m after slew
   std::array<DriveGoal, 2> goal_{DriveGoal::kDisabled, DriveGoal::kDisabled};

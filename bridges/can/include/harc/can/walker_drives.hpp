@@ -23,6 +23,8 @@
 //    both drives disabled, enable needed;
 //  * bus-off: both torques 0, nothing sent until the controller restarts, then every node
 //    is reconfigured (statusword and NMT state read again); never re-enabled by itself.
+#include <harc/base/diagnostics.hpp>
+
 #include <array>
 #include <map>
 #include <string>
@@ -40,7 +42,7 @@ namespace harc::can {
 
 /// Index 0 = right, 1 = left throughout.
 struct WheelValues {
-  Nanos stamp{0};                          ///< time of the SYNC these values follow
+  Duration stamp{0};                          ///< time of the SYNC these values follow
   std::array<double, 2> alpha{};           ///< steering angle, rad
   std::array<double, 2> alpha_rate{};      ///< rad/s
   std::array<double, 2> torque_actual{};   ///< N·m, from 0x6077 when mapped
@@ -58,34 +60,30 @@ struct ServiceResult {
 
 enum class CommandStatus { kApplied, kClamped, kNotEnabled, kRejectedNotFinite, kRejectedRange };
 
-struct Event {
-  enum class Level { kInfo, kWarn, kError } level = Level::kInfo;
-  std::string text;
-};
-
 class WalkerDrives {
  public:
   /// @pre cfg came from parse_device_file (validated).
   explicit WalkerDrives(DeviceConfig cfg);
 
   /// Starts NMT / SDO configuration of every node. Call once before the first tick.
-  void start(Nanos now);
-  void on_frame(const CanFrame& f, Nanos now);
-  CommandStatus command_torque(double tau_right, double tau_left, Nanos now);
-  void command_stream_lost(Nanos now);
-  ServiceResult enable(Nanos now);
-  ServiceResult disable(Nanos now);
-  ServiceResult fault_reset(Nanos now);
+  void start(Duration now);
+  void on_frame(const CanFrame& f, Duration now);
+  CommandStatus command_torque(double tau_right, double tau_left, Duration now);
+  void command_stream_lost(Duration now);
+  ServiceResult enable(Duration now);
+  ServiceResult disable(Duration now);
+  ServiceResult fault_reset(Duration now);
   /// Runs timers: SYNC + RPDO cycle, heartbeat producer/consumer, SDO, watchdog, bus load.
   /// Call it more often than the SYNC period for a finer watchdog (it trips within one call
   /// period after `watchdog`). Returns true once per SYNC period — also during bus-off, when
   /// nothing is sent — so the wheel state keeps its rate.
-  bool tick(Nanos now);
+  bool tick(Duration now);
   /// A transport send failed (counted as tx_failed).
   void note_send_failure(SendResult r);
 
   std::vector<CanFrame> take_tx();
-  std::vector<Event> take_events();
+  /// What happened since the last call (bounded; a flood ends in one "N more suppressed").
+  std::vector<Diagnostic> take_events();
 
   WheelValues wheel_state() const { return wheel_; }
   /// right drive, left drive, rear_right encoder, rear_left encoder.
@@ -97,22 +95,22 @@ class WalkerDrives {
   const DeviceConfig& config() const { return cfg_; }
 
  private:
-  void configure(ManagedNode& n, Nanos now);
-  void poll_sdo(Nanos now);
-  void node_lost(ManagedNode& n, const std::string& why, Nanos now);
+  void configure(ManagedNode& n, Duration now);
+  void poll_sdo(Duration now);
+  void node_lost(ManagedNode& n, const std::string& why, Duration now);
   void trip(const std::string& why);  // both torques 0, drives disabled
   void send_rpdos();
   void handle_drive_tpdo(int drive, const PdoConfig& p, const CanFrame& f);
   void handle_encoder_tpdo(int encoder, const PdoConfig& p, const CanFrame& f);
-  void handle_heartbeat(ManagedNode& n, const CanFrame& f, Nanos now);
-  void handle_emcy(ManagedNode& n, const CanFrame& f, Nanos now);
-  void handle_error_frame(const CanFrame& f, Nanos now);
-  void run_watchdog(Nanos now);
+  void handle_heartbeat(ManagedNode& n, const CanFrame& f, Duration now);
+  void handle_emcy(ManagedNode& n, const CanFrame& f, Duration now);
+  void handle_error_frame(const CanFrame& f, Duration now);
+  void run_watchdog(Duration now);
   DriveInputs drive_inputs() const;
   void count(const std::string& what, uint64_t n = 1) { counters_[what] += n; }
   void emit(const CanFrame& f);
   void emit(const std::vector<CanFrame>& frames);
-  void event(Event::Level l, std::string text);
+  void event(LogLevel l, std::string text);
   int16_t to_permille(int drive, double tau) const;
 
   DeviceConfig cfg_;
@@ -122,12 +120,12 @@ class WalkerDrives {
   WheelValues wheel_;
   std::map<std::string, uint64_t> counters_;
   std::vector<CanFrame> tx_;
-  std::vector<Event> events_;
+  Diagnostics events_;  // bounded: a flood of faults cannot grow it
 
   bool started_ = false;
-  Nanos next_sync_{0};
-  Nanos last_sync_{0};
-  Nanos next_heartbeat_{0};
+  Duration next_sync_{0};
+  Duration last_sync_{0};
+  Duration next_heartbeat_{0};
   bool rpdo_sent_since_sync_ = false;
 };
 
