@@ -163,7 +163,7 @@ TEST(DeviceFile, LoadRefusesDevicesAndFifos) {
   EXPECT_EQ(load_error(fifo), fifo + ": not a regular file");   // no writer: must not block
   std::remove(fifo.c_str());
   ::rmdir(dir);
-  EXPECT_NE(load_error("/nonexistent/walker_can.yaml").find("/nonexistent/walker_can.yaml: cannot open"),
+  EXPECT_NE(load_error("/nonexistent/walker_can.yaml").find("/nonexistent/walker_can.yaml: cannot read"),
             std::string::npos);
 }
 

@@ -13,7 +13,7 @@ namespace harc {
 std::string read_file(const std::string& path, std::size_t max_bytes) {
   // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then refuses it.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) throw IoError(path + ": cannot open: " + std::strerror(errno));
+  if (fd < 0) throw IoError(path + ": cannot read: " + std::strerror(errno));
   struct Closer {
     int fd;
     ~Closer() { ::close(fd); }

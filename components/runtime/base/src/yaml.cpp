@@ -309,7 +309,7 @@ Node load_string(const std::string& text, const std::string& source) {
     const std::string at = e.mark.line < 0 ? source
                                            : source + ":" + std::to_string(e.mark.line + 1) + ":" +
                                                  std::to_string(e.mark.column + 1);
-    throw ConfigError(at + ": YAML syntax error: " + e.msg);
+    throw ConfigError(at + ": malformed YAML (YAML syntax error: " + e.msg + ")");
   }
 }
 

@@ -105,7 +105,7 @@ TEST(YamlTest, SyntaxErrorsCarryLineAndColumn) {
 
 TEST(YamlTest, FilesAreBoundedAndMustBeRegular) {
   EXPECT_THAT(message_of([] { load_file("/nonexistent/x.yaml"); }),
-              HasSubstr("/nonexistent/x.yaml: cannot open"));
+              HasSubstr("/nonexistent/x.yaml: cannot read"));
   EXPECT_THAT(message_of([] { load_file("/dev/zero"); }), HasSubstr("not a regular file"));
   EXPECT_THAT(message_of([] { load_file("/tmp"); }), HasSubstr("is a directory"));
   char name[] = "/tmp/harc_yaml_testXXXXXX";
