@@ -8,10 +8,11 @@ class Listener final : public Component {
  public:
   explicit Listener(ComponentContext& ctx) : Component(ctx) {
     const auto topic = declare_parameter<std::string>("topic", "/chatter", "topic to listen on");
-    create_subscription<std_msgs::msg::String>(topic, qos::reliable(), [this](const std_msgs::msg::String& msg) {
-      log().info("I heard: [", msg.data(), "]");
-      count("received");
-    });
+    create_subscription<std_msgs::msg::String>(topic, qos::reliable(),
+                                               [this](const std_msgs::msg::String& msg) {
+                                                 log().info("I heard: [", msg.data(), "]");
+                                                 count("received");
+                                               });
   }
 };
 

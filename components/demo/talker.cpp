@@ -8,8 +8,10 @@ class Talker final : public Component {
  public:
   explicit Talker(ComponentContext& ctx) : Component(ctx) {
     const auto topic = declare_parameter<std::string>("topic", "/chatter", "topic to publish on");
-    const double rate = declare_parameter("rate_hz", 2.0, "messages per second", range(0.01, 10000.0));
-    text_ = declare_parameter<std::string>("text", "Hello World", "message text; a counter is appended");
+    const double rate =
+        declare_parameter("rate_hz", 2.0, "messages per second", range(0.01, 10000.0));
+    text_ = declare_parameter<std::string>("text", "Hello World",
+                                           "message text; a counter is appended");
     publisher_ = create_publisher<std_msgs::msg::String>(topic, qos::reliable());
     create_timer(from_seconds(1.0 / rate), [this] { publish(); });
   }

@@ -52,8 +52,10 @@ std::string TypeRegistry::ros2idl_schema(const std::string& wire_name) const {
     for (std::sregex_iterator it(text.begin(), text.end(), include_re), end; it != end; ++it) {
       const std::string dep = (*it)[1];
       if (!seen.insert(dep).second) continue;
-      out += "\n================================================================================\nIDL: " +
-             dep + "\n" + idl_text(dep);
+      out +=
+          "\n================================================================================\nIDL:"
+          " " +
+          dep + "\n" + idl_text(dep);
       pending.push_back(dep);
     }
   }

@@ -22,18 +22,18 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <filesystem>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
+#include "../../bridges/can/test/test_ports.hpp"
 #include "harc/can/transport_pump.hpp"
 #include "harc/can/udp_transport.hpp"
-#include "../../bridges/can/test/test_ports.hpp"
 
 namespace {
 
@@ -41,7 +41,9 @@ using namespace std::chrono_literals;
 using harc::can::CanFrame;
 
 int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 struct Result {
@@ -68,7 +70,8 @@ long rss_kib(pid_t pid, const char* field) {
 
 class Bench {
  public:
-  Bench(const std::string& bus, bool bridge_here, int domain, const std::string& zmq_rep = "") : bus_(bus) {
+  Bench(const std::string& bus, bool bridge_here, int domain, const std::string& zmq_rep = "")
+      : bus_(bus) {
     harc::ContextOptions o = harc::testing::test_context_options();
     o.domain_id = domain;
     o.process_name = "can_bridge_bench";
@@ -80,7 +83,8 @@ class Bench {
       harc::add_parameter_override("can_zmq_facade.rep_endpoint:=" + zmq_rep, p);
       const auto colon = zmq_rep.rfind(':');
       harc::add_parameter_override("can_zmq_facade.pub_endpoint:=" + zmq_rep.substr(0, colon + 1) +
-                                       std::to_string(std::stoi(zmq_rep.substr(colon + 1)) + 1), p);
+                                       std::to_string(std::stoi(zmq_rep.substr(colon + 1)) + 1),
+                                   p);
     }
     container_ = std::make_unique<harc::Container>(*ctx_, p);
     container_->add("walker_can_sim");
@@ -89,12 +93,15 @@ class Bench {
       container_->add("can_zmq_facade");
     }
     probe_ = &container_->add_as<harc::testing::Probe>("bench_probe");
-    cmd_ = probe_->create_publisher<harc_msgs::msg::SteeringTorque>("/walker/wheels/torque_cmd", harc::qos::control(50ms));
-    probe_->create_subscription<harc_msgs::msg::WheelState>("/walker/wheels/state", harc::qos::sensor(),
-                                                            [this](const harc_msgs::msg::WheelState& w) { enabled_ = w.enabled(); });
+    cmd_ = probe_->create_publisher<harc_msgs::msg::SteeringTorque>("/walker/wheels/torque_cmd",
+                                                                    harc::qos::control(50ms));
+    probe_->create_subscription<harc_msgs::msg::WheelState>(
+        "/walker/wheels/state", harc::qos::sensor(),
+        [this](const harc_msgs::msg::WheelState& w) { enabled_ = w.enabled(); });
     // A second reader of the command topic in this process: the DDS hop alone, same traffic.
     probe_->create_subscription<harc_msgs::msg::SteeringTorque>(
-        "/walker/wheels/torque_cmd", harc::qos::control(50ms), [this](const harc_msgs::msg::SteeringTorque& m) {
+        "/walker/wheels/torque_cmd", harc::qos::control(50ms),
+        [this](const harc_msgs::msg::SteeringTorque& m) {
           const int64_t now = steady_ns();
           const uint32_t seq = m.seq();
           if (seq == 0 || seq >= kMaxSeq) return;
@@ -153,7 +160,9 @@ class Bench {
       pump_.start(*sniffer_, [this](std::vector<CanFrame>&& batch) {
         std::lock_guard<std::mutex> lock(mutex_);
         for (const auto& f : batch) {
-          if (f.id == 0x201 && f.len == 4) frames_.emplace_back(f.timestamp_ns, static_cast<int16_t>(f.data[2] | (f.data[3] << 8)));
+          if (f.id == 0x201 && f.len == 4)
+            frames_.emplace_back(f.timestamp_ns,
+                                 static_cast<int16_t>(f.data[2] | (f.data[3] << 8)));
         }
       });
     }
@@ -209,7 +218,7 @@ class Bench {
 
  private:
   static constexpr uint32_t kMaxSeq = 20001;
-  std::unique_ptr<std::atomic<int64_t>[]> seq_sent_{new std::atomic<int64_t>[kMaxSeq]};
+  std::unique_ptr<std::atomic<int64_t>[]> seq_sent_ { new std::atomic<int64_t>[ kMaxSeq ] };
   std::vector<double> dds_lat_;
   Result dds_;
   std::string bus_;
@@ -277,7 +286,8 @@ pid_t start_bridge_process(const std::string& bus, int domain) {
   setenv("HARC_DOMAIN_ID", std::to_string(domain).c_str(), 1);
   setenv("HARC_SHM_SEGMENT_KIB", "1024", 0);
   const std::string transport = "can_bridge.transport:=" + bus;
-  execl(harc.c_str(), harc.c_str(), "run", "can_bridge", "-p", transport.c_str(), static_cast<char*>(nullptr));
+  execl(harc.c_str(), harc.c_str(), "run", "can_bridge", "-p", transport.c_str(),
+        static_cast<char*>(nullptr));
   std::fprintf(stderr, "can_bridge_bench: cannot run %s: %s\n", harc.c_str(), std::strerror(errno));
   std::_Exit(127);
 }
@@ -294,7 +304,8 @@ int main(int argc, char** argv) {
   std::string json, only;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
-    else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];  // two|same|zmq|hop
+    else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc)
+      only = argv[++i];  // two|same|zmq|hop
     else if (std::strcmp(argv[i], "--json") == 0 && i + 1 < argc) json = argv[++i];
   }
   const std::size_t n100 = quick ? 300 : 1000, n1k = quick ? 2000 : 10000;
@@ -303,9 +314,11 @@ int main(int argc, char** argv) {
   std::vector<Result> results;
   long rss = -1, hwm = -1;
 
-  const uint16_t base2 = static_cast<uint16_t>(base1 == 0 ? 0 : harc::can::testing::free_port_range(8));
+  const uint16_t base2 =
+      static_cast<uint16_t>(base1 == 0 ? 0 : harc::can::testing::free_port_range(8));
   const std::string bus2 = "udp-bus:127.0.0.1:" + std::to_string(base2) + "/8";
-  const pid_t child = only.empty() || only == "two" ? start_bridge_process(bus2, (domain + 1) % 233) : -1;
+  const pid_t child =
+      only.empty() || only == "two" ? start_bridge_process(bus2, (domain + 1) % 233) : -1;
   if (child > 0) {
     Bench b(bus2, false, (domain + 1) % 233);
     if (!b.enable()) {
@@ -379,11 +392,13 @@ int main(int argc, char** argv) {
     out << "{\n  \"results\": [\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
       const auto& r = results[i];
-      out << "    {\"name\": \"" << r.name << "\", \"rate_hz\": " << r.rate_hz << ", \"sent\": " << r.sent
-          << ", \"matched\": " << r.matched << ", \"p50_us\": " << r.p50_us << ", \"p99_us\": " << r.p99_us
+      out << "    {\"name\": \"" << r.name << "\", \"rate_hz\": " << r.rate_hz
+          << ", \"sent\": " << r.sent << ", \"matched\": " << r.matched
+          << ", \"p50_us\": " << r.p50_us << ", \"p99_us\": " << r.p99_us
           << ", \"max_us\": " << r.max_us << "}" << (i + 1 < results.size() ? "," : "") << "\n";
     }
-    out << "  ],\n  \"bridge_vmrss_kib\": " << rss << ",\n  \"bridge_vmhwm_kib\": " << hwm << "\n}\n";
+    out << "  ],\n  \"bridge_vmrss_kib\": " << rss << ",\n  \"bridge_vmhwm_kib\": " << hwm
+        << "\n}\n";
   }
   return 0;
 }

@@ -13,27 +13,27 @@
 #include <harc/msg/system.hpp>
 #include <harc/runtime/testing.hpp>
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <zmq.hpp>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstring>
-#include <map>
 #include <atomic>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -45,7 +45,9 @@ using Payload = harc_msgs::msg::BenchPayload;
 using PayloadType = harc::MessageTraits<Payload>::PubSubType;
 
 int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 // Same QoS for harc and raw DDS: reliable, keep last 64 (no loss at these rates).
@@ -84,12 +86,14 @@ Result summarise(Recorder& r, uint64_t sent) {
     out.p50 = v[v.size() / 2];
     out.p99 = v[std::min(v.size() - 1, static_cast<size_t>(static_cast<double>(v.size()) * 0.99))];
   }
-  if (r.received > 1) out.rate_hz = static_cast<double>(r.received - 1) * 1e9 / static_cast<double>(r.last_ns - r.first_ns);
+  if (r.received > 1)
+    out.rate_hz =
+        static_cast<double>(r.received - 1) * 1e9 / static_cast<double>(r.last_ns - r.first_ns);
   return out;
 }
 
 struct Spec {
-  std::string impl;    // harc | dds | zmq
+  std::string impl;  // harc | dds | zmq
   size_t size = 64;
   uint64_t count = 0;  // measured samples (after warm-up)
   double rate = 0;     // Hz; 0 = as fast as possible
@@ -118,7 +122,8 @@ class HarcSubscriber final : public Subscriber {
     harc::SubscriptionOptions options;
     options.inline_when_idle = inline_when_idle;
     sub_ = probe.create_subscription<Payload>(
-        "/bench", kQos, [this](const Payload& p) { recorder.on_sample(p.seq(), p.sent_ns(), kWarmup); }, options);
+        "/bench", kQos,
+        [this](const Payload& p) { recorder.on_sample(p.seq(), p.sent_ns(), kWarmup); }, options);
     container_.start();
   }
   bool ready() override { return sub_.matched_count() > 0; }
@@ -135,8 +140,9 @@ class RawDds {
     fdds::DomainParticipantQos pq;
     f->get_default_participant_qos(pq);
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->segment_size(8u << 20);   // as harc's default
-    pq.transport().user_transports = {shm, std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>()};
+    shm->segment_size(8u << 20);  // as harc's default
+    pq.transport().user_transports = {
+        shm, std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>()};
     pq.transport().use_builtin_transports = false;
     participant = f->create_participant(domain, pq);
     fdds::TypeSupport t(new PayloadType());
@@ -176,7 +182,8 @@ class DdsSubscriber final : public Subscriber, public fdds::DataReaderListener {
 };
 
 std::string zmq_endpoint(const Spec& s, bool same_process) {
-  return same_process ? "inproc://bench" + std::to_string(s.port) : "tcp://127.0.0.1:" + std::to_string(s.port);
+  return same_process ? "inproc://bench" + std::to_string(s.port)
+                      : "tcp://127.0.0.1:" + std::to_string(s.port);
 }
 
 struct ZmqHeader {
@@ -186,7 +193,8 @@ struct ZmqHeader {
 
 class ZmqSubscriber final : public Subscriber {
  public:
-  ZmqSubscriber(zmq::context_t& ctx, const std::string& endpoint) : socket_(ctx, zmq::socket_type::sub) {
+  ZmqSubscriber(zmq::context_t& ctx, const std::string& endpoint)
+      : socket_(ctx, zmq::socket_type::sub) {
     socket_.set(zmq::sockopt::rcvhwm, 0);
     socket_.set(zmq::sockopt::subscribe, "");
     socket_.connect(endpoint);
@@ -226,11 +234,12 @@ void pace(const Spec& s, const SendFn& send, const std::function<bool()>& ready)
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   uint64_t probe = 0;
   while (!ready() && std::chrono::steady_clock::now() < deadline) {
-    if (s.impl == "zmq") send(probe++ % kWarmup);   // warm-up seq numbers are not recorded
+    if (s.impl == "zmq") send(probe++ % kWarmup);  // warm-up seq numbers are not recorded
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));   // let discovery settle both ways
-  const auto period = s.rate > 0 ? std::chrono::nanoseconds(static_cast<int64_t>(1e9 / s.rate)) : std::chrono::nanoseconds(0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let discovery settle both ways
+  const auto period = s.rate > 0 ? std::chrono::nanoseconds(static_cast<int64_t>(1e9 / s.rate))
+                                 : std::chrono::nanoseconds(0);
   auto next = std::chrono::steady_clock::now();
   for (uint64_t seq = 0; seq < kWarmup + s.count; ++seq) {
     if (s.rate > 0) {
@@ -262,8 +271,9 @@ Result run_case(const Spec& s, bool same_process, const std::string& self) {
     if (child == 0) {
       dup2(pipe_fd[1], 1);
       close(pipe_fd[0]);
-      execl(self.c_str(), self.c_str(), "--role", "sub", s.impl.c_str(), std::to_string(s.size).c_str(),
-            std::to_string(s.count).c_str(), std::to_string(s.domain).c_str(), std::to_string(s.port).c_str(),
+      execl(self.c_str(), self.c_str(), "--role", "sub", s.impl.c_str(),
+            std::to_string(s.size).c_str(), std::to_string(s.count).c_str(),
+            std::to_string(s.domain).c_str(), std::to_string(s.port).c_str(),
             static_cast<char*>(nullptr));
       _exit(127);
     }
@@ -334,14 +344,15 @@ Result run_case(const Spec& s, bool same_process, const std::string& self) {
     });
     // The zmq child says "ready" once it has received a probe; DDS children once matched.
     const auto t0 = std::chrono::steady_clock::now();
-    while (s.impl != "zmq" && !child_ready && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
+    while (s.impl != "zmq" && !child_ready &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
   pace(s, send, ready);
   Result r;
   if (same_process) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));   // drain
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // drain
     r = summarise(local->recorder, s.count);
     local.reset();
   } else {
@@ -400,7 +411,8 @@ int run_subscriber(const Spec& s) {
     }
   }
   const Result r = summarise(sub->recorder, s.count);
-  std::printf("result %llu %.3f %.3f %.1f\n", static_cast<unsigned long long>(r.received), r.p50, r.p99, r.rate_hz);
+  std::printf("result %llu %.3f %.3f %.1f\n", static_cast<unsigned long long>(r.received), r.p50,
+              r.p99, r.rate_hz);
   std::fflush(stdout);
   return 0;
 }
@@ -410,7 +422,8 @@ int run_subscriber(const Spec& s) {
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.size() == 7 && args[0] == "--role") {
-    Spec s{args[2], std::stoul(args[3]), std::stoull(args[4]), 0, std::stoi(args[5]), std::stoi(args[6])};
+    Spec s{args[2], std::stoul(args[3]), std::stoull(args[4]),
+           0,       std::stoi(args[5]),  std::stoi(args[6])};
     return run_subscriber(s);
   }
   bool quick = false;
@@ -418,7 +431,8 @@ int main(int argc, char** argv) {
   std::string json_path;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--quick") quick = true;
-    else if (args[i] == "--rounds" && i + 1 < args.size()) rounds = std::max(1, std::stoi(args[++i]));
+    else if (args[i] == "--rounds" && i + 1 < args.size())
+      rounds = std::max(1, std::stoi(args[++i]));
     else if (args[i] == "--json" && i + 1 < args.size()) json_path = args[++i];
   }
   const std::string self = "/proc/self/exe";
@@ -429,13 +443,17 @@ int main(int argc, char** argv) {
     double rate;
     uint64_t count;
   };
-  const std::vector<Load> loads = quick ? std::vector<Load>{{64, 500, 300}, {4096, 500, 300}, {262144, 100, 100}}
-                                        : std::vector<Load>{{64, 1000, 3000}, {4096, 1000, 3000}, {262144, 100, 500},
-                                                            {64, 0, 20000}, {4096, 0, 20000}};
+  const std::vector<Load> loads =
+      quick ? std::vector<Load>{{64, 500, 300}, {4096, 500, 300}, {262144, 100, 100}}
+            : std::vector<Load>{{64, 1000, 3000},
+                                {4096, 1000, 3000},
+                                {262144, 100, 500},
+                                {64, 0, 20000},
+                                {4096, 0, 20000}};
   std::ostringstream json;
   json << "[\n";
-  std::printf("%-11s %-8s %7s %-7s %9s %9s %9s %12s %9s %9s\n", "impl", "size", "rate", "mode", "p50_us", "p99_us",
-              "lost", "recv_rate_hz", "p50/dds", "p99/dds");
+  std::printf("%-11s %-8s %7s %-7s %9s %9s %9s %12s %9s %9s\n", "impl", "size", "rate", "mode",
+              "p50_us", "p99_us", "lost", "recv_rate_hz", "p50/dds", "p99/dds");
   int base_domain = 60 + getpid() % 40;
   int port = 42000 + getpid() % 1000;
   bool first = true;
@@ -451,7 +469,8 @@ int main(int argc, char** argv) {
       std::map<std::string, Result> results;
       for (auto& [impl, v] : runs) {
         // The median round by p50; losses summed over all rounds.
-        std::sort(v.begin(), v.end(), [](const Result& a, const Result& b) { return a.p50 < b.p50; });
+        std::sort(v.begin(), v.end(),
+                  [](const Result& a, const Result& b) { return a.p50 < b.p50; });
         Result median = v[v.size() / 2];
         median.sent = median.received = 0;
         for (const auto& r : v) {
@@ -464,8 +483,9 @@ int main(int argc, char** argv) {
         const Result& r = results[impl];
         const Result& d = results["dds"];
         const double q50 = d.p50 > 0 ? r.p50 / d.p50 : 0, q99 = d.p99 > 0 ? r.p99 / d.p99 : 0;
-        std::printf("%-11s %-8zu %7.0f %-7s %9.1f %9.1f %9llu %12.0f %9.2f %9.2f\n", impl.c_str(), load.size, load.rate,
-                    same ? "same" : "2-proc", r.p50, r.p99, static_cast<unsigned long long>(r.sent - std::min(r.sent, r.received)),
+        std::printf("%-11s %-8zu %7.0f %-7s %9.1f %9.1f %9llu %12.0f %9.2f %9.2f\n", impl.c_str(),
+                    load.size, load.rate, same ? "same" : "2-proc", r.p50, r.p99,
+                    static_cast<unsigned long long>(r.sent - std::min(r.sent, r.received)),
                     r.rate_hz, q50, q99);
         std::fflush(stdout);
         json << (first ? "" : ",\n") << "  {\"impl\": \"" << impl << "\", \"size\": " << load.size

@@ -43,11 +43,17 @@ int main(int argc, char** argv) {
   const Split sp = split_by_subject(generate_dataset(g));
   const Dataset test = make_dataset(sp.test, 1);
   const std::string dir = HARC_SKELETON_MODEL_DIR;
-  struct M { std::string method, model; };
-  const std::vector<M> methods{{"zero_velocity", ""}, {"constant_velocity", ""}, {"gmm", dir + "/gmm_default.bin"},
+  struct M {
+    std::string method, model;
+  };
+  const std::vector<M> methods{{"zero_velocity", ""},
+                               {"constant_velocity", ""},
+                               {"gmm", dir + "/gmm_default.bin"},
                                {"dct_mlp", dir + "/dct_mlp_default.pt"}};
   std::string out = "{\n  \"iterations\": " + std::to_string(iterations) + ",\n  \"methods\": [\n";
-  std::printf("| method | p50 ms | p99 ms | max ms | CPU p50 ms | CPU p99 ms |\n|---|---|---|---|---|---|\n");
+  std::printf(
+      "| method | p50 ms | p99 ms | max ms | CPU p50 ms | CPU p99 ms "
+      "|\n|---|---|---|---|---|---|\n");
   bool first = true;
   for (const auto& m : methods) {
     if (!m.model.empty() && !std::filesystem::exists(m.model)) {
@@ -55,10 +61,13 @@ int main(int argc, char** argv) {
       continue;
     }
     auto f = make_forecaster(m.method, m.model, 1);
-    for (int i = 0; i < 50; ++i) f->predict(test.history(test.windows[static_cast<std::size_t>(i) % test.windows.size()]));  // warm-up
+    for (int i = 0; i < 50; ++i)
+      f->predict(test.history(
+          test.windows[static_cast<std::size_t>(i) % test.windows.size()]));  // warm-up
     std::vector<double> wall, cpu;
     for (int i = 0; i < iterations; ++i) {
-      const Pose* h = test.history(test.windows[static_cast<std::size_t>(i * 7) % test.windows.size()]);
+      const Pose* h =
+          test.history(test.windows[static_cast<std::size_t>(i * 7) % test.windows.size()]);
       const double c0 = thread_cpu_ms();
       const auto t0 = std::chrono::steady_clock::now();
       const Forecast fc = f->predict(h);
@@ -69,10 +78,12 @@ int main(int argc, char** argv) {
     }
     const double p50 = quantile(wall, 0.5), p99 = quantile(wall, 0.99), mx = quantile(wall, 1.0);
     const double c50 = quantile(cpu, 0.5), c99 = quantile(cpu, 0.99);
-    std::printf("| %s | %.4f | %.4f | %.3f | %.4f | %.4f |\n", m.method.c_str(), p50, p99, mx, c50, c99);
+    std::printf("| %s | %.4f | %.4f | %.3f | %.4f | %.4f |\n", m.method.c_str(), p50, p99, mx, c50,
+                c99);
     char buf[512];
     std::snprintf(buf, sizeof buf,
-                  "%s    {\"method\": \"%s\", \"p50_ms\": %.5f, \"p99_ms\": %.5f, \"max_ms\": %.4f, \"cpu_p50_ms\": %.5f, \"cpu_p99_ms\": %.5f}",
+                  "%s    {\"method\": \"%s\", \"p50_ms\": %.5f, \"p99_ms\": %.5f, \"max_ms\": "
+                  "%.4f, \"cpu_p50_ms\": %.5f, \"cpu_p99_ms\": %.5f}",
                   first ? "" : ",\n", m.method.c_str(), p50, p99, mx, c50, c99);
     out += buf;
     first = false;

@@ -60,7 +60,8 @@ double cpu_seconds() {
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
+  const size_t i =
+      std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
   return v[i];
 }
 
@@ -77,8 +78,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const uint16_t rtde = free_port(), primary = free_port(), secondary = free_port(), sender = free_port(),
-                 reverse = free_port(), trajectory = free_port(), command = free_port();
+  const uint16_t rtde = free_port(), primary = free_port(), secondary = free_port(),
+                 sender = free_port(), reverse = free_port(), trajectory = free_port(),
+                 command = free_port();
   harc::ur_sim::SimConfig sc;
   sc.rtde_port = rtde;
   sc.primary_port = primary;
@@ -94,7 +96,9 @@ int main(int argc, char** argv) {
   close(fds[1]);
 
   harc::ParameterOverrides o;
-  auto set = [&o](const char* n, uint16_t v) { o["ur_bridge"][n] = {std::to_string(v), "ur_bridge_bench"}; };
+  auto set = [&o](const char* n, uint16_t v) {
+    o["ur_bridge"][n] = {std::to_string(v), "ur_bridge_bench"};
+  };
   set("rtde_port", rtde);
   set("primary_port", primary);
   set("secondary_port", secondary);
@@ -117,8 +121,10 @@ int main(int argc, char** argv) {
     probe.create_subscription<sensor_msgs::msg::JointState>(
         // Depth 100: a subscriber starved by a loaded machine should not count as bridge loss.
         "/ur/joint_states", harc::qos::sensor(100), [&](const sensor_msgs::msg::JointState& js) {
-          const auto now = duration_cast<nanoseconds>(system_clock::now().time_since_epoch()).count();
-          const int64_t stamp = int64_t{js.header().stamp().sec()} * 1000000000 + js.header().stamp().nanosec();
+          const auto now =
+              duration_cast<nanoseconds>(system_clock::now().time_since_epoch()).count();
+          const int64_t stamp =
+              int64_t{js.header().stamp().sec()} * 1000000000 + js.header().stamp().nanosec();
           ++delivered;
           if (measuring) {
             std::lock_guard<std::mutex> l(m);
@@ -137,7 +143,8 @@ int main(int argc, char** argv) {
     const double cpu0 = cpu_seconds();
     const auto t0 = steady_clock::now();
     measuring = true;
-    std::this_thread::sleep_until(t0 + duration_cast<steady_clock::duration>(duration<double>(seconds)));
+    std::this_thread::sleep_until(t0 +
+                                  duration_cast<steady_clock::duration>(duration<double>(seconds)));
     measuring = false;
     const double wall = duration<double>(steady_clock::now() - t0).count();
     const double cpu = cpu_seconds() - cpu0;
@@ -148,7 +155,8 @@ int main(int argc, char** argv) {
     waitpid(child, nullptr, 0);
     std::this_thread::sleep_for(600ms);  // drain, and let the bridge sync its counters (200 ms)
     auto counters = container.find("ur_bridge")->counters();
-    const int64_t sent = sim_out[0], received = counters["rtde_packets"], gaps = counters["rtde_gaps"];
+    const int64_t sent = sim_out[0], received = counters["rtde_packets"],
+                  gaps = counters["rtde_gaps"];
     const int64_t rejected = counters["rtde_rejected"];
     container.stop();
 
@@ -157,25 +165,31 @@ int main(int argc, char** argv) {
                  p999 = percentile(latency_us, 0.999), mx = percentile(latency_us, 1.0);
     const double rate = static_cast<double>(latency_us.size()) / wall;
     std::printf("ur_bridge_bench: %.1f s at %.1f Hz\n", wall, rate);
-    std::printf("  packages: sent %lld, received by bridge %lld, delivered over DDS %lld, rejected %lld,\n"
-                "            skipped by the controller (timestamp gaps) %lld, controller overruns %lld\n",
-                static_cast<long long>(sent), static_cast<long long>(received),
-                static_cast<long long>(delivered.load()), static_cast<long long>(rejected),
-                static_cast<long long>(gaps), static_cast<long long>(sim_out[1]));
-    std::printf("  latency RTDE read -> DDS callback [us]: p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f  (n=%zu)\n", p50,
-                p99, p999, mx, latency_us.size());
-    std::printf("  CPU (bridge + DDS + subscriber process): %.1f %% of one core\n", 100.0 * cpu / wall);
+    std::printf(
+        "  packages: sent %lld, received by bridge %lld, delivered over DDS %lld, rejected %lld,\n"
+        "            skipped by the controller (timestamp gaps) %lld, controller overruns %lld\n",
+        static_cast<long long>(sent), static_cast<long long>(received),
+        static_cast<long long>(delivered.load()), static_cast<long long>(rejected),
+        static_cast<long long>(gaps), static_cast<long long>(sim_out[1]));
+    std::printf(
+        "  latency RTDE read -> DDS callback [us]: p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f  "
+        "(n=%zu)\n",
+        p50, p99, p999, mx, latency_us.size());
+    std::printf("  CPU (bridge + DDS + subscriber process): %.1f %% of one core\n",
+                100.0 * cpu / wall);
     if (!json.empty()) {
       std::ofstream f(json);
       f << "{\"benchmark\":\"ur_bridge_stream\",\"seconds\":" << wall << ",\"rate_hz\":" << rate
-        << ",\"sent\":" << sent << ",\"received\":" << received << ",\"delivered\":" << delivered.load()
-        << ",\"rejected\":" << rejected << ",\"controller_gaps\":" << gaps << ",\"controller_overruns\":"
-        << sim_out[1] << ",\"latency_us\":{\"p50\":" << p50 << ",\"p99\":" << p99 << ",\"p999\":" << p999
-        << ",\"max\":" << mx << ",\"n\":" << latency_us.size() << "},\"cpu_percent_one_core\":"
-        << 100.0 * cpu / wall << "}\n";
+        << ",\"sent\":" << sent << ",\"received\":" << received
+        << ",\"delivered\":" << delivered.load() << ",\"rejected\":" << rejected
+        << ",\"controller_gaps\":" << gaps << ",\"controller_overruns\":" << sim_out[1]
+        << ",\"latency_us\":{\"p50\":" << p50 << ",\"p99\":" << p99 << ",\"p999\":" << p999
+        << ",\"max\":" << mx << ",\"n\":" << latency_us.size()
+        << "},\"cpu_percent_one_core\":" << 100.0 * cpu / wall << "}\n";
     }
     if (sent != received || received != delivered.load()) {
-      std::printf("  MISSED: %lld not received, %lld not delivered\n", static_cast<long long>(sent - received),
+      std::printf("  MISSED: %lld not received, %lld not delivered\n",
+                  static_cast<long long>(sent - received),
                   static_cast<long long>(received - delivered.load()));
       rc = rc == 0 ? 3 : rc;
     }

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <optional>
 
 #include "can_rig.hpp"
@@ -32,31 +32,37 @@ class CanBridgeTest : public ::testing::Test {
     rig_ = std::make_unique<CanRig>(extra);
     auto& p = rig_->probe();
     if (setup) setup(p);
-    p.create_subscription<harc_msgs::msg::WheelState>("/walker/wheels/state", qos::sensor(), [this](const auto& m) {
-      std::lock_guard<std::mutex> l(obs_.m);
-      obs_.wheel = m;
-      ++obs_.wheel_count;
-    });
-    p.create_subscription<harc_msgs::msg::CanDevices>("/can/devices", qos::reliable(), [this](const auto& m) {
-      std::lock_guard<std::mutex> l(obs_.m);
-      obs_.devices = m;
-    });
-    p.create_subscription<sensor_msgs::msg::JointState>("/walker/sim/truth", qos::sensor(), [this](const auto& m) {
-      std::lock_guard<std::mutex> l(obs_.m);
-      obs_.truth = m;
-    });
-    cmd_ = p.create_publisher<harc_msgs::msg::SteeringTorque>("/walker/wheels/torque_cmd", qos::control(milliseconds(50)));
+    p.create_subscription<harc_msgs::msg::WheelState>("/walker/wheels/state", qos::sensor(),
+                                                      [this](const auto& m) {
+                                                        std::lock_guard<std::mutex> l(obs_.m);
+                                                        obs_.wheel = m;
+                                                        ++obs_.wheel_count;
+                                                      });
+    p.create_subscription<harc_msgs::msg::CanDevices>("/can/devices", qos::reliable(),
+                                                      [this](const auto& m) {
+                                                        std::lock_guard<std::mutex> l(obs_.m);
+                                                        obs_.devices = m;
+                                                      });
+    p.create_subscription<sensor_msgs::msg::JointState>("/walker/sim/truth", qos::sensor(),
+                                                        [this](const auto& m) {
+                                                          std::lock_guard<std::mutex> l(obs_.m);
+                                                          obs_.truth = m;
+                                                        });
+    cmd_ = p.create_publisher<harc_msgs::msg::SteeringTorque>("/walker/wheels/torque_cmd",
+                                                              qos::control(milliseconds(50)));
     enable_ = p.create_client<std_srvs::srv::Trigger>("/can_bridge/enable");
     fault_reset_ = p.create_client<std_srvs::srv::Trigger>("/can_bridge/fault_reset");
     rig_->start();
     ASSERT_TRUE(enable_.wait_for_service(10s));
     // Start-up: every node configured.
-    ASSERT_TRUE(rig_->advance_until([this] { return all_configured(); }, 3s)) << "nodes never configured";
+    ASSERT_TRUE(rig_->advance_until([this] { return all_configured(); }, 3s))
+        << "nodes never configured";
   }
   bool all_configured() {
     std::lock_guard<std::mutex> l(obs_.m);
     if (!obs_.devices || obs_.devices->devices().size() != 4) return false;
-    for (const auto& d : obs_.devices->devices()) if (!d.configured()) return false;
+    for (const auto& d : obs_.devices->devices())
+      if (!d.configured()) return false;
     return true;
   }
   std::optional<std_srvs::srv::Trigger::Response> call(Client<std_srvs::srv::Trigger>& c) {
@@ -80,11 +86,16 @@ class CanBridgeTest : public ::testing::Test {
   bool enable_and_wait() {
     auto r = call(enable_);
     if (!r || !r->success()) return false;
-    return rig_->advance_until([this] {
-      std::lock_guard<std::mutex> l(obs_.m);
-      return obs_.wheel && obs_.wheel->drive_state_right() == static_cast<uint8_t>(DriveState::kOperationEnabled) &&
-             obs_.wheel->drive_state_left() == static_cast<uint8_t>(DriveState::kOperationEnabled);
-    }, milliseconds(500));
+    return rig_->advance_until(
+        [this] {
+          std::lock_guard<std::mutex> l(obs_.m);
+          return obs_.wheel &&
+                 obs_.wheel->drive_state_right() ==
+                     static_cast<uint8_t>(DriveState::kOperationEnabled) &&
+                 obs_.wheel->drive_state_left() ==
+                     static_cast<uint8_t>(DriveState::kOperationEnabled);
+        },
+        milliseconds(500));
   }
   harc_msgs::msg::WheelState wheel() {
     std::lock_guard<std::mutex> l(obs_.m);
@@ -97,10 +108,13 @@ class CanBridgeTest : public ::testing::Test {
   int64_t counter(const std::string& key) {
     std::lock_guard<std::mutex> l(obs_.m);
     if (!obs_.devices) return 0;
-    for (const auto& c : obs_.devices->rejected()) if (c.key() == key) return c.value();
+    for (const auto& c : obs_.devices->rejected())
+      if (c.key() == key) return c.value();
     return 0;
   }
-  static int16_t rpdo_torque(const CanFrame& f) { return static_cast<int16_t>(f.data[2] | (f.data[3] << 8)); }
+  static int16_t rpdo_torque(const CanFrame& f) {
+    return static_cast<int16_t>(f.data[2] | (f.data[3] << 8));
+  }
 
   Observed obs_;
   std::unique_ptr<CanRig> rig_;
@@ -179,11 +193,13 @@ TEST_F(CanBridgeTest, InjectedEmcyStopsBothDrivesUntilFaultResetAndEnable) {
   command_for(milliseconds(200), 0.3, 0.3);
   ASSERT_TRUE(wheel().enabled());
   // Keep commanding across the fault at t = 1.5 s.
-  ASSERT_TRUE(rig_->advance_until([&] {
-    command(0.3, 0.3);
-    rig_->advance(milliseconds(9));
-    return wheel().drive_state_left() == static_cast<uint8_t>(DriveState::kFault);
-  }, 3s));
+  ASSERT_TRUE(rig_->advance_until(
+      [&] {
+        command(0.3, 0.3);
+        rig_->advance(milliseconds(9));
+        return wheel().drive_state_left() == static_cast<uint8_t>(DriveState::kFault);
+      },
+      3s));
   EXPECT_FALSE(wheel().enabled());
   EXPECT_EQ(wheel().tau_applied_right(), 0.0) << "the healthy drive is zeroed as well";
   rig_->advance(milliseconds(600));
@@ -208,11 +224,13 @@ TEST_F(CanBridgeTest, InjectedEmcyStopsBothDrivesUntilFaultResetAndEnable) {
 TEST_F(CanBridgeTest, InjectedHeartbeatLossAndBusOffAreReportedAndNeverReEnable) {
   make({"walker_can_sim.faults:=[\"1.5 heartbeat_loss 1 0.4\", \"3.5 bus_off 0.3\"]"});
   ASSERT_TRUE(enable_and_wait());
-  ASSERT_TRUE(rig_->advance_until([&] {
-    command(0.2, 0.2);
-    rig_->advance(milliseconds(9));
-    return !wheel().enabled() && rig_->now() > Time::from_seconds(1.5);
-  }, 3s));
+  ASSERT_TRUE(rig_->advance_until(
+      [&] {
+        command(0.2, 0.2);
+        rig_->advance(milliseconds(9));
+        return !wheel().enabled() && rig_->now() > Time::from_seconds(1.5);
+      },
+      3s));
   rig_->advance(milliseconds(600));
   EXPECT_GE(counter("heartbeat_lost"), 1);
   // The node reboots after 0.4 s and is reconfigured, but torque stays off.
@@ -221,13 +239,16 @@ TEST_F(CanBridgeTest, InjectedHeartbeatLossAndBusOffAreReportedAndNeverReEnable)
   EXPECT_FALSE(wheel().enabled());
   ASSERT_TRUE(enable_and_wait());
   // Bus-off at 3.5 s: reported, waited out, nodes reconfigured, torque stays off.
-  ASSERT_TRUE(rig_->advance_until([&] {
-    command(0.2, 0.2);
-    rig_->advance(milliseconds(9));
-    return counter("bus_off") >= 1;
-  }, 4s));
+  ASSERT_TRUE(rig_->advance_until(
+      [&] {
+        command(0.2, 0.2);
+        rig_->advance(milliseconds(9));
+        return counter("bus_off") >= 1;
+      },
+      4s));
   EXPECT_FALSE(wheel().enabled());
-  ASSERT_TRUE(rig_->advance_until([this] { return all_configured() && devices().bus_state() == 0; }, 3s));
+  ASSERT_TRUE(
+      rig_->advance_until([this] { return all_configured() && devices().bus_state() == 0; }, 3s));
   command_for(milliseconds(100), 0.2, 0.2);
   EXPECT_FALSE(wheel().enabled()) << "never re-enabled without an explicit enable";
 }
@@ -235,10 +256,13 @@ TEST_F(CanBridgeTest, InjectedHeartbeatLossAndBusOffAreReportedAndNeverReEnable)
 TEST_F(CanBridgeTest, DebugFramesPublishRawTraffic) {
   std::atomic<int> rx{0}, tx{0};
   make({"can_bridge.debug_frames:=true"}, [&](harc::testing::Probe& p) {
-    p.create_subscription<can_msgs::msg::Frame>("/can/rx", qos::sensor(50), [&](const auto&) { ++rx; });
-    p.create_subscription<can_msgs::msg::Frame>("/can/tx", qos::sensor(50), [&](const auto&) { ++tx; });
+    p.create_subscription<can_msgs::msg::Frame>("/can/rx", qos::sensor(50),
+                                                [&](const auto&) { ++rx; });
+    p.create_subscription<can_msgs::msg::Frame>("/can/tx", qos::sensor(50),
+                                                [&](const auto&) { ++tx; });
   });
-  EXPECT_TRUE(rig_->advance_until([&] { return rx > 10 && tx > 10; }, 2s)) << "rx " << rx << " tx " << tx;
+  EXPECT_TRUE(rig_->advance_until([&] { return rx > 10 && tx > 10; }, 2s))
+      << "rx " << rx << " tx " << tx;
 }
 
 }  // namespace

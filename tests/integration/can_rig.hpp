@@ -10,9 +10,9 @@
 #include <thread>
 #include <vector>
 
+#include "../../bridges/can/test/test_ports.hpp"
 #include "harc/can/transport_pump.hpp"
 #include "harc/can/udp_transport.hpp"
-#include "../../bridges/can/test/test_ports.hpp"
 
 namespace harc::can::testing {
 
@@ -24,7 +24,8 @@ struct SniffedFrame {
 class CanRig {
  public:
   /// `extra` holds more "instance.param:=value" overrides (fault schedules, debug_frames).
-  explicit CanRig(const std::vector<std::string>& extra = {}, const std::vector<std::string>& more_components = {})
+  explicit CanRig(const std::vector<std::string>& extra = {},
+                  const std::vector<std::string>& more_components = {})
       : ctx_(harc::testing::test_context_options(ClockType::kSimulated)) {
     base_port_ = free_port_range(8);
     bus_ = "udp-bus:127.0.0.1:" + std::to_string(base_port_) + "/8";

@@ -15,7 +15,9 @@ TEST(CanZmqFacade, ScriptEnablesCommandsAndReadsStateOverZeroMq) {
   const uint16_t port = testing::free_port_range(2);
   const std::string rep = "tcp://127.0.0.1:" + std::to_string(port);
   const std::string pub = "tcp://127.0.0.1:" + std::to_string(port + 1);
-  testing::CanRig rig({"can_zmq_facade.rep_endpoint:=" + rep, "can_zmq_facade.pub_endpoint:=" + pub}, {"can_zmq_facade"});
+  testing::CanRig rig(
+      {"can_zmq_facade.rep_endpoint:=" + rep, "can_zmq_facade.pub_endpoint:=" + pub},
+      {"can_zmq_facade"});
   rig.start();
   zmq::context_t zctx;
   zmq::socket_t req(zctx, zmq::socket_type::req);
@@ -53,7 +55,8 @@ TEST(CanZmqFacade, ScriptEnablesCommandsAndReadsStateOverZeroMq) {
   bool got_pub = false;
   for (int i = 0; i < 40 && !got_pub; ++i) {
     rig.advance(milliseconds(10));
-    got_pub = static_cast<bool>(sub.recv(m, zmq::recv_flags::none)) && m.to_string().rfind("wheel_state ", 0) == 0;
+    got_pub = static_cast<bool>(sub.recv(m, zmq::recv_flags::none)) &&
+              m.to_string().rfind("wheel_state ", 0) == 0;
   }
   EXPECT_TRUE(got_pub) << "PUB wheel_state";
   // The script stops: the bridge's watchdog still applies.

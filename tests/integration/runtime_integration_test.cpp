@@ -31,12 +31,13 @@ TEST(RuntimeIntegration, ServiceRoundTrip) {
   Container c(ctx);
   auto& server = c.add_as<Probe>("server");
   auto& caller = c.add_as<Probe>("caller");
-  server.create_service<std_srvs::srv::SetBool>("~/toggle", [](const std_srvs::srv::SetBool::Request& r) {
-    std_srvs::srv::SetBool::Response out;
-    out.success(r.data());
-    out.message(r.data() ? "on" : "off");
-    return out;
-  });
+  server.create_service<std_srvs::srv::SetBool>("~/toggle",
+                                                [](const std_srvs::srv::SetBool::Request& r) {
+                                                  std_srvs::srv::SetBool::Response out;
+                                                  out.success(r.data());
+                                                  out.message(r.data() ? "on" : "off");
+                                                  return out;
+                                                });
   c.start();
   auto client = caller.create_client<std_srvs::srv::SetBool>("/server/toggle");
   ASSERT_TRUE(client.wait_for_service(5s));
@@ -95,7 +96,8 @@ TEST(RuntimeIntegration, SimulatedTimeRunsFasterThanRealTimeWithExactTimerCounts
   auto& ticker = c.add_as<Probe>("ticker");
   int ticks = 0;
   ticker.create_timer(100ms, [&] { ++ticks; });
-  auto clock_pub = clock_source.create_publisher<rosgraph_msgs::msg::Clock>("/clock", qos::reliable(1));
+  auto clock_pub =
+      clock_source.create_publisher<rosgraph_msgs::msg::Clock>("/clock", qos::reliable(1));
   const auto wall_start = std::chrono::steady_clock::now();
   // 10 s of simulated time in 10 ms steps; each step waits until the clock has moved.
   for (int64_t step = 1; step <= 1000; ++step) {
@@ -103,10 +105,12 @@ TEST(RuntimeIntegration, SimulatedTimeRunsFasterThanRealTimeWithExactTimerCounts
     m.clock().sec(static_cast<int32_t>(step / 100));
     m.clock().nanosec(static_cast<uint32_t>((step % 100) * 10'000'000));
     clock_pub.publish(m);
-    ASSERT_TRUE(c.spin_until([&] { return ctx.clock().now() == Time(step * 10'000'000); }, 5s)) << step;
+    ASSERT_TRUE(c.spin_until([&] { return ctx.clock().now() == Time(step * 10'000'000); }, 5s))
+        << step;
     c.spin_some();
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   EXPECT_EQ(ticks, 100);
   EXPECT_LT(wall, 10.0) << "simulated time must outpace real time";
   EXPECT_EQ(ctx.clock().now().seconds(), 10.0);
@@ -126,7 +130,8 @@ TEST(RuntimeIntegration, HealthIsPublishedForEveryComponent) {
                                                       });
   c.start();
   const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (seen.size() < 2 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(50ms);
+  while (seen.size() < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(50ms);
   c.stop();
   EXPECT_TRUE(seen.count("demo_listener") && seen.count("watcher"));
   EXPECT_EQ(last.pid(), ctx.pid());
@@ -144,7 +149,9 @@ TEST(RuntimeIntegration, BadConfigurationIsRejectedBeforeRunning) {
     c.add("demo_talker");
     FAIL() << "out-of-range rate accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("component 'demo_talker': parameter 'rate_hz'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("component 'demo_talker': parameter 'rate_hz'"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(c.add("demo_listener"), ConfigError);
   EXPECT_THROW(c.add("no_such_component"), ConfigError);
@@ -164,15 +171,17 @@ TEST(RuntimeIntegration, IncompatibleQosAndMissedDeadlinesAreReported) {
   auto& sub_side = c.add_as<testing::Probe>("sub_side");
   // A best-effort writer cannot serve a reliable reader: Fast DDS refuses the match.
   auto weak = pub_side.create_publisher<std_msgs::msg::String>("/qos_check", qos::sensor());
-  sub_side.create_subscription<std_msgs::msg::String>("/qos_check", qos::reliable(), [](const auto&) {});
+  sub_side.create_subscription<std_msgs::msg::String>("/qos_check", qos::reliable(),
+                                                      [](const auto&) {});
   // A control topic whose publisher goes silent.
   int misses = 0;
-  auto control = pub_side.create_publisher<std_msgs::msg::String>("/control_check", qos::control(20ms));
+  auto control =
+      pub_side.create_publisher<std_msgs::msg::String>("/control_check", qos::control(20ms));
   SubscriptionOptions options;
   options.on_deadline_missed = [&] { ++misses; };
   int received = 0;
-  sub_side.create_subscription<std_msgs::msg::String>("/control_check", qos::control(20ms),
-                                                      [&](const auto&) { ++received; }, options);
+  sub_side.create_subscription<std_msgs::msg::String>(
+      "/control_check", qos::control(20ms), [&](const auto&) { ++received; }, options);
   ASSERT_TRUE(c.spin_until([&] { return control.matched_count() > 0; }, 5s));
   control.publish(std_msgs::msg::String());
   ASSERT_TRUE(c.spin_until([&] { return received == 1 && misses >= 1; }, 5s));
@@ -222,7 +231,8 @@ TEST(RuntimeIntegration, InlineSubscriptionRunsWhenIdleAndQueuesWhenBusy) {
   };
   // Not activated yet: a sample must wait for the executor, never run on a half-built component.
   const auto match_deadline = std::chrono::steady_clock::now() + 5s;
-  while ((pub.matched_count() == 0 || sub.matched_count() == 0) && std::chrono::steady_clock::now() < match_deadline) {
+  while ((pub.matched_count() == 0 || sub.matched_count() == 0) &&
+         std::chrono::steady_clock::now() < match_deadline) {
     std::this_thread::sleep_for(1ms);
   }
   ASSERT_GT(sub.matched_count(), 0);
@@ -233,7 +243,8 @@ TEST(RuntimeIntegration, InlineSubscriptionRunsWhenIdleAndQueuesWhenBusy) {
   ASSERT_TRUE(c.spin_until([&] { return count() == 1; }, 5s));
   auto wait_without_spinning = [&](size_t n) {
     const auto deadline = std::chrono::steady_clock::now() + 5s;
-    while (count() < n && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(1ms);
+    while (count() < n && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(1ms);
     return count() >= n;
   };
   say("idle-1");
@@ -252,13 +263,15 @@ TEST(RuntimeIntegration, InlineSubscriptionRunsWhenIdleAndQueuesWhenBusy) {
   say("busy-1");
   say("busy-2");
   std::this_thread::sleep_for(50ms);
-  EXPECT_EQ(count(), 3u);   // queued, not run beside the busy callback
+  EXPECT_EQ(count(), 3u);  // queued, not run beside the busy callback
   release = true;
   spinner.join();
   const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (count() < 5 && std::chrono::steady_clock::now() < deadline) sub_side.executor().spin_once(10ms);
+  while (count() < 5 && std::chrono::steady_clock::now() < deadline)
+    sub_side.executor().spin_once(10ms);
   std::lock_guard<std::mutex> lock(m);
-  EXPECT_EQ(seen, (std::vector<std::string>{"before-activate", "idle-1", "idle-2", "busy-1", "busy-2"}));
+  EXPECT_EQ(seen,
+            (std::vector<std::string>{"before-activate", "idle-1", "idle-2", "busy-1", "busy-2"}));
   EXPECT_EQ(overlaps.load(), 0);
 }
 
@@ -273,11 +286,12 @@ TEST(RuntimeIntegration, HandlesOutlivingTheirComponentAreHarmless) {
     auto& sub_side = c.add_as<testing::Probe>("sub_side");
     kept = pub_side.create_publisher<std_msgs::msg::String>("/kept", qos::control(5ms));
     int received = 0;
-    sub_side.create_subscription<std_msgs::msg::String>("/kept", qos::control(5ms), [&](const auto&) { ++received; });
+    sub_side.create_subscription<std_msgs::msg::String>("/kept", qos::control(5ms),
+                                                        [&](const auto&) { ++received; });
     ASSERT_TRUE(c.spin_until([&] { return kept.matched_count() > 0; }, 5s));
     kept.publish(std_msgs::msg::String());
     ASSERT_TRUE(c.spin_until([&] { return received == 1; }, 5s));
-  }   // both components gone; the writer lives on in `kept`, missing its 5 ms deadline
+  }  // both components gone; the writer lives on in `kept`, missing its 5 ms deadline
   std::this_thread::sleep_for(100ms);
   EXPECT_TRUE(kept.publish(std_msgs::msg::String()));
   std::this_thread::sleep_for(50ms);

@@ -41,12 +41,14 @@ TEST(SkeletonIntegration, PlayerAndForecasterForecastAt30HzWithKHypotheses) {
     auto& probe = c.add_as<Probe>("probe");
     Received rx;
     probe.create_subscription<harc_msgs::msg::SkeletonForecast>(
-        "/human/skeleton_forecast", qos::sensor(50), [&](const harc_msgs::msg::SkeletonForecast& f) {
+        "/human/skeleton_forecast", qos::sensor(50),
+        [&](const harc_msgs::msg::SkeletonForecast& f) {
           std::lock_guard<std::mutex> l(rx.m);
           rx.msgs.push_back(f);
         });
     c.start();
-    ASSERT_TRUE(c.spin_until([&] { return rx.size() >= 45; }, 30s)) << "got " << rx.size() << " forecasts";
+    ASSERT_TRUE(c.spin_until([&] { return rx.size() >= 45; }, 30s))
+        << "got " << rx.size() << " forecasts";
     c.stop();
     std::lock_guard<std::mutex> l(rx.m);
     const std::size_t expected_k = method == "gmm" ? 3u : 1u;
@@ -116,11 +118,17 @@ TEST(SkeletonIntegration, BadSkeletonsAreRejectedAndNothingIsPublished) {
   // then good frames: it forecasts again
   for (int i = 20; i < 40; ++i) {
     pub.publish(skeleton(i, 25, false));
-    c.spin_until([&] { return forecaster.counters()["warming_up"] + forecaster.counters()["forecasts"] > i - 20; }, 2s);
+    c.spin_until(
+        [&] {
+          return forecaster.counters()["warming_up"] + forecaster.counters()["forecasts"] > i - 20;
+        },
+        2s);
   }
   ASSERT_TRUE(c.spin_until([&] { return rx.size() >= 5; }, 5s));
   std::lock_guard<std::mutex> l(rx.m);
-  for (const auto& f : rx.msgs) EXPECT_GE(f.header().stamp().sec() + 1e-9 * f.header().stamp().nanosec(), 100.0 + 31 / 30.0 - 1e-6);
+  for (const auto& f : rx.msgs)
+    EXPECT_GE(f.header().stamp().sec() + 1e-9 * f.header().stamp().nanosec(),
+              100.0 + 31 / 30.0 - 1e-6);
 }
 
 }  // namespace

@@ -23,11 +23,13 @@ namespace {
 uint16_t free_port() { return harc::ur::net::Listener::bind("127.0.0.1", 0).port(); }
 
 struct Ports {
-  uint16_t rtde = free_port(), primary = free_port(), secondary = free_port(), reverse = free_port(),
-           sender = free_port(), trajectory = free_port(), command = free_port();
+  uint16_t rtde = free_port(), primary = free_port(), secondary = free_port(),
+           reverse = free_port(), sender = free_port(), trajectory = free_port(),
+           command = free_port();
 };
 
-void set(harc::ParameterOverrides& o, const std::string& inst, const std::string& name, const std::string& yaml) {
+void set(harc::ParameterOverrides& o, const std::string& inst, const std::string& name,
+         const std::string& yaml) {
   o[inst][name] = harc::ParameterOverride{yaml, "ur_bridge_test"};
 }
 
@@ -86,20 +88,21 @@ class UrBridgeIntegration : public ::testing::Test {
           seen.names = js.name();
           ++seen.joint_states;
         });
-    probe->create_subscription<harc_msgs::msg::UrStatus>(
-        "/ur/status", harc::qos::latched(), [this](const harc_msgs::msg::UrStatus& s) {
-          std::lock_guard<std::mutex> l(seen.m);
-          seen.status = s;
-          ++seen.statuses;
-        });
+    probe->create_subscription<harc_msgs::msg::UrStatus>("/ur/status", harc::qos::latched(),
+                                                         [this](const harc_msgs::msg::UrStatus& s) {
+                                                           std::lock_guard<std::mutex> l(seen.m);
+                                                           seen.status = s;
+                                                           ++seen.statuses;
+                                                         });
     probe->create_subscription<geometry_msgs::msg::PoseStamped>(
         "/ur/tcp_pose", harc::qos::sensor(), [this](const geometry_msgs::msg::PoseStamped& p) {
           std::lock_guard<std::mutex> l(seen.m);
           seen.pose = p;
         });
-    servo = probe->create_publisher<harc_msgs::msg::JointSetpoint>("/ur/servo", harc::qos::control(50ms));
-    trajectory = probe->create_publisher<trajectory_msgs::msg::JointTrajectory>("/ur/trajectory",
-                                                                                harc::qos::reliable());
+    servo = probe->create_publisher<harc_msgs::msg::JointSetpoint>("/ur/servo",
+                                                                   harc::qos::control(50ms));
+    trajectory = probe->create_publisher<trajectory_msgs::msg::JointTrajectory>(
+        "/ur/trajectory", harc::qos::reliable());
     stop_client = probe->create_client<std_srvs::srv::Trigger>("/ur_bridge/stop");
     container->start();
   }
@@ -114,7 +117,8 @@ class UrBridgeIntegration : public ::testing::Test {
   }
   bool connected_and_program() {
     std::lock_guard<std::mutex> l(seen.m);
-    return seen.status && seen.status->connected() && seen.status->runtime_state() == 2 && !seen.q.empty();
+    return seen.status && seen.status->connected() && seen.status->runtime_state() == 2 &&
+           !seen.q.empty();
   }
   std::vector<double> q() {
     std::lock_guard<std::mutex> l(seen.m);
@@ -189,10 +193,12 @@ TEST_F(UrBridgeIntegration, ServoStreamMovesArmAndSilenceStopsIt) {
   stream_servo(q0, 0.5, 400ms);
   EXPECT_TRUE(wait_for([&] { return std::abs(q()[0] - (q0[0] + 0.2)) < 0.02; }, 500ms)) << q()[0];
   // Silence: the bridge switches to idle, the arm decelerates to standstill and stays.
-  ASSERT_TRUE(wait_for([&] {
-    std::lock_guard<std::mutex> l(seen.m);
-    return seen.status->control_mode() == 0;
-  }, 1s));
+  ASSERT_TRUE(wait_for(
+      [&] {
+        std::lock_guard<std::mutex> l(seen.m);
+        return seen.status->control_mode() == 0;
+      },
+      1s));
   std::this_thread::sleep_for(100ms);
   ASSERT_TRUE(wait_for([&] { return std::abs(qd()[0]) < 1e-12; }, 1s));
   const double held = q()[0];
@@ -220,8 +226,8 @@ TEST_F(UrBridgeIntegration, ForwardsTrajectoryAndStopServiceCancelsOne) {
   };
   // Joint names in reverse order: the bridge maps them onto its own order.
   auto reversed = make(0.1, 0.5);
-  reversed.joint_names({"wrist_3_joint", "wrist_2_joint", "wrist_1_joint", "elbow_joint", "shoulder_lift_joint",
-                        "shoulder_pan_joint"});
+  reversed.joint_names({"wrist_3_joint", "wrist_2_joint", "wrist_1_joint", "elbow_joint",
+                        "shoulder_lift_joint", "shoulder_pan_joint"});
   auto& pos = reversed.points()[0].positions();
   std::reverse(pos.begin(), pos.end());
   trajectory.publish(reversed);
@@ -287,10 +293,12 @@ TEST_F(UrBridgeIntegration, SimulatorKilledAndRestartedMidStream) {
   std::this_thread::sleep_for(150ms);
   sim.reset();  // killed mid-stream
   streamer.join();
-  ASSERT_TRUE(wait_for([&] {
-    std::lock_guard<std::mutex> l(seen.m);
-    return seen.status && !seen.status->connected();
-  }, 3s));
+  ASSERT_TRUE(wait_for(
+      [&] {
+        std::lock_guard<std::mutex> l(seen.m);
+        return seen.status && !seen.status->connected();
+      },
+      3s));
   {
     std::lock_guard<std::mutex> l(seen.m);
     EXPECT_EQ(seen.status->robot_mode(), -1);  // unknown while disconnected
@@ -304,10 +312,12 @@ TEST_F(UrBridgeIntegration, SimulatorKilledAndRestartedMidStream) {
   sim = std::make_unique<harc::ur_sim::UrControllerSim>(sc);
   sim->start();
   ASSERT_TRUE(wait_for([&] { return connected_and_program(); }, 10s));
-  EXPECT_TRUE(wait_for([&] {
-    std::lock_guard<std::mutex> l(seen.m);
-    return seen.joint_states > frozen;
-  }, 2s));
+  EXPECT_TRUE(wait_for(
+      [&] {
+        std::lock_guard<std::mutex> l(seen.m);
+        return seen.joint_states > frozen;
+      },
+      2s));
   // Reconnected without motion: the old setpoints are not replayed.
   std::this_thread::sleep_for(300ms);
   EXPECT_EQ(sim->snapshot().control_mode, 0);
@@ -324,10 +334,12 @@ TEST_F(UrBridgeIntegration, ProtectiveStopFromSimulatorShowsOnStatus) {
   req.data(true);
   auto reply = client.call(req, 2s);
   ASSERT_TRUE(reply && reply->success());
-  ASSERT_TRUE(wait_for([&] {
-    std::lock_guard<std::mutex> l(seen.m);
-    return seen.status->protective_stop() && seen.status->safety_mode() == 3;
-  }, 2s));
+  ASSERT_TRUE(wait_for(
+      [&] {
+        std::lock_guard<std::mutex> l(seen.m);
+        return seen.status->protective_stop() && seen.status->safety_mode() == 3;
+      },
+      2s));
   // Setpoints are refused during the stop.
   const auto q0 = q();
   stream_servo(q0, 0.5, 100ms);
@@ -336,8 +348,10 @@ TEST_F(UrBridgeIntegration, ProtectiveStopFromSimulatorShowsOnStatus) {
   EXPECT_NEAR(q()[0], q0[0], 1e-12);
   req.data(false);
   ASSERT_TRUE(client.call(req, 2s).has_value());
-  EXPECT_TRUE(wait_for([&] {
-    std::lock_guard<std::mutex> l(seen.m);
-    return !seen.status->protective_stop();
-  }, 2s));
+  EXPECT_TRUE(wait_for(
+      [&] {
+        std::lock_guard<std::mutex> l(seen.m);
+        return !seen.status->protective_stop();
+      },
+      2s));
 }

@@ -1,7 +1,8 @@
-// Every component (loaded as `harc run` loads it, from its plugin), every declared parameter: a configuration mistake is a
-// ConfigError that names the component and the parameter, and `harc run` turns it into one
-// line on stderr and exit status 2. This is the container's rule (components/runtime
-// container.cpp, parameters.cpp), so a component added later is covered without a line here.
+// Every component (loaded as `harc run` loads it, from its plugin), every declared parameter: a
+// configuration mistake is a ConfigError that names the component and the parameter, and `harc run`
+// turns it into one line on stderr and exit status 2. This is the container's rule
+// (components/runtime container.cpp, parameters.cpp), so a component added later is covered without
+// a line here.
 #include <harc/runtime/container.hpp>
 #include <harc/runtime/testing.hpp>
 
@@ -33,7 +34,11 @@ std::vector<ParameterDescriptor> declared(Context& ctx, const std::string& type)
 /// "(no ConfigError)".
 std::string listing_error(Context& ctx, const std::string& type, const std::string& param,
                           const std::string& yaml) {
-  ComponentContext cc{ctx, type, type, {{param, ParameterOverride{yaml, "-p " + type + "." + param + ":=" + yaml}}}, true};
+  ComponentContext cc{ctx,
+                      type,
+                      type,
+                      {{param, ParameterOverride{yaml, "-p " + type + "." + param + ":=" + yaml}}},
+                      true};
   try {
     (*ComponentRegistry::instance().find(type))(cc);
   } catch (const ConfigError& e) {
@@ -68,7 +73,8 @@ std::string format(double v, ParameterType t) {
 /// Values outside the declared range or choices; empty when the parameter has neither.
 std::vector<std::string> out_of_range_values(const ParameterDescriptor& d) {
   std::vector<std::string> out;
-  const bool array = d.type == ParameterType::kDoubleArray || d.type == ParameterType::kIntegerArray;
+  const bool array =
+      d.type == ParameterType::kDoubleArray || d.type == ParameterType::kIntegerArray;
   auto wrap = [&](const std::string& v) { return array ? "[" + v + "]" : v; };
   if (d.options.min) out.push_back(wrap(format(std::floor(*d.options.min) - 1.0, d.type)));
   if (d.options.max) out.push_back(wrap(format(std::ceil(*d.options.max) + 1.0, d.type)));
@@ -102,8 +108,10 @@ TEST_F(ComponentConfigErrors, EveryRangedParameterRejectsValuesOutOfRange) {
     for (const auto& d : declared(ctx_, type)) {
       for (const auto& bad : out_of_range_values(d)) {
         const std::string what = listing_error(ctx_, type, d.name, bad);
-        EXPECT_THAT(what, HasSubstr("component '" + type + "'")) << type << "." << d.name << " = " << bad;
-        EXPECT_THAT(what, HasSubstr("parameter '" + d.name + "'")) << type << "." << d.name << " = " << bad;
+        EXPECT_THAT(what, HasSubstr("component '" + type + "'"))
+            << type << "." << d.name << " = " << bad;
+        EXPECT_THAT(what, HasSubstr("parameter '" + d.name + "'"))
+            << type << "." << d.name << " = " << bad;
         ++checked;
       }
     }
@@ -113,7 +121,10 @@ TEST_F(ComponentConfigErrors, EveryRangedParameterRejectsValuesOutOfRange) {
 
 TEST_F(ComponentConfigErrors, EveryComponentRejectsAnUnknownParameterName) {
   for (const auto& type : component_types()) {
-    Container container(ctx_, {{type, {{"no_such_parameter", ParameterOverride{"1", "-p " + type + ".no_such_parameter:=1"}}}}});
+    Container container(ctx_,
+                        {{type,
+                          {{"no_such_parameter",
+                            ParameterOverride{"1", "-p " + type + ".no_such_parameter:=1"}}}}});
     try {
       container.add(type);
       ADD_FAILURE() << type << " accepted an unknown parameter";
@@ -130,7 +141,8 @@ TEST_F(ComponentConfigErrors, EveryFileParameterRejectsAMissingFile) {
     for (const auto& d : declared(ctx_, type)) {
       if (!d.options.file) continue;
       const std::string missing = "/nonexistent/harc/" + d.name + ".file";
-      Container container(ctx_, {{type, {{d.name, ParameterOverride{"\"" + missing + "\"", "test"}}}}});
+      Container container(ctx_,
+                          {{type, {{d.name, ParameterOverride{"\"" + missing + "\"", "test"}}}}});
       try {
         container.add(type);
         ADD_FAILURE() << type << "." << d.name << " accepted a missing file";
@@ -153,8 +165,9 @@ TEST(ComponentConfigErrorsCli, HarcRunExitsTwoWithOneLineNamingComponentAndParam
     const auto params = declared(ctx, type);
     if (params.empty()) continue;
     const ParameterDescriptor& d = params.front();
-    harc::test::ChildProcess p({HARC_BINARY, "run", type, "-p", type + "." + d.name + ":=" + wrong_type_value(d.type),
-                                "--domain", std::to_string(testing::unique_domain_id())});
+    harc::test::ChildProcess p({HARC_BINARY, "run", type, "-p",
+                                type + "." + d.name + ":=" + wrong_type_value(d.type), "--domain",
+                                std::to_string(testing::unique_domain_id())});
     EXPECT_EQ(p.wait_exit(std::chrono::seconds(20)), 2) << type << ": " << p.output();
     const std::string out = p.output();
     EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
@@ -169,8 +182,9 @@ TEST(ComponentConfigErrorsCli, ACoreRejectingItsFileIsAConfigurationErrorOfTheCo
     std::ofstream out(bad);
     out << "bus:\n  transport: udp-bus:127.0.0.1:20000/8\n  bitrate: many\n";
   }
-  harc::test::ChildProcess p({HARC_BINARY, "run", "can_bridge", "-p", "can_bridge.device_file:=" + bad,
-                              "--domain", std::to_string(testing::unique_domain_id())});
+  harc::test::ChildProcess p({HARC_BINARY, "run", "can_bridge", "-p",
+                              "can_bridge.device_file:=" + bad, "--domain",
+                              std::to_string(testing::unique_domain_id())});
   EXPECT_EQ(p.wait_exit(std::chrono::seconds(20)), 2) << p.output();
   EXPECT_THAT(p.output(), HasSubstr("component 'can_bridge'"));
   EXPECT_THAT(p.output(), HasSubstr(bad + ":3:"));
@@ -178,8 +192,9 @@ TEST(ComponentConfigErrorsCli, ACoreRejectingItsFileIsAConfigurationErrorOfTheCo
 }
 
 TEST(ComponentConfigErrorsCli, UnknownMethodOfTheForecasterNamesTheChoices) {
-  harc::test::ChildProcess p({HARC_BINARY, "run", "skeleton_forecaster", "-p", "skeleton_forecaster.method:=gmmm",
-                              "--domain", std::to_string(testing::unique_domain_id())});
+  harc::test::ChildProcess p({HARC_BINARY, "run", "skeleton_forecaster", "-p",
+                              "skeleton_forecaster.method:=gmmm", "--domain",
+                              std::to_string(testing::unique_domain_id())});
   EXPECT_EQ(p.wait_exit(std::chrono::seconds(20)), 2) << p.output();
   EXPECT_THAT(p.output(), HasSubstr("parameter 'method': 'gmmm' is not one of:"));
 }

@@ -15,12 +15,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   harc::bag::WriterOptions o;
-  o.chunk_size = 16 * 1024;   // several chunks, so the chunk index is exercised
+  o.chunk_size = 16 * 1024;  // several chunks, so the chunk index is exercised
   harc::bag::McapWriter w(argv[1], o);
-  const auto s1 = w.add_schema("std_msgs/msg/String", "ros2idl",
-                               "module std_msgs { module msg { struct _String { string data; }; }; };");
-  const auto s2 = w.add_schema("harc_msgs/msg/Blob", "ros2idl",
-                               "module harc_msgs { module msg { struct Blob { sequence<octet> data; }; }; };");
+  const auto s1 =
+      w.add_schema("std_msgs/msg/String", "ros2idl",
+                   "module std_msgs { module msg { struct _String { string data; }; }; };");
+  const auto s2 =
+      w.add_schema("harc_msgs/msg/Blob", "ros2idl",
+                   "module harc_msgs { module msg { struct Blob { sequence<octet> data; }; }; };");
   const auto c1 = w.add_channel(s1, "/chatter", "cdr");
   const auto c2 = w.add_channel(s2, "/blob", "cdr");
   const auto c3 = w.add_channel(s1, "/late", "cdr");
@@ -36,7 +38,10 @@ int main(int argc, char** argv) {
     w.write(c1, t, t, cdr.data(), cdr.size(), static_cast<uint32_t>(i));
     if (i % 10 == 0) {
       std::vector<uint8_t> blob(4 + 4 + 3000, static_cast<uint8_t>(i));
-      blob[0] = 0; blob[1] = 1; blob[2] = 0; blob[3] = 0;
+      blob[0] = 0;
+      blob[1] = 1;
+      blob[2] = 0;
+      blob[3] = 0;
       w.write(c2, t + 1, t, blob.data(), blob.size());
     }
     if (i == 499) w.write(c3, t + 2, t, cdr.data(), cdr.size());

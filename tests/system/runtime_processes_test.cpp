@@ -12,9 +12,11 @@ std::string domain(int offset) { return std::to_string(150 + (getpid() + offset)
 
 TEST(RuntimeProcesses, TwoProcessesOnLoopbackSeeEachOther) {
   const std::string d = domain(0);
-  ChildProcess talker({HARC_BINARY, "run", "demo_talker", "-p", "demo_talker.rate_hz:=20", "--domain", d});
+  ChildProcess talker(
+      {HARC_BINARY, "run", "demo_talker", "-p", "demo_talker.rate_hz:=20", "--domain", d});
   ChildProcess listener({HARC_BINARY, "run", "demo_listener", "--domain", d});
-  EXPECT_TRUE(listener.wait_for_output("I heard: [Hello World:", std::chrono::seconds(15))) << listener.output();
+  EXPECT_TRUE(listener.wait_for_output("I heard: [Hello World:", std::chrono::seconds(15)))
+      << listener.output();
   listener.signal(SIGINT);
   talker.signal(SIGINT);
   EXPECT_EQ(listener.wait_exit(std::chrono::seconds(5)), 0);
@@ -22,15 +24,18 @@ TEST(RuntimeProcesses, TwoProcessesOnLoopbackSeeEachOther) {
 }
 
 TEST(RuntimeProcesses, DifferentDomainsDoNotSeeEachOther) {
-  ChildProcess talker({HARC_BINARY, "run", "demo_talker", "-p", "demo_talker.rate_hz:=20", "--domain", domain(1)});
+  ChildProcess talker(
+      {HARC_BINARY, "run", "demo_talker", "-p", "demo_talker.rate_hz:=20", "--domain", domain(1)});
   ChildProcess listener({HARC_BINARY, "run", "demo_listener", "--domain", domain(2)});
-  ASSERT_TRUE(talker.wait_for_output("Publishing: 'Hello World: 40'", std::chrono::seconds(15))) << talker.output();
+  ASSERT_TRUE(talker.wait_for_output("Publishing: 'Hello World: 40'", std::chrono::seconds(15)))
+      << talker.output();
   EXPECT_EQ(listener.output().find("I heard"), std::string::npos) << listener.output();
 }
 
 TEST(RuntimeProcesses, DomainFromEnvironment) {
   const std::string d = domain(3);
-  ChildProcess talker({HARC_BINARY, "run", "demo_talker", "-p", "demo_talker.rate_hz:=20"}, {"HARC_DOMAIN_ID=" + d});
+  ChildProcess talker({HARC_BINARY, "run", "demo_talker", "-p", "demo_talker.rate_hz:=20"},
+                      {"HARC_DOMAIN_ID=" + d});
   ChildProcess listener({HARC_BINARY, "run", "demo_listener", "--domain", d});
   EXPECT_TRUE(listener.wait_for_output("I heard", std::chrono::seconds(15))) << listener.output();
 }
@@ -39,8 +44,8 @@ TEST(RuntimeProcesses, DomainFromEnvironment) {
 // stop it cleanly within a second, every time.
 TEST(RuntimeProcesses, SigintStopsCleanlyWithinOneSecondRepeatedly) {
   for (int round = 0; round < 5; ++round) {
-    ChildProcess p({HARC_BINARY, "run", "demo_talker", "demo_listener", "-p", "demo_talker.rate_hz:=100", "--domain",
-                    domain(4)});
+    ChildProcess p({HARC_BINARY, "run", "demo_talker", "demo_listener", "-p",
+                    "demo_talker.rate_hz:=100", "--domain", domain(4)});
     ASSERT_TRUE(p.wait_for_output("I heard", std::chrono::seconds(15))) << p.output();
     const auto start = std::chrono::steady_clock::now();
     p.signal(round % 2 ? SIGTERM : SIGINT);
@@ -66,9 +71,12 @@ TEST(RuntimeProcesses, ConfigurationErrorsExitWithStatusTwoAndOneLine) {
   const std::vector<Case> cases = {
       {{"demo_talker", "--params", path}, std::string(path) + ":"},
       {{"demo_talkr"}, "unknown component 'demo_talkr' (did you mean: demo_talker?)"},
-      {{"demo_talker", "-p", "demo_talker.rate:=3"}, "component 'demo_talker': unknown parameter 'rate'"},
-      {{"demo_talker", "-p", "demo_talker.rate_hz:=fast"}, "parameter 'rate_hz': expected double, got 'fast'"},
-      {{"demo_talker", "-p", "demo_talker.rate_hz:=1e9"}, "parameter 'rate_hz': value 1000000000.0 out of range"},
+      {{"demo_talker", "-p", "demo_talker.rate:=3"},
+       "component 'demo_talker': unknown parameter 'rate'"},
+      {{"demo_talker", "-p", "demo_talker.rate_hz:=fast"},
+       "parameter 'rate_hz': expected double, got 'fast'"},
+      {{"demo_talker", "-p", "demo_talker.rate_hz:=1e9"},
+       "parameter 'rate_hz': value 1000000000.0 out of range"},
       {{"demo_talker", "-p", "nosuch.x:=1"}, "unknown component 'nosuch'"},
   };
   for (const auto& c : cases) {

@@ -3,6 +3,10 @@
 // and prints a received sample.
 #include "child_process.hpp"
 
+#include <fastrtps/types/DynamicData.h>
+#include <fastrtps/types/DynamicDataFactory.h>
+#include <fastrtps/types/DynamicPubSubType.h>
+#include <fastrtps/types/DynamicType.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -10,10 +14,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastrtps/types/DynamicData.h>
-#include <fastrtps/types/DynamicDataFactory.h>
-#include <fastrtps/types/DynamicPubSubType.h>
-#include <fastrtps/types/DynamicType.h>
 
 #include <gtest/gtest.h>
 
@@ -28,14 +28,16 @@ namespace ftypes = eprosima::fastrtps::types;
 
 class Discovery final : public fdds::DomainParticipantListener {
  public:
-  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+  void on_publisher_discovery(fdds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     std::lock_guard<std::mutex> lock(mutex);
     writers.emplace_back(info.info.topicName().to_string(), info.info.typeName().to_string());
     cv.notify_all();
   }
-  void on_type_information_received(fdds::DomainParticipant* participant, const eprosima::fastrtps::string_255 topic,
-                                     const eprosima::fastrtps::string_255 type_name,
-                                     const eprosima::fastrtps::types::TypeInformation& type_information) override {
+  void on_type_information_received(
+      fdds::DomainParticipant* participant, const eprosima::fastrtps::string_255 topic,
+      const eprosima::fastrtps::string_255 type_name,
+      const eprosima::fastrtps::types::TypeInformation& type_information) override {
     if (std::string(topic.c_str()) != "rt/chatter") return;
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -60,8 +62,8 @@ class Discovery final : public fdds::DomainParticipantListener {
 
 TEST(WireCompat, Ros2NamesAndTypeInformationTravel) {
   const int domain = 200 + getpid() % 30;
-  ChildProcess talker({HARC_BINARY, "run", "demo_talker", "-p", "demo_talker.rate_hz:=20", "--domain",
-                       std::to_string(domain)});
+  ChildProcess talker({HARC_BINARY, "run", "demo_talker", "-p", "demo_talker.rate_hz:=20",
+                       "--domain", std::to_string(domain)});
   Discovery discovery;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pq;
@@ -71,8 +73,9 @@ TEST(WireCompat, Ros2NamesAndTypeInformationTravel) {
   ASSERT_NE(participant, nullptr);
   {
     std::unique_lock<std::mutex> lock(discovery.mutex);
-    ASSERT_TRUE(discovery.cv.wait_for(lock, std::chrono::seconds(15), [&] { return discovery.type != nullptr; }))
-        << "no type information for rt/chatter";
+    ASSERT_TRUE(discovery.cv.wait_for(lock, std::chrono::seconds(15), [&] {
+      return discovery.type != nullptr;
+    })) << "no type information for rt/chatter";
     bool chatter = false;
     for (const auto& [topic, type] : discovery.writers) {
       if (topic == "rt/chatter") {
@@ -84,7 +87,8 @@ TEST(WireCompat, Ros2NamesAndTypeInformationTravel) {
   }
   // register_remote_type registered the type with the participant under its wire name.
   ASSERT_FALSE(participant->find_type("std_msgs::msg::dds_::String_").empty());
-  auto* topic = participant->create_topic("rt/chatter", "std_msgs::msg::dds_::String_", fdds::TOPIC_QOS_DEFAULT);
+  auto* topic = participant->create_topic("rt/chatter", "std_msgs::msg::dds_::String_",
+                                          fdds::TOPIC_QOS_DEFAULT);
   auto* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
   rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -93,9 +97,11 @@ TEST(WireCompat, Ros2NamesAndTypeInformationTravel) {
   std::string text;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
   while (text.empty() && std::chrono::steady_clock::now() < deadline) {
-    ftypes::DynamicData_ptr data(ftypes::DynamicDataFactory::get_instance()->create_data(discovery.type));
+    ftypes::DynamicData_ptr data(
+        ftypes::DynamicDataFactory::get_instance()->create_data(discovery.type));
     fdds::SampleInfo info;
-    if (reader->take_next_sample(data.get(), &info) == ReturnCode_t::RETCODE_OK && info.valid_data) {
+    if (reader->take_next_sample(data.get(), &info) == ReturnCode_t::RETCODE_OK &&
+        info.valid_data) {
       data->get_string_value(text, data->get_member_id_by_name("data"));
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -31,15 +31,17 @@ using namespace harc::bag;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kUsage =
-    "usage: harc bag record (-a | TOPIC...) -o FILE [--duration S] [--chunk-kb K] [--max-queue-mb M]\n"
+    "usage: harc bag record (-a | TOPIC...) -o FILE [--duration S] [--chunk-kb K] [--max-queue-mb "
+    "M]\n"
     "       harc bag play FILE [--rate R] [--loop] [--topics T1,T2,...] [--wait S]\n"
     "       harc bag info FILE [--json]\n"
     "Bags are MCAP files: CDR messages, each channel's schema as ROS 2 IDL (ros2idl),\n"
     "readable by Foxglove and the mcap tools. common options: --domain N, --wait S\n";
 
 const std::set<std::string> kFlags = {"-a", "--all", "--loop", "--json", "-h", "--help"};
-const std::set<std::string> kOptions = {"--domain", "--wait", "-o", "--output", "--duration", "--rate",
-                                        "--max-queue-mb", "--topics", "--chunk-kb"};
+const std::set<std::string> kOptions = {"--domain",       "--wait",     "-o",
+                                        "--output",       "--duration", "--rate",
+                                        "--max-queue-mb", "--topics",   "--chunk-kb"};
 
 // ------------------------------------------------------------------ record
 struct Pending {
@@ -55,7 +57,7 @@ class RecordQueue {
     {
       std::lock_guard<std::mutex> g(m_);
       if (bytes_ + p.sample.data.size() > max_bytes_) {
-        ++dropped_;   // counted and reported, never silent
+        ++dropped_;  // counted and reported, never silent
         return;
       }
       bytes_ += p.sample.data.size();
@@ -83,8 +85,8 @@ class RecordQueue {
 };
 
 std::string qos_metadata(const Qos& q) {
-  return std::string(q.reliability == Qos::Reliability::kReliable ? "reliable" : "best_effort") + "," +
-         (q.durability == Qos::Durability::kTransientLocal ? "transient_local" : "volatile");
+  return std::string(q.reliability == Qos::Reliability::kReliable ? "reliable" : "best_effort") +
+         "," + (q.durability == Qos::Durability::kTransientLocal ? "transient_local" : "volatile");
 }
 
 int record(const Args& a) {
@@ -92,7 +94,8 @@ int record(const Args& a) {
   if (!out) throw UsageError("bag record needs -o FILE");
   const bool all = a.flag("-a") || a.flag("--all");
   std::vector<std::string> wanted;
-  for (std::size_t i = 1; i < a.positionals().size(); ++i) wanted.push_back(to_dds_topic(a.positionals()[i]));
+  for (std::size_t i = 1; i < a.positionals().size(); ++i)
+    wanted.push_back(to_dds_topic(a.positionals()[i]));
   if (all == !wanted.empty()) throw UsageError("bag record needs either -a or a list of topics");
   const double max_mb = a.number("--max-queue-mb", 512, 1, 1 << 20);
   WriterOptions wo;
@@ -106,7 +109,7 @@ int record(const Args& a) {
   std::map<std::string, std::unique_ptr<Session::Subscription>> subs;
   std::map<std::string, uint16_t> channels;
   std::map<std::string, uint16_t> schemas;
-  std::mutex writer_mutex;   // channels are added on this thread while the writer thread writes
+  std::mutex writer_mutex;  // channels are added on this thread while the writer thread writes
   std::atomic<bool> stop{false};
   std::atomic<uint64_t> written{0};
   std::thread disk([&] {
@@ -115,8 +118,9 @@ int record(const Args& a) {
       if (batch.empty() && !queue.pop(batch, std::chrono::milliseconds(100))) continue;
       std::lock_guard<std::mutex> g(writer_mutex);
       for (auto& p : batch) {
-        writer.write(p.channel, static_cast<uint64_t>(p.sample.reception_ns), static_cast<uint64_t>(p.sample.source_ns),
-                     p.sample.data.data(), p.sample.data.size());
+        writer.write(p.channel, static_cast<uint64_t>(p.sample.reception_ns),
+                     static_cast<uint64_t>(p.sample.source_ns), p.sample.data.data(),
+                     p.sample.data.size());
         ++written;
       }
       batch.clear();
@@ -143,8 +147,9 @@ int record(const Args& a) {
           if (!text.empty()) schema = writer.add_schema(display_type(type), "ros2idl", text);
           schemas[type] = schema;
         }
-        channel = writer.add_channel(schema, display_topic(t.topic), "cdr",
-                                     {{"dds_topic", t.topic}, {"dds_type", type}, {"qos", qos_metadata(qos)}});
+        channel = writer.add_channel(
+            schema, display_topic(t.topic), "cdr",
+            {{"dds_topic", t.topic}, {"dds_type", type}, {"qos", qos_metadata(qos)}});
       }
       channels[t.topic] = channel;
       subs[t.topic] = session.subscribe(t.topic, type, qos, [&queue, channel](RawSample&& s) {
@@ -155,7 +160,7 @@ int record(const Args& a) {
     }
   };
   const auto start = Clock::now();
-  const double duration = a.number("--duration", 0, 0, 1e9);   // 0: until Ctrl-C
+  const double duration = a.number("--duration", 0, 0, 1e9);  // 0: until Ctrl-C
   const auto first_wait = Clock::now() + wait_option(a);
   while (!shutdown_requested()) {
     subscribe_new();
@@ -166,7 +171,8 @@ int record(const Args& a) {
       static bool said = false;
       if (!said) {
         for (const auto& w : wanted) {
-          if (!subs.count(w)) std::cerr << "waiting for a publisher on " << display_topic(w) << "\n";
+          if (!subs.count(w))
+            std::cerr << "waiting for a publisher on " << display_topic(w) << "\n";
         }
         said = true;
       }
@@ -175,15 +181,17 @@ int record(const Args& a) {
   }
   uint64_t lost = 0;
   for (auto& [t, s] : subs) lost += s->lost();
-  subs.clear();   // no more callbacks
+  subs.clear();  // no more callbacks
   stop = true;
   disk.join();
   writer.close();
   const auto& st = writer.statistics();
-  std::cerr << "recorded " << st.message_count << " messages on " << channels.size() << " topics to " << *out << " ("
+  std::cerr << "recorded " << st.message_count << " messages on " << channels.size()
+            << " topics to " << *out << " ("
             << human_bytes(static_cast<double>(writer.bytes_written())) << ")";
   if (queue.dropped() || lost) {
-    std::cerr << "; DROPPED " << queue.dropped() << " (queue full) and " << lost << " (lost in DDS)";
+    std::cerr << "; DROPPED " << queue.dropped() << " (queue full) and " << lost
+              << " (lost in DDS)";
   }
   std::cerr << "\n";
   return queue.dropped() || lost ? 1 : 0;
@@ -197,7 +205,8 @@ std::string stamp_text(uint64_t ns) {
   gmtime_r(&s, &tm);
   std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", &tm);
   char out[96];
-  std::snprintf(out, sizeof out, "%s.%03u UTC", buf, static_cast<unsigned>((ns / 1000000ull) % 1000));
+  std::snprintf(out, sizeof out, "%s.%03u UTC", buf,
+                static_cast<unsigned>((ns / 1000000ull) % 1000));
   return out;
 }
 
@@ -207,19 +216,24 @@ int info(const Args& a) {
   McapReader r(path);
   const auto& s = r.summary();
   const auto& st = s.statistics;
-  const double duration = st.message_count ? static_cast<double>(st.message_end_time - st.message_start_time) * 1e-9 : 0.0;
+  const double duration =
+      st.message_count ? static_cast<double>(st.message_end_time - st.message_start_time) * 1e-9
+                       : 0.0;
   if (a.flag("--json")) {
     std::cout << "{\"file\":" << to_json(Value::string(path)) << ",\"size\":" << s.file_size
-              << ",\"indexed\":" << (s.from_summary ? "true" : "false") << ",\"messages\":" << st.message_count
-              << ",\"duration_s\":" << duration << ",\"start_ns\":" << st.message_start_time
-              << ",\"end_ns\":" << st.message_end_time << ",\"chunks\":" << st.chunk_count << ",\"channels\":[";
+              << ",\"indexed\":" << (s.from_summary ? "true" : "false")
+              << ",\"messages\":" << st.message_count << ",\"duration_s\":" << duration
+              << ",\"start_ns\":" << st.message_start_time << ",\"end_ns\":" << st.message_end_time
+              << ",\"chunks\":" << st.chunk_count << ",\"channels\":[";
     bool first = true;
     for (const auto& [id, c] : s.channels) {
       const auto it = st.channel_message_counts.find(id);
       const auto sc = s.schemas.find(c.schema_id);
       std::cout << (first ? "" : ",") << "{\"topic\":" << to_json(Value::string(c.topic))
-                << ",\"type\":" << to_json(Value::string(sc != s.schemas.end() ? sc->second.name : ""))
-                << ",\"messages\":" << (it == st.channel_message_counts.end() ? 0 : it->second) << "}";
+                << ",\"type\":"
+                << to_json(Value::string(sc != s.schemas.end() ? sc->second.name : ""))
+                << ",\"messages\":" << (it == st.channel_message_counts.end() ? 0 : it->second)
+                << "}";
       first = false;
     }
     std::cout << "],\"problem\":" << to_json(Value::string(s.problem)) << "}\n";
@@ -227,9 +241,11 @@ int info(const Args& a) {
   }
   std::cout << "Files:             " << path << "\n"
             << "Bag size:          " << human_bytes(static_cast<double>(s.file_size)) << "\n"
-            << "Storage:           mcap (" << (s.profile.empty() ? "no profile" : s.profile) << ", written by "
-            << (s.library.empty() ? "?" : s.library) << ")\n"
-            << "Index:             " << (s.from_summary ? "summary section (no scan)" : "none usable: scanned the file") << "\n";
+            << "Storage:           mcap (" << (s.profile.empty() ? "no profile" : s.profile)
+            << ", written by " << (s.library.empty() ? "?" : s.library) << ")\n"
+            << "Index:             "
+            << (s.from_summary ? "summary section (no scan)" : "none usable: scanned the file")
+            << "\n";
   char dur[32];
   std::snprintf(dur, sizeof dur, "%.3fs", duration);
   std::cout << "Duration:          " << dur << "\n";
@@ -243,7 +259,8 @@ int info(const Args& a) {
   for (const auto& [id, c] : s.channels) {
     const auto it = st.channel_message_counts.find(id);
     const auto sc = s.schemas.find(c.schema_id);
-    std::cout << "  Topic: " << c.topic << " | Type: " << (sc != s.schemas.end() ? sc->second.name : "(no schema)")
+    std::cout << "  Topic: " << c.topic
+              << " | Type: " << (sc != s.schemas.end() ? sc->second.name : "(no schema)")
               << " | Count: " << (it == st.channel_message_counts.end() ? 0 : it->second)
               << " | Serialization Format: " << c.message_encoding << "\n";
   }
@@ -257,7 +274,7 @@ int info(const Args& a) {
 
 // ------------------------------------------------------------------ play
 Qos qos_from_metadata(const std::map<std::string, std::string>& md) {
-  Qos q = qos::reliable(100);   // the safe default: delivers to any reader
+  Qos q = qos::reliable(100);  // the safe default: delivers to any reader
   if (auto it = md.find("qos"); it != md.end()) {
     if (it->second.rfind("best_effort", 0) == 0) q.best_effort();
     if (it->second.find("transient_local") != std::string::npos) q.transient_local();
@@ -270,7 +287,7 @@ int play(const Args& a) {
   const auto& path = a.positionals()[1];
   const double rate = a.number("--rate", 1.0, 1e-3, 1e3);
   std::set<std::string> only;
-  for (const auto& list : a.values("--topics")) {   // repeatable and comma-separated
+  for (const auto& list : a.values("--topics")) {  // repeatable and comma-separated
     std::stringstream ss(list);
     for (std::string t; std::getline(ss, t, ',');) {
       if (!t.empty()) only.insert(display_topic(to_dds_topic(t)));
@@ -279,7 +296,8 @@ int play(const Args& a) {
   McapReader reader(path);
   const auto& s = reader.summary();
   if (!s.problem.empty()) {
-    std::cerr << "harc bag play: warning: " << path << ": " << s.problem << "; playing what is intact\n";
+    std::cerr << "harc bag play: warning: " << path << ": " << s.problem
+              << "; playing what is intact\n";
   }
   SessionOptions so;
   so.domain_id = a.domain();
@@ -336,13 +354,16 @@ int play(const Args& a) {
       }
       return !shutdown_requested();
     });
-    if (!reader.problem().empty()) std::cerr << "harc bag play: stopped early: " << reader.problem() << "\n";
+    if (!reader.problem().empty())
+      std::cerr << "harc bag play: stopped early: " << reader.problem() << "\n";
   } while (a.flag("--loop") && !shutdown_requested());
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));   // reliable delivery of the tail
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // reliable delivery of the tail
   char buf[200];
   std::snprintf(buf, sizeof buf,
-                "played %llu messages in %.3f s (rate %.3g); timing error mean %.1f us, p99 %.1f us, max %.1f us\n",
-                static_cast<unsigned long long>(played), std::chrono::duration<double>(Clock::now() - t0).count(), rate,
+                "played %llu messages in %.3f s (rate %.3g); timing error mean %.1f us, p99 %.1f "
+                "us, max %.1f us\n",
+                static_cast<unsigned long long>(played),
+                std::chrono::duration<double>(Clock::now() - t0).count(), rate,
                 timing.mean_abs_us(), timing.percentile_abs_us(99), timing.max_abs_us());
   std::cerr << buf;
   if (refused) std::cerr << "harc bag play: DDS refused " << refused << " messages\n";
@@ -352,7 +373,8 @@ int play(const Args& a) {
 int bag_main(const std::vector<std::string>& argv) {
   install_shutdown_handlers();
   try {
-    return run_subcommand("bag", argv, kFlags, kOptions, kUsage, {{"record", record}, {"play", play}, {"info", info}});
+    return run_subcommand("bag", argv, kFlags, kOptions, kUsage,
+                          {{"record", record}, {"play", play}, {"info", info}});
   } catch (const BagError& e) {
     std::cerr << "harc bag: " << e.what() << "\n";
     return 1;

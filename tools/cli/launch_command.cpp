@@ -1,16 +1,16 @@
 // harc launch FILE.yaml [--host NAME | --all] [--dry-run]: starts a deployment's processes
 // on this host (tools/launch for the file format, profiles and supervision).
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <harc/cli/command.hpp>
 #include <harc/introspection/cli_args.hpp>
 #include <harc/launch/dds_profile.hpp>
 #include <harc/launch/deployment.hpp>
 #include <harc/launch/launch_plan.hpp>
 #include <harc/launch/supervisor.hpp>
-#include <ifaddrs.h>
-#include <netinet/in.h>
-#include <arpa/inet.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -61,13 +61,14 @@ std::string shell_quote(const std::string& s) {
 
 void print_plan(const Deployment& d, const std::string& host, const std::vector<ChildSpec>& kids,
                 const std::string& profile_path, const std::string& xml) {
-  std::cout << "deployment " << (d.name.empty() ? d.file : d.name) << ": domain " << d.domain_id << ", discovery "
-            << to_string(d.discovery.mode) << "\n";
+  std::cout << "deployment " << (d.name.empty() ? d.file : d.name) << ": domain " << d.domain_id
+            << ", discovery " << to_string(d.discovery.mode) << "\n";
   if (host.empty()) {
     std::cout << "host: all hosts' processes on this machine (--all)\n";
   } else {
     const auto* h = d.find_host(host);
-    std::cout << "host: " << host << " (" << h->address << (h->role.empty() ? "" : ", " + h->role) << ")\n";
+    std::cout << "host: " << host << " (" << h->address << (h->role.empty() ? "" : ", " + h->role)
+              << ")\n";
   }
   std::cout << "start order:\n";
   int i = 0;
@@ -76,8 +77,8 @@ void print_plan(const Deployment& d, const std::string& host, const std::vector<
     for (const auto& a : c.argv) std::cout << " " << shell_quote(a);
     std::cout << "\n     respawn " << to_string(c.respawn.policy);
     if (c.respawn.policy != RespawnPolicy::kNever) {
-      std::cout << " (max " << c.respawn.max_restarts << ", backoff " << c.respawn.backoff_ms << ".."
-                << c.respawn.backoff_max_ms << " ms)";
+      std::cout << " (max " << c.respawn.max_restarts << ", backoff " << c.respawn.backoff_ms
+                << ".." << c.respawn.backoff_max_ms << " ms)";
     }
     if (const auto* p = d.find_process(c.name); p && !p->depends_on.empty()) {
       std::cout << ", after:";
@@ -118,10 +119,12 @@ int launch_main(const std::vector<std::string>& argv) {
       std::cerr << "harc launch: " << e.what() << "\n";
       return 2;
     }
-    const std::string dir = a.value("--runtime-dir").value_or("/tmp/harc-launch-" + std::to_string(getuid()));
+    const std::string dir =
+        a.value("--runtime-dir").value_or("/tmp/harc-launch-" + std::to_string(getuid()));
     std::filesystem::create_directories(dir);
-    const std::string stem = (d.name.empty() ? std::filesystem::path(d.file).stem().string() : d.name) + "-" +
-                             (host.empty() ? "all" : host);
+    const std::string stem =
+        (d.name.empty() ? std::filesystem::path(d.file).stem().string() : d.name) + "-" +
+        (host.empty() ? "all" : host);
     const std::string profile = (std::filesystem::path(dir) / (stem + ".xml")).string();
     const std::string xml = dds_profile_xml(d, host);
     auto kids = launch_plan(d, host, profile, self_exe());
@@ -141,9 +144,10 @@ int launch_main(const std::vector<std::string>& argv) {
       std::cerr << "harc launch: " << d.file << ": no process runs on host '" << host << "'\n";
       return 0;
     }
-    std::cerr << "[launch] " << (d.name.empty() ? d.file : d.name) << " on " << (host.empty() ? "all hosts" : host)
-              << ": " << kids.size() << " processes, domain " << d.domain_id << ", discovery "
-              << to_string(d.discovery.mode) << ", profile " << profile << "\n";
+    std::cerr << "[launch] " << (d.name.empty() ? d.file : d.name) << " on "
+              << (host.empty() ? "all hosts" : host) << ": " << kids.size() << " processes, domain "
+              << d.domain_id << ", discovery " << to_string(d.discovery.mode) << ", profile "
+              << profile << "\n";
     Supervisor supervisor(std::move(kids));
     Supervisor::forward_signals(&supervisor);
     const int rc = supervisor.run();
@@ -161,4 +165,5 @@ int launch_main(const std::vector<std::string>& argv) {
 }  // namespace
 }  // namespace harc::cli
 
-HARC_REGISTER_COMMAND("launch", "start a deployment's processes on this host", harc::cli::launch_main)
+HARC_REGISTER_COMMAND("launch", "start a deployment's processes on this host",
+                      harc::cli::launch_main)

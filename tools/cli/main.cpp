@@ -23,7 +23,8 @@ namespace {
 
 void usage(FILE* out) {
   std::fprintf(out, "usage: harc <command> [args...]\n\ncommands:\n");
-  for (const auto& [name, c] : harc::cli::commands()) std::fprintf(out, "  %-8s %s\n", name.c_str(), c.summary.c_str());
+  for (const auto& [name, c] : harc::cli::commands())
+    std::fprintf(out, "  %-8s %s\n", name.c_str(), c.summary.c_str());
   std::fprintf(out, "\n`harc <command> --help` describes one command.\n");
 }
 

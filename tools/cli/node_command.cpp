@@ -27,7 +27,7 @@ struct NodeView {
   std::string name, process, host;
   int pid = 0;
   std::string participant_guid;
-  std::optional<Value> health;   // the latest /harc/health sample of this component
+  std::optional<Value> health;  // the latest /harc/health sample of this component
 };
 
 const char* state_name(uint64_t s) {
@@ -52,17 +52,19 @@ std::map<std::string, NodeView> collect(const Args& a, const std::string& tool) 
   const auto type = resolve_type("harc_msgs::msg::dds_::Health_", &why);
   if (type) {
     // Best effort, volatile: matches the sensor QoS health is published with.
-    sub = s.subscribe("rt/harc/health", "harc_msgs::msg::dds_::Health_", qos::sensor(100), [&](RawSample&& r) {
-      try {
-        auto v = decode_cdr(*type, r.data.data(), r.data.size());
-        auto node = select(v, "node");
-        if (!node) return;
-        std::lock_guard<std::mutex> g(m);
-        health[node->s] = std::move(v);
-      } catch (const CodecError&) {
-        // A malformed health sample shows as "no health", it does not end the listing.
-      }
-    });
+    sub = s.subscribe("rt/harc/health", "harc_msgs::msg::dds_::Health_", qos::sensor(100),
+                      [&](RawSample&& r) {
+                        try {
+                          auto v = decode_cdr(*type, r.data.data(), r.data.size());
+                          auto node = select(v, "node");
+                          if (!node) return;
+                          std::lock_guard<std::mutex> g(m);
+                          health[node->s] = std::move(v);
+                        } catch (const CodecError&) {
+                          // A malformed health sample shows as "no health", it does not end the
+                          // listing.
+                        }
+                      });
   }
   // Until every discovered component has sent health (1 Hz), at most --wait.
   const auto start = std::chrono::steady_clock::now();
@@ -117,8 +119,8 @@ std::string health_line(const NodeView& n) {
   char buf[200];
   std::snprintf(buf, sizeof buf, "%s, up %.1f s, %llu callbacks (mean %.3f ms, max %.3f ms)",
                 state_name(select(h, "state")->u), select(h, "uptime_s")->f,
-                static_cast<unsigned long long>(select(h, "callbacks")->u), select(h, "callback_mean_ms")->f,
-                select(h, "callback_max_ms")->f);
+                static_cast<unsigned long long>(select(h, "callbacks")->u),
+                select(h, "callback_mean_ms")->f, select(h, "callback_max_ms")->f);
   std::string out = buf;
   const auto err = select(h, "last_error");
   if (err && !err->s.empty()) out += ", last error: " + err->s;
@@ -126,8 +128,10 @@ std::string health_line(const NodeView& n) {
 }
 
 std::string json_node(const NodeView& n) {
-  std::string s = "{\"name\":" + to_json(Value::string("/" + n.name)) + ",\"process\":" + to_json(Value::string(n.process)) +
-                  ",\"host\":" + to_json(Value::string(n.host)) + ",\"pid\":" + std::to_string(n.pid);
+  std::string s = "{\"name\":" + to_json(Value::string("/" + n.name)) +
+                  ",\"process\":" + to_json(Value::string(n.process)) +
+                  ",\"host\":" + to_json(Value::string(n.host)) +
+                  ",\"pid\":" + std::to_string(n.pid);
   if (n.health) s += ",\"health\":" + to_json(*n.health);
   return s + "}";
 }
@@ -147,8 +151,8 @@ int list(const Args& a) {
   for (const auto& [name, n] : nodes) {
     std::cout << "/" << name;
     if (a.flag("-v")) {
-      std::cout << "  process " << n.process << " (pid " << n.pid << ") on " << (n.host.empty() ? "?" : n.host) << ": "
-                << health_line(n);
+      std::cout << "  process " << n.process << " (pid " << n.pid << ") on "
+                << (n.host.empty() ? "?" : n.host) << ": " << health_line(n);
     }
     std::cout << "\n";
   }
@@ -178,8 +182,8 @@ int info(const Args& a) {
     std::cout << json_node(n) << "\n";
     return 0;
   }
-  std::cout << "/" << n.name << "\n  process: " << n.process << " (pid " << n.pid << ")\n  host: " << n.host
-            << "\n  health: " << health_line(n) << "\n";
+  std::cout << "/" << n.name << "\n  process: " << n.process << " (pid " << n.pid
+            << ")\n  host: " << n.host << "\n  health: " << health_line(n) << "\n";
   if (n.health) {
     const auto counters = select(*n.health, "counters");
     if (counters && !counters->items.empty()) {
@@ -193,8 +197,8 @@ int info(const Args& a) {
 }
 
 int node_main(const std::vector<std::string>& argv) {
-  return run_subcommand("node", argv, {"-v", "--json", "-h", "--help"}, {"--domain", "--wait"}, kUsage,
-                        {{"list", list}, {"info", info}});
+  return run_subcommand("node", argv, {"-v", "--json", "-h", "--help"}, {"--domain", "--wait"},
+                        kUsage, {{"list", list}, {"info", info}});
 }
 
 }  // namespace

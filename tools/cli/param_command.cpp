@@ -57,24 +57,28 @@ int param_main(const std::vector<std::string>& argv) {
     // writer matched its request reader, so a first request can go unanswered: retry.
     const auto call = [&](const auto& client, const auto& request) {
       decltype(client.call(request, timeout)) reply;
-      for (int attempt = 0; attempt < 3 && !reply; ++attempt) reply = client.call(request, timeout / 3);
+      for (int attempt = 0; attempt < 3 && !reply; ++attempt)
+        reply = client.call(request, timeout / 3);
       return reply;
     };
     if (sub == "list") {
-      auto client = probe.create_client<harc_msgs::srv::ListParameters>("/" + node + "/list_parameters");
+      auto client =
+          probe.create_client<harc_msgs::srv::ListParameters>("/" + node + "/list_parameters");
       if (!client.wait_for_service(timeout)) return no_server();
       auto r = call(client, harc_msgs::srv::ListParameters::Request{});
       if (!r) return no_server();
       for (const auto& d : r->parameters()) {
         std::cout << d.name() << " (" << type_name(d.type()) << ") = " << d.value();
-        if (d.has_range()) std::cout << "  range [" << d.min_value() << ", " << d.max_value() << "]";
+        if (d.has_range())
+          std::cout << "  range [" << d.min_value() << ", " << d.max_value() << "]";
         if (d.read_only()) std::cout << "  read-only";
         std::cout << "\n    " << d.description() << "\n";
       }
       return 0;
     }
     if (sub == "get") {
-      auto client = probe.create_client<harc_msgs::srv::GetParameters>("/" + node + "/get_parameters");
+      auto client =
+          probe.create_client<harc_msgs::srv::GetParameters>("/" + node + "/get_parameters");
       if (!client.wait_for_service(timeout)) return no_server();
       harc_msgs::srv::GetParameters::Request req;
       req.names().push_back(p[2]);
@@ -87,7 +91,8 @@ int param_main(const std::vector<std::string>& argv) {
       for (const auto& d : r->parameters()) std::cout << d.value() << "\n";
       return 0;
     }
-    auto client = probe.create_client<harc_msgs::srv::SetParameters>("/" + node + "/set_parameters");
+    auto client =
+        probe.create_client<harc_msgs::srv::SetParameters>("/" + node + "/set_parameters");
     if (!client.wait_for_service(timeout)) return no_server();
     harc_msgs::srv::SetParameters::Request req;
     harc_msgs::msg::ParameterAssignment as;
@@ -111,4 +116,5 @@ int param_main(const std::vector<std::string>& argv) {
 }  // namespace
 }  // namespace harc::cli
 
-HARC_REGISTER_COMMAND("param", "list, get and set parameters of running components", harc::cli::param_main)
+HARC_REGISTER_COMMAND("param", "list, get and set parameters of running components",
+                      harc::cli::param_main)

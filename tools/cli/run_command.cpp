@@ -27,7 +27,7 @@ constexpr const char* kUsage =
     "  --list               print every registered component and its parameters\n";
 
 struct RunArgs {
-  std::vector<std::pair<std::string, std::string>> components;   // type, instance
+  std::vector<std::pair<std::string, std::string>> components;  // type, instance
   ParameterOverrides overrides;
   ContextOptions context;
   std::optional<double> duration;
@@ -121,7 +121,9 @@ int run_main(const std::vector<std::string>& args) {
     container.start();
     const auto start = std::chrono::steady_clock::now();
     while (!shutdown_requested()) {
-      if (r.duration && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= *r.duration) {
+      if (r.duration &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
+              *r.duration) {
         break;
       }
       wait_for_shutdown(100ms);

@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <condition_variable>
+#include <cstdlib>
 #include <deque>
 #include <fstream>
 #include <iostream>
@@ -29,18 +29,22 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* kUsage =
     "usage: harc topic list [-v] [--all] [--json]\n"
     "       harc topic info TOPIC [--json]\n"
-    "       harc topic echo TOPIC [-n N] [--field a.b.c] [--json] [--max-elements K] [--timeout S]\n"
+    "       harc topic echo TOPIC [-n N] [--field a.b.c] [--json] [--max-elements K] [--timeout "
+    "S]\n"
     "       harc topic hz TOPIC [--window N] [--duration S]\n"
     "       harc topic bw TOPIC [--window N] [--duration S]\n"
     "       harc topic delay TOPIC [--window N] [--duration S]\n"
-    "       harc topic pub TOPIC TYPE YAML [--rate HZ | --once] [-n N] [--qos reliable|sensor|latched|control[:MS]]\n"
+    "       harc topic pub TOPIC TYPE YAML [--rate HZ | --once] [-n N] [--qos "
+    "reliable|sensor|latched|control[:MS]]\n"
     "common options: --domain N, --wait S (discovery time, default 2 s)\n"
     "TOPIC is a ROS-style name (/walker/odom); TYPE is pkg/msg/Name or a wire name;\n"
     "YAML is the message (`harc topic pub TOPIC TYPE --template` prints its shape).\n";
 
-const std::set<std::string> kFlags = {"-v", "--all", "--json", "--once", "--template", "-h", "--help"};
-const std::set<std::string> kOptions = {"--domain", "--wait", "-n", "--field", "--max-elements", "--timeout",
-                                        "--window", "--duration", "--rate", "--qos", "--file"};
+const std::set<std::string> kFlags = {"-v",         "--all", "--json", "--once",
+                                      "--template", "-h",    "--help"};
+const std::set<std::string> kOptions = {"--domain",       "--wait",    "-n",       "--field",
+                                        "--max-elements", "--timeout", "--window", "--duration",
+                                        "--rate",         "--qos",     "--file"};
 
 SessionOptions session_options(const Args& a, const std::string& what) {
   SessionOptions o;
@@ -63,7 +67,7 @@ Graph discover(Session& s, const Args& a, const std::string& dds_topic = "") {
       }
       return false;
     });
-    s.settle(std::chrono::milliseconds(200));   // let the other endpoints of the topic arrive too
+    s.settle(std::chrono::milliseconds(200));  // let the other endpoints of the topic arrive too
   }
   return s.graph();
 }
@@ -76,10 +80,14 @@ int list(const Args& a) {
     std::cout << "[";
     for (std::size_t i = 0; i < topics.size(); ++i) {
       const auto& t = topics[i];
-      std::cout << (i ? "," : "") << "{\"name\":" << json_string(display_topic(t.topic)) << ",\"types\":[";
-      for (std::size_t k = 0; k < t.types.size(); ++k) std::cout << (k ? "," : "") << json_string(display_type(t.types[k]));
-      std::cout << "],\"publishers\":" << t.publishers << ",\"subscribers\":" << t.subscribers << ",\"hosts\":[";
-      for (std::size_t k = 0; k < t.hosts.size(); ++k) std::cout << (k ? "," : "") << json_string(t.hosts[k]);
+      std::cout << (i ? "," : "") << "{\"name\":" << json_string(display_topic(t.topic))
+                << ",\"types\":[";
+      for (std::size_t k = 0; k < t.types.size(); ++k)
+        std::cout << (k ? "," : "") << json_string(display_type(t.types[k]));
+      std::cout << "],\"publishers\":" << t.publishers << ",\"subscribers\":" << t.subscribers
+                << ",\"hosts\":[";
+      for (std::size_t k = 0; k < t.hosts.size(); ++k)
+        std::cout << (k ? "," : "") << json_string(t.hosts[k]);
       std::cout << "]}";
     }
     std::cout << "]\n";
@@ -89,9 +97,10 @@ int list(const Args& a) {
     std::cout << display_topic(t.topic);
     if (a.flag("-v")) {
       std::cout << " [";
-      for (std::size_t k = 0; k < t.types.size(); ++k) std::cout << (k ? ", " : "") << display_type(t.types[k]);
-      std::cout << "] " << t.publishers << " publisher" << (t.publishers == 1 ? "" : "s") << ", " << t.subscribers
-                << " subscriber" << (t.subscribers == 1 ? "" : "s") << ", hosts:";
+      for (std::size_t k = 0; k < t.types.size(); ++k)
+        std::cout << (k ? ", " : "") << display_type(t.types[k]);
+      std::cout << "] " << t.publishers << " publisher" << (t.publishers == 1 ? "" : "s") << ", "
+                << t.subscribers << " subscriber" << (t.subscribers == 1 ? "" : "s") << ", hosts:";
       for (const auto& h : t.hosts) std::cout << " " << h;
       if (t.types.size() > 1) std::cout << "  (TYPE MISMATCH: these endpoints cannot match)";
     }
@@ -104,7 +113,7 @@ int info(const Args& a) {
   if (a.positionals().size() != 2) throw UsageError("topic info needs exactly one TOPIC");
   const auto topic = to_dds_topic(a.positionals()[1]);
   Session s(session_options(a, "info"));
-  const auto g = discover(s, a);   // the whole wait: info shows every endpoint, not the first
+  const auto g = discover(s, a);  // the whole wait: info shows every endpoint, not the first
   if (g.endpoints(topic).empty()) return unknown_topic(std::cerr, g, topic);
   const auto bad = g.incompatibilities(topic);
   if (a.flag("--json")) {
@@ -114,15 +123,18 @@ int info(const Args& a) {
       const auto& e = eps[i];
       const auto* p = g.participant(e.participant_guid);
       std::cout << (i ? "," : "") << "{\"kind\":\"" << (e.is_writer ? "publisher" : "subscription")
-                << "\",\"type\":" << json_string(display_type(e.type_name)) << ",\"host\":" << json_string(g.host_of(e))
-                << ",\"process\":" << json_string(p ? p->process : "") << ",\"pid\":" << (p ? p->pid : 0)
-                << ",\"guid\":" << json_string(e.guid) << ",\"qos\":" << json_string(e.qos.describe()) << "}";
+                << "\",\"type\":" << json_string(display_type(e.type_name))
+                << ",\"host\":" << json_string(g.host_of(e))
+                << ",\"process\":" << json_string(p ? p->process : "")
+                << ",\"pid\":" << (p ? p->pid : 0) << ",\"guid\":" << json_string(e.guid)
+                << ",\"qos\":" << json_string(e.qos.describe()) << "}";
     }
     std::cout << "],\"incompatible\":[";
     for (std::size_t i = 0; i < bad.size(); ++i) {
       std::cout << (i ? "," : "") << "{\"publisher\":" << json_string(bad[i].writer.guid)
                 << ",\"subscription\":" << json_string(bad[i].reader.guid) << ",\"reasons\":[";
-      for (std::size_t k = 0; k < bad[i].reasons.size(); ++k) std::cout << (k ? "," : "") << json_string(bad[i].reasons[k]);
+      for (std::size_t k = 0; k < bad[i].reasons.size(); ++k)
+        std::cout << (k ? "," : "") << json_string(bad[i].reasons[k]);
       std::cout << "]}";
     }
     std::cout << "]}\n";
@@ -130,16 +142,17 @@ int info(const Args& a) {
   }
   std::cout << "Topic: " << display_topic(topic) << "\n";
   bool conflict = false;
-  std::cout << "Type: " << display_type(writer_type(g, topic, &conflict)) << (conflict ? " (writers disagree!)" : "")
-            << "\n";
+  std::cout << "Type: " << display_type(writer_type(g, topic, &conflict))
+            << (conflict ? " (writers disagree!)" : "") << "\n";
   print_endpoints(std::cout, g, topic);
   if (!bad.empty()) {
     std::cout << "\nIncompatible pairs (these never exchange data):\n";
     for (const auto& b : bad) {
       const auto* wp = g.participant(b.writer.participant_guid);
       const auto* rp = g.participant(b.reader.participant_guid);
-      std::cout << "  publisher in " << (wp ? wp->process : "?") << "@" << g.host_of(b.writer) << " -> subscription in "
-                << (rp ? rp->process : "?") << "@" << g.host_of(b.reader) << ":\n";
+      std::cout << "  publisher in " << (wp ? wp->process : "?") << "@" << g.host_of(b.writer)
+                << " -> subscription in " << (rp ? rp->process : "?") << "@" << g.host_of(b.reader)
+                << ":\n";
       for (const auto& r : b.reasons) std::cout << "    " << r << "\n";
     }
   }
@@ -169,7 +182,7 @@ int open_tap(Tap& tap, const Args& a, const std::string& what) {
     {
       std::lock_guard<std::mutex> g(tap.m);
       tap.queue.push_back(std::move(s));
-      if (tap.queue.size() > 10000) tap.queue.pop_front();   // a slow terminal must not grow memory
+      if (tap.queue.size() > 10000) tap.queue.pop_front();  // a slow terminal must not grow memory
     }
     tap.cv.notify_one();
   });
@@ -191,7 +204,8 @@ std::optional<RawSample> next(Tap& tap, std::optional<Clock::time_point> deadlin
 
 std::optional<Clock::time_point> deadline_from(const Args& a, const char* option) {
   if (!a.value(option)) return std::nullopt;
-  return Clock::now() + std::chrono::milliseconds(static_cast<long long>(a.number(option, 0, 0, 1e6) * 1000));
+  return Clock::now() +
+         std::chrono::milliseconds(static_cast<long long>(a.number(option, 0, 0, 1e6) * 1000));
 }
 
 int echo(const Args& a) {
@@ -220,7 +234,8 @@ int echo(const Args& a) {
       if (field) {
         auto sel = select(v, *field);
         if (!sel) {
-          std::cerr << "harc topic echo: no field '" << *field << "' in " << display_type(tap.type) << "\n";
+          std::cerr << "harc topic echo: no field '" << *field << "' in " << display_type(tap.type)
+                    << "\n";
           return 1;
         }
         v = *sel;
@@ -234,7 +249,8 @@ int echo(const Args& a) {
       ++printed;
     } catch (const CodecError& e) {
       ++bad;
-      std::cerr << "harc topic echo: undecodable sample (" << s->data.size() << " bytes): " << e.what() << "\n";
+      std::cerr << "harc topic echo: undecodable sample (" << s->data.size()
+                << " bytes): " << e.what() << "\n";
     }
   }
   if (bad) std::cerr << "harc topic echo: " << bad << " samples could not be decoded\n";
@@ -248,7 +264,8 @@ int echo(const Args& a) {
 int meter(const Args& a, const std::string& what) {
   Tap tap;
   if (int rc = open_tap(tap, a, what)) return rc;
-  const auto window = static_cast<std::size_t>(a.integer("--window", what == "hz" ? 100 : 100, 2, 1000000));
+  const auto window =
+      static_cast<std::size_t>(a.integer("--window", what == "hz" ? 100 : 100, 2, 1000000));
   TypeDescPtr desc;
   if (what == "delay") {
     std::string why;
@@ -297,7 +314,8 @@ int meter(const Args& a, const std::string& what) {
       } else {
         const auto d = delay.stats();
         char buf[160];
-        std::snprintf(buf, sizeof buf, "average delay: %.6fs\n  min: %.6fs max: %.6fs std dev: %.6fs window: %zu",
+        std::snprintf(buf, sizeof buf,
+                      "average delay: %.6fs\n  min: %.6fs max: %.6fs std dev: %.6fs window: %zu",
                       d.mean, d.min, d.max, d.stddev, d.samples);
         std::cout << buf << "\n";
       }
@@ -378,8 +396,10 @@ int pub(const Args& a) {
   Session s(session_options(a, "pub"));
   const Qos qos = qos_named(a.value("--qos").value_or("reliable"));
   if (qos.deadline && !once && 1.0 / rate > to_seconds(*qos.deadline)) {
-    std::cerr << "harc topic pub: warning: --rate " << rate << " Hz misses the " << to_seconds(*qos.deadline) * 1e3
-              << " ms deadline; subscribers will report it (and a watchdog may stop its actuator)\n";
+    std::cerr
+        << "harc topic pub: warning: --rate " << rate << " Hz misses the "
+        << to_seconds(*qos.deadline) * 1e3
+        << " ms deadline; subscribers will report it (and a watchdog may stop its actuator)\n";
   }
   auto pub = s.advertise(topic, type, qos);
   // Give subscribers a moment to match, so a single message is not published into the void.
@@ -387,8 +407,8 @@ int pub(const Args& a) {
   while (pub->matched() == 0 && Clock::now() < match_deadline && !shutdown_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  std::cout << "publisher: beginning loop (" << pub->matched() << " subscriber" << (pub->matched() == 1 ? "" : "s")
-            << " matched)\n";
+  std::cout << "publisher: beginning loop (" << pub->matched() << " subscriber"
+            << (pub->matched() == 1 ? "" : "s") << " matched)\n";
   const auto period = std::chrono::nanoseconds(static_cast<long long>(1e9 / rate));
   auto due = Clock::now();
   for (long long i = 0; n == 0 || i < n; ++i) {
@@ -397,12 +417,14 @@ int pub(const Args& a) {
       std::cerr << "harc topic pub: DDS refused the sample\n";
       return 1;
     }
-    std::cout << "publishing #" << i + 1 << ": " << to_json(decode_cdr(*desc, payload.data(), payload.size())) << "\n";
+    std::cout << "publishing #" << i + 1 << ": "
+              << to_json(decode_cdr(*desc, payload.data(), payload.size())) << "\n";
     std::cout.flush();
     if (n != 0 && i + 1 == n) break;
     due += period;
     while (Clock::now() < due && !shutdown_requested()) {
-      std::this_thread::sleep_for(std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(50)));
+      std::this_thread::sleep_for(
+          std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(50)));
     }
   }
   // Reliable delivery of the last samples before the participant goes away.
@@ -412,13 +434,21 @@ int pub(const Args& a) {
 
 int topic_main(const std::vector<std::string>& argv) {
   install_shutdown_handlers();
-  const auto meter_as = [](const char* what) { return [what](const Args& a) { return meter(a, what); }; };
+  const auto meter_as = [](const char* what) {
+    return [what](const Args& a) { return meter(a, what); };
+  };
   return run_subcommand("topic", argv, kFlags, kOptions, kUsage,
-                        {{"list", list}, {"info", info}, {"echo", echo}, {"hz", meter_as("hz")},
-                         {"bw", meter_as("bw")}, {"delay", meter_as("delay")}, {"pub", pub}});
+                        {{"list", list},
+                         {"info", info},
+                         {"echo", echo},
+                         {"hz", meter_as("hz")},
+                         {"bw", meter_as("bw")},
+                         {"delay", meter_as("delay")},
+                         {"pub", pub}});
 }
 
 }  // namespace
 }  // namespace harc::cli
 
-HARC_REGISTER_COMMAND("topic", "list, inspect, echo, measure and publish topics", harc::cli::topic_main)
+HARC_REGISTER_COMMAND("topic", "list, inspect, echo, measure and publish topics",
+                      harc::cli::topic_main)

@@ -11,11 +11,11 @@
 //             inline_when_idle: the command goes to the bus without a thread hand-over.
 // Services:   ~/enable, ~/disable, ~/fault_reset   std_srvs/Trigger
 // A device file problem is a ConfigError (harc run exits with status 2).
+#include <harc/base/check.hpp>
 #include <harc/msg/can.hpp>
 #include <harc/msg/common.hpp>
 #include <harc/msg/walker.hpp>
 #include <harc/runtime/component.hpp>
-#include <harc/base/check.hpp>
 
 #include <algorithm>
 #include <memory>
@@ -31,14 +31,16 @@ namespace harc::can {
 class CanBridge final : public Component {
  public:
   explicit CanBridge(ComponentContext& ctx) : Component(ctx) {
-    const auto file = declare_parameter<std::string>("device_file", "deploy/walker/walker_can.yaml",
-                                                     "CAN device file (nodes, PDO mapping, scaling, limits)",
-                                                     file_path());
+    const auto file = declare_parameter<std::string>(
+        "device_file", "deploy/walker/walker_can.yaml",
+        "CAN device file (nodes, PDO mapping, scaling, limits)", file_path());
     const auto transport = declare_parameter<std::string>(
-        "transport", "", "CAN transport URI overriding the device file's bus.transport "
-                         "(socketcan:can0, udp-bus:127.0.0.1:20000/8, tcp-client:host:port, ...)");
-    debug_frames_ = declare_parameter<bool>("debug_frames", false, "publish raw frames on /can/rx and /can/tx");
-    if (listing_only()) return;  // `harc run --list`: parameters only, no files
+        "transport", "",
+        "CAN transport URI overriding the device file's bus.transport "
+        "(socketcan:can0, udp-bus:127.0.0.1:20000/8, tcp-client:host:port, ...)");
+    debug_frames_ =
+        declare_parameter<bool>("debug_frames", false, "publish raw frames on /can/rx and /can/tx");
+    if (listing_only()) return;     // `harc run --list`: parameters only, no files
     cfg_ = load_device_file(file);  // a DeviceFileError (ConfigError) names file:line:col
     if (!transport.empty()) {
       try {
@@ -50,7 +52,8 @@ class CanBridge final : public Component {
     }
     drives_ = std::make_unique<WalkerDrives>(cfg_);
 
-    state_pub_ = create_publisher<harc_msgs::msg::WheelState>("/walker/wheels/state", qos::sensor());
+    state_pub_ =
+        create_publisher<harc_msgs::msg::WheelState>("/walker/wheels/state", qos::sensor());
     devices_pub_ = create_publisher<harc_msgs::msg::CanDevices>("/can/devices", qos::reliable());
     if (debug_frames_) {
       rx_pub_ = create_publisher<can_msgs::msg::Frame>("/can/rx", qos::sensor(50));
@@ -70,32 +73,36 @@ class CanBridge final : public Component {
         "/walker/wheels/torque_cmd", qos::control(cfg_.watchdog),
         [this](const harc_msgs::msg::SteeringTorque& m) {
           const CommandStatus s = drives_->command_torque(m.tau_right(), m.tau_left(), now_ns());
-          if (s == CommandStatus::kRejectedNotFinite || s == CommandStatus::kRejectedRange) count("torque_cmd_rejected");
+          if (s == CommandStatus::kRejectedNotFinite || s == CommandStatus::kRejectedRange)
+            count("torque_cmd_rejected");
           flush();
         },
         options);
     auto service = [this](const char* name, ServiceResult (WalkerDrives::*fn)(Duration)) {
-      create_service<std_srvs::srv::Trigger>(name, [this, fn](const std_srvs::srv::Trigger::Request&) {
-        const ServiceResult r = ((*drives_).*fn)(now_ns());
-        flush();
-        std_srvs::srv::Trigger::Response rep;
-        rep.success(r.success);
-        rep.message(r.message);
-        return rep;
-      });
+      create_service<std_srvs::srv::Trigger>(name,
+                                             [this, fn](const std_srvs::srv::Trigger::Request&) {
+                                               const ServiceResult r = ((*drives_).*fn)(now_ns());
+                                               flush();
+                                               std_srvs::srv::Trigger::Response rep;
+                                               rep.success(r.success);
+                                               rep.message(r.message);
+                                               return rep;
+                                             });
     };
     service("~/enable", &WalkerDrives::enable);
     service("~/disable", &WalkerDrives::disable);
     service("~/fault_reset", &WalkerDrives::fault_reset);
     // The core's cycle runs at the SYNC period; calling it at a tenth of the watchdog (at
     // most the SYNC period) makes the watchdog trip within 10 % of its time.
-    const Duration tick = std::max<Duration>(std::chrono::milliseconds(1), std::min<Duration>(cfg_.sync_period, cfg_.watchdog / 10));
+    const Duration tick = std::max<Duration>(
+        std::chrono::milliseconds(1), std::min<Duration>(cfg_.sync_period, cfg_.watchdog / 10));
     create_timer(tick, [this] {
       const bool synced = drives_->tick(now_ns());
       flush();
       if (synced) publish_state();
     });
-    create_timer(std::chrono::milliseconds(500), [this] { devices_pub_.publish(to_msg(*drives_, now_ns())); });
+    create_timer(std::chrono::milliseconds(500),
+                 [this] { devices_pub_.publish(to_msg(*drives_, now_ns())); });
   }
 
   ~CanBridge() override { pump_.stop(); }
@@ -153,7 +160,7 @@ class CanBridge final : public Component {
 
   DeviceConfig cfg_;
   bool debug_frames_ = false;
-  bool published_enabled_ = false;   // `enabled` of the last /walker/wheels/state
+  bool published_enabled_ = false;  // `enabled` of the last /walker/wheels/state
   std::unique_ptr<WalkerDrives> drives_;
   std::unique_ptr<CanTransport> transport_;
   TransportPump pump_;

@@ -22,19 +22,31 @@ CobId classify(const CanFrame& f) {
   CobId c;
   if (f.extended || f.error || f.rtr) return c;
   const uint32_t id = f.id;
-  if (id == kNmtId) { c.function = Function::kNmt; return c; }
-  if (id == kSyncId) { c.function = Function::kSync; return c; }
+  if (id == kNmtId) {
+    c.function = Function::kNmt;
+    return c;
+  }
+  if (id == kSyncId) {
+    c.function = Function::kSync;
+    return c;
+  }
   const uint32_t base = id & 0x780u;
   const uint8_t node = static_cast<uint8_t>(id & 0x7Fu);
   if (node == 0) return c;
   c.node = node;
   switch (base) {
     case 0x080: c.function = Function::kEmcy; break;
-    case 0x180: case 0x280: case 0x380: case 0x480:
+    case 0x180:
+    case 0x280:
+    case 0x380:
+    case 0x480:
       c.function = Function::kTpdo;
       c.pdo = static_cast<int>((base - 0x180u) / 0x100u) + 1;
       break;
-    case 0x200: case 0x300: case 0x400: case 0x500:
+    case 0x200:
+    case 0x300:
+    case 0x400:
+    case 0x500:
       c.function = Function::kRpdo;
       c.pdo = static_cast<int>((base - 0x200u) / 0x100u) + 1;
       break;
@@ -80,7 +92,10 @@ std::optional<Emcy> decode_emcy(const CanFrame& f) {
 
 std::string describe_emcy(uint16_t code) {
   if (code == 0x0000) return "error reset / no error";
-  struct Entry { uint16_t code, mask; const char* text; };
+  struct Entry {
+    uint16_t code, mask;
+    const char* text;
+  };
   static const Entry table[] = {
       {0x8130, 0xFFFF, "life guard / heartbeat error"},
       {0x8110, 0xFFFF, "CAN overrun"},
@@ -112,7 +127,8 @@ std::string describe_emcy(uint16_t code) {
 }
 
 CanFrame sdo_download(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, uint8_t size) {
-  if (size < 1 || size > 4) throw InvalidArgument("SDO expedited download carries 1..4 bytes, not " + std::to_string(size));
+  if (size < 1 || size > 4)
+    throw InvalidArgument("SDO expedited download carries 1..4 bytes, not " + std::to_string(size));
   CanFrame f = CanFrame::make(sdo_request_id(node), {0, 0, 0, 0, 0, 0, 0, 0});
   // ccs=1, n = 4 - size, e=1, s=1: 0x23 | (n << 2)
   f.data[0] = static_cast<uint8_t>(0x23 | ((4 - size) << 2));
@@ -186,11 +202,13 @@ std::string describe_abort(uint32_t code) {
     case abort::kNoObject: return "object does not exist in the object dictionary";
     case abort::kCannotMap: return "object cannot be mapped to the PDO";
     case abort::kMapTooLong: return "number and length of mapped objects exceed PDO length";
-    case abort::kLengthMismatch: return "data type does not match, length of service parameter does not match";
+    case abort::kLengthMismatch:
+      return "data type does not match, length of service parameter does not match";
     case abort::kNoSubindex: return "sub-index does not exist";
     case abort::kValueRange: return "invalid value for parameter";
     case abort::kGeneral: return "general error";
-    case abort::kDeviceState: return "data cannot be transferred because of the present device state";
+    case abort::kDeviceState:
+      return "data cannot be transferred because of the present device state";
     default: break;
   }
   char buf[48];

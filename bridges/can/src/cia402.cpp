@@ -34,8 +34,7 @@ DriveState decode_statusword(uint16_t sw) {
 uint16_t next_controlword(DriveState state, DriveGoal goal, uint16_t previous) {
   using namespace controlword;
   switch (goal) {
-    case DriveGoal::kDisabled:
-      return kDisableVoltage;
+    case DriveGoal::kDisabled: return kDisableVoltage;
     case DriveGoal::kQuickStop:
       return state == DriveState::kOperationEnabled || state == DriveState::kQuickStopActive
                  ? kQuickStop

@@ -16,10 +16,10 @@ namespace harc::can {
 
 const std::vector<MappableObject>& mappable_objects() {
   static const std::vector<MappableObject> table = {
-      {"controlword", 0x6040, 0, 16, false},     {"statusword", 0x6041, 0, 16, false},
-      {"target_torque", 0x6071, 0, 16, true},    {"torque_actual", 0x6077, 0, 16, true},
-      {"position_actual", 0x6064, 0, 32, true},  {"velocity_actual", 0x606C, 0, 32, true},
-      {"modes_display", 0x6061, 0, 8, true},     {"encoder_position", 0x6004, 0, 32, false},
+      {"controlword", 0x6040, 0, 16, false},    {"statusword", 0x6041, 0, 16, false},
+      {"target_torque", 0x6071, 0, 16, true},   {"torque_actual", 0x6077, 0, 16, true},
+      {"position_actual", 0x6064, 0, 32, true}, {"velocity_actual", 0x606C, 0, 32, true},
+      {"modes_display", 0x6061, 0, 8, true},    {"encoder_position", 0x6004, 0, 32, false},
       {"encoder_speed", 0x6030, 1, 16, true},
   };
   return table;
@@ -181,8 +181,8 @@ DeviceConfig parse_root(const yaml::Node& root) {
   }
   c.bitrate = integer<uint32_t>(bus, "bitrate", c.bitrate, 10000, 1000000);
 
-  const yaml::Node master =
-      root.find("master").value_or(yaml::Node(YAML::Node(YAML::NodeType::Map), root.file(), "master"));
+  const yaml::Node master = root.find("master").value_or(
+      yaml::Node(YAML::Node(YAML::NodeType::Map), root.file(), "master"));
   master.allow_keys({"node_id", "sync_period_ms", "heartbeat_ms", "heartbeat_timeout_ms",
                      "sdo_timeout_ms", "sdo_retries", "boot_retry_ms"});
   c.master_node_id = integer<uint8_t>(master, "node_id", c.master_node_id, 1, 127);
@@ -207,7 +207,9 @@ DeviceConfig parse_root(const yaml::Node& root) {
     if (stop == "zero_torque") c.watchdog_stop = WatchdogStop::kZeroTorque;
     else if (stop == "quick_stop") c.watchdog_stop = WatchdogStop::kQuickStop;
     else if (stop == "disable") c.watchdog_stop = WatchdogStop::kDisable;
-    else value_or_map(s, "watchdog_stop").fail("'" + stop + "' is not zero_torque, quick_stop or disable");
+    else
+      value_or_map(s, "watchdog_stop")
+          .fail("'" + stop + "' is not zero_torque, quick_stop or disable");
     c.emcy_history = integer<int>(s, "emcy_history", c.emcy_history, 1, 100);
   }
   if (c.watchdog < c.sync_period) {
@@ -245,8 +247,8 @@ DeviceConfig parse_root(const yaml::Node& root) {
     const yaml::Node d = find_labelled(drives, drive_labels[i]);
     d.allow_keys({"label", "node_id", "rated_torque_nm", "max_torque_nm", "reject_torque_nm",
                   "slew_nm_per_s", "counts_per_rad", "direction", "heartbeat_ms",
-                  "heartbeat_timeout_ms", "quick_stop_option", "abort_connection_option",
-                  "rpdo", "tpdo"});
+                  "heartbeat_timeout_ms", "quick_stop_option", "abort_connection_option", "rpdo",
+                  "tpdo"});
     DriveConfig& dc = c.drives[i];
     dc.label = drive_labels[i];
     const yaml::Node node_id = d.at("node_id");
@@ -267,7 +269,8 @@ DeviceConfig parse_root(const yaml::Node& root) {
     dc.direction = integer<int8_t>(d, "direction", 1, -1, 1);
     if (dc.direction == 0) value_or_map(d, "direction").fail("must be 1 or -1");
     hb(d, dc.heartbeat_period, dc.heartbeat_timeout);
-    dc.quick_stop_option = integer<int16_t>(d, "quick_stop_option", dc.quick_stop_option, -32768, 32767);
+    dc.quick_stop_option =
+        integer<int16_t>(d, "quick_stop_option", dc.quick_stop_option, -32768, 32767);
     dc.abort_connection_option =
         integer<int16_t>(d, "abort_connection_option", dc.abort_connection_option, -32768, 32767);
     dc.rpdos = parse_pdos(d.find("rpdo"), false);
@@ -277,8 +280,8 @@ DeviceConfig parse_root(const yaml::Node& root) {
     for (const auto& p : dc.rpdos) {
       for (const auto& e : p.entries) {
         if (e.index != 0x6040 && e.index != 0x6071) {
-          value_or_map(d, "rpdo")
-              .fail("impossible mapping: the master writes only controlword and target_torque");
+          value_or_map(d, "rpdo").fail(
+              "impossible mapping: the master writes only controlword and target_torque");
         }
       }
     }
@@ -317,7 +320,7 @@ DeviceConfig reading(const std::string& source, F&& read) {
     throw;
   } catch (const ConfigError& e) {
     throw DeviceFileError(e.what());
-  } catch (const YAML::Exception& e) {   // not expected from harc::yaml; never let one out
+  } catch (const YAML::Exception& e) {  // not expected from harc::yaml; never let one out
     throw DeviceFileError(source + ": " + e.what());
   }
 }

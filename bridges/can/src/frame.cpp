@@ -44,8 +44,8 @@ bool operator==(const CanFrame& a, const CanFrame& b) {
 }
 
 bool is_fd_length(uint8_t len) {
-  return len <= 8 || len == 12 || len == 16 || len == 20 || len == 24 || len == 32 ||
-         len == 48 || len == 64;
+  return len <= 8 || len == 12 || len == 16 || len == 20 || len == 24 || len == 32 || len == 48 ||
+         len == 64;
 }
 
 std::optional<std::string> validate(const CanFrame& f) {

@@ -32,7 +32,8 @@ WheelValues from_msg(const harc_msgs::msg::WheelState& m) {
   w.alpha_rate = {m.alpha_rate_right(), m.alpha_rate_left()};
   w.wheel_speed = {m.wheel_speed_right(), m.wheel_speed_left()};
   w.ticks = {m.ticks_right(), m.ticks_left()};
-  w.drive_state = {static_cast<DriveState>(m.drive_state_right()), static_cast<DriveState>(m.drive_state_left())};
+  w.drive_state = {static_cast<DriveState>(m.drive_state_right()),
+                   static_cast<DriveState>(m.drive_state_left())};
   w.enabled = m.enabled();
   w.tau_applied = {m.tau_applied_right(), m.tau_applied_left()};
   return w;
@@ -48,7 +49,8 @@ harc_msgs::msg::CanDevices to_msg(const WalkerDrives& d, Duration now) {
     dev.nmt_state(static_cast<uint8_t>(n.nmt));
     dev.drive_state(static_cast<uint8_t>(n.is_drive ? n.drive : DriveState::kUnknown));
     dev.statusword(n.statusword);
-    dev.heartbeat_age_s(n.last_heartbeat ? std::chrono::duration<double>(now - *n.last_heartbeat).count() : -1.0);
+    dev.heartbeat_age_s(
+        n.last_heartbeat ? std::chrono::duration<double>(now - *n.last_heartbeat).count() : -1.0);
     dev.configured(n.configured);
     dev.last_error(n.last_error);
     for (const EmcyEvent& e : n.emcy) {

@@ -1,8 +1,8 @@
 #pragma once
 // Core values -> IDL messages for the can_bridge component (the DDS side of the shell).
+#include <harc/base/time.hpp>
 #include <harc/msg/can.hpp>
 #include <harc/msg/walker.hpp>
-#include <harc/base/time.hpp>
 
 #include "harc/can/walker_drives.hpp"
 

@@ -10,7 +10,8 @@ using canopen::NmtState;
 
 namespace {
 
-SdoRequest write(uint8_t node, uint16_t idx, uint8_t sub, uint32_t v, uint8_t size, const char* what) {
+SdoRequest write(uint8_t node, uint16_t idx, uint8_t sub, uint32_t v, uint8_t size,
+                 const char* what) {
   SdoRequest r;
   r.node = node;
   r.index = idx;
@@ -22,7 +23,8 @@ SdoRequest write(uint8_t node, uint16_t idx, uint8_t sub, uint32_t v, uint8_t si
 }
 
 NodeConfig drive_node_config(const DriveConfig& d, const DeviceConfig& cfg) {
-  NodeConfig n{d.label, d.node_id, d.heartbeat_period, d.heartbeat_timeout, d.rpdos, d.tpdos, {}, {}};
+  NodeConfig n{d.label, d.node_id, d.heartbeat_period, d.heartbeat_timeout, d.rpdos, d.tpdos,
+               {},      {}};
   const uint8_t id = d.node_id;
   n.setup = {
       write(id, 0x1016, 1,
@@ -31,7 +33,8 @@ NodeConfig drive_node_config(const DriveConfig& d, const DeviceConfig& cfg) {
             4, "heartbeat consumer time (master)"),
       write(id, 0x6060, 0, 10, 1, "modes of operation = cyclic synchronous torque"),
       write(id, 0x605A, 0, static_cast<uint16_t>(d.quick_stop_option), 2, "quick stop option code"),
-      write(id, 0x6007, 0, static_cast<uint16_t>(d.abort_connection_option), 2, "abort connection option code"),
+      write(id, 0x6007, 0, static_cast<uint16_t>(d.abort_connection_option), 2,
+            "abort connection option code"),
       write(id, 0x6071, 0, 0, 2, "target torque 0"),
   };
   SdoRequest sw;
@@ -44,11 +47,13 @@ NodeConfig drive_node_config(const DriveConfig& d, const DeviceConfig& cfg) {
 }
 
 NodeConfig encoder_node_config(const EncoderConfig& e) {
-  return NodeConfig{e.label, e.node_id, e.heartbeat_period, e.heartbeat_timeout, {}, e.tpdos, {}, {}};
+  return NodeConfig{e.label, e.node_id, e.heartbeat_period, e.heartbeat_timeout, {}, e.tpdos,
+                    {},      {}};
 }
 
 bool has_pdo(const std::vector<PdoConfig>& v, int number) {
-  return std::any_of(v.begin(), v.end(), [number](const PdoConfig& p) { return p.number == number; });
+  return std::any_of(v.begin(), v.end(),
+                     [number](const PdoConfig& p) { return p.number == number; });
 }
 
 }  // namespace
@@ -81,7 +86,9 @@ NodeManager::NodeManager(const DeviceConfig& cfg)
   }
 }
 
-std::array<ManagedNode*, 4> NodeManager::all() { return {&drives_[0], &drives_[1], &encoders_[0], &encoders_[1]}; }
+std::array<ManagedNode*, 4> NodeManager::all() {
+  return {&drives_[0], &drives_[1], &encoders_[0], &encoders_[1]};
+}
 
 ManagedNode* NodeManager::find(uint8_t node_id) {
   for (ManagedNode* n : all()) {
@@ -115,8 +122,10 @@ void NodeManager::configure(ManagedNode& n, Duration now, std::vector<CanFrame>&
     if (n.is_drive() && !has_pdo(c.rpdos, k)) sdo_.enqueue(pdo_disable(false, k, id));
     if (!has_pdo(c.tpdos, k)) sdo_.enqueue(pdo_disable(true, k, id));
   }
-  for (const auto& p : c.rpdos) for (const auto& r : pdo_configuration(p, id)) sdo_.enqueue(r);
-  for (const auto& p : c.tpdos) for (const auto& r : pdo_configuration(p, id)) sdo_.enqueue(r);
+  for (const auto& p : c.rpdos)
+    for (const auto& r : pdo_configuration(p, id)) sdo_.enqueue(r);
+  for (const auto& p : c.tpdos)
+    for (const auto& r : pdo_configuration(p, id)) sdo_.enqueue(r);
   for (const SdoRequest& r : c.readback) sdo_.enqueue(r);
 }
 

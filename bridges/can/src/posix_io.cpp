@@ -32,7 +32,8 @@ void set_nonblocking(int fd) {
 }
 
 int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
@@ -56,7 +57,7 @@ int64_t realtime_ns() {
 /// tight one (the two clocks drift apart only by wall-clock steps and slewing).
 int64_t steady_minus_realtime() {
   static std::atomic<int64_t> offset{0};
-  static std::atomic<int64_t> measured_at{INT64_MIN};   // steady ns; INT64_MIN: never
+  static std::atomic<int64_t> measured_at{INT64_MIN};  // steady ns; INT64_MIN: never
   const int64_t now = steady_now_ns();
   const int64_t last = measured_at.load(std::memory_order_acquire);
   if (last != INT64_MIN && now - last < 1000000000) return offset.load(std::memory_order_relaxed);
@@ -79,11 +80,13 @@ int64_t steady_minus_realtime() {
 }  // namespace
 
 int64_t arrival_steady_ns(const msghdr& msg) {
-  for (const cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(const_cast<msghdr*>(&msg), const_cast<cmsghdr*>(c))) {
+  for (const cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr;
+       c = CMSG_NXTHDR(const_cast<msghdr*>(&msg), const_cast<cmsghdr*>(c))) {
     if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
     timespec stamp;
     std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
-    const int64_t arrival = steady_minus_realtime() + static_cast<int64_t>(stamp.tv_sec) * 1000000000 + stamp.tv_nsec;
+    const int64_t arrival =
+        steady_minus_realtime() + static_cast<int64_t>(stamp.tv_sec) * 1000000000 + stamp.tv_nsec;
     // A stamp in the future (the wall clock stepped back meanwhile) says nothing: use now.
     return std::min(arrival, steady_now_ns());
   }

@@ -10,7 +10,9 @@
 
 namespace harc::can::internal {
 
-inline std::string errno_text(int e) { return std::string(std::strerror(e)) + " (errno " + std::to_string(e) + ")"; }
+inline std::string errno_text(int e) {
+  return std::string(std::strerror(e)) + " (errno " + std::to_string(e) + ")";
+}
 
 /// IPv4 sockaddr for host:port. @throws TransportError for a non-numeric address.
 sockaddr_in make_sockaddr(const std::string& host, uint16_t port);
@@ -40,8 +42,8 @@ long retry_on_full(Op op, int retries, uint64_t& retried);
 
 }  // namespace harc::can::internal
 
-#include <thread>
 #include <chrono>
+#include <thread>
 
 template <class Op>
 long harc::can::internal::retry_on_full(Op op, int retries, uint64_t& retried) {

@@ -82,8 +82,8 @@ void SdoClient::poll(Duration now, std::vector<CanFrame>& tx) {
         r.message = label(r.request) + ": no response after " + std::to_string(n.attempts) +
                     " attempt(s) of " + std::to_string(timeout_.count() / 1000000) + " ms";
         // The server may still be mid-transfer: tell it we gave up (CiA 301 abort 0x05040000).
-        tx.push_back(canopen::sdo_abort(canopen::sdo_request_id(id), r.request.index,
-                                        r.request.sub, canopen::abort::kTimeout));
+        tx.push_back(canopen::sdo_abort(canopen::sdo_request_id(id), r.request.index, r.request.sub,
+                                        canopen::abort::kTimeout));
         finish(id, std::move(r));
       }
     }

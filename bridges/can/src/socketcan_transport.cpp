@@ -152,7 +152,8 @@ SocketCanTransport::SocketCanTransport(const std::string& ifname, const SocketCa
     fail("CAN_RAW_ERR_FILTER");
   }
   const int on = 1;
-  if (::setsockopt(fd_sock_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0) fail("SO_TIMESTAMPNS");
+  if (::setsockopt(fd_sock_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0)
+    fail("SO_TIMESTAMPNS");
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifindex;
@@ -172,8 +173,8 @@ SendResult SocketCanTransport::send(const CanFrame& f) {
   uint8_t buf[72];
   const std::size_t n = to_socketcan(f, buf);
   uint64_t retried = 0;
-  const long w = internal::retry_on_full([&] { return ::write(fd_sock_, buf, n); },
-                                         enobufs_retries_, retried);
+  const long w =
+      internal::retry_on_full([&] { return ::write(fd_sock_, buf, n); }, enobufs_retries_, retried);
   counters_.tx_retries += retried;
   if (w == static_cast<long>(n)) {
     ++counters_.tx_frames;

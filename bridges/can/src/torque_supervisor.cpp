@@ -8,15 +8,16 @@ namespace harc::can {
 TorqueSupervisorConfig torque_supervisor_config(const DeviceConfig& cfg) {
   TorqueSupervisorConfig s;
   for (int d = 0; d < 2; ++d) {
-    s.limits[d] = {cfg.drives[d].max_torque_nm, cfg.drives[d].reject_torque_nm, cfg.drives[d].slew_nm_per_s};
+    s.limits[d] = {cfg.drives[d].max_torque_nm, cfg.drives[d].reject_torque_nm,
+                   cfg.drives[d].slew_nm_per_s};
   }
   s.watchdog = cfg.watchdog;
   return s;
 }
 
 bool DriveInputs::ready() const {
-  return !bus_off && state[0] == DriveState::kOperationEnabled && state[1] == DriveState::kOperationEnabled &&
-         configured[0] && configured[1];
+  return !bus_off && state[0] == DriveState::kOperationEnabled &&
+         state[1] == DriveState::kOperationEnabled && configured[0] && configured[1];
 }
 
 bool DriveInputs::in_fault(int drive) const {
@@ -38,8 +39,8 @@ void TorqueSupervisor::slew(Duration now) {
   }
 }
 
-TorqueCommandResult TorqueSupervisor::command(const std::array<double, 2>& tau, const DriveInputs& drives,
-                                              Duration now) {
+TorqueCommandResult TorqueSupervisor::command(const std::array<double, 2>& tau,
+                                              const DriveInputs& drives, Duration now) {
   TorqueCommandResult r;
   if (!std::isfinite(tau[0]) || !std::isfinite(tau[1])) {
     r.verdict = TorqueVerdict::kRejectedNotFinite;
@@ -132,7 +133,8 @@ std::array<bool, 2> TorqueSupervisor::fault_reset(const DriveInputs& drives) {
 }
 
 std::optional<Duration> TorqueSupervisor::watchdog_expired(Duration now) const {
-  if (enable_requested_ && !inhibited_ && armed_ && now - last_command_ >= cfg_.watchdog) return now - last_command_;
+  if (enable_requested_ && !inhibited_ && armed_ && now - last_command_ >= cfg_.watchdog)
+    return now - last_command_;
   return std::nullopt;
 }
 

@@ -56,8 +56,8 @@ long parse_number(const std::string& uri, const std::string& text, long lo, long
   char* end = nullptr;
   const long v = std::strtol(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || v < lo || v > hi) {
-    bad_uri(uri, std::string(what) + " '" + text + "' is not a number in [" +
-                     std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    bad_uri(uri, std::string(what) + " '" + text + "' is not a number in [" + std::to_string(lo) +
+                     ", " + std::to_string(hi) + "]");
   }
   return v;
 }
@@ -118,7 +118,8 @@ TransportConfig parse_transport_uri(const std::string& uri) {
     c.kind = TransportConfig::Kind::kUdp;
     const auto at = rest.find('@');
     if (at == std::string::npos) bad_uri(uri, "missing <bind_port>@");
-    c.bind_port = static_cast<uint16_t>(parse_number(uri, rest.substr(0, at), 0, 65535, "bind port"));
+    c.bind_port =
+        static_cast<uint16_t>(parse_number(uri, rest.substr(0, at), 0, 65535, "bind port"));
     split_host_port(uri, rest.substr(at + 1), c.address, c.port);
   } else if (scheme == "tcp-client" || scheme == "tcp-server") {
     c.kind = scheme == "tcp-client" ? TransportConfig::Kind::kTcpClient
@@ -135,8 +136,7 @@ std::unique_ptr<CanTransport> open_transport(const TransportConfig& c) {
     case TransportConfig::Kind::kSocketCan:
       return std::make_unique<SocketCanTransport>(c.interface, parse_socketcan_filters(c.filters),
                                                   c.fd);
-    case TransportConfig::Kind::kUdpBus:
-      return UdpTransport::open_bus(c.address, c.port, c.slots);
+    case TransportConfig::Kind::kUdpBus: return UdpTransport::open_bus(c.address, c.port, c.slots);
     case TransportConfig::Kind::kUdp:
       return std::make_unique<UdpTransport>("0.0.0.0", c.bind_port,
                                             std::vector<UdpEndpoint>{{c.address, c.port}});

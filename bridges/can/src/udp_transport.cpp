@@ -59,8 +59,8 @@ UdpTransport::~UdpTransport() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-std::unique_ptr<UdpTransport> UdpTransport::open_bus(const std::string& address,
-                                                     uint16_t base_port, int slots) {
+std::unique_ptr<UdpTransport> UdpTransport::open_bus(const std::string& address, uint16_t base_port,
+                                                     int slots) {
   if (slots < 1 || slots > 64 || base_port == 0 || base_port + slots - 1 > 65535) {
     throw TransportError("udp-bus: need 1..64 slots within the port range, got base " +
                          std::to_string(base_port) + " slots " + std::to_string(slots));
@@ -101,8 +101,10 @@ SendResult UdpTransport::send(const CanFrame& f) {
   while (done < msgs.size()) {
     uint64_t retried = 0;
     const long n = internal::retry_on_full(
-        [&] { return ::sendmmsg(fd_, msgs.data() + done, static_cast<unsigned>(msgs.size() - done), 0); }, 5,
-        retried);
+        [&] {
+          return ::sendmmsg(fd_, msgs.data() + done, static_cast<unsigned>(msgs.size() - done), 0);
+        },
+        5, retried);
     counters_.tx_retries += retried;
     if (n > 0) {
       done += static_cast<std::size_t>(n);
@@ -113,7 +115,8 @@ SendResult UdpTransport::send(const CanFrame& f) {
     if (errno != ECONNREFUSED) {
       any_error = true;
       const auto& p = peers_[send_order_[done]];
-      set_last_error("sendto " + p.host + ":" + std::to_string(p.port) + ": " + internal::errno_text(errno));
+      set_last_error("sendto " + p.host + ":" + std::to_string(p.port) + ": " +
+                     internal::errno_text(errno));
     }
     ++done;
   }
@@ -127,9 +130,10 @@ SendResult UdpTransport::send(const CanFrame& f) {
 
 void UdpTransport::heard_from(const sockaddr_in& from) {
   for (std::size_t k = 0; k < send_order_.size(); ++k) {
-    const auto* a = reinterpret_cast<const sockaddr_in*>(peer_addrs_.data() + send_order_[k] * sizeof(sockaddr_in));
+    const auto* a = reinterpret_cast<const sockaddr_in*>(peer_addrs_.data() +
+                                                         send_order_[k] * sizeof(sockaddr_in));
     if (a->sin_port != from.sin_port || a->sin_addr.s_addr != from.sin_addr.s_addr) continue;
-    if (k < live_peers_) return;   // already in front
+    if (k < live_peers_) return;  // already in front
     std::swap(send_order_[k], send_order_[live_peers_]);
     ++live_peers_;
     address_send_msgs();
@@ -169,7 +173,8 @@ std::size_t UdpTransport::receive(std::vector<CanFrame>& out, std::chrono::milli
       set_last_error("from port " + std::to_string(ntohs(from.sin_port)) + ": " + pkt.error);
     }
     if (pkt.opcode != cannelloni::kOpData) continue;
-    const uint32_t src = (static_cast<uint32_t>(ntohl(from.sin_addr.s_addr)) << 16) ^ ntohs(from.sin_port);
+    const uint32_t src =
+        (static_cast<uint32_t>(ntohl(from.sin_addr.s_addr)) << 16) ^ ntohs(from.sin_port);
     auto it = rx_seq_.find(src);
     if (it == rx_seq_.end()) {
       std::lock_guard<std::mutex> lock(tx_mutex_);

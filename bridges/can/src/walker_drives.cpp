@@ -31,7 +31,10 @@ const char* sdo_counter(SdoResult::Status s) {
 }  // namespace
 
 WalkerDrives::WalkerDrives(DeviceConfig cfg)
-    : cfg_(std::move(cfg)), nodes_(cfg_), supervisor_(torque_supervisor_config(cfg_)), bus_(cfg_.bitrate) {}
+    : cfg_(std::move(cfg)),
+      nodes_(cfg_),
+      supervisor_(torque_supervisor_config(cfg_)),
+      bus_(cfg_.bitrate) {}
 
 void WalkerDrives::event(LogLevel l, std::string text) { events_.report(l, std::move(text)); }
 
@@ -51,7 +54,9 @@ std::vector<CanFrame> WalkerDrives::take_tx() {
 
 std::vector<Diagnostic> WalkerDrives::take_events() { return events_.take(); }
 
-void WalkerDrives::note_send_failure(SendResult r) { count(std::string("tx_") + (r == SendResult::kQueueFull ? "queue_full" : "failed")); }
+void WalkerDrives::note_send_failure(SendResult r) {
+  count(std::string("tx_") + (r == SendResult::kQueueFull ? "queue_full" : "failed"));
+}
 
 void WalkerDrives::start(Duration now) {
   started_ = true;
@@ -75,11 +80,11 @@ void WalkerDrives::poll_sdo(Duration now) {
   for (SdoResult::Status s : o.failed) count(sdo_counter(s));
   for (const SdoOutcome::Failure& f : o.configuration_failed) {
     event(LogLevel::kError, f.node->config.label + ": configuration failed: " + f.message +
-                                    "; retrying every " + ms_text(cfg_.boot_retry));
+                                "; retrying every " + ms_text(cfg_.boot_retry));
   }
   for (const ManagedNode* n : o.configured) {
     event(LogLevel::kInfo, n->config.label + " (node " + std::to_string(n->config.node_id) +
-                                   ") configured and started");
+                               ") configured and started");
   }
 }
 
@@ -96,7 +101,8 @@ DriveInputs WalkerDrives::drive_inputs() const {
 bool WalkerDrives::torque_active() const { return supervisor_.torque_active(drive_inputs()); }
 
 int16_t WalkerDrives::to_permille(int d, double tau) const {
-  const double pm = std::round(cfg_.drives[d].direction * tau / cfg_.drives[d].rated_torque_nm * 1000.0);
+  const double pm =
+      std::round(cfg_.drives[d].direction * tau / cfg_.drives[d].rated_torque_nm * 1000.0);
   return static_cast<int16_t>(std::clamp(pm, -32767.0, 32767.0));
 }
 
@@ -120,8 +126,8 @@ void WalkerDrives::trip(const std::string& why) {
   const bool was = supervisor_.trip();
   wheel_.tau_applied = {0.0, 0.0};
   wheel_.enabled = false;
-  event(LogLevel::kError, "torque zeroed on both drives: " + why +
-                                  (was ? "; call enable to resume" : ""));
+  event(LogLevel::kError,
+        "torque zeroed on both drives: " + why + (was ? "; call enable to resume" : ""));
   send_rpdos();  // zero torque + disable voltage on the bus now, not at the next cycle
 }
 
@@ -164,15 +170,20 @@ ServiceResult WalkerDrives::enable(Duration now) {
         why = n.label + " drive (node " + std::to_string(n.node_id) + ") is not configured" +
               (n.last_error.empty() ? "" : ": " + n.last_error);
         break;
-      case EnableRefusal::Reason::kFault: why = n.label + " drive is in fault; call fault_reset first"; break;
-      case EnableRefusal::Reason::kBusOff: why = "bus is off; waiting for the controller to restart"; break;
+      case EnableRefusal::Reason::kFault:
+        why = n.label + " drive is in fault; call fault_reset first";
+        break;
+      case EnableRefusal::Reason::kBusOff:
+        why = "bus is off; waiting for the controller to restart";
+        break;
     }
     return {false, why};
   }
   supervisor_.enable(now);
   event(LogLevel::kInfo, "enable requested");
   send_rpdos();
-  return {true, "enabling both drives (cyclic synchronous torque); torque follows the first command"};
+  return {true,
+          "enabling both drives (cyclic synchronous torque); torque follows the first command"};
 }
 
 ServiceResult WalkerDrives::disable(Duration /*now*/) {
@@ -211,7 +222,8 @@ void WalkerDrives::handle_error_frame(const CanFrame& f, Duration now) {
       event(LogLevel::kError, "bus-off: transmission stopped until the controller restarts");
       break;
     case BusEvent::kRestarted:
-      event(LogLevel::kWarn, "bus restarted after bus-off: reconfiguring every node; torque stays off until enable");
+      event(LogLevel::kWarn,
+            "bus restarted after bus-off: reconfiguring every node; torque stays off until enable");
       for (ManagedNode* n : nodes_.all()) configure(*n, now);
       break;
     case BusEvent::kPassive: count("bus_error_passive"); break;
@@ -237,7 +249,9 @@ void WalkerDrives::handle_drive_tpdo(int d, const PdoConfig& p, const CanFrame& 
         wheel_.drive_state[d] = s.drive;
         break;
       case 0x6064: wheel_.alpha[d] = c.direction * static_cast<double>(v) / c.counts_per_rad; break;
-      case 0x606C: wheel_.alpha_rate[d] = c.direction * static_cast<double>(v) / c.counts_per_rad; break;
+      case 0x606C:
+        wheel_.alpha_rate[d] = c.direction * static_cast<double>(v) / c.counts_per_rad;
+        break;
       case 0x6077:
         wheel_.torque_actual[d] = c.direction * static_cast<double>(v) / 1000.0 * c.rated_torque_nm;
         break;
@@ -339,10 +353,8 @@ void WalkerDrives::on_frame(const CanFrame& f, Duration now) {
       handle_emcy(*n, f, now);
       return;
     case canopen::Function::kNmt:
-    case canopen::Function::kSync:
-      return;  // another master on the bus: not ours to judge
-    default:
-      break;
+    case canopen::Function::kSync: return;  // another master on the bus: not ours to judge
+    default: break;
   }
   count("unknown_cob_id");
 }
@@ -365,9 +377,7 @@ void WalkerDrives::run_watchdog(Duration now) {
       supervisor_.quick_stop();
       send_rpdos();
       break;
-    case WatchdogStop::kDisable:
-      trip(why);
-      break;
+    case WatchdogStop::kDisable: trip(why); break;
   }
 }
 
@@ -406,7 +416,8 @@ bool WalkerDrives::tick(Duration now) {
   bool cw_change = false;
   for (int d = 0; d < 2; ++d) {
     const DriveNode& n = nodes_.drives()[d];
-    cw_change = cw_change || next_controlword(n.status->drive, supervisor_.goal(d), n.last_cw) != n.last_cw;
+    cw_change =
+        cw_change || next_controlword(n.status->drive, supervisor_.goal(d), n.last_cw) != n.last_cw;
   }
   if (!rpdo_sent_since_sync_ || cw_change) send_rpdos();
   emit(canopen::sync());

@@ -7,10 +7,10 @@
 //             bridge (instance name of the bridge, for its services).
 // Topics in:  /walker/wheels/state (sensor).  Topics out: /walker/wheels/torque_cmd (control).
 // ZeroMQ:     REP requests on rep_endpoint; PUB "wheel_state ..." on pub_endpoint.
+#include <harc/base/check.hpp>
 #include <harc/msg/common.hpp>
 #include <harc/msg/walker.hpp>
 #include <harc/runtime/component.hpp>
-#include <harc/base/check.hpp>
 
 #include <zmq.hpp>
 
@@ -26,23 +26,29 @@ namespace harc::can {
 class CanZmqFacade final : public Component {
  public:
   explicit CanZmqFacade(ComponentContext& ctx) : Component(ctx) {
-    rep_endpoint_ = declare_parameter<std::string>("rep_endpoint", "tcp://127.0.0.1:5555", "ZeroMQ REP endpoint (requests)");
-    pub_endpoint_ = declare_parameter<std::string>("pub_endpoint", "tcp://127.0.0.1:5556", "ZeroMQ PUB endpoint (wheel state)");
-    const auto bridge = declare_parameter<std::string>("bridge", "can_bridge", "instance name of the can_bridge to drive");
-    const double watchdog_ms = declare_parameter("watchdog_ms", 50.0, "the bridge's watchdog (command QoS deadline)", range(5, 1000));
+    rep_endpoint_ = declare_parameter<std::string>("rep_endpoint", "tcp://127.0.0.1:5555",
+                                                   "ZeroMQ REP endpoint (requests)");
+    pub_endpoint_ = declare_parameter<std::string>("pub_endpoint", "tcp://127.0.0.1:5556",
+                                                   "ZeroMQ PUB endpoint (wheel state)");
+    const auto bridge = declare_parameter<std::string>("bridge", "can_bridge",
+                                                       "instance name of the can_bridge to drive");
+    const double watchdog_ms = declare_parameter(
+        "watchdog_ms", 50.0, "the bridge's watchdog (command QoS deadline)", range(5, 1000));
     if (listing_only()) return;
     torque_ = create_publisher<harc_msgs::msg::SteeringTorque>(
-        "/walker/wheels/torque_cmd", qos::control(std::chrono::microseconds(static_cast<int64_t>(watchdog_ms * 1000))));
-    create_subscription<harc_msgs::msg::WheelState>("/walker/wheels/state", qos::sensor(), [this](const harc_msgs::msg::WheelState& m) {
-      const WheelValues w = from_msg(m);
-      const std::string text = "wheel_state " + zmq_protocol::format_wheel_state(w);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        last_ = w;
-        have_state_ = true;
-      }
-      if (pub_) pub_->send(zmq::buffer(text), zmq::send_flags::dontwait);
-    });
+        "/walker/wheels/torque_cmd",
+        qos::control(std::chrono::microseconds(static_cast<int64_t>(watchdog_ms * 1000))));
+    create_subscription<harc_msgs::msg::WheelState>(
+        "/walker/wheels/state", qos::sensor(), [this](const harc_msgs::msg::WheelState& m) {
+          const WheelValues w = from_msg(m);
+          const std::string text = "wheel_state " + zmq_protocol::format_wheel_state(w);
+          {
+            std::lock_guard<std::mutex> lock(mutex_);
+            last_ = w;
+            have_state_ = true;
+          }
+          if (pub_) pub_->send(zmq::buffer(text), zmq::send_flags::dontwait);
+        });
     enable_ = create_client<std_srvs::srv::Trigger>("/" + bridge + "/enable");
     disable_ = create_client<std_srvs::srv::Trigger>("/" + bridge + "/disable");
     fault_reset_ = create_client<std_srvs::srv::Trigger>("/" + bridge + "/fault_reset");
@@ -62,7 +68,8 @@ class CanZmqFacade final : public Component {
       rep_->set(zmq::sockopt::rcvtimeo, 50);
       rep_->bind(rep_endpoint_);
     } catch (const zmq::error_t& e) {
-      throw ConfigError("can_zmq_facade: cannot bind " + rep_endpoint_ + " / " + pub_endpoint_ + ": " + e.what());
+      throw ConfigError("can_zmq_facade: cannot bind " + rep_endpoint_ + " / " + pub_endpoint_ +
+                        ": " + e.what());
     }
     log().info("ZeroMQ REP on ", rep_endpoint_, ", PUB on ", pub_endpoint_);
     running_ = true;
@@ -104,7 +111,9 @@ class CanZmqFacade final : public Component {
         return "ok " + zmq_protocol::format_wheel_state(last_);
       }
       default: {
-        Client<std_srvs::srv::Trigger>& c = r->kind == K::kEnable ? enable_ : r->kind == K::kDisable ? disable_ : fault_reset_;
+        Client<std_srvs::srv::Trigger>& c = r->kind == K::kEnable    ? enable_
+                                            : r->kind == K::kDisable ? disable_
+                                                                     : fault_reset_;
         const auto rep = c.call(std_srvs::srv::Trigger::Request{}, std::chrono::seconds(2));
         if (!rep) return "error the bridge did not answer";
         return std::string(rep->success() ? "ok " : "error ") + rep->message();

@@ -49,20 +49,25 @@ std::optional<Request> parse_request(const std::string& text, std::string& error
     r.kind = Request::Kind::kTorque;
     return r;
   }
-  error = verb.empty() ? "empty request" : "unknown request '" + verb + "' (enable, disable, fault_reset, torque, state)";
+  error = verb.empty()
+              ? "empty request"
+              : "unknown request '" + verb + "' (enable, disable, fault_reset, torque, state)";
   return std::nullopt;
 }
 
 std::string format_wheel_state(const WheelValues& w) {
   char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "stamp=%.9f alpha_right=%.6f alpha_left=%.6f alpha_rate_right=%.6f alpha_rate_left=%.6f "
-                "wheel_speed_right=%.6f wheel_speed_left=%.6f ticks_right=%lld ticks_left=%lld "
-                "drive_state_right=%u drive_state_left=%u enabled=%d tau_applied_right=%.6f tau_applied_left=%.6f",
-                static_cast<double>(w.stamp.count()) * 1e-9, w.alpha[0], w.alpha[1], w.alpha_rate[0], w.alpha_rate[1],
-                w.wheel_speed[0], w.wheel_speed[1], static_cast<long long>(w.ticks[0]),
-                static_cast<long long>(w.ticks[1]), static_cast<unsigned>(w.drive_state[0]),
-                static_cast<unsigned>(w.drive_state[1]), w.enabled ? 1 : 0, w.tau_applied[0], w.tau_applied[1]);
+  std::snprintf(
+      buf, sizeof buf,
+      "stamp=%.9f alpha_right=%.6f alpha_left=%.6f alpha_rate_right=%.6f alpha_rate_left=%.6f "
+      "wheel_speed_right=%.6f wheel_speed_left=%.6f ticks_right=%lld ticks_left=%lld "
+      "drive_state_right=%u drive_state_left=%u enabled=%d tau_applied_right=%.6f "
+      "tau_applied_left=%.6f",
+      static_cast<double>(w.stamp.count()) * 1e-9, w.alpha[0], w.alpha[1], w.alpha_rate[0],
+      w.alpha_rate[1], w.wheel_speed[0], w.wheel_speed[1], static_cast<long long>(w.ticks[0]),
+      static_cast<long long>(w.ticks[1]), static_cast<unsigned>(w.drive_state[0]),
+      static_cast<unsigned>(w.drive_state[1]), w.enabled ? 1 : 0, w.tau_applied[0],
+      w.tau_applied[1]);
   return buf;
 }
 

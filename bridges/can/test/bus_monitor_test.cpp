@@ -21,15 +21,18 @@ CanFrame error_frame(uint32_t cls, uint8_t ctrl = 0, uint8_t tec = 0, uint8_t re
 
 TEST(BusMonitor, ControllerWarningAndPassiveAreReportedWithTheErrorCounters) {
   BusMonitor m(500000);
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kCtrl, err::kCtrlTxWarning, 97, 3)), BusEvent::kWarning);
+  EXPECT_EQ(m.on_error_frame(error_frame(err::kCtrl, err::kCtrlTxWarning, 97, 3)),
+            BusEvent::kWarning);
   EXPECT_EQ(m.status().state, BusState::kWarning);
   EXPECT_EQ(m.status().tx_error_count, 97u);
   EXPECT_EQ(m.status().rx_error_count, 3u);
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kCtrl, err::kCtrlRxPassive, 100, 130)), BusEvent::kPassive);
+  EXPECT_EQ(m.on_error_frame(error_frame(err::kCtrl, err::kCtrlRxPassive, 100, 130)),
+            BusEvent::kPassive);
   EXPECT_EQ(m.status().state, BusState::kPassive);
   EXPECT_EQ(m.on_error_frame(error_frame(err::kCtrl, err::kCtrlActive)), BusEvent::kNone);
   EXPECT_EQ(m.status().state, BusState::kActive);
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kProt)), BusEvent::kNone) << "protocol errors alone change nothing";
+  EXPECT_EQ(m.on_error_frame(error_frame(err::kProt)), BusEvent::kNone)
+      << "protocol errors alone change nothing";
   EXPECT_EQ(m.status().state, BusState::kActive);
 }
 

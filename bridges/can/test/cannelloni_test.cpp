@@ -12,7 +12,7 @@ using Bytes = std::vector<uint8_t>;
 TEST(Cannelloni, EncodesClassicFrameByteExact) {
   const CanFrame f = CanFrame::make(0x181, {0x37, 0x02, 0x10});
   const Bytes pkt = encode_packet(7, &f, 1);
-  const Bytes expected = {0x02, 0x00, 0x07, 0x00, 0x01,              // v2, DATA, seq 7, count 1
+  const Bytes expected = {0x02, 0x00, 0x07, 0x00, 0x01,  // v2, DATA, seq 7, count 1
                           0x00, 0x00, 0x01, 0x81, 0x03, 0x37, 0x02, 0x10};
   EXPECT_EQ(pkt, expected);
 }
@@ -29,11 +29,11 @@ TEST(Cannelloni, EncodesExtendedRtrAndFdByteExact) {
   fd.fd_flags = kFdBrs;
   const CanFrame frames[] = {ext, rtr, fd};
   const Bytes pkt = encode_packet(0xFF, frames, 3);
-  const Bytes expected = {0x02, 0x00, 0xFF, 0x00, 0x03,
-                          0x92, 0x34, 0x56, 0x78, 0x01, 0xAA,           // EFF flag | id
-                          0x40, 0x00, 0x07, 0x01, 0x01,                 // RTR, len 1, no data
-                          0x00, 0x00, 0x00, 0x10, 0x8C, 0x01,           // len 12 | FD, BRS
-                          1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  const Bytes expected = {
+      0x02, 0x00, 0xFF, 0x00, 0x03, 0x92, 0x34, 0x56, 0x78, 0x01, 0xAA,  // EFF flag | id
+      0x40, 0x00, 0x07, 0x01, 0x01,                                      // RTR, len 1, no data
+      0x00, 0x00, 0x00, 0x10, 0x8C, 0x01,                                // len 12 | FD, BRS
+      1,    2,    3,    4,    5,    6,    7,    8,    9,    10,   11,   12};
   EXPECT_EQ(pkt, expected);
   const DecodedPacket d = decode_packet(pkt.data(), pkt.size());
   ASSERT_EQ(d.status, DecodeStatus::kOk) << d.error;
@@ -66,15 +66,15 @@ TEST(Cannelloni, RejectsMalformedPacketsWithReasons) {
   const Bytes op = {0x02, 0x07, 0x00, 0x00, 0x00};
   EXPECT_EQ(decode_packet(op.data(), op.size()).status, DecodeStatus::kBadOpcode);
   // count says 2, only one complete frame present: the complete one is kept.
-  const Bytes trunc = {0x02, 0x00, 0x01, 0x00, 0x02, 0x00, 0x00, 0x01, 0x81, 0x01, 0x55,
-                       0x00, 0x00, 0x01};
+  const Bytes trunc = {0x02, 0x00, 0x01, 0x00, 0x02, 0x00, 0x00,
+                       0x01, 0x81, 0x01, 0x55, 0x00, 0x00, 0x01};
   const DecodedPacket t = decode_packet(trunc.data(), trunc.size());
   EXPECT_EQ(t.status, DecodeStatus::kTruncated);
   ASSERT_EQ(t.frames.size(), 1u);
   EXPECT_EQ(t.frames[0].data[0], 0x55);
   EXPECT_NE(t.error.find("frame 2 of 2"), std::string::npos) << t.error;
   const Bytes dlc9 = {0x02, 0x00, 0x01, 0x00, 0x01, 0x00, 0x00, 0x01, 0x81, 0x09,
-                      1, 2, 3, 4, 5, 6, 7, 8, 9};
+                      1,    2,    3,    4,    5,    6,    7,    8,    9};
   const DecodedPacket b = decode_packet(dlc9.data(), dlc9.size());
   EXPECT_EQ(b.status, DecodeStatus::kInvalidFrame);
   EXPECT_NE(b.error.find("exceeds 8"), std::string::npos) << b.error;

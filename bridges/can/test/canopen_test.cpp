@@ -16,7 +16,8 @@ TEST(Canopen, NmtSyncHeartbeatFramesByteExact) {
   EXPECT_EQ(heartbeat(0x7F, NmtState::kOperational), CanFrame::make(0x77F, {0x05}));
   EXPECT_EQ(decode_heartbeat(CanFrame::make(0x701, {0x7F})), NmtState::kPreOperational);
   EXPECT_EQ(decode_heartbeat(CanFrame::make(0x701, {0x00})), NmtState::kBootUp);
-  EXPECT_EQ(decode_heartbeat(CanFrame::make(0x701, {0x85})), NmtState::kOperational) << "toggle bit";
+  EXPECT_EQ(decode_heartbeat(CanFrame::make(0x701, {0x85})), NmtState::kOperational)
+      << "toggle bit";
   EXPECT_FALSE(decode_heartbeat(CanFrame::make(0x701, {0x05, 0x00}))) << "wrong DLC";
   EXPECT_FALSE(decode_heartbeat(CanFrame::make(0x701, {0x33}))) << "no such state";
 }

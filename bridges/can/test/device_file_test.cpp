@@ -72,12 +72,13 @@ TEST(DeviceFile, MissingNodeNamesFileAndLine) {
 }
 
 TEST(DeviceFile, ImpossibleMappingsAreRejected) {
-  std::string e = error_of(replace(shipped_text(),
-                                   "map: [statusword, position_actual, torque_actual]}",
-                                   "map: [statusword, position_actual, velocity_actual, torque_actual]}"));
+  std::string e =
+      error_of(replace(shipped_text(), "map: [statusword, position_actual, torque_actual]}",
+                       "map: [statusword, position_actual, velocity_actual, torque_actual]}"));
   EXPECT_NE(e.find("impossible mapping: 96 bits"), std::string::npos) << e;
   EXPECT_NE(e.find("drives.right.tpdo[0].map"), std::string::npos) << e;
-  e = error_of(replace(shipped_text(), "map: [controlword, target_torque]}", "map: [controlword]}"));
+  e = error_of(
+      replace(shipped_text(), "map: [controlword, target_torque]}", "map: [controlword]}"));
   EXPECT_NE(e.find("no PDO carries target_torque"), std::string::npos) << e;
   e = error_of(replace(shipped_text(), "map: [controlword, target_torque]}",
                        "map: [controlword, \"0x6071:00/32\"]}"));
@@ -100,7 +101,8 @@ TEST(DeviceFile, BadValuesAndTyposAreRejected) {
   EXPECT_NE(e.find("safety.watchdogms: unknown key"), std::string::npos) << e;
   e = error_of(replace(shipped_text(), "watchdog_stop: quick_stop", "watchdog_stop: brake"));
   EXPECT_NE(e.find("'brake' is not"), std::string::npos) << e;
-  e = error_of(replace(shipped_text(), "transport: udp-bus:127.0.0.1:20000/8", "transport: carrier-pigeon"));
+  e = error_of(
+      replace(shipped_text(), "transport: udp-bus:127.0.0.1:20000/8", "transport: carrier-pigeon"));
   EXPECT_NE(e.find("bus.transport"), std::string::npos) << e;
   e = error_of(replace(shipped_text(), "reject_torque_nm: 5.0", "reject_torque_nm: 0.5"));
   EXPECT_NE(e.find("must be at least max_torque_nm"), std::string::npos) << e;
@@ -119,8 +121,10 @@ TEST(DeviceFile, MessagesNameFileLineColumnAndField) {
   EXPECT_EQ(error_of(replace(shipped_text(), "reject_torque_nm: 5.0", "reject_torque_nm: 0.5")),
             "walker_can.yaml:27:23: drives.right.reject_torque_nm: must be at least max_torque_nm");
   // Left out, a value takes its default; a check it then fails points at its map.
-  EXPECT_EQ(error_of(replace(shipped_text(), "    heartbeat_ms: 20\n    heartbeat_timeout_ms: 60\n    quick_stop_option: 2",
-                             "    heartbeat_ms: 70\n    quick_stop_option: 2")),
+  EXPECT_EQ(error_of(replace(
+                shipped_text(),
+                "    heartbeat_ms: 20\n    heartbeat_timeout_ms: 60\n    quick_stop_option: 2",
+                "    heartbeat_ms: 70\n    quick_stop_option: 2")),
             "walker_can.yaml:23:5: drives.right.heartbeat_timeout_ms: must exceed heartbeat_ms");
 }
 
@@ -135,11 +139,14 @@ TEST(DeviceFile, IntegersAreDecimalOrHexAndNeverQuoted) {
   EXPECT_EQ(c.drives[0].tpdos[1].transmission_type, 10);
   EXPECT_EQ(c.emcy_history, 16);
   std::string e = error_of(replace(shipped_text(), "node_id: 3", "node_id: 3.5"));
-  EXPECT_NE(e.find("encoders.rear_right.node_id: expected an integer, got '3.5'"), std::string::npos) << e;
+  EXPECT_NE(e.find("encoders.rear_right.node_id: expected an integer, got '3.5'"),
+            std::string::npos)
+      << e;
   e = error_of(replace(shipped_text(), "node_id: 3", "node_id: \"3\""));
   EXPECT_NE(e.find("expected an integer"), std::string::npos) << e;
   e = error_of(replace(shipped_text(), "counts_per_rev: 4096", "counts_per_rev: \"4096\""));
-  EXPECT_NE(e.find("encoders.rear_right.counts_per_rev: expected a number"), std::string::npos) << e;
+  EXPECT_NE(e.find("encoders.rear_right.counts_per_rev: expected a number"), std::string::npos)
+      << e;
   e = error_of(replace(shipped_text(), "counts_per_rev: 4096", "counts_per_rev: .inf"));
   EXPECT_NE(e.find("encoders.rear_right.counts_per_rev: must be finite"), std::string::npos) << e;
 }
@@ -160,11 +167,12 @@ TEST(DeviceFile, LoadRefusesDevicesAndFifos) {
   ASSERT_NE(mkdtemp(dir), nullptr);
   const std::string fifo = std::string(dir) + "/walker_can.yaml";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  EXPECT_EQ(load_error(fifo), fifo + ": not a regular file");   // no writer: must not block
+  EXPECT_EQ(load_error(fifo), fifo + ": not a regular file");  // no writer: must not block
   std::remove(fifo.c_str());
   ::rmdir(dir);
-  EXPECT_NE(load_error("/nonexistent/walker_can.yaml").find("/nonexistent/walker_can.yaml: cannot read"),
-            std::string::npos);
+  EXPECT_NE(
+      load_error("/nonexistent/walker_can.yaml").find("/nonexistent/walker_can.yaml: cannot read"),
+      std::string::npos);
 }
 
 TEST(DeviceFile, ObjectTable) {

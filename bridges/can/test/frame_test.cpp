@@ -70,7 +70,8 @@ TEST(CanFrame, ToStringLikeCandump) {
 }
 
 TEST(CanFrame, FdLengths) {
-  for (int l : {0, 1, 8, 12, 16, 20, 24, 32, 48, 64}) EXPECT_TRUE(is_fd_length(static_cast<uint8_t>(l))) << l;
+  for (int l : {0, 1, 8, 12, 16, 20, 24, 32, 48, 64})
+    EXPECT_TRUE(is_fd_length(static_cast<uint8_t>(l))) << l;
   for (int l : {9, 10, 13, 33, 63, 65}) EXPECT_FALSE(is_fd_length(static_cast<uint8_t>(l))) << l;
 }
 

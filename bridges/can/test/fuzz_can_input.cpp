@@ -31,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (const auto& f : pkt.frames) {
       t += Duration(3'000'000);
       d.on_frame(f, t);
-      d.command_torque(static_cast<double>(f.data[0]) / 100.0 - 1.0, static_cast<double>(f.data[1]) / 100.0 - 1.0, t);
+      d.command_torque(static_cast<double>(f.data[0]) / 100.0 - 1.0,
+                       static_cast<double>(f.data[1]) / 100.0 - 1.0, t);
       d.tick(t);
       d.take_tx();
       d.take_events();

@@ -100,7 +100,8 @@ TEST(NodeManager, EmcyHistoryKeepsTheLastOnes) {
   DeviceConfig cfg = shipped();
   cfg.emcy_history = 3;
   NodeManager m(cfg);
-  for (uint16_t k = 1; k <= 5; ++k) m.record_emcy(m.drives()[0], canopen::Emcy{k, 0, {}}, Duration(k));
+  for (uint16_t k = 1; k <= 5; ++k)
+    m.record_emcy(m.drives()[0], canopen::Emcy{k, 0, {}}, Duration(k));
   ASSERT_EQ(m.statuses()[0].emcy.size(), 3u);
   EXPECT_EQ(m.statuses()[0].emcy.front().emcy.code, 3);
   EXPECT_EQ(m.statuses()[0].emcy.back().stamp, Duration(5));

@@ -49,7 +49,8 @@ TEST(SdoClient, AbortIsReportedWithText) {
   ASSERT_EQ(res.size(), 1u);
   EXPECT_EQ(res[0].status, SdoResult::Status::kAbort);
   EXPECT_EQ(res[0].abort_code, 0x06090030u);
-  EXPECT_NE(res[0].message.find("invalid value for parameter"), std::string::npos) << res[0].message;
+  EXPECT_NE(res[0].message.find("invalid value for parameter"), std::string::npos)
+      << res[0].message;
   EXPECT_NE(res[0].message.find("0x6060:00"), std::string::npos) << res[0].message;
   EXPECT_TRUE(c.idle(1));
 }

@@ -37,7 +37,7 @@ TEST(SocketCanFrames, ClassicImageMatchesStructCanFrame) {
   uint8_t buf[72];
   ASSERT_EQ(to_socketcan(f, buf), 16u);
   const uint8_t expected[16] = {0x01, 0x02, 0x00, 0x00, 0x04, 0, 0, 0,  // LE can_id, dlc
-                                0x0F, 0x00, 0xE8, 0x03, 0, 0, 0, 0};
+                                0x0F, 0x00, 0xE8, 0x03, 0,    0, 0, 0};
   EXPECT_EQ(std::memcmp(buf, expected, 16), 0);
   CanFrame back;
   ASSERT_TRUE(from_socketcan(buf, 16, back));

@@ -50,7 +50,8 @@ TEST(TorqueSupervisor, RejectsNotFiniteAndOutOfRangeWithoutFeedingTheWatchdog) {
   Enabled e;
   ASSERT_EQ(e.s.command({0.1, 0.1}, ready(), 0ms).verdict, TorqueVerdict::kApplied);
   EXPECT_EQ(e.s.command({NAN, 0.1}, ready(), 30ms).verdict, TorqueVerdict::kRejectedNotFinite);
-  EXPECT_EQ(e.s.command({0.1, -INFINITY}, ready(), 30ms).verdict, TorqueVerdict::kRejectedNotFinite);
+  EXPECT_EQ(e.s.command({0.1, -INFINITY}, ready(), 30ms).verdict,
+            TorqueVerdict::kRejectedNotFinite);
   EXPECT_EQ(e.s.command({0.1, -5.01}, ready(), 30ms).verdict, TorqueVerdict::kRejectedRange);
   EXPECT_FALSE(e.s.command({6.0, 0.0}, ready(), 30ms).clamped) << "rejected, not clamped";
   EXPECT_FALSE(e.s.watchdog_expired(49ms));
@@ -136,7 +137,8 @@ TEST(TorqueSupervisor, WatchdogStopsFromTheSupervisorsSide) {
   EXPECT_EQ(zero.s.goal(0), DriveGoal::kEnabled) << "zero_torque: drives stay enabled";
   EXPECT_FALSE(zero.s.torque_active(ready()));
   EXPECT_FALSE(zero.s.watchdog_expired(200ms));
-  EXPECT_EQ(zero.s.command({0.3, 0.3}, ready(), 200ms).verdict, TorqueVerdict::kNotEnabled) << "until enable";
+  EXPECT_EQ(zero.s.command({0.3, 0.3}, ready(), 200ms).verdict, TorqueVerdict::kNotEnabled)
+      << "until enable";
   EXPECT_FALSE(zero.s.command_stream_lost(200ms)) << "nothing to stop";
   zero.s.enable(210ms);
   EXPECT_EQ(zero.s.command({0.3, 0.3}, ready(), 220ms).verdict, TorqueVerdict::kApplied);

@@ -1,5 +1,5 @@
-#include <gtest/gtest.h>
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -46,8 +46,8 @@ TEST(TransportUri, ParsesEveryForm) {
   EXPECT_EQ(c.kind, TransportConfig::Kind::kTcpServer);
   EXPECT_EQ(c.port, 20010);
   for (const char* bad : {"can0", "carrier:x", "udp-bus:127.0.0.1", "udp-bus:127.0.0.1:70000",
-                          "udp-bus:127.0.0.1:20000/0", "udp:127.0.0.1:1", "socketcan:",
-                          "socketcan:can0?filter=zz", "socketcan:can0?speed=1"}) {
+                          "udp-bus:127.0.0.1:20000/0", "udp:127.0.0.1:1",
+                          "socketcan:", "socketcan:can0?filter=zz", "socketcan:can0?speed=1"}) {
     EXPECT_THROW(parse_transport_uri(bad), TransportError) << bad;
   }
 }
@@ -91,7 +91,8 @@ TEST(UdpBus, ThreeNodesHearEachOtherButNotThemselves) {
   auto n4 = UdpTransport::open_bus("127.0.0.1", base, 4);
   EXPECT_THROW(UdpTransport::open_bus("127.0.0.1", base, 4), TransportError) << "bus full";
   // Order from one sender is kept.
-  for (uint8_t i = 0; i < 50; ++i) ASSERT_EQ(n2->send(CanFrame::make(0x200, {i})), SendResult::kSent);
+  for (uint8_t i = 0; i < 50; ++i)
+    ASSERT_EQ(n2->send(CanFrame::make(0x200, {i})), SendResult::kSent);
   auto got = receive_n(*n4, 50);
   ASSERT_EQ(got.size(), 50u);
   for (uint8_t i = 0; i < 50; ++i) EXPECT_EQ(got[i].data[0], i);
@@ -110,7 +111,9 @@ TEST(UdpBus, TimestampIsTheArrivalTimeNotTheReadTime) {
   // that; a test on a fresh machine gives the work queue a moment.
   std::this_thread::sleep_for(300ms);
   const auto now_ns = [] {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
   };
   const int64_t before = now_ns();
   ASSERT_EQ(tx->send(CanFrame::make(0x181, {1, 2})), SendResult::kSent);
@@ -129,10 +132,11 @@ TEST(UdpBus, EveryLiveNodeHearsEveryFrameWhateverTheSlotOrder) {
   auto a = UdpTransport::open_bus("127.0.0.1", base, 6);
   auto b = UdpTransport::open_bus("127.0.0.1", base, 6);
   auto c = UdpTransport::open_bus("127.0.0.1", base, 6);
-  ASSERT_EQ(c->send(CanFrame::make(0x700 + 3, {5})), SendResult::kSent);   // a and b hear c
+  ASSERT_EQ(c->send(CanFrame::make(0x700 + 3, {5})), SendResult::kSent);  // a and b hear c
   ASSERT_EQ(receive_n(*a, 1).size(), 1u);
   ASSERT_EQ(receive_n(*b, 1).size(), 1u);
-  for (int i = 0; i < 20; ++i) ASSERT_EQ(a->send(CanFrame::make(0x181, {static_cast<uint8_t>(i)})), SendResult::kSent);
+  for (int i = 0; i < 20; ++i)
+    ASSERT_EQ(a->send(CanFrame::make(0x181, {static_cast<uint8_t>(i)})), SendResult::kSent);
   const auto at_b = receive_n(*b, 20), at_c = receive_n(*c, 20);
   ASSERT_EQ(at_b.size(), 20u);
   ASSERT_EQ(at_c.size(), 20u);
@@ -170,8 +174,8 @@ TEST(UdpTransport, MalformedPacketsAndGapsAreCounted) {
 TEST(TcpTransport, ClientServerHandshakeFramesAndReconnect) {
   TcpTransport server(TcpTransport::Role::kServer, "127.0.0.1", 0);
   ASSERT_NE(server.local_port(), 0);
-  auto client = std::make_unique<TcpTransport>(TcpTransport::Role::kClient, "127.0.0.1",
-                                               server.local_port());
+  auto client =
+      std::make_unique<TcpTransport>(TcpTransport::Role::kClient, "127.0.0.1", server.local_port());
   std::vector<CanFrame> got;
   const auto deadline = std::chrono::steady_clock::now() + 2s;
   // The client connects lazily; the server accepts inside receive().

@@ -18,7 +18,10 @@ DeviceConfig shipped() { return load_device_file("deploy/walker/walker_can.yaml"
 
 // Master and simulator joined by an ideal bus; time advances in 1 ms steps.
 struct Loop {
-  explicit Loop(DeviceConfig cfg = shipped()) : master(cfg) { sim.start(t); master.start(t); }
+  explicit Loop(DeviceConfig cfg = shipped()) : master(cfg) {
+    sim.start(t);
+    master.start(t);
+  }
   WalkerDrives master;
   WalkerSim sim;
   Duration t{0};
@@ -62,14 +65,16 @@ struct Loop {
     }
   }
   bool configured() const {
-    for (const auto& n : master.nodes()) if (!n.configured) return false;
+    for (const auto& n : master.nodes())
+      if (!n.configured) return false;
     return true;
   }
   void enable_and_wait() {
     ASSERT_TRUE(master.enable(t).success);
     flush();
     for (int i = 0; i < 100 && !(master.nodes()[0].drive == DriveState::kOperationEnabled &&
-                                 master.nodes()[1].drive == DriveState::kOperationEnabled); ++i) {
+                                 master.nodes()[1].drive == DriveState::kOperationEnabled);
+         ++i) {
       step();
     }
     ASSERT_EQ(master.nodes()[0].drive, DriveState::kOperationEnabled);
@@ -79,7 +84,8 @@ struct Loop {
   std::optional<int16_t> last_rpdo_torque(int d) const {
     const uint32_t id = 0x201u + static_cast<uint32_t>(d);
     for (auto it = master_tx.rbegin(); it != master_tx.rend(); ++it) {
-      if (it->second.id == id) return static_cast<int16_t>(it->second.data[2] | (it->second.data[3] << 8));
+      if (it->second.id == id)
+        return static_cast<int16_t>(it->second.data[2] | (it->second.data[3] << 8));
     }
     return std::nullopt;
   }
@@ -99,7 +105,8 @@ TEST(WalkerDrives, ConfiguresEveryNodeAtStartUp) {
   }
   EXPECT_EQ(l.master.nodes()[0].drive, DriveState::kSwitchOnDisabled);
   EXPECT_EQ(l.sim.drive(0).od().get(0x6060), 10) << "cyclic synchronous torque";
-  EXPECT_EQ(l.sim.drive(1).od().get(0x1016, 1), (127 << 16) | 250) << "consumes the bridge heartbeat";
+  EXPECT_EQ(l.sim.drive(1).od().get(0x1016, 1), (127 << 16) | 250)
+      << "consumes the bridge heartbeat";
   EXPECT_EQ(l.sim.drive(0).od().get(0x6007), 3);
   EXPECT_GE(l.syncs, 29);
   EXPECT_FALSE(l.master.wheel_state().enabled);
@@ -134,24 +141,32 @@ TEST(WalkerDrives, WatchdogZeroesTorqueWithin50To60ms) {
   l.command_for(200ms, 0.4, 0.4);
   Duration last_sent = Duration(0);
   for (auto it = l.master_tx.rbegin(); it != l.master_tx.rend(); ++it) {
-    if (it->second.id == 0x201 && (it->second.data[2] | (it->second.data[3] << 8)) == 400) { last_sent = it->first; break; }
+    if (it->second.id == 0x201 && (it->second.data[2] | (it->second.data[3] << 8)) == 400) {
+      last_sent = it->first;
+      break;
+    }
   }
   l.run(100ms);
   // First zero-torque RPDO after the last 400 per-mille one.
   Duration zero_at{-1};
   for (const auto& [when, f] : l.master_tx) {
-    if (when > last_sent && f.id == 0x201 && f.data[2] == 0 && f.data[3] == 0) { zero_at = when; break; }
+    if (when > last_sent && f.id == 0x201 && f.data[2] == 0 && f.data[3] == 0) {
+      zero_at = when;
+      break;
+    }
   }
   ASSERT_GE(zero_at.count(), 0) << "torque never zeroed";
   // The last command went out at last_sent (commands leave at once).
-  const auto gap = std::chrono::duration_cast<std::chrono::milliseconds>(zero_at - last_sent).count();
+  const auto gap =
+      std::chrono::duration_cast<std::chrono::milliseconds>(zero_at - last_sent).count();
   EXPECT_GE(gap, 40);
   EXPECT_LE(gap, 60);
   RecordProperty("watchdog_gap_ms", static_cast<int>(gap));
   EXPECT_EQ(l.counter("watchdog_trips"), 1u);
   EXPECT_FALSE(l.master.torque_active());
   EXPECT_EQ(l.sim.motor_torque(0), 0.0);
-  EXPECT_EQ(l.sim.drive(0).state(), DriveState::kSwitchOnDisabled) << "quick stop, option 2, then disabled";
+  EXPECT_EQ(l.sim.drive(0).state(), DriveState::kSwitchOnDisabled)
+      << "quick stop, option 2, then disabled";
   // Commands resuming do not bring torque back: enable is needed.
   l.command_for(100ms, 0.4, 0.4);
   EXPECT_EQ(l.sim.motor_torque(0), 0.0);

@@ -39,7 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       rtde::SetupReply r;
       if (rtde::decode_setup_reply(f, has_id, &r) == rtde::Status::kOk && r.all_valid()) {
         // A recipe the fuzzer made up, decoded against the rest of the input.
-        rtde::Recipe made{r.recipe_id, std::vector<std::string>(r.types.size(), "x"), r.data_types()};
+        rtde::Recipe made{r.recipe_id, std::vector<std::string>(r.types.size(), "x"),
+                          r.data_types()};
         rtde::Frame rest{'U', data + pos, size - pos};
         std::vector<rtde::Value> values;
         (void)rtde::decode_data(rest, made, has_id, &values);

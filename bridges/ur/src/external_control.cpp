@@ -27,7 +27,8 @@ std::optional<int32_t> to_fixed(double value) {
 
 double from_fixed(int32_t value) { return static_cast<double>(value) / kMult; }
 
-std::optional<ReverseMessage> make_joint_message(ControlMode mode, const std::array<double, 6>& values,
+std::optional<ReverseMessage> make_joint_message(ControlMode mode,
+                                                 const std::array<double, 6>& values,
                                                  int32_t read_timeout_ms) {
   ReverseMessage m;
   m.read_timeout_ms = read_timeout_ms;
@@ -40,7 +41,8 @@ std::optional<ReverseMessage> make_joint_message(ControlMode mode, const std::ar
   return m;
 }
 
-ReverseMessage make_trajectory_control(TrajectoryAction action, int32_t point_count, int32_t read_timeout_ms) {
+ReverseMessage make_trajectory_control(TrajectoryAction action, int32_t point_count,
+                                       int32_t read_timeout_ms) {
   ReverseMessage m;
   m.read_timeout_ms = read_timeout_ms;
   m.mode = ControlMode::kForward;

@@ -10,7 +10,8 @@ ScriptSender::ScriptSender(const std::string& bind_host, uint16_t port)
     : listener_(net::Listener::bind(bind_host, port)) {}
 
 int ScriptSender::poll() {
-  for (net::Socket s = listener_.accept(); s.valid(); s = listener_.accept()) clients_.push_back({std::move(s), {}});
+  for (net::Socket s = listener_.accept(); s.valid(); s = listener_.accept())
+    clients_.push_back({std::move(s), {}});
   int sent = 0;
   for (auto& c : clients_) {
     const auto r = net::read_available(c.socket, &c.buf, 256);
@@ -20,14 +21,16 @@ int ScriptSender::poll() {
     }
     const std::string text(c.buf.begin(), c.buf.end());
     if (text.find("request_program\n") != std::string::npos) {
-      net::write_all(c.socket, reinterpret_cast<const uint8_t*>(program_.data()), program_.size(), 1000ms);
+      net::write_all(c.socket, reinterpret_cast<const uint8_t*>(program_.data()), program_.size(),
+                     1000ms);
       c.socket.close();
       ++sent;
     } else if (c.buf.size() > 64) {
       c.socket.close();  // not a program request: drop it rather than buffer forever
     }
   }
-  clients_.erase(std::remove_if(clients_.begin(), clients_.end(), [](const Client& c) { return !c.socket.valid(); }),
+  clients_.erase(std::remove_if(clients_.begin(), clients_.end(),
+                                [](const Client& c) { return !c.socket.valid(); }),
                  clients_.end());
   return sent;
 }
@@ -37,7 +40,8 @@ void ScriptSender::fds(std::vector<int>* out) const {
   for (const auto& c : clients_) out->push_back(c.socket.fd());
 }
 
-RobotLink::RobotLink(const std::string& bind_host, uint16_t port) : listener_(net::Listener::bind(bind_host, port)) {}
+RobotLink::RobotLink(const std::string& bind_host, uint16_t port)
+    : listener_(net::Listener::bind(bind_host, port)) {}
 
 RobotLink::Event RobotLink::poll() {
   Event ev;

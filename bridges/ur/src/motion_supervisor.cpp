@@ -32,10 +32,12 @@ const char* to_string(MotionMode m) {
 }
 
 MotionSupervisor::MotionSupervisor(SupervisorConfig config) : config_(config) {
-  if (config_.command_timeout.count() <= 0) throw harc::InvalidArgument("command_timeout must be > 0");
+  if (config_.command_timeout.count() <= 0)
+    throw harc::InvalidArgument("command_timeout must be > 0");
   for (size_t j = 0; j < 6; ++j)
     if (!(config_.limits.min_position[j] < config_.limits.max_position[j]))
-      throw harc::InvalidArgument("joint " + std::to_string(j) + ": min_position must be < max_position");
+      throw harc::InvalidArgument("joint " + std::to_string(j) +
+                                  ": min_position must be < max_position");
   if (!(config_.limits.max_velocity > 0)) throw harc::InvalidArgument("max_velocity must be > 0");
   config_.read_timeout_ms = std::clamp<int32_t>(config_.read_timeout_ms, 2, 200);
 }
@@ -101,7 +103,8 @@ CommandStatus MotionSupervisor::servo(const std::vector<double>& q, Duration now
   if (is_stopping_safety_mode(state_->safety_mode)) return reject(CommandStatus::kSafetyStop);
   if (mode_ == MotionMode::kTrajectory) return reject(CommandStatus::kBusy);
   for (size_t j = 0; j < 6; ++j)
-    if (std::abs(q[j] - state_->actual_q[j]) > config_.max_servo_step) return reject(CommandStatus::kTooFar);
+    if (std::abs(q[j] - state_->actual_q[j]) > config_.max_servo_step)
+      return reject(CommandStatus::kTooFar);
   std::copy(q.begin(), q.end(), servo_target_.begin());
   last_servo_ = now;
   mode_ = MotionMode::kServo;
@@ -180,8 +183,8 @@ MotionSupervisor::Output MotionSupervisor::tick(Duration now) {
       return out;
     case MotionMode::kTrajectory:
       if (!pending_points_.empty()) {
-        out.reverse = ec::make_trajectory_control(ec::TrajectoryAction::kStart,
-                                                  static_cast<int32_t>(pending_points_.size()), timeout);
+        out.reverse = ec::make_trajectory_control(
+            ec::TrajectoryAction::kStart, static_cast<int32_t>(pending_points_.size()), timeout);
         out.points = std::move(pending_points_);
         pending_points_.clear();
         ++trajectories_in_flight_;
@@ -190,8 +193,7 @@ MotionSupervisor::Output MotionSupervisor::tick(Duration now) {
         out.reverse = ec::make_trajectory_control(ec::TrajectoryAction::kNoop, 0, timeout);
       }
       return out;
-    case MotionMode::kIdle:
-      break;
+    case MotionMode::kIdle: break;
   }
   out.reverse = ec::make_mode_message(ec::ControlMode::kIdle, timeout);
   return out;

@@ -2,8 +2,8 @@
 
 namespace harc::ur {
 
-bool PrimaryClient::connect(const std::string& host, uint16_t port, std::chrono::milliseconds timeout,
-                            std::string* error) {
+bool PrimaryClient::connect(const std::string& host, uint16_t port,
+                            std::chrono::milliseconds timeout, std::string* error) {
   disconnect();
   socket_ = net::connect_tcp(host, port, timeout, error);
   return socket_.valid();
@@ -20,8 +20,8 @@ PrimaryReadResult PrimaryClient::read() {
     out.closed = true;
     return out;
   }
-  const net::StreamEnd end = net::read_frames<primary::Frame>(socket_, &buf_, primary::next_frame,
-                                                               [&](const primary::Frame& f) { decode_one(f, &out); });
+  const net::StreamEnd end = net::read_frames<primary::Frame>(
+      socket_, &buf_, primary::next_frame, [&](const primary::Frame& f) { decode_one(f, &out); });
   if (end == net::StreamEnd::kMalformed) {
     ++out.rejected;
     out.errors.push_back("primary: malformed packet size, resetting the connection");
@@ -59,7 +59,8 @@ void PrimaryClient::decode_one(const primary::Frame& f, PrimaryReadResult* out) 
 
 bool PrimaryClient::send_script(std::string script, std::chrono::milliseconds timeout) {
   if (script.empty() || script.back() != '\n') script += '\n';
-  return net::write_all(socket_, reinterpret_cast<const uint8_t*>(script.data()), script.size(), timeout);
+  return net::write_all(socket_, reinterpret_cast<const uint8_t*>(script.data()), script.size(),
+                        timeout);
 }
 
 }  // namespace harc::ur

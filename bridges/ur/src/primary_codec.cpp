@@ -7,9 +7,9 @@ namespace {
 
 constexpr size_t kHeader = 5;
 constexpr size_t kSubHeader = 5;
-constexpr size_t kRobotModeBody = 8 + 7 + 2 + 3 * 8;  // 41
+constexpr size_t kRobotModeBody = 8 + 7 + 2 + 3 * 8;    // 41
 constexpr size_t kJointBody = 6 * (3 * 8 + 4 * 4 + 1);  // 246
-constexpr size_t kCartesianBody = 12 * 8;             // 96
+constexpr size_t kCartesianBody = 12 * 8;               // 96
 
 void parse_mode(ByteReader& r, RobotModeData* m) {
   m->timestamp = r.u64();
@@ -44,7 +44,8 @@ Status next_frame(const uint8_t* data, size_t size, Frame* frame, size_t* consum
   if (size < 4) return Status::kIncomplete;
   ByteReader r(data, size);
   const int32_t n = r.i32();
-  if (n < static_cast<int32_t>(kHeader) || static_cast<size_t>(n) > kMaxPacketSize) return Status::kMalformed;
+  if (n < static_cast<int32_t>(kHeader) || static_cast<size_t>(n) > kMaxPacketSize)
+    return Status::kMalformed;
   if (size < static_cast<size_t>(n)) return Status::kIncomplete;
   frame->type = data[4];
   frame->payload = data + kHeader;
@@ -61,7 +62,8 @@ Status parse_robot_state(const Frame& f, RobotState* out) {
     ByteReader hdr(f.payload + pos, f.payload_size - pos);
     const uint32_t sub_size = hdr.u32();
     const uint8_t subtype = hdr.u8();
-    if (!hdr.ok() || sub_size < kSubHeader || sub_size > f.payload_size - pos) return Status::kTruncated;
+    if (!hdr.ok() || sub_size < kSubHeader || sub_size > f.payload_size - pos)
+      return Status::kTruncated;
     const size_t body = sub_size - kSubHeader;
     ByteReader r(f.payload + pos + kSubHeader, body);
     switch (subtype) {
@@ -96,8 +98,7 @@ Status parse_robot_state(const Frame& f, RobotState* out) {
         out->cartesian = c;
         break;
       }
-      default:
-        ++out->skipped_subpackages;
+      default: ++out->skipped_subpackages;
     }
     pos += sub_size;
   }

@@ -8,15 +8,16 @@ using rtde::DataType;
 
 const std::vector<std::string>& output_recipe_names() {
   static const std::vector<std::string> kNames = {
-      "timestamp",       "actual_q",          "actual_qd",  "target_q",    "actual_TCP_pose",
-      "actual_TCP_force", "robot_mode",       "safety_mode", "runtime_state", "speed_scaling"};
+      "timestamp",        "actual_q",   "actual_qd",   "target_q",      "actual_TCP_pose",
+      "actual_TCP_force", "robot_mode", "safety_mode", "runtime_state", "speed_scaling"};
   return kNames;
 }
 
 const std::vector<DataType>& output_recipe_types() {
   static const std::vector<DataType> kTypes = {
-      DataType::kDouble,   DataType::kVector6d, DataType::kVector6d, DataType::kVector6d, DataType::kVector6d,
-      DataType::kVector6d, DataType::kInt32,    DataType::kInt32,    DataType::kUint32,   DataType::kDouble};
+      DataType::kDouble,   DataType::kVector6d, DataType::kVector6d, DataType::kVector6d,
+      DataType::kVector6d, DataType::kVector6d, DataType::kInt32,    DataType::kInt32,
+      DataType::kUint32,   DataType::kDouble};
   return kTypes;
 }
 

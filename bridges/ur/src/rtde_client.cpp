@@ -14,8 +14,8 @@ void RtdeClient::disconnect() {
   buf_.clear();
 }
 
-bool RtdeClient::request(const std::vector<uint8_t>& pkg, uint8_t reply_type, std::vector<uint8_t>* payload,
-                         std::string* error) {
+bool RtdeClient::request(const std::vector<uint8_t>& pkg, uint8_t reply_type,
+                         std::vector<uint8_t>* payload, std::string* error) {
   if (!net::write_all(socket_, pkg, config_.timeout)) {
     *error = "write failed";
     return false;
@@ -40,7 +40,8 @@ bool RtdeClient::request(const std::vector<uint8_t>& pkg, uint8_t reply_type, st
       if (type == 'M') {
         rtde::Frame mf{type, body.data(), body.size()};
         rtde::TextMessage m;
-        if (rtde::decode_text_message(mf, protocol_, &m) == rtde::Status::kOk) setup_messages_.push_back(m);
+        if (rtde::decode_text_message(mf, protocol_, &m) == rtde::Status::kOk)
+          setup_messages_.push_back(m);
       }
       continue;  // anything else during setup is ignored
     }
@@ -73,7 +74,8 @@ bool RtdeClient::connect(std::string* error) {
   // Protocol version: 2, falling back to 1.
   bool accepted = false;
   for (uint16_t v : {uint16_t{2}, uint16_t{1}}) {
-    if (!request(rtde::encode_request_protocol_version(v), 'V', &p, error)) return fail(error, *error);
+    if (!request(rtde::encode_request_protocol_version(v), 'V', &p, error))
+      return fail(error, *error);
     rtde::Frame f{'V', p.data(), p.size()};
     if (rtde::decode_accepted(f, &accepted) != rtde::Status::kOk) return fail(error, "bad V reply");
     if (accepted) {
@@ -84,27 +86,32 @@ bool RtdeClient::connect(std::string* error) {
   if (!accepted) return fail(error, "controller refused RTDE protocol versions 2 and 1");
 
   if (!request(rtde::encode_get_urcontrol_version(), 'v', &p, error)) return fail(error, *error);
-  if (rtde::decode_urcontrol_version(rtde::Frame{'v', p.data(), p.size()}, &version_) != rtde::Status::kOk)
+  if (rtde::decode_urcontrol_version(rtde::Frame{'v', p.data(), p.size()}, &version_) !=
+      rtde::Status::kOk)
     return fail(error, "bad v reply");
   const double max_f = version_.max_frequency();
   frequency_ = config_.frequency <= 0 ? max_f : config_.frequency;
   if (frequency_ > max_f)
-    return fail(error, "requested " + std::to_string(frequency_) + " Hz exceeds the controller maximum " +
-                           std::to_string(max_f) + " Hz");
+    return fail(error, "requested " + std::to_string(frequency_) +
+                           " Hz exceeds the controller maximum " + std::to_string(max_f) + " Hz");
 
-  if (!request(rtde::encode_setup_outputs({frequency_, output_recipe_names()}, protocol_), 'O', &p, error))
+  if (!request(rtde::encode_setup_outputs({frequency_, output_recipe_names()}, protocol_), 'O', &p,
+               error))
     return fail(error, *error);
   rtde::SetupReply reply;
-  if (rtde::decode_setup_reply(rtde::Frame{'O', p.data(), p.size()}, protocol_ >= 2, &reply) != rtde::Status::kOk)
+  if (rtde::decode_setup_reply(rtde::Frame{'O', p.data(), p.size()}, protocol_ >= 2, &reply) !=
+      rtde::Status::kOk)
     return fail(error, "bad O reply");
   if (reply.types.size() != output_recipe_names().size())
-    return fail(error, "output setup refused (" + std::to_string(reply.types.size()) + " types for " +
-                           std::to_string(output_recipe_names().size()) + " names)");
+    return fail(error, "output setup refused (" + std::to_string(reply.types.size()) +
+                           " types for " + std::to_string(output_recipe_names().size()) +
+                           " names)");
   for (size_t i = 0; i < reply.types.size(); ++i) {
     const auto t = rtde::parse_data_type(reply.types[i]);
     if (!t) return fail(error, "output '" + output_recipe_names()[i] + "': " + reply.types[i]);
     if (*t != output_recipe_types()[i])
-      return fail(error, "output '" + output_recipe_names()[i] + "' has type " + reply.types[i] + ", expected " +
+      return fail(error, "output '" + output_recipe_names()[i] + "' has type " + reply.types[i] +
+                             ", expected " +
                              std::string(rtde::to_string(output_recipe_types()[i])));
   }
   output_ = rtde::Recipe{reply.recipe_id, output_recipe_names(), reply.data_types()};
@@ -112,18 +119,21 @@ bool RtdeClient::connect(std::string* error) {
   for (const auto& names : config_.input_recipes) {
     if (!request(rtde::encode_setup_inputs(names), 'I', &p, error)) return fail(error, *error);
     rtde::SetupReply in;
-    if (rtde::decode_setup_reply(rtde::Frame{'I', p.data(), p.size()}, true, &in) != rtde::Status::kOk ||
+    if (rtde::decode_setup_reply(rtde::Frame{'I', p.data(), p.size()}, true, &in) !=
+            rtde::Status::kOk ||
         !in.all_valid() || in.types.size() != names.size()) {
       std::string types;
       for (const auto& t : in.types) types += (types.empty() ? "" : ",") + t;
-      setup_messages_.push_back({"input recipe refused: " + types, "ur_bridge", rtde::MessageLevel::kWarning});
+      setup_messages_.push_back(
+          {"input recipe refused: " + types, "ur_bridge", rtde::MessageLevel::kWarning});
       continue;
     }
     inputs_.push_back(rtde::Recipe{in.recipe_id, names, in.data_types()});
   }
 
   if (!request(rtde::encode_start(), 'S', &p, error)) return fail(error, *error);
-  if (rtde::decode_accepted(rtde::Frame{'S', p.data(), p.size()}, &accepted) != rtde::Status::kOk || !accepted)
+  if (rtde::decode_accepted(rtde::Frame{'S', p.data(), p.size()}, &accepted) != rtde::Status::kOk ||
+      !accepted)
     return fail(error, "controller refused RTDE start");
   return true;
 }
@@ -168,8 +178,8 @@ RtdeReadResult RtdeClient::read() {
     out.closed = true;
     return out;
   }
-  const net::StreamEnd end = net::read_frames<rtde::Frame>(socket_, &buf_, rtde::next_frame,
-                                                            [&](const rtde::Frame& f) { decode_one(f, &out); });
+  const net::StreamEnd end = net::read_frames<rtde::Frame>(
+      socket_, &buf_, rtde::next_frame, [&](const rtde::Frame& f) { decode_one(f, &out); });
   if (end == net::StreamEnd::kMalformed) {
     ++out.rejected;
     out.errors.push_back("malformed package size: resetting the RTDE connection");
@@ -184,7 +194,8 @@ RtdeReadResult RtdeClient::read() {
 bool RtdeClient::send_inputs(size_t index, const std::vector<rtde::Value>& values) {
   if (index >= inputs_.size() || !socket_.valid()) return false;
   try {
-    return net::write_all(socket_, rtde::encode_data(inputs_[index], values, true), config_.timeout);
+    return net::write_all(socket_, rtde::encode_data(inputs_[index], values, true),
+                          config_.timeout);
   } catch (const std::exception&) {
     return false;
   }

@@ -74,10 +74,15 @@ std::array<T, N> read_array(Read read) {
 
 bool is_known_type(uint8_t type) {
   switch (type) {
-    case 'V': case 'v': case 'M': case 'O': case 'I': case 'S': case 'P': case 'U':
-      return true;
-    default:
-      return false;
+    case 'V':
+    case 'v':
+    case 'M':
+    case 'O':
+    case 'I':
+    case 'S':
+    case 'P':
+    case 'U': return true;
+    default: return false;
   }
 }
 
@@ -112,10 +117,10 @@ std::string_view to_string(DataType t) {
 }
 
 std::optional<DataType> parse_data_type(std::string_view name) {
-  static constexpr DataType kAll[] = {DataType::kBool,     DataType::kUint8,     DataType::kUint32,
-                                      DataType::kUint64,   DataType::kInt32,     DataType::kDouble,
-                                      DataType::kVector3d, DataType::kVector6d,  DataType::kVector6Int32,
-                                      DataType::kVector6Uint32};
+  static constexpr DataType kAll[] = {
+      DataType::kBool,         DataType::kUint8,        DataType::kUint32,   DataType::kUint64,
+      DataType::kInt32,        DataType::kDouble,       DataType::kVector3d, DataType::kVector6d,
+      DataType::kVector6Int32, DataType::kVector6Uint32};
   for (DataType t : kAll)
     if (to_string(t) == name) return t;
   return std::nullopt;
@@ -123,21 +128,25 @@ std::optional<DataType> parse_data_type(std::string_view name) {
 
 size_t wire_size(DataType t) {
   switch (t) {
-    case DataType::kBool: case DataType::kUint8: return 1;
-    case DataType::kUint32: case DataType::kInt32: return 4;
-    case DataType::kUint64: case DataType::kDouble: return 8;
+    case DataType::kBool:
+    case DataType::kUint8: return 1;
+    case DataType::kUint32:
+    case DataType::kInt32: return 4;
+    case DataType::kUint64:
+    case DataType::kDouble: return 8;
     case DataType::kVector3d: return 24;
     case DataType::kVector6d: return 48;
-    case DataType::kVector6Int32: case DataType::kVector6Uint32: return 24;
+    case DataType::kVector6Int32:
+    case DataType::kVector6Uint32: return 24;
   }
   return 0;
 }
 
 DataType type_of(const Value& v) {
-  static constexpr DataType kByIndex[] = {DataType::kBool,     DataType::kUint8,    DataType::kUint32,
-                                          DataType::kUint64,   DataType::kInt32,    DataType::kDouble,
-                                          DataType::kVector3d, DataType::kVector6d, DataType::kVector6Int32,
-                                          DataType::kVector6Uint32};
+  static constexpr DataType kByIndex[] = {
+      DataType::kBool,         DataType::kUint8,        DataType::kUint32,   DataType::kUint64,
+      DataType::kInt32,        DataType::kDouble,       DataType::kVector3d, DataType::kVector6d,
+      DataType::kVector6Int32, DataType::kVector6Uint32};
   return kByIndex[v.index()];
 }
 
@@ -291,7 +300,8 @@ std::vector<DataType> SetupReply::data_types() const {
   return out;
 }
 
-std::vector<uint8_t> encode_setup_reply(PackageType type, const SetupReply& reply, bool has_recipe_id) {
+std::vector<uint8_t> encode_setup_reply(PackageType type, const SetupReply& reply,
+                                        bool has_recipe_id) {
   auto w = start_package(type);
   if (has_recipe_id) w.u8(reply.recipe_id);
   std::string joined;
@@ -335,10 +345,11 @@ size_t Recipe::payload_size(bool has_id) const {
   return n;
 }
 
-std::vector<uint8_t> encode_data(const Recipe& recipe, const std::vector<Value>& values, bool has_id) {
+std::vector<uint8_t> encode_data(const Recipe& recipe, const std::vector<Value>& values,
+                                 bool has_id) {
   if (values.size() != recipe.types.size())
-    throw harc::InvalidArgument("RTDE data: " + std::to_string(values.size()) + " values for a recipe of " +
-                                std::to_string(recipe.types.size()));
+    throw harc::InvalidArgument("RTDE data: " + std::to_string(values.size()) +
+                                " values for a recipe of " + std::to_string(recipe.types.size()));
   auto w = start_package(PackageType::kDataPackage);
   if (has_id) w.u8(recipe.id);
   for (size_t i = 0; i < values.size(); ++i) {
@@ -355,7 +366,8 @@ std::vector<uint8_t> encode_data(const Recipe& recipe, const std::vector<Value>&
           else if constexpr (std::is_same_v<T, uint64_t>) w.u64(v);
           else if constexpr (std::is_same_v<T, int32_t>) w.i32(v);
           else if constexpr (std::is_same_v<T, double>) w.f64(v);
-          else if constexpr (std::is_same_v<T, std::array<double, 3>> || std::is_same_v<T, std::array<double, 6>>) {
+          else if constexpr (std::is_same_v<T, std::array<double, 3>> ||
+                             std::is_same_v<T, std::array<double, 6>>) {
             for (double x : v) w.f64(x);
           } else if constexpr (std::is_same_v<T, std::array<int32_t, 6>>) {
             for (int32_t x : v) w.i32(x);
@@ -383,10 +395,18 @@ Status decode_data(const Frame& f, const Recipe& recipe, bool has_id, std::vecto
       case DataType::kUint64: values->emplace_back(r.u64()); break;
       case DataType::kInt32: values->emplace_back(r.i32()); break;
       case DataType::kDouble: values->emplace_back(r.f64()); break;
-      case DataType::kVector3d: values->emplace_back(read_array<double, 3>([&r] { return r.f64(); })); break;
-      case DataType::kVector6d: values->emplace_back(read_array<double, 6>([&r] { return r.f64(); })); break;
-      case DataType::kVector6Int32: values->emplace_back(read_array<int32_t, 6>([&r] { return r.i32(); })); break;
-      case DataType::kVector6Uint32: values->emplace_back(read_array<uint32_t, 6>([&r] { return r.u32(); })); break;
+      case DataType::kVector3d:
+        values->emplace_back(read_array<double, 3>([&r] { return r.f64(); }));
+        break;
+      case DataType::kVector6d:
+        values->emplace_back(read_array<double, 6>([&r] { return r.f64(); }));
+        break;
+      case DataType::kVector6Int32:
+        values->emplace_back(read_array<int32_t, 6>([&r] { return r.i32(); }));
+        break;
+      case DataType::kVector6Uint32:
+        values->emplace_back(read_array<uint32_t, 6>([&r] { return r.u32(); }));
+        break;
     }
   }
   return r.ok() ? Status::kOk : Status::kTruncated;

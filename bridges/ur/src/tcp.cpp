@@ -47,7 +47,8 @@ void Socket::close() {
   }
 }
 
-Socket connect_tcp(const std::string& host, uint16_t port, std::chrono::milliseconds timeout, std::string* error) {
+Socket connect_tcp(const std::string& host, uint16_t port, std::chrono::milliseconds timeout,
+                   std::string* error) {
   sockaddr_in addr;
   if (!resolve(host, port, &addr)) {
     *error = "bad IPv4 address '" + host + "'";
@@ -83,8 +84,7 @@ Socket connect_tcp(const std::string& host, uint16_t port, std::chrono::millisec
 
 Listener Listener::bind(const std::string& host, uint16_t port) {
   sockaddr_in addr;
-  if (!resolve(host, port, &addr))
-    throw InvalidArgument("bad IPv4 address '" + host + "'");
+  if (!resolve(host, port, &addr)) throw InvalidArgument("bad IPv4 address '" + host + "'");
   Listener l;
   l.socket_ = Socket(::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
   if (!l.socket_.valid()) throw IoError(std::string("socket: ") + std::strerror(errno));
@@ -92,7 +92,8 @@ Listener Listener::bind(const std::string& host, uint16_t port) {
   setsockopt(l.socket_.fd(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   if (::bind(l.socket_.fd(), reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
     throw IoError("bind " + host + ":" + std::to_string(port) + ": " + std::strerror(errno));
-  if (::listen(l.socket_.fd(), 8) != 0) throw IoError(std::string("listen: ") + std::strerror(errno));
+  if (::listen(l.socket_.fd(), 8) != 0)
+    throw IoError(std::string("listen: ") + std::strerror(errno));
   fcntl(l.socket_.fd(), F_SETFL, fcntl(l.socket_.fd(), F_GETFL, 0) | O_NONBLOCK);
   socklen_t len = sizeof addr;
   getsockname(l.socket_.fd(), reinterpret_cast<sockaddr*>(&addr), &len);
@@ -118,10 +119,12 @@ IoResult read_available(const Socket& s, std::vector<uint8_t>* buf, size_t max) 
   }
   buf->resize(old);
   if (n == 0) return IoResult::kClosed;
-  return (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) ? IoResult::kWouldBlock : IoResult::kError;
+  return (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) ? IoResult::kWouldBlock
+                                                                     : IoResult::kError;
 }
 
-bool write_all(const Socket& s, const uint8_t* data, size_t size, std::chrono::milliseconds timeout) {
+bool write_all(const Socket& s, const uint8_t* data, size_t size,
+               std::chrono::milliseconds timeout) {
   if (!s.valid()) return false;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   size_t done = 0;
@@ -132,7 +135,8 @@ bool write_all(const Socket& s, const uint8_t* data, size_t size, std::chrono::m
       continue;
     }
     if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return false;
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return false;
     pollfd p{s.fd(), POLLOUT, 0};
     if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) return false;
@@ -145,7 +149,8 @@ int wait_readable(const std::vector<int>& fds, std::chrono::microseconds timeout
   p.reserve(fds.size());
   for (int fd : fds)
     if (fd >= 0) p.push_back(pollfd{fd, POLLIN, 0});
-  timespec ts{static_cast<time_t>(timeout.count() / 1000000), static_cast<long>((timeout.count() % 1000000) * 1000)};
+  timespec ts{static_cast<time_t>(timeout.count() / 1000000),
+              static_cast<long>((timeout.count() % 1000000) * 1000)};
   if (timeout.count() < 0) ts = {0, 0};
   const int r = ::ppoll(p.data(), p.size(), &ts, nullptr);
   return r < 0 ? 0 : r;

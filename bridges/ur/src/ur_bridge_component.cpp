@@ -37,46 +37,59 @@ UrBridge::UrBridge(ComponentContext& ctx) : Component(ctx) {
   auto port = [this](const char* name, int64_t def, const char* what) {
     return static_cast<uint16_t>(declare_parameter<int64_t>(name, def, what, range(0, 65535)));
   };
-  config_.robot_host = declare_parameter<std::string>("robot_host", "127.0.0.1", "controller IPv4 address");
+  config_.robot_host =
+      declare_parameter<std::string>("robot_host", "127.0.0.1", "controller IPv4 address");
   config_.rtde_port = port("rtde_port", 30004, "RTDE port");
-  config_.primary_port = port("primary_port", 30001, "primary interface port (version, robot messages); 0 = off");
-  config_.secondary_port = port("secondary_port", 30002, "secondary interface port (headless program upload)");
+  config_.primary_port =
+      port("primary_port", 30001, "primary interface port (version, robot messages); 0 = off");
+  config_.secondary_port =
+      port("secondary_port", 30002, "secondary interface port (headless program upload)");
   config_.local_host = declare_parameter<std::string>(
-      "local_ip", "127.0.0.1", "address the External Control servers bind to and the robot program connects to");
+      "local_ip", "127.0.0.1",
+      "address the External Control servers bind to and the robot program connects to");
   config_.reverse_port = port("reverse_port", 50001, "External Control reverse interface port");
-  config_.script_sender_port = port("script_sender_port", 50002, "External Control script sender port");
+  config_.script_sender_port =
+      port("script_sender_port", 50002, "External Control script sender port");
   config_.trajectory_port = port("trajectory_port", 50003, "External Control trajectory port");
-  config_.script_command_port = port("script_command_port", 50004, "External Control script command port");
-  config_.rtde_frequency =
-      declare_parameter("rtde_frequency", 0.0, "RTDE output rate [Hz]; 0 = controller maximum", range(0, 500));
+  config_.script_command_port =
+      port("script_command_port", 50004, "External Control script command port");
+  config_.rtde_frequency = declare_parameter(
+      "rtde_frequency", 0.0, "RTDE output rate [Hz]; 0 = controller maximum", range(0, 500));
   config_.speed_fraction = declare_parameter(
-      "speed_fraction", -1.0, "speed slider (0..1) set over RTDE on every connect; -1 = leave it", range(-1, 1));
-  config_.headless = declare_parameter("headless", false,
-                                       "send the control program over the secondary interface instead of "
-                                       "waiting for the robot to fetch it");
+      "speed_fraction", -1.0, "speed slider (0..1) set over RTDE on every connect; -1 = leave it",
+      range(-1, 1));
+  config_.headless =
+      declare_parameter("headless", false,
+                        "send the control program over the secondary interface instead of "
+                        "waiting for the robot to fetch it");
   config_.supervisor.command_timeout = milliseconds(declare_parameter<int64_t>(
       "command_timeout_ms", 100, "servo silence that stops the arm [ms]", range(4, 2000)));
   config_.supervisor.read_timeout_ms = static_cast<int32_t>(declare_parameter<int64_t>(
       "read_timeout_ms", 20, "robot-side reverse read timeout [ms]", range(2, 200)));
-  config_.supervisor.max_servo_step = declare_parameter(
-      "max_servo_step", 0.5, "largest accepted |servo setpoint - actual q| [rad]", range(0.001, 3.2));
-  config_.supervisor.limits.max_velocity =
-      declare_parameter("max_joint_speed", 3.141592653589793, "joint speed limit [rad/s]", range(0.01, 3.2));
+  config_.supervisor.max_servo_step =
+      declare_parameter("max_servo_step", 0.5, "largest accepted |servo setpoint - actual q| [rad]",
+                        range(0.001, 3.2));
+  config_.supervisor.limits.max_velocity = declare_parameter(
+      "max_joint_speed", 3.141592653589793, "joint speed limit [rad/s]", range(0.01, 3.2));
   joint_names_ = declare_parameter<std::vector<std::string>>(
       "joint_names",
-      {"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"},
+      {"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
+       "wrist_3_joint"},
       "names in /ur/joint_states and accepted in /ur/trajectory");
   if (joint_names_.size() != 6)
-    throw ConfigError("ur_bridge: joint_names must name 6 joints, got " + std::to_string(joint_names_.size()));
+    throw ConfigError("ur_bridge: joint_names must name 6 joints, got " +
+                      std::to_string(joint_names_.size()));
   const auto servo_deadline = milliseconds(declare_parameter<int64_t>(
-      "servo_deadline_ms", 50, "QoS deadline of /ur/servo: a silent publisher stops the stream [ms]", range(2, 2000)));
+      "servo_deadline_ms", 50,
+      "QoS deadline of /ur/servo: a silent publisher stops the stream [ms]", range(2, 2000)));
 
   joint_states_ = create_publisher<sensor_msgs::msg::JointState>("/ur/joint_states", qos::sensor());
   tcp_pose_ = create_publisher<geometry_msgs::msg::PoseStamped>("/ur/tcp_pose", qos::sensor());
   status_ = create_publisher<harc_msgs::msg::UrStatus>("/ur/status", qos::latched());
 
   create_subscription<trajectory_msgs::msg::JointTrajectory>(
-      "/ur/trajectory", qos::reliable(), [this](const trajectory_msgs::msg::JointTrajectory& m) { on_trajectory(m); });
+      "/ur/trajectory", qos::reliable(),
+      [this](const trajectory_msgs::msg::JointTrajectory& m) { on_trajectory(m); });
   SubscriptionOptions servo_opts;
   servo_opts.on_deadline_missed = [this] {
     if (driver_) driver_->stop_servo(steady_now());
@@ -99,7 +112,8 @@ UrBridge::UrBridge(ComponentContext& ctx) : Component(ctx) {
           const Duration t = steady_now();
           ++rejected_since_log_;
           if (st != last_rejection_ || t - last_rejection_log_ > seconds(1)) {
-            log().warn("servo setpoint rejected: ", to_string(st), " (", rejected_since_log_, " since last report)");
+            log().warn("servo setpoint rejected: ", to_string(st), " (", rejected_since_log_,
+                       " since last report)");
             last_rejection_ = st;
             last_rejection_log_ = t;
             rejected_since_log_ = 0;
@@ -125,9 +139,10 @@ UrBridge::~UrBridge() {
 
 void UrBridge::on_activate() {
   driver_ = std::make_unique<UrDriver>(config_);  // binds the External Control servers
-  log().info("External Control servers on ", config_.local_host, ": reverse ", driver_->reverse_port(),
-             ", script sender ", driver_->script_sender_port(), ", trajectory ", driver_->trajectory_port(),
-             ", script command ", driver_->script_command_port(), "; controller ", config_.robot_host, ":",
+  log().info("External Control servers on ", config_.local_host, ": reverse ",
+             driver_->reverse_port(), ", script sender ", driver_->script_sender_port(),
+             ", trajectory ", driver_->trajectory_port(), ", script command ",
+             driver_->script_command_port(), "; controller ", config_.robot_host, ":",
              config_.rtde_port);
   running_ = true;
   io_ = std::thread([this] { io_loop(); });
@@ -143,7 +158,8 @@ void UrBridge::io_loop() {
     log().write(r.logs);  // errors among them show as last_error in /harc/health
     for (auto res : r.trajectory_results) {
       if (res == ec::TrajectoryResult::kSuccess) log().info("trajectory finished");
-      else log().warn("trajectory ", res == ec::TrajectoryResult::kCanceled ? "canceled" : "failed");
+      else
+        log().warn("trajectory ", res == ec::TrajectoryResult::kCanceled ? "canceled" : "failed");
     }
   }
 }
@@ -181,7 +197,8 @@ void UrBridge::publish_status(const UrStatus& s, Time stamp) {
   m.protective_stop(s.protective_stop);
   status_.publish(m);
   if (s.protective_stop) log().warn("robot in protective stop");
-  if (is_stopping_safety_mode(s.safety_mode)) log().warn("safety mode ", safety_mode_name(s.safety_mode));
+  if (is_stopping_safety_mode(s.safety_mode))
+    log().warn("safety mode ", safety_mode_name(s.safety_mode));
 }
 
 void UrBridge::on_trajectory(const trajectory_msgs::msg::JointTrajectory& msg) {
@@ -216,7 +233,8 @@ void UrBridge::on_trajectory(const trajectory_msgs::msg::JointTrajectory& msg) {
       return;
     }
     for (size_t j = 0; j < 6; ++j) w.positions.push_back(p.positions()[index[j]]);
-    for (size_t j = 0; j < p.velocities().size(); ++j) w.velocities.push_back(p.velocities()[index[j]]);
+    for (size_t j = 0; j < p.velocities().size(); ++j)
+      w.velocities.push_back(p.velocities()[index[j]]);
     w.time_from_start = to_seconds(harc::from_msg(p.time_from_start()));
     points.push_back(std::move(w));
   }
@@ -244,7 +262,8 @@ void UrBridge::sync_counters() {
   delta("primary_rejected", c.primary_rejected, reported_.primary_rejected);
   delta("programs_served", c.programs_served, reported_.programs_served);
   delta("reverse_messages", c.reverse_messages, reported_.reverse_messages);
-  delta("commands_rejected", c.supervisor.rejected_commands, reported_.supervisor.rejected_commands);
+  delta("commands_rejected", c.supervisor.rejected_commands,
+        reported_.supervisor.rejected_commands);
   delta("command_timeouts", c.supervisor.command_timeouts, reported_.supervisor.command_timeouts);
   delta("safety_stops", c.supervisor.safety_stops, reported_.supervisor.safety_stops);
 }

@@ -11,7 +11,8 @@ using namespace std::chrono;
 
 namespace {
 
-ControlScriptParams script_params(const UrDriverConfig& c, uint16_t reverse, uint16_t traj, uint16_t cmd) {
+ControlScriptParams script_params(const UrDriverConfig& c, uint16_t reverse, uint16_t traj,
+                                  uint16_t cmd) {
   ControlScriptParams p = c.script;
   p.host = c.local_host;
   p.reverse_port = reverse;
@@ -50,8 +51,9 @@ LogLevel level_of(rtde::MessageLevel l) {
 
 bool UrStatus::operator==(const UrStatus& o) const {
   return connected == o.connected && primary_connected == o.primary_connected &&
-         program_connected == o.program_connected && robot_mode == o.robot_mode && safety_mode == o.safety_mode &&
-         runtime_state == o.runtime_state && std::abs(speed_scaling - o.speed_scaling) < 1e-3 &&
+         program_connected == o.program_connected && robot_mode == o.robot_mode &&
+         safety_mode == o.safety_mode && runtime_state == o.runtime_state &&
+         std::abs(speed_scaling - o.speed_scaling) < 1e-3 &&
          controller_version == o.controller_version && control_mode == o.control_mode &&
          protective_stop == o.protective_stop;
 }
@@ -64,14 +66,16 @@ UrDriver::UrDriver(UrDriverConfig config)
       trajectory_(config_.local_host, config_.trajectory_port),
       script_command_(config_.local_host, config_.script_command_port),
       supervisor_(config_.supervisor) {
-  program_ = render_control_script(script_params(config_, reverse_.port(), trajectory_.port(), script_command_.port()));
+  program_ = render_control_script(
+      script_params(config_, reverse_.port(), trajectory_.port(), script_command_.port()));
   sender_.set_program(program_);
 }
 
 UrDriver::~UrDriver() = default;
 
 void UrDriver::fail(Backoff* b, Duration now) {
-  b->delay = b->delay.count() == 0 ? config_.reconnect_min : std::min(b->delay * 2, config_.reconnect_max);
+  b->delay =
+      b->delay.count() == 0 ? config_.reconnect_min : std::min(b->delay * 2, config_.reconnect_max);
   b->next = now + b->delay;
 }
 
@@ -84,31 +88,35 @@ void UrDriver::service_rtde(Duration now, PollResult* out) {
       out->logs.push_back({level_of(m.level), "controller: " + m.message});
     if (!ok) {
       fail(&rtde_backoff_, now);
-      out->logs.push_back({LogLevel::kWarn, "RTDE connect to " + config_.robot_host + ":" +
-                                                std::to_string(config_.rtde_port) + " failed: " + error +
-                                                " (retry in " + std::to_string(rtde_backoff_.delay.count() / 1000000) +
-                                                " ms)"});
+      out->logs.push_back(
+          {LogLevel::kWarn, "RTDE connect to " + config_.robot_host + ":" +
+                                std::to_string(config_.rtde_port) + " failed: " + error +
+                                " (retry in " +
+                                std::to_string(rtde_backoff_.delay.count() / 1000000) + " ms)"});
       return;
     }
     rtde_backoff_ = Backoff{};
     const auto& v = rtde_.controller_version();
-    out->logs.push_back({LogLevel::kInfo, "RTDE connected: protocol " + std::to_string(rtde_.protocol_version()) +
-                                              ", controller " + std::to_string(v.major) + "." +
-                                              std::to_string(v.minor) + "." + std::to_string(v.bugfix) + ", " +
-                                              std::to_string(static_cast<int>(rtde_.frequency())) + " Hz"});
+    out->logs.push_back(
+        {LogLevel::kInfo, "RTDE connected: protocol " + std::to_string(rtde_.protocol_version()) +
+                              ", controller " + std::to_string(v.major) + "." +
+                              std::to_string(v.minor) + "." + std::to_string(v.bugfix) + ", " +
+                              std::to_string(static_cast<int>(rtde_.frequency())) + " Hz"});
     std::lock_guard<std::mutex> lock(mutex_);
     if (rtde_was_connected_) ++counters_.rtde_reconnects;
     rtde_was_connected_ = true;
     supervisor_.on_stream_restarted(now);
     last_timestamp_ = -1;
     status_.connected = true;
-    if (config_.speed_fraction >= 0 && !pending_speed_fraction_) pending_speed_fraction_ = config_.speed_fraction;
+    if (config_.speed_fraction >= 0 && !pending_speed_fraction_)
+      pending_speed_fraction_ = config_.speed_fraction;
     if (status_.controller_version.empty())
       status_.controller_version = std::to_string(v.major) + "." + std::to_string(v.minor) + "." +
                                    std::to_string(v.bugfix) + "." + std::to_string(v.build);
   }
   auto r = rtde_.read();
-  for (const auto& m : r.messages) out->logs.push_back({level_of(m.level), "controller: " + m.message});
+  for (const auto& m : r.messages)
+    out->logs.push_back({level_of(m.level), "controller: " + m.message});
   for (const auto& e : r.errors) out->logs.push_back({LogLevel::kWarn, "RTDE: " + e});
   std::lock_guard<std::mutex> lock(mutex_);
   counters_.rtde_rejected += r.rejected;
@@ -169,13 +177,15 @@ void UrDriver::service_primary(Duration now, PollResult* out) {
 }
 
 void UrDriver::send_headless(Duration now, PollResult* out) {
-  if (!config_.headless || reverse_.connected() || now < next_headless_send_ || !rtde_.connected()) return;
+  if (!config_.headless || reverse_.connected() || now < next_headless_send_ || !rtde_.connected())
+    return;
   next_headless_send_ = now + config_.headless_retry;
   std::string error;
-  net::Socket s = net::connect_tcp(config_.robot_host, config_.secondary_port, config_.io_timeout, &error);
+  net::Socket s =
+      net::connect_tcp(config_.robot_host, config_.secondary_port, config_.io_timeout, &error);
   std::string script = program_;
-  if (s.valid() &&
-      net::write_all(s, reinterpret_cast<const uint8_t*>(script.data()), script.size(), config_.io_timeout)) {
+  if (s.valid() && net::write_all(s, reinterpret_cast<const uint8_t*>(script.data()), script.size(),
+                                  config_.io_timeout)) {
     out->logs.push_back({LogLevel::kInfo, "control program sent to the secondary interface"});
   } else {
     out->logs.push_back({LogLevel::kWarn, "headless: cannot send the control program: " + error});
@@ -215,7 +225,8 @@ void UrDriver::service_links(Duration now, PollResult* out) {
     pos += 4;
     if (v < 0 || v > 2) {
       ++counters_.trajectory_rejected;
-      out->logs.push_back({LogLevel::kWarn, "trajectory result " + std::to_string(v) + " is not 0, 1 or 2"});
+      out->logs.push_back(
+          {LogLevel::kWarn, "trajectory result " + std::to_string(v) + " is not 0, 1 or 2"});
       continue;
     }
     const auto res = static_cast<ec::TrajectoryResult>(v);
@@ -284,7 +295,8 @@ void UrDriver::send_speed_fraction(PollResult* out) {
       out->logs.push_back({LogLevel::kInfo, "speed slider set to " + std::to_string(*f)});
     return;
   }
-  out->logs.push_back({LogLevel::kWarn, "speed slider inputs not available (refused by the controller)"});
+  out->logs.push_back(
+      {LogLevel::kWarn, "speed slider inputs not available (refused by the controller)"});
 }
 
 bool UrDriver::set_speed_fraction(double fraction) {

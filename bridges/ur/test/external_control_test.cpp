@@ -34,7 +34,8 @@ TEST(Reverse, ServojMessageBytes) {
   const auto b = encode(*m);
   const std::vector<uint8_t> head = {0, 0, 0, 20, 0x00, 0x01, 0x86, 0xA0};  // 20 ms, 100000
   EXPECT_TRUE(std::equal(head.begin(), head.end(), b.begin()));
-  EXPECT_EQ(words(b.data(), b.size()), (std::vector<int32_t>{20, 100000, -200000, 300000, -1000000, 0, 3141590, 1}));
+  EXPECT_EQ(words(b.data(), b.size()),
+            (std::vector<int32_t>{20, 100000, -200000, 300000, -1000000, 0, 3141590, 1}));
   const auto back = decode_reverse(b.data());
   EXPECT_EQ(back.mode, ControlMode::kServoj);
   EXPECT_EQ(back.words[5], 3141590);
@@ -47,7 +48,8 @@ TEST(Reverse, TrajectoryControlAndModes) {
   const auto c = encode(make_trajectory_control(TrajectoryAction::kCancel, 0, 20));
   EXPECT_EQ(words(c.data(), c.size()), (std::vector<int32_t>{20, -1, 0, 0, 0, 0, 0, 3}));
   const auto s = encode(make_mode_message(ControlMode::kStopped, 20));
-  EXPECT_EQ(std::vector<uint8_t>(s.end() - 4, s.end()), (std::vector<uint8_t>{0xFF, 0xFF, 0xFF, 0xFE}));
+  EXPECT_EQ(std::vector<uint8_t>(s.end() - 4, s.end()),
+            (std::vector<uint8_t>{0xFF, 0xFF, 0xFF, 0xFE}));
 }
 
 TEST(TrajectoryPointCodec, TwentyOneWords) {
@@ -59,8 +61,9 @@ TEST(TrajectoryPointCodec, TwentyOneWords) {
   auto b = encode(p);
   ASSERT_TRUE(b);
   EXPECT_EQ(words(b->data(), b->size()),
-            (std::vector<int32_t>{1000000, 2000000, 3000000, 4000000, 5000000, 6000000, 100000, 0, 0, 0, 0, -100000,
-                                  0, 0, 0, 0, 0, 0, 500000, 1, 51}));
+            (std::vector<int32_t>{1000000, 2000000, 3000000, 4000000, 5000000, 6000000, 100000,
+                                  0,       0,       0,       0,       -100000, 0,       0,
+                                  0,       0,       0,       0,       500000,  1,       51}));
   p.motion = MotionType::kMoveJ;
   p.blend_radius = 0.01;
   b = encode(p);
@@ -80,7 +83,8 @@ TEST(ScriptCommandCodec, PayloadAndZeroFt) {
   auto b = encode(*c);
   auto w = words(b.data(), b.size());
   ASSERT_EQ(w.size(), 28u);
-  EXPECT_EQ(std::vector<int32_t>(w.begin(), w.begin() + 5), (std::vector<int32_t>{1, 1250000, 0, 10000, 50000}));
+  EXPECT_EQ(std::vector<int32_t>(w.begin(), w.begin() + 5),
+            (std::vector<int32_t>{1, 1250000, 0, 10000, 50000}));
   EXPECT_EQ(words(encode(make_zero_ft_sensor()).data(), 112), std::vector<int32_t>(28, 0));
   EXPECT_FALSE(make_set_payload(-1, {0, 0, 0}));
 }

@@ -50,7 +50,8 @@ TEST_F(SupervisorTest, ServoForwardsFixedPointTarget) {
 
 TEST_F(SupervisorTest, SilenceStopsTheArmOnceAndCounts) {
   ASSERT_EQ(sup.servo(home, Duration(0)), CommandStatus::kAccepted);
-  EXPECT_EQ(sup.tick(Duration(100ms)).reverse.mode, ec::ControlMode::kServoj);  // at the limit: still fresh
+  EXPECT_EQ(sup.tick(Duration(100ms)).reverse.mode,
+            ec::ControlMode::kServoj);  // at the limit: still fresh
   auto out = sup.tick(Duration(101ms));
   EXPECT_TRUE(out.command_timed_out);
   EXPECT_EQ(out.reverse.mode, ec::ControlMode::kIdle);
@@ -98,7 +99,8 @@ TEST_F(SupervisorTest, ProtectiveStopForgetsCommands) {
 }
 
 TEST_F(SupervisorTest, TrajectoryStartNoopResultAndServoBusy) {
-  std::vector<Waypoint> traj = {{{0.2, -1.5, 1.5, 0, 1.5, 0}, {}, 1.0}, {{0.4, -1.5, 1.5, 0, 1.5, 0}, {}, 2.0}};
+  std::vector<Waypoint> traj = {{{0.2, -1.5, 1.5, 0, 1.5, 0}, {}, 1.0},
+                                {{0.4, -1.5, 1.5, 0, 1.5, 0}, {}, 2.0}};
   ASSERT_EQ(sup.trajectory(traj, Duration(0)), CommandStatus::kAccepted);
   auto out = sup.tick(Duration(2ms));
   EXPECT_EQ(out.reverse.mode, ec::ControlMode::kForward);
@@ -117,7 +119,8 @@ TEST_F(SupervisorTest, TrajectoryStartNoopResultAndServoBusy) {
 }
 
 TEST_F(SupervisorTest, ProgramLossAbortsTheRunningTrajectory) {
-  ASSERT_EQ(sup.trajectory({{{0.2, -1.5, 1.5, 0, 1.5, 0}, {}, 1.0}}, Duration(0)), CommandStatus::kAccepted);
+  ASSERT_EQ(sup.trajectory({{{0.2, -1.5, 1.5, 0, 1.5, 0}, {}, 1.0}}, Duration(0)),
+            CommandStatus::kAccepted);
   sup.tick(Duration(2ms));
   EXPECT_EQ(sup.on_program_disconnected(Duration(3ms)), 1);
   EXPECT_EQ(sup.on_program_connected(Duration(4ms)), 0);
@@ -125,7 +128,8 @@ TEST_F(SupervisorTest, ProgramLossAbortsTheRunningTrajectory) {
 }
 
 TEST_F(SupervisorTest, StopCancelsARunningTrajectory) {
-  ASSERT_EQ(sup.trajectory({{{0.2, -1.5, 1.5, 0, 1.5, 0}, {}, 1.0}}, Duration(0)), CommandStatus::kAccepted);
+  ASSERT_EQ(sup.trajectory({{{0.2, -1.5, 1.5, 0, 1.5, 0}, {}, 1.0}}, Duration(0)),
+            CommandStatus::kAccepted);
   sup.tick(Duration(2ms));
   sup.stop(Duration(3ms));
   auto out = sup.tick(Duration(4ms));
@@ -136,12 +140,16 @@ TEST_F(SupervisorTest, StopCancelsARunningTrajectory) {
 
 TEST_F(SupervisorTest, InfeasibleOrBadTrajectoriesRejected) {
   // 1 rad in 0.1 s: 10 rad/s > π rad/s
-  EXPECT_EQ(sup.trajectory({{{1.0, -1.5, 1.5, 0, 1.5, 0}, {}, 0.1}}, Duration(0)), CommandStatus::kInfeasible);
-  EXPECT_EQ(sup.trajectory({{{0.1, -1.5, 1.5, 0, 1.5, 0}, {}, 1.0}, {{0.1, -1.5, 1.5, 0, 1.5, 0}, {}, 1.0}}, Duration(0)),
+  EXPECT_EQ(sup.trajectory({{{1.0, -1.5, 1.5, 0, 1.5, 0}, {}, 0.1}}, Duration(0)),
+            CommandStatus::kInfeasible);
+  EXPECT_EQ(sup.trajectory(
+                {{{0.1, -1.5, 1.5, 0, 1.5, 0}, {}, 1.0}, {{0.1, -1.5, 1.5, 0, 1.5, 0}, {}, 1.0}},
+                Duration(0)),
             CommandStatus::kInfeasible);
   EXPECT_EQ(sup.trajectory({{{0.1, -1.5, 1.5, 0, 1.5, 0}, {0, 0, 0, 0, 0, 4.0}, 1.0}}, Duration(0)),
             CommandStatus::kOutOfLimits);
-  EXPECT_EQ(sup.trajectory({{{0.1, -1.5, std::nan(""), 0, 1.5, 0}, {}, 1.0}}, Duration(0)), CommandStatus::kNotFinite);
+  EXPECT_EQ(sup.trajectory({{{0.1, -1.5, std::nan(""), 0, 1.5, 0}, {}, 1.0}}, Duration(0)),
+            CommandStatus::kNotFinite);
   EXPECT_EQ(sup.trajectory({}, Duration(0)), CommandStatus::kWrongSize);
   EXPECT_EQ(sup.counters().rejected_commands, 5);
   EXPECT_EQ(sup.tick(Duration(2ms)).reverse.mode, ec::ControlMode::kIdle);

@@ -77,7 +77,8 @@ TEST(PrimaryRobotState, ParsesModeJointsCartesianAndSkipsOthers) {
   ByteWriter cart;
   for (int i = 0; i < 12; ++i) cart.f64(i * 0.01);
   std::vector<uint8_t> body;
-  for (const auto& s : {sub(0, robot_mode_body(7, true)), sub(1, joints.take()), sub(3, {1, 2, 3}), sub(4, cart.take())})
+  for (const auto& s : {sub(0, robot_mode_body(7, true)), sub(1, joints.take()), sub(3, {1, 2, 3}),
+                        sub(4, cart.take())})
     body.insert(body.end(), s.begin(), s.end());
   const auto pkt = packet(kRobotState, body);
 
@@ -103,13 +104,15 @@ TEST(PrimaryRobotState, TruncatedSubPackagesRejected) {
   auto short_mode = robot_mode_body(7, false);
   short_mode.resize(20);
   RobotState st;
-  EXPECT_EQ(parse_robot_state(frame_of(packet(kRobotState, sub(0, short_mode))), &st), Status::kTruncated);
+  EXPECT_EQ(parse_robot_state(frame_of(packet(kRobotState, sub(0, short_mode))), &st),
+            Status::kTruncated);
   // sub-package size pointing past the packet
   auto s = sub(0, robot_mode_body(7, false));
   s[3] = 0xFF;
   EXPECT_EQ(parse_robot_state(frame_of(packet(kRobotState, s)), &st), Status::kTruncated);
   // sub-package size smaller than its own header
-  EXPECT_EQ(parse_robot_state(frame_of(packet(kRobotState, {0, 0, 0, 2, 0})), &st), Status::kTruncated);
+  EXPECT_EQ(parse_robot_state(frame_of(packet(kRobotState, {0, 0, 0, 2, 0})), &st),
+            Status::kTruncated);
   EXPECT_EQ(parse_robot_state(frame_of(packet(kRobotMessage, {})), &st), Status::kUnknownType);
 }
 
@@ -156,5 +159,6 @@ TEST(PrimaryRobotMessage, TextAndTruncation) {
   v.i8(30);  // project name longer than the packet
   v.bytes("UR");
   EXPECT_EQ(parse_robot_message(frame_of(packet(kRobotMessage, v.take())), &m), Status::kTruncated);
-  EXPECT_EQ(parse_robot_message(frame_of(packet(kRobotMessage, {1, 2, 3})), &m), Status::kTruncated);
+  EXPECT_EQ(parse_robot_message(frame_of(packet(kRobotMessage, {1, 2, 3})), &m),
+            Status::kTruncated);
 }

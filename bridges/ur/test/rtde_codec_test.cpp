@@ -73,10 +73,13 @@ TEST(RtdeFraming, UnknownTypeIsFramedButRejectedByDecoders) {
 
 TEST(RtdeV, RequestAndReplyBytes) {
   EXPECT_EQ(encode_request_protocol_version(2), (Bytes{0x00, 0x05, 0x56, 0x00, 0x02}));
-  EXPECT_EQ(encode_accepted(PackageType::kRequestProtocolVersion, true), (Bytes{0x00, 0x04, 0x56, 0x01}));
-  EXPECT_EQ(encode_accepted(PackageType::kRequestProtocolVersion, false), (Bytes{0x00, 0x04, 0x56, 0x00}));
+  EXPECT_EQ(encode_accepted(PackageType::kRequestProtocolVersion, true),
+            (Bytes{0x00, 0x04, 0x56, 0x01}));
+  EXPECT_EQ(encode_accepted(PackageType::kRequestProtocolVersion, false),
+            (Bytes{0x00, 0x04, 0x56, 0x00}));
   uint16_t version = 0;
-  ASSERT_EQ(decode_request_protocol_version(frame_of({0x00, 0x05, 0x56, 0x01, 0x02}), &version), Status::kOk);
+  ASSERT_EQ(decode_request_protocol_version(frame_of({0x00, 0x05, 0x56, 0x01, 0x02}), &version),
+            Status::kOk);
   EXPECT_EQ(version, 0x0102);
   bool accepted = true;
   ASSERT_EQ(decode_accepted(frame_of({0x00, 0x04, 0x56, 0x00}), &accepted), Status::kOk);
@@ -85,12 +88,15 @@ TEST(RtdeV, RequestAndReplyBytes) {
 
 TEST(RtdeV, WrongLengthsRejected) {
   uint16_t version = 0;
-  EXPECT_EQ(decode_request_protocol_version(frame_of({0x00, 0x04, 0x56, 0x02}), &version), Status::kTruncated);
-  EXPECT_EQ(decode_request_protocol_version(frame_of({0x00, 0x06, 0x56, 0x00, 0x02, 0x00}), &version),
-            Status::kOversize);
+  EXPECT_EQ(decode_request_protocol_version(frame_of({0x00, 0x04, 0x56, 0x02}), &version),
+            Status::kTruncated);
+  EXPECT_EQ(
+      decode_request_protocol_version(frame_of({0x00, 0x06, 0x56, 0x00, 0x02, 0x00}), &version),
+      Status::kOversize);
   bool accepted = false;
   EXPECT_EQ(decode_accepted(frame_of({0x00, 0x03, 0x56}), &accepted), Status::kTruncated);
-  EXPECT_EQ(decode_accepted(frame_of({0x00, 0x05, 0x56, 0x01, 0x01}), &accepted), Status::kOversize);
+  EXPECT_EQ(decode_accepted(frame_of({0x00, 0x05, 0x56, 0x01, 0x01}), &accepted),
+            Status::kOversize);
 }
 
 TEST(RtdeLowerV, ControllerVersionBytes) {
@@ -133,7 +139,8 @@ TEST(RtdeM, LengthBytesBeyondPayloadRejected) {
   EXPECT_EQ(decode_text_message(frame_of(cut), 2, &m), Status::kTruncated);
   const Bytes extra = cat({{0x00, 0x09, 0x4D, 0x01}, str("a"), {0x00, 0x03, 0xFF, 0xFF}});
   EXPECT_EQ(decode_text_message(frame_of(extra), 2, &m), Status::kOversize);
-  EXPECT_THROW(encode_text_message({std::string(256, 'x'), "", MessageLevel::kInfo}, 2), harc::InvalidArgument);
+  EXPECT_THROW(encode_text_message({std::string(256, 'x'), "", MessageLevel::kInfo}, 2),
+               harc::InvalidArgument);
 }
 
 TEST(RtdeO, SetupOutputsVersion2CarriesFrequency) {
@@ -157,8 +164,10 @@ TEST(RtdeO, BadNamesRejected) {
   EXPECT_THROW(encode_setup_outputs({0, {}}, 2), harc::InvalidArgument);
   EXPECT_THROW(encode_setup_outputs({0, {"a,b"}}, 2), harc::InvalidArgument);
   OutputSetupRequest r;
-  EXPECT_EQ(decode_setup_outputs(frame_of(cat({{0x00, 0x0B, 0x4F}, be_double(1.0)})), 2, &r), Status::kTruncated);
-  EXPECT_EQ(decode_setup_outputs(frame_of(cat({{0x00, 0x06, 0x4F}, str("a,,")})), 1, &r), Status::kTruncated);
+  EXPECT_EQ(decode_setup_outputs(frame_of(cat({{0x00, 0x0B, 0x4F}, be_double(1.0)})), 2, &r),
+            Status::kTruncated);
+  EXPECT_EQ(decode_setup_outputs(frame_of(cat({{0x00, 0x06, 0x4F}, str("a,,")})), 1, &r),
+            Status::kTruncated);
 }
 
 TEST(RtdeO, ReplyWithTypesNotFoundAndIds) {
@@ -169,7 +178,8 @@ TEST(RtdeO, ReplyWithTypesNotFoundAndIds) {
   ASSERT_EQ(decode_setup_reply(frame_of(reply), true, &r), Status::kOk);
   EXPECT_EQ(r.recipe_id, 1);
   EXPECT_TRUE(r.all_valid());
-  EXPECT_EQ(r.data_types(), (std::vector<DataType>{DataType::kDouble, DataType::kVector6d, DataType::kInt32}));
+  EXPECT_EQ(r.data_types(),
+            (std::vector<DataType>{DataType::kDouble, DataType::kVector6d, DataType::kInt32}));
 
   const Bytes not_found = cat({{0x00, 0x14, 0x4F, 0x01}, str("DOUBLE,NOT_FOUND")});
   ASSERT_EQ(decode_setup_reply(frame_of(not_found), true, &r), Status::kOk);
@@ -207,15 +217,16 @@ TEST(RtdeSP, StartAndPause) {
   EXPECT_EQ(encode_start(), (Bytes{0x00, 0x03, 0x53}));
   EXPECT_EQ(encode_pause(), (Bytes{0x00, 0x03, 0x50}));
   bool accepted = false;
-  ASSERT_EQ(decode_accepted(frame_of(encode_accepted(PackageType::kStart, true)), &accepted), Status::kOk);
+  ASSERT_EQ(decode_accepted(frame_of(encode_accepted(PackageType::kStart, true)), &accepted),
+            Status::kOk);
   EXPECT_TRUE(accepted);
   EXPECT_EQ(encode_accepted(PackageType::kPause, true), (Bytes{0x00, 0x04, 0x50, 0x01}));
 }
 
 TEST(RtdeTypes, NamesSizesRoundTrip) {
-  for (auto t : {DataType::kBool, DataType::kUint8, DataType::kUint32, DataType::kUint64, DataType::kInt32,
-                 DataType::kDouble, DataType::kVector3d, DataType::kVector6d, DataType::kVector6Int32,
-                 DataType::kVector6Uint32}) {
+  for (auto t : {DataType::kBool, DataType::kUint8, DataType::kUint32, DataType::kUint64,
+                 DataType::kInt32, DataType::kDouble, DataType::kVector3d, DataType::kVector6d,
+                 DataType::kVector6Int32, DataType::kVector6Uint32}) {
     auto parsed = parse_data_type(to_string(t));
     ASSERT_TRUE(parsed.has_value()) << to_string(t);
     EXPECT_EQ(*parsed, t);
@@ -231,9 +242,9 @@ TEST(RtdeTypes, NamesSizesRoundTrip) {
 TEST(RtdeU, EveryValueTypeEncodesAndDecodesByteExact) {
   Recipe recipe{7,
                 {"b", "u8", "u32", "u64", "i32", "d", "v3", "v6", "v6i", "v6u"},
-                {DataType::kBool, DataType::kUint8, DataType::kUint32, DataType::kUint64, DataType::kInt32,
-                 DataType::kDouble, DataType::kVector3d, DataType::kVector6d, DataType::kVector6Int32,
-                 DataType::kVector6Uint32}};
+                {DataType::kBool, DataType::kUint8, DataType::kUint32, DataType::kUint64,
+                 DataType::kInt32, DataType::kDouble, DataType::kVector3d, DataType::kVector6d,
+                 DataType::kVector6Int32, DataType::kVector6Uint32}};
   std::vector<Value> values = {true,
                                uint8_t{0xAB},
                                uint32_t{0x01020304},
@@ -244,15 +255,17 @@ TEST(RtdeU, EveryValueTypeEncodesAndDecodesByteExact) {
                                std::array<double, 6>{0, 1, 2, 3, 4, 5},
                                std::array<int32_t, 6>{-1, 0, 1, 2, 3, 4},
                                std::array<uint32_t, 6>{1, 2, 3, 4, 5, 0xFFFFFFFF}};
-  Bytes expected = {0x01, 0xAB, 0x01, 0x02, 0x03, 0x04, 0x01, 0x02, 0x03, 0x04,
-                    0x05, 0x06, 0x07, 0x08, 0xFF, 0xFF, 0xFF, 0xFE};
-  expected = cat({{0x07}, expected, be_double(1.5), be_double(1.0), be_double(-1.0), be_double(0.25)});
+  Bytes expected = {0x01, 0xAB, 0x01, 0x02, 0x03, 0x04, 0x01, 0x02, 0x03,
+                    0x04, 0x05, 0x06, 0x07, 0x08, 0xFF, 0xFF, 0xFF, 0xFE};
+  expected =
+      cat({{0x07}, expected, be_double(1.5), be_double(1.0), be_double(-1.0), be_double(0.25)});
   for (int i = 0; i < 6; ++i) expected = cat({expected, be_double(i)});
   for (int32_t i : {-1, 0, 1, 2, 3, 4}) {
     const auto u = static_cast<uint32_t>(i);
     expected = cat({expected, {uint8_t(u >> 24), uint8_t(u >> 16), uint8_t(u >> 8), uint8_t(u)}});
   }
-  expected = cat({expected, {0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0, 3, 0, 0, 0, 4, 0, 0, 0, 5, 0xFF, 0xFF, 0xFF, 0xFF}});
+  expected = cat({expected, {0, 0, 0, 1, 0, 0, 0, 2, 0,    0,    0,    3,
+                             0, 0, 0, 4, 0, 0, 0, 5, 0xFF, 0xFF, 0xFF, 0xFF}});
   const size_t total = expected.size() + 3;
   expected = cat({{uint8_t(total >> 8), uint8_t(total), 0x55}, expected});
   ASSERT_EQ(recipe.payload_size(true), total - 3);
@@ -275,11 +288,13 @@ TEST(RtdeU, Version1HasNoRecipeId) {
 TEST(RtdeU, WrongIdOrLengthIsRecipeMismatch) {
   Recipe recipe{1, {"timestamp"}, {DataType::kDouble}};
   std::vector<Value> decoded;
-  EXPECT_EQ(decode_data(frame_of(cat({{0x00, 0x0C, 0x55, 0x02}, be_double(2.0)})), recipe, true, &decoded),
+  EXPECT_EQ(decode_data(frame_of(cat({{0x00, 0x0C, 0x55, 0x02}, be_double(2.0)})), recipe, true,
+                        &decoded),
             Status::kRecipeMismatch);
   EXPECT_EQ(decode_data(frame_of({0x00, 0x08, 0x55, 0x01, 0, 0, 0, 0}), recipe, true, &decoded),
             Status::kRecipeMismatch);
-  EXPECT_EQ(decode_data(frame_of(cat({{0x00, 0x0D, 0x55, 0x01}, be_double(2.0), {0}})), recipe, true, &decoded),
+  EXPECT_EQ(decode_data(frame_of(cat({{0x00, 0x0D, 0x55, 0x01}, be_double(2.0), {0}})), recipe,
+                        true, &decoded),
             Status::kRecipeMismatch);
   EXPECT_THROW(encode_data(recipe, {int32_t{1}}, true), harc::InvalidArgument);
   EXPECT_THROW(encode_data(recipe, {}, true), harc::InvalidArgument);
@@ -289,6 +304,8 @@ TEST(RtdeU, NanDecodesAsNanForTheCallerToReject) {
   // The codec transports values; rejecting NaN is the consumer's job (robot state checks).
   Recipe recipe{1, {"timestamp"}, {DataType::kDouble}};
   std::vector<Value> decoded;
-  ASSERT_EQ(decode_data(frame_of(encode_data(recipe, {std::nan("")}, true)), recipe, true, &decoded), Status::kOk);
+  ASSERT_EQ(
+      decode_data(frame_of(encode_data(recipe, {std::nan("")}, true)), recipe, true, &decoded),
+      Status::kOk);
   EXPECT_TRUE(std::isnan(std::get<double>(decoded[0])));
 }

@@ -103,7 +103,8 @@ class DriverSimTest : public ::testing::Test {
 
 TEST_F(DriverSimTest, StreamsStateAtControllerRateAndConnectsProgram) {
   Runner run{*driver};
-  ASSERT_TRUE(run.until([&] { return driver->status().connected && driver->status().program_connected; }, 5s));
+  ASSERT_TRUE(run.until(
+      [&] { return driver->status().connected && driver->status().program_connected; }, 5s));
   EXPECT_TRUE(run.logged("RTDE connected: protocol 2"));
   EXPECT_TRUE(run.logged("500 Hz"));
   const size_t before = run.states.size();
@@ -124,15 +125,19 @@ TEST_F(DriverSimTest, StreamsStateAtControllerRateAndConnectsProgram) {
   // Gap detection: counted skips must match what the timestamps show.
   int64_t skipped = 0;
   for (size_t i = 1; i < run.states.size(); ++i)
-    skipped += std::lround((run.states[i].state.timestamp - run.states[i - 1].state.timestamp) / 0.002) - 1;
+    skipped +=
+        std::lround((run.states[i].state.timestamp - run.states[i - 1].state.timestamp) / 0.002) -
+        1;
   EXPECT_EQ(driver->counters().rtde_gaps, skipped);
   EXPECT_FALSE(driver->status().controller_version.empty());
 }
 
 TEST_F(DriverSimTest, ServoStreamMovesArmAndSilenceStopsIt) {
   Runner run{*driver};
-  ASSERT_TRUE(run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
-  std::vector<double> q(run.states.back().state.actual_q.begin(), run.states.back().state.actual_q.end());
+  ASSERT_TRUE(
+      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  std::vector<double> q(run.states.back().state.actual_q.begin(),
+                        run.states.back().state.actual_q.end());
   const double q0 = q[0];
   // 0.3 s of setpoints ramping joint 0 at 0.5 rad/s.
   const auto t0 = steady_clock::now();
@@ -156,7 +161,8 @@ TEST_F(DriverSimTest, ServoStreamMovesArmAndSilenceStopsIt) {
 
 TEST_F(DriverSimTest, BadSetpointsNeverReachTheArm) {
   Runner run{*driver};
-  ASSERT_TRUE(run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(
+      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
   const auto before = sim->snapshot().q;
   std::vector<double> q(before.begin(), before.end());
   q[0] = std::nan("");
@@ -171,7 +177,8 @@ TEST_F(DriverSimTest, BadSetpointsNeverReachTheArm) {
 
 TEST_F(DriverSimTest, ForwardsTrajectoryAndReportsSuccess) {
   Runner run{*driver};
-  ASSERT_TRUE(run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(
+      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
   auto q = run.states.back().state.actual_q;
   std::vector<Waypoint> traj;
   for (int i = 1; i <= 4; ++i) {
@@ -191,7 +198,8 @@ TEST_F(DriverSimTest, ForwardsTrajectoryAndReportsSuccess) {
 
 TEST_F(DriverSimTest, StopCancelsTrajectory) {
   Runner run{*driver};
-  ASSERT_TRUE(run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(
+      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
   auto q = run.states.back().state.actual_q;
   Waypoint w;
   w.positions.assign(q.begin(), q.end());
@@ -210,8 +218,10 @@ TEST_F(DriverSimTest, StopCancelsTrajectory) {
 
 TEST_F(DriverSimTest, SimulatorRestartReconnectsWithoutMotion) {
   Runner run{*driver};
-  ASSERT_TRUE(run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
-  std::vector<double> q(run.states.back().state.actual_q.begin(), run.states.back().state.actual_q.end());
+  ASSERT_TRUE(
+      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  std::vector<double> q(run.states.back().state.actual_q.begin(),
+                        run.states.back().state.actual_q.end());
   ASSERT_EQ(driver->servo(q, mono()), CommandStatus::kAccepted);
   const uint16_t port = sim->rtde_port();
   const uint16_t sender = driver->script_sender_port();
@@ -222,7 +232,8 @@ TEST_F(DriverSimTest, SimulatorRestartReconnectsWithoutMotion) {
   auto cfg = sim_config(sender, port);
   sim = std::make_unique<harc::ur_sim::UrControllerSim>(cfg);
   sim->start();
-  ASSERT_TRUE(run.until([&] { return driver->status().connected && driver->status().program_connected; }, 5s));
+  ASSERT_TRUE(run.until(
+      [&] { return driver->status().connected && driver->status().program_connected; }, 5s));
   EXPECT_GE(driver->counters().rtde_reconnects, 1);
   run.until([] { return false; }, 200ms);
   // The servo command from before the restart is not replayed.
@@ -232,7 +243,8 @@ TEST_F(DriverSimTest, SimulatorRestartReconnectsWithoutMotion) {
 
 TEST_F(DriverSimTest, BridgeSilenceStopsTheProgramOnTheRobot) {
   Runner run{*driver};
-  ASSERT_TRUE(run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(
+      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
   // The program's first read waits 1 s; after the first message, word 0 (100 ms) applies.
   ASSERT_TRUE(run.until([&] { return sim->snapshot().program.reverse_messages > 0; }, 2s));
   std::this_thread::sleep_for(400ms);  // no poll(): no reverse messages for > 100 ms
@@ -260,14 +272,17 @@ TEST(DriverFaults, GarbageFromControllerIsCountedAndConnectionReset) {
       while (rtde::next_frame(buf.data(), buf.size(), &f, &used) == rtde::Status::kOk) {
         const uint8_t t = f.type;
         buf.erase(buf.begin(), buf.begin() + static_cast<long>(used));
-        if (t == 'V') reply(rtde::encode_accepted(rtde::PackageType::kRequestProtocolVersion, true));
+        if (t == 'V')
+          reply(rtde::encode_accepted(rtde::PackageType::kRequestProtocolVersion, true));
         if (t == 'v') reply(rtde::encode_urcontrol_version({5, 15, 0, 0}));
         if (t == 'O') {
           rtde::SetupReply r{1, {}};
           for (auto ty : output_recipe_types()) r.types.emplace_back(rtde::to_string(ty));
           reply(rtde::encode_setup_reply(rtde::PackageType::kSetupOutputs, r, true));
         }
-        if (t == 'I') reply(rtde::encode_setup_reply(rtde::PackageType::kSetupInputs, {0, {"NOT_FOUND", "NOT_FOUND"}}, true));
+        if (t == 'I')
+          reply(rtde::encode_setup_reply(rtde::PackageType::kSetupInputs,
+                                         {0, {"NOT_FOUND", "NOT_FOUND"}}, true));
         if (t == 'S') {
           reply(rtde::encode_accepted(rtde::PackageType::kStart, true));
           started = true;
@@ -275,15 +290,22 @@ TEST(DriverFaults, GarbageFromControllerIsCountedAndConnectionReset) {
       }
     }
     rtde::Recipe recipe{1, output_recipe_names(), output_recipe_types()};
-    std::vector<rtde::Value> v = {1.0, std::array<double, 6>{}, std::array<double, 6>{}, std::array<double, 6>{},
-                                  std::array<double, 6>{}, std::array<double, 6>{}, int32_t{7}, int32_t{1},
-                                  uint32_t{1}, 1.0};
-    reply(rtde::encode_data(recipe, v, true));                 // good
-    reply({0x00, 0x05, 'Z', 1, 2});                            // unknown type
-    reply({0x00, 0x0C, 'U', 1, 0, 0, 0, 0, 0, 0, 0, 0});       // wrong length
+    std::vector<rtde::Value> v = {1.0,
+                                  std::array<double, 6>{},
+                                  std::array<double, 6>{},
+                                  std::array<double, 6>{},
+                                  std::array<double, 6>{},
+                                  std::array<double, 6>{},
+                                  int32_t{7},
+                                  int32_t{1},
+                                  uint32_t{1},
+                                  1.0};
+    reply(rtde::encode_data(recipe, v, true));            // good
+    reply({0x00, 0x05, 'Z', 1, 2});                       // unknown type
+    reply({0x00, 0x0C, 'U', 1, 0, 0, 0, 0, 0, 0, 0, 0});  // wrong length
     std::get<std::array<double, 6>>(v[1])[2] = std::nan("");
-    reply(rtde::encode_data(recipe, v, true));                 // NaN joint
-    reply({0x00, 0x01, 'U'});                                  // malformed: reset
+    reply(rtde::encode_data(recipe, v, true));  // NaN joint
+    reply({0x00, 0x01, 'U'});                   // malformed: reset
     std::this_thread::sleep_for(300ms);
   });
   auto cfg = driver_config(listener.port(), 0);
@@ -296,7 +318,8 @@ TEST(DriverFaults, GarbageFromControllerIsCountedAndConnectionReset) {
   EXPECT_TRUE(run.logged("resetting the RTDE connection"));
   EXPECT_TRUE(run.logged("unknown"));
   EXPECT_TRUE(run.logged("non-finite"));
-  EXPECT_TRUE(run.logged("input recipe refused: NOT_FOUND,NOT_FOUND"));  // skipped, streaming went on
+  EXPECT_TRUE(
+      run.logged("input recipe refused: NOT_FOUND,NOT_FOUND"));  // skipped, streaming went on
   EXPECT_FALSE(d.status().connected);
 }
 
@@ -353,8 +376,10 @@ TEST(DriverVersions, Cb3ControllerWithProtocol1StreamsAt125Hz) {
 
 TEST_F(DriverSimTest, ProtectiveStopIsReportedAndBlocksCommands) {
   Runner run{*driver};
-  ASSERT_TRUE(run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
-  std::vector<double> q(run.states.back().state.actual_q.begin(), run.states.back().state.actual_q.end());
+  ASSERT_TRUE(
+      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  std::vector<double> q(run.states.back().state.actual_q.begin(),
+                        run.states.back().state.actual_q.end());
   ASSERT_EQ(driver->servo(q, mono()), CommandStatus::kAccepted);
   sim->set_safety_mode(3);
   ASSERT_TRUE(run.until([&] { return driver->status().protective_stop; }, 2s));
@@ -373,14 +398,17 @@ TEST_F(DriverSimTest, ProtectiveStopIsReportedAndBlocksCommands) {
 
 TEST_F(DriverSimTest, SpeedSliderOverRtdeInputsScalesTheArm) {
   Runner run{*driver};
-  ASSERT_TRUE(run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(
+      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
   EXPECT_FALSE(driver->set_speed_fraction(1.5));
   EXPECT_FALSE(driver->set_speed_fraction(std::nan("")));
   ASSERT_TRUE(driver->set_speed_fraction(0.25));
-  ASSERT_TRUE(run.until([&] { return std::abs(driver->status().speed_scaling - 0.25) < 1e-9; }, 2s));
+  ASSERT_TRUE(
+      run.until([&] { return std::abs(driver->status().speed_scaling - 0.25) < 1e-9; }, 2s));
   EXPECT_TRUE(run.logged("speed slider set to 0.25"));
   // A far servo target now moves at most 0.25 × 180 °/s.
-  std::vector<double> q(run.states.back().state.actual_q.begin(), run.states.back().state.actual_q.end());
+  std::vector<double> q(run.states.back().state.actual_q.begin(),
+                        run.states.back().state.actual_q.end());
   q[0] += 0.4;
   const auto t0 = steady_clock::now();
   double peak = 0;
@@ -395,7 +423,8 @@ TEST_F(DriverSimTest, SpeedSliderOverRtdeInputsScalesTheArm) {
 TEST_F(DriverSimTest, ScriptCommandZeroesFtSensor) {
   Runner run{*driver};
   EXPECT_FALSE(driver->zero_ft_sensor());  // no program yet
-  ASSERT_TRUE(run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(
+      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
   ASSERT_TRUE(run.until([&] { return driver->zero_ft_sensor(); }, 1s));
   ASSERT_TRUE(run.until([&] { return sim->snapshot().ft_zeroed; }, 1s));
   EXPECT_EQ(sim->snapshot().program.script_commands, 1);

@@ -1,5 +1,5 @@
-#include <harc/runtime/clock.hpp>
 #include <harc/base/check.hpp>
+#include <harc/runtime/clock.hpp>
 
 #include <algorithm>
 
@@ -22,11 +22,15 @@ const char* to_string(ClockType type) {
 }
 
 Time SteadyClock::now() const {
-  return Time(std::chrono::duration_cast<Duration>(std::chrono::steady_clock::now().time_since_epoch()).count());
+  return Time(
+      std::chrono::duration_cast<Duration>(std::chrono::steady_clock::now().time_since_epoch())
+          .count());
 }
 
 Time SystemClock::now() const {
-  return Time(std::chrono::duration_cast<Duration>(std::chrono::system_clock::now().time_since_epoch()).count());
+  return Time(
+      std::chrono::duration_cast<Duration>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 Time SimClock::now() const {

@@ -42,9 +42,9 @@ Component::Component(ComponentContext& ctx)
   });
   if (listing_only_) return;
   MessageTraits<harc_msgs::msg::Health>::register_type_objects();
-  health_writer_ = detail::Writer::create(env(), "/harc/health",
-                                          std::make_unique<MessageTraits<harc_msgs::msg::Health>::PubSubType>(),
-                                          qos::sensor(10));
+  health_writer_ = detail::Writer::create(
+      env(), "/harc/health", std::make_unique<MessageTraits<harc_msgs::msg::Health>::PubSubType>(),
+      qos::sensor(10));
   executor_.add_timer(wall_clock_, kHealthPeriod, [this] { publish_health(); });
   create_parameter_services();
 }
@@ -72,10 +72,13 @@ void Component::shutdown() {
 
 detail::EndpointEnv Component::env() {
   return detail::EndpointEnv{process_, executor_, logger_,
-                             [this](const std::string& counter, int64_t n) { count(counter, n); }, liveness_};
+                             [this](const std::string& counter, int64_t n) { count(counter, n); },
+                             liveness_};
 }
 
-std::string Component::resolve(const std::string& name) const { return names::resolve(name, instance_); }
+std::string Component::resolve(const std::string& name) const {
+  return names::resolve(name, instance_);
+}
 
 void Component::keep(std::shared_ptr<void> endpoint) {
   std::lock_guard<std::mutex> lock(state_mutex_);
@@ -105,7 +108,8 @@ Timer Component::create_timer(Duration period, std::function<void()> callback) {
   if (SimClock* sim = process_.sim_clock()) {
     // Simulated time moves on the /clock listener thread: wake the executor then.
     const int observer = sim->add_observer([this] { executor_.wake(); });
-    keep(std::shared_ptr<void>(nullptr, [sim, observer](void*) { sim->remove_observer(observer); }));
+    keep(
+        std::shared_ptr<void>(nullptr, [sim, observer](void*) { sim->remove_observer(observer); }));
   }
   return Timer(&executor_, id);
 }
@@ -140,8 +144,10 @@ void Component::publish_health() {
     }
     h.last_error(last_error_);
     h.last_error_stamp(to_msg(last_error_stamp_));
-    const bool recent_error = !last_error_.empty() && process_.clock().now() - last_error_stamp_ < kDegradedAfterError;
-    h.state(static_cast<uint8_t>(recent_error ? LifecycleState::kDegraded : LifecycleState::kActive));
+    const bool recent_error =
+        !last_error_.empty() && process_.clock().now() - last_error_stamp_ < kDegradedAfterError;
+    h.state(
+        static_cast<uint8_t>(recent_error ? LifecycleState::kDegraded : LifecycleState::kActive));
   }
   health_writer_->write(&h);
 }
@@ -150,7 +156,8 @@ void Component::create_parameter_services() {
   create_service<harc_msgs::srv::ListParameters>(
       "~/list_parameters", [this](const harc_msgs::srv::ListParameters::Request&) {
         harc_msgs::srv::ListParameters::Response r;
-        for (const auto& d : parameters_.descriptors()) r.parameters().push_back(to_msg(d, *parameters_.get(d.name)));
+        for (const auto& d : parameters_.descriptors())
+          r.parameters().push_back(to_msg(d, *parameters_.get(d.name)));
         return r;
       });
   create_service<harc_msgs::srv::GetParameters>(
@@ -159,10 +166,12 @@ void Component::create_parameter_services() {
         r.success(true);
         const auto all = parameters_.descriptors();
         for (const auto& name : req.names()) {
-          auto it = std::find_if(all.begin(), all.end(), [&](const auto& d) { return d.name == name; });
+          auto it =
+              std::find_if(all.begin(), all.end(), [&](const auto& d) { return d.name == name; });
           if (it == all.end()) {
             r.success(false);
-            r.message(r.message() + (r.message().empty() ? "" : "; ") + "no parameter '" + name + "'");
+            r.message(r.message() + (r.message().empty() ? "" : "; ") + "no parameter '" + name +
+                      "'");
             continue;
           }
           r.parameters().push_back(to_msg(*it, *parameters_.get(name)));

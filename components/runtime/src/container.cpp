@@ -36,11 +36,13 @@ Container::~Container() { stop(); }
 
 ComponentContext Container::make_context(const std::string& type, const std::string& instance) {
   for (const auto& c : components_) {
-    if (c->name() == instance) throw ConfigError("component instance '" + instance + "' added twice");
+    if (c->name() == instance)
+      throw ConfigError("component instance '" + instance + "' added twice");
   }
   auto it = overrides_.find(instance);
-  return ComponentContext{context_, instance, type,
-                          it == overrides_.end() ? std::map<std::string, ParameterOverride>{} : it->second, false};
+  return ComponentContext{
+      context_, instance, type,
+      it == overrides_.end() ? std::map<std::string, ParameterOverride>{} : it->second, false};
 }
 
 void Container::adopt(std::unique_ptr<Component> component) {
@@ -58,11 +60,14 @@ Component& Container::add(const std::string& type, const std::string& instance_n
   const ComponentFactory* factory = ComponentRegistry::instance().find(type);
   if (factory == nullptr) {
     std::string hint;
-    for (const auto& n : ComponentRegistry::instance().closest(type)) hint += (hint.empty() ? "" : ", ") + n;
+    for (const auto& n : ComponentRegistry::instance().closest(type))
+      hint += (hint.empty() ? "" : ", ") + n;
     std::string path;
     for (const auto& d : component_plugin_path()) path += (path.empty() ? "" : ":") + d;
-    throw ConfigError("unknown component '" + type + "'" + (hint.empty() ? "" : " (did you mean: " + hint + "?)") +
-                      "; `harc run --list` shows the available ones (plugins are searched in " + path + ")");
+    throw ConfigError("unknown component '" + type + "'" +
+                      (hint.empty() ? "" : " (did you mean: " + hint + "?)") +
+                      "; `harc run --list` shows the available ones (plugins are searched in " +
+                      path + ")");
   }
   ComponentContext ctx = make_context(type, instance);
   std::unique_ptr<Component> component;
@@ -140,7 +145,8 @@ std::string describe_registered_components(Context& context) {
     try {
       std::unique_ptr<Component> c = (*ComponentRegistry::instance().find(type))(ctx);
       for (const auto& d : c->parameters().descriptors()) {
-        out << "  " << d.name << " (" << to_string(d.type) << ", default " << to_yaml(*c->parameters().get(d.name));
+        out << "  " << d.name << " (" << to_string(d.type) << ", default "
+            << to_yaml(*c->parameters().get(d.name));
         if (d.options.min || d.options.max) {
           out << ", range [" << (d.options.min ? std::to_string(*d.options.min) : "-inf") << ", "
               << (d.options.max ? std::to_string(*d.options.max) : "inf") << "]";

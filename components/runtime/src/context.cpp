@@ -1,7 +1,7 @@
-#include <harc/runtime/context.hpp>
-#include <harc/runtime/msg_time.hpp>
-#include <harc/runtime/detail/dds_node.hpp>
 #include <harc/base/check.hpp>
+#include <harc/runtime/context.hpp>
+#include <harc/runtime/detail/dds_node.hpp>
+#include <harc/runtime/msg_time.hpp>
 #include <harc/runtime/names.hpp>
 #include <harc/runtime/participant.hpp>
 
@@ -25,7 +25,8 @@ namespace detail {
 DdsNode::DdsNode(fdds::DomainParticipant* participant) : participant_(participant) {
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (publisher_ == nullptr || subscriber_ == nullptr) throw DdsError("cannot create DDS publisher/subscriber");
+  if (publisher_ == nullptr || subscriber_ == nullptr)
+    throw DdsError("cannot create DDS publisher/subscriber");
 }
 
 DdsNode::~DdsNode() {
@@ -34,14 +35,15 @@ DdsNode::~DdsNode() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
-fdds::Topic* DdsNode::acquire_topic(const std::string& dds_name, std::unique_ptr<fdds::TopicDataType> type) {
+fdds::Topic* DdsNode::acquire_topic(const std::string& dds_name,
+                                    std::unique_ptr<fdds::TopicDataType> type) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string type_name = type->getName();
   auto it = topics_.find(dds_name);
   if (it != topics_.end()) {
     if (it->second.topic->get_type_name() != type_name) {
-      throw DdsError("topic '" + dds_name + "' is already used with type " + it->second.topic->get_type_name() +
-                     " in this process, not " + type_name);
+      throw DdsError("topic '" + dds_name + "' is already used with type " +
+                     it->second.topic->get_type_name() + " in this process, not " + type_name);
     }
     ++it->second.users;
     return it->second.topic;
@@ -58,7 +60,8 @@ fdds::Topic* DdsNode::acquire_topic(const std::string& dds_name, std::unique_ptr
     }
   }
   fdds::Topic* topic = participant_->create_topic(dds_name, type_name, fdds::TOPIC_QOS_DEFAULT);
-  if (topic == nullptr) throw DdsError("cannot create topic '" + dds_name + "' of type " + type_name);
+  if (topic == nullptr)
+    throw DdsError("cannot create topic '" + dds_name + "' of type " + type_name);
   topics_[dds_name] = TopicEntry{topic, 1};
   return topic;
 }
@@ -145,10 +148,11 @@ Context::Context(ContextOptions options)
       auto* feed = new SimClockFeed;
       sim_feed_.reset(feed);
       feed->listener = std::make_unique<ClockListener>(*sim_clock_);
-      feed->topic = dds_->acquire_topic(names::topic_to_dds("/clock"),
-                                        std::make_unique<MessageTraits<rosgraph_msgs::msg::Clock>::PubSubType>());
+      feed->topic = dds_->acquire_topic(
+          names::topic_to_dds("/clock"),
+          std::make_unique<MessageTraits<rosgraph_msgs::msg::Clock>::PubSubType>());
       fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
-      rq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;   // matches ROS 2's ClockQoS
+      rq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;  // matches ROS 2's ClockQoS
       rq.history().depth = 1;
       feed->reader = dds_->subscriber()->create_datareader(feed->topic, rq, feed->listener.get());
       if (feed->reader == nullptr) throw DdsError("cannot subscribe to /clock");

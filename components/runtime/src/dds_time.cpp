@@ -11,6 +11,8 @@ Duration from_dds(const eprosima::fastrtps::Duration_t& d) {
   return join_seconds(d.seconds, d.nanosec).since_epoch();
 }
 
-Time from_dds(const eprosima::fastrtps::rtps::Time_t& t) { return join_seconds(t.seconds(), t.nanosec()); }
+Time from_dds(const eprosima::fastrtps::rtps::Time_t& t) {
+  return join_seconds(t.seconds(), t.nanosec());
+}
 
 }  // namespace harc

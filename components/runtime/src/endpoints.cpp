@@ -3,16 +3,14 @@
 
 #include "endpoints_internal.hpp"
 
-#include <harc/runtime/names.hpp>
 #include <harc/runtime/dds_time.hpp>
+#include <harc/runtime/names.hpp>
 
 namespace harc::detail {
 
 namespace fdds = eprosima::fastdds::dds;
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 std::shared_ptr<Writer> Writer::create(EndpointEnv env, const std::string& topic,
                                        std::unique_ptr<fdds::TopicDataType> type, const Qos& qos) {
@@ -20,12 +18,13 @@ std::shared_ptr<Writer> Writer::create(EndpointEnv env, const std::string& topic
 }
 
 std::shared_ptr<Reader> Reader::create(EndpointEnv env, const std::string& topic,
-                                       std::unique_ptr<fdds::TopicDataType> type, const Qos& qos, Callback callback,
-                                       SubscriptionOptions options) {
+                                       std::unique_ptr<fdds::TopicDataType> type, const Qos& qos,
+                                       Callback callback, SubscriptionOptions options) {
   auto reader = std::make_shared<ReaderImpl>(
       env, names::topic_to_dds(topic), topic, std::move(type), qos,
       [cb = std::move(callback)](void* sample, const fdds::SampleInfo& info) {
-        cb(sample, MessageInfo{from_dds(info.source_timestamp), from_dds(info.reception_timestamp)});
+        cb(sample,
+           MessageInfo{from_dds(info.source_timestamp), from_dds(info.reception_timestamp)});
       },
       std::move(options));
   reader->enable();

@@ -5,10 +5,10 @@
 // reader to the component's executor (at most one pending at a time), unless the
 // subscription opted into inline_when_idle and the executor is idle.
 
+#include <harc/base/check.hpp>
 #include <harc/runtime/context.hpp>
 #include <harc/runtime/detail/dds_node.hpp>
 #include <harc/runtime/detail/endpoints.hpp>
-#include <harc/base/check.hpp>
 #include <harc/runtime/executor.hpp>
 #include <harc/runtime/logger.hpp>
 #include <harc/runtime/qos_fastdds.hpp>
@@ -46,15 +46,18 @@ class Sample {
 
 class WriterEvents final : public fdds::DataWriterListener {
  public:
-  WriterEvents(EndpointEnv env, std::string topic) : env_(std::move(env)), topic_(std::move(topic)) {}
-  void on_offered_incompatible_qos(fdds::DataWriter*, const fdds::OfferedIncompatibleQosStatus& s) override {
+  WriterEvents(EndpointEnv env, std::string topic)
+      : env_(std::move(env)), topic_(std::move(topic)) {}
+  void on_offered_incompatible_qos(fdds::DataWriter*,
+                                   const fdds::OfferedIncompatibleQosStatus& s) override {
     const auto guard = env_.guard();
     if (!guard.owns_lock()) return;
     env_.logger.warn("publisher on ", topic_, ": a subscriber requests incompatible QoS (policy ",
                      policy_name(s.last_policy_id), "); it will not receive data");
     env_.count("dds.incompatible_qos", 1);
   }
-  void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus&) override {
+  void on_offered_deadline_missed(fdds::DataWriter*,
+                                  const fdds::OfferedDeadlineMissedStatus&) override {
     const auto guard = env_.guard();
     if (!guard.owns_lock()) return;
     env_.count("dds.deadline_missed_offered", 1);
@@ -71,8 +74,8 @@ class WriterImpl final : public Writer {
              std::unique_ptr<fdds::TopicDataType> type, const Qos& qos)
       : env_(env), topic_name_(topic), events_(env, topic) {
     topic_ = env_.context.dds().acquire_topic(dds_topic, std::move(type));
-    writer_ = env_.context.dds().publisher()->create_datawriter(topic_, to_writer_qos(qos), &events_,
-                                                               fdds::StatusMask::all());
+    writer_ = env_.context.dds().publisher()->create_datawriter(topic_, to_writer_qos(qos),
+                                                                &events_, fdds::StatusMask::all());
     if (writer_ == nullptr) {
       env_.context.dds().release_topic(topic_);
       throw DdsError("cannot create a writer on " + topic + " (" + qos.describe() + ")");
@@ -111,16 +114,21 @@ class ReaderImpl final : public Reader,
  public:
   using RawCallback = std::function<void(void* sample, const fdds::SampleInfo& info)>;
 
-  ReaderImpl(EndpointEnv env, std::string dds_topic, std::string topic, std::unique_ptr<fdds::TopicDataType> type,
-             const Qos& qos, RawCallback callback, SubscriptionOptions options)
-      : env_(env), topic_name_(std::move(topic)), qos_(qos), callback_(std::move(callback)), options_(std::move(options)) {
+  ReaderImpl(EndpointEnv env, std::string dds_topic, std::string topic,
+             std::unique_ptr<fdds::TopicDataType> type, const Qos& qos, RawCallback callback,
+             SubscriptionOptions options)
+      : env_(env),
+        topic_name_(std::move(topic)),
+        qos_(qos),
+        callback_(std::move(callback)),
+        options_(std::move(options)) {
     topic_ = env_.context.dds().acquire_topic(dds_topic, std::move(type));
     dds_type_ = env_.context.participant()->find_type(topic_->get_type_name()).get();
   }
   /// Second phase: the listener may fire at once, and needs shared_from_this.
   void enable() {
     reader_ = env_.context.dds().subscriber()->create_datareader(topic_, to_reader_qos(qos_), this,
-                                                                fdds::StatusMask::all());
+                                                                 fdds::StatusMask::all());
     if (reader_ == nullptr) {
       env_.context.dds().release_topic(topic_);
       topic_ = nullptr;
@@ -178,20 +186,24 @@ class ReaderImpl final : public Reader,
       if (auto self = weak.lock()) self->drain();
     });
   }
-  void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) override {
+  void on_requested_incompatible_qos(fdds::DataReader*,
+                                     const fdds::RequestedIncompatibleQosStatus& s) override {
     const auto guard = env_.guard();
     if (!guard.owns_lock()) return;
-    env_.logger.warn("subscription on ", topic_name_, ": a publisher offers incompatible QoS (policy ",
+    env_.logger.warn("subscription on ", topic_name_,
+                     ": a publisher offers incompatible QoS (policy ",
                      policy_name(s.last_policy_id), "); no data will arrive from it");
     env_.count("dds.incompatible_qos", 1);
   }
-  void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& s) override {
+  void on_requested_deadline_missed(fdds::DataReader*,
+                                    const fdds::RequestedDeadlineMissedStatus& s) override {
     const auto guard = env_.guard();
     if (!guard.owns_lock()) return;
     env_.count("dds.deadline_missed", 1);
     // Once per silence: the first miss after data flowed again.
     if (s.total_count == 1 || data_since_deadline_.exchange(false)) {
-      env_.logger.warn("subscription on ", topic_name_, ": publisher missed its deadline (policy DEADLINE, ",
+      env_.logger.warn("subscription on ", topic_name_,
+                       ": publisher missed its deadline (policy DEADLINE, ",
                        qos_.deadline ? to_seconds(*qos_.deadline) * 1e3 : 0.0, " ms)");
     }
     if (!options_.on_deadline_missed) return;
@@ -271,7 +283,7 @@ class ReaderImpl final : public Reader,
   std::deque<Pending> pending_;
   std::mutex pool_mutex_;
   std::vector<std::unique_ptr<Sample>> pool_;
-  bool drain_pending_ = false;   // guarded by pending_mutex_
+  bool drain_pending_ = false;  // guarded by pending_mutex_
   std::atomic<bool> data_since_deadline_{false};
 };
 

@@ -39,7 +39,7 @@ bool Executor::run_if_idle(const std::function<void()>& work) {
   if (runner_.load() == std::this_thread::get_id()) return false;
   std::unique_lock<std::mutex> running(running_, std::try_to_lock);
   if (!running.owns_lock()) return false;
-  if (stop_) return true;   // stopped: the work is dropped, as post() would drop it
+  if (stop_) return true;  // stopped: the work is dropped, as post() would drop it
   const RunnerMark mark(runner_);
   const auto start = std::chrono::steady_clock::now();
   work();
@@ -136,7 +136,7 @@ size_t Executor::run_ready() {
     if (stop_) break;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (timers_.count(id) == 0) continue;   // cancelled by an earlier callback
+      if (timers_.count(id) == 0) continue;  // cancelled by an earlier callback
     }
     run(fn);
   }
@@ -148,7 +148,7 @@ size_t Executor::spin_some() { return run_ready(); }
 std::chrono::steady_clock::duration Executor::time_to_next_timer_locked() const {
   auto best = std::chrono::steady_clock::duration::max();
   for (const auto& [id, t] : timers_) {
-    if (t.clock->type() == ClockType::kSimulated) continue;   // woken by the clock instead
+    if (t.clock->type() == ClockType::kSimulated) continue;  // woken by the clock instead
     const Duration left = t.next - t.clock->now();
     best = std::min(best, std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                               std::max(left, Duration::zero())));
@@ -163,7 +163,8 @@ size_t Executor::spin_once(Duration max_wait) {
                          time_to_next_timer_locked());
     bool due = false;
     for (const auto& [id, t] : timers_) due = due || t.clock->now() >= t.next;
-    if (queue_.empty() && !due && !woken_ && !stop_ && wait > std::chrono::steady_clock::duration::zero()) {
+    if (queue_.empty() && !due && !woken_ && !stop_ &&
+        wait > std::chrono::steady_clock::duration::zero()) {
       cv_.wait_for(lock, wait, [this] { return !queue_.empty() || woken_ || stop_; });
     }
     woken_ = false;

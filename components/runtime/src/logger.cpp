@@ -59,7 +59,8 @@ void Logger::write(LogLevel level, const std::string& message) {
     if (sink_) sink_(level, message);
   }
   if (static_cast<int>(level) < threshold_storage().load()) return;
-  const double t = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const double t =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   std::lock_guard<std::mutex> lock(output_mutex());
   std::fprintf(stderr, "[%s] [%.6f] [%s]: %s\n", label(level), t, name_.c_str(), message.c_str());
   std::fflush(stderr);

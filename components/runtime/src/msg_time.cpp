@@ -7,7 +7,8 @@ namespace harc {
 namespace {
 
 SecNanosec saturated(Time t) {
-  constexpr int64_t kMaxNs = int64_t{std::numeric_limits<int32_t>::max()} * 1'000'000'000 + 999'999'999;
+  constexpr int64_t kMaxNs =
+      int64_t{std::numeric_limits<int32_t>::max()} * 1'000'000'000 + 999'999'999;
   constexpr int64_t kMinNs = int64_t{std::numeric_limits<int32_t>::min()} * 1'000'000'000;
   const int64_t ns = t.nanoseconds();
   return split_seconds(Time(ns > kMaxNs ? kMaxNs : ns < kMinNs ? kMinNs : ns));

@@ -20,8 +20,10 @@ void validate(const std::string& full, const std::string& original) {
       token_start = true;
       continue;
     }
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) fail(std::string("character '") + c + "' not allowed");
-    if (token_start && std::isdigit(static_cast<unsigned char>(c))) fail("a token must not start with a digit");
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
+      fail(std::string("character '") + c + "' not allowed");
+    if (token_start && std::isdigit(static_cast<unsigned char>(c)))
+      fail("a token must not start with a digit");
     token_start = false;
   }
 }
@@ -58,10 +60,11 @@ std::string type_to_ros(const std::string& wire_type) {
   const std::string marker = "::dds_::";
   const auto m = wire_type.find(marker);
   if (m == std::string::npos || wire_type.back() != '_') return wire_type;
-  const std::string head = wire_type.substr(0, m);   // pkg::kind
+  const std::string head = wire_type.substr(0, m);  // pkg::kind
   const auto sep = head.find("::");
   if (sep == std::string::npos) return wire_type;
-  const std::string name = wire_type.substr(m + marker.size(), wire_type.size() - m - marker.size() - 1);
+  const std::string name =
+      wire_type.substr(m + marker.size(), wire_type.size() - m - marker.size() - 1);
   return head.substr(0, sep) + "/" + head.substr(sep + 2) + "/" + name;
 }
 

@@ -23,7 +23,7 @@ std::string format_number(double v) {
   out.precision(17);
   out << v;
   std::string s = out.str();
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";   // keep it a double in YAML
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a double in YAML
   return s;
 }
 
@@ -72,7 +72,8 @@ void check_file(const ParameterValue& value, const std::string& context) {
   const auto* path = std::get_if<std::string>(&value);
   if (path == nullptr || path->empty()) return;
   struct stat st {};
-  if (::stat(path->c_str(), &st) != 0) fail(context, "file '" + *path + "': " + std::strerror(errno));
+  if (::stat(path->c_str(), &st) != 0)
+    fail(context, "file '" + *path + "': " + std::strerror(errno));
   if (!S_ISREG(st.st_mode)) fail(context, "'" + *path + "' is not a regular file");
   if (::access(path->c_str(), R_OK) != 0) fail(context, "file '" + *path + "' is not readable");
 }
@@ -81,20 +82,24 @@ void check_range(double v, const ParameterOptions& o, const std::string& context
   if (std::isnan(v)) fail(context, "NaN is not a valid value");
   if ((o.min && v < *o.min) || (o.max && v > *o.max)) {
     std::ostringstream out;
-    out << "value " << format_number(v) << " out of range [" << (o.min ? format_number(*o.min) : "-inf")
-        << ", " << (o.max ? format_number(*o.max) : "inf") << "]";
+    out << "value " << format_number(v) << " out of range ["
+        << (o.min ? format_number(*o.min) : "-inf") << ", "
+        << (o.max ? format_number(*o.max) : "inf") << "]";
     fail(context, out.str());
   }
 }
 
 template <class T, class Parse>
-std::vector<T> parse_list(const YAML::Node& n, const char* element, const std::string& context, Parse parse) {
-  if (!n.IsSequence()) fail(context, std::string("expected a list of ") + element + ", got " + describe_node(n));
+std::vector<T> parse_list(const YAML::Node& n, const char* element, const std::string& context,
+                          Parse parse) {
+  if (!n.IsSequence())
+    fail(context, std::string("expected a list of ") + element + ", got " + describe_node(n));
   std::vector<T> out;
   for (size_t i = 0; i < n.size(); ++i) {
     T v{};
     if (!n[i].IsScalar() || !parse(n[i], v)) {
-      fail(context, "element " + std::to_string(i) + ": expected " + element + ", got " + describe_node(n[i]));
+      fail(context, "element " + std::to_string(i) + ": expected " + element + ", got " +
+                        describe_node(n[i]));
     }
     out.push_back(v);
   }
@@ -133,15 +138,19 @@ std::string to_yaml(const ParameterValue& value) {
     std::string operator()(int64_t v) const { return std::to_string(v); }
     std::string operator()(double v) const { return format_number(v); }
     std::string operator()(const std::string& v) const { return quote(v); }
-    std::string operator()(const std::vector<double>& v) const { return yaml_list(v, [](double x) { return format_number(x); }); }
-    std::string operator()(const std::vector<int64_t>& v) const { return yaml_list(v, [](int64_t x) { return std::to_string(x); }); }
+    std::string operator()(const std::vector<double>& v) const {
+      return yaml_list(v, [](double x) { return format_number(x); });
+    }
+    std::string operator()(const std::vector<int64_t>& v) const {
+      return yaml_list(v, [](int64_t x) { return std::to_string(x); });
+    }
     std::string operator()(const std::vector<std::string>& v) const { return yaml_list(v, quote); }
   };
   return std::visit(Visitor{}, value);
 }
 
-ParameterValue parse_parameter(const std::string& yaml, ParameterType type, const ParameterOptions& options,
-                               const std::string& context) {
+ParameterValue parse_parameter(const std::string& yaml, ParameterType type,
+                               const ParameterOptions& options, const std::string& context) {
   YAML::Node n;
   try {
     n = yaml::load_string(yaml, "value").raw();
@@ -189,10 +198,11 @@ ParameterValue parse_parameter(const std::string& yaml, ParameterType type, cons
       return v;
     }
     case ParameterType::kStringArray:
-      return parse_list<std::string>(n, "strings", context, [](const YAML::Node& e, std::string& out) {
-        out = e.Scalar();
-        return true;
-      });
+      return parse_list<std::string>(n, "strings", context,
+                                     [](const YAML::Node& e, std::string& out) {
+                                       out = e.Scalar();
+                                       return true;
+                                     });
   }
   fail(context, "unknown parameter type");
 }
@@ -202,7 +212,8 @@ ParameterOverrides load_parameter_file(const std::string& path) {
   auto where = [&](const yaml::Node& n) { return path + ":" + std::to_string(n.line()); };
   ParameterOverrides out;
   if (root.is_null()) return out;
-  if (!root.is_map()) throw ConfigError(where(root) + ": expected a map of component instances to parameter maps");
+  if (!root.is_map())
+    throw ConfigError(where(root) + ": expected a map of component instances to parameter maps");
   for (const auto& [instance, component] : root.entries()) {
     yaml::Node params = component;
     if (params.is_map() && params.has("ros__parameters")) params = params.at("ros__parameters");
@@ -230,15 +241,20 @@ void add_parameter_override(const std::string& assignment, ParameterOverrides& i
       ParameterOverride{assignment.substr(eq + 2), "-p " + assignment};
 }
 
-ParameterStore::ParameterStore(std::string component, std::map<std::string, ParameterOverride> overrides,
+ParameterStore::ParameterStore(std::string component,
+                               std::map<std::string, ParameterOverride> overrides,
                                bool listing_only)
-    : component_(std::move(component)), overrides_(std::move(overrides)), listing_only_(listing_only) {}
+    : component_(std::move(component)),
+      overrides_(std::move(overrides)),
+      listing_only_(listing_only) {}
 
 std::string ParameterStore::context(const std::string& name, const std::string& source) const {
-  return (source.empty() ? std::string() : source + ": ") + "component '" + component_ + "': parameter '" + name + "'";
+  return (source.empty() ? std::string() : source + ": ") + "component '" + component_ +
+         "': parameter '" + name + "'";
 }
 
-ParameterValue ParameterStore::declare(const ParameterDescriptor& d, const ParameterValue& default_value) {
+ParameterValue ParameterStore::declare(const ParameterDescriptor& d,
+                                       const ParameterValue& default_value) {
   std::lock_guard<std::mutex> lock(mutex_);
   HARC_THROW_UNLESS(entries_.count(d.name) == 0, "parameter declared twice", d.name);
   HARC_THROW_UNLESS(type_of(default_value) == d.type, d.name);
@@ -265,9 +281,11 @@ std::optional<std::string> ParameterStore::set(const std::string& name, const st
   {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = entries_.find(name);
-    if (it == entries_.end()) return "component '" + component_ + "' has no parameter '" + name + "'";
+    if (it == entries_.end())
+      return "component '" + component_ + "' has no parameter '" + name + "'";
     const Entry& e = it->second;
-    if (e.descriptor.options.read_only) return context(name, "") + " is read-only (it takes effect at start-up)";
+    if (e.descriptor.options.read_only)
+      return context(name, "") + " is read-only (it takes effect at start-up)";
     try {
       value = parse_parameter(yaml, e.descriptor.type, e.descriptor.options, context(name, ""));
       if (e.descriptor.options.file) check_file(value, context(name, ""));
@@ -295,7 +313,8 @@ void ParameterStore::set_validator(const std::string& name, Validator validator)
   it->second.validator = std::move(validator);
 }
 
-void ParameterStore::on_change(const std::string& name, std::function<void(const ParameterValue&)> callback) {
+void ParameterStore::on_change(const std::string& name,
+                               std::function<void(const ParameterValue&)> callback) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = entries_.find(name);
   HARC_THROW_UNLESS(it != entries_.end(), "undeclared parameter", name);
@@ -324,7 +343,8 @@ void ParameterStore::check_all_overrides_used() const {
     std::string declared;
     for (const auto& n : order_) declared += (declared.empty() ? "" : ", ") + n;
     unknown += (unknown.empty() ? "" : "; ") + o.source + ": component '" + component_ +
-               "': unknown parameter '" + name + "' (declared: " + (declared.empty() ? "none" : declared) + ")";
+               "': unknown parameter '" + name +
+               "' (declared: " + (declared.empty() ? "none" : declared) + ")";
   }
   if (!unknown.empty()) throw ConfigError(unknown);
 }

@@ -5,10 +5,10 @@
 
 #include <harc/msg/type_registry.hpp>
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <unistd.h>
 
@@ -25,10 +25,12 @@ int resolve_domain_id(std::optional<int> explicit_id) {
   } else if (const char* env = std::getenv("HARC_DOMAIN_ID"); env != nullptr && *env != '\0') {
     char* end = nullptr;
     const long v = std::strtol(env, &end, 10);
-    if (*end != '\0') throw ConfigError(std::string("HARC_DOMAIN_ID: expected an integer, got '") + env + "'");
+    if (*end != '\0')
+      throw ConfigError(std::string("HARC_DOMAIN_ID: expected an integer, got '") + env + "'");
     id = static_cast<int>(v);
   }
-  if (id < 0 || id > 232) throw ConfigError("domain id " + std::to_string(id) + " out of range [0, 232]");
+  if (id < 0 || id > 232)
+    throw ConfigError("domain id " + std::to_string(id) + " out of range [0, 232]");
   return id;
 }
 
@@ -41,7 +43,8 @@ std::optional<size_t> resolve_shm_segment_bytes(std::optional<size_t> explicit_b
     char* end = nullptr;
     const long long kib = std::strtoll(env, &end, 10);
     if (*end != '\0' || kib < 0) {
-      throw ConfigError(std::string("HARC_SHM_SEGMENT_KIB: expected a size in KiB, got '") + env + "'");
+      throw ConfigError(std::string("HARC_SHM_SEGMENT_KIB: expected a size in KiB, got '") + env +
+                        "'");
     }
     bytes = static_cast<size_t>(kib) * 1024;
     source = "HARC_SHM_SEGMENT_KIB";
@@ -68,7 +71,8 @@ constexpr size_t kDefaultShmSegmentBytes = 8u << 20;
 /// Applies `bytes` to the SHM transports of `pq` (a profile's, or harc's own).
 void set_shm_segment(fdds::DomainParticipantQos& pq, size_t bytes) {
   for (auto& t : pq.transport().user_transports) {
-    if (auto shm = std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
+    if (auto shm =
+            std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
       shm->segment_size(static_cast<uint32_t>(bytes));
     }
   }
@@ -80,7 +84,8 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
   return create_participant(options, nullptr, fdds::StatusMask::all());
 }
 
-fdds::DomainParticipant* create_participant(const ParticipantOptions& options, fdds::DomainParticipantListener* listener,
+fdds::DomainParticipant* create_participant(const ParticipantOptions& options,
+                                            fdds::DomainParticipantListener* listener,
                                             const fdds::StatusMask& mask) {
   if (options.domain_id < 0 || options.domain_id > 232) {
     throw ConfigError("domain id " + std::to_string(options.domain_id) + " out of range [0, 232]");
@@ -96,18 +101,23 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options, f
       throw ConfigError(options.profile_file + ": cannot load Fast DDS XML profiles");
     }
     if (!options.participant_profile.empty() &&
-        factory->get_participant_qos_from_profile(options.participant_profile, pq) != ReturnCode_t::RETCODE_OK) {
-      throw ConfigError(options.profile_file + ": no participant profile '" + options.participant_profile + "'");
+        factory->get_participant_qos_from_profile(options.participant_profile, pq) !=
+            ReturnCode_t::RETCODE_OK) {
+      throw ConfigError(options.profile_file + ": no participant profile '" +
+                        options.participant_profile + "'");
     }
     if (options.participant_profile.empty()) factory->get_default_participant_qos(pq);
   } else {
     factory->get_default_participant_qos(pq);
-    pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
-    pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+    pq.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    pq.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
     pq.transport().use_builtin_transports = false;
     set_shm_segment(pq, kDefaultShmSegmentBytes);
   }
-  if (const auto bytes = resolve_shm_segment_bytes(options.shm_segment_bytes)) set_shm_segment(pq, *bytes);
+  if (const auto bytes = resolve_shm_segment_bytes(options.shm_segment_bytes))
+    set_shm_segment(pq, *bytes);
   pq.name(options.name);
   pq.wire_protocol().builtin.typelookup_config.use_server = options.type_lookup.server;
   pq.wire_protocol().builtin.typelookup_config.use_client = options.type_lookup.client;
@@ -118,11 +128,14 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options, f
   auto& props = pq.properties().properties();
   for (const auto& [name, value] : options.properties) props.emplace_back(name, value, true);
   const std::string enclave = "enclave=/;";
-  pq.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
+  pq.user_data().data_vec(
+      std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
 
-  fdds::DomainParticipant* participant = factory->create_participant(options.domain_id, pq, listener, mask);
+  fdds::DomainParticipant* participant =
+      factory->create_participant(options.domain_id, pq, listener, mask);
   if (participant == nullptr) {
-    throw DdsError("cannot create the DDS participant on domain " + std::to_string(options.domain_id));
+    throw DdsError("cannot create the DDS participant on domain " +
+                   std::to_string(options.domain_id));
   }
   return participant;
 }

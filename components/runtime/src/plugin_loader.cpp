@@ -57,7 +57,8 @@ void load_component_plugin(const std::string& file) {
   void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
     const char* why = ::dlerror();
-    throw ConfigError("cannot load component plugin " + file + ": " + (why ? why : "unknown dlopen error"));
+    throw ConfigError("cannot load component plugin " + file + ": " +
+                      (why ? why : "unknown dlopen error"));
   }
   const auto* abi = static_cast<const char*>(::dlsym(handle, "harc_component_plugin_abi"));
   if (abi == nullptr || std::strcmp(abi, HARC_COMPONENT_PLUGIN_ABI) != 0) {

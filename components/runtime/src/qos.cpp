@@ -14,9 +14,11 @@ std::string Qos::describe() const {
   std::ostringstream out;
   out << (reliability == Reliability::kReliable ? "reliable" : "best_effort") << ", "
       << (durability == Durability::kTransientLocal ? "transient_local" : "volatile") << ", ";
-  if (depth == 0) out << "keep_all"; else out << "keep_last(" << depth << ")";
+  if (depth == 0) out << "keep_all";
+  else out << "keep_last(" << depth << ")";
   if (deadline) out << ", deadline " << to_seconds(*deadline) * 1e3 << " ms";
-  if (liveliness_lease) out << ", liveliness lease " << to_seconds(*liveliness_lease) * 1e3 << " ms";
+  if (liveliness_lease)
+    out << ", liveliness lease " << to_seconds(*liveliness_lease) * 1e3 << " ms";
   return out.str();
 }
 
@@ -26,7 +28,8 @@ Qos reliable(int depth) { return Qos{}.reliable().keep_last(depth); }
 Qos latched() { return Qos{}.reliable().transient_local().keep_last(1); }
 Qos control(Duration deadline) {
   HARC_THROW_UNLESS(deadline.count() > 0, deadline.count());
-  return Qos{}.reliable().keep_last(1).with_deadline(deadline).with_liveliness(std::max<Duration>(deadline, 10ms));
+  return Qos{}.reliable().keep_last(1).with_deadline(deadline).with_liveliness(
+      std::max<Duration>(deadline, 10ms));
 }
 }  // namespace qos
 
@@ -34,10 +37,12 @@ namespace {
 
 template <class DdsQos>
 void fill(const Qos& q, DdsQos& out) {
-  out.reliability().kind = q.reliability == Qos::Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
-                                                                         : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  out.durability().kind = q.durability == Qos::Durability::kTransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                            : fdds::VOLATILE_DURABILITY_QOS;
+  out.reliability().kind = q.reliability == Qos::Reliability::kReliable
+                               ? fdds::RELIABLE_RELIABILITY_QOS
+                               : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  out.durability().kind = q.durability == Qos::Durability::kTransientLocal
+                              ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                              : fdds::VOLATILE_DURABILITY_QOS;
   if (q.depth == 0) {
     out.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
   } else {
@@ -92,17 +97,21 @@ const char* policy_name(fdds::QosPolicyId_t id) {
   }
 }
 
-Qos from_fastdds(const fdds::ReliabilityQosPolicy& reliability, const fdds::DurabilityQosPolicy& durability,
-                 const fdds::HistoryQosPolicy& history, const fdds::DeadlineQosPolicy& deadline,
+Qos from_fastdds(const fdds::ReliabilityQosPolicy& reliability,
+                 const fdds::DurabilityQosPolicy& durability, const fdds::HistoryQosPolicy& history,
+                 const fdds::DeadlineQosPolicy& deadline,
                  const fdds::LivelinessQosPolicy& liveliness) {
   Qos q;
-  q.reliability = reliability.kind == fdds::RELIABLE_RELIABILITY_QOS ? Qos::Reliability::kReliable
-                                                                     : Qos::Reliability::kBestEffort;
-  q.durability = durability.kind == fdds::VOLATILE_DURABILITY_QOS ? Qos::Durability::kVolatile
-                                                                  : Qos::Durability::kTransientLocal;
+  q.reliability = reliability.kind == fdds::RELIABLE_RELIABILITY_QOS
+                      ? Qos::Reliability::kReliable
+                      : Qos::Reliability::kBestEffort;
+  q.durability = durability.kind == fdds::VOLATILE_DURABILITY_QOS
+                     ? Qos::Durability::kVolatile
+                     : Qos::Durability::kTransientLocal;
   q.depth = history.kind == fdds::KEEP_ALL_HISTORY_QOS ? 0 : history.depth;
   if (deadline.period != eprosima::fastrtps::c_TimeInfinite) q.deadline = from_dds(deadline.period);
-  if (liveliness.lease_duration != eprosima::fastrtps::c_TimeInfinite) q.liveliness_lease = from_dds(liveliness.lease_duration);
+  if (liveliness.lease_duration != eprosima::fastrtps::c_TimeInfinite)
+    q.liveliness_lease = from_dds(liveliness.lease_duration);
   return q;
 }
 

@@ -16,7 +16,8 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   for (size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      cur[j] =
+          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
     }
     prev.swap(cur);
   }
@@ -49,12 +50,13 @@ const ComponentFactory* ComponentRegistry::lookup(const std::string& name) const
 const ComponentFactory* ComponentRegistry::find(const std::string& name) {
   if (const ComponentFactory* f = lookup(name)) return f;
   std::lock_guard<std::mutex> load(load_mutex_);
-  if (const ComponentFactory* f = lookup(name)) return f;   // loaded meanwhile
+  if (const ComponentFactory* f = lookup(name)) return f;  // loaded meanwhile
   const std::string file = detail::find_component_plugin(name);
   if (file.empty()) return nullptr;
-  detail::load_component_plugin(file);   // its static initialiser calls add()
+  detail::load_component_plugin(file);  // its static initialiser calls add()
   const ComponentFactory* f = lookup(name);
-  if (f == nullptr) throw ConfigError(file + ": loaded, but it registers no component named '" + name + "'");
+  if (f == nullptr)
+    throw ConfigError(file + ": loaded, but it registers no component named '" + name + "'");
   return f;
 }
 

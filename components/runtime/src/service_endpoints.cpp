@@ -24,15 +24,18 @@ Qos service_qos() { return qos::reliable(100); }
 
 class ServerImpl final : public ServiceServer {
  public:
-  ServerImpl(EndpointEnv env, const std::string& service, std::unique_ptr<fdds::TopicDataType> request_type,
+  ServerImpl(EndpointEnv env, const std::string& service,
+             std::unique_ptr<fdds::TopicDataType> request_type,
              std::unique_ptr<fdds::TopicDataType> response_type, Handler handler)
       : env_(env), handler_(std::move(handler)) {
-    reply_ = std::make_unique<WriterImpl>(env, names::service_reply_topic(service), service, std::move(response_type),
-                                          service_qos());
-    reply_type_ = env_.context.participant()->find_type(reply_->raw()->get_topic()->get_type_name()).get();
+    reply_ = std::make_unique<WriterImpl>(env, names::service_reply_topic(service), service,
+                                          std::move(response_type), service_qos());
+    reply_type_ =
+        env_.context.participant()->find_type(reply_->raw()->get_topic()->get_type_name()).get();
     request_ = std::make_shared<ReaderImpl>(
         env, names::service_request_topic(service), service, std::move(request_type), service_qos(),
-        [this](void* request, const fdds::SampleInfo& info) { serve(request, info); }, SubscriptionOptions{});
+        [this](void* request, const fdds::SampleInfo& info) { serve(request, info); },
+        SubscriptionOptions{});
     request_->enable();
   }
 
@@ -62,15 +65,17 @@ class ServerImpl final : public ServiceServer {
 /// any thread, a component callback included.
 class ClientImpl final : public ServiceClient, public fdds::DataReaderListener {
  public:
-  ClientImpl(EndpointEnv env, const std::string& service, std::unique_ptr<fdds::TopicDataType> request_type,
+  ClientImpl(EndpointEnv env, const std::string& service,
+             std::unique_ptr<fdds::TopicDataType> request_type,
              std::unique_ptr<fdds::TopicDataType> response_type)
       : env_(env), service_(service) {
     request_ = std::make_unique<WriterImpl>(env, names::service_request_topic(service), service,
                                             std::move(request_type), service_qos());
-    topic_ = env_.context.dds().acquire_topic(names::service_reply_topic(service), std::move(response_type));
+    topic_ = env_.context.dds().acquire_topic(names::service_reply_topic(service),
+                                              std::move(response_type));
     reply_type_ = env_.context.participant()->find_type(topic_->get_type_name()).get();
-    reader_ = env_.context.dds().subscriber()->create_datareader(topic_, to_reader_qos(service_qos()), this,
-                                                                fdds::StatusMask::all());
+    reader_ = env_.context.dds().subscriber()->create_datareader(
+        topic_, to_reader_qos(service_qos()), this, fdds::StatusMask::all());
     if (reader_ == nullptr) {
       env_.context.dds().release_topic(topic_);
       throw DdsError("cannot create the reply reader of service " + service);
@@ -82,7 +87,8 @@ class ClientImpl final : public ServiceClient, public fdds::DataReaderListener {
     env_.context.dds().release_topic(topic_);
   }
 
-  bool call(const void* request, Duration timeout, const std::function<void(const void*)>& on_reply) override {
+  bool call(const void* request, Duration timeout,
+            const std::function<void(const void*)>& on_reply) override {
     WriteParams params;
     std::unique_lock<std::mutex> lock(mutex_);
     if (!request_->raw()->write(const_cast<void*>(request), params)) {
@@ -143,23 +149,23 @@ class ClientImpl final : public ServiceClient, public fdds::DataReaderListener {
   fdds::DataReader* reader_ = nullptr;
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::map<uint64_t, std::shared_ptr<Sample>> pending_;   // by request sequence number
+  std::map<uint64_t, std::shared_ptr<Sample>> pending_;  // by request sequence number
 };
 
 }  // namespace
 
-std::shared_ptr<ServiceServer> ServiceServer::create(EndpointEnv env, const std::string& service,
-                                                     std::unique_ptr<fdds::TopicDataType> request_type,
-                                                     std::unique_ptr<fdds::TopicDataType> response_type,
-                                                     Handler handler) {
-  return std::make_shared<ServerImpl>(env, service, std::move(request_type), std::move(response_type),
-                                      std::move(handler));
+std::shared_ptr<ServiceServer> ServiceServer::create(
+    EndpointEnv env, const std::string& service, std::unique_ptr<fdds::TopicDataType> request_type,
+    std::unique_ptr<fdds::TopicDataType> response_type, Handler handler) {
+  return std::make_shared<ServerImpl>(env, service, std::move(request_type),
+                                      std::move(response_type), std::move(handler));
 }
 
-std::shared_ptr<ServiceClient> ServiceClient::create(EndpointEnv env, const std::string& service,
-                                                     std::unique_ptr<fdds::TopicDataType> request_type,
-                                                     std::unique_ptr<fdds::TopicDataType> response_type) {
-  return std::make_shared<ClientImpl>(env, service, std::move(request_type), std::move(response_type));
+std::shared_ptr<ServiceClient> ServiceClient::create(
+    EndpointEnv env, const std::string& service, std::unique_ptr<fdds::TopicDataType> request_type,
+    std::unique_ptr<fdds::TopicDataType> response_type) {
+  return std::make_shared<ClientImpl>(env, service, std::move(request_type),
+                                      std::move(response_type));
 }
 
 }  // namespace harc::detail

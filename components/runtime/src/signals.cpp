@@ -3,15 +3,15 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <fcntl.h>
 #include <atomic>
 #include <csignal>
-#include <fcntl.h>
 
 namespace harc {
 namespace {
 
 std::atomic<int> g_signal{0};
-int g_pipe[2] = {-1, -1};   // self-pipe: the handler writes, waiters poll
+int g_pipe[2] = {-1, -1};  // self-pipe: the handler writes, waiters poll
 
 void handler(int sig) {
   g_signal = sig;
@@ -47,11 +47,13 @@ void request_shutdown() { handler(-1); }
 bool wait_for_shutdown(Duration timeout) {
   if (shutdown_requested()) return true;
   if (g_pipe[0] < 0) {
-    usleep(static_cast<useconds_t>(std::chrono::duration_cast<std::chrono::microseconds>(timeout).count()));
+    usleep(static_cast<useconds_t>(
+        std::chrono::duration_cast<std::chrono::microseconds>(timeout).count()));
     return shutdown_requested();
   }
   pollfd p{g_pipe[0], POLLIN, 0};
-  poll(&p, 1, static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count()));
+  poll(&p, 1,
+       static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count()));
   return shutdown_requested();
 }
 

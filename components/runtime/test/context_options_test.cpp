@@ -1,6 +1,6 @@
 // Process-context options resolved from the environment.
-#include <harc/runtime/context.hpp>
 #include <harc/base/check.hpp>
+#include <harc/runtime/context.hpp>
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@ TEST(ShmSegment, ExplicitThenEnvironmentThenDefault) {
   EXPECT_FALSE(resolve_shm_segment_bytes(std::nullopt).has_value());
   setenv("HARC_SHM_SEGMENT_KIB", "1024", 1);
   EXPECT_EQ(resolve_shm_segment_bytes(std::nullopt), size_t{1} << 20);
-  EXPECT_EQ(resolve_shm_segment_bytes(size_t{4} << 20), size_t{4} << 20);   // explicit wins
+  EXPECT_EQ(resolve_shm_segment_bytes(size_t{4} << 20), size_t{4} << 20);  // explicit wins
   unsetenv("HARC_SHM_SEGMENT_KIB");
 }
 

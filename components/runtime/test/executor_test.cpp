@@ -30,8 +30,12 @@ TEST(Executor, CallbacksNeverOverlapAcrossSpinningThreads) {
       done++;
     });
   }
-  std::thread a([&] { while (done < 2000) e.spin_once(1ms); });
-  std::thread b([&] { while (done < 2000) e.spin_once(1ms); });
+  std::thread a([&] {
+    while (done < 2000) e.spin_once(1ms);
+  });
+  std::thread b([&] {
+    while (done < 2000) e.spin_once(1ms);
+  });
   a.join();
   b.join();
   EXPECT_EQ(done.load(), 2000);
@@ -43,12 +47,12 @@ TEST(Executor, SimulatedTimerFiresOncePerPeriodOfSimTime) {
   Executor e;
   int fired = 0;
   e.add_timer(clock, 100ms, [&] { ++fired; });
-  for (int step = 1; step <= 100; ++step) {   // 10 ms steps over 1 s
+  for (int step = 1; step <= 100; ++step) {  // 10 ms steps over 1 s
     clock.set(Time(step * 10'000'000LL));
     e.spin_some();
   }
   EXPECT_EQ(fired, 10);
-  clock.set(Time(5'000'000'000LL));   // a jump of 4 s fires once, not 40 times
+  clock.set(Time(5'000'000'000LL));  // a jump of 4 s fires once, not 40 times
   e.spin_some();
   EXPECT_EQ(fired, 11);
 }
@@ -99,7 +103,7 @@ TEST(Executor, RunIfIdleRefusesWhileACallbackRuns) {
   std::thread spinner([&] { e.spin_some(); });
   while (!inside) std::this_thread::yield();
   bool ran = false;
-  EXPECT_FALSE(e.run_if_idle([&] { ran = true; }));   // must not wait, must not overlap
+  EXPECT_FALSE(e.run_if_idle([&] { ran = true; }));  // must not wait, must not overlap
   EXPECT_FALSE(ran);
   release = true;
   spinner.join();
@@ -131,7 +135,9 @@ TEST(Executor, RunIfIdleNeverOverlapsWithTheSpinningThread) {
     done++;
   };
   for (int i = 0; i < 1000; ++i) e.post(body);
-  std::thread spinner([&] { while (done < 2000) e.spin_once(1ms); });
+  std::thread spinner([&] {
+    while (done < 2000) e.spin_once(1ms);
+  });
   int inline_runs = 0;
   // While the spinner works through the posted bodies, inline attempts fail or slip in
   // between two of its callbacks; once it is idle they all succeed.

@@ -32,7 +32,8 @@ TEST(Names, TopicsAndServicesOnTheWire) {
 TEST(Names, TypeNamesFollowRos2Mangling) {
   EXPECT_EQ(MessageTraits<sensor_msgs::msg::JointState>::PubSubType().getName(),
             std::string("sensor_msgs::msg::dds_::JointState_"));
-  EXPECT_EQ(MessageTraits<std_msgs::msg::String>::PubSubType().getName(), std::string("std_msgs::msg::dds_::String_"));
+  EXPECT_EQ(MessageTraits<std_msgs::msg::String>::PubSubType().getName(),
+            std::string("std_msgs::msg::dds_::String_"));
   EXPECT_EQ(type_to_ros("sensor_msgs::msg::dds_::JointState_"), "sensor_msgs/msg/JointState");
   EXPECT_EQ(type_from_ros("sensor_msgs/msg/JointState"), "sensor_msgs::msg::dds_::JointState_");
   EXPECT_EQ(type_from_ros("sensor_msgs/JointState"), "sensor_msgs::msg::dds_::JointState_");

@@ -30,7 +30,9 @@ std::string config_error(F f) {
 }
 
 TEST(ParameterFile, ReadsInstancesWithLinesAndRosLevel) {
-  const auto path = write_temp("can_bridge:\n  watchdog_ms: 20\n  name: left\nother:\n  ros__parameters:\n    gains: [1, 2.5]\n");
+  const auto path = write_temp(
+      "can_bridge:\n  watchdog_ms: 20\n  name: left\nother:\n  ros__parameters:\n    gains: [1, "
+      "2.5]\n");
   const auto o = load_parameter_file(path);
   ASSERT_EQ(o.count("can_bridge"), 1u);
   EXPECT_EQ(o.at("can_bridge").at("watchdog_ms").yaml, "20");
@@ -46,16 +48,23 @@ TEST(ParameterFile, MalformedYamlNamesFileAndLine) {
 }
 
 TEST(ParameterFile, WrongShapeAndMissingFile) {
-  EXPECT_NE(config_error([&] { load_parameter_file(write_temp("- a\n- b\n")); }).find("expected a map"), std::string::npos);
-  EXPECT_NE(config_error([&] { load_parameter_file(write_temp("comp: 3\n")); }).find("component 'comp'"), std::string::npos);
-  EXPECT_NE(config_error([&] { load_parameter_file("/nonexistent/p.yaml"); }).find("cannot read"), std::string::npos);
+  EXPECT_NE(
+      config_error([&] { load_parameter_file(write_temp("- a\n- b\n")); }).find("expected a map"),
+      std::string::npos);
+  EXPECT_NE(
+      config_error([&] { load_parameter_file(write_temp("comp: 3\n")); }).find("component 'comp'"),
+      std::string::npos);
+  EXPECT_NE(config_error([&] { load_parameter_file("/nonexistent/p.yaml"); }).find("cannot read"),
+            std::string::npos);
 }
 
 TEST(ParameterOverride, ParsesAndRejectsBadSyntax) {
   ParameterOverrides o;
   add_parameter_override("can_bridge.watchdog_ms:=25", o);
   EXPECT_EQ(o["can_bridge"]["watchdog_ms"].yaml, "25");
-  EXPECT_NE(config_error([&] { add_parameter_override("watchdog_ms:=25", o); }).find("component.parameter:=value"),
+  EXPECT_NE(config_error([&] {
+              add_parameter_override("watchdog_ms:=25", o);
+            }).find("component.parameter:=value"),
             std::string::npos);
   EXPECT_THROW(add_parameter_override("a.b=3", o), ConfigError);
 }
@@ -75,35 +84,50 @@ TEST(ParameterStore, IntegerAcceptedForDoubleButNotTheReverse) {
   ParameterStore a = store_with("x", "3");
   EXPECT_EQ(std::get<double>(a.declare({"x", ParameterType::kDouble, "", {}}, 1.0)), 3.0);
   ParameterStore b = store_with("x", "3.5");
-  const std::string e = config_error([&] { b.declare({"x", ParameterType::kInteger, "", {}}, int64_t{1}); });
+  const std::string e = config_error([&] {
+    b.declare({"x", ParameterType::kInteger, "", {}}, int64_t{1});
+  });
   EXPECT_EQ(e, "f.yaml:7: component 'comp': parameter 'x': expected integer, got '3.5'");
 }
 
 TEST(ParameterStore, WrongTypesAreErrorsNamingEverything) {
   ParameterStore a = store_with("flag", "yes please");
-  EXPECT_EQ(config_error([&] { a.declare({"flag", ParameterType::kBool, "", {}}, false); }),
+  EXPECT_EQ(config_error([&] {
+              a.declare({"flag", ParameterType::kBool, "", {}}, false);
+            }),
             "f.yaml:7: component 'comp': parameter 'flag': expected bool, got 'yes please'");
   ParameterStore b = store_with("gains", "3");
-  EXPECT_NE(config_error([&] { b.declare({"gains", ParameterType::kDoubleArray, "", {}}, std::vector<double>{}); })
-                .find("expected a list of numbers"),
+  EXPECT_NE(config_error([&] {
+              b.declare({"gains", ParameterType::kDoubleArray, "", {}}, std::vector<double>{});
+            }).find("expected a list of numbers"),
             std::string::npos);
   ParameterStore c = store_with("gains", "[1, x]");
-  EXPECT_NE(config_error([&] { c.declare({"gains", ParameterType::kDoubleArray, "", {}}, std::vector<double>{}); })
-                .find("element 1"),
+  EXPECT_NE(config_error([&] {
+              c.declare({"gains", ParameterType::kDoubleArray, "", {}}, std::vector<double>{});
+            }).find("element 1"),
             std::string::npos);
   ParameterStore d = store_with("name", "[a, b]");
-  EXPECT_NE(config_error([&] { d.declare({"name", ParameterType::kString, "", {}}, std::string()); }).find("a list"),
+  EXPECT_NE(config_error([&] {
+              d.declare({"name", ParameterType::kString, "", {}}, std::string());
+            }).find("a list"),
             std::string::npos);
 }
 
 TEST(ParameterStore, OutOfRangeAndNanRejected) {
   ParameterStore a = store_with("w", "2000");
-  EXPECT_EQ(config_error([&] { a.declare({"w", ParameterType::kDouble, "", range(5, 1000)}, 50.0); }),
+  EXPECT_EQ(config_error([&] {
+              a.declare({"w", ParameterType::kDouble, "", range(5, 1000)}, 50.0);
+            }),
             "f.yaml:7: component 'comp': parameter 'w': value 2000.0 out of range [5.0, 1000.0]");
   ParameterStore b = store_with("w", ".nan");
-  EXPECT_NE(config_error([&] { b.declare({"w", ParameterType::kDouble, "", {}}, 50.0); }).find("NaN"), std::string::npos);
+  EXPECT_NE(config_error([&] {
+              b.declare({"w", ParameterType::kDouble, "", {}}, 50.0);
+            }).find("NaN"),
+            std::string::npos);
   ParameterStore c("comp", {});
-  EXPECT_NE(config_error([&] { c.declare({"w", ParameterType::kDouble, "", range(5, 10)}, 50.0); }).find("default value"),
+  EXPECT_NE(config_error([&] {
+              c.declare({"w", ParameterType::kDouble, "", range(5, 10)}, 50.0);
+            }).find("default value"),
             std::string::npos);
 }
 
@@ -111,7 +135,8 @@ TEST(ParameterStore, UnknownParameterIsAnError) {
   ParameterStore s = store_with("watchdog_msec", "20");
   s.declare({"watchdog_ms", ParameterType::kDouble, "", {}}, 50.0);
   const std::string e = config_error([&] { s.check_all_overrides_used(); });
-  EXPECT_EQ(e, "f.yaml:7: component 'comp': unknown parameter 'watchdog_msec' (declared: watchdog_ms)");
+  EXPECT_EQ(
+      e, "f.yaml:7: component 'comp': unknown parameter 'watchdog_msec' (declared: watchdog_ms)");
 }
 
 TEST(ParameterStore, RunTimeSetHonoursReadOnlyRangeAndValidator) {
@@ -135,12 +160,12 @@ TEST(ParameterStore, RunTimeSetHonoursReadOnlyRangeAndValidator) {
 
 TEST(ParameterValue, YamlRoundTrip) {
   for (const ParameterValue& v : std::vector<ParameterValue>{
-           true, int64_t{-4}, 2.5, std::string("a: b"), std::vector<double>{1.0, 2.5}, std::vector<int64_t>{3, 4},
-           std::vector<std::string>{"x", "y z"}}) {
+           true, int64_t{-4}, 2.5, std::string("a: b"), std::vector<double>{1.0, 2.5},
+           std::vector<int64_t>{3, 4}, std::vector<std::string>{"x", "y z"}}) {
     const ParameterValue back = parse_parameter(to_yaml(v), type_of(v), {}, "ctx");
     EXPECT_EQ(back, v) << to_yaml(v);
   }
-  EXPECT_EQ(to_yaml(2.0), "2.0");   // stays a double when read back
+  EXPECT_EQ(to_yaml(2.0), "2.0");  // stays a double when read back
 }
 
 }  // namespace

@@ -4,10 +4,10 @@
 #include <harc/runtime/participant.hpp>
 #include <harc/runtime/testing.hpp>
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <gtest/gtest.h>
 
@@ -44,7 +44,8 @@ ParticipantOptions options() {
 std::vector<uint32_t> shm_segments(const fdds::DomainParticipantQos& q) {
   std::vector<uint32_t> out;
   for (const auto& t : q.transport().user_transports) {
-    if (auto shm = std::dynamic_pointer_cast<SharedMemTransportDescriptor>(t)) out.push_back(shm->segment_size());
+    if (auto shm = std::dynamic_pointer_cast<SharedMemTransportDescriptor>(t))
+      out.push_back(shm->segment_size());
   }
   return out;
 }
@@ -59,8 +60,10 @@ TEST(Participant, OwnTransportsDiscoveryTimingPropertiesAndUserData) {
   EXPECT_EQ(q.name().to_string(), "participant_test");
   EXPECT_FALSE(q.transport().use_builtin_transports);
   ASSERT_EQ(q.transport().user_transports.size(), 2u);
-  EXPECT_TRUE(std::dynamic_pointer_cast<SharedMemTransportDescriptor>(q.transport().user_transports[0]));
-  EXPECT_TRUE(std::dynamic_pointer_cast<UDPv4TransportDescriptor>(q.transport().user_transports[1]));
+  EXPECT_TRUE(
+      std::dynamic_pointer_cast<SharedMemTransportDescriptor>(q.transport().user_transports[0]));
+  EXPECT_TRUE(
+      std::dynamic_pointer_cast<UDPv4TransportDescriptor>(q.transport().user_transports[1]));
   EXPECT_EQ(shm_segments(q), std::vector<uint32_t>{8u << 20});
   const auto& disc = q.wire_protocol().builtin.discovery_config;
   EXPECT_EQ(disc.leaseDuration, eprosima::fastrtps::Duration_t(10, 0));
@@ -69,7 +72,7 @@ TEST(Participant, OwnTransportsDiscoveryTimingPropertiesAndUserData) {
   EXPECT_TRUE(q.wire_protocol().builtin.typelookup_config.use_client);
   std::map<std::string, std::string> props;
   for (const auto& prop : q.properties().properties()) {
-    if (prop.name().rfind("harc.", 0) != 0) continue;   // Fast DDS adds its own
+    if (prop.name().rfind("harc.", 0) != 0) continue;  // Fast DDS adds its own
     EXPECT_TRUE(prop.propagate()) << prop.name();
     props[prop.name()] = prop.value();
   }
@@ -86,7 +89,7 @@ TEST(Participant, SegmentFromOptionThenEnvironment) {
     EXPECT_EQ(shm_segments(p->get_qos()), std::vector<uint32_t>{1u << 20});
   }
   auto o = options();
-  o.shm_segment_bytes = size_t{2} << 20;   // explicit wins
+  o.shm_segment_bytes = size_t{2} << 20;  // explicit wins
   {
     const ParticipantPtr p(create_participant(o));
     EXPECT_EQ(shm_segments(p->get_qos()), std::vector<uint32_t>{2u << 20});
@@ -106,7 +109,8 @@ TEST(Participant, BadDomainAndProfileAreConfigErrorsNamingThem) {
     create_participant(o);
     ADD_FAILURE() << "accepted a missing profile file";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/harc-profile.xml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/harc-profile.xml"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -36,7 +36,8 @@ TEST(Qos, KeepAllAndRoundTrip) {
   const Qos q = qos::reliable(0).with_deadline(5ms);
   const auto r = to_reader_qos(q);
   EXPECT_EQ(r.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
-  const Qos back = from_fastdds(r.reliability(), r.durability(), r.history(), r.deadline(), r.liveliness());
+  const Qos back =
+      from_fastdds(r.reliability(), r.durability(), r.history(), r.deadline(), r.liveliness());
   EXPECT_EQ(back.describe(), q.describe());
   EXPECT_EQ(back.describe(), "reliable, volatile, keep_all, deadline 5 ms");
 }

@@ -10,7 +10,8 @@ void check_history(const Pose* history) {
   for (int k = 0; k < kObserved; ++k)
     for (int j = 0; j < kJoints; ++j)
       if (!history[k].row(j).allFinite())
-        throw SkeletonError("history frame " + std::to_string(k) + " joint " + joint_name(j) + " is not finite");
+        throw SkeletonError("history frame " + std::to_string(k) + " joint " + joint_name(j) +
+                            " is not finite");
 }
 
 namespace {
@@ -29,7 +30,8 @@ Forecast ZeroVelocity::predict(const Pose* history) const {
 
 ConstantVelocity::ConstantVelocity(int span) : span_(span) {
   if (span < 1 || span >= kObserved)
-    throw SkeletonError("constant velocity span must be in [1, " + std::to_string(kObserved - 1) + "], got " + std::to_string(span));
+    throw SkeletonError("constant velocity span must be in [1, " + std::to_string(kObserved - 1) +
+                        "], got " + std::to_string(span));
 }
 
 Forecast ConstantVelocity::predict(const Pose* history) const {

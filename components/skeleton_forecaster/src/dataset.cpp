@@ -19,7 +19,8 @@ bool GapFiller::push(const Frame& f, Pose* filled) {
   if (n_good == 0) return false;
   centroid /= n_good;
   for (int j = 0; j < kJoints; ++j)
-    if (good[static_cast<std::size_t>(j)]) last_.row(j) = f.position.row(j), have_[static_cast<std::size_t>(j)] = true;
+    if (good[static_cast<std::size_t>(j)])
+      last_.row(j) = f.position.row(j), have_[static_cast<std::size_t>(j)] = true;
   // never-seen joints: walk up the tree until a seen joint (or the centroid)
   for (int j = 0; j < kJoints; ++j) {
     if (have_[static_cast<std::size_t>(j)]) continue;
@@ -33,13 +34,15 @@ bool GapFiller::push(const Frame& f, Pose* filled) {
 }
 
 Dataset make_dataset(std::vector<Sequence> sequences, int stride, double min_future_valid) {
-  if (stride < 1) throw SkeletonError("make_dataset: stride must be >= 1, got " + std::to_string(stride));
+  if (stride < 1)
+    throw SkeletonError("make_dataset: stride must be >= 1, got " + std::to_string(stride));
   Dataset d;
   d.sequences = std::move(sequences);
   for (std::size_t s = 0; s < d.sequences.size(); ++s) {
     const Sequence& seq = d.sequences[s];
     if (std::abs(seq.fps - 30.0) > 3.0)
-      throw SkeletonError("make_dataset: sequence of subject " + seq.subject + " has fps " + std::to_string(seq.fps) +
+      throw SkeletonError("make_dataset: sequence of subject " + seq.subject + " has fps " +
+                          std::to_string(seq.fps) +
                           "; the forecaster works on 30 fps data (resample first)");
     const std::size_t n = seq.frames.size();
     std::vector<Pose> filled(n, Pose::Zero());
@@ -51,7 +54,9 @@ Dataset make_dataset(std::vector<Sequence> sequences, int stride, double min_fut
       if (gf.push(f, &filled[i])) person[i] = 1;
       else if (i > 0) filled[i] = filled[i - 1];
       for (int j = 0; j < kJoints; ++j)
-        valid[i][static_cast<std::size_t>(j)] = f.tracking[static_cast<std::size_t>(j)] == Tracking::kTracked && f.position.row(j).allFinite();
+        valid[i][static_cast<std::size_t>(j)] =
+            f.tracking[static_cast<std::size_t>(j)] == Tracking::kTracked &&
+            f.position.row(j).allFinite();
     }
     const int total = kObserved + kHorizon;
     for (int start = 0; start + total <= static_cast<int>(n); start += stride) {

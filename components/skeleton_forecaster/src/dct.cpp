@@ -8,7 +8,9 @@
 namespace harc::skeleton {
 
 Eigen::MatrixXd dct_basis(int n, int c) {
-  if (n < 1 || c < 1 || c > n) throw SkeletonError("dct_basis: need 1 <= c <= n, got n=" + std::to_string(n) + " c=" + std::to_string(c));
+  if (n < 1 || c < 1 || c > n)
+    throw SkeletonError("dct_basis: need 1 <= c <= n, got n=" + std::to_string(n) +
+                        " c=" + std::to_string(c));
   const double pi = 3.14159265358979323846;
   Eigen::MatrixXd B(n, c);
   for (int k = 0; k < c; ++k) {

@@ -19,8 +19,9 @@ constexpr int kF = 3 * kJoints;
 constexpr std::int64_t kVersion = 1;
 
 struct BlockImpl : torch::nn::Module {
-  BlockImpl() : fc(register_module("fc", torch::nn::Linear(kT, kT))),
-                norm(register_module("norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({kF})))) {
+  BlockImpl()
+      : fc(register_module("fc", torch::nn::Linear(kT, kT))),
+        norm(register_module("norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({kF})))) {
     torch::nn::init::xavier_uniform_(fc->weight, 1e-4);
     torch::nn::init::zeros_(fc->bias);
   }
@@ -33,9 +34,11 @@ struct BlockImpl : torch::nn::Module {
 TORCH_MODULE(Block);
 
 struct NetImpl : torch::nn::Module {
-  explicit NetImpl(int blocks) : fc_in(register_module("fc_in", torch::nn::Linear(kF, kF))),
-                                 fc_out(register_module("fc_out", torch::nn::Linear(kF, kF))) {
-    for (int i = 0; i < blocks; ++i) body.push_back(register_module("block" + std::to_string(i), Block()));
+  explicit NetImpl(int blocks)
+      : fc_in(register_module("fc_in", torch::nn::Linear(kF, kF))),
+        fc_out(register_module("fc_out", torch::nn::Linear(kF, kF))) {
+    for (int i = 0; i < blocks; ++i)
+      body.push_back(register_module("block" + std::to_string(i), Block()));
     Eigen::MatrixXd B = dct_basis(kT, kT);  // kT × kT, columns = basis vectors
     auto d = torch::empty({kT, kT}, torch::kFloat32);
     for (int r = 0; r < kT; ++r)
@@ -67,14 +70,17 @@ void fill_window(const Dataset& d, const WindowRef& w, float* hist, float* fut) 
   const Eigen::RowVector3d root = h[kObserved - 1].row(kSpineBase);
   for (int t = 0; t < kObserved; ++t)
     for (int j = 0; j < kJoints; ++j)
-      for (int c = 0; c < 3; ++c) hist[(t * kJoints + j) * 3 + c] = static_cast<float>(h[t](j, c) - root(c));
+      for (int c = 0; c < 3; ++c)
+        hist[(t * kJoints + j) * 3 + c] = static_cast<float>(h[t](j, c) - root(c));
   if (!fut) return;
   for (int t = 0; t < kHorizon; ++t)
     for (int j = 0; j < kJoints; ++j)
-      for (int c = 0; c < 3; ++c) fut[(t * kJoints + j) * 3 + c] = static_cast<float>(h[kObserved + t](j, c) - root(c));
+      for (int c = 0; c < 3; ++c)
+        fut[(t * kJoints + j) * 3 + c] = static_cast<float>(h[kObserved + t](j, c) - root(c));
 }
 
-std::pair<torch::Tensor, torch::Tensor> batch_of(const Dataset& d, const std::vector<WindowRef>& ws, std::size_t b, std::size_t e) {
+std::pair<torch::Tensor, torch::Tensor> batch_of(const Dataset& d, const std::vector<WindowRef>& ws,
+                                                 std::size_t b, std::size_t e) {
   const auto n = static_cast<std::int64_t>(e - b);
   auto hist = torch::empty({n, kObserved, kF}, torch::kFloat32);
   auto fut = torch::empty({n, kHorizon, kF}, torch::kFloat32);
@@ -120,7 +126,8 @@ struct DctMlpForecaster::Impl {
 DctMlpForecaster::DctMlpForecaster(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DctMlpForecaster::~DctMlpForecaster() = default;
 
-std::unique_ptr<DctMlpForecaster> DctMlpForecaster::train(const Dataset& train, const Dataset& val, const DctMlpConfig& cfg,
+std::unique_ptr<DctMlpForecaster> DctMlpForecaster::train(const Dataset& train, const Dataset& val,
+                                                          const DctMlpConfig& cfg,
                                                           TrainCurve* curve) {
   if (train.windows.empty()) throw SkeletonError("DCT-MLP: empty training set");
   if (val.windows.empty()) throw SkeletonError("DCT-MLP: empty validation set");
@@ -131,15 +138,19 @@ std::unique_ptr<DctMlpForecaster> DctMlpForecaster::train(const Dataset& train, 
   std::mt19937_64 rng(cfg.seed);
   auto impl = std::make_unique<Impl>(cfg.blocks);
   Net& net = impl->net;
-  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(cfg.lr).weight_decay(cfg.weight_decay));
+  torch::optim::Adam opt(net->parameters(),
+                         torch::optim::AdamOptions(cfg.lr).weight_decay(cfg.weight_decay));
   const std::vector<WindowRef> val_ws = sample(val, cfg.max_val_windows, rng);
   TrainCurve tc;
   for (const auto& p : net->parameters()) tc.parameters += p.numel();
   double best = std::numeric_limits<double>::infinity();
   std::vector<torch::Tensor> best_state;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t steps_per_epoch = (std::min<std::size_t>(train.windows.size(), static_cast<std::size_t>(cfg.max_train_windows)) +
-                                       static_cast<std::size_t>(cfg.batch) - 1) / static_cast<std::size_t>(cfg.batch);
+  const std::size_t steps_per_epoch =
+      (std::min<std::size_t>(train.windows.size(),
+                             static_cast<std::size_t>(cfg.max_train_windows)) +
+       static_cast<std::size_t>(cfg.batch) - 1) /
+      static_cast<std::size_t>(cfg.batch);
   const double total_steps = static_cast<double>(steps_per_epoch) * cfg.epochs;
   std::size_t step = 0;
   for (int ep = 0; ep < cfg.epochs; ++ep) {
@@ -147,8 +158,12 @@ std::unique_ptr<DctMlpForecaster> DctMlpForecaster::train(const Dataset& train, 
     const std::vector<WindowRef> ws = sample(train, cfg.max_train_windows, rng);
     double sum = 0;
     for (std::size_t b = 0; b < ws.size(); b += static_cast<std::size_t>(cfg.batch), ++step) {
-      const double lr = cfg.lr * (0.01 + 0.99 * 0.5 * (1 + std::cos(3.14159265358979 * static_cast<double>(step) / total_steps)));
-      for (auto& g : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(lr);
+      const double lr =
+          cfg.lr *
+          (0.01 +
+           0.99 * 0.5 * (1 + std::cos(3.14159265358979 * static_cast<double>(step) / total_steps)));
+      for (auto& g : opt.param_groups())
+        static_cast<torch::optim::AdamOptions&>(g.options()).lr(lr);
       const auto e = std::min(ws.size(), b + static_cast<std::size_t>(cfg.batch));
       auto [h, f] = batch_of(train, ws, b, e);
       const auto pred = net->forward(h);
@@ -163,7 +178,8 @@ std::unique_ptr<DctMlpForecaster> DctMlpForecaster::train(const Dataset& train, 
     tc.train_mpjpe_mm.push_back(1000.0 * sum / static_cast<double>(ws.size()));
     const double v = evaluate_mm(net, val, val_ws);
     tc.val_mpjpe_mm.push_back(v);
-    tc.seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    tc.seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     if (cfg.on_epoch) cfg.on_epoch(ep + 1, tc.train_mpjpe_mm.back(), v);
     if (v < best) {
       best = v;
@@ -184,8 +200,10 @@ std::unique_ptr<DctMlpForecaster> DctMlpForecaster::train(const Dataset& train, 
 
 void DctMlpForecaster::save(const std::string& path) const {
   torch::serialize::OutputArchive ar;
-  ar.write("meta", torch::tensor({kVersion, static_cast<std::int64_t>(kJoints), static_cast<std::int64_t>(kObserved),
-                                  static_cast<std::int64_t>(kHorizon), static_cast<std::int64_t>(impl_->blocks)}));
+  ar.write("meta",
+           torch::tensor({kVersion, static_cast<std::int64_t>(kJoints),
+                          static_cast<std::int64_t>(kObserved), static_cast<std::int64_t>(kHorizon),
+                          static_cast<std::int64_t>(impl_->blocks)}));
   impl_->net->save(ar);
   try {
     ar.save_to(path);
@@ -200,19 +218,27 @@ std::unique_ptr<DctMlpForecaster> DctMlpForecaster::load(const std::string& path
   try {
     ar.load_from(path);
   } catch (const std::exception& e) {
-    throw SkeletonError("cannot read DCT-MLP model '" + path + "' (not a harc DCT-MLP torch archive?)");
+    throw SkeletonError("cannot read DCT-MLP model '" + path +
+                        "' (not a harc DCT-MLP torch archive?)");
   }
   torch::Tensor meta;
-  if (!ar.try_read("meta", meta) || meta.numel() != 5) throw SkeletonError(path + ": DCT-MLP model without a valid meta record");
+  if (!ar.try_read("meta", meta) || meta.numel() != 5)
+    throw SkeletonError(path + ": DCT-MLP model without a valid meta record");
   const auto m = meta.to(torch::kInt64);
   const auto v = m[0].item<std::int64_t>();
-  if (v != kVersion) throw SkeletonError(path + ": DCT-MLP model version " + std::to_string(v) + ", this build reads version 1 (retrain it)");
-  if (m[1].item<std::int64_t>() != kJoints || m[2].item<std::int64_t>() != kObserved || m[3].item<std::int64_t>() != kHorizon)
-    throw SkeletonError(path + ": DCT-MLP model for another layout (" + std::to_string(m[1].item<std::int64_t>()) + " joints, " +
-                        std::to_string(m[2].item<std::int64_t>()) + "+" + std::to_string(m[3].item<std::int64_t>()) +
+  if (v != kVersion)
+    throw SkeletonError(path + ": DCT-MLP model version " + std::to_string(v) +
+                        ", this build reads version 1 (retrain it)");
+  if (m[1].item<std::int64_t>() != kJoints || m[2].item<std::int64_t>() != kObserved ||
+      m[3].item<std::int64_t>() != kHorizon)
+    throw SkeletonError(path + ": DCT-MLP model for another layout (" +
+                        std::to_string(m[1].item<std::int64_t>()) + " joints, " +
+                        std::to_string(m[2].item<std::int64_t>()) + "+" +
+                        std::to_string(m[3].item<std::int64_t>()) +
                         " frames); this build uses 25 joints, 12+60 frames");
   const int blocks = static_cast<int>(m[4].item<std::int64_t>());
-  if (blocks < 1 || blocks > 256) throw SkeletonError(path + ": DCT-MLP model with implausible block count");
+  if (blocks < 1 || blocks > 256)
+    throw SkeletonError(path + ": DCT-MLP model with implausible block count");
   auto impl = std::make_unique<Impl>(blocks);
   try {
     impl->net->load(ar);
@@ -230,13 +256,15 @@ Forecast DctMlpForecaster::predict(const Pose* history) const {
   const Eigen::RowVector3d root = history[kObserved - 1].row(kSpineBase);
   for (int t = 0; t < kObserved; ++t)
     for (int j = 0; j < kJoints; ++j)
-      for (int c = 0; c < 3; ++c) p[(t * kJoints + j) * 3 + c] = static_cast<float>(history[t](j, c) - root(c));
+      for (int c = 0; c < 3; ++c)
+        p[(t * kJoints + j) * 3 + c] = static_cast<float>(history[t](j, c) - root(c));
   const auto out = impl_->net->forward(hist).contiguous();
   const float* o = out.data_ptr<float>();
   std::vector<Pose> poses(kHorizon);
   for (int t = 0; t < kHorizon; ++t)
     for (int j = 0; j < kJoints; ++j)
-      for (int c = 0; c < 3; ++c) poses[static_cast<std::size_t>(t)](j, c) = o[(t * kJoints + j) * 3 + c] + root(c);
+      for (int c = 0; c < 3; ++c)
+        poses[static_cast<std::size_t>(t)](j, c) = o[(t * kJoints + j) * 3 + c] + root(c);
   Forecast f;
   f.hypotheses.push_back(poses);
   f.mean = std::move(poses);

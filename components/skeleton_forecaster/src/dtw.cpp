@@ -14,7 +14,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 void check(const Series& a, const Series& b) {
   if (a.rows() == 0 || b.rows() == 0) throw SkeletonError("DTW: empty series");
   if (a.cols() != b.cols())
-    throw SkeletonError("DTW: series have " + std::to_string(a.cols()) + " and " + std::to_string(b.cols()) + " features");
+    throw SkeletonError("DTW: series have " + std::to_string(a.cols()) + " and " +
+                        std::to_string(b.cols()) + " features");
 }
 
 bool in_band(int i, int j, int na, int nb, int band) {
@@ -68,7 +69,8 @@ double dtw_distance(const Series& a, const Series& b, int band) {
   check(a, b);
   const int na = static_cast<int>(a.rows()), nb = static_cast<int>(b.rows());
   // two rolling rows keep this allocation-light for the clustering's many calls
-  std::vector<double> prev(static_cast<std::size_t>(nb), kInf), cur(static_cast<std::size_t>(nb), kInf);
+  std::vector<double> prev(static_cast<std::size_t>(nb), kInf),
+      cur(static_cast<std::size_t>(nb), kInf);
   for (int i = 0; i < na; ++i) {
     std::fill(cur.begin(), cur.end(), kInf);
     for (int j = 0; j < nb; ++j) {
@@ -85,9 +87,12 @@ double dtw_distance(const Series& a, const Series& b, int band) {
   return prev[static_cast<std::size_t>(nb - 1)];
 }
 
-DtwKMeansResult dtw_kmeans(const std::vector<Series>& series, int k, int iterations, int band, std::mt19937_64& rng) {
+DtwKMeansResult dtw_kmeans(const std::vector<Series>& series, int k, int iterations, int band,
+                           std::mt19937_64& rng) {
   const int n = static_cast<int>(series.size());
-  if (k < 1 || n < k) throw SkeletonError("DTW K-means: " + std::to_string(n) + " series for " + std::to_string(k) + " clusters");
+  if (k < 1 || n < k)
+    throw SkeletonError("DTW K-means: " + std::to_string(n) + " series for " + std::to_string(k) +
+                        " clusters");
   for (const auto& s : series)
     if (s.rows() != series[0].rows() || s.cols() != series[0].cols())
       throw SkeletonError("DTW K-means: all series must have the same shape");
@@ -95,7 +100,9 @@ DtwKMeansResult dtw_kmeans(const std::vector<Series>& series, int k, int iterati
   std::uniform_int_distribution<int> pick(0, n - 1);
   r.centroids.push_back(series[static_cast<std::size_t>(pick(rng))]);
   std::vector<double> d2(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) d2[static_cast<std::size_t>(i)] = std::pow(dtw_distance(series[static_cast<std::size_t>(i)], r.centroids[0], band), 2);
+  for (int i = 0; i < n; ++i)
+    d2[static_cast<std::size_t>(i)] =
+        std::pow(dtw_distance(series[static_cast<std::size_t>(i)], r.centroids[0], band), 2);
   while (static_cast<int>(r.centroids.size()) < k) {
     double total = 0;
     for (double v : d2) total += v;
@@ -104,13 +111,17 @@ DtwKMeansResult dtw_kmeans(const std::vector<Series>& series, int k, int iterati
       double u = std::uniform_real_distribution<double>(0.0, total)(rng);
       for (int i = 0; i < n; ++i) {
         u -= d2[static_cast<std::size_t>(i)];
-        if (u <= 0) { chosen = i; break; }
+        if (u <= 0) {
+          chosen = i;
+          break;
+        }
       }
     }
     r.centroids.push_back(series[static_cast<std::size_t>(chosen)]);
     for (int i = 0; i < n; ++i)
-      d2[static_cast<std::size_t>(i)] = std::min(d2[static_cast<std::size_t>(i)],
-                                                  std::pow(dtw_distance(series[static_cast<std::size_t>(i)], r.centroids.back(), band), 2));
+      d2[static_cast<std::size_t>(i)] = std::min(
+          d2[static_cast<std::size_t>(i)],
+          std::pow(dtw_distance(series[static_cast<std::size_t>(i)], r.centroids.back(), band), 2));
   }
   r.labels.assign(static_cast<std::size_t>(n), -1);
   for (int it = 0; it < iterations; ++it) {
@@ -120,7 +131,8 @@ DtwKMeansResult dtw_kmeans(const std::vector<Series>& series, int k, int iterati
       double best = kInf;
       int bl = 0;
       for (int c = 0; c < k; ++c) {
-        const double dd = dtw_distance(series[static_cast<std::size_t>(i)], r.centroids[static_cast<std::size_t>(c)], band);
+        const double dd = dtw_distance(series[static_cast<std::size_t>(i)],
+                                       r.centroids[static_cast<std::size_t>(c)], band);
         if (dd < best) best = dd, bl = c;
       }
       if (r.labels[static_cast<std::size_t>(i)] != bl) changed = true;

@@ -19,14 +19,16 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-double window_mpjpe(const std::vector<Pose>& pred, const Dataset& data, const WindowRef& w, int first, int last) {
+double window_mpjpe(const std::vector<Pose>& pred, const Dataset& data, const WindowRef& w,
+                    int first, int last) {
   double sum = 0;
   int n = 0;
   for (int k = first; k <= last; ++k) {
     const Frame& truth = data.future_frame(w, k);
     const auto& valid = data.future_valid(w, k);
     for (int j = 0; j < kJoints; ++j)
-      if (valid[static_cast<std::size_t>(j)]) sum += (pred[static_cast<std::size_t>(k)].row(j) - truth.position.row(j)).norm(), ++n;
+      if (valid[static_cast<std::size_t>(j)])
+        sum += (pred[static_cast<std::size_t>(k)].row(j) - truth.position.row(j)).norm(), ++n;
   }
   return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
 }
@@ -46,7 +48,9 @@ MethodSummary evaluate(const Forecaster& method, const Dataset& data, int every)
     const double e = window_mpjpe(f.mean, data, w);
     if (!std::isfinite(e)) continue;
     all.push_back(e);
-    auto push_if = [](std::vector<double>& v, double x) { if (std::isfinite(x)) v.push_back(x); };
+    auto push_if = [](std::vector<double>& v, double x) {
+      if (std::isfinite(x)) v.push_back(x);
+    };
     push_if(a05, window_mpjpe(f.mean, data, w, 14, 14));
     push_if(a1, window_mpjpe(f.mean, data, w, 29, 29));
     push_if(a2, window_mpjpe(f.mean, data, w, 59, 59));
@@ -61,7 +65,11 @@ MethodSummary evaluate(const Forecaster& method, const Dataset& data, int every)
     s.hypotheses = static_cast<int>(f.hypotheses.size());
   }
   if (all.empty()) throw SkeletonError("evaluate: no scorable windows");
-  auto mean = [](const std::vector<double>& v) { double t = 0; for (double x : v) t += x; return v.empty() ? 0.0 : t / static_cast<double>(v.size()); };
+  auto mean = [](const std::vector<double>& v) {
+    double t = 0;
+    for (double x : v) t += x;
+    return v.empty() ? 0.0 : t / static_cast<double>(v.size());
+  };
   s.windows = static_cast<int>(all.size());
   s.mean_mm = 1000 * mean(all);
   double var = 0;
@@ -81,13 +89,17 @@ MethodSummary evaluate(const Forecaster& method, const Dataset& data, int every)
 
 std::string format_table(const std::vector<MethodSummary>& rows) {
   std::ostringstream o;
-  o << "| method | windows | MPJPE mm | std | p5 | p95 | @0.5 s | @1 s | @2 s | K | best-of-K | top = closest | p50 ms | p99 ms |\n"
+  o << "| method | windows | MPJPE mm | std | p5 | p95 | @0.5 s | @1 s | @2 s | K | best-of-K | "
+       "top = closest | p50 ms | p99 ms |\n"
     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[512];
   for (const auto& r : rows) {
-    std::snprintf(buf, sizeof buf, "| %s | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %.1f | %.0f %% | %.3f | %.3f |\n",
-                  r.method.c_str(), r.windows, r.mean_mm, r.std_mm, r.p5_mm, r.p95_mm, r.at_0_5s_mm, r.at_1s_mm, r.at_2s_mm,
-                  r.hypotheses, r.best_of_k_mm, 100 * r.top_is_closest, r.p50_ms, r.p99_ms);
+    std::snprintf(buf, sizeof buf,
+                  "| %s | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %.1f | %.0f "
+                  "%% | %.3f | %.3f |\n",
+                  r.method.c_str(), r.windows, r.mean_mm, r.std_mm, r.p5_mm, r.p95_mm, r.at_0_5s_mm,
+                  r.at_1s_mm, r.at_2s_mm, r.hypotheses, r.best_of_k_mm, 100 * r.top_is_closest,
+                  r.p50_ms, r.p99_ms);
     o << buf;
   }
   return o.str();

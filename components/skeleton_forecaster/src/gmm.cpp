@@ -13,23 +13,30 @@ constexpr double kLog2Pi = 1.8378770664093453;
 
 Eigen::LLT<Eigen::MatrixXd> checked_llt(const Eigen::MatrixXd& cov) {
   Eigen::LLT<Eigen::MatrixXd> llt(cov);
-  if (llt.info() != Eigen::Success) throw SkeletonError("GMM covariance is not positive definite (raise reg)");
+  if (llt.info() != Eigen::Success)
+    throw SkeletonError("GMM covariance is not positive definite (raise reg)");
   return llt;
 }
 }  // namespace
 
-Eigen::VectorXd log_gaussian(const Eigen::MatrixXd& X, const Eigen::VectorXd& mu, const Eigen::MatrixXd& cov) {
+Eigen::VectorXd log_gaussian(const Eigen::MatrixXd& X, const Eigen::VectorXd& mu,
+                             const Eigen::MatrixXd& cov) {
   const auto llt = checked_llt(cov);
   const Eigen::MatrixXd L = llt.matrixL();
   const Eigen::MatrixXd D = (X.rowwise() - mu.transpose()).transpose();  // d × n
   const Eigen::MatrixXd Y = L.triangularView<Eigen::Lower>().solve(D);
   const double log_det = 2.0 * L.diagonal().array().log().sum();
-  return (-0.5 * (Y.colwise().squaredNorm().array() + static_cast<double>(mu.size()) * kLog2Pi + log_det)).matrix().transpose();
+  return (-0.5 *
+          (Y.colwise().squaredNorm().array() + static_cast<double>(mu.size()) * kLog2Pi + log_det))
+      .matrix()
+      .transpose();
 }
 
 std::vector<int> kmeans(const Eigen::MatrixXd& X, int k, int iterations, std::mt19937_64& rng) {
   const auto n = X.rows();
-  if (k < 1 || n < k) throw SkeletonError("K-means: " + std::to_string(n) + " samples for " + std::to_string(k) + " clusters");
+  if (k < 1 || n < k)
+    throw SkeletonError("K-means: " + std::to_string(n) + " samples for " + std::to_string(k) +
+                        " clusters");
   Eigen::MatrixXd C(k, X.cols());
   // k-means++ seeding
   std::uniform_int_distribution<Eigen::Index> pick(0, n - 1);
@@ -42,7 +49,10 @@ std::vector<int> kmeans(const Eigen::MatrixXd& X, int k, int iterations, std::mt
       double r = std::uniform_real_distribution<double>(0.0, total)(rng);
       for (Eigen::Index i = 0; i < n; ++i) {
         r -= d2(i);
-        if (r <= 0) { chosen = i; break; }
+        if (r <= 0) {
+          chosen = i;
+          break;
+        }
       }
     }
     C.row(c) = X.row(chosen);
@@ -62,7 +72,9 @@ std::vector<int> kmeans(const Eigen::MatrixXd& X, int k, int iterations, std::mt
     }
     Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(k, X.cols());
     Eigen::VectorXd cnt = Eigen::VectorXd::Zero(k);
-    for (Eigen::Index i = 0; i < n; ++i) sum.row(labels[static_cast<std::size_t>(i)]) += X.row(i), cnt(labels[static_cast<std::size_t>(i)]) += 1;
+    for (Eigen::Index i = 0; i < n; ++i)
+      sum.row(labels[static_cast<std::size_t>(i)]) += X.row(i),
+          cnt(labels[static_cast<std::size_t>(i)]) += 1;
     for (int c = 0; c < k; ++c) {
       if (cnt(c) > 0) C.row(c) = sum.row(c) / cnt(c);
       else C.row(c) = X.row(pick(rng));  // empty cluster: re-seed
@@ -78,7 +90,9 @@ EmResult fit_gmm(const Eigen::MatrixXd& X, const EmConfig& cfg, const std::vecto
   const int K = cfg.components;
   if (n == 0 || d == 0) throw SkeletonError("GMM: empty training set");
   if (!X.allFinite()) throw SkeletonError("GMM: training set contains non-finite values");
-  if (K < 1 || n < K) throw SkeletonError("GMM: " + std::to_string(n) + " samples for " + std::to_string(K) + " components");
+  if (K < 1 || n < K)
+    throw SkeletonError("GMM: " + std::to_string(n) + " samples for " + std::to_string(K) +
+                        " components");
   std::mt19937_64 rng(cfg.seed);
   const Eigen::RowVectorXd gmean = X.colwise().mean();
   const double mean_var = (X.rowwise() - gmean).squaredNorm() / static_cast<double>(n * d);
@@ -101,7 +115,8 @@ EmResult fit_gmm(const Eigen::MatrixXd& X, const EmConfig& cfg, const std::vecto
   }
   for (Eigen::Index i = 0; i < n; ++i) {
     const int l = init[static_cast<std::size_t>(i)];
-    if (l < 0 || l >= K) throw SkeletonError("GMM: initial label " + std::to_string(l) + " outside [0, K)");
+    if (l < 0 || l >= K)
+      throw SkeletonError("GMM: initial label " + std::to_string(l) + " outside [0, K)");
     R(i, l) = 1.0;
   }
 
@@ -110,14 +125,16 @@ EmResult fit_gmm(const Eigen::MatrixXd& X, const EmConfig& cfg, const std::vecto
   g.weights.assign(static_cast<std::size_t>(K), 1.0 / K);
   g.means.assign(static_cast<std::size_t>(K), Eigen::VectorXd::Zero(d));
   g.covs.assign(static_cast<std::size_t>(K), I);
-  const Eigen::MatrixXd global_cov = (X.rowwise() - gmean).transpose() * (X.rowwise() - gmean) / static_cast<double>(n) + reg * I;
+  const Eigen::MatrixXd global_cov =
+      (X.rowwise() - gmean).transpose() * (X.rowwise() - gmean) / static_cast<double>(n) + reg * I;
   Eigen::VectorXd worst_ll = Eigen::VectorXd::Zero(n);
   double prev = -std::numeric_limits<double>::infinity();
   for (int it = 0; it < cfg.max_iterations; ++it) {
     // M-step
     for (int k = 0; k < K; ++k) {
       const double nk = R.col(k).sum();
-      if (nk < 1e-8 * static_cast<double>(n) || nk < 1.0) {  // dead component: re-seed on the worst-explained sample
+      if (nk < 1e-8 * static_cast<double>(n) ||
+          nk < 1.0) {  // dead component: re-seed on the worst-explained sample
         Eigen::Index w = 0;
         worst_ll.minCoeff(&w);
         worst_ll(w) = std::numeric_limits<double>::infinity();
@@ -128,7 +145,8 @@ EmResult fit_gmm(const Eigen::MatrixXd& X, const EmConfig& cfg, const std::vecto
       }
       const Eigen::VectorXd mu = (X.transpose() * R.col(k)) / nk;
       const Eigen::MatrixXd D = X.rowwise() - mu.transpose();
-      Eigen::MatrixXd cov = (D.transpose() * (D.array().colwise() * R.col(k).array()).matrix()) / nk;
+      Eigen::MatrixXd cov =
+          (D.transpose() * (D.array().colwise() * R.col(k).array()).matrix()) / nk;
       cov.diagonal().array() += reg;
       g.means[static_cast<std::size_t>(k)] = mu;
       g.covs[static_cast<std::size_t>(k)] = cov;
@@ -140,10 +158,13 @@ EmResult fit_gmm(const Eigen::MatrixXd& X, const EmConfig& cfg, const std::vecto
     // E-step
     Eigen::MatrixXd logp(n, K);
     for (int k = 0; k < K; ++k)
-      logp.col(k) = log_gaussian(X, g.means[static_cast<std::size_t>(k)], g.covs[static_cast<std::size_t>(k)]).array() +
-                    std::log(g.weights[static_cast<std::size_t>(k)]);
+      logp.col(k) =
+          log_gaussian(X, g.means[static_cast<std::size_t>(k)], g.covs[static_cast<std::size_t>(k)])
+              .array() +
+          std::log(g.weights[static_cast<std::size_t>(k)]);
     const Eigen::VectorXd mx = logp.rowwise().maxCoeff();
-    const Eigen::VectorXd lse = mx.array() + (logp.colwise() - mx).array().exp().rowwise().sum().log();
+    const Eigen::VectorXd lse =
+        mx.array() + (logp.colwise() - mx).array().exp().rowwise().sum().log();
     R = (logp.colwise() - lse).array().exp();
     worst_ll = lse;
     const double ll = lse.mean();

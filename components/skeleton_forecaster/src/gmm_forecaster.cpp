@@ -44,16 +44,21 @@ Eigen::VectorXd input_features_of(const Pca& pca, const Eigen::MatrixXd& in_basi
 }
 
 // x_O: DCT coefficients (c_out × P, column-major) of the future displacements in PCA space.
-Eigen::VectorXd output_features_of(const Pca& pca, const Eigen::MatrixXd& out_basis, const Pose& current, const Pose* future) {
+Eigen::VectorXd output_features_of(const Pca& pca, const Eigen::MatrixXd& out_basis,
+                                   const Pose& current, const Pose* future) {
   Eigen::MatrixXd Y(kHorizon, pca.components.cols());
-  for (int t = 0; t < kHorizon; ++t) Y.row(t) = (pca.components.transpose() * flat(Pose(future[t] - current))).transpose();
+  for (int t = 0; t < kHorizon; ++t)
+    Y.row(t) = (pca.components.transpose() * flat(Pose(future[t] - current))).transpose();
   const Eigen::MatrixXd C = out_basis.transpose() * Y;
   return Eigen::Map<const Eigen::VectorXd>(C.data(), C.size());
 }
 
 void check_config(const GmmForecasterConfig& c) {
-  auto bad = [](const std::string& f, const std::string& why) { throw SkeletonError("GMM forecaster config: " + f + " " + why); };
-  if (c.pose_components < 1 || c.pose_components > 3 * kJoints) bad("pose_components", "must be in [1, 75]");
+  auto bad = [](const std::string& f, const std::string& why) {
+    throw SkeletonError("GMM forecaster config: " + f + " " + why);
+  };
+  if (c.pose_components < 1 || c.pose_components > 3 * kJoints)
+    bad("pose_components", "must be in [1, 75]");
   if (c.clusters < 1) bad("clusters", "must be >= 1");
   if (c.input_dct < 1 || c.input_dct > kObserved - 1) bad("input_dct", "must be in [1, 11]");
   if (c.output_dct < 1 || c.output_dct > kHorizon) bad("output_dct", "must be in [1, 60]");
@@ -70,11 +75,15 @@ struct Writer {
   void u32(std::uint32_t v) { o.write(reinterpret_cast<const char*>(&v), sizeof v); }
   void i32(std::int32_t v) { o.write(reinterpret_cast<const char*>(&v), sizeof v); }
   void f64(double v) { o.write(reinterpret_cast<const char*>(&v), sizeof v); }
-  void str(const std::string& s) { u32(static_cast<std::uint32_t>(s.size())); o.write(s.data(), static_cast<std::streamsize>(s.size())); }
+  void str(const std::string& s) {
+    u32(static_cast<std::uint32_t>(s.size()));
+    o.write(s.data(), static_cast<std::streamsize>(s.size()));
+  }
   void mat(const Eigen::MatrixXd& m) {
     u32(static_cast<std::uint32_t>(m.rows()));
     u32(static_cast<std::uint32_t>(m.cols()));
-    o.write(reinterpret_cast<const char*>(m.data()), static_cast<std::streamsize>(sizeof(double) * static_cast<std::size_t>(m.size())));
+    o.write(reinterpret_cast<const char*>(m.data()),
+            static_cast<std::streamsize>(sizeof(double) * static_cast<std::size_t>(m.size())));
   }
   // symmetric matrix: size, then the lower triangle column by column as float32 (keeps the
   // committed default model small; covariances are regularised, so float precision is ample)
@@ -95,9 +104,22 @@ struct Reader {
     in.read(static_cast<char*>(p), static_cast<std::streamsize>(n));
     if (static_cast<std::size_t>(in.gcount()) != n) fail("truncated GMM model file");
   }
-  std::uint32_t u32() { std::uint32_t v; raw(&v, sizeof v); return v; }
-  std::int32_t i32() { std::int32_t v; raw(&v, sizeof v); return v; }
-  double f64() { double v; raw(&v, sizeof v); if (!std::isfinite(v)) fail("non-finite value in model"); return v; }
+  std::uint32_t u32() {
+    std::uint32_t v;
+    raw(&v, sizeof v);
+    return v;
+  }
+  std::int32_t i32() {
+    std::int32_t v;
+    raw(&v, sizeof v);
+    return v;
+  }
+  double f64() {
+    double v;
+    raw(&v, sizeof v);
+    if (!std::isfinite(v)) fail("non-finite value in model");
+    return v;
+  }
   std::string str() {
     const auto n = u32();
     if (n > 4096) fail("implausible string length in model");
@@ -108,7 +130,8 @@ struct Reader {
   Eigen::MatrixXd mat(Eigen::Index rows, Eigen::Index cols, const char* what) {
     const auto r = u32(), c = u32();
     if (r != rows || c != cols)
-      fail(std::string(what) + " is " + std::to_string(r) + "x" + std::to_string(c) + ", expected " + std::to_string(rows) + "x" + std::to_string(cols));
+      fail(std::string(what) + " is " + std::to_string(r) + "x" + std::to_string(c) +
+           ", expected " + std::to_string(rows) + "x" + std::to_string(cols));
     Eigen::MatrixXd m(rows, cols);
     raw(m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
     if (!m.allFinite()) fail(std::string(what) + " has non-finite entries");
@@ -116,7 +139,9 @@ struct Reader {
   }
   Eigen::MatrixXd sym_f32(Eigen::Index n, const char* what) {
     const auto r = u32();
-    if (r != n) fail(std::string(what) + " has size " + std::to_string(r) + ", expected " + std::to_string(n));
+    if (r != n)
+      fail(std::string(what) + " has size " + std::to_string(r) + ", expected " +
+           std::to_string(n));
     Eigen::MatrixXd m(n, n);
     for (Eigen::Index c = 0; c < n; ++c)
       for (Eigen::Index k = c; k < n; ++k) {
@@ -148,16 +173,21 @@ ClusterInit parse_cluster_init(const std::string& s) {
 }
 
 GmmForecaster::GmmForecaster(GmmForecasterConfig cfg, Pca pca, Gmm gmm)
-    : cfg_(std::move(cfg)), pca_(std::move(pca)), gmm_(std::move(gmm)),
-      in_basis_(dct_basis(kObserved - 1, cfg_.input_dct)), out_basis_(dct_basis(kHorizon, cfg_.output_dct)),
+    : cfg_(std::move(cfg)),
+      pca_(std::move(pca)),
+      gmm_(std::move(gmm)),
+      in_basis_(dct_basis(kObserved - 1, cfg_.input_dct)),
+      out_basis_(dct_basis(kHorizon, cfg_.output_dct)),
       gmr_(std::make_unique<Gmr>(gmm_, input_dim())) {}
 
-Eigen::VectorXd GmmForecaster::input_features(const Pose* h) const { return input_features_of(pca_, in_basis_, h); }
+Eigen::VectorXd GmmForecaster::input_features(const Pose* h) const {
+  return input_features_of(pca_, in_basis_, h);
+}
 
 std::vector<Pose> GmmForecaster::decode(const Pose& current, const Eigen::VectorXd& x_out) const {
   const Eigen::Map<const Eigen::MatrixXd> C(x_out.data(), cfg_.output_dct, cfg_.pose_components);
-  const Eigen::MatrixXd Y = out_basis_ * C;                           // 60 × P displacement
-  const Eigen::MatrixXd D = pca_.components * Y.transpose();          // 75 × 60
+  const Eigen::MatrixXd Y = out_basis_ * C;                   // 60 × P displacement
+  const Eigen::MatrixXd D = pca_.components * Y.transpose();  // 75 × 60
   std::vector<Pose> out(kHorizon);
   for (int t = 0; t < kHorizon; ++t)
     out[static_cast<std::size_t>(t)] = current + Eigen::Map<const Pose>(D.col(t).data());
@@ -174,7 +204,8 @@ Forecast GmmForecaster::predict(const Pose* history) const {
   std::vector<int> idx(static_cast<std::size_t>(h.size()));
   std::iota(idx.begin(), idx.end(), 0);
   const int K = std::min(cfg_.hypotheses, static_cast<int>(idx.size()));
-  std::partial_sort(idx.begin(), idx.begin() + K, idx.end(), [&](int a, int b) { return h(a) > h(b); });
+  std::partial_sort(idx.begin(), idx.begin() + K, idx.end(),
+                    [&](int a, int b) { return h(a) > h(b); });
   double total = 0;
   for (int k = 0; k < K; ++k) total += h(idx[static_cast<std::size_t>(k)]);
   for (int k = 0; k < K; ++k) {
@@ -185,11 +216,14 @@ Forecast GmmForecaster::predict(const Pose* history) const {
   return f;
 }
 
-std::unique_ptr<GmmForecaster> GmmForecaster::train(const Dataset& data, const GmmForecasterConfig& cfg, GmmTrainReport* report) {
+std::unique_ptr<GmmForecaster> GmmForecaster::train(const Dataset& data,
+                                                    const GmmForecasterConfig& cfg,
+                                                    GmmTrainReport* report) {
   check_config(cfg);
   GmmTrainReport rep;
   rep.windows_available = static_cast<int>(data.windows.size());
-  if (data.windows.empty()) throw SkeletonError("GMM forecaster: empty training set (no complete 12+60-frame windows)");
+  if (data.windows.empty())
+    throw SkeletonError("GMM forecaster: empty training set (no complete 12+60-frame windows)");
   std::mt19937_64 rng(cfg.seed);
 
   // 1. gesture-balanced sample of windows
@@ -197,50 +231,69 @@ std::unique_ptr<GmmForecaster> GmmForecaster::train(const Dataset& data, const G
   if (cfg.balance_segments) {
     std::vector<std::vector<int>> seg_of(data.sequences.size());
     for (std::size_t s = 0; s < data.sequences.size(); ++s) {
-      const auto segs = segment_by_hand_speed(data.filled[s], data.sequences[s].fps, cfg.segmentation);
+      const auto segs =
+          segment_by_hand_speed(data.filled[s], data.sequences[s].fps, cfg.segmentation);
       rep.segments += static_cast<int>(segs.size());
       seg_of[s].assign(data.filled[s].size(), 0);
       for (std::size_t k = 0; k < segs.size(); ++k)
-        for (int f = segs[k].begin; f < segs[k].end; ++f) seg_of[s][static_cast<std::size_t>(f)] = static_cast<int>(k);
+        for (int f = segs[k].begin; f < segs[k].end; ++f)
+          seg_of[s][static_cast<std::size_t>(f)] = static_cast<int>(k);
     }
     std::vector<std::vector<int>> count(data.sequences.size());
-    for (std::size_t s = 0; s < data.sequences.size(); ++s) count[s].assign(data.filled[s].size() + 1, 0);
-    auto seg = [&](const WindowRef& w) { return seg_of[static_cast<std::size_t>(w.seq)][static_cast<std::size_t>(w.start + kObserved - 1)]; };
-    for (const auto& w : data.windows) ++count[static_cast<std::size_t>(w.seq)][static_cast<std::size_t>(seg(w))];
+    for (std::size_t s = 0; s < data.sequences.size(); ++s)
+      count[s].assign(data.filled[s].size() + 1, 0);
+    auto seg = [&](const WindowRef& w) {
+      return seg_of[static_cast<std::size_t>(w.seq)]
+                   [static_cast<std::size_t>(w.start + kObserved - 1)];
+    };
+    for (const auto& w : data.windows)
+      ++count[static_cast<std::size_t>(w.seq)][static_cast<std::size_t>(seg(w))];
     for (std::size_t i = 0; i < data.windows.size(); ++i)
-      weight[i] = 1.0 / count[static_cast<std::size_t>(data.windows[i].seq)][static_cast<std::size_t>(seg(data.windows[i]))];
+      weight[i] = 1.0 / count[static_cast<std::size_t>(data.windows[i].seq)]
+                             [static_cast<std::size_t>(seg(data.windows[i]))];
   }
-  std::vector<std::pair<double, int>> keys;  // Efraimidis-Spirakis weighted sampling without replacement
+  std::vector<std::pair<double, int>>
+      keys;  // Efraimidis-Spirakis weighted sampling without replacement
   std::uniform_real_distribution<double> u01(1e-12, 1.0);
-  for (std::size_t i = 0; i < data.windows.size(); ++i) keys.emplace_back(std::log(u01(rng)) / weight[i], static_cast<int>(i));
-  const std::size_t n = std::min<std::size_t>(keys.size(), static_cast<std::size_t>(cfg.max_windows));
-  std::partial_sort(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(n), keys.end(), [](auto& a, auto& b) { return a.first > b.first; });
+  for (std::size_t i = 0; i < data.windows.size(); ++i)
+    keys.emplace_back(std::log(u01(rng)) / weight[i], static_cast<int>(i));
+  const std::size_t n =
+      std::min<std::size_t>(keys.size(), static_cast<std::size_t>(cfg.max_windows));
+  std::partial_sort(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(n), keys.end(),
+                    [](auto& a, auto& b) { return a.first > b.first; });
   std::vector<WindowRef> use;
-  for (std::size_t i = 0; i < n; ++i) use.push_back(data.windows[static_cast<std::size_t>(keys[i].second)]);
+  for (std::size_t i = 0; i < n; ++i)
+    use.push_back(data.windows[static_cast<std::size_t>(keys[i].second)]);
   rep.windows_used = static_cast<int>(use.size());
   if (static_cast<int>(use.size()) < 2 * cfg.clusters)
-    throw SkeletonError("GMM forecaster: " + std::to_string(use.size()) + " training windows for " + std::to_string(cfg.clusters) +
-                        " clusters (need at least 2 per cluster)");
+    throw SkeletonError("GMM forecaster: " + std::to_string(use.size()) + " training windows for " +
+                        std::to_string(cfg.clusters) + " clusters (need at least 2 per cluster)");
 
   // 2. per-frame PCA of root-relative poses
-  auto frames_of = [&](const WindowRef& w) { return &data.filled[static_cast<std::size_t>(w.seq)][static_cast<std::size_t>(w.start)]; };
+  auto frames_of = [&](const WindowRef& w) {
+    return &data.filled[static_cast<std::size_t>(w.seq)][static_cast<std::size_t>(w.start)];
+  };
   Pca pca;
   {
     std::vector<Vec75> rows;
     for (const auto& w : use) {
       const Pose* f = frames_of(w);
       const Eigen::RowVector3d root = f[kObserved - 1].row(kSpineBase);
-      for (int t = 0; t < kObserved + kHorizon; t += 6) rows.push_back(flat(Pose(f[t].rowwise() - root)));
+      for (int t = 0; t < kObserved + kHorizon; t += 6)
+        rows.push_back(flat(Pose(f[t].rowwise() - root)));
     }
     Eigen::MatrixXd X(static_cast<Eigen::Index>(rows.size()), 3 * kJoints);
-    for (std::size_t i = 0; i < rows.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      X.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
     pca = fit_pca(X, cfg.pose_components);
     rep.pca_kept_variance = pca.kept_fraction;
   }
 
   // 3. features
-  const Eigen::MatrixXd in_basis = dct_basis(kObserved - 1, cfg.input_dct), out_basis = dct_basis(kHorizon, cfg.output_dct);
-  const int din = cfg.pose_components * (1 + cfg.input_dct), dout = cfg.pose_components * cfg.output_dct;
+  const Eigen::MatrixXd in_basis = dct_basis(kObserved - 1, cfg.input_dct),
+                        out_basis = dct_basis(kHorizon, cfg.output_dct);
+  const int din = cfg.pose_components * (1 + cfg.input_dct),
+            dout = cfg.pose_components * cfg.output_dct;
   Eigen::MatrixXd X(static_cast<Eigen::Index>(use.size()), din + dout);
   for (std::size_t i = 0; i < use.size(); ++i) {
     const Pose* f = frames_of(use[i]);
@@ -317,16 +370,20 @@ std::unique_ptr<GmmForecaster> GmmForecaster::read(std::istream& in, const std::
   Reader r{in, src};
   char magic[8];
   r.raw(magic, sizeof magic);
-  if (std::memcmp(magic, kMagic, sizeof magic) != 0) r.fail("not a harc GMM forecaster model (bad magic)");
+  if (std::memcmp(magic, kMagic, sizeof magic) != 0)
+    r.fail("not a harc GMM forecaster model (bad magic)");
   const auto version = r.u32();
   if (version != kVersion)
-    r.fail("GMM model version " + std::to_string(version) + ", this build reads version " + std::to_string(kVersion) + " (retrain it)");
+    r.fail("GMM model version " + std::to_string(version) + ", this build reads version " +
+           std::to_string(kVersion) + " (retrain it)");
   const std::string layout = r.str();
-  if (layout != kLayout) r.fail("GMM model for skeleton layout '" + layout + "', this build uses '" + kLayout + "'");
+  if (layout != kLayout)
+    r.fail("GMM model for skeleton layout '" + layout + "', this build uses '" + kLayout + "'");
   const int obs = r.i32(), hor = r.i32();
   if (obs != kObserved || hor != kHorizon)
-    r.fail("GMM model windows " + std::to_string(obs) + "+" + std::to_string(hor) + " frames, this build uses " +
-           std::to_string(kObserved) + "+" + std::to_string(kHorizon));
+    r.fail("GMM model windows " + std::to_string(obs) + "+" + std::to_string(hor) +
+           " frames, this build uses " + std::to_string(kObserved) + "+" +
+           std::to_string(kHorizon));
   GmmForecasterConfig cfg;
   cfg.pose_components = r.i32();
   cfg.clusters = r.i32();
@@ -342,7 +399,9 @@ std::unique_ptr<GmmForecaster> GmmForecaster::read(std::istream& in, const std::
   pca.components = r.mat(3 * kJoints, cfg.pose_components, "PCA components");
   pca.explained_variance = r.mat(cfg.pose_components, 1, "PCA variances");
   const int K = r.i32();
-  if (K != cfg.clusters) r.fail("mixture has " + std::to_string(K) + " components, header says " + std::to_string(cfg.clusters));
+  if (K != cfg.clusters)
+    r.fail("mixture has " + std::to_string(K) + " components, header says " +
+           std::to_string(cfg.clusters));
   const int d = cfg.pose_components * (1 + cfg.input_dct + cfg.output_dct);
   Gmm g;
   for (int k = 0; k < K; ++k) {

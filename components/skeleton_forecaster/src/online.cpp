@@ -17,7 +17,8 @@ const char* to_string(OnlineStatus s) {
   return "?";
 }
 
-OnlineForecaster::OnlineForecaster(const Forecaster& method, OnlineConfig cfg) : method_(method), cfg_(cfg) {}
+OnlineForecaster::OnlineForecaster(const Forecaster& method, OnlineConfig cfg)
+    : method_(method), cfg_(cfg) {}
 
 void OnlineForecaster::reset() {
   filler_.reset();
@@ -40,16 +41,19 @@ OnlineStatus OnlineForecaster::push(const RawSkeleton& s, Forecast* out, std::st
     reset();
     return OnlineStatus::kPersonLost;
   }
-  if (s.positions.size() != static_cast<std::size_t>(kJoints) || s.tracking.size() != s.positions.size())
+  if (s.positions.size() != static_cast<std::size_t>(kJoints) ||
+      s.tracking.size() != s.positions.size())
     return reject(std::to_string(s.positions.size()) + " joints, expected 25 (Kinect v2 layout)");
   Frame f;
   f.t = s.stamp_s;
   for (int j = 0; j < kJoints; ++j) {
     const int t = s.tracking[static_cast<std::size_t>(j)];
-    if (t < 0 || t > 2) return reject("joint " + std::string(joint_name(j)) + " tracking state " + std::to_string(t));
+    if (t < 0 || t > 2)
+      return reject("joint " + std::string(joint_name(j)) + " tracking state " + std::to_string(t));
     const auto& p = s.positions[static_cast<std::size_t>(j)];
     const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-    if (t != 0 && !finite) return reject("joint " + std::string(joint_name(j)) + " has a non-finite position");
+    if (t != 0 && !finite)
+      return reject("joint " + std::string(joint_name(j)) + " has a non-finite position");
     f.tracking[static_cast<std::size_t>(j)] = static_cast<Tracking>(t);
     f.position.row(j) << p[0], p[1], p[2];
   }
@@ -71,7 +75,8 @@ OnlineStatus OnlineForecaster::push(const RawSkeleton& s, Forecast* out, std::st
       GapFiller probe = filler_;
       if (probe.push(f, &next)) {
         const Pose prev = history_.back();
-        for (int k = 1; k <= missing; ++k) append(prev + (next - prev) * (static_cast<double>(k) / (missing + 1)));
+        for (int k = 1; k <= missing; ++k)
+          append(prev + (next - prev) * (static_cast<double>(k) / (missing + 1)));
       }
     }
   }

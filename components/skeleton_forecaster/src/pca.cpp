@@ -10,7 +10,9 @@ namespace harc::skeleton {
 Pca fit_pca(const Eigen::MatrixXd& X, int k) {
   const auto n = X.rows(), d = X.cols();
   if (n < 2) throw SkeletonError("PCA needs at least 2 samples, got " + std::to_string(n));
-  if (k < 1 || k > d) throw SkeletonError("PCA: k = " + std::to_string(k) + " outside [1, " + std::to_string(d) + "]");
+  if (k < 1 || k > d)
+    throw SkeletonError("PCA: k = " + std::to_string(k) + " outside [1, " + std::to_string(d) +
+                        "]");
   if (!X.allFinite()) throw SkeletonError("PCA: samples contain non-finite values");
   Pca p;
   p.mean = X.colwise().mean().transpose();

@@ -29,11 +29,13 @@ bool next_content_line(std::istream& in, std::string& line, std::size_t& line_no
 std::string expect_key(std::istream& in, const std::string& src, std::size_t& line_no,
                        const std::string& key) {
   std::string line;
-  if (!next_content_line(in, line, line_no)) fail(src, line_no, "missing header line '" + key + "'");
+  if (!next_content_line(in, line, line_no))
+    fail(src, line_no, "missing header line '" + key + "'");
   std::istringstream ls(line);
   std::string k, v;
   ls >> k >> v;
-  if (k != key || v.empty()) fail(src, line_no, "expected '" + key + " <value>', got '" + line + "'");
+  if (k != key || v.empty())
+    fail(src, line_no, "expected '" + key + " <value>', got '" + line + "'");
   return v;
 }
 
@@ -64,39 +66,49 @@ std::vector<std::string> split_fields(const std::string& line) {
 Sequence read_hsk(std::istream& in, const std::string& src) {
   std::size_t line_no = 0;
   std::string line;
-  if (!next_content_line(in, line, line_no)) fail(src, line_no, "empty file, expected 'harc-skeleton 1'");
+  if (!next_content_line(in, line, line_no))
+    fail(src, line_no, "empty file, expected 'harc-skeleton 1'");
   {
     std::istringstream ls(line);
     std::string magic;
     int version = 0;
     ls >> magic >> version;
-    if (magic != "harc-skeleton") fail(src, line_no, "not a harc skeleton file (first line '" + line + "')");
+    if (magic != "harc-skeleton")
+      fail(src, line_no, "not a harc skeleton file (first line '" + line + "')");
     if (version != 1)
-      fail(src, line_no, "harc skeleton file version " + std::to_string(version) + ", this reader reads version 1");
+      fail(src, line_no,
+           "harc skeleton file version " + std::to_string(version) +
+               ", this reader reads version 1");
   }
   const std::string layout = expect_key(in, src, line_no, "layout");
   if (layout != "kinect_v2_25")
-    fail(src, line_no, "layout '" + layout + "', expected 'kinect_v2_25' (convert Azure Kinect data with read_ha4m_export)");
+    fail(src, line_no,
+         "layout '" + layout +
+             "', expected 'kinect_v2_25' (convert Azure Kinect data with read_ha4m_export)");
   Sequence seq;
   seq.subject = expect_key(in, src, line_no, "subject");
   seq.frame_id = expect_key(in, src, line_no, "frame_id");
   seq.fps = parse_double(expect_key(in, src, line_no, "fps"), src, line_no);
   if (seq.fps <= 0.0) fail(src, line_no, "fps must be > 0");
   const double frames_d = parse_double(expect_key(in, src, line_no, "frames"), src, line_no);
-  if (frames_d < 0 || frames_d != std::floor(frames_d)) fail(src, line_no, "frames must be a count");
+  if (frames_d < 0 || frames_d != std::floor(frames_d))
+    fail(src, line_no, "frames must be a count");
   const auto frames = static_cast<std::size_t>(frames_d);
   seq.frames.reserve(frames);
   while (next_content_line(in, line, line_no)) {
     const auto f = split_fields(line);
     if (f.size() != 2 + 3 * kJoints)
-      fail(src, line_no, "frame line has " + std::to_string(f.size()) + " fields, expected " +
-                             std::to_string(2 + 3 * kJoints) + " (t, tracking digits, 75 coordinates)");
+      fail(src, line_no,
+           "frame line has " + std::to_string(f.size()) + " fields, expected " +
+               std::to_string(2 + 3 * kJoints) + " (t, tracking digits, 75 coordinates)");
     Frame fr;
     fr.t = parse_double(f[0], src, line_no);
-    if (f[1].size() != kJoints) fail(src, line_no, "tracking field must have 25 digits, got '" + f[1] + "'");
+    if (f[1].size() != kJoints)
+      fail(src, line_no, "tracking field must have 25 digits, got '" + f[1] + "'");
     for (int j = 0; j < kJoints; ++j) {
       const char c = f[1][static_cast<std::size_t>(j)];
-      if (c < '0' || c > '2') fail(src, line_no, "tracking digit '" + std::string(1, c) + "' outside 0..2");
+      if (c < '0' || c > '2')
+        fail(src, line_no, "tracking digit '" + std::string(1, c) + "' outside 0..2");
       fr.tracking[static_cast<std::size_t>(j)] = static_cast<Tracking>(c - '0');
     }
     for (int j = 0; j < kJoints; ++j)
@@ -105,7 +117,9 @@ Sequence read_hsk(std::istream& in, const std::string& src) {
     seq.frames.push_back(fr);
   }
   if (seq.frames.size() != frames)
-    fail(src, line_no, "header says " + std::to_string(frames) + " frames, file has " + std::to_string(seq.frames.size()));
+    fail(src, line_no,
+         "header says " + std::to_string(frames) + " frames, file has " +
+             std::to_string(seq.frames.size()));
   return seq;
 }
 
@@ -161,18 +175,22 @@ Sequence read_ha4m_export(std::istream& in, const std::string& subject, const st
     else if (body == 4 * kAzureJoints) group = 4;
     else if (body == 8 * kAzureJoints) group = 8;
     else
-      fail(src, line_no, "HA4M-style line has " + std::to_string(f.size()) +
-                             " fields; expected frame, timestamp_us and 32 joints of 3, 4 or 8 values (98, 130 or 258 fields)");
+      fail(src, line_no,
+           "HA4M-style line has " + std::to_string(f.size()) +
+               " fields; expected frame, timestamp_us and 32 joints of 3, 4 or 8 values (98, 130 "
+               "or 258 fields)");
     Eigen::Matrix<double, kAzureJoints, 3, Eigen::RowMajor> p;
     std::array<int, kAzureJoints> conf{};
     for (int j = 0; j < kAzureJoints; ++j) {
       const std::size_t base = 2 + static_cast<std::size_t>(group * j);
-      for (int k = 0; k < 3; ++k) p(j, k) = parse_double(f[base + static_cast<std::size_t>(k)], src, line_no) / 1000.0;
+      for (int k = 0; k < 3; ++k)
+        p(j, k) = parse_double(f[base + static_cast<std::size_t>(k)], src, line_no) / 1000.0;
       if (group == 3) {
         conf[static_cast<std::size_t>(j)] = 2;
       } else {
         const double c = parse_double(f[base + static_cast<std::size_t>(group - 1)], src, line_no);
-        if (c < 0 || c > 3 || c != std::floor(c)) fail(src, line_no, "confidence level must be 0..3");
+        if (c < 0 || c > 3 || c != std::floor(c))
+          fail(src, line_no, "confidence level must be 0..3");
         conf[static_cast<std::size_t>(j)] = static_cast<int>(c);
       }
     }

@@ -8,27 +8,30 @@ namespace harc::skeleton {
 namespace {
 
 constexpr std::array<const char*, kJoints> kNames = {
-    "SpineBase", "SpineMid",  "Neck",      "Head",          "ShoulderLeft", "ElbowLeft",
-    "WristLeft", "HandLeft",  "ShoulderRight", "ElbowRight", "WristRight",  "HandRight",
-    "HipLeft",   "KneeLeft",  "AnkleLeft", "FootLeft",      "HipRight",     "KneeRight",
-    "AnkleRight", "FootRight", "SpineShoulder", "HandTipLeft", "ThumbLeft", "HandTipRight",
-    "ThumbRight"};
+    "SpineBase",     "SpineMid",    "Neck",      "Head",          "ShoulderLeft",
+    "ElbowLeft",     "WristLeft",   "HandLeft",  "ShoulderRight", "ElbowRight",
+    "WristRight",    "HandRight",   "HipLeft",   "KneeLeft",      "AnkleLeft",
+    "FootLeft",      "HipRight",    "KneeRight", "AnkleRight",    "FootRight",
+    "SpineShoulder", "HandTipLeft", "ThumbLeft", "HandTipRight",  "ThumbRight"};
 
 constexpr std::array<int, kJoints> kParents = {
-    -1, kSpineBase, kSpineShoulder, kNeck, kSpineShoulder, kShoulderL, kElbowL, kWristL,
-    kSpineShoulder, kShoulderR, kElbowR, kWristR, kSpineBase, kHipL, kKneeL, kAnkleL,
-    kSpineBase, kHipR, kKneeR, kAnkleR, kSpineMid, kHandL, kHandL, kHandR, kHandR};
+    -1,      kSpineBase,     kSpineShoulder, kNeck,   kSpineShoulder, kShoulderL, kElbowL,
+    kWristL, kSpineShoulder, kShoulderR,     kElbowR, kWristR,        kSpineBase, kHipL,
+    kKneeL,  kAnkleL,        kSpineBase,     kHipR,   kKneeR,         kAnkleR,    kSpineMid,
+    kHandL,  kHandL,         kHandR,         kHandR};
 
 constexpr std::array<const char*, kAzureJoints> kAzureNames = {
-    "PELVIS", "SPINE_NAVEL", "SPINE_CHEST", "NECK", "CLAVICLE_LEFT", "SHOULDER_LEFT",
-    "ELBOW_LEFT", "WRIST_LEFT", "HAND_LEFT", "HANDTIP_LEFT", "THUMB_LEFT", "CLAVICLE_RIGHT",
-    "SHOULDER_RIGHT", "ELBOW_RIGHT", "WRIST_RIGHT", "HAND_RIGHT", "HANDTIP_RIGHT", "THUMB_RIGHT",
-    "HIP_LEFT", "KNEE_LEFT", "ANKLE_LEFT", "FOOT_LEFT", "HIP_RIGHT", "KNEE_RIGHT", "ANKLE_RIGHT",
-    "FOOT_RIGHT", "HEAD", "NOSE", "EYE_LEFT", "EAR_LEFT", "EYE_RIGHT", "EAR_RIGHT"};
+    "PELVIS",        "SPINE_NAVEL",    "SPINE_CHEST",    "NECK",        "CLAVICLE_LEFT",
+    "SHOULDER_LEFT", "ELBOW_LEFT",     "WRIST_LEFT",     "HAND_LEFT",   "HANDTIP_LEFT",
+    "THUMB_LEFT",    "CLAVICLE_RIGHT", "SHOULDER_RIGHT", "ELBOW_RIGHT", "WRIST_RIGHT",
+    "HAND_RIGHT",    "HANDTIP_RIGHT",  "THUMB_RIGHT",    "HIP_LEFT",    "KNEE_LEFT",
+    "ANKLE_LEFT",    "FOOT_LEFT",      "HIP_RIGHT",      "KNEE_RIGHT",  "ANKLE_RIGHT",
+    "FOOT_RIGHT",    "HEAD",           "NOSE",           "EYE_LEFT",    "EAR_LEFT",
+    "EYE_RIGHT",     "EAR_RIGHT"};
 
 // Azure index for each Kinect v2 joint; -1: SpineShoulder, built from the clavicles (4, 11).
-constexpr std::array<int, kJoints> kFromAzure = {
-    0, 1, 3, 26, 5, 6, 7, 8, 12, 13, 14, 15, 18, 19, 20, 21, 22, 23, 24, 25, -1, 9, 10, 16, 17};
+constexpr std::array<int, kJoints> kFromAzure = {0,  1,  3,  26, 5,  6,  7,  8,  12, 13, 14, 15, 18,
+                                                 19, 20, 21, 22, 23, 24, 25, -1, 9,  10, 16, 17};
 
 Tracking from_confidence(int c) {
   if (c >= 2) return Tracking::kTracked;

@@ -17,7 +17,6 @@
 
 #include <chrono>
 
-
 #ifndef HARC_SKELETON_MODEL_DIR
 #define HARC_SKELETON_MODEL_DIR "components/skeleton_forecaster/models"
 #endif
@@ -27,25 +26,35 @@ namespace harc::skeleton {
 class SkeletonForecasterComponent final : public harc::Component {
  public:
   explicit SkeletonForecasterComponent(harc::ComponentContext& ctx) : Component(ctx) {
-    method_name_ = declare_parameter("method", "gmm", "forecasting method",
-                                     harc::one_of({"zero_velocity", "constant_velocity", "gmm", "dct_mlp"}));
-    std::string model = declare_parameter("model_file", "",
-                                          "model for gmm / dct_mlp; empty: the committed default in " HARC_SKELETON_MODEL_DIR,
-                                          harc::file_path());
-    const int threads = declare_parameter("threads", 1, "libtorch threads (dct_mlp)", harc::range(1, 16));
+    method_name_ =
+        declare_parameter("method", "gmm", "forecasting method",
+                          harc::one_of({"zero_velocity", "constant_velocity", "gmm", "dct_mlp"}));
+    std::string model = declare_parameter(
+        "model_file", "",
+        "model for gmm / dct_mlp; empty: the committed default in " HARC_SKELETON_MODEL_DIR,
+        harc::file_path());
+    const int threads =
+        declare_parameter("threads", 1, "libtorch threads (dct_mlp)", harc::range(1, 16));
     OnlineConfig oc;
-    oc.fps = declare_parameter("fps", 30.0, "skeleton frame rate, Hz (the models are trained at 30)", harc::range(25, 35));
-    oc.max_interpolated_frames = declare_parameter("max_interpolated_frames", 3,
-                                                   "missing frames bridged by interpolation; longer gaps reset", harc::range(0, 10));
-    if (model.empty() && method_name_ == "gmm") model = std::string(HARC_SKELETON_MODEL_DIR) + "/gmm_default.bin";
-    if (model.empty() && method_name_ == "dct_mlp") model = std::string(HARC_SKELETON_MODEL_DIR) + "/dct_mlp_default.pt";
+    oc.fps = declare_parameter(
+        "fps", 30.0, "skeleton frame rate, Hz (the models are trained at 30)", harc::range(25, 35));
+    oc.max_interpolated_frames = declare_parameter(
+        "max_interpolated_frames", 3, "missing frames bridged by interpolation; longer gaps reset",
+        harc::range(0, 10));
+    if (model.empty() && method_name_ == "gmm")
+      model = std::string(HARC_SKELETON_MODEL_DIR) + "/gmm_default.bin";
+    if (model.empty() && method_name_ == "dct_mlp")
+      model = std::string(HARC_SKELETON_MODEL_DIR) + "/dct_mlp_default.pt";
     if (listing_only()) return;
-    method_ = make_forecaster(method_name_, model, threads);  // a bad model file is a start-up error
+    method_ =
+        make_forecaster(method_name_, model, threads);  // a bad model file is a start-up error
     online_ = std::make_unique<OnlineForecaster>(*method_, oc);
     budget_s_ = 1.0 / oc.fps;
-    pub_ = create_publisher<harc_msgs::msg::SkeletonForecast>("/human/skeleton_forecast", harc::qos::sensor());
-    create_subscription<harc_msgs::msg::Skeleton>("/human/skeleton", harc::qos::sensor(10),
-                                                  [this](const harc_msgs::msg::Skeleton& m) { on_skeleton(m); });
+    pub_ = create_publisher<harc_msgs::msg::SkeletonForecast>("/human/skeleton_forecast",
+                                                              harc::qos::sensor());
+    create_subscription<harc_msgs::msg::Skeleton>(
+        "/human/skeleton", harc::qos::sensor(10),
+        [this](const harc_msgs::msg::Skeleton& m) { on_skeleton(m); });
   }
 
  private:
@@ -67,7 +76,8 @@ class SkeletonForecasterComponent final : public harc::Component {
       return;
     }
     if (st != OnlineStatus::kForecast) return;
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > budget_s_) count("predict_over_budget");
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > budget_s_)
+      count("predict_over_budget");
     pub_.publish(to_msg(f, msg.header(), msg.person_id(), method_name_));
   }
 

@@ -8,7 +8,9 @@ namespace harc::skeleton {
 
 double stamp_seconds(const std_msgs::msg::Header& h) { return harc::from_msg(h.stamp()).seconds(); }
 
-void set_stamp(std_msgs::msg::Header& h, double seconds) { h.stamp(harc::to_msg(Time::from_seconds(seconds))); }
+void set_stamp(std_msgs::msg::Header& h, double seconds) {
+  h.stamp(harc::to_msg(Time::from_seconds(seconds)));
+}
 
 RawSkeleton from_msg(const harc_msgs::msg::Skeleton& msg) {
   RawSkeleton s;
@@ -21,7 +23,8 @@ RawSkeleton from_msg(const harc_msgs::msg::Skeleton& msg) {
   return s;
 }
 
-harc_msgs::msg::Skeleton to_msg(const Frame& f, double stamp_s, const std::string& frame_id, std::uint32_t person_id) {
+harc_msgs::msg::Skeleton to_msg(const Frame& f, double stamp_s, const std::string& frame_id,
+                                std::uint32_t person_id) {
   harc_msgs::msg::Skeleton m;
   set_stamp(m.header(), stamp_s);
   m.header().frame_id(frame_id);
@@ -40,8 +43,8 @@ harc_msgs::msg::Skeleton to_msg(const Frame& f, double stamp_s, const std::strin
   return m;
 }
 
-harc_msgs::msg::SkeletonForecast to_msg(const Forecast& f, const std_msgs::msg::Header& observed, std::uint32_t person_id,
-                                        const std::string& method) {
+harc_msgs::msg::SkeletonForecast to_msg(const Forecast& f, const std_msgs::msg::Header& observed,
+                                        std::uint32_t person_id, const std::string& method) {
   harc_msgs::msg::SkeletonForecast m;
   m.header(observed);
   m.person_id(person_id);

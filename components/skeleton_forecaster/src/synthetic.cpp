@@ -54,14 +54,14 @@ struct HandTrack {
 };
 
 struct Body {
-  double spine1, spine2, neck, head, shoulder_w, hip_w, upper_arm, forearm, hand, tip, thumb,
-      thigh, shank, foot;
+  double spine1, spine2, neck, head, shoulder_w, hip_w, upper_arm, forearm, hand, tip, thumb, thigh,
+      shank, foot;
 };
 
 Body make_body(const SubjectProfile& s) {
   const double h = s.height_scale, a = s.height_scale * s.arm_scale;
-  return {0.22 * h, 0.24 * h, 0.07 * h, 0.16 * h, 0.18 * h, 0.09 * h, 0.29 * a, 0.26 * a,
-          0.08 * a, 0.07 * a, 0.05 * a, 0.43 * h, 0.43 * h, 0.14 * h};
+  return {0.22 * h, 0.24 * h, 0.07 * h, 0.16 * h, 0.18 * h, 0.09 * h, 0.29 * a,
+          0.26 * a, 0.08 * a, 0.07 * a, 0.05 * a, 0.43 * h, 0.43 * h, 0.14 * h};
 }
 
 struct Layout {  // workbench in world coordinates (z up, y forward, x right)
@@ -75,7 +75,9 @@ Layout make_layout(const SubjectProfile& s, double root_z, std::mt19937_64& rng)
   Layout L{};
   L.table_z = s.seated ? 0.74 : 0.95;
   const double y0 = 0.30 + s.bench_offset_y;
-  auto on_table = [&](double x, double y, double dz) { return Vec3(x + j(rng), y0 + y + j(rng), L.table_z + dz); };
+  auto on_table = [&](double x, double y, double dz) {
+    return Vec3(x + j(rng), y0 + y + j(rng), L.table_z + dz);
+  };
   L.bins[0] = on_table(-0.45, 0.30, 0.08);
   L.bins[1] = on_table(-0.25, 0.42, 0.08);
   L.bins[2] = on_table(0.25, 0.42, 0.08);
@@ -109,7 +111,7 @@ Vec3 two_bone_elbow(const Vec3& shoulder, Vec3& wrist, double a, double b, const
 // Builds the schedule of both wrists plus head/torso events for one session.
 struct Schedule {
   HandTrack left, right;
-  std::vector<Move> root_shift;  // p0/p1 as root offsets
+  std::vector<Move> root_shift;                 // p0/p1 as root offsets
   std::vector<std::pair<double, double>> lost;  // person-lost intervals
 };
 
@@ -145,7 +147,8 @@ class Planner {
     return s_.speed * uni(0.85, 1.15) * (base + 0.9 * dist);
   }
   // Appends a move of hand h to `goal`, starting no earlier than t; returns its end time.
-  double move(HandTrack& h, const Schedule& s, double t, Vec3 goal, double lift, double base = 0.35) {
+  double move(HandTrack& h, const Schedule& s, double t, Vec3 goal, double lift,
+              double base = 0.35) {
     const Vec3 from = h.end_position(rest(h, s));
     t = std::max(t, h.end_time());
     const double T = duration_for((goal - from).norm(), base);
@@ -183,11 +186,15 @@ class Planner {
     t = pick_place(h2, s, t, L_.bins[b], L_.fixture + Vec3(0.03, 0, 0.02));
     // screwing: the non-dominant hand holds the part, the dominant hand circles
     const double T_screw = s_.speed * uni(1.5, 3.5);
-    t = std::max(t, move(N, s, t, jitter(L_.fixture + Vec3(s_.left_handed ? 0.06 : -0.06, -0.02, 0.03), 0.01), 0.02));
+    t = std::max(
+        t, move(N, s, t,
+                jitter(L_.fixture + Vec3(s_.left_handed ? 0.06 : -0.06, -0.02, 0.03), 0.01), 0.02));
     t = move(D, s, t, jitter(L_.fixture + Vec3(0, -0.01, 0.06), 0.01), 0.03);
     const Vec3 p = D.end_position(rest(D, s));
-    D.moves.push_back({t, t + T_screw, p, jitter(p, 0.005), 0.0, uni(0.01, 0.025), uni(1.0, 2.0) / s_.speed});
-    N.moves.push_back({t, t + T_screw, N.end_position(rest(N, s)), N.end_position(rest(N, s)), 0.0});
+    D.moves.push_back(
+        {t, t + T_screw, p, jitter(p, 0.005), 0.0, uni(0.01, 0.025), uni(1.0, 2.0) / s_.speed});
+    N.moves.push_back(
+        {t, t + T_screw, N.end_position(rest(N, s)), N.end_position(rest(N, s)), 0.0});
     t += T_screw;
     move(N, s, t, jitter(rest(N, s), 0.02), 0.02);
     t = pick_place(D, s, t, L_.fixture, L_.output);
@@ -296,7 +303,7 @@ Sequence generate_session(const GeneratorConfig& cfg, const SubjectProfile& subj
   seq.fps = cfg.fps;
   const int n = static_cast<int>(cfg.seconds_per_session * cfg.fps);
   seq.frames.reserve(static_cast<std::size_t>(n));
-  Pose bias = Pose::Zero();  // slowly varying per-joint tracking error (AR(1))
+  Pose bias = Pose::Zero();            // slowly varying per-joint tracking error (AR(1))
   std::array<int, kJoints> dropped{};  // frames left of a dropout burst
   Pose last = Pose::Zero();
   const double sway_f = 0.1 + 0.15 * u01(rng), sway_ph = 6.28 * u01(rng);
@@ -314,7 +321,9 @@ Sequence generate_session(const GeneratorConfig& cfg, const SubjectProfile& subj
     const double lean = std::clamp(0.12 + 1.6 * need, 0.0, 0.7);
     const Vec3 mid = 0.5 * (wl + wr);
     const double yaw = 0.35 * std::atan2(mid.x() - root.x(), std::max(0.1, mid.y() - root.y()));
-    const Eigen::Matrix3d R = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(-lean, Vec3::UnitX())).toRotationMatrix();
+    const Eigen::Matrix3d R =
+        (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(-lean, Vec3::UnitX()))
+            .toRotationMatrix();
     const Eigen::Matrix3d Ry = Eigen::AngleAxisd(0.6 * yaw, Vec3::UnitZ()).toRotationMatrix();
     Pose P;
     auto set = [&](int j, const Vec3& v) { P.row(j) = v.transpose(); };
@@ -328,7 +337,8 @@ Sequence generate_session(const GeneratorConfig& cfg, const SubjectProfile& subj
     const Vec3 look = (sch.right.moves.empty() ? wr : wr) - neck;  // head pitches towards the work
     const double pitch = std::clamp(0.5 * std::atan2(-look.z(), std::max(0.1, look.y())), 0.0, 0.5);
     set(kHead, neck + Ry * Eigen::AngleAxisd(-pitch, Vec3::UnitX()) * Vec3(0, 0.02, B.head));
-    const Vec3 shl = spine_sh + R * Vec3(-B.shoulder_w, 0, -0.02), shr = spine_sh + R * Vec3(B.shoulder_w, 0, -0.02);
+    const Vec3 shl = spine_sh + R * Vec3(-B.shoulder_w, 0, -0.02),
+               shr = spine_sh + R * Vec3(B.shoulder_w, 0, -0.02);
     set(kShoulderL, shl);
     set(kShoulderR, shr);
     auto arm = [&](const Vec3& sh, Vec3 w, double side, int je, int jw, int jh, int jt, int jth) {
@@ -341,7 +351,8 @@ Sequence generate_session(const GeneratorConfig& cfg, const SubjectProfile& subj
       set(jh, h);
       set(jt, h + B.tip * hand_dir);
       const Vec3 inward = Vec3(-side, 0, 0.4).normalized();
-      set(jth, w + 0.6 * B.hand * hand_dir + B.thumb * (inward - inward.dot(hand_dir) * hand_dir).normalized());
+      set(jth, w + 0.6 * B.hand * hand_dir +
+                   B.thumb * (inward - inward.dot(hand_dir) * hand_dir).normalized());
     };
     arm(shl, wl, -1.0, kElbowL, kWristL, kHandL, kHandTipL, kThumbL);
     arm(shr, wr, 1.0, kElbowR, kWristR, kHandR, kHandTipR, kThumbR);
@@ -368,14 +379,16 @@ Sequence generate_session(const GeneratorConfig& cfg, const SubjectProfile& subj
     bool is_lost = false;
     for (const auto& [a, b] : lost) is_lost = is_lost || (t >= a && t < b);
     for (int j = 0; j < kJoints; ++j) {
-      const bool distal = j == kHandL || j == kHandR || j == kHandTipL || j == kHandTipR || j == kThumbL ||
-                          j == kThumbR || j == kWristL || j == kWristR;
+      const bool distal = j == kHandL || j == kHandR || j == kHandTipL || j == kHandTipR ||
+                          j == kThumbL || j == kThumbR || j == kWristL || j == kWristR;
       const double k = distal ? 1.6 : 1.0;
-      for (int c = 0; c < 3; ++c) bias(j, c) = 0.97 * bias(j, c) + 0.243 * 0.004 * cfg.noise_scale * k * n01(rng);
+      for (int c = 0; c < 3; ++c)
+        bias(j, c) = 0.97 * bias(j, c) + 0.243 * 0.004 * cfg.noise_scale * k * n01(rng);
       auto& d = dropped[static_cast<std::size_t>(j)];
       const double base_rate = (distal ? 0.004 : 0.0004) * subj.drop_rate;
       if (d == 0 && u01(rng) < base_rate) d = 3 + static_cast<int>(27 * u01(rng));
-      Vec3 meas = P.row(j).transpose() + bias.row(j).transpose() + subj.noise_m * k * Vec3(n01(rng), n01(rng), n01(rng));
+      Vec3 meas = P.row(j).transpose() + bias.row(j).transpose() +
+                  subj.noise_m * k * Vec3(n01(rng), n01(rng), n01(rng));
       Tracking st = Tracking::kTracked;
       if (d > 0) {
         --d;
@@ -389,14 +402,16 @@ Sequence generate_session(const GeneratorConfig& cfg, const SubjectProfile& subj
     }
     if (i == 0) last = fr.position;
     for (int j = 0; j < kJoints; ++j)
-      if (fr.tracking[static_cast<std::size_t>(j)] == Tracking::kTracked) last.row(j) = fr.position.row(j);
+      if (fr.tracking[static_cast<std::size_t>(j)] == Tracking::kTracked)
+        last.row(j) = fr.position.row(j);
     seq.frames.push_back(fr);
   }
   return seq;
 }
 
 std::vector<Sequence> generate_dataset(const GeneratorConfig& cfg) {
-  if (cfg.subjects <= 0 || cfg.sessions <= 0) throw SkeletonError("generator: subjects and sessions must be > 0");
+  if (cfg.subjects <= 0 || cfg.sessions <= 0)
+    throw SkeletonError("generator: subjects and sessions must be > 0");
   std::vector<Sequence> out;
   for (int s = 0; s < cfg.subjects; ++s) {
     const SubjectProfile p = sample_subject(cfg, s);
@@ -412,7 +427,8 @@ Split split_by_subject(const std::vector<Sequence>& all, int period, int test_sl
   Split sp;
   for (const auto& s : all) {
     auto it = std::find(ids.begin(), ids.end(), s.subject);
-    const int k = static_cast<int>(it == ids.end() ? (ids.push_back(s.subject), ids.size() - 1) : it - ids.begin());
+    const int k = static_cast<int>(it == ids.end() ? (ids.push_back(s.subject), ids.size() - 1)
+                                                   : it - ids.begin());
     if (k % period == test_slot) sp.test.push_back(s);
     else if (k % period == val_slot) sp.val.push_back(s);
     else sp.train.push_back(s);

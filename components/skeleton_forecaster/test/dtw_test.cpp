@@ -70,7 +70,8 @@ TEST(Dtw, DtwKMeansGroupsOnePathAtTwoSpeeds) {
       shape.push_back(kind);
     }
   const auto r = dtw_kmeans(s, 2, 10, 6, rng);
-  for (std::size_t i = 1; i < s.size(); ++i) EXPECT_EQ(r.labels[i] == r.labels[0], shape[i] == shape[0]) << i;
+  for (std::size_t i = 1; i < s.size(); ++i)
+    EXPECT_EQ(r.labels[i] == r.labels[0], shape[i] == shape[0]) << i;
 }
 
 TEST(Dtw, RejectsMismatchedSeries) {

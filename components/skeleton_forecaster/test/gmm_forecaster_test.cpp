@@ -66,7 +66,8 @@ TEST(GmmForecaster, ModelFileRoundTripsAndRejectsOtherFiles) {
   const auto r = GmmForecaster::read(in);
   const Pose* h = data().test.history(data().test.windows[0]);
   const Forecast a = m->predict(h), b = r->predict(h);
-  for (int k = 0; k < kHorizon; ++k) EXPECT_LT((a.mean[k] - b.mean[k]).cwiseAbs().maxCoeff(), 1e-3);  // float32 covariances
+  for (int k = 0; k < kHorizon; ++k)
+    EXPECT_LT((a.mean[k] - b.mean[k]).cwiseAbs().maxCoeff(), 1e-3);  // float32 covariances
 
   auto fails_with = [](std::string text, const std::string& needle) {
     std::istringstream s(text);

@@ -79,7 +79,8 @@ TEST(Gmm, RegularisationKeepsDegenerateDataPositiveDefinite) {
   cfg.components = 4;
   cfg.reg = 1e-3;
   const EmResult r = fit_gmm(X, cfg);
-  for (const auto& c : r.gmm.covs) EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c).eigenvalues().minCoeff(), 0.0);
+  for (const auto& c : r.gmm.covs)
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c).eigenvalues().minCoeff(), 0.0);
 }
 
 TEST(Gmm, KMeansSeparatesBlobs) {
@@ -90,7 +91,8 @@ TEST(Gmm, KMeansSeparatesBlobs) {
   // a clustering equal to the truth up to a permutation: same-label pairs agree
   int agree = 0, total = 0;
   for (int i = 0; i < 3000; i += 7)
-    for (int j = i + 1; j < 3000; j += 13, ++total) agree += (labels[i] == labels[j]) == (truth[i] == truth[j]);
+    for (int j = i + 1; j < 3000; j += 13, ++total)
+      agree += (labels[i] == labels[j]) == (truth[i] == truth[j]);
   EXPECT_GT(static_cast<double>(agree) / total, 0.97);
 }
 

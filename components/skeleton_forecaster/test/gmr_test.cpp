@@ -31,7 +31,8 @@ TEST(Gmr, MatchesTheClosedFormOnATwoComponentMixture) {
   S2 << 0.6, -0.1, 0.2, -0.1, 1.2, 0.4, 0.2, 0.4, 0.9;
   g.covs = {S1, S2};
   const Gmr gmr(g, 2);
-  for (const Eigen::Vector2d& x : {Eigen::Vector2d(0.5, 0.2), Eigen::Vector2d(1.5, 1.1), Eigen::Vector2d(-1, 2)}) {
+  for (const Eigen::Vector2d& x :
+       {Eigen::Vector2d(0.5, 0.2), Eigen::Vector2d(1.5, 1.1), Eigen::Vector2d(-1, 2)}) {
     double h[2], m[2];
     for (int k = 0; k < 2; ++k) {
       const Eigen::MatrixXd& S = g.covs[k];

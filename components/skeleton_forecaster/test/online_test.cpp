@@ -8,7 +8,8 @@ namespace {
 RawSkeleton frame(double t, double x = 0.0) {
   RawSkeleton s;
   s.stamp_s = t;
-  for (int j = 0; j < kJoints; ++j) s.positions.push_back({x + 0.01 * j, 0.0, 1.0}), s.tracking.push_back(2);
+  for (int j = 0; j < kJoints; ++j)
+    s.positions.push_back({x + 0.01 * j, 0.0, 1.0}), s.tracking.push_back(2);
   return s;
 }
 }  // namespace
@@ -17,7 +18,8 @@ TEST(Online, ForecastsAfterTwelveFramesAndHandlesStamps) {
   ZeroVelocity zv;
   OnlineForecaster on(zv);
   Forecast f;
-  for (int i = 0; i < 11; ++i) EXPECT_EQ(on.push(frame(i / 30.0, i * 0.01), &f), OnlineStatus::kWarmingUp);
+  for (int i = 0; i < 11; ++i)
+    EXPECT_EQ(on.push(frame(i / 30.0, i * 0.01), &f), OnlineStatus::kWarmingUp);
   EXPECT_EQ(on.push(frame(11 / 30.0, 0.11), &f), OnlineStatus::kForecast);
   EXPECT_NEAR(f.mean[0](kSpineBase, 0), 0.11, 1e-12);
   EXPECT_EQ(on.push(frame(11 / 30.0, 0.5), &f), OnlineStatus::kDuplicate);

@@ -15,7 +15,10 @@ TEST(Pca, RecoversTheAxesOfAnElongatedCloud) {
   std::normal_distribution<double> n(0, 1);
   const Eigen::Vector3d a = Eigen::Vector3d(1, 1, 0).normalized(), b = Eigen::Vector3d(0, 0, 1);
   Eigen::MatrixXd X(2000, 3);
-  for (int i = 0; i < 2000; ++i) X.row(i) = (Eigen::Vector3d(5, -2, 1) + 3.0 * n(rng) * a + 1.0 * n(rng) * b + 0.1 * n(rng) * a.cross(b)).transpose();
+  for (int i = 0; i < 2000; ++i)
+    X.row(i) = (Eigen::Vector3d(5, -2, 1) + 3.0 * n(rng) * a + 1.0 * n(rng) * b +
+                0.1 * n(rng) * a.cross(b))
+                   .transpose();
   const Pca p = fit_pca(X, 2);
   EXPECT_NEAR(std::abs(p.components.col(0).dot(a)), 1.0, 1e-3);
   EXPECT_NEAR(std::abs(p.components.col(1).dot(b)), 1.0, 1e-2);

@@ -13,7 +13,8 @@ using namespace harc::skeleton;
 TEST(Segmentation, CutsAtThePausesBetweenMovements) {
   std::vector<Pose> poses;
   auto min_jerk = [](double s) { return s * s * s * (10 - 15 * s + 6 * s * s); };
-  const Eigen::RowVector3d p[] = {{0.2, 0.1, 0.8}, {0.5, 0.5, 0.8}, {-0.1, 0.5, 0.9}, {0.2, 0.1, 0.8}};
+  const Eigen::RowVector3d p[] = {
+      {0.2, 0.1, 0.8}, {0.5, 0.5, 0.8}, {-0.1, 0.5, 0.9}, {0.2, 0.1, 0.8}};
   std::vector<std::pair<int, int>> pauses;
   for (int m = 0; m < 3; ++m) {
     for (int t = 0; t < 30; ++t) {

@@ -61,7 +61,8 @@ TEST(SequenceIo, HskRejectsMalformedFilesWithTheLine) {
   s = good;
   const auto last_line = s.rfind('\n', s.size() - 2);
   fails_with(s.substr(0, s.size() - 10) + "\n", "fields");
-  s = good.substr(0, last_line + 1) + "0.9 2222222222222222222222222 nan" + std::string(74 * 2, ' ') + "\n";
+  s = good.substr(0, last_line + 1) + "0.9 2222222222222222222222222 nan" +
+      std::string(74 * 2, ' ') + "\n";
   fails_with(s, "f.hsk:");
   s = good;
   s[s.find(" 2222") + 1] = '7';
@@ -75,7 +76,8 @@ TEST(SequenceIo, Ha4mExportIsMappedToKinectV2InMetres) {
   o << "\n";
   for (int f = 0; f < 3; ++f) {
     o << f << "," << 1000000 + f * 33333;
-    for (int j = 0; j < kAzureJoints; ++j) o << "," << j * 10 << "," << -j * 10 << "," << 2000 + f << "," << (j == 14 ? 1 : 2);
+    for (int j = 0; j < kAzureJoints; ++j)
+      o << "," << j * 10 << "," << -j * 10 << "," << 2000 + f << "," << (j == 14 ? 1 : 2);
     o << "\n";
   }
   std::istringstream in(o.str());

@@ -29,12 +29,12 @@ TEST(Skeleton, AzureMappingPicksTheNamedJoints) {
   conf[26] = 0;  // HEAD none
   conf[4] = 1;   // CLAVICLE_LEFT low
   const Frame f = azure_to_kinect_v2(a, conf);
-  EXPECT_EQ(f.position(kSpineBase, 0), 0);     // PELVIS
-  EXPECT_EQ(f.position(kNeck, 0), 3);          // NECK
-  EXPECT_EQ(f.position(kHead, 0), 26);         // HEAD
-  EXPECT_EQ(f.position(kWristR, 0), 14);       // WRIST_RIGHT
-  EXPECT_EQ(f.position(kFootL, 0), 21);        // FOOT_LEFT
-  EXPECT_EQ(f.position(kThumbR, 0), 17);       // THUMB_RIGHT
+  EXPECT_EQ(f.position(kSpineBase, 0), 0);                    // PELVIS
+  EXPECT_EQ(f.position(kNeck, 0), 3);                         // NECK
+  EXPECT_EQ(f.position(kHead, 0), 26);                        // HEAD
+  EXPECT_EQ(f.position(kWristR, 0), 14);                      // WRIST_RIGHT
+  EXPECT_EQ(f.position(kFootL, 0), 21);                       // FOOT_LEFT
+  EXPECT_EQ(f.position(kThumbR, 0), 17);                      // THUMB_RIGHT
   EXPECT_DOUBLE_EQ(f.position(kSpineShoulder, 1), 10 * 7.5);  // midpoint of clavicles 4 and 11
   EXPECT_EQ(f.tracking[kHandTipL], Tracking::kInferred);
   EXPECT_EQ(f.tracking[kHead], Tracking::kNotTracked);

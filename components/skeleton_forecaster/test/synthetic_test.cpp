@@ -14,7 +14,8 @@ TEST(Synthetic, SameSeedSameDataOtherSeedOtherData) {
   const auto a = generate_session(g, sample_subject(g, 2), 0);
   const auto b = generate_session(g, sample_subject(g, 2), 0);
   ASSERT_EQ(a.frames.size(), 150u);
-  for (std::size_t i = 0; i < a.frames.size(); ++i) EXPECT_EQ(a.frames[i].position, b.frames[i].position);
+  for (std::size_t i = 0; i < a.frames.size(); ++i)
+    EXPECT_EQ(a.frames[i].position, b.frames[i].position);
   g.seed = 2;
   const auto c = generate_session(g, sample_subject(g, 2), 0);
   EXPECT_GT((a.frames[100].position - c.frames[100].position).norm(), 1e-3);
@@ -47,8 +48,10 @@ TEST(Synthetic, HandsMoveAtHumanSpeedsAndSensorsDropJoints) {
   double vmax = 0, travel = 0;
   int dropped = 0;
   for (std::size_t i = 1; i < seq.frames.size(); ++i) {
-    const double v = (seq.frames[i].position.row(kWristR) - seq.frames[i - 1].position.row(kWristR)).norm() * 30;
-    if (seq.frames[i].tracking[kWristR] == Tracking::kTracked && seq.frames[i - 1].tracking[kWristR] == Tracking::kTracked)
+    const double v =
+        (seq.frames[i].position.row(kWristR) - seq.frames[i - 1].position.row(kWristR)).norm() * 30;
+    if (seq.frames[i].tracking[kWristR] == Tracking::kTracked &&
+        seq.frames[i - 1].tracking[kWristR] == Tracking::kTracked)
       vmax = std::max(vmax, v), travel += v / 30;
     for (auto t : seq.frames[i].tracking) dropped += t != Tracking::kTracked;
   }
@@ -80,11 +83,13 @@ TEST(Dataset, WindowsSkipLostPersonAndFillDroppedJoints) {
   GeneratorConfig g;
   g.seconds_per_session = 10;
   Sequence s = generate_session(g, sample_subject(g, 0), 0);
-  for (int i = 100; i < 110; ++i) s.frames[static_cast<std::size_t>(i)].tracking.fill(Tracking::kNotTracked);
+  for (int i = 100; i < 110; ++i)
+    s.frames[static_cast<std::size_t>(i)].tracking.fill(Tracking::kNotTracked);
   s.frames[50].tracking[kWristL] = Tracking::kNotTracked;
   s.frames[50].position(kWristL, 0) = std::nan("");
   const Dataset d = make_dataset({s}, 1);
-  for (const auto& w : d.windows) EXPECT_FALSE(w.start + kObserved > 100 && w.start < 110) << w.start;
+  for (const auto& w : d.windows)
+    EXPECT_FALSE(w.start + kObserved > 100 && w.start < 110) << w.start;
   EXPECT_TRUE(d.filled[0][50].allFinite());
   EXPECT_EQ(d.filled[0][50].row(kWristL), d.filled[0][49].row(kWristL));
   EXPECT_FALSE(d.valid[0][50][kWristL]);

@@ -13,9 +13,13 @@ namespace harc::skeleton::cli {
 Args::Args(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     std::string k = argv[i];
-    if (k.rfind("--", 0) != 0) throw SkeletonError("unexpected argument '" + k + "' (options are --key value)");
+    if (k.rfind("--", 0) != 0)
+      throw SkeletonError("unexpected argument '" + k + "' (options are --key value)");
     k = k.substr(2);
-    if (k == "help") { kv_["help"] = "1"; continue; }
+    if (k == "help") {
+      kv_["help"] = "1";
+      continue;
+    }
     if (i + 1 >= argc) throw SkeletonError("option --" + k + " needs a value");
     kv_[k] = argv[++i];
   }
@@ -31,7 +35,8 @@ double Args::num(const std::string& k, double def) const {
   if (it == kv_.end()) return def;
   char* end = nullptr;
   const double v = std::strtod(it->second.c_str(), &end);
-  if (end == it->second.c_str() || *end) throw SkeletonError("--" + k + ": '" + it->second + "' is not a number");
+  if (end == it->second.c_str() || *end)
+    throw SkeletonError("--" + k + ": '" + it->second + "' is not a number");
   return v;
 }
 
@@ -47,7 +52,8 @@ void Args::only(const std::string& known) const {
   for (std::string s; std::getline(ss, s, ',');) ok.push_back(s);
   ok.push_back("help");
   for (const auto& [k, v] : kv_)
-    if (std::find(ok.begin(), ok.end(), k) == ok.end()) throw SkeletonError("unknown option --" + k + " (known: " + known + ")");
+    if (std::find(ok.begin(), ok.end(), k) == ok.end())
+      throw SkeletonError("unknown option --" + k + " (known: " + known + ")");
 }
 
 Split load_split(const Args& a) {
@@ -56,7 +62,8 @@ Split load_split(const Args& a) {
   if (a.has("data") || a.has("ha4m")) {
     const bool ha4m = a.has("ha4m");
     const fs::path dir = ha4m ? a.str("ha4m", "") : a.str("data", "");
-    if (!fs::is_directory(dir)) throw SkeletonError("data folder '" + dir.string() + "' does not exist");
+    if (!fs::is_directory(dir))
+      throw SkeletonError("data folder '" + dir.string() + "' does not exist");
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(dir)) {
       const auto ext = e.path().extension().string();
@@ -65,9 +72,12 @@ Split load_split(const Args& a) {
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
       const std::string stem = f.stem().string();
-      all.push_back(ha4m ? read_ha4m_export_file(f.string(), stem.substr(0, stem.find('_'))) : read_hsk_file(f.string()));
+      all.push_back(ha4m ? read_ha4m_export_file(f.string(), stem.substr(0, stem.find('_')))
+                         : read_hsk_file(f.string()));
     }
-    if (all.empty()) throw SkeletonError("no " + std::string(ha4m ? "*.txt/*.csv" : "*.hsk") + " files in '" + dir.string() + "'");
+    if (all.empty())
+      throw SkeletonError("no " + std::string(ha4m ? "*.txt/*.csv" : "*.hsk") + " files in '" +
+                          dir.string() + "'");
   } else {
     GeneratorConfig g;
     g.seed = static_cast<std::uint64_t>(a.integer("seed", 7));
@@ -78,8 +88,8 @@ Split load_split(const Args& a) {
   }
   Split s = split_by_subject(all);
   if (s.train.empty() || s.test.empty())
-    throw SkeletonError("subject split left an empty training or test set (" + std::to_string(all.size()) +
-                        " sequences): at least 4 subjects are needed");
+    throw SkeletonError("subject split left an empty training or test set (" +
+                        std::to_string(all.size()) + " sequences): at least 4 subjects are needed");
   return s;
 }
 

@@ -6,7 +6,9 @@
 
 namespace harc::skeleton::cli {
 
-inline constexpr const char* kGmmOptions = "pcs,clusters,input-dct,output-dct,reg,init,band,max-windows,hypotheses,em-iters,balance,gmm-seed";
+inline constexpr const char* kGmmOptions =
+    "pcs,clusters,input-dct,output-dct,reg,init,band,max-windows,hypotheses,em-iters,balance,gmm-"
+    "seed";
 inline GmmForecasterConfig gmm_config(const Args& a) {
   GmmForecasterConfig c;
   c.pose_components = a.integer("pcs", c.pose_components);
@@ -24,7 +26,8 @@ inline GmmForecasterConfig gmm_config(const Args& a) {
   return c;
 }
 
-inline constexpr const char* kMlpOptions = "blocks,epochs,batch,lr,threads,max-train-windows,mlp-seed";
+inline constexpr const char* kMlpOptions =
+    "blocks,epochs,batch,lr,threads,max-train-windows,mlp-seed";
 inline DctMlpConfig mlp_config(const Args& a) {
   DctMlpConfig c;
   c.blocks = a.integer("blocks", c.blocks);

@@ -15,7 +15,8 @@ using namespace harc::skeleton;
 static int run(const cli::Args& a) {
   a.only(std::string("gmm,dct-mlp,every,out,threads,stride,") + cli::kDataOptions);
   if (a.has("help")) {
-    std::cout << "usage: skeleton_evaluate [--gmm FILE] [--dct-mlp FILE] [--every 3] [--out table.md] [--threads 1] [data options]\n";
+    std::cout << "usage: skeleton_evaluate [--gmm FILE] [--dct-mlp FILE] [--every 3] [--out "
+                 "table.md] [--threads 1] [data options]\n";
     return 0;
   }
   const Split split = cli::load_split(a);
@@ -34,13 +35,19 @@ static int run(const cli::Args& a) {
   rows.push_back(evaluate(ZeroVelocity(), test, every));
   rows.push_back(evaluate(ConstantVelocity(best_span), test, every));
   rows.back().method += " (span " + std::to_string(best_span) + ")";
-  if (a.has("gmm")) rows.push_back(evaluate(*make_forecaster("gmm", a.str("gmm", "")), test, every));
-  if (a.has("dct-mlp")) rows.push_back(evaluate(*make_forecaster("dct_mlp", a.str("dct-mlp", ""), a.integer("threads", 1)), test, every));
+  if (a.has("gmm"))
+    rows.push_back(evaluate(*make_forecaster("gmm", a.str("gmm", "")), test, every));
+  if (a.has("dct-mlp"))
+    rows.push_back(evaluate(
+        *make_forecaster("dct_mlp", a.str("dct-mlp", ""), a.integer("threads", 1)), test, every));
   const std::string table = format_table(rows);
-  std::cout << "\ntest subjects: " << split.test.size() << " sequences, every " << every << "th window\n" << table;
+  std::cout << "\ntest subjects: " << split.test.size() << " sequences, every " << every
+            << "th window\n"
+            << table;
   for (const auto& r : rows)
     if (r.method == "gmm" || r.method == "dct_mlp")
-      std::cout << r.method << " / constant velocity MPJPE ratio: " << r.mean_mm / rows[1].mean_mm << "\n";
+      std::cout << r.method << " / constant velocity MPJPE ratio: " << r.mean_mm / rows[1].mean_mm
+                << "\n";
   if (a.has("out")) std::ofstream(a.str("out", "")) << table;
   return 0;
 }

@@ -11,7 +11,8 @@ using namespace harc::skeleton;
 static int run(const cli::Args& a) {
   a.only("out,seed,subjects,sessions,seconds");
   if (!a.has("out") || a.has("help")) {
-    std::cout << "usage: skeleton_generate --out DIR [--seed 7 --subjects 32 --sessions 2 --seconds 90]\n";
+    std::cout << "usage: skeleton_generate --out DIR [--seed 7 --subjects 32 --sessions 2 "
+                 "--seconds 90]\n";
     return a.has("help") ? 0 : 2;
   }
   GeneratorConfig g;

@@ -12,29 +12,33 @@
 using namespace harc::skeleton;
 
 static int run(const cli::Args& a) {
-  a.only(std::string("method,out,curve,stride,") + cli::kDataOptions + "," + cli::kGmmOptions + "," + cli::kMlpOptions);
+  a.only(std::string("method,out,curve,stride,") + cli::kDataOptions + "," + cli::kGmmOptions +
+         "," + cli::kMlpOptions);
   if (!a.has("method") || !a.has("out") || a.has("help")) {
-    std::cout << "usage: skeleton_train --method gmm|dct_mlp --out FILE [--curve CSV] [--stride 2]\n"
-                 "  data: --data DIR | --ha4m DIR | --seed --subjects --sessions --seconds\n"
-                 "  gmm: --pcs --clusters --input-dct --output-dct --reg --init random|kmeans|dtw_kmeans --band\n"
-                 "       --max-windows --hypotheses --em-iters --balance 0|1\n"
-                 "  dct_mlp: --blocks --epochs --batch --lr --threads --max-train-windows\n";
+    std::cout
+        << "usage: skeleton_train --method gmm|dct_mlp --out FILE [--curve CSV] [--stride 2]\n"
+           "  data: --data DIR | --ha4m DIR | --seed --subjects --sessions --seconds\n"
+           "  gmm: --pcs --clusters --input-dct --output-dct --reg --init random|kmeans|dtw_kmeans "
+           "--band\n"
+           "       --max-windows --hypotheses --em-iters --balance 0|1\n"
+           "  dct_mlp: --blocks --epochs --batch --lr --threads --max-train-windows\n";
     return a.has("help") ? 0 : 2;
   }
   const auto t0 = std::chrono::steady_clock::now();
   const Split split = cli::load_split(a);
   const int stride = a.integer("stride", 2);
   const Dataset train = make_dataset(split.train, stride);
-  std::cout << "training windows: " << train.windows.size() << " from " << split.train.size() << " sequences\n";
+  std::cout << "training windows: " << train.windows.size() << " from " << split.train.size()
+            << " sequences\n";
   const std::string method = a.str("method", "");
   if (method == "gmm") {
     GmmTrainReport rep;
     auto m = GmmForecaster::train(train, cli::gmm_config(a), &rep);
     m->save(a.str("out", ""));
-    std::cout << "segments " << rep.segments << ", windows used " << rep.windows_used << ", PCA keeps "
-              << 100 * rep.pca_kept_variance << " % of the variance\ninit " << rep.seconds_init << " s, EM "
-              << rep.em_iterations << " iterations " << rep.seconds_em << " s, mean log-likelihood "
-              << rep.mean_log_likelihood << "\n";
+    std::cout << "segments " << rep.segments << ", windows used " << rep.windows_used
+              << ", PCA keeps " << 100 * rep.pca_kept_variance << " % of the variance\ninit "
+              << rep.seconds_init << " s, EM " << rep.em_iterations << " iterations "
+              << rep.seconds_em << " s, mean log-likelihood " << rep.mean_log_likelihood << "\n";
   } else if (method == "dct_mlp") {
     const Dataset val = make_dataset(split.val, stride);
     TrainCurve c;
@@ -42,23 +46,29 @@ static int run(const cli::Args& a) {
     const auto start = std::chrono::steady_clock::now();
     mc.on_epoch = [&](int ep, double tr, double va) {
       std::cout << "epoch " << ep << ": train " << tr << " mm, val " << va << " mm, "
-                << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s" << std::endl;
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
+                << " s" << std::endl;
     };
     auto m = DctMlpForecaster::train(train, val, mc, &c);
     m->save(a.str("out", ""));
-    std::cout << "parameters " << c.parameters << ", best epoch " << c.best_epoch << "\nepoch,train_mpjpe_mm,val_mpjpe_mm,seconds\n";
+    std::cout << "parameters " << c.parameters << ", best epoch " << c.best_epoch
+              << "\nepoch,train_mpjpe_mm,val_mpjpe_mm,seconds\n";
     std::ofstream csv;
     if (a.has("curve")) csv.open(a.str("curve", ""));
     if (csv) csv << "epoch,train_mpjpe_mm,val_mpjpe_mm,seconds\n";
     for (std::size_t e = 0; e < c.val_mpjpe_mm.size(); ++e) {
-      std::cout << e + 1 << "," << c.train_mpjpe_mm[e] << "," << c.val_mpjpe_mm[e] << "," << c.seconds[e] << "\n";
-      if (csv) csv << e + 1 << "," << c.train_mpjpe_mm[e] << "," << c.val_mpjpe_mm[e] << "," << c.seconds[e] << "\n";
+      std::cout << e + 1 << "," << c.train_mpjpe_mm[e] << "," << c.val_mpjpe_mm[e] << ","
+                << c.seconds[e] << "\n";
+      if (csv)
+        csv << e + 1 << "," << c.train_mpjpe_mm[e] << "," << c.val_mpjpe_mm[e] << ","
+            << c.seconds[e] << "\n";
     }
   } else {
     throw SkeletonError("--method must be gmm or dct_mlp, got '" + method + "'");
   }
   std::cout << "wrote " << a.str("out", "") << " in "
-            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+            << " s\n";
   return 0;
 }
 

@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
   type->auto_fill_type_information(true);
   type->auto_fill_type_object(false);
   type.register_type(participant);
-  auto* topic = participant->create_topic("rt/foreign/reading", type.get_type_name(), TOPIC_QOS_DEFAULT);
+  auto* topic =
+      participant->create_topic("rt/foreign/reading", type.get_type_name(), TOPIC_QOS_DEFAULT);
   auto* publisher = participant->create_publisher(PUBLISHER_QOS_DEFAULT);
   auto* writer = publisher->create_datawriter(topic, DATAWRITER_QOS_DEFAULT);
   if (!topic || !writer) return 1;

@@ -7,15 +7,15 @@
 //     to the send-time error `harc bag play` reports itself;
 //  3. writer: McapWriter alone, 64 KiB messages to a file (MB/s), no DDS.
 //   bag_bench [--harc PATH] [--seconds S] [--quick] [--json FILE]
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <harc/bag/mcap_reader.hpp>
 #include <harc/bag/mcap_writer.hpp>
 #include <harc/bag/playback.hpp>
 #include <harc/introspection/session.hpp>
 #include <harc/msg/system.hpp>
-#include <signal.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -42,7 +42,8 @@ const char* kType = "harc_msgs::msg::dds_::BenchPayload_";
 RawBytes payload(uint64_t seq, std::size_t size) {
   RawBytes b = {0x00, 0x01, 0x00, 0x00};
   b.resize(4 + 8 + 8 + 4 + size, 0);
-  const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+  const int64_t now =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
   std::memcpy(&b[4], &seq, 8);
   std::memcpy(&b[12], &now, 8);
   const uint32_t n = static_cast<uint32_t>(size);
@@ -97,13 +98,15 @@ std::string slurp(const std::string& path) {
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size())))];
+  return v[std::min(v.size() - 1,
+                    static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size())))];
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string harc = (fs::path(argv[0]).parent_path() / ".." / "bin" / "harc").lexically_normal().string();
+  std::string harc =
+      (fs::path(argv[0]).parent_path() / ".." / "bin" / "harc").lexically_normal().string();
   double seconds = 10;
   std::string json;
   for (int i = 1; i < argc; ++i) {
@@ -113,7 +116,8 @@ int main(int argc, char** argv) {
     else if (a == "--quick") seconds = 3;
     else if (a == "--json" && i + 1 < argc) json = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--harc PATH] [--seconds S] [--quick] [--json FILE]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--harc PATH] [--seconds S] [--quick] [--json FILE]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -124,8 +128,9 @@ int main(int argc, char** argv) {
   const std::string bag = (dir / "bench.mcap").string();
 
   // ---- 1. record ---------------------------------------------------------------------------
-  auto rec = spawn({harc, "bag", "record", "/bench/small", "/bench/large", "-o", bag, "--wait", "10"},
-                   (dir / "record.log").string());
+  auto rec =
+      spawn({harc, "bag", "record", "/bench/small", "/bench/large", "-o", bag, "--wait", "10"},
+            (dir / "record.log").string());
   SessionOptions so;
   so.tool_name = "bag_bench";
   Session session(so);
@@ -153,7 +158,7 @@ int main(int argc, char** argv) {
     if (i % 10 == 0) refused += !large->publish(payload(sent_large++, 64 * 1024));
   }
   const double pub_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::this_thread::sleep_for(std::chrono::seconds(1));   // reliable tail
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // reliable tail
   kill(rec.pid, SIGINT);
   int status = 0;
   const double rec_cpu = reap(rec, &status);
@@ -173,15 +178,21 @@ int main(int argc, char** argv) {
     v.erase(std::unique(v.begin(), v.end()), v.end());
     return sent - std::min<uint64_t>(sent, v.size());
   };
-  const uint64_t miss_small = missing("/bench/small", sent_small), miss_large = missing("/bench/large", sent_large);
+  const uint64_t miss_small = missing("/bench/small", sent_small),
+                 miss_large = missing("/bench/large", sent_large);
   const double bag_mb = static_cast<double>(fs::file_size(bag)) / 1e6;
-  std::printf("record: %.1f s, published %llu small (1 kHz, 16 B) + %llu large (100 Hz, 64 KiB), refused %llu\n",
-              pub_s, static_cast<unsigned long long>(sent_small), static_cast<unsigned long long>(sent_large),
-              static_cast<unsigned long long>(refused));
-  std::printf("record: in the bag %zu small, %zu large; missing %llu small, %llu large; %.1f MB (%.2f MB/s); "
-              "recorder CPU %.2f s (%.0f%% of one core)\n",
-              seqs["/bench/small"].size(), seqs["/bench/large"].size(), static_cast<unsigned long long>(miss_small),
-              static_cast<unsigned long long>(miss_large), bag_mb, bag_mb / pub_s, rec_cpu, 100.0 * rec_cpu / (pub_s + 1.5));
+  std::printf(
+      "record: %.1f s, published %llu small (1 kHz, 16 B) + %llu large (100 Hz, 64 KiB), refused "
+      "%llu\n",
+      pub_s, static_cast<unsigned long long>(sent_small),
+      static_cast<unsigned long long>(sent_large), static_cast<unsigned long long>(refused));
+  std::printf(
+      "record: in the bag %zu small, %zu large; missing %llu small, %llu large; %.1f MB (%.2f "
+      "MB/s); "
+      "recorder CPU %.2f s (%.0f%% of one core)\n",
+      seqs["/bench/small"].size(), seqs["/bench/large"].size(),
+      static_cast<unsigned long long>(miss_small), static_cast<unsigned long long>(miss_large),
+      bag_mb, bag_mb / pub_s, rec_cpu, 100.0 * rec_cpu / (pub_s + 1.5));
   std::printf("record: recorder said: %s", rec_log.substr(rec_log.rfind("recorded")).c_str());
 
   // ---- 1b. info: summary section vs a scan of the same bag without its last byte ------------
@@ -198,19 +209,24 @@ int main(int argc, char** argv) {
     harc::bag::McapReader slow(cut);
     const auto n_slow = slow.summary().statistics.message_count;
     info_scan_ms = std::chrono::duration<double, std::milli>(Clock::now() - i1).count();
-    std::printf("info: %llu messages from the summary in %.2f ms; %llu by scanning (footer gone) in %.1f ms\n",
-                static_cast<unsigned long long>(n_fast), info_summary_ms, static_cast<unsigned long long>(n_slow),
-                info_scan_ms);
+    std::printf(
+        "info: %llu messages from the summary in %.2f ms; %llu by scanning (footer gone) in %.1f "
+        "ms\n",
+        static_cast<unsigned long long>(n_fast), info_summary_ms,
+        static_cast<unsigned long long>(n_slow), info_scan_ms);
   }
 
   // ---- 2. play -------------------------------------------------------------------------------
   std::mutex m;
   std::map<uint64_t, int64_t> arrival_small;
-  auto sub = session.subscribe("rt/bench/small", kType, harc::qos::reliable(1000), [&](RawSample&& s) {
-    std::lock_guard<std::mutex> g(m);
-    arrival_small.emplace(seq_of(s.data.data(), s.data.size()),
-                          std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count());
-  });
+  auto sub =
+      session.subscribe("rt/bench/small", kType, harc::qos::reliable(1000), [&](RawSample&& s) {
+        std::lock_guard<std::mutex> g(m);
+        arrival_small.emplace(
+            seq_of(s.data.data(), s.data.size()),
+            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+                .count());
+      });
   auto play = spawn({harc, "bag", "play", bag, "--wait", "3"}, (dir / "play.log").string());
   const double play_cpu = reap(play, &status);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -238,7 +254,7 @@ int main(int argc, char** argv) {
       }
       const double want = static_cast<double>(it->second - l0);
       const double got = static_cast<double>(t - a0);
-      err_us.push_back((got - want) / 1e3);   // signed, for now
+      err_us.push_back((got - want) / 1e3);  // signed, for now
     }
   }
   // A constant delivery delay is not a timing error: measure against the median offset.
@@ -248,10 +264,12 @@ int main(int argc, char** argv) {
   for (double e : err_us) mean_err += e;
   mean_err = err_us.empty() ? 0 : mean_err / static_cast<double>(err_us.size());
   std::printf("play: %s", play_log.substr(play_log.rfind("played")).c_str());
-  std::printf("play: received %zu of %zu small messages; arrival schedule vs recorded (median offset %.1f us removed): "
-              "error mean %.1f us, p50 %.1f us, p99 %.1f us, max %.1f us; player CPU %.2f s\n",
-              arrival_small.size(), seqs["/bench/small"].size(), offset_us, mean_err, percentile(err_us, 50),
-              percentile(err_us, 99), percentile(err_us, 100), play_cpu);
+  std::printf(
+      "play: received %zu of %zu small messages; arrival schedule vs recorded (median offset %.1f "
+      "us removed): "
+      "error mean %.1f us, p50 %.1f us, p99 %.1f us, max %.1f us; player CPU %.2f s\n",
+      arrival_small.size(), seqs["/bench/small"].size(), offset_us, mean_err,
+      percentile(err_us, 50), percentile(err_us, 99), percentile(err_us, 100), play_cpu);
 
   // ---- 3. writer alone ---------------------------------------------------------------------
   double writer_mb_s = 0;
@@ -266,16 +284,20 @@ int main(int argc, char** argv) {
     w.close();
     const double s = std::chrono::duration<double>(Clock::now() - w0).count();
     writer_mb_s = static_cast<double>(n) * static_cast<double>(big.size()) / 1e6 / s;
-    std::printf("writer: %d x 64 KiB in %.3f s = %.0f MB/s (McapWriter alone, page cache)\n", n, s, writer_mb_s);
+    std::printf("writer: %d x 64 KiB in %.3f s = %.0f MB/s (McapWriter alone, page cache)\n", n, s,
+                writer_mb_s);
   }
   if (!json.empty()) {
     std::ofstream o(json);
-    o << "{\"seconds\":" << pub_s << ",\"sent_small\":" << sent_small << ",\"sent_large\":" << sent_large
-      << ",\"missing_small\":" << miss_small << ",\"missing_large\":" << miss_large << ",\"bag_mb\":" << bag_mb
+    o << "{\"seconds\":" << pub_s << ",\"sent_small\":" << sent_small
+      << ",\"sent_large\":" << sent_large << ",\"missing_small\":" << miss_small
+      << ",\"missing_large\":" << miss_large << ",\"bag_mb\":" << bag_mb
       << ",\"recorder_cpu_s\":" << rec_cpu << ",\"play_received_small\":" << arrival_small.size()
-      << ",\"play_error_mean_us\":" << mean_err << ",\"play_error_p99_us\":" << percentile(err_us, 99)
+      << ",\"play_error_mean_us\":" << mean_err
+      << ",\"play_error_p99_us\":" << percentile(err_us, 99)
       << ",\"play_error_max_us\":" << percentile(err_us, 100) << ",\"writer_mb_s\":" << writer_mb_s
-      << ",\"info_summary_ms\":" << info_summary_ms << ",\"info_scan_ms\":" << info_scan_ms << "}\n";
+      << ",\"info_summary_ms\":" << info_summary_ms << ",\"info_scan_ms\":" << info_scan_ms
+      << "}\n";
   }
   fs::remove_all(dir);
   return (miss_small || miss_large) ? 1 : 0;

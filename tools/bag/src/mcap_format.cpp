@@ -94,7 +94,7 @@ void encode(ByteWriter& w, const Schema& s) {
   w.u16(s.id);
   w.str(s.name);
   w.str(s.encoding);
-  w.str(s.data);   // bytes: u32 length + data, same layout as a string
+  w.str(s.data);  // bytes: u32 length + data, same layout as a string
 }
 
 void encode(ByteWriter& w, const Channel& c) {

@@ -6,8 +6,8 @@
 namespace harc::bag {
 namespace {
 
-constexpr std::size_t kRecordHead = 9;                    // opcode + u64 length
-constexpr std::size_t kFooterRecord = kRecordHead + 20;   // + summary_start, offset, crc
+constexpr std::size_t kRecordHead = 9;                   // opcode + u64 length
+constexpr std::size_t kFooterRecord = kRecordHead + 20;  // + summary_start, offset, crc
 
 std::string at(uint64_t offset) { return "byte " + std::to_string(offset); }
 
@@ -63,7 +63,7 @@ bool McapReader::read_summary_section() {
   const uint32_t crc = f.u32("footer.summary_crc");
   const uint64_t footer_at = size - sizeof tail;
   if (summary_start == 0 || summary_start >= footer_at || summary_offset_start > footer_at) {
-    return false;   // no summary: fall back to a scan
+    return false;  // no summary: fall back to a scan
   }
   // The CRC covers the summary up to and including the footer's summary_offset_start.
   std::vector<uint8_t> s(footer_at + kRecordHead + 16 - summary_start);
@@ -92,10 +92,10 @@ bool McapReader::read_summary_section() {
           stats = true;
           break;
         case Op::kChunkIndex: summary_.chunks.push_back(decode_chunk_index(body)); break;
-        default: break;   // indexes we do not use, summary offsets, future records
+        default: break;  // indexes we do not use, summary offsets, future records
       }
     }
-    if (!stats) return false;   // counts would need a scan anyway
+    if (!stats) return false;  // counts would need a scan anyway
   } catch (const BagError&) {
     summary_.schemas.clear();
     summary_.channels.clear();
@@ -126,13 +126,13 @@ bool McapReader::read_summary_section() {
 }
 
 uint64_t McapReader::read_messages(const std::function<bool(const MessageView&)>& on_message) {
-  summary();   // so that channels from the summary are known even before their records
+  summary();  // so that channels from the summary are known even before their records
   summary_.problem.clear();
   return scan(&on_message);
 }
 
 uint64_t McapReader::scan(const std::function<bool(const MessageView&)>* on_message) {
-  const bool counting = on_message == nullptr;   // a summary scan counts; a read delivers
+  const bool counting = on_message == nullptr;  // a summary scan counts; a read delivers
   uint64_t delivered = 0;
   bool stop = false;
   auto& st = summary_.statistics;
@@ -165,11 +165,13 @@ uint64_t McapReader::scan(const std::function<bool(const MessageView&)>* on_mess
         m.data = body.take(m.size, "message.data");
         auto it = summary_.channels.find(id);
         if (it == summary_.channels.end()) {
-          throw BagError("message at " + at(offset) + " names unknown channel " + std::to_string(id));
+          throw BagError("message at " + at(offset) + " names unknown channel " +
+                         std::to_string(id));
         }
         m.channel = &it->second;
         if (counting) {
-          if (st.message_count == 0 || m.log_time < st.message_start_time) st.message_start_time = m.log_time;
+          if (st.message_count == 0 || m.log_time < st.message_start_time)
+            st.message_start_time = m.log_time;
           st.message_end_time = std::max(st.message_end_time, m.log_time);
           ++st.message_count;
           ++st.channel_message_counts[id];
@@ -179,7 +181,7 @@ uint64_t McapReader::scan(const std::function<bool(const MessageView&)>* on_mess
         }
         break;
       }
-      default: break;   // indexes, attachments, metadata, unknown opcodes: skipped per spec
+      default: break;  // indexes, attachments, metadata, unknown opcodes: skipped per spec
     }
   };
   // Walks records inside a chunk's (uncompressed) record bytes; a cut-off tail is reported.
@@ -210,13 +212,14 @@ uint64_t McapReader::scan(const std::function<bool(const MessageView&)>* on_mess
         break;
       }
       if (!read_at(offset, head, sizeof head)) {
-        summary_.problem = "truncated at " + at(size) + ": a record header at " + at(offset) + " is cut off";
+        summary_.problem =
+            "truncated at " + at(size) + ": a record header at " + at(offset) + " is cut off";
         break;
       }
       ByteReader h(head, sizeof head);
       const auto op = static_cast<Op>(h.u8("opcode"));
       const auto len = h.u64("length");
-      if (op == Op::kDataEnd || op == Op::kFooter) break;   // end of the data section
+      if (op == Op::kDataEnd || op == Op::kFooter) break;  // end of the data section
       const uint64_t avail = size - offset - kRecordHead;
       const bool cut = len > avail;
       const std::size_t n = static_cast<std::size_t>(cut ? avail : len);

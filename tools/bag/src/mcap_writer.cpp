@@ -45,7 +45,7 @@ uint16_t McapWriter::add_schema(const std::string& name, const std::string& enco
   const auto r = w.begin_record(Op::kSchema);
   encode(w, s);
   w.end_record(r);
-  put(b);   // outside chunks: before every message that uses it, whichever chunk that is in
+  put(b);  // outside chunks: before every message that uses it, whichever chunk that is in
   schemas_.push_back(std::move(s));
   stats_.schema_count = static_cast<uint16_t>(schemas_.size());
   return schemas_.back().id;
@@ -114,7 +114,7 @@ void McapWriter::flush_chunk() {
   w.u64(chunk_end_);
   w.u64(chunk_.size());
   w.u32(crc32(0, chunk_.data(), chunk_.size()));
-  w.str("");   // no compression
+  w.str("");  // no compression
   w.u64(chunk_.size());
   w.raw(chunk_.data(), chunk_.size());
   w.end_record(r);
@@ -155,7 +155,10 @@ void McapWriter::close() {
   const uint64_t summary_start = offset_;
   std::vector<uint8_t> s;
   ByteWriter w(&s);
-  struct Group { Op op; uint64_t start, length; };
+  struct Group {
+    Op op;
+    uint64_t start, length;
+  };
   std::vector<Group> groups;
   const auto group = [&](Op op, auto&& body) {
     const uint64_t start = summary_start + s.size();
@@ -199,7 +202,7 @@ void McapWriter::close() {
   }
   // Footer; its CRC covers the summary through the footer's summary_offset_start field.
   w.u8(static_cast<uint8_t>(Op::kFooter));
-  w.u64(20);   // written out (not back-patched): the CRC below covers it
+  w.u64(20);  // written out (not back-patched): the CRC below covers it
   w.u64(summary_start);
   w.u64(summary_offset_start);
   w.u32(crc32(0, s.data(), s.size()));

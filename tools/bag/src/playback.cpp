@@ -10,7 +10,8 @@ namespace harc::bag {
 PlaybackClock::PlaybackClock(uint64_t first_log_time, TimePoint start, double rate)
     : first_(first_log_time), start_(start), rate_(rate) {
   if (!(std::isfinite(rate) && rate > 0.0)) {
-    throw harc::InvalidArgument("playback rate must be a finite number > 0, got " + std::to_string(rate));
+    throw harc::InvalidArgument("playback rate must be a finite number > 0, got " +
+                                std::to_string(rate));
   }
 }
 
@@ -38,7 +39,8 @@ double TimingStats::percentile_abs_us(double p) const {
   for (auto e : errors_) a.push_back(std::abs(static_cast<double>(e)));
   std::sort(a.begin(), a.end());
   const double clamped = std::clamp(p, 0.0, 100.0);
-  const auto idx = static_cast<std::size_t>(std::ceil(clamped / 100.0 * static_cast<double>(a.size())));
+  const auto idx =
+      static_cast<std::size_t>(std::ceil(clamped / 100.0 * static_cast<double>(a.size())));
   return a[std::min(a.size() - 1, idx == 0 ? 0 : idx - 1)] / 1e3;
 }
 

@@ -31,7 +31,8 @@ class McapTest : public ::testing::Test {
     o.chunk_size = chunk_size;
     McapWriter w(file, o);
     const auto s1 = w.add_schema("std_msgs/msg/String", "ros2idl", "module std_msgs { };");
-    const auto c1 = w.add_channel(s1, "/chatter", "cdr", {{"offered_qos_profiles", "- reliability: 1"}});
+    const auto c1 =
+        w.add_channel(s1, "/chatter", "cdr", {{"offered_qos_profiles", "- reliability: 1"}});
     const auto s2 = w.add_schema("harc_msgs/msg/WheelState", "ros2idl", "struct WheelState {};");
     const auto c2 = w.add_channel(s2, "/walker/wheels/state", "cdr");
     std::vector<Written> out;
@@ -73,11 +74,11 @@ TEST_F(McapTest, RoundTripThroughTheSummary) {
   EXPECT_TRUE(s.from_summary);
   EXPECT_EQ(s.profile, "ros2");
   EXPECT_EQ(s.statistics.message_count, 200u);
-  EXPECT_EQ(s.statistics.channel_message_counts.at(1), 67u);   // i % 3 == 0
+  EXPECT_EQ(s.statistics.channel_message_counts.at(1), 67u);  // i % 3 == 0
   EXPECT_EQ(s.statistics.channel_message_counts.at(0), 133u);
   EXPECT_EQ(s.statistics.message_start_time, 1'000'000'000u);
   EXPECT_EQ(s.statistics.message_end_time, 1'000'000'000u + 199'000'000u);
-  EXPECT_GT(s.statistics.chunk_count, 3u);   // 4 KiB chunks: several
+  EXPECT_GT(s.statistics.chunk_count, 3u);  // 4 KiB chunks: several
   EXPECT_EQ(s.chunks.size(), s.statistics.chunk_count);
   ASSERT_EQ(s.channels.size(), 2u);
   EXPECT_EQ(s.channels.at(0).topic, "/chatter");
@@ -126,7 +127,7 @@ TEST_F(McapTest, EveryTruncationReadsAnIntactPrefixAndSaysWhereItStops) {
     for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i].data, written[i].data) << n;
     EXPECT_GE(got.size(), last_count) << "a longer file never yields fewer messages";
     last_count = got.size();
-    const bool before_data_end = n < b.size() - 200;   // the summary is well over 200 bytes
+    const bool before_data_end = n < b.size() - 200;  // the summary is well over 200 bytes
     if (before_data_end && got.size() < written.size()) {
       EXPECT_THAT(r.problem(), HasSubstr("byte")) << n;
     }
@@ -136,7 +137,7 @@ TEST_F(McapTest, EveryTruncationReadsAnIntactPrefixAndSaysWhereItStops) {
 
 TEST_F(McapTest, PartialChunkMessagesAreRecovered) {
   const auto f = path("one_chunk.mcap");
-  const auto written = write_sample(f, 1 << 20, 30);   // one chunk holds everything
+  const auto written = write_sample(f, 1 << 20, 30);  // one chunk holds everything
   const auto b = bytes_of(f);
   McapReader full(f);
   const auto chunk = full.summary().chunks.at(0);
@@ -146,7 +147,8 @@ TEST_F(McapTest, PartialChunkMessagesAreRecovered) {
   const auto got = read_all(r);
   EXPECT_GT(got.size(), 5u);
   EXPECT_LT(got.size(), 30u);
-  EXPECT_THAT(r.problem(), HasSubstr("inside the chunk at byte " + std::to_string(chunk.chunk_start_offset)));
+  EXPECT_THAT(r.problem(),
+              HasSubstr("inside the chunk at byte " + std::to_string(chunk.chunk_start_offset)));
   EXPECT_THAT(r.problem(), HasSubstr("recovered " + std::to_string(got.size()) + " messages"));
 }
 
@@ -157,7 +159,7 @@ TEST_F(McapTest, CorruptChunkIsSkippedByItsCrc) {
   McapReader full(f);
   const auto chunk = full.summary().chunks.at(1);
   const auto total = full.summary().statistics.message_count;
-  b[chunk.chunk_start_offset + chunk.chunk_length - 3] ^= 0xff;   // inside a message payload
+  b[chunk.chunk_start_offset + chunk.chunk_length - 3] ^= 0xff;  // inside a message payload
   // Break the footer too so the reader must scan.
   b[b.size() - 9] ^= 0xff;
   const auto bad = path("crc_bad.mcap");
@@ -180,7 +182,7 @@ TEST_F(McapTest, RandomGarbageNeverCrashes) {
     write_bytes(bad, b, b.size());
     McapReader r(bad);
     r.summary();
-    read_all(r);   // must return, whatever it finds
+    read_all(r);  // must return, whatever it finds
   }
 }
 
@@ -217,7 +219,7 @@ TEST_F(McapTest, UnclosedFileKeepsFlushedChunks) {
   write_bytes(copy, b, b.size());
   McapReader r(copy);
   const auto n = read_all(r).size();
-  EXPECT_GE(n, 15u);   // all but the open chunk (at most 512 bytes ≈ 4 messages)
+  EXPECT_GE(n, 15u);  // all but the open chunk (at most 512 bytes ≈ 4 messages)
   EXPECT_THAT(r.problem(), HasSubstr("not closed"));
   w.close();
 }

@@ -14,7 +14,7 @@ TEST(PlaybackClock, KeepsRecordedSpacingScaledByRate) {
   PlaybackClock real(5'000'000'000ull, t0, 1.0);
   EXPECT_EQ(real.due(5'000'000'000ull), t0);
   EXPECT_EQ(real.due(5'250'000'000ull), t0 + milliseconds(250));
-  EXPECT_EQ(real.due(4'000'000'000ull), t0);   // before the first: at once
+  EXPECT_EQ(real.due(4'000'000'000ull), t0);  // before the first: at once
   PlaybackClock fast(5'000'000'000ull, t0, 2.0);
   EXPECT_EQ(fast.due(6'000'000'000ull), t0 + milliseconds(500));
   PlaybackClock slow(0, t0, 0.5);

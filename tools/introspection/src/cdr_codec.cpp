@@ -1,7 +1,7 @@
 #include "harc/introspection/cdr_codec.hpp"
 
-#include <harc/base/yaml.hpp>
 #include <yaml-cpp/yaml.h>
+#include <harc/base/yaml.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -14,10 +14,20 @@ using Kind = TypeDesc::Kind;
 
 std::size_t primitive_size(Kind k) {
   switch (k) {
-    case Kind::kBool: case Kind::kByte: case Kind::kChar: case Kind::kInt8: case Kind::kUInt8: return 1;
-    case Kind::kInt16: case Kind::kUInt16: return 2;
-    case Kind::kInt32: case Kind::kUInt32: case Kind::kFloat32: case Kind::kEnum: return 4;
-    case Kind::kInt64: case Kind::kUInt64: case Kind::kFloat64: return 8;
+    case Kind::kBool:
+    case Kind::kByte:
+    case Kind::kChar:
+    case Kind::kInt8:
+    case Kind::kUInt8: return 1;
+    case Kind::kInt16:
+    case Kind::kUInt16: return 2;
+    case Kind::kInt32:
+    case Kind::kUInt32:
+    case Kind::kFloat32:
+    case Kind::kEnum: return 4;
+    case Kind::kInt64:
+    case Kind::kUInt64:
+    case Kind::kFloat64: return 8;
     default: return 0;
   }
 }
@@ -38,9 +48,11 @@ std::string type_label(const TypeDesc& t) {
     case Kind::kFloat32: return "float";
     case Kind::kFloat64: return "double";
     case Kind::kString: return t.bound ? "string<" + std::to_string(t.bound) + ">" : "string";
-    case Kind::kEnum: case Kind::kStruct: return t.name;
+    case Kind::kEnum:
+    case Kind::kStruct: return t.name;
     case Kind::kSequence:
-      return "sequence<" + type_label(*t.element) + (t.bound ? ", " + std::to_string(t.bound) : "") + ">";
+      return "sequence<" + type_label(*t.element) +
+             (t.bound ? ", " + std::to_string(t.bound) : "") + ">";
     case Kind::kArray: return type_label(*t.element) + "[" + std::to_string(t.length) + "]";
   }
   return "?";
@@ -56,7 +68,8 @@ class Decoder {
   Value value(const TypeDesc& t, const std::string& path) {
     switch (t.kind) {
       case Kind::kBool: return Value::boolean(raw<uint8_t>(path) != 0);
-      case Kind::kByte: case Kind::kUInt8: return Value::unsigned_integer(raw<uint8_t>(path));
+      case Kind::kByte:
+      case Kind::kUInt8: return Value::unsigned_integer(raw<uint8_t>(path));
       case Kind::kChar: return Value::string(std::string(1, static_cast<char>(raw<uint8_t>(path))));
       case Kind::kInt8: return Value::integer(raw<int8_t>(path));
       case Kind::kInt16: return Value::integer(raw<int16_t>(path));
@@ -80,32 +93,38 @@ class Decoder {
         std::string s(reinterpret_cast<const char*>(p_ + pos_), n - 1);
         pos_ += n;
         if (t.bound && s.size() > t.bound) {
-          throw CodecError(path + ": string of " + std::to_string(s.size()) + " characters exceeds its bound " +
-                           std::to_string(t.bound));
+          throw CodecError(path + ": string of " + std::to_string(s.size()) +
+                           " characters exceeds its bound " + std::to_string(t.bound));
         }
         return Value::string(std::move(s));
       }
       case Kind::kStruct: {
         Value v;
         v.kind = Value::Kind::kMap;
-        for (const auto& [name, mt] : t.members) v.fields.emplace_back(name, value(*mt, path + "." + name));
+        for (const auto& [name, mt] : t.members)
+          v.fields.emplace_back(name, value(*mt, path + "." + name));
         return v;
       }
-      case Kind::kSequence: case Kind::kArray: {
+      case Kind::kSequence:
+      case Kind::kArray: {
         uint32_t n = t.length;
         if (t.kind == Kind::kSequence) {
           n = raw<uint32_t>(path);
           if (t.bound && n > t.bound) {
-            throw CodecError(path + ": sequence of " + std::to_string(n) + " exceeds its bound " + std::to_string(t.bound));
+            throw CodecError(path + ": sequence of " + std::to_string(n) + " exceeds its bound " +
+                             std::to_string(t.bound));
           }
           // Every element takes at least one byte: refuse counts the buffer cannot hold
           // before allocating for them.
-          if (n > size_ - pos_) throw CodecError(path + ": sequence length " + std::to_string(n) + " exceeds the payload");
+          if (n > size_ - pos_)
+            throw CodecError(path + ": sequence length " + std::to_string(n) +
+                             " exceeds the payload");
         }
         Value v;
         v.kind = Value::Kind::kList;
         v.items.reserve(n);
-        for (uint32_t i = 0; i < n; ++i) v.items.push_back(value(*t.element, path + "." + std::to_string(i)));
+        for (uint32_t i = 0; i < n; ++i)
+          v.items.push_back(value(*t.element, path + "." + std::to_string(i)));
         return v;
       }
     }
@@ -113,7 +132,10 @@ class Decoder {
   }
 
   std::size_t pos() const { return pos_; }
-  void skip_header() { pos_ = 4; base_ = 4; }
+  void skip_header() {
+    pos_ = 4;
+    base_ = 4;
+  }
   void set_swap(bool swap) { swap_ = swap; }
 
  private:
@@ -154,7 +176,7 @@ class Decoder {
 // ------------------------------------------------------------------ encoding
 class Encoder {
  public:
-  Encoder() : out_{0x00, 0x01, 0x00, 0x00} {}   // CDR_LE encapsulation, no options
+  Encoder() : out_{0x00, 0x01, 0x00, 0x00} {}  // CDR_LE encapsulation, no options
 
   void value(const TypeDesc& t, const YAML::Node& n, const std::string& path) {
     const bool present = n.IsDefined() && !n.IsNull();
@@ -175,7 +197,8 @@ class Encoder {
         put<uint8_t>(static_cast<uint8_t>(s[0]));
         return;
       }
-      case Kind::kByte: case Kind::kUInt8: put(uint_in<uint8_t>(n, path, present)); return;
+      case Kind::kByte:
+      case Kind::kUInt8: put(uint_in<uint8_t>(n, path, present)); return;
       case Kind::kUInt16: put(uint_in<uint16_t>(n, path, present)); return;
       case Kind::kUInt32: put(uint_in<uint32_t>(n, path, present)); return;
       case Kind::kUInt64: put(uint_in<uint64_t>(n, path, present)); return;
@@ -185,7 +208,8 @@ class Encoder {
       case Kind::kInt64: put(int_in<int64_t>(n, path, present)); return;
       case Kind::kFloat32: {
         const double v = present ? real(n, path) : 0.0;
-        if (std::abs(v) > std::numeric_limits<float>::max()) fail(n, path, "out of range for float");
+        if (std::abs(v) > std::numeric_limits<float>::max())
+          fail(n, path, "out of range for float");
         put<float>(static_cast<float>(v));
         return;
       }
@@ -203,7 +227,8 @@ class Encoder {
           }
           if (!found) {
             std::string labels;
-            for (const auto& [val, label] : t.enumerators) labels += (labels.empty() ? "" : ", ") + label;
+            for (const auto& [val, label] : t.enumerators)
+              labels += (labels.empty() ? "" : ", ") + label;
             fail(n, path, "'" + s + "' is not one of " + labels);
           }
         }
@@ -212,7 +237,8 @@ class Encoder {
       }
       case Kind::kString: {
         const std::string s = present ? scalar(n, path) : "";
-        if (t.bound && s.size() > t.bound) fail(n, path, "longer than its bound " + std::to_string(t.bound));
+        if (t.bound && s.size() > t.bound)
+          fail(n, path, "longer than its bound " + std::to_string(t.bound));
         put<uint32_t>(static_cast<uint32_t>(s.size() + 1));
         out_.insert(out_.end(), s.begin(), s.end());
         out_.push_back(0);
@@ -225,7 +251,9 @@ class Encoder {
             const auto key = kv.first.as<std::string>();
             bool known = false;
             for (const auto& m : t.members) known = known || m.first == key;
-            if (!known) fail(kv.first, join(path, key), "unknown field (expected one of " + member_list(t) + ")");
+            if (!known)
+              fail(kv.first, join(path, key),
+                   "unknown field (expected one of " + member_list(t) + ")");
           }
         }
         for (const auto& [name, mt] : t.members) {
@@ -233,21 +261,26 @@ class Encoder {
         }
         return;
       }
-      case Kind::kSequence: case Kind::kArray: {
+      case Kind::kSequence:
+      case Kind::kArray: {
         if (present && !n.IsSequence()) fail(n, path, "expected a list [a, b, ...]");
         const std::size_t count = present ? n.size() : 0;
         if (t.kind == Kind::kArray) {
           if (present && count != t.length) {
-            fail(n, path, "expected exactly " + std::to_string(t.length) + " elements, got " + std::to_string(count));
+            fail(n, path,
+                 "expected exactly " + std::to_string(t.length) + " elements, got " +
+                     std::to_string(count));
           }
           for (uint32_t i = 0; i < t.length; ++i) {
             value(*t.element, present ? n[i] : YAML::Node(), path + "." + std::to_string(i));
           }
           return;
         }
-        if (t.bound && count > t.bound) fail(n, path, "more than its bound " + std::to_string(t.bound) + " elements");
+        if (t.bound && count > t.bound)
+          fail(n, path, "more than its bound " + std::to_string(t.bound) + " elements");
         put<uint32_t>(static_cast<uint32_t>(count));
-        for (std::size_t i = 0; i < count; ++i) value(*t.element, n[i], path + "." + std::to_string(i));
+        for (std::size_t i = 0; i < count; ++i)
+          value(*t.element, n[i], path + "." + std::to_string(i));
         return;
       }
     }
@@ -264,7 +297,8 @@ class Encoder {
     for (const auto& m : t.members) s += (s.empty() ? "" : ", ") + m.first;
     return s;
   }
-  [[noreturn]] static void fail(const YAML::Node& n, const std::string& path, const std::string& why) {
+  [[noreturn]] static void fail(const YAML::Node& n, const std::string& path,
+                                const std::string& why) {
     const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
     throw CodecError((line > 0 ? "line " + std::to_string(line) + ": " : std::string()) +
                      (path.empty() ? "message" : path) + ": " + why);
@@ -289,8 +323,9 @@ class Encoder {
     const auto v = yaml::parse_int(s);
     if (!v) fail(n, path, "expected an integer, got '" + s + "'");
     if (*v < std::numeric_limits<T>::min() || *v > std::numeric_limits<T>::max()) {
-      fail(n, path, s + " is out of range [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
-                        std::to_string(std::numeric_limits<T>::max()) + "]");
+      fail(n, path,
+           s + " is out of range [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+               std::to_string(std::numeric_limits<T>::max()) + "]");
     }
     return static_cast<T>(*v);
   }
@@ -300,7 +335,8 @@ class Encoder {
     const auto s = scalar(n, path);
     const auto v = yaml::parse_uint(s);
     const auto out_of_range = [&] {
-      fail(n, path, s + " is out of range [0, " + std::to_string(std::numeric_limits<T>::max()) + "]");
+      fail(n, path,
+           s + " is out of range [0, " + std::to_string(std::numeric_limits<T>::max()) + "]");
     };
     if (!v) {
       if (const auto negative = yaml::parse_int(s); negative && *negative < 0) out_of_range();
@@ -314,7 +350,7 @@ class Encoder {
     const std::size_t rel = out_.size() - 4;
     if (rel % sizeof(T)) out_.resize(out_.size() + sizeof(T) - rel % sizeof(T), 0);
     uint8_t b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));   // little-endian host (x86-64, armhf)
+    std::memcpy(b, &v, sizeof(T));  // little-endian host (x86-64, armhf)
     out_.insert(out_.end(), b, b + sizeof(T));
   }
 
@@ -339,8 +375,11 @@ void template_of(const TypeDesc& t, YAML::Emitter& e) {
       return;
     case Kind::kString: e << YAML::DoubleQuoted << ""; return;
     case Kind::kBool: e << false; return;
-    case Kind::kFloat32: case Kind::kFloat64: e << 0.0; return;
-    case Kind::kEnum: e << (t.enumerators.empty() ? std::string("0") : t.enumerators.begin()->second); return;
+    case Kind::kFloat32:
+    case Kind::kFloat64: e << 0.0; return;
+    case Kind::kEnum:
+      e << (t.enumerators.empty() ? std::string("0") : t.enumerators.begin()->second);
+      return;
     case Kind::kChar: e << YAML::DoubleQuoted << " "; return;
     default: e << 0; return;
   }
@@ -349,7 +388,8 @@ void template_of(const TypeDesc& t, YAML::Emitter& e) {
 }  // namespace
 
 Value decode_cdr(const TypeDesc& type, const uint8_t* data, std::size_t size) {
-  if (size < 4) throw CodecError("payload of " + std::to_string(size) + " bytes has no encapsulation header");
+  if (size < 4)
+    throw CodecError("payload of " + std::to_string(size) + " bytes has no encapsulation header");
   const uint8_t scheme = data[1];
   if (data[0] != 0 || (scheme != 0x00 && scheme != 0x01)) {
     std::ostringstream os;
@@ -359,7 +399,7 @@ Value decode_cdr(const TypeDesc& type, const uint8_t* data, std::size_t size) {
   }
   Decoder d(data, size);
   d.skip_header();
-  d.set_swap(scheme == 0x00);   // CDR_BE on a little-endian host
+  d.set_swap(scheme == 0x00);  // CDR_BE on a little-endian host
   return d.value(type, type.name.empty() ? "message" : "message");
 }
 
@@ -375,7 +415,8 @@ std::vector<uint8_t> encode_cdr_yaml(const TypeDesc& type, const std::string& te
   try {
     n = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw CodecError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw CodecError(source + ":" + std::to_string(e.mark.line + 1) +
+                     ": YAML syntax error: " + e.msg);
   }
   try {
     return encode_cdr(type, n);

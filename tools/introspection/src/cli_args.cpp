@@ -10,8 +10,9 @@ Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& fl
   bool only_positionals = false;
   for (std::size_t i = 0; i < argv.size(); ++i) {
     std::string a = argv[i];
-    if (only_positionals || a.size() < 2 || a[0] != '-' || (a[1] >= '0' && a[1] <= '9') || a[1] == '.') {
-      positionals_.push_back(a);   // "-1.5" is a value, not an option
+    if (only_positionals || a.size() < 2 || a[0] != '-' || (a[1] >= '0' && a[1] <= '9') ||
+        a[1] == '.') {
+      positionals_.push_back(a);  // "-1.5" is a value, not an option
       continue;
     }
     if (a == "--") {
@@ -66,12 +67,14 @@ double Args::number(const std::string& name, double fallback, double min, double
     throw UsageError(name + ": expected a number, got '" + *v + "'");
   }
   if (d < min || d > max) {
-    throw UsageError(name + ": " + *v + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    throw UsageError(name + ": " + *v + " is out of range [" + std::to_string(min) + ", " +
+                     std::to_string(max) + "]");
   }
   return d;
 }
 
-long long Args::integer(const std::string& name, long long fallback, long long min, long long max) const {
+long long Args::integer(const std::string& name, long long fallback, long long min,
+                        long long max) const {
   const auto v = value(name);
   if (!v) return fallback;
   std::size_t used = 0;
@@ -81,9 +84,11 @@ long long Args::integer(const std::string& name, long long fallback, long long m
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != v->size()) throw UsageError(name + ": expected an integer, got '" + *v + "'");
+  if (used == 0 || used != v->size())
+    throw UsageError(name + ": expected an integer, got '" + *v + "'");
   if (n < min || n > max) {
-    throw UsageError(name + ": " + *v + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    throw UsageError(name + ": " + *v + " is out of range [" + std::to_string(min) + ", " +
+                     std::to_string(max) + "]");
   }
   return n;
 }

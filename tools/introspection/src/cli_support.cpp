@@ -22,7 +22,8 @@ std::string display_topic(const std::string& dds_topic) {
 std::string display_type(const std::string& wire_type) { return names::type_to_ros(wire_type); }
 
 std::chrono::milliseconds wait_option(const Args& args, double default_s) {
-  return std::chrono::milliseconds(static_cast<long long>(args.number("--wait", default_s, 0.0, 3600.0) * 1000.0));
+  return std::chrono::milliseconds(
+      static_cast<long long>(args.number("--wait", default_s, 0.0, 3600.0) * 1000.0));
 }
 
 int unknown_topic(std::ostream& err, const Graph& graph, const std::string& dds_topic) {
@@ -63,12 +64,16 @@ TypeDescPtr resolve_type(const std::string& wire_type, std::string* why, Session
     std::string lookup_why;
     dyn = session->resolve_remote_type(wire_type, std::chrono::seconds(3), &lookup_why);
     if (!dyn) {
-      if (why) *why = "type information for " + display_type(wire_type) + " is not available: not one of harc's IDL types, and " + lookup_why;
+      if (why)
+        *why = "type information for " + display_type(wire_type) +
+               " is not available: not one of harc's IDL types, and " + lookup_why;
       return nullptr;
     }
   }
   if (!dyn) {
-    if (why) *why = "type information for " + display_type(wire_type) + " is not available: not one of harc's IDL types";
+    if (why)
+      *why = "type information for " + display_type(wire_type) +
+             " is not available: not one of harc's IDL types";
     return nullptr;
   }
   try {
@@ -86,8 +91,10 @@ void print_endpoints(std::ostream& out, const Graph& graph, const std::string& d
   out << "Publisher count: " << pubs << "\nSubscription count: " << subs << "\n";
   for (const auto& e : eps) {
     const auto* p = graph.participant(e.participant_guid);
-    out << "\n" << (e.is_writer ? "Publisher" : "Subscription") << ":\n"
-        << "  type: " << display_type(e.type_name) << (e.has_type_information ? "" : " (no type information)") << "\n"
+    out << "\n"
+        << (e.is_writer ? "Publisher" : "Subscription") << ":\n"
+        << "  type: " << display_type(e.type_name)
+        << (e.has_type_information ? "" : " (no type information)") << "\n"
         << "  process: " << (p && !p->process.empty() ? p->process : (p ? p->name : "?"));
     if (p && p->pid) out << " (pid " << p->pid << ")";
     out << "\n  host: " << graph.host_of(e) << "\n";

@@ -29,7 +29,7 @@ RawType::RawType(const std::string& wire_name, uint32_t typical_size) {
 
 bool RawType::serialize(void* data, rtps::SerializedPayload_t* payload) {
   const auto& bytes = *static_cast<RawBytes*>(data);
-  if (bytes.size() < 4) return false;   // not even an encapsulation header
+  if (bytes.size() < 4) return false;  // not even an encapsulation header
   if (payload->max_size < bytes.size()) payload->reserve(static_cast<uint32_t>(bytes.size()));
   std::memcpy(payload->data, bytes.data(), bytes.size());
   payload->length = static_cast<uint32_t>(bytes.size());
@@ -64,7 +64,8 @@ types::DynamicType_ptr linked_dynamic_type(const std::string& wire_name) {
 
 namespace {
 
-TypeDescPtr describe_rec(const types::DynamicType_ptr& t, std::map<const void*, TypeDescPtr>& memo) {
+TypeDescPtr describe_rec(const types::DynamicType_ptr& t,
+                         std::map<const void*, TypeDescPtr>& memo) {
   using K = TypeDesc::Kind;
   if (!t) throw CodecError("type description is incomplete (a member has no type)");
   auto it = memo.find(t.get());
@@ -119,8 +120,9 @@ TypeDescPtr describe_rec(const types::DynamicType_ptr& t, std::map<const void*, 
     default: {
       char buf[8];
       std::snprintf(buf, sizeof buf, "0x%02x", t->get_kind());
-      throw CodecError("type " + d->name + " has kind " + buf +
-                       " (union, map, bitset, wide string or long double), which harc cannot print");
+      throw CodecError(
+          "type " + d->name + " has kind " + buf +
+          " (union, map, bitset, wide string or long double), which harc cannot print");
     }
   }
   memo[t.get()] = d;

@@ -77,8 +77,9 @@ std::vector<std::string> qos_incompatibilities(const QosSummary& w, const QosSum
                   ", reader requests at most " + seconds(r.liveliness_lease_s));
   }
   if (w.exclusive_ownership != r.exclusive_ownership) {
-    out.push_back(std::string("ownership: writer is ") + (w.exclusive_ownership ? "exclusive" : "shared") +
-                  ", reader is " + (r.exclusive_ownership ? "exclusive" : "shared"));
+    out.push_back(std::string("ownership: writer is ") +
+                  (w.exclusive_ownership ? "exclusive" : "shared") + ", reader is " +
+                  (r.exclusive_ownership ? "exclusive" : "shared"));
   }
   // Partitions: they match when they share a name (empty means the default partition "").
   const auto parts = [](const QosSummary& q) {
@@ -160,8 +161,8 @@ std::vector<Incompatibility> Graph::incompatibilities(const std::string& topic) 
       if (r.is_writer) continue;
       auto reasons = qos_incompatibilities(w.qos, r.qos);
       if (w.type_name != r.type_name) {
-        reasons.insert(reasons.begin(), "type: writer publishes " + w.type_name +
-                                            ", reader expects " + r.type_name);
+        reasons.insert(reasons.begin(),
+                       "type: writer publishes " + w.type_name + ", reader expects " + r.type_name);
       }
       if (!reasons.empty()) out.push_back({w, r, std::move(reasons)});
     }
@@ -177,7 +178,8 @@ std::vector<std::string> closest_names(const std::string& wanted,
     for (std::size_t i = 1; i <= a.size(); ++i) {
       cur[0] = i;
       for (std::size_t j = 1; j <= b.size(); ++j) {
-        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        cur[j] =
+            std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
       }
       std::swap(prev, cur);
     }
@@ -186,8 +188,10 @@ std::vector<std::string> closest_names(const std::string& wanted,
   std::vector<std::pair<std::size_t, std::string>> scored;
   for (const auto& c : candidates) {
     const auto d = distance(wanted, c);
-    const bool contains = c.find(wanted) != std::string::npos || wanted.find(c) != std::string::npos;
-    if (contains || d <= std::max<std::size_t>(2, wanted.size() / 2)) scored.emplace_back(contains ? 0 : d, c);
+    const bool contains =
+        c.find(wanted) != std::string::npos || wanted.find(c) != std::string::npos;
+    if (contains || d <= std::max<std::size_t>(2, wanted.size() / 2))
+      scored.emplace_back(contains ? 0 : d, c);
   }
   std::sort(scored.begin(), scored.end());
   std::vector<std::string> out;

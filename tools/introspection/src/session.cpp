@@ -1,7 +1,7 @@
 #include "harc/introspection/session.hpp"
 
-#include <harc/base/error.hpp>
-#include <harc/runtime/dds_time.hpp>
+#include <fastrtps/utils/IPLocator.h>
+#include <unistd.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -12,11 +12,11 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastrtps/utils/IPLocator.h>
+#include <harc/base/error.hpp>
 #include <harc/msg/type_registry.hpp>
+#include <harc/runtime/dds_time.hpp>
 #include <harc/runtime/participant.hpp>
 #include <harc/runtime/qos_fastdds.hpp>
-#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
@@ -52,8 +52,8 @@ std::string guid_text(const rtps::GUID_t& g) {
 // local, manual liveliness kinds, ownership, partitions).
 template <class RtpsQos>
 QosSummary summarize(const RtpsQos& q) {
-  QosSummary s = summary_of(from_fastdds(q.m_reliability, q.m_durability, dds::HistoryQosPolicy(), q.m_deadline,
-                                         q.m_liveliness));
+  QosSummary s = summary_of(from_fastdds(q.m_reliability, q.m_durability, dds::HistoryQosPolicy(),
+                                         q.m_deadline, q.m_liveliness));
   switch (q.m_durability.kind) {
     case dds::TRANSIENT_DURABILITY_QOS: s.durability = QosSummary::Durability::kTransient; break;
     case dds::PERSISTENT_DURABILITY_QOS: s.durability = QosSummary::Durability::kPersistent; break;
@@ -61,16 +61,22 @@ QosSummary summarize(const RtpsQos& q) {
   }
   switch (q.m_liveliness.kind) {
     case dds::AUTOMATIC_LIVELINESS_QOS: s.liveliness = QosSummary::Liveliness::kAutomatic; break;
-    case dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS: s.liveliness = QosSummary::Liveliness::kManualByParticipant; break;
-    case dds::MANUAL_BY_TOPIC_LIVELINESS_QOS: s.liveliness = QosSummary::Liveliness::kManualByTopic; break;
+    case dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS:
+      s.liveliness = QosSummary::Liveliness::kManualByParticipant;
+      break;
+    case dds::MANUAL_BY_TOPIC_LIVELINESS_QOS:
+      s.liveliness = QosSummary::Liveliness::kManualByTopic;
+      break;
   }
   s.exclusive_ownership = q.m_ownership.kind == dds::EXCLUSIVE_OWNERSHIP_QOS;
-  for (auto it = q.m_partition.begin(); it != q.m_partition.end(); ++it) s.partitions.push_back(it->name());
+  for (auto it = q.m_partition.begin(); it != q.m_partition.end(); ++it)
+    s.partitions.push_back(it->name());
   return s;
 }
 
 int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -81,10 +87,12 @@ QosSummary summary_of(const Qos& qos) {
     return d ? static_cast<double>(d->count()) / 1e9 : std::numeric_limits<double>::infinity();
   };
   QosSummary s;
-  s.reliability = qos.reliability == Qos::Reliability::kReliable ? QosSummary::Reliability::kReliable
-                                                                 : QosSummary::Reliability::kBestEffort;
-  s.durability = qos.durability == Qos::Durability::kTransientLocal ? QosSummary::Durability::kTransientLocal
-                                                                    : QosSummary::Durability::kVolatile;
+  s.reliability = qos.reliability == Qos::Reliability::kReliable
+                      ? QosSummary::Reliability::kReliable
+                      : QosSummary::Reliability::kBestEffort;
+  s.durability = qos.durability == Qos::Durability::kTransientLocal
+                     ? QosSummary::Durability::kTransientLocal
+                     : QosSummary::Durability::kVolatile;
   s.liveliness = QosSummary::Liveliness::kAutomatic;
   s.deadline_s = seconds(qos.deadline);
   s.liveliness_lease_s = seconds(qos.liveliness_lease);
@@ -109,7 +117,8 @@ class Session::Listener : public dds::DomainParticipantListener {
  public:
   explicit Listener(Session& s) : s_(s) {}
 
-  void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(dds::DomainParticipant*,
+                                rtps::ParticipantDiscoveryInfo&& info) override {
     const auto guid = guid_text(info.info.m_guid.guidPrefix);
     std::lock_guard<std::mutex> g(s_.mutex_);
     if (info.status == rtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT ||
@@ -136,7 +145,7 @@ class Session::Listener : public dds::DomainParticipantListener {
     if (p.host.empty()) {
       // A foreign participant: name its host by the first unicast address it announced.
       for (const auto& l : info.info.metatraffic_locators.unicast) {
-        if (l.kind != LOCATOR_KIND_UDPv4) continue;   // shared-memory locators carry no address
+        if (l.kind != LOCATOR_KIND_UDPv4) continue;  // shared-memory locators carry no address
         const auto ip = rtps::IPLocator::toIPv4string(l);
         if (ip == "0.0.0.0") continue;
         p.host = ip;
@@ -167,7 +176,8 @@ class Session::Listener : public dds::DomainParticipantListener {
     s_.graph_.upsert_endpoint(std::move(e));
   }
 
-  void on_type_discovery(dds::DomainParticipant*, const rtps::SampleIdentity&, const eprosima::fastrtps::string_255& topic,
+  void on_type_discovery(dds::DomainParticipant*, const rtps::SampleIdentity&,
+                         const eprosima::fastrtps::string_255& topic,
                          const eprosima::fastrtps::types::TypeIdentifier* identifier,
                          const eprosima::fastrtps::types::TypeObject* object,
                          eprosima::fastrtps::types::DynamicType_ptr) override {
@@ -227,12 +237,14 @@ Session::~Session() {
   }
 }
 
-xt::DynamicType_ptr Session::resolve_remote_type(const std::string& type_name, std::chrono::milliseconds timeout,
+xt::DynamicType_ptr Session::resolve_remote_type(const std::string& type_name,
+                                                 std::chrono::milliseconds timeout,
                                                  std::string* why) {
   return lookup_->resolve(*participant_, type_name, timeout, why);
 }
 
-void Session::settle(std::chrono::milliseconds wait, const std::function<bool(const Graph&)>& done) {
+void Session::settle(std::chrono::milliseconds wait,
+                     const std::function<bool(const Graph&)>& done) {
   const auto end = std::chrono::steady_clock::now() + wait;
   while (std::chrono::steady_clock::now() < end) {
     if (done) {
@@ -251,8 +263,8 @@ Graph Session::graph() const {
 namespace {
 
 // One topic per (name, type) in this participant: Fast DDS refuses a second create_topic.
-dds::Topic* topic_for(dds::DomainParticipant* p, const std::string& name, const std::string& type_name,
-                      bool advertise_type) {
+dds::Topic* topic_for(dds::DomainParticipant* p, const std::string& name,
+                      const std::string& type_name, bool advertise_type) {
   if (!p->find_type(type_name)) {
     dds::TypeSupport raw(new RawType(type_name));
     if (advertise_type) {
@@ -277,10 +289,12 @@ dds::Topic* topic_for(dds::DomainParticipant* p, const std::string& name, const 
 
 class RawReader final : public Session::Subscription, public dds::DataReaderListener {
  public:
-  RawReader(dds::DomainParticipant* p, dds::Topic* topic, const Qos& qos, std::function<void(RawSample&&)> cb)
+  RawReader(dds::DomainParticipant* p, dds::Topic* topic, const Qos& qos,
+            std::function<void(RawSample&&)> cb)
       : participant_(p), callback_(std::move(cb)) {
     subscriber_ = p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    reader_ = subscriber_ ? subscriber_->create_datareader(topic, to_reader_qos(qos), this) : nullptr;
+    reader_ =
+        subscriber_ ? subscriber_->create_datareader(topic, to_reader_qos(qos), this) : nullptr;
     if (!reader_) throw DdsError("cannot create a reader on " + topic->get_name());
   }
   ~RawReader() override {
@@ -345,14 +359,15 @@ class RawWriter final : public Session::Publication {
 
 }  // namespace
 
-std::unique_ptr<Session::Subscription> Session::subscribe(const std::string& dds_topic, const std::string& type_name,
-                                                          const Qos& qos,
-                                                          std::function<void(RawSample&&)> on_sample) {
+std::unique_ptr<Session::Subscription> Session::subscribe(
+    const std::string& dds_topic, const std::string& type_name, const Qos& qos,
+    std::function<void(RawSample&&)> on_sample) {
   auto* t = topic_for(participant_, dds_topic, type_name, false);
   return std::make_unique<RawReader>(participant_, t, qos, std::move(on_sample));
 }
 
-std::unique_ptr<Session::Publication> Session::advertise(const std::string& dds_topic, const std::string& type_name,
+std::unique_ptr<Session::Publication> Session::advertise(const std::string& dds_topic,
+                                                         const std::string& type_name,
                                                          const Qos& qos) {
   auto* t = topic_for(participant_, dds_topic, type_name, true);
   return std::make_unique<RawWriter>(participant_, t, qos);

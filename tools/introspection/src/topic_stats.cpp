@@ -42,7 +42,8 @@ double RateMeter::rate_hz() const {
 std::string RateMeter::report() const {
   const auto s = periods_.stats();
   char buf[200];
-  std::snprintf(buf, sizeof buf, "average rate: %.3f Hz\n  min: %.6fs max: %.6fs std dev: %.6fs window: %zu",
+  std::snprintf(buf, sizeof buf,
+                "average rate: %.3f Hz\n  min: %.6fs max: %.6fs std dev: %.6fs window: %zu",
                 rate_hz(), s.min, s.max, s.stddev, s.samples + (s.samples ? 1 : 0));
   return buf;
 }
@@ -58,7 +59,8 @@ double BandwidthMeter::bytes_per_second() const {
   if (span <= 0) return 0.0;
   double bytes = 0;
   // The first sample opens the span; the bytes that arrived within it are the others.
-  for (std::size_t i = 1; i < samples_.size(); ++i) bytes += static_cast<double>(samples_[i].second);
+  for (std::size_t i = 1; i < samples_.size(); ++i)
+    bytes += static_cast<double>(samples_[i].second);
   return bytes / span;
 }
 
@@ -72,8 +74,9 @@ std::string BandwidthMeter::report() const {
   }
   if (samples_.empty()) mn = 0;
   const double mean = samples_.empty() ? 0.0 : sum / static_cast<double>(samples_.size());
-  return human_bytes(bytes_per_second()) + "/s from " + std::to_string(samples_.size()) + " messages\n" +
-         "  message size mean: " + human_bytes(mean) + " min: " + human_bytes(static_cast<double>(mn)) +
+  return human_bytes(bytes_per_second()) + "/s from " + std::to_string(samples_.size()) +
+         " messages\n" + "  message size mean: " + human_bytes(mean) +
+         " min: " + human_bytes(static_cast<double>(mn)) +
          " max: " + human_bytes(static_cast<double>(mx));
 }
 

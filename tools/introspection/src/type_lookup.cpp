@@ -1,7 +1,7 @@
 #include "harc/introspection/type_lookup.hpp"
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastrtps/types/TypeObjectFactory.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
 
 namespace harc::introspection {
 
@@ -18,7 +18,7 @@ void hashed_ids(const xt::TypeIdentifier& id, std::vector<xt::TypeIdentifier>* o
     case xt::TI_PLAIN_SEQUENCE_LARGE: hashed_ids(*id.seq_ldefn().element_identifier(), out); break;
     case xt::TI_PLAIN_ARRAY_SMALL: hashed_ids(*id.array_sdefn().element_identifier(), out); break;
     case xt::TI_PLAIN_ARRAY_LARGE: hashed_ids(*id.array_ldefn().element_identifier(), out); break;
-    default: break;   // primitives and strings need nothing
+    default: break;  // primitives and strings need nothing
   }
 }
 
@@ -55,7 +55,8 @@ void TypeLookup::reply(const xt::TypeIdentifier& id, const xt::TypeObject& obj) 
   cv_.notify_all();
 }
 
-xt::DynamicType_ptr TypeLookup::resolve(dds::DomainParticipant& participant, const std::string& type_name,
+xt::DynamicType_ptr TypeLookup::resolve(dds::DomainParticipant& participant,
+                                        const std::string& type_name,
                                         std::chrono::milliseconds timeout, std::string* why) {
   auto* factory = xt::TypeObjectFactory::get_instance();
   xt::TypeIdentifier root;
@@ -95,8 +96,10 @@ xt::DynamicType_ptr TypeLookup::resolve(dds::DomainParticipant& participant, con
         return true;
       };
       if (!cv_.wait_until(lk, deadline, all_back)) {
-        if (why) *why = "TypeLookup for " + type_name + " got no complete answer within " +
-                        std::to_string(timeout.count()) + " ms (" + std::to_string(round_trips) + " requests)";
+        if (why)
+          *why = "TypeLookup for " + type_name + " got no complete answer within " +
+                 std::to_string(timeout.count()) + " ms (" + std::to_string(round_trips) +
+                 " requests)";
         return xt::DynamicType_ptr();
       }
       for (const auto& [rid, robj] : replies_) {

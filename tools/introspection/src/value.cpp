@@ -7,11 +7,36 @@
 
 namespace harc::introspection {
 
-Value Value::boolean(bool v) { Value x; x.kind = Kind::kBool; x.b = v; return x; }
-Value Value::integer(int64_t v) { Value x; x.kind = Kind::kInt; x.i = v; return x; }
-Value Value::unsigned_integer(uint64_t v) { Value x; x.kind = Kind::kUInt; x.u = v; return x; }
-Value Value::real(double v) { Value x; x.kind = Kind::kFloat; x.f = v; return x; }
-Value Value::string(std::string v) { Value x; x.kind = Kind::kString; x.s = std::move(v); return x; }
+Value Value::boolean(bool v) {
+  Value x;
+  x.kind = Kind::kBool;
+  x.b = v;
+  return x;
+}
+Value Value::integer(int64_t v) {
+  Value x;
+  x.kind = Kind::kInt;
+  x.i = v;
+  return x;
+}
+Value Value::unsigned_integer(uint64_t v) {
+  Value x;
+  x.kind = Kind::kUInt;
+  x.u = v;
+  return x;
+}
+Value Value::real(double v) {
+  Value x;
+  x.kind = Kind::kFloat;
+  x.f = v;
+  return x;
+}
+Value Value::string(std::string v) {
+  Value x;
+  x.kind = Kind::kString;
+  x.s = std::move(v);
+  return x;
+}
 
 namespace {
 
@@ -32,13 +57,15 @@ std::string format_double(double v, bool json) {
 
 bool plain_yaml_ok(const std::string& s) {
   if (s.empty() || s != s.substr(0, s.find_last_not_of(' ') + 1) || s[0] == ' ') return false;
-  static const char* const kReserved[] = {"true", "false", "True", "False", "TRUE", "FALSE", "yes", "no", "Yes",
-                                          "No", "on", "off", "On", "Off", "null", "Null", "NULL", "~", "y", "n"};
+  static const char* const kReserved[] = {"true", "false", "True", "False", "TRUE", "FALSE", "yes",
+                                          "no",   "Yes",   "No",   "on",    "off",  "On",    "Off",
+                                          "null", "Null",  "NULL", "~",     "y",    "n"};
   for (const char* r : kReserved) {
     if (s == r) return false;
   }
   if (std::string("-?:,[]{}#&*!|>'\"%@`").find(s[0]) != std::string::npos) return false;
-  if (s.find(": ") != std::string::npos || s.find(" #") != std::string::npos || s.back() == ':') return false;
+  if (s.find(": ") != std::string::npos || s.find(" #") != std::string::npos || s.back() == ':')
+    return false;
   for (unsigned char c : s) {
     if (c < 0x20 || c == 0x7f) return false;
   }
@@ -92,7 +119,9 @@ std::string scalar(const Value& v, bool json) {
   }
 }
 
-bool is_container(const Value& v) { return v.kind == Value::Kind::kList || v.kind == Value::Kind::kMap; }
+bool is_container(const Value& v) {
+  return v.kind == Value::Kind::kList || v.kind == Value::Kind::kMap;
+}
 
 void yaml(const Value& v, int indent, const PrintOptions& o, std::ostringstream& os);
 
@@ -121,7 +150,8 @@ void yaml(const Value& v, int indent, const PrintOptions& o, std::ostringstream&
     return;
   }
   if (v.kind == Value::Kind::kList) {
-    const std::size_t n = o.max_elements ? std::min(o.max_elements, v.items.size()) : v.items.size();
+    const std::size_t n =
+        o.max_elements ? std::min(o.max_elements, v.items.size()) : v.items.size();
     for (std::size_t i = 0; i < n; ++i) {
       const auto& item = v.items[i];
       if (item.kind == Value::Kind::kMap && !item.fields.empty()) {
@@ -150,7 +180,8 @@ void json(const Value& v, const PrintOptions& o, std::ostringstream& os) {
     }
     os << "}";
   } else if (v.kind == Value::Kind::kList) {
-    const std::size_t n = o.max_elements ? std::min(o.max_elements, v.items.size()) : v.items.size();
+    const std::size_t n =
+        o.max_elements ? std::min(o.max_elements, v.items.size()) : v.items.size();
     os << "[";
     for (std::size_t i = 0; i < n; ++i) {
       os << (i ? "," : "");
@@ -191,7 +222,8 @@ std::optional<Value> select(const Value& v, const std::string& path) {
   std::size_t start = 0;
   while (start <= path.size() && !path.empty()) {
     const auto dot = path.find('.', start);
-    const std::string step = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::string step =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (cur->kind == Value::Kind::kMap) {
       const Value* next = nullptr;
       for (const auto& [k, f] : cur->fields) {

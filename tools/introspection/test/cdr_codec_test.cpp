@@ -38,30 +38,34 @@ TypeDescPtr sample_type() {
   stamp->members = {{"sec", prim(K::kInt32)}, {"nanosec", prim(K::kUInt32)}};
   auto t = std::make_shared<TypeDesc>();
   t->name = "Sample";
-  t->members = {{"stamp", stamp},           {"flag", prim(K::kUInt8)},     {"value", prim(K::kFloat64)},
-                {"name", prim(K::kString)}, {"xs", seq(prim(K::kFloat64))}, {"pair", arr(prim(K::kInt16), 2)},
-                {"stamps", seq(stamp)},     {"ok", prim(K::kBool)}};
+  t->members = {
+      {"stamp", stamp},           {"flag", prim(K::kUInt8)},      {"value", prim(K::kFloat64)},
+      {"name", prim(K::kString)}, {"xs", seq(prim(K::kFloat64))}, {"pair", arr(prim(K::kInt16), 2)},
+      {"stamps", seq(stamp)},     {"ok", prim(K::kBool)}};
   return t;
 }
 
 TEST(CdrCodec, EncodesWithCdrAlignmentAndDecodesBack) {
   const auto t = sample_type();
-  const auto bytes = encode_cdr_yaml(*t,
-                                     "stamp: {sec: -3, nanosec: 7}\nflag: 255\nvalue: 2.5\nname: hi\n"
-                                     "xs: [1.0, -0.125]\npair: [1, -2]\nstamps: [{sec: 1}, {nanosec: 9}]\nok: true\n");
+  const auto bytes = encode_cdr_yaml(
+      *t,
+      "stamp: {sec: -3, nanosec: 7}\nflag: 255\nvalue: 2.5\nname: hi\n"
+      "xs: [1.0, -0.125]\npair: [1, -2]\nstamps: [{sec: 1}, {nanosec: 9}]\nok: true\n");
   // Header 00 01 00 00; sec at 0, nanosec 4, flag 8, pad to 16 for the double.
   ASSERT_GE(bytes.size(), 4u + 24u);
   EXPECT_EQ(bytes[1], 0x01);
-  EXPECT_EQ(bytes[4], 0xfd);                  // -3 little-endian
-  EXPECT_EQ(bytes[4 + 8], 0xff);              // flag
-  EXPECT_EQ(bytes[4 + 16 + 7], 0x40);         // 2.5 = 0x4004000000000000 at offset 16
+  EXPECT_EQ(bytes[4], 0xfd);           // -3 little-endian
+  EXPECT_EQ(bytes[4 + 8], 0xff);       // flag
+  EXPECT_EQ(bytes[4 + 16 + 7], 0x40);  // 2.5 = 0x4004000000000000 at offset 16
   const auto v = decode_cdr(*t, bytes.data(), bytes.size());
   EXPECT_EQ(to_yaml(v),
             "stamp:\n  sec: -3\n  nanosec: 7\nflag: 255\nvalue: 2.5\nname: hi\n"
-            "xs:\n- 1.0\n- -0.125\npair:\n- 1\n- -2\nstamps:\n- sec: 1\n  nanosec: 0\n- sec: 0\n  nanosec: 9\nok: true\n");
-  EXPECT_EQ(to_json(v),
-            R"({"stamp":{"sec":-3,"nanosec":7},"flag":255,"value":2.5,"name":"hi","xs":[1.0,-0.125],)"
-            R"("pair":[1,-2],"stamps":[{"sec":1,"nanosec":0},{"sec":0,"nanosec":9}],"ok":true})");
+            "xs:\n- 1.0\n- -0.125\npair:\n- 1\n- -2\nstamps:\n- sec: 1\n  nanosec: 0\n- sec: 0\n  "
+            "nanosec: 9\nok: true\n");
+  EXPECT_EQ(
+      to_json(v),
+      R"({"stamp":{"sec":-3,"nanosec":7},"flag":255,"value":2.5,"name":"hi","xs":[1.0,-0.125],)"
+      R"("pair":[1,-2],"stamps":[{"sec":1,"nanosec":0},{"sec":0,"nanosec":9}],"ok":true})");
 }
 
 TEST(CdrCodec, MissingMembersAreZero) {
@@ -87,7 +91,8 @@ TEST(CdrCodec, BadYamlNamesTheFieldAndLine) {
   EXPECT_THAT(err("flag: -1"), HasSubstr("out of range"));
   EXPECT_THAT(err("value: abc"), HasSubstr("value: expected a number"));
   EXPECT_THAT(err("value: .nan"), HasSubstr("non-finite"));
-  EXPECT_THAT(err("stamp:\n  secs: 1"), HasSubstr("line 2: stamp.secs: unknown field (expected one of sec, nanosec)"));
+  EXPECT_THAT(err("stamp:\n  secs: 1"),
+              HasSubstr("line 2: stamp.secs: unknown field (expected one of sec, nanosec)"));
   EXPECT_THAT(err("pair: [1, 2, 3]"), HasSubstr("expected exactly 2 elements"));
   EXPECT_THAT(err("xs: 3"), HasSubstr("expected a list"));
   EXPECT_THAT(err("stamp: [1"), HasSubstr("<pub>:1: YAML syntax error"));
@@ -100,7 +105,10 @@ TEST(CdrCodec, BadYamlNamesTheFieldAndLine) {
 TEST(CdrCodec, ScalarsFollowTheStrictYamlRules) {
   auto t = std::make_shared<TypeDesc>();
   t->name = "Scalars";
-  t->members = {{"u", prim(K::kUInt64)}, {"i", prim(K::kInt32)}, {"b", prim(K::kBool)}, {"f", prim(K::kFloat64)}};
+  t->members = {{"u", prim(K::kUInt64)},
+                {"i", prim(K::kInt32)},
+                {"b", prim(K::kBool)},
+                {"f", prim(K::kFloat64)}};
   const auto decoded = [&](const std::string& text) {
     const auto bytes = encode_cdr_yaml(*t, text);
     return decode_cdr(*t, bytes.data(), bytes.size());
@@ -124,7 +132,8 @@ TEST(CdrCodec, ScalarsFollowTheStrictYamlRules) {
   EXPECT_THAT(err("b: yes"), HasSubstr("b: expected true or false"));
   EXPECT_THAT(err("u: -1"), HasSubstr("u: -1 is out of range [0, 18446744073709551615]"));
   EXPECT_THAT(err("u: 1.0"), HasSubstr("u: expected an unsigned integer, got '1.0'"));
-  EXPECT_THAT(err("i: 2147483648"), HasSubstr("i: 2147483648 is out of range [-2147483648, 2147483647]"));
+  EXPECT_THAT(err("i: 2147483648"),
+              HasSubstr("i: 2147483648 is out of range [-2147483648, 2147483647]"));
   EXPECT_THAT(err("i: 12abc"), HasSubstr("i: expected an integer, got '12abc'"));
   EXPECT_THAT(err("f: inf"), HasSubstr("non-finite value 'inf' rejected"));
   EXPECT_THAT(err("f: 1e999"), HasSubstr("f: expected a number, got '1e999'"));
@@ -138,11 +147,11 @@ TEST(CdrCodec, MalformedPayloadsAreRejectedNotOverread) {
   }
   auto bad = good;
   bad[0] = 0x00;
-  bad[1] = 0x03;   // PL_CDR_LE: not plain CDR
+  bad[1] = 0x03;  // PL_CDR_LE: not plain CDR
   EXPECT_THROW(decode_cdr(*t, bad.data(), bad.size()), CodecError);
   // A sequence length far beyond the payload fails before allocating.
   auto huge = encode_cdr_yaml(*t, "{}");
-  const std::size_t xs_len_at = 4 + 24 + 4;   // after name ("" = length 1 + NUL, padded)
+  const std::size_t xs_len_at = 4 + 24 + 4;  // after name ("" = length 1 + NUL, padded)
   huge[xs_len_at] = 0xff;
   huge[xs_len_at + 1] = 0xff;
   huge[xs_len_at + 2] = 0xff;
@@ -153,7 +162,8 @@ TEST(CdrCodec, MalformedPayloadsAreRejectedNotOverread) {
 TEST(CdrCodec, BigEndianPayloadsDecode) {
   auto t = std::make_shared<TypeDesc>();
   t->members = {{"a", prim(K::kUInt16)}, {"b", prim(K::kFloat64)}};
-  const uint8_t be[] = {0x00, 0x00, 0x00, 0x00, 0x01, 0x02, 0, 0, 0, 0, 0, 0, 0x3f, 0xf0, 0, 0, 0, 0, 0, 0};
+  const uint8_t be[] = {0x00, 0x00, 0x00, 0x00, 0x01, 0x02, 0, 0, 0, 0,
+                        0,    0,    0x3f, 0xf0, 0,    0,    0, 0, 0, 0};
   const auto v = decode_cdr(*t, be, sizeof be);
   EXPECT_EQ(select(v, "a")->u, 0x0102u);
   EXPECT_EQ(select(v, "b")->f, 1.0);
@@ -161,10 +171,17 @@ TEST(CdrCodec, BigEndianPayloadsDecode) {
 
 TEST(Value, YamlQuotesWhatWouldReadBackDifferently) {
   Value v;
-  v.fields = {{"a", Value::string("")}, {"b", Value::string("true")}, {"c", Value::string("12")},
-              {"d", Value::string("it's: x")}, {"e", Value::string("line\nbreak")}, {"f", Value::real(1e-7)},
-              {"g", Value::real(0.1)}, {"h", Value::string("/walker/odom")}};
-  EXPECT_EQ(to_yaml(v), "a: ''\nb: 'true'\nc: '12'\nd: 'it''s: x'\ne: \"line\\nbreak\"\nf: 1e-07\ng: 0.1\nh: /walker/odom\n");
+  v.fields = {{"a", Value::string("")},
+              {"b", Value::string("true")},
+              {"c", Value::string("12")},
+              {"d", Value::string("it's: x")},
+              {"e", Value::string("line\nbreak")},
+              {"f", Value::real(1e-7)},
+              {"g", Value::real(0.1)},
+              {"h", Value::string("/walker/odom")}};
+  EXPECT_EQ(to_yaml(v),
+            "a: ''\nb: 'true'\nc: '12'\nd: 'it''s: x'\ne: \"line\\nbreak\"\nf: 1e-07\ng: 0.1\nh: "
+            "/walker/odom\n");
   const auto parsed = YAML::Load(to_yaml(v));
   EXPECT_EQ(parsed["d"].as<std::string>(), "it's: x");
   EXPECT_EQ(parsed["e"].as<std::string>(), "line\nbreak");

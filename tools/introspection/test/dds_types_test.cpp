@@ -59,7 +59,8 @@ TEST(DdsTypes, HealthDecodesThroughLinkedTypeObjects) {
 TEST(DdsTypes, EncodedYamlDeserializesWithGeneratedCode) {
   const std::string wire = MessageTraits<sensor_msgs::msg::JointState>::kTypeName;
   const auto desc = describe(linked_dynamic_type(wire));
-  auto bytes = encode_cdr_yaml(*desc, "header: {frame_id: arm}\nname: [a, b]\nposition: [0.5, -1.25]\n");
+  auto bytes =
+      encode_cdr_yaml(*desc, "header: {frame_id: arm}\nname: [a, b]\nposition: [0.5, -1.25]\n");
   sensor_msgs::msg::JointState js;
   MessageTraits<sensor_msgs::msg::JointState>::PubSubType t;
   SerializedPayload_t p(static_cast<uint32_t>(bytes.size()));

@@ -26,7 +26,7 @@ TEST(Qos, CompatiblePairsHaveNoReasons) {
   QosSummary w, r;
   w.reliability = R::kReliable;
   w.durability = D::kTransientLocal;
-  EXPECT_TRUE(qos_incompatibilities(w, r).empty());   // stronger offer than request
+  EXPECT_TRUE(qos_incompatibilities(w, r).empty());  // stronger offer than request
 }
 
 TEST(Qos, EachBrokenPolicyIsNamedWithBothValues) {
@@ -39,7 +39,8 @@ TEST(Qos, EachBrokenPolicyIsNamedWithBothValues) {
   const auto why = qos_incompatibilities(w, r);
   ASSERT_EQ(why.size(), 4u);
   EXPECT_EQ(why[0], "reliability: writer offers best_effort, reader requests reliable");
-  EXPECT_THAT(why[1], HasSubstr("durability: writer offers volatile, reader requests transient_local"));
+  EXPECT_THAT(why[1],
+              HasSubstr("durability: writer offers volatile, reader requests transient_local"));
   EXPECT_EQ(why[2], "deadline: writer offers a period of 0.1 s, reader requests at most 0.02 s");
   EXPECT_THAT(why[3], HasSubstr("partition"));
 }
@@ -60,7 +61,7 @@ TEST(Graph, TopicsCountEndpointsAndHosts) {
   g.upsert_endpoint(ep("r2", "p1", false, "rt/walker/odom"));
   g.upsert_endpoint(ep("s1", "p2", false, "rq/can_bridge/enableRequest"));
   auto t = g.topics();
-  ASSERT_EQ(t.size(), 1u);   // services hidden by default
+  ASSERT_EQ(t.size(), 1u);  // services hidden by default
   EXPECT_EQ(t[0].publishers, 1);
   EXPECT_EQ(t[0].subscribers, 2);
   EXPECT_THAT(t[0].hosts, ElementsAre("bbb", "nuc"));
@@ -89,7 +90,8 @@ TEST(Graph, IncompatibilitiesIncludeTypeMismatch) {
 }
 
 TEST(ClosestNames, SuggestsNearAndContainingNames) {
-  const std::vector<std::string> names = {"/walker/odom", "/walker/goal", "/can/devices", "/ur/status"};
+  const std::vector<std::string> names = {"/walker/odom", "/walker/goal", "/can/devices",
+                                          "/ur/status"};
   EXPECT_THAT(closest_names("/walker/odm", names), ElementsAre("/walker/odom", "/walker/goal"));
   EXPECT_THAT(closest_names("devices", names), ElementsAre("/can/devices"));
   EXPECT_TRUE(closest_names("/completely/different/thing", names).empty());

@@ -3,9 +3,9 @@
 // with a preset is that preset's summary.
 #include "harc/introspection/session.hpp"
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <gtest/gtest.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <harc/base/check.hpp>
 #include <harc/runtime/testing.hpp>
 
@@ -27,7 +27,8 @@ SessionOptions options(const std::string& name) {
 std::vector<uint32_t> shm_segments(Session& s) {
   std::vector<uint32_t> out;
   for (const auto& t : s.participant()->get_qos().transport().user_transports) {
-    if (auto shm = std::dynamic_pointer_cast<SharedMemTransportDescriptor>(t)) out.push_back(shm->segment_size());
+    if (auto shm = std::dynamic_pointer_cast<SharedMemTransportDescriptor>(t))
+      out.push_back(shm->segment_size());
   }
   return out;
 }
@@ -39,17 +40,18 @@ TEST(Session, HonoursShmSegmentEnvironmentAndMarksItselfATool) {
     Session s(options("harc session_test"));
     EXPECT_EQ(shm_segments(s), std::vector<uint32_t>{1u << 20});
     std::map<std::string, std::string> props;
-    for (const auto& p : s.participant()->get_qos().properties().properties()) props[p.name()] = p.value();
+    for (const auto& p : s.participant()->get_qos().properties().properties())
+      props[p.name()] = p.value();
     EXPECT_EQ(props["harc.tool"], "1");
     EXPECT_EQ(props["harc.process"], "harc session_test");
     EXPECT_TRUE(s.participant()->get_qos().wire_protocol().builtin.typelookup_config.use_client);
   }
-  setenv("HARC_SHM_SEGMENT_KIB", "16", 1);   // below 64 KiB: refused, as by harc run
+  setenv("HARC_SHM_SEGMENT_KIB", "16", 1);  // below 64 KiB: refused, as by harc run
   EXPECT_THROW(Session s(options("harc session_test")), ConfigError);
   unsetenv("HARC_SHM_SEGMENT_KIB");
   {
     Session s(options("harc session_test"));
-    EXPECT_EQ(shm_segments(s), std::vector<uint32_t>{8u << 20});   // as a harc process
+    EXPECT_EQ(shm_segments(s), std::vector<uint32_t>{8u << 20});  // as a harc process
   }
 }
 
@@ -60,7 +62,8 @@ TEST(Session, BadProfileIsAConfigErrorNamingTheFile) {
     Session s(o);
     ADD_FAILURE() << "accepted a missing profile";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/tool-profile.xml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/tool-profile.xml"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -79,7 +82,7 @@ TEST(Session, DiscoveredQosOfEachPresetIsThePresetsSummary) {
   const std::map<std::string, Qos> presets = {
       {"sensor", qos::sensor()},          {"reliable", qos::reliable()},
       {"latched", qos::latched()},        {"control_20ms", qos::control(20ms)},
-      {"control_2ms", qos::control(2ms)},   // lease max(2 ms, 10 ms): the preset's rule
+      {"control_2ms", qos::control(2ms)},  // lease max(2 ms, 10 ms): the preset's rule
   };
   const std::string type = "std_msgs::msg::dds_::String_";
   auto o = options("harc session_test endpoints");
@@ -97,7 +100,8 @@ TEST(Session, DiscoveredQosOfEachPresetIsThePresetsSummary) {
     for (const auto& [name, q] : presets) n += g.endpoints("rt/session_test/" + name).size();
     return n;
   };
-  observer.settle(std::chrono::seconds(10), [&](const Graph& g) { return count(g) == 2 * presets.size(); });
+  observer.settle(std::chrono::seconds(10),
+                  [&](const Graph& g) { return count(g) == 2 * presets.size(); });
   const auto g = observer.graph();
   ASSERT_EQ(count(g), 2 * presets.size());
   for (const auto& [name, q] : presets) {

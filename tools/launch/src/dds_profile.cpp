@@ -10,7 +10,8 @@ namespace harc::launch {
 namespace {
 
 constexpr int kToolParticipants = 4;
-constexpr unsigned kShmSegmentBytes = 8u << 20;   // as harc::ContextOptions::shm_segment_bytes   // room for CLI tools beside the launched processes
+constexpr unsigned kShmSegmentBytes = 8u << 20;  // as harc::ContextOptions::shm_segment_bytes   //
+                                                 // room for CLI tools beside the launched processes
 const char* const kLocalhost = "127.0.0.1";
 
 // RTPS well-known ports (RTPS 2.3 §9.6.1.1, Fast DDS defaults PB=7400, DG=250, PG=2, d1=10).
@@ -20,7 +21,8 @@ int metatraffic_unicast_port(int domain_id, int participant_id) {
 
 void duration(std::ostringstream& os, const char* tag, double seconds) {
   const auto sec = static_cast<long long>(std::floor(seconds));
-  const auto nsec = static_cast<long long>(std::llround((seconds - static_cast<double>(sec)) * 1e9));
+  const auto nsec =
+      static_cast<long long>(std::llround((seconds - static_cast<double>(sec)) * 1e9));
   os << "            <" << tag << "><sec>" << sec << "</sec><nanosec>" << nsec << "</nanosec></"
      << tag << ">\n";
 }
@@ -54,8 +56,9 @@ std::vector<std::string> server_command(const Deployment& deployment, const std:
   if (disc.mode != DiscoveryMode::kServer) return {};
   if (!host.empty() && host != disc.server_host) return {};
   const std::string address = host.empty() ? kLocalhost : deployment.find_host(host)->address;
-  return {"fast-discovery-server", "-i", std::to_string(disc.server_id), "-l", address, "-p",
-          std::to_string(disc.server_port)};
+  return {
+      "fast-discovery-server",         "-i", std::to_string(disc.server_id), "-l", address, "-p",
+      std::to_string(disc.server_port)};
 }
 
 std::string dds_profile_xml(const Deployment& deployment, const std::string& host) {
@@ -77,12 +80,15 @@ std::string dds_profile_xml(const Deployment& deployment, const std::string& hos
      << "    <transport_descriptors>\n"
      << "      <transport_descriptor><transport_id>harc_shm</transport_id><type>SHM</type>"
      << "<segment_size>" << kShmSegmentBytes << "</segment_size></transport_descriptor>\n"
-     << "      <transport_descriptor><transport_id>harc_udp</transport_id><type>UDPv4</type></transport_descriptor>\n"
+     << "      "
+        "<transport_descriptor><transport_id>harc_udp</transport_id><type>UDPv4</type></"
+        "transport_descriptor>\n"
      << "    </transport_descriptors>\n"
      << "    <participant profile_name=\"" << kProfileName << "\" is_default_profile=\"true\">\n"
      << "      <domainId>" << deployment.domain_id << "</domainId>\n"
      << "      <rtps>\n"
-     << "        <userTransports>" << (disc.shared_memory ? "<transport_id>harc_shm</transport_id>" : "")
+     << "        <userTransports>"
+     << (disc.shared_memory ? "<transport_id>harc_shm</transport_id>" : "")
      << "<transport_id>harc_udp</transport_id></userTransports>\n"
      << "        <useBuiltinTransports>false</useBuiltinTransports>\n"
      << "        <builtin>\n"

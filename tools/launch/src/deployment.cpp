@@ -137,10 +137,11 @@ DiscoveryMode mode(const yaml::Node& n) {
 }
 
 void parse_discovery(const yaml::Node& n, Discovery* out) {
-  if (n.is_scalar()) {   // `discovery: unicast`
+  if (n.is_scalar()) {  // `discovery: unicast`
     out->mode = mode(n);
   } else {
-    n.expect_map("{mode: multicast|unicast|server, host: NAME, port: 11811, id: 0, shared_memory: true}");
+    n.expect_map(
+        "{mode: multicast|unicast|server, host: NAME, port: 11811, id: 0, shared_memory: true}");
     n.allow_keys({"mode", "host", "port", "id", "lease_duration_s", "announcement_period_s",
                   "shared_memory"});
     if (const auto m = n.find("mode")) out->mode = mode(*m);
@@ -176,7 +177,8 @@ void parse_hosts(const yaml::Node& n, Deployment* d) {
     const auto address = body.find("address");
     if (!address) fail(body, what + ": missing 'address' (an IPv4 address)");
     h.address = address->as_string();
-    if (!is_ipv4(h.address)) fail(*address, what + ": address '" + h.address + "' is not an IPv4 address");
+    if (!is_ipv4(h.address))
+      fail(*address, what + ": address '" + h.address + "' is not an IPv4 address");
     h.role = body.get_string("role", "");
     if (d->find_host(h.name)) fail(key, "host '" + h.name + "' is defined twice");
     d->hosts.push_back(std::move(h));
@@ -195,7 +197,7 @@ RespawnPolicy policy(const yaml::Node& n, const std::string& what) {
 Respawn respawn(const yaml::Node& n, const std::string& process) {
   Respawn r;
   const std::string what = process + " respawn";
-  if (n.is_scalar()) {   // `respawn: true|false|on_failure|always|never`
+  if (n.is_scalar()) {  // `respawn: true|false|on_failure|always|never`
     r.policy = policy(n, what);
     return r;
   }
@@ -240,21 +242,25 @@ void parse_processes(const yaml::Node& n, Deployment* d) {
         fail(*host, what + ": unknown host '" + p.host + "' (hosts: " + host_list(*d) + ")");
       }
     } else if (d->hosts.size() == 1) {
-      p.host = d->hosts.front().name;   // one host: nothing to choose
+      p.host = d->hosts.front().name;  // one host: nothing to choose
     } else {
       fail(body, what + ": missing 'host' (one of the hosts above)");
     }
     if (const auto c = body.find("components")) p.components = string_list(*c);
     if (const auto c = body.find("command")) p.command = string_list(*c);
     if (p.components.empty() == p.command.empty()) {
-      fail(body, what + ": give exactly one of 'components: [NAME, ...]' or 'command: [PROGRAM, ARG, ...]'");
+      fail(body,
+           what +
+               ": give exactly one of 'components: [NAME, ...]' or 'command: [PROGRAM, ARG, ...]'");
     }
     if (const auto params = body.find("parameters")) {
       for (auto& f : string_list(*params)) p.parameters.push_back(resolve(f, d->file));
     }
     if (const auto args = body.find("args")) p.args = string_list(*args);
     if (!p.command.empty() && (!p.parameters.empty() || !p.args.empty())) {
-      fail(body, what + ": 'parameters' and 'args' apply to components; put arguments of a 'command' into the command list");
+      fail(body, what +
+                     ": 'parameters' and 'args' apply to components; put arguments of a 'command' "
+                     "into the command list");
     }
     if (const auto env = body.find("env")) {
       env->expect_map("{NAME: value}");
@@ -275,7 +281,7 @@ void validate(const yaml::Node& root, Deployment* d) {
     fail(discovery.is_map() ? discovery.at("host") : discovery,
          "discovery.host: unknown host '" + disc.server_host + "' (hosts: " + host_list(*d) + ")");
   }
-  const auto procs = root.at("processes").items();   // one per d->processes, in order
+  const auto procs = root.at("processes").items();  // one per d->processes, in order
   for (std::size_t i = 0; i < d->processes.size(); ++i) {
     const auto& p = d->processes[i];
     for (std::size_t k = 0; k < p.depends_on.size(); ++k) {
@@ -288,7 +294,7 @@ void validate(const yaml::Node& root, Deployment* d) {
     }
   }
   // Cycle check by depth-first search; the error names the cycle in order.
-  std::map<std::string, int> state;   // 0 new, 1 on stack, 2 done
+  std::map<std::string, int> state;  // 0 new, 1 on stack, 2 done
   std::vector<std::string> stack;
   std::function<void(const Process&)> visit = [&](const Process& p) {
     state[p.name] = 1;
@@ -299,7 +305,8 @@ void validate(const yaml::Node& root, Deployment* d) {
         auto it = std::find(stack.begin(), stack.end(), dep);
         for (; it != stack.end(); ++it) cycle += *it + " -> ";
         cycle += dep;
-        fail(procs[static_cast<std::size_t>(&p - d->processes.data())], "dependency cycle: " + cycle);
+        fail(procs[static_cast<std::size_t>(&p - d->processes.data())],
+             "dependency cycle: " + cycle);
       }
       if (state[dep] == 0) visit(*d->find_process(dep));
     }
@@ -356,7 +363,7 @@ Deployment load_deployment(const std::string& path) {
       root = yaml::load_file(path);
     } catch (const ConfigError& e) {
       const DeploymentError error = as_deployment_error(e, path);
-      if (error.line() > 0) throw error;   // a syntax error, at its position
+      if (error.line() > 0) throw error;  // a syntax error, at its position
       throw DeploymentError(path, 0, "cannot read the deployment file: " + error.message());
     }
     return parse(*root, path);
@@ -388,7 +395,8 @@ std::vector<const Process*> start_order(const Deployment& deployment, const std:
         break;
       }
     }
-    if (!progressed) throw DeploymentError(deployment.file, 0, "dependency cycle");   // parse rejects these
+    if (!progressed)
+      throw DeploymentError(deployment.file, 0, "dependency cycle");  // parse rejects these
   }
   if (host.empty()) return order;
   std::vector<const Process*> mine;

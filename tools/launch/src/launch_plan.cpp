@@ -13,7 +13,8 @@ std::string choose_host(const Deployment& d, const std::string& requested, bool 
     return "";
   }
   if (!requested.empty()) {
-    if (!d.find_host(requested)) throw DeploymentError(d.file, 0, "no host '" + requested + "' (hosts: " + names + ")");
+    if (!d.find_host(requested))
+      throw DeploymentError(d.file, 0, "no host '" + requested + "' (hosts: " + names + ")");
     return requested;
   }
   if (d.hosts.size() == 1) return d.hosts.front().name;
@@ -22,20 +23,21 @@ std::string choose_host(const Deployment& d, const std::string& requested, bool 
     if (local_addresses.count(h.address)) matches.push_back(h.name);
   }
   if (matches.size() == 1) return matches.front();
-  throw DeploymentError(d.file, 0,
-                        std::string("cannot tell which host this is (") +
-                            (matches.empty() ? "no host address is local" : "several host addresses are local") +
-                            "); pass --host NAME (one of " + names + ") or --all");
+  throw DeploymentError(
+      d.file, 0,
+      std::string("cannot tell which host this is (") +
+          (matches.empty() ? "no host address is local" : "several host addresses are local") +
+          "); pass --host NAME (one of " + names + ") or --all");
 }
 
-std::vector<ChildSpec> launch_plan(const Deployment& d, const std::string& host, const std::string& profile,
-                                   const std::string& exe) {
+std::vector<ChildSpec> launch_plan(const Deployment& d, const std::string& host,
+                                   const std::string& profile, const std::string& exe) {
   std::vector<ChildSpec> out;
   if (auto server = server_command(d, host); !server.empty()) {
     ChildSpec s;
     s.name = "discovery_server";
     s.argv = server;
-    s.respawn.policy = RespawnPolicy::kOnFailure;   // the rest cannot discover without it
+    s.respawn.policy = RespawnPolicy::kOnFailure;  // the rest cannot discover without it
     out.push_back(std::move(s));
   }
   for (const auto* p : start_order(d, host)) {
@@ -44,16 +46,17 @@ std::vector<ChildSpec> launch_plan(const Deployment& d, const std::string& host,
     if (!p->components.empty()) {
       c.argv = {exe, "run"};
       c.argv.insert(c.argv.end(), p->components.begin(), p->components.end());
-      c.argv.insert(c.argv.end(), {"--process", p->name, "--profile", profile, "--domain", std::to_string(d.domain_id)});
+      c.argv.insert(c.argv.end(), {"--process", p->name, "--profile", profile, "--domain",
+                                   std::to_string(d.domain_id)});
       for (const auto& f : p->parameters) c.argv.insert(c.argv.end(), {"--params", f});
       c.argv.insert(c.argv.end(), p->args.begin(), p->args.end());
     } else {
       c.argv = p->command;
-      c.env["FASTRTPS_DEFAULT_PROFILES_FILE"] = profile;   // other Fast DDS programs read this
+      c.env["FASTRTPS_DEFAULT_PROFILES_FILE"] = profile;  // other Fast DDS programs read this
     }
     c.env["HARC_DOMAIN_ID"] = std::to_string(d.domain_id);
-    c.env["HARC_DDS_PROFILE"] = profile;   // harc tools started as commands use it
-    c.env["HARC_HOST"] = p->host;          // the deployment's host name, for listings
+    c.env["HARC_DDS_PROFILE"] = profile;  // harc tools started as commands use it
+    c.env["HARC_HOST"] = p->host;         // the deployment's host name, for listings
     for (const auto& [k, v] : p->env) c.env[k] = v;
     c.respawn = p->respawn;
     c.stop_timeout_s = p->stop_timeout_s;

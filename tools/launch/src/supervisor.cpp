@@ -66,7 +66,7 @@ struct Supervisor::Child {
   int out = -1, err = -1;  // read ends
   std::string out_buf, err_buf;
   int restarts = 0;
-  bool finished = false;   // will not run again
+  bool finished = false;  // will not run again
   bool last_ok = true;
   std::optional<Clock::time_point> restart_at;
 };
@@ -187,12 +187,16 @@ void Supervisor::start(Child& c) {
   if (pid == 0) {
     setpgid(0, 0);
     prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(127);   // the launcher died before prctl took effect
+    if (getppid() != parent) _exit(127);  // the launcher died before prctl took effect
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
     dup2(out[1], 1);
     dup2(err[1], 2);
-    close(out[0]); close(out[1]); close(err[0]); close(err[1]); close(status[0]);
+    close(out[0]);
+    close(out[1]);
+    close(err[0]);
+    close(err[1]);
+    close(status[0]);
     execvpe(argv[0], argv.data(), envp.data());
     const int e = errno;
     [[maybe_unused]] auto n = write(status[1], &e, sizeof e);
@@ -202,15 +206,17 @@ void Supervisor::start(Child& c) {
   close(err[1]);
   close(status[1]);
   if (pid < 0) {
-    close(out[0]); close(err[0]); close(status[0]);
+    close(out[0]);
+    close(err[0]);
+    close(status[0]);
     emit({EventKind::kSpawnFailed, c.spec.name, 0, -1, 0, 0, 0, std::strerror(errno)});
     c.finished = true;
     c.last_ok = false;
     return;
   }
-  setpgid(pid, pid);   // also from here, so kill(-pid) works even before the child ran
+  setpgid(pid, pid);  // also from here, so kill(-pid) works even before the child ran
   int exec_errno = 0;
-  const auto n = read(status[0], &exec_errno, sizeof exec_errno);   // EOF on successful exec
+  const auto n = read(status[0], &exec_errno, sizeof exec_errno);  // EOF on successful exec
   close(status[0]);
   if (n == sizeof exec_errno) {
     waitpid(pid, nullptr, 0);
@@ -218,7 +224,7 @@ void Supervisor::start(Child& c) {
     close(err[0]);
     emit({EventKind::kSpawnFailed, c.spec.name, pid, -1, 0, 0, 0,
           "cannot execute '" + c.spec.argv.front() + "': " + std::strerror(exec_errno)});
-    c.finished = true;   // an exec error does not go away by retrying
+    c.finished = true;  // an exec error does not go away by retrying
     c.last_ok = false;
     return;
   }
@@ -320,13 +326,19 @@ int Supervisor::run() {
     reap(now);
     if (stop_signal_ != 0) {
       for (auto& c : children_) {
-        if (c.pid <= 0) c.finished = true;   // cancels pending restarts
+        if (c.pid <= 0) c.finished = true;  // cancels pending restarts
         c.restart_at.reset();
       }
       if (stopping && children_[*stopping].pid > 0 && now >= stop_deadline && !killed) {
         kill(-children_[*stopping].pid, SIGKILL);
-        emit({EventKind::kKilled, children_[*stopping].spec.name, children_[*stopping].pid, -1,
-              SIGKILL, 0, 0, {}});
+        emit({EventKind::kKilled,
+              children_[*stopping].spec.name,
+              children_[*stopping].pid,
+              -1,
+              SIGKILL,
+              0,
+              0,
+              {}});
         killed = true;
       }
       if (!stopping || children_[*stopping].pid <= 0) {
@@ -344,8 +356,8 @@ int Supervisor::run() {
         auto& c = children_[*next];
         kill(-c.pid, stop_signal_);
         emit({EventKind::kStopping, c.spec.name, c.pid, -1, stop_signal_, 0, 0, {}});
-        stop_deadline = now + std::chrono::milliseconds(
-                                  static_cast<long long>(c.spec.stop_timeout_s * 1000.0));
+        stop_deadline =
+            now + std::chrono::milliseconds(static_cast<long long>(c.spec.stop_timeout_s * 1000.0));
       }
     } else {
       bool all_done = true;

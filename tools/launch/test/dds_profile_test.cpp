@@ -1,9 +1,9 @@
 #include "harc/launch/dds_profile.hpp"
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include <atomic>
 #include <string>
@@ -17,13 +17,16 @@ using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
 using ::testing::HasSubstr;
 
 Deployment two_host(const std::string& discovery) {
-  return parse_deployment("domain_id: 5\n"
-                          "discovery: " + discovery + "\n"
-                          "hosts: {nuc: {address: 10.77.0.1}, bbb: {address: 10.77.0.2}}\n"
-                          "processes:\n"
-                          " - {name: a, host: nuc, command: [x]}\n"
-                          " - {name: b, host: nuc, command: [x]}\n"
-                          " - {name: c, host: bbb, command: [x]}\n");
+  return parse_deployment(
+      "domain_id: 5\n"
+      "discovery: " +
+      discovery +
+      "\n"
+      "hosts: {nuc: {address: 10.77.0.1}, bbb: {address: 10.77.0.2}}\n"
+      "processes:\n"
+      " - {name: a, host: nuc, command: [x]}\n"
+      " - {name: b, host: nuc, command: [x]}\n"
+      " - {name: c, host: bbb, command: [x]}\n");
 }
 
 // Loads the XML through Fast DDS itself and returns the participant QoS it defines, so
@@ -34,7 +37,8 @@ DomainParticipantQos load(const std::string& xml) {
   // (transport ids and the profile name are global in Fast DDS's XML manager).
   std::string renamed = xml;
   const std::string prefix = "t" + std::to_string(n++) + "_";
-  for (std::size_t at; (at = renamed.find("harc_")) != std::string::npos;) renamed.replace(at, 5, prefix);
+  for (std::size_t at; (at = renamed.find("harc_")) != std::string::npos;)
+    renamed.replace(at, 5, prefix);
   const std::string name = prefix + "participant";
   auto* f = DomainParticipantFactory::get_instance();
   EXPECT_EQ(f->load_XML_profiles_string(renamed.c_str(), renamed.size()),
@@ -49,7 +53,7 @@ DomainParticipantQos load(const std::string& xml) {
 TEST(DdsProfile, UnicastListsEveryHostWithExplicitPortsAndBindsOwnAddress) {
   const auto d = two_host("unicast");
   const int range = initial_peers_range(d);
-  EXPECT_EQ(range, 3 + 4);   // --all may run all three here, plus tools
+  EXPECT_EQ(range, 3 + 4);  // --all may run all three here, plus tools
   const auto qos = load(dds_profile_xml(d, "bbb"));
   const auto& b = qos.wire_protocol().builtin;
   EXPECT_EQ(b.initialPeersList.size(), static_cast<std::size_t>(2 * range));
@@ -62,8 +66,9 @@ TEST(DdsProfile, UnicastListsEveryHostWithExplicitPortsAndBindsOwnAddress) {
   EXPECT_TRUE(saw_nuc_first);
   EXPECT_TRUE(saw_bbb_last);
   ASSERT_EQ(b.metatrafficUnicastLocatorList.size(), 1u);
-  EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(*b.metatrafficUnicastLocatorList.begin()),
-            "10.77.0.2");
+  EXPECT_EQ(
+      eprosima::fastrtps::rtps::IPLocator::toIPv4string(*b.metatrafficUnicastLocatorList.begin()),
+      "10.77.0.2");
   EXPECT_TRUE(b.metatrafficMulticastLocatorList.empty());
   EXPECT_EQ(b.discovery_config.leaseDuration.seconds, 10);
   EXPECT_EQ(b.discovery_config.leaseDuration_announcementperiod.seconds, 2);
@@ -110,8 +115,8 @@ TEST(DdsProfile, ServerModeMakesClientsOfTheServerHost) {
   EXPECT_EQ(loc.port, 11900u);
   // Only the server host runs the server.
   EXPECT_TRUE(server_command(d, "bbb").empty());
-  EXPECT_EQ(server_command(d, "nuc"),
-            (std::vector<std::string>{"fast-discovery-server", "-i", "3", "-l", "10.77.0.1", "-p", "11900"}));
+  EXPECT_EQ(server_command(d, "nuc"), (std::vector<std::string>{"fast-discovery-server", "-i", "3",
+                                                                "-l", "10.77.0.1", "-p", "11900"}));
 }
 
 TEST(DdsProfile, UnknownHostThrows) {

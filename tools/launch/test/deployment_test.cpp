@@ -67,7 +67,7 @@ TEST(Deployment, ParsesEveryField) {
   ASSERT_EQ(d.processes.size(), 3u);
   const auto& w = d.processes[0];
   EXPECT_THAT(w.components, ElementsAre("walker_arbitration", "semantic_prior"));
-  EXPECT_THAT(w.parameters, ElementsAre("deploy/params/walker.yaml"));   // relative to the file
+  EXPECT_THAT(w.parameters, ElementsAre("deploy/params/walker.yaml"));  // relative to the file
   EXPECT_EQ(w.env.at("HARC_LOG"), "debug");
   EXPECT_EQ(w.respawn.policy, RespawnPolicy::kOnFailure);
   EXPECT_EQ(w.respawn.max_restarts, 3);
@@ -93,8 +93,9 @@ TEST(Deployment, StartOrderPutsDependenciesFirstAndKeepsFileOrderOtherwise) {
 }
 
 TEST(Deployment, SingleHostNeedsNoHostKeyPerProcess) {
-  const auto d = parse_deployment("hosts: {local: {address: 127.0.0.1}}\n"
-                                  "processes: [{name: a, command: [true]}]\n");
+  const auto d = parse_deployment(
+      "hosts: {local: {address: 127.0.0.1}}\n"
+      "processes: [{name: a, command: [true]}]\n");
   EXPECT_EQ(d.processes[0].host, "local");
   EXPECT_EQ(d.discovery.mode, DiscoveryMode::kMulticast);
 }
@@ -134,10 +135,12 @@ TEST(Deployment, WrongShapesSayWhatWasExpected) {
 }
 
 TEST(Deployment, RejectsOutOfRangeAndNonNumericValues) {
-  auto e = error_of("domain_id: 300\nhosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n");
+  auto e = error_of(
+      "domain_id: 300\nhosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n");
   EXPECT_EQ(e.line(), 1);
   EXPECT_THAT(e.message(), HasSubstr("out of range [0, 232]"));
-  e = error_of("domain_id: seven\nhosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n");
+  e = error_of(
+      "domain_id: seven\nhosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n");
   EXPECT_THAT(e.message(), HasSubstr("expected an integer"));
   e = error_of(
       "hosts: {a: {address: 1.2.3.4}}\n"
@@ -148,9 +151,12 @@ TEST(Deployment, RejectsOutOfRangeAndNonNumericValues) {
   EXPECT_EQ(e.line(), 5);
   EXPECT_THAT(e.message(), HasSubstr("below backoff_ms"));
   e = error_of(
-      "discovery: {mode: server}\nhosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n");
+      "discovery: {mode: server}\nhosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: "
+      "[x]}]\n");
   EXPECT_THAT(e.message(), HasSubstr("needs 'host: NAME'"));
-  e = error_of("discovery: broadcast\nhosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n");
+  e = error_of(
+      "discovery: broadcast\nhosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: "
+      "[x]}]\n");
   EXPECT_THAT(e.message(), HasSubstr("not one of multicast, unicast, server"));
 }
 
@@ -160,7 +166,9 @@ TEST(Deployment, RejectsUnknownHostsDuplicatesAndBadDependencies) {
   EXPECT_THAT(e.message(), HasSubstr("unknown host 'c' (hosts: a, b)"));
   e = error_of(hosts + "processes: [{name: p, command: [x]}]\n");
   EXPECT_THAT(e.message(), HasSubstr("missing 'host'"));
-  e = error_of(hosts + "processes:\n - {name: p, host: a, command: [x]}\n - {name: p, host: a, command: [x]}\n");
+  e = error_of(
+      hosts +
+      "processes:\n - {name: p, host: a, command: [x]}\n - {name: p, host: a, command: [x]}\n");
   EXPECT_EQ(e.line(), 4);
   EXPECT_THAT(e.message(), HasSubstr("defined twice"));
   e = error_of(hosts + "processes: [{name: p, host: a, command: [x], depends_on: [q]}]\n");
@@ -193,7 +201,8 @@ TEST(Deployment, ErrorsNameFileLineAndColumn) {
   EXPECT_EQ(e.line(), 6);
   EXPECT_EQ(e.column(), 23);
   // One of harc::yaml's checks (numbers, keys, shapes), named by its path in the file.
-  e = error_of("domain_id: 300\nhosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n");
+  e = error_of(
+      "domain_id: 300\nhosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n");
   EXPECT_STREQ(e.what(), "deploy/x.yaml:1:12: domain_id: 300 is out of range [0, 232]");
   EXPECT_EQ(e.file(), "deploy/x.yaml");
   EXPECT_EQ(e.column(), 12);
@@ -202,7 +211,7 @@ TEST(Deployment, ErrorsNameFileLineAndColumn) {
 
 TEST(Deployment, StrictScalars) {
   const std::string rest = "hosts: {a: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n";
-  EXPECT_EQ(parse_deployment("domain_id: 010\n" + rest).domain_id, 10);   // decimal, not octal
+  EXPECT_EQ(parse_deployment("domain_id: 010\n" + rest).domain_id, 10);  // decimal, not octal
   EXPECT_THAT(error_of("domain_id: \"7\"\n" + rest).message(), HasSubstr("expected an integer"));
   EXPECT_THAT(error_of("discovery: {shared_memory: yes}\n" + rest).message(),
               HasSubstr("expected true or false"));
@@ -218,17 +227,19 @@ TEST(Deployment, LoadRefusesDevicesAndFifos) {
     FAIL() << "no error";
   } catch (const DeploymentError& e) {
     EXPECT_EQ(e.file(), "/dev/zero");
-    EXPECT_THAT(e.what(), HasSubstr("/dev/zero: cannot read the deployment file: not a regular file"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("/dev/zero: cannot read the deployment file: not a regular file"));
   }
   char dir[] = "/tmp/harc_deployment_testXXXXXX";
   ASSERT_NE(mkdtemp(dir), nullptr);
   const std::string fifo = std::string(dir) + "/deploy.yaml";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
   try {
-    load_deployment(fifo);   // no writer: a blocking open would wait forever
+    load_deployment(fifo);  // no writer: a blocking open would wait forever
     ADD_FAILURE() << "no error";
   } catch (const DeploymentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr(fifo + ": cannot read the deployment file: not a regular file"));
+    EXPECT_THAT(e.what(),
+                HasSubstr(fifo + ": cannot read the deployment file: not a regular file"));
   }
   std::remove(fifo.c_str());
   ::rmdir(dir);

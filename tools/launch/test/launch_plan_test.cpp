@@ -37,16 +37,18 @@ TEST(LaunchPlan, ServerFirstThenDependencyOrderWithHarcRunCommandLines) {
   const auto plan = launch_plan(d, "nuc", "/run/t-nuc.xml", "/usr/bin/harc");
   ASSERT_EQ(plan.size(), 3u);
   EXPECT_EQ(plan[0].name, "discovery_server");
-  EXPECT_THAT(plan[0].argv, ElementsAre("fast-discovery-server", "-i", "0", "-l", "10.1.0.1", "-p", "11900"));
+  EXPECT_THAT(plan[0].argv,
+              ElementsAre("fast-discovery-server", "-i", "0", "-l", "10.1.0.1", "-p", "11900"));
   EXPECT_EQ(plan[1].name, "tool");
   EXPECT_THAT(plan[1].argv, ElementsAre("harc", "topic", "list"));
   EXPECT_EQ(plan[1].env.at("FASTRTPS_DEFAULT_PROFILES_FILE"), "/run/t-nuc.xml");
   EXPECT_EQ(plan[1].env.at("HARC_HOST"), "nuc");
   EXPECT_EQ(plan[2].name, "walker");
   EXPECT_THAT(plan[2].argv,
-              ElementsAre("/usr/bin/harc", "run", "walker_arbitration", "semantic_prior", "--process", "walker",
-                          "--profile", "/run/t-nuc.xml", "--domain", "9", "--params", "deploy/p.yaml", "-p", "x.y:=1"));
-  EXPECT_EQ(plan[2].env.at("HARC_DOMAIN_ID"), "overridden");   // the file's env wins
+              ElementsAre("/usr/bin/harc", "run", "walker_arbitration", "semantic_prior",
+                          "--process", "walker", "--profile", "/run/t-nuc.xml", "--domain", "9",
+                          "--params", "deploy/p.yaml", "-p", "x.y:=1"));
+  EXPECT_EQ(plan[2].env.at("HARC_DOMAIN_ID"), "overridden");  // the file's env wins
   EXPECT_EQ(plan[2].env.count("FASTRTPS_DEFAULT_PROFILES_FILE"), 0u);
 }
 
@@ -78,7 +80,8 @@ TEST(ChooseHost, ByNameByLocalAddressOrAll) {
   EXPECT_THROW(choose_host(d, "", false, {"10.1.0.1", "10.1.0.2"}), DeploymentError);
   EXPECT_THROW(choose_host(d, "zzz", false, {}), DeploymentError);
   EXPECT_THROW(choose_host(d, "nuc", true, {}), DeploymentError);
-  const auto one = parse_deployment("hosts: {solo: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n");
+  const auto one =
+      parse_deployment("hosts: {solo: {address: 1.2.3.4}}\nprocesses: [{name: p, command: [x]}]\n");
   EXPECT_EQ(choose_host(one, "", false, {}), "solo");
 }
 

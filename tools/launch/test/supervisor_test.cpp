@@ -23,7 +23,7 @@ TEST(Respawn, DelayDoublesUpToTheCap) {
   EXPECT_EQ(respawn_delay_ms(r, 2), 200);
   EXPECT_EQ(respawn_delay_ms(r, 3), 400);
   EXPECT_EQ(respawn_delay_ms(r, 4), 500);
-  EXPECT_EQ(respawn_delay_ms(r, 60), 500);   // no overflow on long runs
+  EXPECT_EQ(respawn_delay_ms(r, 60), 500);  // no overflow on long runs
 }
 
 TEST(Respawn, PolicyAndLimit) {
@@ -100,7 +100,7 @@ TEST(Supervisor, PrefixesEachLineAndKeepsStreamsApart) {
   EXPECT_EQ(s.run(), 0);
   EXPECT_TRUE(rec.has_line("[alpha] one"));
   EXPECT_TRUE(rec.has_line("[alpha!] two"));
-  EXPECT_TRUE(rec.has_line("[alpha] no newline"));   // a partial last line is not lost
+  EXPECT_TRUE(rec.has_line("[alpha] no newline"));  // a partial last line is not lost
   EXPECT_TRUE(rec.has_line("[beta] beta-env"));
 }
 
@@ -112,8 +112,8 @@ TEST(Supervisor, RespawnsACrashingChildWithBackoffThenGivesUp) {
   c.respawn.backoff_ms = 50;
   c.respawn.backoff_max_ms = 120;
   Supervisor s({c}, rec.options());
-  EXPECT_EQ(s.run(), 1);   // it never succeeded
-  EXPECT_EQ(rec.count(EventKind::kStarted, "crasher"), 4);   // first start + 3 restarts
+  EXPECT_EQ(s.run(), 1);                                    // it never succeeded
+  EXPECT_EQ(rec.count(EventKind::kStarted, "crasher"), 4);  // first start + 3 restarts
   EXPECT_EQ(rec.count(EventKind::kExited, "crasher"), 4);
   EXPECT_EQ(rec.count(EventKind::kGaveUp, "crasher"), 1);
   EXPECT_EQ(s.restarts().at("crasher"), 3);
@@ -205,13 +205,13 @@ TEST(Supervisor, StopCancelsAPendingRestart) {
   auto c = sh("flaky", "exit 1");
   c.respawn.policy = RespawnPolicy::kOnFailure;
   c.respawn.max_restarts = 100;
-  c.respawn.backoff_ms = 60000;   // would wait a minute
+  c.respawn.backoff_ms = 60000;  // would wait a minute
   c.respawn.backoff_max_ms = 60000;
   Supervisor s({c}, rec.options());
   std::thread t([&] { s.run(); });
   ASSERT_TRUE(eventually([&] { return rec.count(EventKind::kRestartScheduled, "flaky") == 1; }));
   s.request_stop(SIGTERM);
-  t.join();   // returns without waiting for the backoff
+  t.join();  // returns without waiting for the backoff
   EXPECT_EQ(rec.count(EventKind::kStarted, "flaky"), 1);
 }
 

@@ -12,21 +12,24 @@
 #include <harc/runtime/component.hpp>
 #include <harc/runtime/registry.hpp>
 
-
 namespace harc::skeleton {
 
 class SkeletonPlayer final : public harc::Component {
  public:
   explicit SkeletonPlayer(harc::ComponentContext& ctx) : Component(ctx) {
-    const std::string file = declare_parameter("file", "", "skeleton file to play; empty: generate a synthetic operator",
-                                                harc::file_path());
+    const std::string file =
+        declare_parameter("file", "", "skeleton file to play; empty: generate a synthetic operator",
+                          harc::file_path());
     const bool ha4m = declare_parameter("ha4m", false, "file is an HA4M-style Azure Kinect export");
     const int seed = declare_parameter("seed", 7, "synthetic generator seed", harc::range(0, 1e9));
-    const int subject = declare_parameter("subject", 3, "synthetic subject index (3, 7, … are test subjects)", harc::range(0, 1000));
-    const double seconds = declare_parameter("seconds", 60.0, "synthetic sequence length, s", harc::range(3, 3600));
+    const int subject = declare_parameter(
+        "subject", 3, "synthetic subject index (3, 7, … are test subjects)", harc::range(0, 1000));
+    const double seconds =
+        declare_parameter("seconds", 60.0, "synthetic sequence length, s", harc::range(3, 3600));
     const double rate = declare_parameter("rate_hz", 30.0, "publish rate, Hz", harc::range(1, 240));
     loop_ = declare_parameter("loop", true, "start again at the end");
-    person_id_ = static_cast<std::uint32_t>(declare_parameter("person_id", 1, "person id in the messages", harc::range(0, 1e6)));
+    person_id_ = static_cast<std::uint32_t>(
+        declare_parameter("person_id", 1, "person id in the messages", harc::range(0, 1e6)));
     if (listing_only()) return;
     if (!file.empty()) {
       seq_ = ha4m ? read_ha4m_export_file(file, "ha4m") : read_hsk_file(file);

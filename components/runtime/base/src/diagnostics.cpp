@@ -37,8 +37,8 @@ std::vector<Diagnostic> Diagnostics::take() {
   std::vector<Diagnostic> out;
   out.swap(pending_);
   if (dropped_since_take_ > 0) {
-    out.push_back(Diagnostic{dropped_level_, std::to_string(dropped_since_take_) +
-                                                 " more diagnostics suppressed"});
+    out.push_back(Diagnostic{dropped_level_,
+                             std::to_string(dropped_since_take_) + " more diagnostics suppressed"});
     dropped_since_take_ = 0;
     dropped_level_ = LogLevel::kDebug;
   }

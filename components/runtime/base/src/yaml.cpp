@@ -21,7 +21,7 @@ bool all_digits(const std::string& s, std::size_t from, int base) {
   if (from >= s.size()) return false;
   for (std::size_t i = from; i < s.size(); ++i) {
     const char c = s[i];
-    const bool ok = base == 16 ? std::isxdigit(static_cast<unsigned char>(c)) != 0
+    const bool ok = base == 16  ? std::isxdigit(static_cast<unsigned char>(c)) != 0
                     : base == 8 ? (c >= '0' && c <= '7')
                                 : (c >= '0' && c <= '9');
     if (!ok) return false;
@@ -101,7 +101,7 @@ std::optional<double> parse_double(const std::string& s, bool allow_non_finite) 
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
   if (end != s.c_str() + s.size()) return std::nullopt;
-  if (!std::isfinite(v)) return std::nullopt;   // "1e999", "infinity": not a YAML float
+  if (!std::isfinite(v)) return std::nullopt;  // "1e999", "infinity": not a YAML float
   return v;
 }
 
@@ -137,12 +137,14 @@ void Node::fail(const std::string& why) const {
   throw ConfigError(where() + ": " + (path_.empty() ? std::string() : path_ + ": ") + why);
 }
 
-Node Node::child(const YAML::Node& n, const std::string& path) const { return Node(n, file_, path); }
+Node Node::child(const YAML::Node& n, const std::string& path) const {
+  return Node(n, file_, path);
+}
 
 void Node::expect_map(const std::string& example) const {
   if (!node_.IsMap()) {
-    fail("expected a mapping" + (example.empty() ? std::string() : ", e.g. " + example) +
-         ", got " + describe());
+    fail("expected a mapping" + (example.empty() ? std::string() : ", e.g. " + example) + ", got " +
+         describe());
   }
 }
 
@@ -186,7 +188,8 @@ std::vector<std::pair<std::string, Node>> Node::entries() const {
   std::vector<std::pair<std::string, Node>> out;
   for (const auto& kv : node_) {
     if (!kv.first.IsScalar()) {
-      child(kv.first, path_).fail("keys must be plain names, got " + Node(kv.first, file_, "").describe());
+      child(kv.first, path_)
+          .fail("keys must be plain names, got " + Node(kv.first, file_, "").describe());
     }
     const std::string key = kv.first.Scalar();
     out.emplace_back(key, child(kv.second, path_.empty() ? key : path_ + "." + key));

@@ -4,10 +4,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <fstream>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <cstdio>
+#include <fstream>
 
 namespace harc::yaml {
 namespace {
@@ -39,7 +39,9 @@ TEST(YamlTest, MissingKeyPointsAtTheMapping) {
 
 TEST(YamlTest, UnknownKeysAreRejectedWithTheAllowedList) {
   const Node root = load_string("name: x\ndepend_on: [y]\n", "f.yaml");
-  EXPECT_EQ(message_of([&] { root.allow_keys({"name", "depends_on"}); }),
+  EXPECT_EQ(message_of([&] {
+              root.allow_keys({"name", "depends_on"});
+            }),
             "f.yaml:2:1: depend_on: unknown key 'depend_on' (expected one of: name, depends_on)");
   EXPECT_NO_THROW(root.allow_keys({"name", "depend_on"}));
 }

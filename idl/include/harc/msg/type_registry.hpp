@@ -13,8 +13,8 @@
 namespace harc::msg {
 
 struct TypeEntry {
-  std::string wire_name;   ///< e.g. "std_msgs::msg::dds_::String_"
-  std::string idl_file;    ///< e.g. "common.idl"
+  std::string wire_name;  ///< e.g. "std_msgs::msg::dds_::String_"
+  std::string idl_file;   ///< e.g. "common.idl"
   void (*register_type_objects)();
   std::function<std::unique_ptr<eprosima::fastdds::dds::TopicDataType>()> make_type;
 };

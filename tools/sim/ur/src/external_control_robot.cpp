@@ -78,11 +78,13 @@ struct Scanner {
 std::optional<ProgramEndpoints> parse_program(const std::string& script) {
   ProgramEndpoints ep;
   const std::string key = "socket_open(";
-  for (size_t at = script.find(key); at != std::string::npos; at = script.find(key, at + key.size())) {
+  for (size_t at = script.find(key); at != std::string::npos;
+       at = script.find(key, at + key.size())) {
     Scanner sc{script, at + key.size()};
     std::string host, name;
     long port = 0;
-    if (!(sc.quoted(&host) && sc.lit(',') && sc.number(&port) && sc.lit(',') && sc.quoted(&name) && sc.lit(')')))
+    if (!(sc.quoted(&host) && sc.lit(',') && sc.number(&port) && sc.lit(',') && sc.quoted(&name) &&
+          sc.lit(')')))
       continue;
     if (port <= 0 || port > 65535) continue;
     if (name == "reverse_socket") {
@@ -98,7 +100,8 @@ std::optional<ProgramEndpoints> parse_program(const std::string& script) {
   return ep;
 }
 
-ExternalControlRobot::ExternalControlRobot(std::string sender_host, uint16_t sender_port, Duration fetch_retry)
+ExternalControlRobot::ExternalControlRobot(std::string sender_host, uint16_t sender_port,
+                                           Duration fetch_retry)
     : sender_host_(std::move(sender_host)), sender_port_(sender_port), fetch_retry_(fetch_retry) {}
 
 void ExternalControlRobot::fds(std::vector<int>* out) const {
@@ -106,7 +109,8 @@ void ExternalControlRobot::fds(std::vector<int>* out) const {
     if (s->valid()) out->push_back(s->fd());
 }
 
-bool ExternalControlRobot::start_program(const std::string& script, Duration now, std::string* why) {
+bool ExternalControlRobot::start_program(const std::string& script, Duration now,
+                                         std::string* why) {
   const auto ep = parse_program(script);
   if (!ep) {
     *why = "program has no reverse_socket socket_open";
@@ -119,8 +123,10 @@ bool ExternalControlRobot::start_program(const std::string& script, Duration now
     return false;
   }
   reverse_ = std::move(rev);
-  if (ep->trajectory) trajectory_ = net::connect_tcp(ep->host, ep->trajectory, milliseconds(500), &err);
-  if (ep->script_command) script_command_ = net::connect_tcp(ep->host, ep->script_command, milliseconds(500), &err);
+  if (ep->trajectory)
+    trajectory_ = net::connect_tcp(ep->host, ep->trajectory, milliseconds(500), &err);
+  if (ep->script_command)
+    script_command_ = net::connect_tcp(ep->host, ep->script_command, milliseconds(500), &err);
   reverse_buf_.clear();
   trajectory_buf_.clear();
   script_buf_.clear();
@@ -156,7 +162,8 @@ void ExternalControlRobot::try_fetch(Duration now, std::vector<std::string>* tex
     fetch_ = net::connect_tcp(sender_host_, sender_port_, milliseconds(50), &err);
     if (!fetch_.valid()) return;
     const std::string req = "request_program\n";
-    if (!net::write_all(fetch_, reinterpret_cast<const uint8_t*>(req.data()), req.size(), milliseconds(20))) {
+    if (!net::write_all(fetch_, reinterpret_cast<const uint8_t*>(req.data()), req.size(),
+                        milliseconds(20))) {
       fetch_.close();
       return;
     }
@@ -186,7 +193,8 @@ void ExternalControlRobot::finish_trajectory(int32_t result) {
   if (trajectory_.valid()) send_int(trajectory_, result);
 }
 
-void ExternalControlRobot::handle_reverse(const int32_t* w, Ur5eArm* arm, std::vector<std::string>* texts) {
+void ExternalControlRobot::handle_reverse(const int32_t* w, Ur5eArm* arm,
+                                          std::vector<std::string>* texts) {
   ++counters_.reverse_messages;
   timeout_ = milliseconds(std::clamp(w[0], 1, 10000));
   const int32_t mode = w[7];
@@ -198,12 +206,8 @@ void ExternalControlRobot::handle_reverse(const int32_t* w, Ur5eArm* arm, std::v
     case 0:
       if (mode_ != 0) arm->hold();
       break;
-    case 1:
-      arm->servo(joints_from(w + 1));
-      break;
-    case 2:
-      arm->speed(joints_from(w + 1));
-      break;
+    case 1: arm->servo(joints_from(w + 1)); break;
+    case 2: arm->speed(joints_from(w + 1)); break;
     case 3: {
       const int32_t action = w[1];
       if (action == 1) {
@@ -273,8 +277,8 @@ void ExternalControlRobot::step(Duration now, Ur5eArm* arm, std::vector<std::str
       points_.push_back(p);
       if (static_cast<int32_t>(points_.size()) == points_expected_) arm->trajectory(points_);
     }
-    if (trajectory_running_ && points_expected_ > 0 && static_cast<int32_t>(points_.size()) == points_expected_ &&
-        arm->trajectory_done()) {
+    if (trajectory_running_ && points_expected_ > 0 &&
+        static_cast<int32_t>(points_.size()) == points_expected_ && arm->trajectory_done()) {
       points_expected_ = 0;
       finish_trajectory(0);
     }

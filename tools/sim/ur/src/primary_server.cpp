@@ -26,8 +26,8 @@ void end_sub(ByteWriter& w, size_t at) { w.patch_u32(at, static_cast<uint32_t>(w
 
 }  // namespace
 
-PrimaryServer::PrimaryServer(const std::string& host, uint16_t primary_port, uint16_t secondary_port,
-                             std::array<uint32_t, 4> version)
+PrimaryServer::PrimaryServer(const std::string& host, uint16_t primary_port,
+                             uint16_t secondary_port, std::array<uint32_t, 4> version)
     : primary_(net::Listener::bind(host, primary_port)),
       secondary_(net::Listener::bind(host, secondary_port)),
       version_(version) {}
@@ -89,7 +89,8 @@ std::vector<std::string> PrimaryServer::service(uint64_t timestamp_us) {
     }
     if (c.text.size() > (1u << 20)) c.text.clear();  // runaway text without "end"
   }
-  clients_.erase(std::remove_if(clients_.begin(), clients_.end(), [](const Client& c) { return !c.socket.valid(); }),
+  clients_.erase(std::remove_if(clients_.begin(), clients_.end(),
+                                [](const Client& c) { return !c.socket.valid(); }),
                  clients_.end());
   return scripts;
 }
@@ -107,7 +108,9 @@ void PrimaryServer::broadcast_state(const PrimaryStateView& s) {
   size_t at;
   begin_sub(w, &at, 0);  // robot mode data
   w.u64(s.timestamp_us);
-  for (bool b : {true, true, true, s.emergency_stopped, s.protective_stopped, s.program_running, false}) w.u8(b);
+  for (bool b :
+       {true, true, true, s.emergency_stopped, s.protective_stopped, s.program_running, false})
+    w.u8(b);
   w.u8(s.robot_mode);
   w.u8(0);
   w.f64(s.target_speed_fraction);

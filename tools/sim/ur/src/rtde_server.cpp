@@ -26,36 +26,52 @@ void vec6(ByteWriter& w, const std::array<double, 6>& v) {
 const std::map<std::string, OutputVar>& output_table() {
   static const std::map<std::string, OutputVar> table = [] {
     std::map<std::string, OutputVar> t;
-    t["timestamp"] = {"DOUBLE", [](const ControllerOutputs& o, ByteWriter& w) { w.f64(o.timestamp); }};
-    t["actual_q"] = {"VECTOR6D", [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.actual_q); }};
-    t["actual_qd"] = {"VECTOR6D", [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.actual_qd); }};
-    t["target_q"] = {"VECTOR6D", [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.target_q); }};
-    t["target_qd"] = {"VECTOR6D", [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.target_qd); }};
-    t["actual_current"] = {"VECTOR6D", [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.actual_current); }};
-    t["actual_TCP_pose"] = {"VECTOR6D", [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.actual_tcp_pose); }};
-    t["actual_TCP_force"] = {"VECTOR6D",
-                             [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.actual_tcp_force); }};
-    t["robot_mode"] = {"INT32", [](const ControllerOutputs& o, ByteWriter& w) { w.i32(o.robot_mode); }};
-    t["safety_mode"] = {"INT32", [](const ControllerOutputs& o, ByteWriter& w) { w.i32(o.safety_mode); }};
-    t["safety_status"] = {"INT32", [](const ControllerOutputs& o, ByteWriter& w) { w.i32(o.safety_status); }};
-    t["runtime_state"] = {"UINT32", [](const ControllerOutputs& o, ByteWriter& w) { w.u32(o.runtime_state); }};
-    t["robot_status_bits"] = {"UINT32",
-                              [](const ControllerOutputs& o, ByteWriter& w) { w.u32(o.robot_status_bits); }};
-    t["safety_status_bits"] = {"UINT32",
-                               [](const ControllerOutputs& o, ByteWriter& w) { w.u32(o.safety_status_bits); }};
-    t["speed_scaling"] = {"DOUBLE", [](const ControllerOutputs& o, ByteWriter& w) { w.f64(o.speed_scaling); }};
-    t["target_speed_fraction"] = {"DOUBLE",
-                                  [](const ControllerOutputs& o, ByteWriter& w) { w.f64(o.target_speed_fraction); }};
+    t["timestamp"] = {"DOUBLE",
+                      [](const ControllerOutputs& o, ByteWriter& w) { w.f64(o.timestamp); }};
+    t["actual_q"] = {"VECTOR6D",
+                     [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.actual_q); }};
+    t["actual_qd"] = {"VECTOR6D",
+                      [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.actual_qd); }};
+    t["target_q"] = {"VECTOR6D",
+                     [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.target_q); }};
+    t["target_qd"] = {"VECTOR6D",
+                      [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.target_qd); }};
+    t["actual_current"] = {
+        "VECTOR6D", [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.actual_current); }};
+    t["actual_TCP_pose"] = {
+        "VECTOR6D", [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.actual_tcp_pose); }};
+    t["actual_TCP_force"] = {
+        "VECTOR6D", [](const ControllerOutputs& o, ByteWriter& w) { vec6(w, o.actual_tcp_force); }};
+    t["robot_mode"] = {"INT32",
+                       [](const ControllerOutputs& o, ByteWriter& w) { w.i32(o.robot_mode); }};
+    t["safety_mode"] = {"INT32",
+                        [](const ControllerOutputs& o, ByteWriter& w) { w.i32(o.safety_mode); }};
+    t["safety_status"] = {
+        "INT32", [](const ControllerOutputs& o, ByteWriter& w) { w.i32(o.safety_status); }};
+    t["runtime_state"] = {
+        "UINT32", [](const ControllerOutputs& o, ByteWriter& w) { w.u32(o.runtime_state); }};
+    t["robot_status_bits"] = {
+        "UINT32", [](const ControllerOutputs& o, ByteWriter& w) { w.u32(o.robot_status_bits); }};
+    t["safety_status_bits"] = {
+        "UINT32", [](const ControllerOutputs& o, ByteWriter& w) { w.u32(o.safety_status_bits); }};
+    t["speed_scaling"] = {
+        "DOUBLE", [](const ControllerOutputs& o, ByteWriter& w) { w.f64(o.speed_scaling); }};
+    t["target_speed_fraction"] = {"DOUBLE", [](const ControllerOutputs& o, ByteWriter& w) {
+                                    w.f64(o.target_speed_fraction);
+                                  }};
     t["joint_mode"] = {"VECTOR6INT32", [](const ControllerOutputs& o, ByteWriter& w) {
                          for (int32_t x : o.joint_mode) w.i32(x);
                        }};
-    t["actual_digital_input_bits"] = {
-        "UINT64", [](const ControllerOutputs& o, ByteWriter& w) { w.u64(o.actual_digital_input_bits); }};
+    t["actual_digital_input_bits"] = {"UINT64", [](const ControllerOutputs& o, ByteWriter& w) {
+                                        w.u64(o.actual_digital_input_bits);
+                                      }};
     for (size_t i = 0; i < 48; ++i) {
       t["output_int_register_" + std::to_string(i)] = {
-          "INT32", [i](const ControllerOutputs& o, ByteWriter& w) { w.i32(o.output_int_register[i]); }};
+          "INT32",
+          [i](const ControllerOutputs& o, ByteWriter& w) { w.i32(o.output_int_register[i]); }};
       t["output_double_register_" + std::to_string(i)] = {
-          "DOUBLE", [i](const ControllerOutputs& o, ByteWriter& w) { w.f64(o.output_double_register[i]); }};
+          "DOUBLE",
+          [i](const ControllerOutputs& o, ByteWriter& w) { w.f64(o.output_double_register[i]); }};
     }
     return t;
   }();
@@ -75,16 +91,20 @@ const std::map<std::string, InputVar>& input_table() {
     std::map<std::string, InputVar> t;
     for (size_t i = 0; i < 48; ++i) {
       t["input_int_register_" + std::to_string(i)] = {
-          "INT32", 4, [i](ByteReader& r, ControllerInputs* in) { in->input_int_register[i] = r.i32(); }};
+          "INT32", 4,
+          [i](ByteReader& r, ControllerInputs* in) { in->input_int_register[i] = r.i32(); }};
       t["input_double_register_" + std::to_string(i)] = {
-          "DOUBLE", 8, [i](ByteReader& r, ControllerInputs* in) { in->input_double_register[i] = r.f64(); }};
+          "DOUBLE", 8,
+          [i](ByteReader& r, ControllerInputs* in) { in->input_double_register[i] = r.f64(); }};
     }
-    t["input_bit_registers0_to_31"] = {
-        "UINT32", 4, [](ByteReader& r, ControllerInputs* in) { in->input_bit_registers0_to_31 = r.u32(); }};
-    t["speed_slider_mask"] = {"UINT32", 4,
-                              [](ByteReader& r, ControllerInputs* in) { in->speed_slider_mask = r.u32(); }};
-    t["speed_slider_fraction"] = {"DOUBLE", 8,
-                                  [](ByteReader& r, ControllerInputs* in) { in->speed_slider_fraction = r.f64(); }};
+    t["input_bit_registers0_to_31"] = {"UINT32", 4, [](ByteReader& r, ControllerInputs* in) {
+                                         in->input_bit_registers0_to_31 = r.u32();
+                                       }};
+    t["speed_slider_mask"] = {
+        "UINT32", 4, [](ByteReader& r, ControllerInputs* in) { in->speed_slider_mask = r.u32(); }};
+    t["speed_slider_fraction"] = {"DOUBLE", 8, [](ByteReader& r, ControllerInputs* in) {
+                                    in->speed_slider_fraction = r.f64();
+                                  }};
     return t;
   }();
   return table;
@@ -117,7 +137,8 @@ std::vector<uint8_t> package(uint8_t type, const std::vector<uint8_t>& body) {
   return w.take();
 }
 
-std::vector<uint8_t> text_body(int protocol, const std::string& msg, const std::string& src, uint8_t level) {
+std::vector<uint8_t> text_body(int protocol, const std::string& msg, const std::string& src,
+                               uint8_t level) {
   ByteWriter w;
   if (protocol >= 2) {
     const std::string m = msg.substr(0, 255), s = src.substr(0, 255);
@@ -156,8 +177,8 @@ struct RtdeServer::Client {
   }
 };
 
-RtdeServer::RtdeServer(const std::string& host, uint16_t port, std::array<uint32_t, 4> version, double cycle_hz,
-                       int max_protocol)
+RtdeServer::RtdeServer(const std::string& host, uint16_t port, std::array<uint32_t, 4> version,
+                       double cycle_hz, int max_protocol)
     : listener_(net::Listener::bind(host, port)),
       version_(version),
       cycle_hz_(cycle_hz),
@@ -215,7 +236,8 @@ void RtdeServer::service(ControllerInputs* inputs) {
   }
 }
 
-void RtdeServer::handle(Client& c, uint8_t type, const uint8_t* p, size_t n, ControllerInputs* inputs) {
+void RtdeServer::handle(Client& c, uint8_t type, const uint8_t* p, size_t n,
+                        ControllerInputs* inputs) {
   ByteReader r(p, n);
   auto reply_u8 = [&c, type](bool v) { c.send(type, {static_cast<uint8_t>(v ? 1 : 0)}); };
   auto error_text = [this, &c](const std::string& m) {
@@ -246,9 +268,10 @@ void RtdeServer::handle(Client& c, uint8_t type, const uint8_t* p, size_t n, Con
         // Refused: recipe id 0 and no types, plus a reason as text.
         if (proto >= 2) w.u8(0);
         c.send('O', w.take());
-        error_text(c.started ? "RTDE: output setup while synchronizing" :
-                   "RTDE: output frequency " + std::to_string(f) + " Hz is outside 0.." +
-                       std::to_string(static_cast<int>(max_frequency_)));
+        error_text(c.started
+                       ? "RTDE: output setup while synchronizing"
+                       : "RTDE: output frequency " + std::to_string(f) + " Hz is outside 0.." +
+                             std::to_string(static_cast<int>(max_frequency_)));
         return;
       }
       std::vector<std::string> types;
@@ -319,7 +342,8 @@ void RtdeServer::handle(Client& c, uint8_t type, const uint8_t* p, size_t n, Con
       const uint8_t id = r.u8();
       auto it = c.inputs.find(id);
       if (!r.ok() || it == c.inputs.end() || r.remaining() != it->second.size) {
-        error_text("RTDE: data package with unknown input recipe " + std::to_string(id) + " or wrong size");
+        error_text("RTDE: data package with unknown input recipe " + std::to_string(id) +
+                   " or wrong size");
         return;
       }
       if (!c.started) return;  // inputs take effect only while synchronizing
@@ -338,8 +362,7 @@ void RtdeServer::handle(Client& c, uint8_t type, const uint8_t* p, size_t n, Con
       if (r.ok()) received_messages_.push_back(msg);
       return;
     }
-    default:
-      error_text("RTDE: unknown package type " + std::to_string(type));
+    default: error_text("RTDE: unknown package type " + std::to_string(type));
   }
 }
 
@@ -359,9 +382,11 @@ void RtdeServer::tick(const ControllerOutputs& out) {
   }
 }
 
-void RtdeServer::broadcast_text(const std::string& message, const std::string& source, uint8_t level) {
+void RtdeServer::broadcast_text(const std::string& message, const std::string& source,
+                                uint8_t level) {
   for (auto& c : clients_)
-    if (c->protocol > 0 && !c->closing) c->send('M', text_body(c->protocol, message, source, level));
+    if (c->protocol > 0 && !c->closing)
+      c->send('M', text_body(c->protocol, message, source, level));
 }
 
 }  // namespace harc::ur_sim

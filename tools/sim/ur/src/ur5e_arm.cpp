@@ -18,8 +18,12 @@ Mat4 mul(const Mat4& a, const Mat4& b) {
 
 // Standard DH: Rz(theta) Tz(d) Tx(a) Rx(alpha).
 Mat4 dh(double theta, double d, double a, double alpha) {
-  const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha), sa = std::sin(alpha);
-  return Mat4{{{ct, -st * ca, st * sa, a * ct}, {st, ct * ca, -ct * sa, a * st}, {0, sa, ca, d}, {0, 0, 0, 1}}};
+  const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha),
+               sa = std::sin(alpha);
+  return Mat4{{{ct, -st * ca, st * sa, a * ct},
+               {st, ct * ca, -ct * sa, a * st},
+               {0, sa, ca, d},
+               {0, 0, 0, 1}}};
 }
 
 }  // namespace
@@ -67,9 +71,7 @@ void Ur5eArm::step(double dt, double speed_scaling) {
       }
       target_ = q_;
       break;
-    case Command::kServo:
-      move_towards(target_, dt, vmax);
-      break;
+    case Command::kServo: move_towards(target_, dt, vmax); break;
     case Command::kSpeed:
       for (size_t j = 0; j < 6; ++j) {
         qd_[j] = std::clamp(speed_cmd_[j], -vmax, vmax);
@@ -103,7 +105,8 @@ void Ur5eArm::step(double dt, double speed_scaling) {
       const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u;
       const double h01 = -2 * u * u * u + 3 * u * u, h11 = u * u * u - u * u;
       for (size_t j = 0; j < 6; ++j)
-        target_[j] = h00 * seg_start_q_[j] + h10 * T * seg_start_qd_[j] + h01 * p.q[j] + h11 * T * p.qd[j];
+        target_[j] =
+            h00 * seg_start_q_[j] + h10 * T * seg_start_qd_[j] + h01 * p.q[j] + h11 * T * p.qd[j];
       move_towards(target_, dt, vmax);
       break;
     }
@@ -126,9 +129,11 @@ std::array<double, 6> Ur5eArm::forward_kinematics(const Joints& q) {
     r = {k * (t[2][1] - t[1][2]), k * (t[0][2] - t[2][0]), k * (t[1][0] - t[0][1])};
   } else if (angle >= kPi - 1e-6) {
     // Near π: axis from the diagonal.
-    const double x = std::sqrt(std::max(0.0, (t[0][0] + 1) / 2)), y = std::sqrt(std::max(0.0, (t[1][1] + 1) / 2)),
+    const double x = std::sqrt(std::max(0.0, (t[0][0] + 1) / 2)),
+                 y = std::sqrt(std::max(0.0, (t[1][1] + 1) / 2)),
                  z = std::sqrt(std::max(0.0, (t[2][2] + 1) / 2));
-    r = {angle * x, angle * std::copysign(y, t[0][1] + t[1][0]), angle * std::copysign(z, t[0][2] + t[2][0])};
+    r = {angle * x, angle * std::copysign(y, t[0][1] + t[1][0]),
+         angle * std::copysign(z, t[0][2] + t[2][0])};
   }
   return {t[0][3], t[1][3], t[2][3], r[0], r[1], r[2]};
 }

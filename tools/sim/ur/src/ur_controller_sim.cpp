@@ -36,7 +36,8 @@ void UrControllerSim::start() {
         ++overruns_;
         next = now;
       }
-      std::this_thread::sleep_until(steady_clock::time_point(duration_cast<steady_clock::duration>(next)));
+      std::this_thread::sleep_until(
+          steady_clock::time_point(duration_cast<steady_clock::duration>(next)));
     }
   });
 }
@@ -64,7 +65,8 @@ void UrControllerSim::step(Duration now) {
   // Controller time counts cycles, as a controller's does: exact periods, and a jump when
   // cycles were missed (the thread ran late), never a repeat.
   const double period = 1.0 / cycle_hz_;
-  const auto due = static_cast<int64_t>(std::llround(duration<double>(now - start_).count() / period));
+  const auto due =
+      static_cast<int64_t>(std::llround(duration<double>(now - start_).count() / period));
   cycle_index_ = std::max(cycle_index_ + 1, due);
   const double timestamp = config_.boot_time_s + static_cast<double>(cycle_index_) * period;
   const auto ts_us = static_cast<uint64_t>(timestamp * 1e6);
@@ -81,7 +83,8 @@ void UrControllerSim::step(Duration now) {
       emit(robot_.start_program(script, now, &why) ? "Program started (primary interface)"
                                                    : "Program failed: " + why,
            3);
-    } else if (script.find("stopj") != std::string::npos || script.find("halt") != std::string::npos) {
+    } else if (script.find("stopj") != std::string::npos ||
+               script.find("halt") != std::string::npos) {
       if (robot_.running()) robot_.halt(&arm_, "stopj");
       arm_.hold();
     }
@@ -91,7 +94,8 @@ void UrControllerSim::step(Duration now) {
   for (const auto& t : texts) emit(t, t.find("timed out") != std::string::npos ? 2 : 3);
 
   double scaling = speed_scaling_;
-  if (inputs_.speed_slider_mask & 1u) scaling *= std::clamp(inputs_.speed_slider_fraction, 0.0, 1.0);
+  if (inputs_.speed_slider_mask & 1u)
+    scaling *= std::clamp(inputs_.speed_slider_fraction, 0.0, 1.0);
   const bool stopped = safety_mode_ >= 3 && safety_mode_ != 4;
   if (stopped) arm_.hold();
   arm_.step(dt, scaling);

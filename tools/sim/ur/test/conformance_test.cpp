@@ -35,7 +35,8 @@ class RawClient {
   }
   void send(const std::vector<uint8_t>& b) { ASSERT_TRUE(net::write_all(s_, b, 100ms)); }
   /// Next package of `type` (others skipped), or type 0 on timeout.
-  std::pair<uint8_t, std::vector<uint8_t>> expect(uint8_t type, std::chrono::milliseconds timeout = 2000ms) {
+  std::pair<uint8_t, std::vector<uint8_t>> expect(uint8_t type,
+                                                  std::chrono::milliseconds timeout = 2000ms) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {
       rtde::Frame f;
@@ -112,11 +113,13 @@ TEST_F(SimTest, OutputSetupReturnsRealTypesAndNotFound) {
   RawClient c(sim.rtde_port());
   c.send(pkg('V', {0, 2}));
   c.expect('V');
-  c.send(setup_outputs(500, "timestamp,actual_q,robot_mode,runtime_state,joint_mode,actual_digital_input_bits"));
+  c.send(setup_outputs(
+      500, "timestamp,actual_q,robot_mode,runtime_state,joint_mode,actual_digital_input_bits"));
   auto [t, body] = c.expect('O');
   ASSERT_EQ(t, 'O');
   EXPECT_EQ(body[0], 1);  // recipe id
-  EXPECT_EQ(std::string(body.begin() + 1, body.end()), "DOUBLE,VECTOR6D,INT32,UINT32,VECTOR6INT32,UINT64");
+  EXPECT_EQ(std::string(body.begin() + 1, body.end()),
+            "DOUBLE,VECTOR6D,INT32,UINT32,VECTOR6INT32,UINT64");
   c.send(setup_outputs(500, "timestamp,no_such_field"));
   auto nf = c.expect('O').second;
   EXPECT_EQ(nf[0], 0);
@@ -178,7 +181,8 @@ TEST_F(SimTest, StreamsAt500HzWithMonotonicTimestamps) {
   ASSERT_EQ(c.expect('O').first, 'O');
   c.send(pkg('S', {}));
   ASSERT_EQ(c.expect('S').second, std::vector<uint8_t>{1});
-  rtde::Recipe recipe{1, {"timestamp", "actual_q"}, {rtde::DataType::kDouble, rtde::DataType::kVector6d}};
+  rtde::Recipe recipe{
+      1, {"timestamp", "actual_q"}, {rtde::DataType::kDouble, rtde::DataType::kVector6d}};
   double first = -1, last = -1;
   int n = 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -186,7 +190,8 @@ TEST_F(SimTest, StreamsAt500HzWithMonotonicTimestamps) {
     auto [t, body] = c.expect('U', 100ms);
     ASSERT_EQ(t, 'U');
     std::vector<rtde::Value> v;
-    ASSERT_EQ(rtde::decode_data(rtde::Frame{'U', body.data(), body.size()}, recipe, true, &v), rtde::Status::kOk);
+    ASSERT_EQ(rtde::decode_data(rtde::Frame{'U', body.data(), body.size()}, recipe, true, &v),
+              rtde::Status::kOk);
     const double ts = std::get<double>(v[0]);
     EXPECT_GT(ts, last);
     if (first < 0) first = ts;
@@ -207,7 +212,8 @@ TEST_F(SimTest, GarbageRequestsGetErrorTextAndMalformedSizeDropsClient) {
   c.send(pkg('Z', {1, 2, 3}));
   auto m = c.expect('M');
   ASSERT_EQ(m.first, 'M');
-  EXPECT_NE(std::string(m.second.begin(), m.second.end()).find("unknown package type"), std::string::npos);
+  EXPECT_NE(std::string(m.second.begin(), m.second.end()).find("unknown package type"),
+            std::string::npos);
   c.send({0x00, 0x01, 'V'});  // size < header: unrecoverable
   std::this_thread::sleep_for(50ms);
   EXPECT_GE(sim.snapshot().rtde.requests_rejected, 2);
@@ -282,9 +288,10 @@ TEST(SimExternalControl, FetchesProgramServosAndStopsOnReadTimeout) {
     ASSERT_GT(net::wait_readable({req.fd()}, 2s), 0);
     ASSERT_NE(net::read_available(req, &buf), net::IoResult::kClosed);
   }
-  const std::string program = "def harc():\n  socket_open(\"127.0.0.1\", " + std::to_string(reverse.port()) +
-                              ", \"reverse_socket\")\nend\n";
-  ASSERT_TRUE(net::write_all(req, reinterpret_cast<const uint8_t*>(program.data()), program.size(), 100ms));
+  const std::string program = "def harc():\n  socket_open(\"127.0.0.1\", " +
+                              std::to_string(reverse.port()) + ", \"reverse_socket\")\nend\n";
+  ASSERT_TRUE(
+      net::write_all(req, reinterpret_cast<const uint8_t*>(program.data()), program.size(), 100ms));
   req.close();
   ASSERT_GT(net::wait_readable({reverse.fd()}, 3s), 0);
   net::Socket rev = reverse.accept();

@@ -24,9 +24,9 @@ TEST(Ur5eArm, ServoFollowsWithinJointSpeedLimit) {
     peak = std::max(peak, max_abs(arm.qd()));
   }
   EXPECT_LE(peak, M_PI + 1e-12);
-  EXPECT_NEAR(peak, M_PI, 1e-9);                  // the 1 rad joint was speed-limited
+  EXPECT_NEAR(peak, M_PI, 1e-9);                    // the 1 rad joint was speed-limited
   EXPECT_NEAR(arm.q()[0], 100 * kDt * M_PI, 1e-9);  // 0.2 s at 180 °/s
-  EXPECT_NEAR(arm.q()[5], 0.01, 1e-12);           // a small step is reached at once
+  EXPECT_NEAR(arm.q()[5], 0.01, 1e-12);             // a small step is reached at once
   for (int i = 0; i < 200; ++i) arm.step(kDt, 1.0);
   EXPECT_NEAR(arm.q()[0], 1.0, 1e-12);
 }
@@ -60,7 +60,8 @@ TEST(Ur5eArm, HoldDeceleratesToStandstill) {
 
 TEST(Ur5eArm, TrajectoryReachesPointsOnTimeAndReportsDone) {
   Ur5eArm arm({0, 0, 0, 0, 0, 0});
-  arm.trajectory({{{0.5, 0, 0, 0, 0, 0}, {0.5, 0, 0, 0, 0, 0}, 1.0}, {{1.0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0}, 1.0}});
+  arm.trajectory({{{0.5, 0, 0, 0, 0, 0}, {0.5, 0, 0, 0, 0, 0}, 1.0},
+                  {{1.0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0}, 1.0}});
   for (int i = 0; i < 500; ++i) arm.step(kDt, 1.0);
   EXPECT_NEAR(arm.q()[0], 0.5, 1e-6);
   EXPECT_FALSE(arm.trajectory_done());

@@ -22,15 +22,16 @@ CanFrame frame(uint32_t id, uint8_t len) {
 }
 }  // namespace
 
-CanopenSlave::CanopenSlave(uint8_t node_id, std::string name) : node_id_(node_id), name_(std::move(name)) {}
+CanopenSlave::CanopenSlave(uint8_t node_id, std::string name)
+    : node_id_(node_id), name_(std::move(name)) {}
 
 void CanopenSlave::reset_communication() {
   od_ = ObjectDictionary{};
   od_.add(0x1000, 0, 4, 0, false);        // device type (profile sets it)
   od_.add(0x1001, 0, 1, 0, false, true);  // error register
   od_.add(0x1016, 0, 1, 1, false);
-  od_.add(0x1016, 1, 4, 0, true);         // consumer: master id << 16 | time ms
-  od_.add(0x1017, 0, 2, 0, true);         // producer heartbeat time, ms
+  od_.add(0x1016, 1, 4, 0, true);  // consumer: master id << 16 | time ms
+  od_.add(0x1017, 0, 2, 0, true);  // producer heartbeat time, ms
   for (int n = 0; n < 4; ++n) {
     const uint16_t rc = static_cast<uint16_t>(0x1400 + n), rm = static_cast<uint16_t>(0x1600 + n);
     const uint16_t tc = static_cast<uint16_t>(0x1800 + n), tm = static_cast<uint16_t>(0x1A00 + n);
@@ -76,10 +77,14 @@ void CanopenSlave::send_emcy(uint16_t code, uint8_t error_register, std::vector<
 }
 
 uint32_t CanopenSlave::pdo_cob(bool transmit, int n) const {
-  return static_cast<uint32_t>(od_.get(static_cast<uint16_t>((transmit ? 0x1800 : 0x1400) + n), 1)) & 0x7FFu;
+  return static_cast<uint32_t>(
+             od_.get(static_cast<uint16_t>((transmit ? 0x1800 : 0x1400) + n), 1)) &
+         0x7FFu;
 }
 bool CanopenSlave::pdo_valid(bool transmit, int n) const {
-  return (static_cast<uint32_t>(od_.get(static_cast<uint16_t>((transmit ? 0x1800 : 0x1400) + n), 1)) & 0x80000000u) == 0;
+  return (static_cast<uint32_t>(
+              od_.get(static_cast<uint16_t>((transmit ? 0x1800 : 0x1400) + n), 1)) &
+          0x80000000u) == 0;
 }
 
 void CanopenSlave::on_frame(const CanFrame& f, Duration now, std::vector<CanFrame>& tx) {
@@ -135,7 +140,8 @@ void CanopenSlave::handle_rpdo(int n, const CanFrame& f, Duration now, std::vect
   const uint16_t map = static_cast<uint16_t>(0x1600 + n);
   std::size_t bits = 0;
   const int count = static_cast<int>(od_.get(map, 0));
-  for (int s = 1; s <= count; ++s) bits += static_cast<uint32_t>(od_.get(map, static_cast<uint8_t>(s))) & 0xFF;
+  for (int s = 1; s <= count; ++s)
+    bits += static_cast<uint32_t>(od_.get(map, static_cast<uint8_t>(s))) & 0xFF;
   if (f.len != (bits + 7) / 8) {
     ++pdo_length_errors_;
     send_emcy(0x8210, 0x11, tx);  // PDO not processed due to length error
@@ -184,7 +190,8 @@ void CanopenSlave::send_tpdo(int n, Duration now, std::vector<CanFrame>& tx) {
   tx.push_back(f);
 }
 
-uint32_t CanopenSlave::sdo_write_check(uint16_t index, uint8_t sub, uint32_t value, uint8_t size) const {
+uint32_t CanopenSlave::sdo_write_check(uint16_t index, uint8_t sub, uint32_t value,
+                                       uint8_t size) const {
   const OdEntry* e = od_.find(index, sub);
   if (!e) return od_.has_index(index) ? kAbortNoSub : kAbortNoObject;
   if (!e->writable) return kAbortReadOnly;
@@ -201,7 +208,8 @@ uint32_t CanopenSlave::sdo_write_check(uint16_t index, uint8_t sub, uint32_t val
         const OdEntry* m = od_.find(index, static_cast<uint8_t>(s));
         if (!m) return kAbortMapTooLong;
         const uint32_t mv = m->value;
-        const OdEntry* obj = od_.find(static_cast<uint16_t>(mv >> 16), static_cast<uint8_t>(mv >> 8));
+        const OdEntry* obj =
+            od_.find(static_cast<uint16_t>(mv >> 16), static_cast<uint8_t>(mv >> 8));
         if (!obj || !obj->mappable || (mv & 0xFF) != 8u * obj->size) return kAbortCannotMap;
         bits += mv & 0xFF;
       }
@@ -275,7 +283,8 @@ void CanopenSlave::tick(Duration now, std::vector<CanFrame>& tx) {
   if (nmt_ == kOperational) {
     for (int n = 0; n < 4; ++n) {
       const uint8_t type = static_cast<uint8_t>(od_.get(static_cast<uint16_t>(0x1800 + n), 2));
-      const auto timer = Duration(static_cast<int64_t>(od_.get(static_cast<uint16_t>(0x1800 + n), 5)) * 1000000);
+      const auto timer =
+          Duration(static_cast<int64_t>(od_.get(static_cast<uint16_t>(0x1800 + n), 5)) * 1000000);
       if (!pdo_valid(true, n) || type < 254 || timer.count() == 0) continue;
       if (now >= next_event_[n]) {
         send_tpdo(n, now, tx);

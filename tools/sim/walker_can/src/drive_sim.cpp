@@ -8,14 +8,16 @@ namespace harc::walker_can_sim {
 using can::DriveState;
 
 namespace {
-constexpr uint16_t kRemote = 0x0200;       // statusword bit 9
-constexpr uint16_t kVoltage = 0x0010;      // bit 4: voltage enabled
+constexpr uint16_t kRemote = 0x0200;   // statusword bit 9
+constexpr uint16_t kVoltage = 0x0010;  // bit 4: voltage enabled
 constexpr int8_t kCyclicSyncTorque = 10;
 constexpr Duration kQuickStopSettle{50'000'000};  // options 1..3: disabled after the stop
 }  // namespace
 
 DriveSim::DriveSim(uint8_t node_id, std::string name, double rated_torque_nm, double counts_per_rad)
-    : CanopenSlave(node_id, std::move(name)), rated_(rated_torque_nm), counts_per_rad_(counts_per_rad) {}
+    : CanopenSlave(node_id, std::move(name)),
+      rated_(rated_torque_nm),
+      counts_per_rad_(counts_per_rad) {}
 
 void DriveSim::add_profile_objects() {
   auto& o = od();
@@ -124,12 +126,12 @@ void DriveSim::apply_controlword(uint16_t cw, Duration now) {
     case DriveState::kFault:
       if (rising_reset) state_ = DriveState::kSwitchOnDisabled;
       break;
-    default:
-      break;
+    default: break;
   }
 }
 
-void DriveSim::on_write(uint16_t index, uint8_t /*sub*/, Duration now, std::vector<CanFrame>& /*tx*/) {
+void DriveSim::on_write(uint16_t index, uint8_t /*sub*/, Duration now,
+                        std::vector<CanFrame>& /*tx*/) {
   if (index == 0x6040) apply_controlword(static_cast<uint16_t>(od().get(0x6040)), now);
 }
 
@@ -140,7 +142,8 @@ void DriveSim::on_sync(Duration now, std::vector<CanFrame>& /*tx*/) {
   }
   if (state_ == DriveState::kQuickStopActive) {
     const int16_t option = static_cast<int16_t>(od().get(0x605A));
-    if ((option <= 3) && now - quick_stop_since_ >= kQuickStopSettle) state_ = DriveState::kSwitchOnDisabled;
+    if ((option <= 3) && now - quick_stop_since_ >= kQuickStopSettle)
+      state_ = DriveState::kSwitchOnDisabled;
   }
 }
 
@@ -159,7 +162,8 @@ void DriveSim::on_master_lost(Duration now, std::vector<CanFrame>& /*tx*/) {
   }
 }
 
-EncoderSim::EncoderSim(uint8_t node_id, std::string name) : CanopenSlave(node_id, std::move(name)) {}
+EncoderSim::EncoderSim(uint8_t node_id, std::string name)
+    : CanopenSlave(node_id, std::move(name)) {}
 
 void EncoderSim::add_profile_objects() {
   od().set(0x1000, 0, 0x00010196);  // CiA 406 encoder

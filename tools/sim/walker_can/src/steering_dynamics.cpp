@@ -17,11 +17,14 @@ void SteeringDynamics::step(double dt, double tau_motor, double tau_hand) {
       rate_ = 0.0;  // stuck: static friction holds the caster
       continue;
     }
-    const double dir = std::fabs(rate_) >= 1e-4 ? (rate_ > 0 ? 1.0 : -1.0) : (drive > 0 ? 1.0 : -1.0);
+    const double dir =
+        std::fabs(rate_) >= 1e-4 ? (rate_ > 0 ? 1.0 : -1.0) : (drive > 0 ? 1.0 : -1.0);
     const double acc = (drive - p_.viscous * rate_ - p_.coulomb * dir) / p_.inertia;
     const double next = rate_ + acc * h;
     // Coulomb friction may stop the caster within the step, never reverse it.
-    rate_ = (std::fabs(rate_) >= 1e-4 && next * rate_ < 0 && std::fabs(drive) <= p_.stiction) ? 0.0 : next;
+    rate_ = (std::fabs(rate_) >= 1e-4 && next * rate_ < 0 && std::fabs(drive) <= p_.stiction)
+                ? 0.0
+                : next;
     alpha_ += rate_ * h;
     if (std::fabs(alpha_) > p_.alpha_max) {
       alpha_ = std::copysign(p_.alpha_max, alpha_);

@@ -9,10 +9,10 @@
 //   "<t> bus_off <duration_s>"  "<t> malformed"  "<t> delay <seconds>"
 // Topics out: /walker/sim/truth  sensor_msgs/JointState  sensor, 100 Hz — the simulator's
 //             ground truth (steer_right, steer_left, rear_right, rear_left: rad, rad/s, N·m).
-#include <harc/msg/common.hpp>
-#include <harc/runtime/msg_time.hpp>
-#include <harc/runtime/component.hpp>
 #include <harc/base/check.hpp>
+#include <harc/msg/common.hpp>
+#include <harc/runtime/component.hpp>
+#include <harc/runtime/msg_time.hpp>
 
 #include <cstdlib>
 #include <sstream>
@@ -44,16 +44,19 @@ ScheduledFault parse_fault(const std::string& text) {
     char* end = nullptr;
     const double v = a.rfind("0x", 0) == 0 ? static_cast<double>(std::strtoul(a.c_str(), &end, 16))
                                            : std::strtod(a.c_str(), &end);
-    if (end == a.c_str() || *end != '\0') throw ConfigError("walker_can_sim: fault '" + text + "': bad number '" + a + "'");
+    if (end == a.c_str() || *end != '\0')
+      throw ConfigError("walker_can_sim: fault '" + text + "': bad number '" + a + "'");
     f.args.push_back(v);
   }
   const std::size_t need = f.kind == "heartbeat_loss" || f.kind == "emcy" ? 2
                            : f.kind == "bus_off" || f.kind == "delay"     ? 1
                            : f.kind == "malformed"                        ? 0
                                                                           : 99;
-  if (need == 99) throw ConfigError("walker_can_sim: fault '" + text + "': unknown kind '" + f.kind + "'");
+  if (need == 99)
+    throw ConfigError("walker_can_sim: fault '" + text + "': unknown kind '" + f.kind + "'");
   if (f.args.size() != need) {
-    throw ConfigError("walker_can_sim: fault '" + text + "': " + f.kind + " takes " + std::to_string(need) + " argument(s)");
+    throw ConfigError("walker_can_sim: fault '" + text + "': " + f.kind + " takes " +
+                      std::to_string(need) + " argument(s)");
   }
   f.text = text;
   return f;
@@ -63,27 +66,47 @@ ScheduledFault parse_fault(const std::string& text) {
 class WalkerCanSim final : public Component {
  public:
   explicit WalkerCanSim(ComponentContext& ctx) : Component(ctx) {
-    transport_uri_ = declare_parameter<std::string>("transport", "udp-bus:127.0.0.1:20000/8", "CAN transport URI");
+    transport_uri_ = declare_parameter<std::string>("transport", "udp-bus:127.0.0.1:20000/8",
+                                                    "CAN transport URI");
     WalkerSimParams p;
-    p.drive_ids[0] = static_cast<uint8_t>(declare_parameter<int>("drive_right_id", 1, "node id", range(1, 127)));
-    p.drive_ids[1] = static_cast<uint8_t>(declare_parameter<int>("drive_left_id", 2, "node id", range(1, 127)));
-    p.encoder_ids[0] = static_cast<uint8_t>(declare_parameter<int>("encoder_right_id", 3, "node id", range(1, 127)));
-    p.encoder_ids[1] = static_cast<uint8_t>(declare_parameter<int>("encoder_left_id", 4, "node id", range(1, 127)));
-    p.rated_torque_nm = declare_parameter("rated_torque_nm", p.rated_torque_nm, "drive rated torque (0x6076), N·m", range(1e-3, 100));
-    p.drive_counts_per_rad = declare_parameter("drive_counts_per_rad", p.drive_counts_per_rad, "position counts per steering rad", range(1, 1e9));
-    p.encoder_counts_per_rev = declare_parameter("encoder_counts_per_rev", p.encoder_counts_per_rev, "rear encoder counts per revolution", range(1, 1e9));
-    p.wheel_radius = declare_parameter("wheel_radius", p.wheel_radius, "rear wheel radius, m", range(0.01, 1));
+    p.drive_ids[0] =
+        static_cast<uint8_t>(declare_parameter<int>("drive_right_id", 1, "node id", range(1, 127)));
+    p.drive_ids[1] =
+        static_cast<uint8_t>(declare_parameter<int>("drive_left_id", 2, "node id", range(1, 127)));
+    p.encoder_ids[0] = static_cast<uint8_t>(
+        declare_parameter<int>("encoder_right_id", 3, "node id", range(1, 127)));
+    p.encoder_ids[1] = static_cast<uint8_t>(
+        declare_parameter<int>("encoder_left_id", 4, "node id", range(1, 127)));
+    p.rated_torque_nm = declare_parameter("rated_torque_nm", p.rated_torque_nm,
+                                          "drive rated torque (0x6076), N·m", range(1e-3, 100));
+    p.drive_counts_per_rad = declare_parameter("drive_counts_per_rad", p.drive_counts_per_rad,
+                                               "position counts per steering rad", range(1, 1e9));
+    p.encoder_counts_per_rev =
+        declare_parameter("encoder_counts_per_rev", p.encoder_counts_per_rev,
+                          "rear encoder counts per revolution", range(1, 1e9));
+    p.wheel_radius =
+        declare_parameter("wheel_radius", p.wheel_radius, "rear wheel radius, m", range(0.01, 1));
     p.track = declare_parameter("track", p.track, "rear wheel distance, m", range(0.1, 2));
-    p.wheelbase = declare_parameter("wheelbase", p.wheelbase, "rear axle to front casters, m", range(0.1, 2));
-    p.steering.inertia = declare_parameter("steering_inertia", p.steering.inertia, "J, kg·m²", range(1e-4, 10));
-    p.steering.viscous = declare_parameter("steering_viscous", p.steering.viscous, "b, N·m·s/rad", range(0, 10));
-    p.steering.coulomb = declare_parameter("steering_coulomb", p.steering.coulomb, "Coulomb friction, N·m", range(0, 10));
-    p.steering.stiction = declare_parameter("steering_stiction", p.steering.stiction, "static friction, N·m", range(0, 10));
-    p.steering.alpha_max = declare_parameter("steering_limit", p.steering.alpha_max, "steering hard stop, rad", range(0.1, 3.2));
-    const double v = declare_parameter("walking_speed", 0.0, "user's walking speed, m/s", range(-2, 2).dynamic());
-    const double hr = declare_parameter("hand_torque_right", 0.0, "user's torque on the right caster, N·m", range(-5, 5).dynamic());
-    const double hl = declare_parameter("hand_torque_left", 0.0, "user's torque on the left caster, N·m", range(-5, 5).dynamic());
-    const auto faults = declare_parameter<std::vector<std::string>>("faults", {}, "fault schedule: \"<t_s> <kind> [args]\" entries");
+    p.wheelbase =
+        declare_parameter("wheelbase", p.wheelbase, "rear axle to front casters, m", range(0.1, 2));
+    p.steering.inertia =
+        declare_parameter("steering_inertia", p.steering.inertia, "J, kg·m²", range(1e-4, 10));
+    p.steering.viscous =
+        declare_parameter("steering_viscous", p.steering.viscous, "b, N·m·s/rad", range(0, 10));
+    p.steering.coulomb = declare_parameter("steering_coulomb", p.steering.coulomb,
+                                           "Coulomb friction, N·m", range(0, 10));
+    p.steering.stiction = declare_parameter("steering_stiction", p.steering.stiction,
+                                            "static friction, N·m", range(0, 10));
+    p.steering.alpha_max = declare_parameter("steering_limit", p.steering.alpha_max,
+                                             "steering hard stop, rad", range(0.1, 3.2));
+    const double v = declare_parameter("walking_speed", 0.0, "user's walking speed, m/s",
+                                       range(-2, 2).dynamic());
+    const double hr = declare_parameter(
+        "hand_torque_right", 0.0, "user's torque on the right caster, N·m", range(-5, 5).dynamic());
+    const double hl = declare_parameter(
+        "hand_torque_left", 0.0, "user's torque on the left caster, N·m", range(-5, 5).dynamic());
+    const auto faults = declare_parameter<std::vector<std::string>>(
+        "faults", {}, "fault schedule: \"<t_s> <kind> [args]\" entries");
     if (listing_only()) return;
     for (const auto& f : faults) faults_.push_back(parse_fault(f));
     sim_ = std::make_unique<WalkerSim>(p);
@@ -144,8 +167,10 @@ class WalkerCanSim final : public Component {
     log().warn("injecting fault: ", f.text);
     count("faults_injected");
     const auto secs = [](double s) { return Duration(static_cast<int64_t>(s * 1e9)); };
-    if (f.kind == "heartbeat_loss") sim_->inject_heartbeat_loss(static_cast<uint8_t>(f.args[0]), secs(f.args[1]), t);
-    else if (f.kind == "emcy") sim_->inject_emcy(static_cast<uint8_t>(f.args[0]), static_cast<uint16_t>(f.args[1]), t);
+    if (f.kind == "heartbeat_loss")
+      sim_->inject_heartbeat_loss(static_cast<uint8_t>(f.args[0]), secs(f.args[1]), t);
+    else if (f.kind == "emcy")
+      sim_->inject_emcy(static_cast<uint8_t>(f.args[0]), static_cast<uint16_t>(f.args[1]), t);
     else if (f.kind == "bus_off") sim_->inject_bus_off(secs(f.args[0]), t);
     else if (f.kind == "malformed") sim_->inject_malformed(t);
     else if (f.kind == "delay") sim_->set_delay(secs(f.args[0]));

@@ -19,18 +19,22 @@ CanFrame error_frame(uint32_t cls, uint8_t ctrl, uint8_t tec, uint8_t rec) {
 }
 }  // namespace
 
-WalkerSim::WalkerSim(WalkerSimParams p) : p_(p), steer_{SteeringDynamics(p.steering), SteeringDynamics(p.steering)} {
+WalkerSim::WalkerSim(WalkerSimParams p)
+    : p_(p), steer_{SteeringDynamics(p.steering), SteeringDynamics(p.steering)} {
   const char* dn[2] = {"drive_right", "drive_left"};
   const char* en[2] = {"encoder_rear_right", "encoder_rear_left"};
   for (int i = 0; i < 2; ++i) {
-    drives_[i] = std::make_unique<DriveSim>(p_.drive_ids[i], dn[i], p_.rated_torque_nm, p_.drive_counts_per_rad);
+    drives_[i] = std::make_unique<DriveSim>(p_.drive_ids[i], dn[i], p_.rated_torque_nm,
+                                            p_.drive_counts_per_rad);
     encoders_[i] = std::make_unique<EncoderSim>(p_.encoder_ids[i], en[i]);
   }
 }
 
 CanopenSlave* WalkerSim::node(uint8_t id) {
-  for (auto& d : drives_) if (d->node_id() == id) return d.get();
-  for (auto& e : encoders_) if (e->node_id() == id) return e.get();
+  for (auto& d : drives_)
+    if (d->node_id() == id) return d.get();
+  for (auto& e : encoders_)
+    if (e->node_id() == id) return e.get();
   return nullptr;
 }
 
@@ -54,7 +58,8 @@ void WalkerSim::start(Duration now) {
 void WalkerSim::refresh_feedback() {
   for (int i = 0; i < 2; ++i) {
     drives_[i]->set_feedback(steer_[i].angle(), steer_[i].rate(), motor_[i]);
-    encoders_[i]->set_counts(static_cast<uint32_t>(static_cast<int64_t>(std::llround(wheel_counts_[i]))));
+    encoders_[i]->set_counts(
+        static_cast<uint32_t>(static_cast<int64_t>(std::llround(wheel_counts_[i]))));
   }
 }
 
@@ -68,7 +73,8 @@ void WalkerSim::advance(Duration now) {
     steer_[i].step(dt, motor_[i], hand_[i]);
   }
   // Bicycle model about the rear axle; the casters' mean steering angle sets the turn.
-  yaw_rate_ = v_ * (std::tan(steer_[0].angle()) + std::tan(steer_[1].angle())) / (2.0 * p_.wheelbase);
+  yaw_rate_ =
+      v_ * (std::tan(steer_[0].angle()) + std::tan(steer_[1].angle())) / (2.0 * p_.wheelbase);
   const double v_wheel[2] = {v_ + yaw_rate_ * p_.track / 2.0, v_ - yaw_rate_ * p_.track / 2.0};
   for (int i = 0; i < 2; ++i) {
     wheel_speed_[i] = v_wheel[i] / p_.wheel_radius;
@@ -82,8 +88,10 @@ void WalkerSim::on_frame(const CanFrame& f, Duration now) {
   if (bus_off()) return;  // the bridge's controller is off the bus: nothing reaches us
   ++frames_in_;
   std::vector<CanFrame> tx;
-  for (auto& d : drives_) if (!silent(d->node_id(), now)) d->on_frame(f, now, tx);
-  for (auto& e : encoders_) if (!silent(e->node_id(), now)) e->on_frame(f, now, tx);
+  for (auto& d : drives_)
+    if (!silent(d->node_id(), now)) d->on_frame(f, now, tx);
+  for (auto& e : encoders_)
+    if (!silent(e->node_id(), now)) e->on_frame(f, now, tx);
   queue(tx, now);
 }
 
@@ -97,11 +105,14 @@ void WalkerSim::tick(Duration now) {
   for (int id = 0; id < 128; ++id) {
     if (silent_until_[id].count() > 0 && now >= silent_until_[id]) {
       silent_until_[id] = Duration(0);
-      if (CanopenSlave* n = node(static_cast<uint8_t>(id))) n->power_on(now, tx);  // it comes back rebooted
+      if (CanopenSlave* n = node(static_cast<uint8_t>(id)))
+        n->power_on(now, tx);  // it comes back rebooted
     }
   }
-  for (auto& d : drives_) if (!silent(d->node_id(), now)) d->tick(now, tx);
-  for (auto& e : encoders_) if (!silent(e->node_id(), now)) e->tick(now, tx);
+  for (auto& d : drives_)
+    if (!silent(d->node_id(), now)) d->tick(now, tx);
+  for (auto& e : encoders_)
+    if (!silent(e->node_id(), now)) e->tick(now, tx);
   if (bus_off()) {
     // The drives run on, but their frames never reach the bridge while it is bus-off;
     // only the error frame announcing it was delivered.
@@ -147,10 +158,10 @@ void WalkerSim::inject_malformed(Duration now) {
   std::vector<CanFrame> tx;
   const uint8_t d = p_.drive_ids[0];
   CanFrame tpdo = CanFrame::make(0x180u + d, {0x37, 0x02, 0x00, 0x00, 0x00});  // 5 bytes: wrong DLC
-  CanFrame unknown = CanFrame::make(0x3F0, {1, 2, 3});                     // nobody's COB-ID
-  CanFrame hb = CanFrame::make(0x700u + d, {0x05, 0x05});                   // heartbeat is 1 byte
-  CanFrame emcy = CanFrame::make(0x080u + d, {0x10, 0x00, 0x01});           // EMCY is 8 bytes
-  CanFrame sdo = CanFrame::make(0x580u + d, {0x60, 0x17});                  // SDO is 8 bytes
+  CanFrame unknown = CanFrame::make(0x3F0, {1, 2, 3});                         // nobody's COB-ID
+  CanFrame hb = CanFrame::make(0x700u + d, {0x05, 0x05});          // heartbeat is 1 byte
+  CanFrame emcy = CanFrame::make(0x080u + d, {0x10, 0x00, 0x01});  // EMCY is 8 bytes
+  CanFrame sdo = CanFrame::make(0x580u + d, {0x60, 0x17});         // SDO is 8 bytes
   tx = {tpdo, unknown, hb, emcy, sdo};
   queue(tx, now);
 }

@@ -35,12 +35,12 @@ std::vector<uint8_t> encode_packet(uint8_t seq, const CanFrame* frames, std::siz
 
 enum class DecodeStatus {
   kOk,
-  kTooShort,      ///< fewer than 5 header bytes
-  kBadVersion,    ///< version byte is not 2
-  kBadOpcode,     ///< opcode is not DATA/ACK/NACK
-  kTruncated,     ///< count announces more frames than the bytes hold
-  kInvalidFrame,  ///< a frame's length/flags are impossible (e.g. classic len 9)
-  kTrailingBytes, ///< bytes left after `count` frames
+  kTooShort,       ///< fewer than 5 header bytes
+  kBadVersion,     ///< version byte is not 2
+  kBadOpcode,      ///< opcode is not DATA/ACK/NACK
+  kTruncated,      ///< count announces more frames than the bytes hold
+  kInvalidFrame,   ///< a frame's length/flags are impossible (e.g. classic len 9)
+  kTrailingBytes,  ///< bytes left after `count` frames
 };
 const char* to_string(DecodeStatus s);
 

@@ -15,12 +15,19 @@
 namespace harc::can::canopen {
 
 enum class NmtCommand : uint8_t {
-  kStart = 0x01, kStop = 0x02, kPreOperational = 0x80, kResetNode = 0x81,
+  kStart = 0x01,
+  kStop = 0x02,
+  kPreOperational = 0x80,
+  kResetNode = 0x81,
   kResetCommunication = 0x82,
 };
 /// Heartbeat states; kUnknown (0xFF) = never heard / lost.
 enum class NmtState : uint8_t {
-  kBootUp = 0x00, kStopped = 0x04, kOperational = 0x05, kPreOperational = 0x7F, kUnknown = 0xFF,
+  kBootUp = 0x00,
+  kStopped = 0x04,
+  kOperational = 0x05,
+  kPreOperational = 0x7F,
+  kUnknown = 0xFF,
 };
 const char* to_string(NmtState s);
 
@@ -33,7 +40,17 @@ inline constexpr uint32_t sdo_request_id(uint8_t node) { return 0x600u + node; }
 inline constexpr uint32_t heartbeat_id(uint8_t node) { return 0x700u + node; }
 
 /// What a standard COB-ID is in the predefined connection set.
-enum class Function { kNmt, kSync, kEmcy, kTpdo, kRpdo, kSdoResponse, kSdoRequest, kHeartbeat, kUnknown };
+enum class Function {
+  kNmt,
+  kSync,
+  kEmcy,
+  kTpdo,
+  kRpdo,
+  kSdoResponse,
+  kSdoRequest,
+  kHeartbeat,
+  kUnknown
+};
 struct CobId {
   Function function = Function::kUnknown;
   uint8_t node = 0;  ///< 1..127 (0 for NMT and SYNC)
@@ -48,8 +65,8 @@ CanFrame heartbeat(uint8_t node, NmtState s);
 std::optional<NmtState> decode_heartbeat(const CanFrame& f);
 
 struct Emcy {
-  uint16_t code = 0;            ///< 0x0000 = error reset / no error
-  uint8_t error_register = 0;   ///< object 0x1001
+  uint16_t code = 0;           ///< 0x0000 = error reset / no error
+  uint8_t error_register = 0;  ///< object 0x1001
   std::array<uint8_t, 5> manufacturer{};
 };
 /// nullopt unless the frame has the 8 bytes an EMCY carries.
@@ -70,9 +87,9 @@ struct SdoResponse {
   enum class Kind { kDownloadDone, kUploadData, kAbort, kMalformed } kind = Kind::kMalformed;
   uint16_t index = 0;
   uint8_t sub = 0;
-  uint32_t value = 0;      ///< upload data (zero-extended), or the abort code
-  uint8_t size = 0;        ///< upload: bytes indicated (4 when the server did not say)
-  std::string error;       ///< kMalformed: why
+  uint32_t value = 0;  ///< upload data (zero-extended), or the abort code
+  uint8_t size = 0;    ///< upload: bytes indicated (4 when the server did not say)
+  std::string error;   ///< kMalformed: why
 };
 /// Decodes a server response (COB-ID 0x580 + node). Segmented responses are kMalformed.
 SdoResponse decode_sdo_response(const CanFrame& f);
@@ -80,10 +97,9 @@ SdoResponse decode_sdo_response(const CanFrame& f);
 namespace abort {
 inline constexpr uint32_t kToggle = 0x05030000, kTimeout = 0x05040000, kCommand = 0x05040001,
                           kUnsupportedAccess = 0x06010000, kWriteOnly = 0x06010001,
-                          kReadOnly = 0x06010002, kNoObject = 0x06020000,
-                          kCannotMap = 0x06040041, kMapTooLong = 0x06040042,
-                          kLengthMismatch = 0x06070010, kNoSubindex = 0x06090011,
-                          kValueRange = 0x06090030, kGeneral = 0x08000000,
+                          kReadOnly = 0x06010002, kNoObject = 0x06020000, kCannotMap = 0x06040041,
+                          kMapTooLong = 0x06040042, kLengthMismatch = 0x06070010,
+                          kNoSubindex = 0x06090011, kValueRange = 0x06090030, kGeneral = 0x08000000,
                           kDeviceState = 0x08000022;
 }
 /// CiA 301 text for an SDO abort code ("object does not exist", ...).

@@ -42,36 +42,36 @@ struct DriveConfig {
   int8_t direction = 1;            ///< +1 / -1: drive positive = steering positive
   Duration heartbeat_period{Duration(20'000'000)};   ///< written to 0x1017
   Duration heartbeat_timeout{Duration(60'000'000)};  ///< master declares the node lost after this
-  int16_t quick_stop_option = 2;   ///< 0x605A
+  int16_t quick_stop_option = 2;                     ///< 0x605A
   int16_t abort_connection_option = 3;  ///< 0x6007 (3 = quick stop on lost master heartbeat)
-  std::vector<PdoConfig> rpdos;    ///< must map controlword and target_torque
-  std::vector<PdoConfig> tpdos;    ///< must map statusword and position_actual
+  std::vector<PdoConfig> rpdos;         ///< must map controlword and target_torque
+  std::vector<PdoConfig> tpdos;         ///< must map statusword and position_actual
 };
 
 struct EncoderConfig {
-  std::string label;               ///< "rear_right" | "rear_left"
+  std::string label;  ///< "rear_right" | "rear_left"
   uint8_t node_id = 0;
   double counts_per_rev = 4096.0;  ///< counts per wheel revolution
   int8_t direction = 1;
   Duration heartbeat_period{Duration(20'000'000)};
   Duration heartbeat_timeout{Duration(60'000'000)};
-  std::vector<PdoConfig> tpdos;    ///< must map encoder_position
+  std::vector<PdoConfig> tpdos;  ///< must map encoder_position
 };
 
 struct DeviceConfig {
-  std::string source;              ///< file name, for messages
+  std::string source;                                   ///< file name, for messages
   std::string transport = "udp-bus:127.0.0.1:20000/8";  ///< parse_transport_uri form
-  uint32_t bitrate = 500000;       ///< for bus load
-  uint8_t master_node_id = 0x7F;   ///< heartbeat producer id of the bridge
-  Duration sync_period{Duration(10'000'000)};       ///< control / SYNC rate
-  Duration master_heartbeat{Duration(100'000'000)};  ///< bridge heartbeat producer period
+  uint32_t bitrate = 500000;                            ///< for bus load
+  uint8_t master_node_id = 0x7F;                        ///< heartbeat producer id of the bridge
+  Duration sync_period{Duration(10'000'000)};           ///< control / SYNC rate
+  Duration master_heartbeat{Duration(100'000'000)};     ///< bridge heartbeat producer period
   Duration master_heartbeat_timeout{Duration(250'000'000)};  ///< written to drives' 0x1016
   Duration sdo_timeout{Duration(100'000'000)};
   int sdo_retries = 2;
-  Duration boot_retry{Duration(1'000'000'000)};      ///< re-try configuring a silent node
-  Duration watchdog{Duration(50'000'000)};           ///< torque-command watchdog
+  Duration boot_retry{Duration(1'000'000'000)};  ///< re-try configuring a silent node
+  Duration watchdog{Duration(50'000'000)};       ///< torque-command watchdog
   WatchdogStop watchdog_stop = WatchdogStop::kQuickStop;
-  int emcy_history = 8;            ///< EMCY records kept per node
+  int emcy_history = 8;                   ///< EMCY records kept per node
   std::array<DriveConfig, 2> drives;      ///< [0] right, [1] left
   std::array<EncoderConfig, 2> encoders;  ///< [0] rear_right, [1] rear_left
 };

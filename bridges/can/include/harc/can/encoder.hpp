@@ -14,9 +14,9 @@ class IncrementalEncoder {
   /// Feeds one raw reading taken at `sample_time`. The first reading sets the origin.
   void update(uint32_t raw, Duration sample_time);
   void reset();
-  int64_t ticks() const { return ticks_; }           ///< accumulated, direction applied
-  double angle_rad() const;                          ///< ticks as wheel angle
-  double speed_rad_s() const { return speed_; }      ///< over the last interval
+  int64_t ticks() const { return ticks_; }       ///< accumulated, direction applied
+  double angle_rad() const;                      ///< ticks as wheel angle
+  double speed_rad_s() const { return speed_; }  ///< over the last interval
   bool valid() const { return have_; }
 
  private:

@@ -31,12 +31,13 @@ struct CanFrame {
   uint32_t id = 0;
   bool extended = false;
   bool rtr = false;
-  bool error = false;   ///< error frame: `id` is the error class mask, data per error.h
-  bool fd = false;      ///< CAN FD frame (len up to 64)
-  uint8_t fd_flags = 0; ///< kFdBrs | kFdEsi, FD only
+  bool error = false;    ///< error frame: `id` is the error class mask, data per error.h
+  bool fd = false;       ///< CAN FD frame (len up to 64)
+  uint8_t fd_flags = 0;  ///< kFdBrs | kFdEsi, FD only
   uint8_t len = 0;
   std::array<uint8_t, 64> data{};
-  int64_t timestamp_ns = 0;  ///< reception, steady clock ns (kernel arrival stamp where the socket has one); 0 if unknown
+  int64_t timestamp_ns = 0;  ///< reception, steady clock ns (kernel arrival stamp where the socket
+                             ///< has one); 0 if unknown
 
   /// Classic 11-bit data frame. @pre id <= 0x7FF and bytes.size() <= 8 (checked by validate).
   static CanFrame make(uint32_t id, std::initializer_list<uint8_t> bytes);

@@ -31,8 +31,8 @@ struct NodeStatus {
   DriveState drive = DriveState::kUnknown;
   uint16_t statusword = 0;
   std::optional<Duration> last_heartbeat;
-  bool configured = false;   ///< SDO configuration done and NMT start sent
-  bool lost = false;         ///< heartbeat timed out
+  bool configured = false;  ///< SDO configuration done and NMT start sent
+  bool lost = false;        ///< heartbeat timed out
   std::deque<EmcyEvent> emcy;
   std::string last_error;
 };
@@ -42,12 +42,12 @@ struct NodeStatus {
 struct NodeConfig {
   std::string label;
   uint8_t node_id = 0;
-  Duration heartbeat_period{0};        ///< written to 0x1017
-  Duration heartbeat_timeout{0};       ///< lost after this long without a heartbeat
-  std::vector<PdoConfig> rpdos;     ///< drives only: the master's unused RPDOs are disabled
+  Duration heartbeat_period{0};   ///< written to 0x1017
+  Duration heartbeat_timeout{0};  ///< lost after this long without a heartbeat
+  std::vector<PdoConfig> rpdos;   ///< drives only: the master's unused RPDOs are disabled
   std::vector<PdoConfig> tpdos;
-  std::vector<SdoRequest> setup;    ///< after 0x1017, before the PDOs (a drive's mode, options)
-  std::vector<SdoRequest> readback; ///< after the PDOs (a drive's statusword)
+  std::vector<SdoRequest> setup;     ///< after 0x1017, before the PDOs (a drive's mode, options)
+  std::vector<SdoRequest> readback;  ///< after the PDOs (a drive's statusword)
 };
 
 /// A node under management. `status` is its row of NodeManager::statuses().
@@ -55,7 +55,7 @@ struct ManagedNode {
   NodeConfig config;
   NodeStatus* status = nullptr;
   bool configuring = false;  ///< SDO configuration sequence queued or in flight
-  Duration retry_at{0};         ///< next configuration attempt while not configured
+  Duration retry_at{0};      ///< next configuration attempt while not configured
   bool is_drive() const { return status->is_drive; }
   /// The node's TPDO that `f` is, or nullptr.
   const PdoConfig* tpdo_of(const CanFrame& f) const;
@@ -76,11 +76,11 @@ struct EncoderNode : ManagedNode {
 struct SdoOutcome {
   struct Failure {
     const ManagedNode* node = nullptr;
-    std::string message;   ///< the SDO client's, CiA 301 abort text included
+    std::string message;  ///< the SDO client's, CiA 301 abort text included
   };
-  std::vector<SdoResult::Status> failed;        ///< every failed transfer (optional aborts too)
-  std::vector<Failure> configuration_failed;    ///< sequences given up, each reason said once
-  std::vector<const ManagedNode*> configured;   ///< sequences done: NMT start sent
+  std::vector<SdoResult::Status> failed;       ///< every failed transfer (optional aborts too)
+  std::vector<Failure> configuration_failed;   ///< sequences given up, each reason said once
+  std::vector<const ManagedNode*> configured;  ///< sequences done: NMT start sent
 };
 
 /// What a heartbeat tells the master to do with the node.

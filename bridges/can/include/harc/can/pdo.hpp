@@ -16,7 +16,9 @@ struct PdoEntry {
   uint8_t sub = 0;
   uint8_t bits = 0;  ///< 8, 16 or 32 (what the walker's objects use)
   bool is_signed = false;
-  bool operator==(const PdoEntry& o) const { return index == o.index && sub == o.sub && bits == o.bits; }
+  bool operator==(const PdoEntry& o) const {
+    return index == o.index && sub == o.sub && bits == o.bits;
+  }
 };
 
 struct PdoConfig {

@@ -13,7 +13,7 @@ namespace harc::can {
 
 struct SdoRequest {
   uint8_t node = 0;
-  bool write = true;      ///< download (write) or upload (read)
+  bool write = true;  ///< download (write) or upload (read)
   uint16_t index = 0;
   uint8_t sub = 0;
   uint32_t value = 0;     ///< write: value; low `size` bytes are sent

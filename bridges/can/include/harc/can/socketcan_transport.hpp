@@ -40,8 +40,8 @@ class SocketCanTransport final : public CanTransport {
  public:
   /// Opens `ifname`. @throws TransportError when AF_CAN is missing (errno 97 on kernels
   /// without SocketCAN), the interface does not exist, or a socket option fails.
-  SocketCanTransport(const std::string& ifname, const SocketCanFilterSet& filters,
-                     bool want_fd, int enobufs_retries = 5);
+  SocketCanTransport(const std::string& ifname, const SocketCanFilterSet& filters, bool want_fd,
+                     int enobufs_retries = 5);
   ~SocketCanTransport() override;
 
   SendResult send(const CanFrame& f) override;

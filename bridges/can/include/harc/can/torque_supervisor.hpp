@@ -23,9 +23,9 @@ namespace harc::can {
 
 /// Limits of one drive's torque command, N·m and N·m/s.
 struct TorqueLimits {
-  double max_nm = 0.5;         ///< commands are clamped to ±this
-  double reject_nm = 2.0;      ///< commands beyond ±this are rejected, not clamped
-  double slew_nm_per_s = 20.0; ///< rate limit of the applied torque
+  double max_nm = 0.5;          ///< commands are clamped to ±this
+  double reject_nm = 2.0;       ///< commands beyond ±this are rejected, not clamped
+  double slew_nm_per_s = 20.0;  ///< rate limit of the applied torque
 };
 
 struct TorqueSupervisorConfig {
@@ -52,7 +52,9 @@ struct TorqueCommandResult {
   TorqueVerdict verdict = TorqueVerdict::kNotEnabled;
   bool clamped = false;  ///< a value was clamped (also when the verdict is kNotEnabled)
   /// kApplied / kClamped: applied() changed and should go to the drives now.
-  bool forward() const { return verdict == TorqueVerdict::kApplied || verdict == TorqueVerdict::kClamped; }
+  bool forward() const {
+    return verdict == TorqueVerdict::kApplied || verdict == TorqueVerdict::kClamped;
+  }
 };
 
 /// Why enable() is refused; `drive` names the drive for the first two.
@@ -69,7 +71,8 @@ class TorqueSupervisor {
   /// A torque command (N·m) at `now`: validated, clamped, then (when torque is active)
   /// slewed towards since the last slew step. A valid command feeds the watchdog, and the
   /// first one after enable arms it.
-  TorqueCommandResult command(const std::array<double, 2>& tau, const DriveInputs& drives, Duration now);
+  TorqueCommandResult command(const std::array<double, 2>& tau, const DriveInputs& drives,
+                              Duration now);
   /// The command publisher is gone: makes the watchdog expire at `now`. Returns false (and
   /// changes nothing) unless torque is enabled and not inhibited.
   bool command_stream_lost(Duration now);

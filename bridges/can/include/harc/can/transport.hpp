@@ -26,11 +26,11 @@ const char* to_string(SendResult r);
 struct TransportStats {
   uint64_t tx_frames = 0;
   uint64_t rx_frames = 0;
-  uint64_t tx_failed = 0;       ///< send() != kSent
-  uint64_t tx_retries = 0;      ///< ENOBUFS retries that were needed
-  uint64_t rx_malformed = 0;    ///< packets / frames rejected by the decoder
-  uint64_t rx_sequence_gaps = 0;///< cannelloni seq_no jumps (lost packets)
-  uint64_t reconnects = 0;      ///< stream transports: new peer connections
+  uint64_t tx_failed = 0;         ///< send() != kSent
+  uint64_t tx_retries = 0;        ///< ENOBUFS retries that were needed
+  uint64_t rx_malformed = 0;      ///< packets / frames rejected by the decoder
+  uint64_t rx_sequence_gaps = 0;  ///< cannelloni seq_no jumps (lost packets)
+  uint64_t reconnects = 0;        ///< stream transports: new peer connections
 };
 
 /// A CAN bus endpoint. send() and receive() may run concurrently on two threads (one
@@ -58,8 +58,8 @@ class CanTransport {
 
  protected:
   struct Counters {
-    std::atomic<uint64_t> tx_frames{0}, rx_frames{0}, tx_failed{0}, tx_retries{0},
-        rx_malformed{0}, rx_sequence_gaps{0}, reconnects{0};
+    std::atomic<uint64_t> tx_frames{0}, rx_frames{0}, tx_failed{0}, tx_retries{0}, rx_malformed{0},
+        rx_sequence_gaps{0}, reconnects{0};
   };
   Counters counters_;
   void set_last_error(std::string e);
@@ -76,13 +76,13 @@ class CanTransport {
 ///   tcp-client:<host>:<port>   tcp-server:<address>:<port>
 struct TransportConfig {
   enum class Kind { kSocketCan, kUdpBus, kUdp, kTcpClient, kTcpServer } kind = Kind::kUdpBus;
-  std::string interface = "can0";   ///< socketcan
-  std::string address = "127.0.0.1";///< bind address (udp-bus, tcp-server) or peer host
-  uint16_t port = 20000;            ///< bus base port, peer port or listen port
-  uint16_t bind_port = 0;           ///< udp: local port (0 = any)
-  int slots = 8;                    ///< udp-bus: number of ports in the bus range
-  std::string filters;              ///< socketcan: "id:mask,id~mask,#errmask"
-  bool fd = true;                   ///< socketcan: use FD frames where the link offers them
+  std::string interface = "can0";     ///< socketcan
+  std::string address = "127.0.0.1";  ///< bind address (udp-bus, tcp-server) or peer host
+  uint16_t port = 20000;              ///< bus base port, peer port or listen port
+  uint16_t bind_port = 0;             ///< udp: local port (0 = any)
+  int slots = 8;                      ///< udp-bus: number of ports in the bus range
+  std::string filters;                ///< socketcan: "id:mask,id~mask,#errmask"
+  bool fd = true;                     ///< socketcan: use FD frames where the link offers them
 };
 
 /// @throws TransportError naming the URI and what is wrong with it.

@@ -31,8 +31,7 @@ class UdpTransport final : public CanTransport {
  public:
   /// Binds `bind_address:bind_port` (0 = any free port) and sends to every peer.
   /// @throws TransportError when the socket cannot be created or bound.
-  UdpTransport(const std::string& bind_address, uint16_t bind_port,
-               std::vector<UdpEndpoint> peers);
+  UdpTransport(const std::string& bind_address, uint16_t bind_port, std::vector<UdpEndpoint> peers);
   ~UdpTransport() override;
 
   /// Joins the user-space bus. @pre 1 <= slots <= 64.
@@ -57,11 +56,12 @@ class UdpTransport final : public CanTransport {
   /// Points send_msgs_ at the peers in send_order_. Holds tx_mutex_ (or constructing).
   void address_send_msgs();
 
-  std::vector<uint8_t> peer_addrs_;  // packed sockaddr_in, one per peer
+  std::vector<uint8_t> peer_addrs_;      // packed sockaddr_in, one per peer
   std::vector<std::size_t> send_order_;  // indices into peers_: heard-from peers first
   std::size_t live_peers_ = 0;           // how many of send_order_ we have heard from
-  std::vector<mmsghdr> send_msgs_;       // one per peer, in send_order_; built once, guarded by tx_mutex_
-  iovec send_iov_{};                     // the packet being sent, shared by send_msgs_
+  std::vector<mmsghdr>
+      send_msgs_;     // one per peer, in send_order_; built once, guarded by tx_mutex_
+  iovec send_iov_{};  // the packet being sent, shared by send_msgs_
   std::string description_;
   std::mutex tx_mutex_;
   uint8_t tx_seq_ = 0;

@@ -42,15 +42,15 @@ namespace harc::can {
 
 /// Index 0 = right, 1 = left throughout.
 struct WheelValues {
-  Duration stamp{0};                          ///< time of the SYNC these values follow
-  std::array<double, 2> alpha{};           ///< steering angle, rad
-  std::array<double, 2> alpha_rate{};      ///< rad/s
-  std::array<double, 2> torque_actual{};   ///< N·m, from 0x6077 when mapped
-  std::array<double, 2> tau_applied{};     ///< N·m the bridge commands now
-  std::array<double, 2> wheel_speed{};     ///< rear wheels, rad/s
-  std::array<int64_t, 2> ticks{};          ///< rear encoders, accumulated counts
+  Duration stamp{0};                      ///< time of the SYNC these values follow
+  std::array<double, 2> alpha{};          ///< steering angle, rad
+  std::array<double, 2> alpha_rate{};     ///< rad/s
+  std::array<double, 2> torque_actual{};  ///< N·m, from 0x6077 when mapped
+  std::array<double, 2> tau_applied{};    ///< N·m the bridge commands now
+  std::array<double, 2> wheel_speed{};    ///< rear wheels, rad/s
+  std::array<int64_t, 2> ticks{};         ///< rear encoders, accumulated counts
   std::array<DriveState, 2> drive_state{};
-  bool enabled = false;                    ///< torque is being applied
+  bool enabled = false;  ///< torque is being applied
 };
 
 struct ServiceResult {

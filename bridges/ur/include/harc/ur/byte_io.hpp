@@ -39,7 +39,8 @@ class ByteWriter {
     buf_.at(pos + 1) = static_cast<uint8_t>(v);
   }
   void patch_u32(size_t pos, uint32_t v) {
-    for (int i = 0; i < 4; ++i) buf_.at(pos + static_cast<size_t>(i)) = static_cast<uint8_t>(v >> (24 - 8 * i));
+    for (int i = 0; i < 4; ++i)
+      buf_.at(pos + static_cast<size_t>(i)) = static_cast<uint8_t>(v >> (24 - 8 * i));
   }
   size_t size() const { return buf_.size(); }
   const std::vector<uint8_t>& data() const { return buf_; }

@@ -21,17 +21,37 @@ constexpr int kTrajectoryWords = 21;
 constexpr int kScriptCommandWords = 28;
 
 enum class ControlMode : int32_t {
-  kStopped = -2, kUninitialised = -1, kIdle = 0, kServoj = 1, kSpeedj = 2, kForward = 3,
-  kSpeedl = 4, kPose = 5, kFreedrive = 6, kToolInContact = 7, kTorque = 8,
+  kStopped = -2,
+  kUninitialised = -1,
+  kIdle = 0,
+  kServoj = 1,
+  kSpeedj = 2,
+  kForward = 3,
+  kSpeedl = 4,
+  kPose = 5,
+  kFreedrive = 6,
+  kToolInContact = 7,
+  kTorque = 8,
 };
-enum class TrajectoryAction : int32_t { kCancel = -1, kNoop = 0, kStart = 1, kStreamStart = 2, kStreamEnd = 3 };
+enum class TrajectoryAction : int32_t {
+  kCancel = -1,
+  kNoop = 0,
+  kStart = 1,
+  kStreamStart = 2,
+  kStreamEnd = 3
+};
 enum class TrajectoryResult : int32_t { kSuccess = 0, kCanceled = 1, kFailure = 2 };
 /// Motion type word of a trajectory point; 51 = spline (then word 19 is the spline type).
 enum class MotionType : int32_t { kMoveJ = 0, kMoveL = 1, kMoveP = 2, kMoveC = 3, kSpline = 51 };
 enum class SplineType : int32_t { kCubic = 1, kQuintic = 2 };
 enum class ScriptCommandType : int32_t {
-  kZeroFtSensor = 0, kSetPayload = 1, kSetToolVoltage = 2, kStartForceMode = 3, kEndForceMode = 4,
-  kStartToolContact = 5, kEndToolContact = 6,
+  kZeroFtSensor = 0,
+  kSetPayload = 1,
+  kSetToolVoltage = 2,
+  kStartForceMode = 3,
+  kEndForceMode = 4,
+  kStartToolContact = 5,
+  kEndToolContact = 6,
 };
 
 /// Converts to fixed point; nullopt when not finite or outside int32 after scaling.
@@ -44,9 +64,11 @@ struct ReverseMessage {
   ControlMode mode = ControlMode::kIdle;
 };
 /// Servo / speed message from real values; nullopt when a value cannot be represented.
-std::optional<ReverseMessage> make_joint_message(ControlMode mode, const std::array<double, 6>& values,
+std::optional<ReverseMessage> make_joint_message(ControlMode mode,
+                                                 const std::array<double, 6>& values,
                                                  int32_t read_timeout_ms);
-ReverseMessage make_trajectory_control(TrajectoryAction action, int32_t point_count, int32_t read_timeout_ms);
+ReverseMessage make_trajectory_control(TrajectoryAction action, int32_t point_count,
+                                       int32_t read_timeout_ms);
 ReverseMessage make_mode_message(ControlMode mode, int32_t read_timeout_ms);
 std::array<uint8_t, 4 * kReverseWords> encode(const ReverseMessage& m);
 /// Inverse of encode (tests, tools).

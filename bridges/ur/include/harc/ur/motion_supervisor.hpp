@@ -28,31 +28,33 @@ namespace harc::ur {
 /// Joint position limits [rad] and speed limit [rad/s]; defaults are the UR5e's
 /// (±360°, elbow ±180° as planners use it, 180°/s; ur-protocols.md).
 struct JointLimits {
-  std::array<double, 6> min_position{-2 * 3.141592653589793, -2 * 3.141592653589793, -3.141592653589793,
-                                     -2 * 3.141592653589793, -2 * 3.141592653589793, -2 * 3.141592653589793};
-  std::array<double, 6> max_position{2 * 3.141592653589793, 2 * 3.141592653589793, 3.141592653589793,
-                                     2 * 3.141592653589793, 2 * 3.141592653589793, 2 * 3.141592653589793};
+  std::array<double, 6> min_position{-2 * 3.141592653589793, -2 * 3.141592653589793,
+                                     -3.141592653589793,     -2 * 3.141592653589793,
+                                     -2 * 3.141592653589793, -2 * 3.141592653589793};
+  std::array<double, 6> max_position{2 * 3.141592653589793, 2 * 3.141592653589793,
+                                     3.141592653589793,     2 * 3.141592653589793,
+                                     2 * 3.141592653589793, 2 * 3.141592653589793};
   double max_velocity = 3.141592653589793;
 };
 
 struct SupervisorConfig {
   Duration command_timeout = std::chrono::milliseconds(100);  ///< servo silence that stops the arm
-  int32_t read_timeout_ms = 20;      ///< robot-side reverse read timeout, clamped to [2, 200]
-  double max_servo_step = 0.5;       ///< largest |setpoint − actual q| accepted [rad]
-  double speed_tolerance = 1.05;     ///< trajectory segment speed may reach limit × this
+  int32_t read_timeout_ms = 20;   ///< robot-side reverse read timeout, clamped to [2, 200]
+  double max_servo_step = 0.5;    ///< largest |setpoint − actual q| accepted [rad]
+  double speed_tolerance = 1.05;  ///< trajectory segment speed may reach limit × this
   JointLimits limits;
 };
 
 enum class CommandStatus {
   kAccepted,
-  kNotFinite,        ///< NaN or infinity somewhere
-  kWrongSize,        ///< not 6 joints
-  kOutOfLimits,      ///< a joint position outside its limits, or a velocity above the limit
-  kTooFar,           ///< servo setpoint too far from the actual position
-  kInfeasible,       ///< trajectory times not increasing or segment faster than the limit
-  kNotReady,         ///< no robot state yet, or no control program connected
-  kBusy,             ///< servo setpoint while a trajectory runs (stop it first)
-  kSafetyStop,       ///< the robot is in a stopping safety mode
+  kNotFinite,    ///< NaN or infinity somewhere
+  kWrongSize,    ///< not 6 joints
+  kOutOfLimits,  ///< a joint position outside its limits, or a velocity above the limit
+  kTooFar,       ///< servo setpoint too far from the actual position
+  kInfeasible,   ///< trajectory times not increasing or segment faster than the limit
+  kNotReady,     ///< no robot state yet, or no control program connected
+  kBusy,         ///< servo setpoint while a trajectory runs (stop it first)
+  kSafetyStop,   ///< the robot is in a stopping safety mode
 };
 const char* to_string(CommandStatus s);
 

@@ -17,13 +17,14 @@ struct PrimaryReadResult {
   std::vector<std::string> texts;   ///< robot text messages
   std::vector<std::string> errors;  ///< rejected packets
   int rejected = 0;
-  int skipped = 0;                  ///< well-framed packets of types not parsed here
+  int skipped = 0;  ///< well-framed packets of types not parsed here
   bool closed = false;
 };
 
 class PrimaryClient {
  public:
-  bool connect(const std::string& host, uint16_t port, std::chrono::milliseconds timeout, std::string* error);
+  bool connect(const std::string& host, uint16_t port, std::chrono::milliseconds timeout,
+               std::string* error);
   void disconnect();
   bool connected() const { return socket_.valid(); }
   int fd() const { return socket_.fd(); }

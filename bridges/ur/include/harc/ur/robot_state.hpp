@@ -12,15 +12,16 @@ namespace harc::ur {
 
 /// One RTDE output sample (units: rad, rad/s, m, N / N·m, s).
 struct RobotState {
-  double timestamp = 0;                 ///< controller time since start [s]
-  std::array<double, 6> actual_q{};     ///< [rad]
-  std::array<double, 6> actual_qd{};    ///< [rad/s]
-  std::array<double, 6> target_q{};     ///< [rad]
+  double timestamp = 0;                      ///< controller time since start [s]
+  std::array<double, 6> actual_q{};          ///< [rad]
+  std::array<double, 6> actual_qd{};         ///< [rad/s]
+  std::array<double, 6> target_q{};          ///< [rad]
   std::array<double, 6> actual_tcp_pose{};   ///< x, y, z [m], rotation vector [rad], base frame
   std::array<double, 6> actual_tcp_force{};  ///< Fx, Fy, Fz [N], Mx, My, Mz [N·m]
   int32_t robot_mode = -1;
   int32_t safety_mode = 0;
-  uint32_t runtime_state = 0;  ///< 0 stopping, 1 stopped, 2 playing, 3 pausing, 4 paused, 5 resuming
+  uint32_t runtime_state =
+      0;  ///< 0 stopping, 1 stopped, 2 playing, 3 pausing, 4 paused, 5 resuming
   double speed_scaling = 0;
 };
 

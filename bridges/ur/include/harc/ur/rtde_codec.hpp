@@ -40,19 +40,29 @@ bool is_known_type(uint8_t type);
 /// Outcome of a decode; everything but kOk means the input was rejected.
 enum class Status {
   kOk,
-  kIncomplete,     ///< more bytes needed (framing only; not an error)
-  kMalformed,      ///< size field smaller than the header: the stream is unrecoverable
-  kTruncated,      ///< payload shorter than the layout requires
-  kOversize,       ///< payload longer than the layout allows
-  kUnknownType,    ///< package type byte not in PackageType
-  kRecipeMismatch, ///< data package recipe id or length does not match the recipe
-  kBadTypeString,  ///< recipe reply carries a type name that is not an RTDE type
+  kIncomplete,      ///< more bytes needed (framing only; not an error)
+  kMalformed,       ///< size field smaller than the header: the stream is unrecoverable
+  kTruncated,       ///< payload shorter than the layout requires
+  kOversize,        ///< payload longer than the layout allows
+  kUnknownType,     ///< package type byte not in PackageType
+  kRecipeMismatch,  ///< data package recipe id or length does not match the recipe
+  kBadTypeString,   ///< recipe reply carries a type name that is not an RTDE type
 };
 const char* to_string(Status s);
 
 /// Value types of recipe fields.
-enum class DataType { kBool, kUint8, kUint32, kUint64, kInt32, kDouble, kVector3d, kVector6d,
-                      kVector6Int32, kVector6Uint32 };
+enum class DataType {
+  kBool,
+  kUint8,
+  kUint32,
+  kUint64,
+  kInt32,
+  kDouble,
+  kVector3d,
+  kVector6d,
+  kVector6Int32,
+  kVector6Uint32
+};
 /// "BOOL", "UINT8", …, "VECTOR6UINT32" (the controller's spelling).
 std::string_view to_string(DataType t);
 /// Parses a controller type name; nullopt for anything else (including NOT_FOUND, IN_USE).
@@ -60,9 +70,9 @@ std::optional<DataType> parse_data_type(std::string_view name);
 /// Bytes on the wire for one value of the type.
 size_t wire_size(DataType t);
 
-using Value = std::variant<bool, uint8_t, uint32_t, uint64_t, int32_t, double,
-                           std::array<double, 3>, std::array<double, 6>,
-                           std::array<int32_t, 6>, std::array<uint32_t, 6>>;
+using Value =
+    std::variant<bool, uint8_t, uint32_t, uint64_t, int32_t, double, std::array<double, 3>,
+                 std::array<double, 6>, std::array<int32_t, 6>, std::array<uint32_t, 6>>;
 /// The DataType a Value alternative stands for.
 DataType type_of(const Value& v);
 

@@ -31,7 +31,8 @@ class Socket {
 
 /// Connects to host:port (IPv4 dotted address or "localhost") within `timeout`.
 /// @return an invalid Socket and `*error` set on failure (refused, timeout, bad address).
-Socket connect_tcp(const std::string& host, uint16_t port, std::chrono::milliseconds timeout, std::string* error);
+Socket connect_tcp(const std::string& host, uint16_t port, std::chrono::milliseconds timeout,
+                   std::string* error);
 
 /// A listening socket. Port 0 binds an ephemeral port (tests run in parallel).
 class Listener {
@@ -55,8 +56,10 @@ enum class IoResult { kOk, kWouldBlock, kClosed, kError };
 /// Appends what is readable now (up to `max` bytes) to `*buf`. kClosed on orderly EOF.
 IoResult read_available(const Socket& s, std::vector<uint8_t>* buf, size_t max = 65536);
 /// Writes all bytes, waiting up to `timeout` for the socket to drain. false on error/timeout.
-bool write_all(const Socket& s, const uint8_t* data, size_t size, std::chrono::milliseconds timeout);
-inline bool write_all(const Socket& s, const std::vector<uint8_t>& d, std::chrono::milliseconds timeout) {
+bool write_all(const Socket& s, const uint8_t* data, size_t size,
+               std::chrono::milliseconds timeout);
+inline bool write_all(const Socket& s, const std::vector<uint8_t>& d,
+                      std::chrono::milliseconds timeout) {
   return write_all(s, d.data(), d.size(), timeout);
 }
 /// How a read_frames() call left the stream.
@@ -68,7 +71,8 @@ enum class StreamEnd { kOpen, kClosed, kMalformed };
 /// kMalformed at the first frame whose size field is impossible (the stream cannot be
 /// resynchronised: the caller drops the connection); kClosed on EOF or a socket error.
 template <class Frame, class NextFrame, class OnFrame>
-StreamEnd read_frames(const Socket& s, std::vector<uint8_t>* buf, NextFrame next_frame, OnFrame on_frame) {
+StreamEnd read_frames(const Socket& s, std::vector<uint8_t>* buf, NextFrame next_frame,
+                      OnFrame on_frame) {
   IoResult r;
   while ((r = read_available(s, buf)) == IoResult::kOk) {
   }

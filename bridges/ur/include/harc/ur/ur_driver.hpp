@@ -32,15 +32,15 @@ namespace harc::ur {
 struct UrDriverConfig {
   std::string robot_host = "127.0.0.1";
   uint16_t rtde_port = 30004;
-  uint16_t primary_port = 30001;      ///< 0 = do not read the primary interface
-  uint16_t secondary_port = 30002;    ///< headless mode sends the program here
+  uint16_t primary_port = 30001;    ///< 0 = do not read the primary interface
+  uint16_t secondary_port = 30002;  ///< headless mode sends the program here
   /// Address the bridge's servers bind to and the robot program connects back to.
   std::string local_host = "127.0.0.1";
-  uint16_t reverse_port = 50001;        ///< 0 = ephemeral (tests)
+  uint16_t reverse_port = 50001;  ///< 0 = ephemeral (tests)
   uint16_t script_sender_port = 50002;
   uint16_t trajectory_port = 50003;
   uint16_t script_command_port = 50004;
-  double rtde_frequency = 0;            ///< 0 = controller maximum
+  double rtde_frequency = 0;  ///< 0 = controller maximum
   /// Extra RTDE input recipes (registers); the speed slider recipe
   /// {speed_slider_mask, speed_slider_fraction} is always requested.
   std::vector<std::vector<std::string>> input_recipes;
@@ -60,7 +60,7 @@ struct UrDriverConfig {
 
 /// The status fields of /ur/status.
 struct UrStatus {
-  bool connected = false;          ///< RTDE streaming
+  bool connected = false;  ///< RTDE streaming
   bool primary_connected = false;
   bool program_connected = false;  ///< control program's reverse socket is connected
   int32_t robot_mode = -1;
@@ -68,12 +68,11 @@ struct UrStatus {
   uint32_t runtime_state = 0;
   double speed_scaling = 0;
   std::string controller_version;
-  int32_t control_mode = -1;       ///< ec::ControlMode last sent (−1 before any)
+  int32_t control_mode = -1;  ///< ec::ControlMode last sent (−1 before any)
   bool protective_stop = false;
   bool operator==(const UrStatus& o) const;
   bool operator!=(const UrStatus& o) const { return !(*this == o); }
 };
-
 
 struct DriverCounters {
   int64_t rtde_packets = 0;

@@ -4,8 +4,8 @@
 //   class Talker final : public harc::Component {
 //    public:
 //     explicit Talker(harc::ComponentContext& ctx) : Component(ctx) {
-//       const double rate = declare_parameter("rate_hz", 10.0, "publish rate", harc::range(0.1, 1000));
-//       pub_ = create_publisher<std_msgs::msg::String>("/chatter", harc::qos::reliable());
+//       const double rate = declare_parameter("rate_hz", 10.0, "publish rate", harc::range(0.1,
+//       1000)); pub_ = create_publisher<std_msgs::msg::String>("/chatter", harc::qos::reliable());
 //       create_timer(harc::from_seconds(1.0 / rate), [this] { pub_.publish(make_message()); });
 //     }
 //    private:
@@ -49,8 +49,8 @@ namespace harc {
 /// What the container hands a component's constructor.
 struct ComponentContext {
   Context& process;
-  std::string instance;   ///< unique name in the process (defaults to the registered type name)
-  std::string type;       ///< registered type name
+  std::string instance;  ///< unique name in the process (defaults to the registered type name)
+  std::string type;      ///< registered type name
   std::map<std::string, ParameterOverride> overrides;
   bool listing_only = false;  ///< constructed only to list its parameters
 };
@@ -118,15 +118,16 @@ class Client {
   std::optional<Response> call(const Request& request, Duration timeout) const {
     if (!impl_) return std::nullopt;
     std::optional<Response> out;
-    if (!impl_->call(&request, timeout, [&out](const void* reply) {
-          out = *static_cast<const Response*>(reply);
-        })) {
+    if (!impl_->call(&request, timeout,
+                     [&out](const void* reply) { out = *static_cast<const Response*>(reply); })) {
       return std::nullopt;
     }
     return out;
   }
   /// Waits until a server is matched in both directions.
-  bool wait_for_service(Duration timeout) const { return impl_ && impl_->wait_for_service(timeout); }
+  bool wait_for_service(Duration timeout) const {
+    return impl_ && impl_->wait_for_service(timeout);
+  }
   bool service_ready() const { return impl_ && impl_->service_ready(); }
 
  private:
@@ -169,8 +170,8 @@ class Component {
 
  protected:
   template <class T>
-  T declare_parameter(const std::string& name, const T& default_value, const std::string& description,
-                      ParameterOptions options = {});
+  T declare_parameter(const std::string& name, const T& default_value,
+                      const std::string& description, ParameterOptions options = {});
   std::string declare_parameter(const std::string& name, const char* default_value,
                                 const std::string& description, ParameterOptions options = {}) {
     return declare_parameter<std::string>(name, std::string(default_value), description, options);
@@ -190,8 +191,9 @@ class Component {
   Timer create_wall_timer(Duration period, std::function<void()> callback);
 
   template <class Srv>
-  Service create_service(const std::string& name,
-                         std::function<typename Srv::Response(const typename Srv::Request&)> handler);
+  Service create_service(
+      const std::string& name,
+      std::function<typename Srv::Response(const typename Srv::Request&)> handler);
   template <class Srv>
   Client<Srv> create_client(const std::string& name);
 
@@ -236,7 +238,8 @@ T Component::declare_parameter(const std::string& name, const T& default_value,
     descriptor.options.min = options.min ? std::max(*options.min, lo) : lo;
     descriptor.options.max = options.max ? std::min(*options.max, hi) : hi;
   }
-  const ParameterValue value = parameters_.declare(descriptor, ParameterValue(Stored(default_value)));
+  const ParameterValue value =
+      parameters_.declare(descriptor, ParameterValue(Stored(default_value)));
   return static_cast<T>(std::get<Stored>(value));
 }
 
@@ -244,8 +247,8 @@ template <class Msg>
 Publisher<Msg> Component::create_publisher(const std::string& topic, const Qos& qos) {
   if (listing_only_) return Publisher<Msg>();
   MessageTraits<Msg>::register_type_objects();
-  auto writer = detail::Writer::create(env(), resolve(topic),
-                                       std::make_unique<typename MessageTraits<Msg>::PubSubType>(), qos);
+  auto writer = detail::Writer::create(
+      env(), resolve(topic), std::make_unique<typename MessageTraits<Msg>::PubSubType>(), qos);
   keep(writer);
   return Publisher<Msg>(writer);
 }
@@ -261,20 +264,24 @@ Subscription Component::create_subscription(const std::string& topic, const Qos&
       cb(*static_cast<const Msg*>(s), info);
     };
   } else {
-    static_assert(std::is_invocable_v<F, const Msg&>,
-                  "subscription callback must be void(const Msg&) or void(const Msg&, const MessageInfo&)");
-    erased = [cb = std::move(callback)](const void* s, const MessageInfo&) { cb(*static_cast<const Msg*>(s)); };
+    static_assert(
+        std::is_invocable_v<F, const Msg&>,
+        "subscription callback must be void(const Msg&) or void(const Msg&, const MessageInfo&)");
+    erased = [cb = std::move(callback)](const void* s, const MessageInfo&) {
+      cb(*static_cast<const Msg*>(s));
+    };
   }
   auto reader = detail::Reader::create(env(), resolve(topic),
-                                       std::make_unique<typename MessageTraits<Msg>::PubSubType>(), qos,
-                                       std::move(erased), std::move(options));
+                                       std::make_unique<typename MessageTraits<Msg>::PubSubType>(),
+                                       qos, std::move(erased), std::move(options));
   keep(reader);
   return Subscription(reader);
 }
 
 template <class Srv>
 Service Component::create_service(
-    const std::string& name, std::function<typename Srv::Response(const typename Srv::Request&)> handler) {
+    const std::string& name,
+    std::function<typename Srv::Response(const typename Srv::Request&)> handler) {
   if (listing_only_) return Service();
   using Req = typename Srv::Request;
   using Rep = typename Srv::Response;
@@ -295,9 +302,9 @@ Client<Srv> Component::create_client(const std::string& name) {
   using Req = typename Srv::Request;
   using Rep = typename Srv::Response;
   MessageTraits<Req>::register_type_objects();
-  auto client = detail::ServiceClient::create(env(), resolve(name),
-                                              std::make_unique<typename MessageTraits<Req>::PubSubType>(),
-                                              std::make_unique<typename MessageTraits<Rep>::PubSubType>());
+  auto client = detail::ServiceClient::create(
+      env(), resolve(name), std::make_unique<typename MessageTraits<Req>::PubSubType>(),
+      std::make_unique<typename MessageTraits<Rep>::PubSubType>());
   keep(client);
   return Client<Srv>(client);
 }

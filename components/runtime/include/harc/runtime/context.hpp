@@ -9,18 +9,22 @@
 // and ROS 2's `enclave=/;` user data.
 
 #include <harc/runtime/clock.hpp>
-#include <harc/runtime/participant.hpp>   // resolve_domain_id, resolve_shm_segment_bytes
+#include <harc/runtime/participant.hpp>  // resolve_domain_id, resolve_shm_segment_bytes
 
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace eprosima::fastdds::dds { class DomainParticipant; }
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+}
 
 namespace harc {
 
-namespace detail { class DdsNode; }
+namespace detail {
+class DdsNode;
+}
 struct SimClockFeed;
 
 struct ContextOptions {

@@ -82,7 +82,7 @@ class Executor {
   int next_timer_id_ = 0;
   std::atomic<bool> stop_{false};
   bool woken_ = false;
-  std::mutex running_;  // held while callbacks run: one thread at a time
+  std::mutex running_;                     // held while callbacks run: one thread at a time
   std::atomic<std::thread::id> runner_{};  // the thread holding running_ (re-entry check)
   std::atomic<bool> run_if_idle_allowed_{false};
   std::mutex stats_mutex_;

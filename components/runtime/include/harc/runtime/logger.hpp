@@ -17,10 +17,22 @@ class Logger {
  public:
   explicit Logger(std::string name);
 
-  template <class... Args> void debug(Args&&... a) { write(LogLevel::kDebug, str(std::forward<Args>(a)...)); }
-  template <class... Args> void info(Args&&... a) { write(LogLevel::kInfo, str(std::forward<Args>(a)...)); }
-  template <class... Args> void warn(Args&&... a) { write(LogLevel::kWarn, str(std::forward<Args>(a)...)); }
-  template <class... Args> void error(Args&&... a) { write(LogLevel::kError, str(std::forward<Args>(a)...)); }
+  template <class... Args>
+  void debug(Args&&... a) {
+    write(LogLevel::kDebug, str(std::forward<Args>(a)...));
+  }
+  template <class... Args>
+  void info(Args&&... a) {
+    write(LogLevel::kInfo, str(std::forward<Args>(a)...));
+  }
+  template <class... Args>
+  void warn(Args&&... a) {
+    write(LogLevel::kWarn, str(std::forward<Args>(a)...));
+  }
+  template <class... Args>
+  void error(Args&&... a) {
+    write(LogLevel::kError, str(std::forward<Args>(a)...));
+  }
 
   void write(LogLevel level, const std::string& message);
   /// Writes what a core reported (harc::Diagnostics::take()), each line at its level.

@@ -19,13 +19,20 @@
 #include <variant>
 #include <vector>
 
-namespace YAML { class Node; }
+namespace YAML {
+class Node;
+}
 
 namespace harc {
 
 enum class ParameterType : uint8_t {
-  kBool = 1, kInteger = 2, kDouble = 3, kString = 4,
-  kDoubleArray = 5, kIntegerArray = 6, kStringArray = 7,
+  kBool = 1,
+  kInteger = 2,
+  kDouble = 3,
+  kString = 4,
+  kDoubleArray = 5,
+  kIntegerArray = 6,
+  kStringArray = 7,
 };
 const char* to_string(ParameterType type);
 
@@ -37,27 +44,39 @@ ParameterType type_of(const ParameterValue& value);
 std::string to_yaml(const ParameterValue& value);
 
 struct ParameterOptions {
-  std::optional<double> min;   ///< inclusive; numbers and every element of number arrays
-  std::optional<double> max;   ///< inclusive
-  bool read_only = true;       ///< false: `harc param set` may change it at run time
-  std::vector<std::string> choices;   ///< strings: the value must be one of these
+  std::optional<double> min;         ///< inclusive; numbers and every element of number arrays
+  std::optional<double> max;         ///< inclusive
+  bool read_only = true;             ///< false: `harc param set` may change it at run time
+  std::vector<std::string> choices;  ///< strings: the value must be one of these
   /// Strings: a path that must name a readable regular file when not empty (checked when the
   /// parameter is declared or set, not in listing mode).
   bool file = false;
 
   /// Marks the parameter as changeable at run time: range(0, 1).dynamic().
-  ParameterOptions dynamic() const { ParameterOptions o = *this; o.read_only = false; return o; }
+  ParameterOptions dynamic() const {
+    ParameterOptions o = *this;
+    o.read_only = false;
+    return o;
+  }
 };
 
 /// An inclusive range: declare_parameter("watchdog_ms", 50.0, "...", harc::range(5, 1000)).
-inline ParameterOptions range(double min, double max) { return ParameterOptions{min, max, true, {}, false}; }
-inline ParameterOptions at_least(double min) { return ParameterOptions{min, std::nullopt, true, {}, false}; }
-/// A string from a fixed set: declare_parameter("method", "gmm", "...", harc::one_of({"gmm", "knn"})).
+inline ParameterOptions range(double min, double max) {
+  return ParameterOptions{min, max, true, {}, false};
+}
+inline ParameterOptions at_least(double min) {
+  return ParameterOptions{min, std::nullopt, true, {}, false};
+}
+/// A string from a fixed set: declare_parameter("method", "gmm", "...", harc::one_of({"gmm",
+/// "knn"})).
 inline ParameterOptions one_of(std::vector<std::string> choices) {
   return ParameterOptions{std::nullopt, std::nullopt, true, std::move(choices), false};
 }
-/// A path to an existing file (or empty): declare_parameter("model_file", "", "...", harc::file_path()).
-inline ParameterOptions file_path() { return ParameterOptions{std::nullopt, std::nullopt, true, {}, true}; }
+/// A path to an existing file (or empty): declare_parameter("model_file", "", "...",
+/// harc::file_path()).
+inline ParameterOptions file_path() {
+  return ParameterOptions{std::nullopt, std::nullopt, true, {}, true};
+}
 
 struct ParameterDescriptor {
   std::string name;
@@ -68,8 +87,8 @@ struct ParameterDescriptor {
 
 /// A value given for a parameter before it is declared: YAML text and where it came from.
 struct ParameterOverride {
-  std::string yaml;     ///< the value as YAML text
-  std::string source;   ///< "params.yaml:12" or "-p can_bridge.watchdog_ms:=20"
+  std::string yaml;    ///< the value as YAML text
+  std::string source;  ///< "params.yaml:12" or "-p can_bridge.watchdog_ms:=20"
 };
 
 /// Overrides for every component instance of a process: instance -> parameter -> override.
@@ -98,7 +117,8 @@ class ParameterStore {
 
   /// Declares a parameter; returns the override if one was given, else the default.
   /// Throws ConfigError (bad override, out-of-range default) or InvalidArgument (declared twice).
-  ParameterValue declare(const ParameterDescriptor& descriptor, const ParameterValue& default_value);
+  ParameterValue declare(const ParameterDescriptor& descriptor,
+                         const ParameterValue& default_value);
 
   /// Run-time change (parameter services). Returns an error text, or nullopt when applied.
   /// Rejects unknown names, read-only parameters, wrong types, out-of-range values, and
@@ -136,36 +156,45 @@ class ParameterStore {
 
 /// Maps C++ types onto parameter values (bool, int, int64_t, double, std::string, const char*,
 /// and vectors of double, int64_t, std::string).
-template <class T> struct ParameterTraits;
-template <> struct ParameterTraits<bool> {
+template <class T>
+struct ParameterTraits;
+template <>
+struct ParameterTraits<bool> {
   static constexpr ParameterType kType = ParameterType::kBool;
   using Stored = bool;
 };
-template <> struct ParameterTraits<int> {
+template <>
+struct ParameterTraits<int> {
   static constexpr ParameterType kType = ParameterType::kInteger;
   using Stored = int64_t;
 };
-template <> struct ParameterTraits<int64_t> {
+template <>
+struct ParameterTraits<int64_t> {
   static constexpr ParameterType kType = ParameterType::kInteger;
   using Stored = int64_t;
 };
-template <> struct ParameterTraits<double> {
+template <>
+struct ParameterTraits<double> {
   static constexpr ParameterType kType = ParameterType::kDouble;
   using Stored = double;
 };
-template <> struct ParameterTraits<std::string> {
+template <>
+struct ParameterTraits<std::string> {
   static constexpr ParameterType kType = ParameterType::kString;
   using Stored = std::string;
 };
-template <> struct ParameterTraits<std::vector<double>> {
+template <>
+struct ParameterTraits<std::vector<double>> {
   static constexpr ParameterType kType = ParameterType::kDoubleArray;
   using Stored = std::vector<double>;
 };
-template <> struct ParameterTraits<std::vector<int64_t>> {
+template <>
+struct ParameterTraits<std::vector<int64_t>> {
   static constexpr ParameterType kType = ParameterType::kIntegerArray;
   using Stored = std::vector<int64_t>;
 };
-template <> struct ParameterTraits<std::vector<std::string>> {
+template <>
+struct ParameterTraits<std::vector<std::string>> {
   static constexpr ParameterType kType = ParameterType::kStringArray;
   using Stored = std::vector<std::string>;
 };

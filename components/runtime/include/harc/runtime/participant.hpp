@@ -30,14 +30,14 @@ namespace harc {
 
 /// How quickly peers notice that this participant vanished without saying goodbye.
 struct DiscoveryTiming {
-  Duration lease = 10s;                 ///< a silent peer is dropped after this
-  Duration announcement_period = 2s;    ///< participant announcements; must be < lease
+  Duration lease = 10s;               ///< a silent peer is dropped after this
+  Duration announcement_period = 2s;  ///< participant announcements; must be < lease
 };
 
 /// The builtin TypeLookup service (no XML for it before Fast DDS 2.11).
 struct TypeLookupSettings {
-  bool server = true;    ///< answer get_types for our types (generic tools resolve them)
-  bool client = false;   ///< ask others for theirs (introspection's resolve_remote_type)
+  bool server = true;   ///< answer get_types for our types (generic tools resolve them)
+  bool client = false;  ///< ask others for theirs (introspection's resolve_remote_type)
 };
 
 struct ParticipantOptions {

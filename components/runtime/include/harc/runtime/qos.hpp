@@ -19,16 +19,34 @@ struct Qos {
   enum class Durability { kVolatile, kTransientLocal };
   Reliability reliability = Reliability::kReliable;
   Durability durability = Durability::kVolatile;
-  int depth = 10;                          ///< keep last N; 0 = keep all
-  std::optional<Duration> deadline;        ///< expected maximum period between samples
-  std::optional<Duration> liveliness_lease;///< automatic liveliness lease duration
+  int depth = 10;                            ///< keep last N; 0 = keep all
+  std::optional<Duration> deadline;          ///< expected maximum period between samples
+  std::optional<Duration> liveliness_lease;  ///< automatic liveliness lease duration
 
-  Qos& keep_last(int n) { depth = n; return *this; }
-  Qos& best_effort() { reliability = Reliability::kBestEffort; return *this; }
-  Qos& reliable() { reliability = Reliability::kReliable; return *this; }
-  Qos& transient_local() { durability = Durability::kTransientLocal; return *this; }
-  Qos& with_deadline(Duration d) { deadline = d; return *this; }
-  Qos& with_liveliness(Duration lease) { liveliness_lease = lease; return *this; }
+  Qos& keep_last(int n) {
+    depth = n;
+    return *this;
+  }
+  Qos& best_effort() {
+    reliability = Reliability::kBestEffort;
+    return *this;
+  }
+  Qos& reliable() {
+    reliability = Reliability::kReliable;
+    return *this;
+  }
+  Qos& transient_local() {
+    durability = Durability::kTransientLocal;
+    return *this;
+  }
+  Qos& with_deadline(Duration d) {
+    deadline = d;
+    return *this;
+  }
+  Qos& with_liveliness(Duration lease) {
+    liveliness_lease = lease;
+    return *this;
+  }
   /// e.g. "reliable, transient_local, keep_last(1), deadline 20 ms".
   std::string describe() const;
 };

@@ -43,8 +43,8 @@ class ComponentRegistry {
  private:
   const ComponentFactory* lookup(const std::string& name) const;
 
-  mutable std::mutex mutex_;   // guards factories_ (plugins register while find() loads them)
-  std::mutex load_mutex_;      // one plugin load at a time
+  mutable std::mutex mutex_;  // guards factories_ (plugins register while find() loads them)
+  std::mutex load_mutex_;     // one plugin load at a time
   std::map<std::string, ComponentFactory> factories_;
 };
 
@@ -56,11 +56,11 @@ std::vector<std::string> component_plugin_path();
 
 #define HARC_REGISTER_COMPONENT_CAT2(a, b) a##b
 #define HARC_REGISTER_COMPONENT_CAT(a, b) HARC_REGISTER_COMPONENT_CAT2(a, b)
-#define HARC_REGISTER_COMPONENT(Class, Name)                                                   \
-  namespace {                                                                                  \
-  [[maybe_unused]] const bool HARC_REGISTER_COMPONENT_CAT(harc_registered_, __LINE__) =         \
-      ::harc::ComponentRegistry::instance().add(                                               \
-          Name, [](::harc::ComponentContext& ctx) -> std::unique_ptr<::harc::Component> {      \
-            return std::make_unique<Class>(ctx);                                               \
-          });                                                                                  \
+#define HARC_REGISTER_COMPONENT(Class, Name)                                              \
+  namespace {                                                                             \
+  [[maybe_unused]] const bool HARC_REGISTER_COMPONENT_CAT(harc_registered_, __LINE__) =   \
+      ::harc::ComponentRegistry::instance().add(                                          \
+          Name, [](::harc::ComponentContext& ctx) -> std::unique_ptr<::harc::Component> { \
+            return std::make_unique<Class>(ctx);                                          \
+          });                                                                             \
   }

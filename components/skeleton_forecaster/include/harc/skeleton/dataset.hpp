@@ -21,7 +21,10 @@ class GapFiller {
   /// the mean of the good joints). @return false, leaving *filled alone, when the frame has
   /// no usable joint at all (person lost).
   bool push(const Frame& f, Pose* filled);
-  void reset() { have_ = {}; any_ = false; }
+  void reset() {
+    have_ = {};
+    any_ = false;
+  }
 
  private:
   Pose last_ = Pose::Zero();
@@ -36,17 +39,21 @@ struct WindowRef {
 
 struct Dataset {
   std::vector<Sequence> sequences;
-  std::vector<std::vector<Pose>> filled;                       ///< per sequence, per frame
-  std::vector<std::vector<std::array<bool, kJoints>>> valid;   ///< tracked and finite
+  std::vector<std::vector<Pose>> filled;                      ///< per sequence, per frame
+  std::vector<std::vector<std::array<bool, kJoints>>> valid;  ///< tracked and finite
   std::vector<WindowRef> windows;
 
   /// First observed frame of window w (kObserved consecutive filled poses).
-  const Pose* history(const WindowRef& w) const { return &filled[static_cast<std::size_t>(w.seq)][static_cast<std::size_t>(w.start)]; }
+  const Pose* history(const WindowRef& w) const {
+    return &filled[static_cast<std::size_t>(w.seq)][static_cast<std::size_t>(w.start)];
+  }
   const Frame& future_frame(const WindowRef& w, int k) const {
-    return sequences[static_cast<std::size_t>(w.seq)].frames[static_cast<std::size_t>(w.start + kObserved + k)];
+    return sequences[static_cast<std::size_t>(w.seq)]
+        .frames[static_cast<std::size_t>(w.start + kObserved + k)];
   }
   const std::array<bool, kJoints>& future_valid(const WindowRef& w, int k) const {
-    return valid[static_cast<std::size_t>(w.seq)][static_cast<std::size_t>(w.start + kObserved + k)];
+    return valid[static_cast<std::size_t>(w.seq)]
+                [static_cast<std::size_t>(w.start + kObserved + k)];
   }
 };
 

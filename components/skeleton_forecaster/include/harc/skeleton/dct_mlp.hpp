@@ -20,9 +20,9 @@ struct DctMlpConfig {
   int blocks = 8;
   int epochs = 8;
   int batch = 128;
-  double lr = 1e-3;          ///< Adam, cosine-decayed to lr/100
+  double lr = 1e-3;  ///< Adam, cosine-decayed to lr/100
   double weight_decay = 1e-5;
-  int threads = 2;           ///< libtorch intra-op threads (it starts with 1 on this machine)
+  int threads = 2;  ///< libtorch intra-op threads (it starts with 1 on this machine)
   int max_train_windows = 30000;
   int max_val_windows = 3000;
   std::uint64_t seed = 1;
@@ -43,7 +43,8 @@ class DctMlpForecaster final : public Forecaster {
   ~DctMlpForecaster() override;
   /// Trains on `train`, keeps the epoch with the best MPJPE on `val`.
   /// @throws SkeletonError for an empty training or validation set or a bad config.
-  static std::unique_ptr<DctMlpForecaster> train(const Dataset& train, const Dataset& val, const DctMlpConfig& cfg,
+  static std::unique_ptr<DctMlpForecaster> train(const Dataset& train, const Dataset& val,
+                                                 const DctMlpConfig& cfg,
                                                  TrainCurve* curve = nullptr);
   /// @throws SkeletonError for a missing file, another version or layout.
   static std::unique_ptr<DctMlpForecaster> load(const std::string& path, int threads = 1);

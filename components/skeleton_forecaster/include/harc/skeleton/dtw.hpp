@@ -14,8 +14,8 @@ namespace harc::skeleton {
 using Series = Eigen::MatrixXd;
 
 struct DtwAlignment {
-  double cost = 0.0;                        ///< sum of Euclidean frame distances on the path
-  std::vector<std::pair<int, int>> path;    ///< (i in a, j in b), from (0,0) to (na-1, nb-1)
+  double cost = 0.0;                      ///< sum of Euclidean frame distances on the path
+  std::vector<std::pair<int, int>> path;  ///< (i in a, j in b), from (0,0) to (na-1, nb-1)
 };
 
 /// @param band Sakoe-Chiba radius in frames around the (scaled) diagonal; < 0: unconstrained.

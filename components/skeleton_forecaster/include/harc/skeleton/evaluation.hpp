@@ -17,15 +17,15 @@ struct MethodSummary {
   int hypotheses = 1;
   double mean_mm = 0, std_mm = 0, p5_mm = 0, p95_mm = 0;
   double at_0_5s_mm = 0, at_1s_mm = 0, at_2s_mm = 0;
-  double best_of_k_mm = 0;          ///< mean over windows of the best hypothesis's MPJPE
-  double top_is_closest = 0;        ///< fraction of windows whose most probable hypothesis is the best
-  double p50_ms = 0, p99_ms = 0;    ///< predict() wall time
+  double best_of_k_mm = 0;    ///< mean over windows of the best hypothesis's MPJPE
+  double top_is_closest = 0;  ///< fraction of windows whose most probable hypothesis is the best
+  double p50_ms = 0, p99_ms = 0;  ///< predict() wall time
 };
 
 /// MPJPE in metres of `pred` (kHorizon poses) over future frames [first, last] of window w,
 /// tracked joints only; NaN when none is tracked.
-double window_mpjpe(const std::vector<Pose>& pred, const Dataset& data, const WindowRef& w, int first = 0,
-                    int last = kHorizon - 1);
+double window_mpjpe(const std::vector<Pose>& pred, const Dataset& data, const WindowRef& w,
+                    int first = 0, int last = kHorizon - 1);
 
 /// Scores `method` on every `every`-th window of `data`.
 MethodSummary evaluate(const Forecaster& method, const Dataset& data, int every = 1);

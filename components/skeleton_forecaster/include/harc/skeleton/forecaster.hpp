@@ -13,9 +13,9 @@ namespace harc::skeleton {
 /// most probable first. Positions in the frame of the input, metres; frame k is k+1 frame
 /// periods after the last observed frame.
 struct Forecast {
-  std::vector<Pose> mean;                       ///< kHorizon poses (GMR mean for GMM/GMR)
-  std::vector<std::vector<Pose>> hypotheses;    ///< K × kHorizon poses
-  std::vector<double> probabilities;            ///< K, descending, sum 1
+  std::vector<Pose> mean;                     ///< kHorizon poses (GMR mean for GMM/GMR)
+  std::vector<std::vector<Pose>> hypotheses;  ///< K × kHorizon poses
+  std::vector<double> probabilities;          ///< K, descending, sum 1
 };
 
 class Forecaster {

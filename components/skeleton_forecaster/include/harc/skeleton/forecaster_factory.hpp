@@ -11,6 +11,7 @@ namespace harc::skeleton {
 /// @param model_path the model file for "gmm" and "dct_mlp" (ignored by the baselines)
 /// @param threads libtorch threads for "dct_mlp"
 /// @throws SkeletonError for an unknown method or a bad model file (message names both).
-std::unique_ptr<Forecaster> make_forecaster(const std::string& method, const std::string& model_path, int threads = 1);
+std::unique_ptr<Forecaster> make_forecaster(const std::string& method,
+                                            const std::string& model_path, int threads = 1);
 
 }  // namespace harc::skeleton

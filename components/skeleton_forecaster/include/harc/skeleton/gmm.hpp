@@ -10,9 +10,9 @@
 namespace harc::skeleton {
 
 struct Gmm {
-  std::vector<double> weights;            ///< π_k, sum 1
-  std::vector<Eigen::VectorXd> means;     ///< μ_k
-  std::vector<Eigen::MatrixXd> covs;      ///< Σ_k (regularised, positive definite)
+  std::vector<double> weights;         ///< π_k, sum 1
+  std::vector<Eigen::VectorXd> means;  ///< μ_k
+  std::vector<Eigen::MatrixXd> covs;   ///< Σ_k (regularised, positive definite)
   int size() const { return static_cast<int>(weights.size()); }
   int dim() const { return means.empty() ? 0 : static_cast<int>(means.front().size()); }
 };
@@ -22,8 +22,8 @@ enum class GmmInit { kRandom, kKMeans, kLabels };
 struct EmConfig {
   int components = 100;
   int max_iterations = 100;
-  double tolerance = 1e-5;   ///< stop when the mean log-likelihood gains less than this
-  double reg = 1e-3;         ///< added to each covariance's diagonal, relative to the mean data variance
+  double tolerance = 1e-5;  ///< stop when the mean log-likelihood gains less than this
+  double reg = 1e-3;  ///< added to each covariance's diagonal, relative to the mean data variance
   GmmInit init = GmmInit::kKMeans;
   int kmeans_iterations = 30;
   std::uint64_t seed = 1;
@@ -45,9 +45,11 @@ std::vector<int> kmeans(const Eigen::MatrixXd& X, int k, int iterations, std::mt
 /// re-seeded on the worst-explained sample.
 /// @throws SkeletonError for an empty or non-finite X, fewer rows than components, or
 ///         labels of the wrong size.
-EmResult fit_gmm(const Eigen::MatrixXd& X, const EmConfig& cfg, const std::vector<int>* labels = nullptr);
+EmResult fit_gmm(const Eigen::MatrixXd& X, const EmConfig& cfg,
+                 const std::vector<int>* labels = nullptr);
 
 /// log N(x | μ, Σ) for every row of X (Σ must be positive definite).
-Eigen::VectorXd log_gaussian(const Eigen::MatrixXd& X, const Eigen::VectorXd& mu, const Eigen::MatrixXd& cov);
+Eigen::VectorXd log_gaussian(const Eigen::MatrixXd& X, const Eigen::VectorXd& mu,
+                             const Eigen::MatrixXd& cov);
 
 }  // namespace harc::skeleton

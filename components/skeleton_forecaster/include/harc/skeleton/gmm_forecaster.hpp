@@ -34,18 +34,19 @@ const char* to_string(ClusterInit i);
 ClusterInit parse_cluster_init(const std::string& s);
 
 struct GmmForecasterConfig {
-  int pose_components = 10;   ///< PCA components per frame (thesis 10)
-  int clusters = 100;         ///< GMM components (thesis 100)
-  int input_dct = 2;          ///< DCT coefficients of the observed motion per PCA component
-  int output_dct = 6;         ///< DCT coefficients of the future motion per PCA component
-  double reg = 1e-2;          ///< covariance regularisation, relative to the mean variance (validated)
-  ClusterInit init = ClusterInit::kKMeans;  // chosen on validation data (docs/skeleton_forecaster.md)
-  int dtw_band = 2;           ///< Sakoe-Chiba radius, in subsampled frames
-  int dtw_subsample = 3;      ///< DTW series take every n-th frame of the 72-frame window
-  int max_windows = 6000;     ///< training windows kept (gesture-balanced sample)
+  int pose_components = 10;  ///< PCA components per frame (thesis 10)
+  int clusters = 100;        ///< GMM components (thesis 100)
+  int input_dct = 2;         ///< DCT coefficients of the observed motion per PCA component
+  int output_dct = 6;        ///< DCT coefficients of the future motion per PCA component
+  double reg = 1e-2;  ///< covariance regularisation, relative to the mean variance (validated)
+  ClusterInit init =
+      ClusterInit::kKMeans;       // chosen on validation data (docs/skeleton_forecaster.md)
+  int dtw_band = 2;               ///< Sakoe-Chiba radius, in subsampled frames
+  int dtw_subsample = 3;          ///< DTW series take every n-th frame of the 72-frame window
+  int max_windows = 6000;         ///< training windows kept (gesture-balanced sample)
   bool balance_segments = false;  ///< gesture-balanced sampling (lost 2.5 mm on validation: off)
   int em_iterations = 60;
-  int hypotheses = 3;         ///< K hypotheses published
+  int hypotheses = 3;  ///< K hypotheses published
   std::uint64_t seed = 1;
   SegmentationConfig segmentation{};
 };
@@ -67,7 +68,8 @@ class GmmForecaster final : public Forecaster {
   /// @throws SkeletonError for another magic, version, layout, window size, truncated data or
   ///         non-finite parameters.
   static std::unique_ptr<GmmForecaster> load(const std::string& path);
-  static std::unique_ptr<GmmForecaster> read(std::istream& in, const std::string& source = "<stream>");
+  static std::unique_ptr<GmmForecaster> read(std::istream& in,
+                                             const std::string& source = "<stream>");
   void save(const std::string& path) const;
   void write(std::ostream& out) const;
 

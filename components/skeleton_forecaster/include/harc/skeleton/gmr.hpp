@@ -29,16 +29,18 @@ class Gmr {
   /// m_k(x_I).
   Eigen::VectorXd conditional_mean(int k, const Eigen::VectorXd& x_in) const;
   /// S_k.
-  const Eigen::MatrixXd& conditional_cov(int k) const { return cond_cov_[static_cast<std::size_t>(k)]; }
+  const Eigen::MatrixXd& conditional_cov(int k) const {
+    return cond_cov_[static_cast<std::size_t>(k)];
+  }
   /// Σ_k h_k m_k; writes h into *h when given.
   Eigen::VectorXd predict(const Eigen::VectorXd& x_in, Eigen::VectorXd* h = nullptr) const;
 
  private:
   int din_, dout_;
-  std::vector<double> log_w_;            // log π_k − ½ log|Σ_k^II| − ½ d_I log 2π
+  std::vector<double> log_w_;  // log π_k − ½ log|Σ_k^II| − ½ d_I log 2π
   std::vector<Eigen::VectorXd> mu_in_, mu_out_;
-  std::vector<Eigen::MatrixXd> inv_l_;   // L⁻¹ with Σ^II = L Lᵀ
-  std::vector<Eigen::MatrixXd> reg_;     // Σ^OI (Σ^II)⁻¹
+  std::vector<Eigen::MatrixXd> inv_l_;  // L⁻¹ with Σ^II = L Lᵀ
+  std::vector<Eigen::MatrixXd> reg_;    // Σ^OI (Σ^II)⁻¹
   std::vector<Eigen::MatrixXd> cond_cov_;
 };
 

@@ -22,7 +22,15 @@ struct OnlineConfig {
   int max_interpolated_frames = 3;
 };
 
-enum class OnlineStatus { kForecast, kWarmingUp, kDuplicate, kOutOfOrder, kRejected, kPersonLost, kGapReset };
+enum class OnlineStatus {
+  kForecast,
+  kWarmingUp,
+  kDuplicate,
+  kOutOfOrder,
+  kRejected,
+  kPersonLost,
+  kGapReset
+};
 const char* to_string(OnlineStatus s);
 
 /// One incoming skeleton: joint_count positions (m) and tracking values as received. Plain

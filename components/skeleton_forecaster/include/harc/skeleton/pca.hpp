@@ -5,11 +5,13 @@
 namespace harc::skeleton {
 
 struct Pca {
-  Eigen::VectorXd mean;               ///< d
-  Eigen::MatrixXd components;         ///< d × k, orthonormal columns, by decreasing variance
-  Eigen::VectorXd explained_variance; ///< k eigenvalues of the sample covariance
+  Eigen::VectorXd mean;                ///< d
+  Eigen::MatrixXd components;          ///< d × k, orthonormal columns, by decreasing variance
+  Eigen::VectorXd explained_variance;  ///< k eigenvalues of the sample covariance
 
-  Eigen::VectorXd project(const Eigen::VectorXd& x) const { return components.transpose() * (x - mean); }
+  Eigen::VectorXd project(const Eigen::VectorXd& x) const {
+    return components.transpose() * (x - mean);
+  }
   Eigen::VectorXd reconstruct(const Eigen::VectorXd& z) const { return mean + components * z; }
   /// Fraction of the total variance the k components keep (filled by fit_pca).
   double kept_fraction = 0.0;

@@ -10,9 +10,10 @@
 namespace harc::skeleton {
 
 struct SegmentationConfig {
-  double smoothing_s = 0.1;    ///< moving-average window of the speed, s
-  double pause_speed = 0.08;   ///< m/s: a minimum below this is a boundary
-  double dip_ratio = 0.35;     ///< a minimum below this fraction of both neighbouring peaks is a boundary
+  double smoothing_s = 0.1;   ///< moving-average window of the speed, s
+  double pause_speed = 0.08;  ///< m/s: a minimum below this is a boundary
+  double dip_ratio =
+      0.35;  ///< a minimum below this fraction of both neighbouring peaks is a boundary
   double min_segment_s = 0.3;  ///< boundaries closer than this are merged (the slower minimum wins)
 };
 

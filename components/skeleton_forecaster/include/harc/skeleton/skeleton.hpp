@@ -18,12 +18,31 @@ inline constexpr int kAzureJoints = 32;  ///< Azure Kinect body tracking (K4ABT)
 
 /// Kinect v2 joint order (JointType_*), thesis layout.
 enum Joint : int {
-  kSpineBase = 0, kSpineMid = 1, kNeck = 2, kHead = 3,
-  kShoulderL = 4, kElbowL = 5, kWristL = 6, kHandL = 7,
-  kShoulderR = 8, kElbowR = 9, kWristR = 10, kHandR = 11,
-  kHipL = 12, kKneeL = 13, kAnkleL = 14, kFootL = 15,
-  kHipR = 16, kKneeR = 17, kAnkleR = 18, kFootR = 19,
-  kSpineShoulder = 20, kHandTipL = 21, kThumbL = 22, kHandTipR = 23, kThumbR = 24,
+  kSpineBase = 0,
+  kSpineMid = 1,
+  kNeck = 2,
+  kHead = 3,
+  kShoulderL = 4,
+  kElbowL = 5,
+  kWristL = 6,
+  kHandL = 7,
+  kShoulderR = 8,
+  kElbowR = 9,
+  kWristR = 10,
+  kHandR = 11,
+  kHipL = 12,
+  kKneeL = 13,
+  kAnkleL = 14,
+  kFootL = 15,
+  kHipR = 16,
+  kKneeR = 17,
+  kAnkleR = 18,
+  kFootR = 19,
+  kSpineShoulder = 20,
+  kHandTipL = 21,
+  kThumbL = 22,
+  kHandTipR = 23,
+  kThumbR = 24,
 };
 
 /// Kinect tracking state per joint (the IDL's Joint_.tracking uses the same numbers).
@@ -41,7 +60,7 @@ struct Frame {
 
 /// A recording of one person (one subject, one session).
 struct Sequence {
-  std::string subject;           ///< subject id, the unit of the train/test split
+  std::string subject;  ///< subject id, the unit of the train/test split
   std::string frame_id = "world";
   double fps = 30.0;
   std::vector<Frame> frames;

@@ -21,12 +21,12 @@ struct SubjectProfile {
   int index = 0;
   bool seated = true;
   bool left_handed = false;
-  double height_scale = 1.0;   ///< body size, 1 = 1.75 m adult
-  double arm_scale = 1.0;      ///< extra arm length factor
-  double speed = 1.0;          ///< > 1: slower (duration multiplier)
-  double noise_m = 0.005;      ///< white sensor noise σ, m
-  double drop_rate = 1.0;      ///< multiplier of the base joint-dropout rate
-  double bench_offset_y = 0.0; ///< how far the person sits from the bench, m
+  double height_scale = 1.0;    ///< body size, 1 = 1.75 m adult
+  double arm_scale = 1.0;       ///< extra arm length factor
+  double speed = 1.0;           ///< > 1: slower (duration multiplier)
+  double noise_m = 0.005;       ///< white sensor noise σ, m
+  double drop_rate = 1.0;       ///< multiplier of the base joint-dropout rate
+  double bench_offset_y = 0.0;  ///< how far the person sits from the bench, m
 };
 
 struct GeneratorConfig {
@@ -35,8 +35,8 @@ struct GeneratorConfig {
   int sessions = 2;                 ///< sequences per subject
   double seconds_per_session = 90;  ///< s
   double fps = 30.0;
-  double unscripted_rate = 0.08;    ///< probability that an unscripted motion follows a step
-  double noise_scale = 1.0;         ///< scales every sensor noise and dropout
+  double unscripted_rate = 0.08;  ///< probability that an unscripted motion follows a step
+  double noise_scale = 1.0;       ///< scales every sensor noise and dropout
 };
 
 /// Draws the profile of subject `index` (independent of how many subjects are generated).

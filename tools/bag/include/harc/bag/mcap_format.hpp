@@ -43,17 +43,17 @@ enum class Op : uint8_t {
 };
 
 struct Schema {
-  uint16_t id = 0;        ///< 0 is reserved (a channel without schema)
-  std::string name;       ///< e.g. "harc_msgs/msg/WheelState"
-  std::string encoding;   ///< e.g. "ros2idl"
-  std::string data;       ///< the schema text (IDL)
+  uint16_t id = 0;       ///< 0 is reserved (a channel without schema)
+  std::string name;      ///< e.g. "harc_msgs/msg/WheelState"
+  std::string encoding;  ///< e.g. "ros2idl"
+  std::string data;      ///< the schema text (IDL)
 };
 
 struct Channel {
   uint16_t id = 0;
   uint16_t schema_id = 0;
   std::string topic;
-  std::string message_encoding;   ///< "cdr"
+  std::string message_encoding;  ///< "cdr"
   std::map<std::string, std::string> metadata;
 };
 
@@ -64,8 +64,8 @@ struct Statistics {
   uint32_t attachment_count = 0;
   uint32_t metadata_count = 0;
   uint32_t chunk_count = 0;
-  uint64_t message_start_time = 0;   ///< ns, earliest log time (0 when no messages)
-  uint64_t message_end_time = 0;     ///< ns, latest log time
+  uint64_t message_start_time = 0;  ///< ns, earliest log time (0 when no messages)
+  uint64_t message_end_time = 0;    ///< ns, latest log time
   std::map<uint16_t, uint64_t> channel_message_counts;
 };
 

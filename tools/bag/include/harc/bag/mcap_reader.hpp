@@ -16,8 +16,8 @@ namespace harc::bag {
 struct MessageView {
   const Channel* channel = nullptr;
   uint32_t sequence = 0;
-  uint64_t log_time = 0;       ///< ns
-  uint64_t publish_time = 0;   ///< ns
+  uint64_t log_time = 0;      ///< ns
+  uint64_t publish_time = 0;  ///< ns
   const uint8_t* data = nullptr;
   std::size_t size = 0;
 };
@@ -30,7 +30,7 @@ struct BagSummary {
   std::vector<ChunkIndex> chunks;  ///< only when read from the summary section
   bool from_summary = false;       ///< true: read from the index at the end (no scan)
   uint64_t file_size = 0;
-  std::string problem;             ///< "" when intact, else where and why reading stopped
+  std::string problem;  ///< "" when intact, else where and why reading stopped
 };
 
 class McapReader {

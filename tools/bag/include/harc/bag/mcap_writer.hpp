@@ -13,9 +13,9 @@
 namespace harc::bag {
 
 struct WriterOptions {
-  std::string profile = "ros2";        ///< MCAP profile: CDR messages, ros2idl/ros2msg schemas
+  std::string profile = "ros2";  ///< MCAP profile: CDR messages, ros2idl/ros2msg schemas
   std::string library = "harc bag";
-  std::size_t chunk_size = 1 << 20;    ///< a chunk is closed once it holds this many bytes
+  std::size_t chunk_size = 1 << 20;  ///< a chunk is closed once it holds this many bytes
   /// Flush each finished chunk to the OS, so a crash loses at most the open chunk.
   bool flush_chunks = true;
 };
@@ -24,12 +24,13 @@ class McapWriter {
  public:
   /// Creates (truncates) `path` and writes magic and header. @throws BagError.
   explicit McapWriter(const std::string& path, WriterOptions options = {});
-  ~McapWriter();   ///< close()s; errors there are swallowed (call close() to see them)
+  ~McapWriter();  ///< close()s; errors there are swallowed (call close() to see them)
   McapWriter(const McapWriter&) = delete;
   McapWriter& operator=(const McapWriter&) = delete;
 
   /// @return the new schema id (1, 2, ...).
-  uint16_t add_schema(const std::string& name, const std::string& encoding, const std::string& data);
+  uint16_t add_schema(const std::string& name, const std::string& encoding,
+                      const std::string& data);
   /// @param schema_id 0 for none, else an id from add_schema(). @throws BagError otherwise.
   uint16_t add_channel(uint16_t schema_id, const std::string& topic,
                        const std::string& message_encoding,

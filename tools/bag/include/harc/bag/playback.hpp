@@ -32,7 +32,7 @@ class TimingStats {
   std::size_t count() const { return errors_.size(); }
   double mean_abs_us() const;
   double max_abs_us() const;
-  double percentile_abs_us(double p) const;   ///< p in [0, 100]
+  double percentile_abs_us(double p) const;  ///< p in [0, 100]
 
  private:
   std::vector<int64_t> errors_;

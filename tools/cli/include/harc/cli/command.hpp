@@ -26,8 +26,9 @@ bool register_command(const std::string& name, const std::string& summary, Comma
 
 #define HARC_CLI_CAT2(a, b) a##b
 #define HARC_CLI_CAT(a, b) HARC_CLI_CAT2(a, b)
-#define HARC_REGISTER_COMMAND(name, summary, fn)                                      \
-  namespace {                                                                         \
-  [[maybe_unused]] const bool HARC_CLI_CAT(harc_command_, __LINE__) =                  \
-      ::harc::cli::register_command(name, summary, fn);                                \
+#define HARC_REGISTER_COMMAND(name, summary, fn)                                                   \
+  namespace {                                                                                      \
+  [[maybe_unused]] const bool HARC_CLI_CAT(harc_command_,                                          \
+                                           __LINE__) = ::harc::cli::register_command(name,         \
+                                                                                     summary, fn); \
   }

@@ -14,7 +14,9 @@
 #include "harc/introspection/type_desc.hpp"
 #include "harc/introspection/value.hpp"
 
-namespace YAML { class Node; }
+namespace YAML {
+class Node;
+}
 
 namespace harc::introspection {
 

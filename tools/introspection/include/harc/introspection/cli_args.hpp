@@ -28,8 +28,9 @@ class Args {
 
   /// Typed getters with a default; @throws UsageError naming the option and the bad value.
   double number(const std::string& name, double fallback, double min, double max) const;
-  long long integer(const std::string& name, long long fallback, long long min, long long max) const;
-  std::optional<int> domain() const;   ///< --domain N
+  long long integer(const std::string& name, long long fallback, long long min,
+                    long long max) const;
+  std::optional<int> domain() const;  ///< --domain N
 
  private:
   std::set<std::string> flags_;

@@ -35,7 +35,8 @@ class Session;
 /// Resolves a wire type name to a codec description: from the TypeObjects this binary links
 /// first, else (with a session) over TypeLookup from the writers' TypeInformation. On
 /// failure returns nullptr and sets `why` to a sentence for the user.
-TypeDescPtr resolve_type(const std::string& wire_type, std::string* why, Session* session = nullptr);
+TypeDescPtr resolve_type(const std::string& wire_type, std::string* why,
+                         Session* session = nullptr);
 
 /// Prints the endpoints of a topic (used by `topic info` and when a type is unknown).
 void print_endpoints(std::ostream& out, const Graph& graph, const std::string& dds_topic);

@@ -5,8 +5,8 @@
 //    generated class of a type;
 //  - type resolution: wire name -> DynamicType from the TypeObjects this binary links
 //    (harc's own IDL), -> TypeDesc for the CDR codec.
-#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastrtps/types/DynamicTypePtr.h>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <cstdint>
 #include <string>
@@ -29,7 +29,8 @@ class RawType final : public eprosima::fastdds::dds::TopicDataType {
   std::function<uint32_t()> getSerializedSizeProvider(void* data) override;
   void* createData() override;
   void deleteData(void* data) override;
-  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override;
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
+              bool force_md5) override;
 };
 
 /// The DynamicType of a type this binary links (harc's IDL), built from its registered

@@ -22,7 +22,7 @@ struct QosSummary {
   double deadline_s = std::numeric_limits<double>::infinity();
   double liveliness_lease_s = std::numeric_limits<double>::infinity();
   bool exclusive_ownership = false;
-  std::vector<std::string> partitions;   ///< empty = the default partition
+  std::vector<std::string> partitions;  ///< empty = the default partition
 
   /// "reliable, transient_local, deadline 0.02 s, liveliness automatic 0.5 s".
   std::string describe() const;
@@ -34,37 +34,37 @@ struct QosSummary {
 std::vector<std::string> qos_incompatibilities(const QosSummary& writer, const QosSummary& reader);
 
 struct Participant {
-  std::string guid;       ///< GUID prefix, dotted hex
-  std::string name;       ///< participant name (harc: the process name)
-  std::string host;       ///< harc.host property, else the first unicast address
-  std::string process;    ///< harc.process
-  int pid = 0;            ///< harc.pid (0 unknown)
-  std::vector<std::string> components;   ///< harc.components
-  bool is_tool = false;   ///< harc.tool: a `harc` command, hidden from node listings
+  std::string guid;                     ///< GUID prefix, dotted hex
+  std::string name;                     ///< participant name (harc: the process name)
+  std::string host;                     ///< harc.host property, else the first unicast address
+  std::string process;                  ///< harc.process
+  int pid = 0;                          ///< harc.pid (0 unknown)
+  std::vector<std::string> components;  ///< harc.components
+  bool is_tool = false;                 ///< harc.tool: a `harc` command, hidden from node listings
 };
 
 struct Endpoint {
   std::string guid;
   std::string participant_guid;
   bool is_writer = false;
-  std::string topic;       ///< DDS topic name
-  std::string type_name;   ///< wire type name
+  std::string topic;      ///< DDS topic name
+  std::string type_name;  ///< wire type name
   QosSummary qos;
-  bool has_type_information = false;   ///< the endpoint advertised TypeInformation/TypeObject
+  bool has_type_information = false;  ///< the endpoint advertised TypeInformation/TypeObject
 };
 
 struct TopicSummary {
-  std::string topic;                  ///< DDS name
-  std::vector<std::string> types;     ///< distinct type names (more than one: a mismatch)
+  std::string topic;               ///< DDS name
+  std::vector<std::string> types;  ///< distinct type names (more than one: a mismatch)
   int publishers = 0;
   int subscribers = 0;
-  std::vector<std::string> hosts;     ///< distinct hosts with endpoints on it
+  std::vector<std::string> hosts;  ///< distinct hosts with endpoints on it
 };
 
 struct Incompatibility {
   Endpoint writer;
   Endpoint reader;
-  std::vector<std::string> reasons;   ///< qos_incompatibilities(), or a type-name mismatch
+  std::vector<std::string> reasons;  ///< qos_incompatibilities(), or a type-name mismatch
 };
 
 class Graph {
@@ -94,6 +94,7 @@ class Graph {
 /// Up to `n` candidates closest to `wanted` by edit distance (ties by name), for "unknown
 /// topic /x; did you mean ...". Candidates further than half the name's length are dropped.
 std::vector<std::string> closest_names(const std::string& wanted,
-                                       const std::vector<std::string>& candidates, std::size_t n = 3);
+                                       const std::vector<std::string>& candidates,
+                                       std::size_t n = 3);
 
 }  // namespace harc::introspection

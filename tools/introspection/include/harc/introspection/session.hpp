@@ -28,16 +28,16 @@ namespace harc::introspection {
 class TypeLookup;
 
 struct SessionOptions {
-  std::optional<int> domain_id;   ///< default: $HARC_DOMAIN_ID, else 0
-  std::string profile_file;       ///< default: $HARC_DDS_PROFILE ("" = built-in transports)
-  std::string tool_name = "harc"; ///< participant name, e.g. "harc topic echo"
+  std::optional<int> domain_id;    ///< default: $HARC_DOMAIN_ID, else 0
+  std::string profile_file;        ///< default: $HARC_DDS_PROFILE ("" = built-in transports)
+  std::string tool_name = "harc";  ///< participant name, e.g. "harc topic echo"
 };
 
 /// One received sample (payload incl. encapsulation header) and its timestamps (ns).
 struct RawSample {
   RawBytes data;
-  int64_t source_ns = 0;      ///< writer's source timestamp
-  int64_t reception_ns = 0;   ///< when it arrived here (system clock)
+  int64_t source_ns = 0;     ///< writer's source timestamp
+  int64_t reception_ns = 0;  ///< when it arrived here (system clock)
 };
 
 /// What an endpoint created with `qos` offers or requests, as discovery reports it (the
@@ -76,8 +76,9 @@ class Session {
   /// Subscribes to a DDS topic with the given wire type name and QoS (history depth
   /// included); `on_sample` runs on a DDS thread.
   /// @throws harc::DdsError if the reader cannot be created.
-  std::unique_ptr<Subscription> subscribe(const std::string& dds_topic, const std::string& type_name,
-                                          const Qos& qos, std::function<void(RawSample&&)> on_sample);
+  std::unique_ptr<Subscription> subscribe(const std::string& dds_topic,
+                                          const std::string& type_name, const Qos& qos,
+                                          std::function<void(RawSample&&)> on_sample);
 
   class Publication {
    public:

@@ -8,7 +8,7 @@
 namespace harc::introspection {
 
 struct WindowStats {
-  std::size_t samples = 0;   ///< values in the window
+  std::size_t samples = 0;  ///< values in the window
   double mean = 0, min = 0, max = 0, stddev = 0;
 };
 

@@ -12,17 +12,33 @@ namespace harc::introspection {
 
 struct TypeDesc {
   enum class Kind {
-    kBool, kByte, kChar, kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kInt64, kUInt64,
-    kFloat32, kFloat64, kString, kEnum, kStruct, kSequence, kArray,
+    kBool,
+    kByte,
+    kChar,
+    kInt8,
+    kUInt8,
+    kInt16,
+    kUInt16,
+    kInt32,
+    kUInt32,
+    kInt64,
+    kUInt64,
+    kFloat32,
+    kFloat64,
+    kString,
+    kEnum,
+    kStruct,
+    kSequence,
+    kArray,
   };
   Kind kind = Kind::kStruct;
-  std::string name;   ///< type name (structs, enums); "" for anonymous collections
+  std::string name;  ///< type name (structs, enums); "" for anonymous collections
   /// kStruct: members in declaration order.
   std::vector<std::pair<std::string, std::shared_ptr<const TypeDesc>>> members;
-  std::shared_ptr<const TypeDesc> element;   ///< kSequence, kArray
-  uint32_t bound = 0;                        ///< kSequence/kString: 0 = unbounded
-  uint32_t length = 0;                       ///< kArray: element count (all dimensions)
-  std::map<uint32_t, std::string> enumerators;   ///< kEnum: value -> label
+  std::shared_ptr<const TypeDesc> element;      ///< kSequence, kArray
+  uint32_t bound = 0;                           ///< kSequence/kString: 0 = unbounded
+  uint32_t length = 0;                          ///< kArray: element count (all dimensions)
+  std::map<uint32_t, std::string> enumerators;  ///< kEnum: value -> label
 };
 
 using TypeDescPtr = std::shared_ptr<const TypeDesc>;

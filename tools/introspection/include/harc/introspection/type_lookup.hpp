@@ -24,9 +24,11 @@ namespace harc::introspection {
 class TypeLookup {
  public:
   /// A writer of `type_name` advertised `info` (discovery thread). The latest one wins.
-  void advertised(const std::string& type_name, const eprosima::fastrtps::types::TypeInformation& info);
+  void advertised(const std::string& type_name,
+                  const eprosima::fastrtps::types::TypeInformation& info);
   /// A get_types reply (discovery thread: on_type_discovery with no topic name).
-  void reply(const eprosima::fastrtps::types::TypeIdentifier& id, const eprosima::fastrtps::types::TypeObject& obj);
+  void reply(const eprosima::fastrtps::types::TypeIdentifier& id,
+             const eprosima::fastrtps::types::TypeObject& obj);
 
   /// Requests the complete TypeObjects of `type_name` and of every type it refers to
   /// (walking members, bases, aliases and collection elements, in as many round trips as
@@ -34,15 +36,17 @@ class TypeLookup {
   /// to the TypeObjectFactory and builds the DynamicType. Returns nullptr and sets `why`
   /// when no writer advertised TypeInformation or the replies did not arrive within
   /// `timeout`.
-  eprosima::fastrtps::types::DynamicType_ptr resolve(eprosima::fastdds::dds::DomainParticipant& participant,
-                                                     const std::string& type_name, std::chrono::milliseconds timeout,
-                                                     std::string* why);
+  eprosima::fastrtps::types::DynamicType_ptr resolve(
+      eprosima::fastdds::dds::DomainParticipant& participant, const std::string& type_name,
+      std::chrono::milliseconds timeout, std::string* why);
 
  private:
   std::mutex m_;
   std::condition_variable cv_;
-  std::map<std::string, eprosima::fastrtps::types::TypeInformation> infos_;   // by type name
-  std::vector<std::pair<eprosima::fastrtps::types::TypeIdentifier, eprosima::fastrtps::types::TypeObject>> replies_;
+  std::map<std::string, eprosima::fastrtps::types::TypeInformation> infos_;  // by type name
+  std::vector<
+      std::pair<eprosima::fastrtps::types::TypeIdentifier, eprosima::fastrtps::types::TypeObject>>
+      replies_;
 };
 
 }  // namespace harc::introspection

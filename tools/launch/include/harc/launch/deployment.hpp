@@ -38,8 +38,8 @@ class DeploymentError : public ConfigError {
   DeploymentError(std::string file, int line, const std::string& message);
   DeploymentError(std::string file, int line, int column, const std::string& message);
   const std::string& file() const { return file_; }
-  int line() const { return line_; }       ///< 1-based; 0 when the error is not tied to a line
-  int column() const { return column_; }   ///< 1-based; 0 when unknown
+  int line() const { return line_; }      ///< 1-based; 0 when the error is not tied to a line
+  int column() const { return column_; }  ///< 1-based; 0 when unknown
   const std::string& message() const { return message_; }
 
  private:
@@ -69,8 +69,8 @@ struct Discovery {
 
 struct Host {
   std::string name;
-  std::string address;   ///< IPv4 dotted quad, used for unicast peers and server locators
-  std::string role;      ///< free text (compute, bridge, ...); shown by --dry-run
+  std::string address;  ///< IPv4 dotted quad, used for unicast peers and server locators
+  std::string role;     ///< free text (compute, bridge, ...); shown by --dry-run
   int line = 0;
 };
 
@@ -79,32 +79,32 @@ const char* to_string(RespawnPolicy policy);
 
 struct Respawn {
   RespawnPolicy policy = RespawnPolicy::kNever;
-  int max_restarts = 5;          ///< restarts after which the supervisor gives up (>= 0)
-  int backoff_ms = 500;          ///< delay before the first restart
-  int backoff_max_ms = 10000;    ///< the delay doubles per restart up to this
+  int max_restarts = 5;        ///< restarts after which the supervisor gives up (>= 0)
+  int backoff_ms = 500;        ///< delay before the first restart
+  int backoff_max_ms = 10000;  ///< the delay doubles per restart up to this
 };
 
 struct Process {
   std::string name;
   std::string host;
-  std::vector<std::string> components;   ///< registered component names, for `harc run`
-  std::vector<std::string> command;      ///< raw argv instead of components (any program)
-  std::vector<std::string> parameters;   ///< parameter files, resolved against the file's dir
-  std::vector<std::string> args;         ///< extra arguments appended to `harc run`
+  std::vector<std::string> components;  ///< registered component names, for `harc run`
+  std::vector<std::string> command;     ///< raw argv instead of components (any program)
+  std::vector<std::string> parameters;  ///< parameter files, resolved against the file's dir
+  std::vector<std::string> args;        ///< extra arguments appended to `harc run`
   std::map<std::string, std::string> env;
   Respawn respawn;
   std::vector<std::string> depends_on;
-  double stop_timeout_s = 5.0;           ///< SIGKILL after this long without exiting
+  double stop_timeout_s = 5.0;  ///< SIGKILL after this long without exiting
   int line = 0;
 };
 
 struct Deployment {
-  std::string file;       ///< where it was read from ("<string>" for parsed text)
+  std::string file;  ///< where it was read from ("<string>" for parsed text)
   std::string name;
   int domain_id = 0;
   Discovery discovery;
-  std::vector<Host> hosts;          ///< in file order
-  std::vector<Process> processes;   ///< in file order
+  std::vector<Host> hosts;         ///< in file order
+  std::vector<Process> processes;  ///< in file order
 
   const Host* find_host(const std::string& name) const;
   const Process* find_process(const std::string& name) const;

@@ -28,8 +28,8 @@ bool should_respawn(const Respawn& policy, int restarts_done, bool failed);
 
 struct ChildSpec {
   std::string name;
-  std::vector<std::string> argv;              ///< argv[0] is looked up in PATH
-  std::map<std::string, std::string> env;     ///< added to (overriding) the launcher's env
+  std::vector<std::string> argv;           ///< argv[0] is looked up in PATH
+  std::map<std::string, std::string> env;  ///< added to (overriding) the launcher's env
   Respawn respawn;
   double stop_timeout_s = 5.0;
 };
@@ -48,8 +48,8 @@ struct Event {
   EventKind kind;
   std::string process;
   int pid = 0;
-  int exit_code = -1;   ///< valid when signal == 0 (kExited)
-  int signal = 0;       ///< terminating signal (kExited) or signal sent (kStopping)
+  int exit_code = -1;  ///< valid when signal == 0 (kExited)
+  int signal = 0;      ///< terminating signal (kExited) or signal sent (kStopping)
   int restart = 0;
   int delay_ms = 0;
   std::string detail;
@@ -71,7 +71,7 @@ class Supervisor {
  public:
   /// @param children in start order (start_order() gives it for a deployment).
   Supervisor(std::vector<ChildSpec> children, SupervisorOptions options = {});
-  ~Supervisor();   ///< SIGKILLs any child still running
+  ~Supervisor();  ///< SIGKILLs any child still running
   Supervisor(const Supervisor&) = delete;
   Supervisor& operator=(const Supervisor&) = delete;
 

@@ -46,14 +46,14 @@ template <class Cond, class... Args>
 
 // The condition is the first argument; HARC_FIRST_ picks it without a GNU extension.
 #define HARC_FIRST_(first, ...) first
-#define HARC_THROW_UNLESS(...)                                                           \
-  do {                                                                                   \
-    if (!(HARC_FIRST_(__VA_ARGS__, 0))) {                                                \
-      ::harc::detail::throw_invalid(__FILE__, __LINE__, #__VA_ARGS__, __VA_ARGS__);        \
-    }                                                                                    \
+#define HARC_THROW_UNLESS(...)                                                      \
+  do {                                                                              \
+    if (!(HARC_FIRST_(__VA_ARGS__, 0))) {                                           \
+      ::harc::detail::throw_invalid(__FILE__, __LINE__, #__VA_ARGS__, __VA_ARGS__); \
+    }                                                                               \
   } while (false)
-#define HARC_ASSERT(cond)                                                     \
-  do {                                                                        \
+#define HARC_ASSERT(cond)                                                    \
+  do {                                                                       \
     if (!(cond)) ::harc::detail::abort_invariant(#cond, __FILE__, __LINE__); \
   } while (false)
 #ifdef NDEBUG

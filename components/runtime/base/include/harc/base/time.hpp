@@ -29,7 +29,10 @@ class Time {
   constexpr Time operator+(Duration d) const { return Time(ns_ + d.count()); }
   constexpr Time operator-(Duration d) const { return Time(ns_ - d.count()); }
   constexpr Duration operator-(Time other) const { return Duration(ns_ - other.ns_); }
-  constexpr Time& operator+=(Duration d) { ns_ += d.count(); return *this; }
+  constexpr Time& operator+=(Duration d) {
+    ns_ += d.count();
+    return *this;
+  }
   constexpr bool operator==(Time o) const { return ns_ == o.ns_; }
   constexpr bool operator!=(Time o) const { return ns_ != o.ns_; }
   constexpr bool operator<(Time o) const { return ns_ < o.ns_; }

@@ -27,8 +27,8 @@ class DdsNode {
 
   /// The topic `dds_name` of type `type` (registered with the participant on first use).
   /// Throws DdsError if the topic exists with another type.
-  eprosima::fastdds::dds::Topic* acquire_topic(const std::string& dds_name,
-                                               std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
+  eprosima::fastdds::dds::Topic* acquire_topic(
+      const std::string& dds_name, std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
   void release_topic(eprosima::fastdds::dds::Topic* topic);
 
  private:

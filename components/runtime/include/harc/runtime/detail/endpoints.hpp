@@ -2,8 +2,8 @@
 // Type-erased DDS endpoints behind the typed handles of component.hpp. Internal: component
 // code uses Publisher<Msg>, create_subscription, create_service and Client<Srv>.
 
-#include <harc/runtime/qos.hpp>
 #include <harc/base/time.hpp>
+#include <harc/runtime/qos.hpp>
 
 #include <functional>
 #include <memory>
@@ -11,7 +11,9 @@
 #include <shared_mutex>
 #include <string>
 
-namespace eprosima::fastdds::dds { class TopicDataType; }
+namespace eprosima::fastdds::dds {
+class TopicDataType;
+}
 
 namespace harc {
 
@@ -81,7 +83,8 @@ class Reader {
   using Callback = std::function<void(const void* sample, const MessageInfo& info)>;
   static std::shared_ptr<Reader> create(EndpointEnv env, const std::string& dds_topic,
                                         std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type,
-                                        const Qos& qos, Callback callback, SubscriptionOptions options);
+                                        const Qos& qos, Callback callback,
+                                        SubscriptionOptions options);
   virtual ~Reader() = default;
   virtual int matched_count() const = 0;
 };

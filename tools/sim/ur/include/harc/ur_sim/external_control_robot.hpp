@@ -20,7 +20,6 @@ namespace harc::ur_sim {
 
 namespace net = harc::ur::net;
 
-
 struct ProgramEndpoints {
   std::string host;
   uint16_t reverse = 0, trajectory = 0, script_command = 0;
@@ -72,7 +71,7 @@ class ExternalControlRobot {
   uint16_t sender_port_;
   Duration fetch_retry_;
   Duration next_fetch_{0};
-  net::Socket fetch_;              // program request in progress (never blocks the cycle)
+  net::Socket fetch_;  // program request in progress (never blocks the cycle)
   std::vector<uint8_t> fetch_buf_;
   Duration fetch_deadline_{0};
   bool running_ = false;

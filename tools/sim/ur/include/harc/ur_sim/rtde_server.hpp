@@ -21,8 +21,8 @@ namespace net = harc::ur::net;
 /// Everything a data package can carry, filled by the controller each cycle.
 struct ControllerOutputs {
   double timestamp = 0;
-  std::array<double, 6> actual_q{}, actual_qd{}, target_q{}, target_qd{}, actual_tcp_pose{}, actual_tcp_force{},
-      actual_current{};
+  std::array<double, 6> actual_q{}, actual_qd{}, target_q{}, target_qd{}, actual_tcp_pose{},
+      actual_tcp_force{}, actual_current{};
   int32_t robot_mode = 7, safety_mode = 1, safety_status = 1;
   uint32_t runtime_state = 1, robot_status_bits = 0, safety_status_bits = 1;
   double speed_scaling = 1, target_speed_fraction = 1;
@@ -52,8 +52,8 @@ class RtdeServer {
   /// @param max_frequency 500 (e-Series) or 125 (CB3) Hz.
   /// @param cycle_hz controller cycle rate at which tick() is called.
   /// @param max_protocol 2, or 1 for an old controller that refuses protocol 2.
-  RtdeServer(const std::string& host, uint16_t port, std::array<uint32_t, 4> version, double cycle_hz,
-             int max_protocol = 2);
+  RtdeServer(const std::string& host, uint16_t port, std::array<uint32_t, 4> version,
+             double cycle_hz, int max_protocol = 2);
   ~RtdeServer();
   uint16_t port() const { return listener_.port(); }
 

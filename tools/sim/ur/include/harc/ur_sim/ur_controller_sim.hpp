@@ -21,7 +21,7 @@ namespace harc::ur_sim {
 
 struct SimConfig {
   std::string host = "127.0.0.1";
-  uint16_t rtde_port = 30004;      ///< 0 = ephemeral (tests)
+  uint16_t rtde_port = 30004;  ///< 0 = ephemeral (tests)
   uint16_t primary_port = 30001;
   uint16_t secondary_port = 30002;
   std::array<uint32_t, 4> version{5, 15, 0, 0};  ///< major ≥ 5: e-Series, 500 Hz
@@ -49,7 +49,7 @@ struct SimSnapshot {
   RtdeServerCounters rtde;
   size_t rtde_clients = 0;
   int64_t cycles = 0;
-  int64_t overruns = 0;  ///< cycles started more than one period late
+  int64_t overruns = 0;            ///< cycles started more than one period late
   std::vector<std::string> texts;  ///< text messages emitted so far (last 100)
 };
 

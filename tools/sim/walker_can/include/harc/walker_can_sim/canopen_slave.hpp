@@ -20,7 +20,8 @@ using can::CanFrame;
 
 class CanopenSlave {
  public:
-  static constexpr uint8_t kBootUp = 0x00, kStopped = 0x04, kOperational = 0x05, kPreOperational = 0x7F;
+  static constexpr uint8_t kBootUp = 0x00, kStopped = 0x04, kOperational = 0x05,
+                           kPreOperational = 0x7F;
 
   CanopenSlave(uint8_t node_id, std::string name);
   virtual ~CanopenSlave() = default;
@@ -45,7 +46,8 @@ class CanopenSlave {
   /// Applied RPDOs and the SYNC instant: update the model, then TPDOs are built.
   virtual void on_sync(Duration /*now*/, std::vector<CanFrame>& /*tx*/) {}
   /// An object was written (SDO or RPDO).
-  virtual void on_write(uint16_t /*index*/, uint8_t /*sub*/, Duration /*now*/, std::vector<CanFrame>& /*tx*/) {}
+  virtual void on_write(uint16_t /*index*/, uint8_t /*sub*/, Duration /*now*/,
+                        std::vector<CanFrame>& /*tx*/) {}
   virtual void on_master_lost(Duration /*now*/, std::vector<CanFrame>& /*tx*/) {}
   /// Refresh mapped OD values before a TPDO is built.
   virtual void before_tpdo(Duration /*now*/) {}

@@ -10,7 +10,7 @@ namespace harc::walker_can_sim {
 
 struct OdEntry {
   uint32_t value = 0;
-  uint8_t size = 4;       ///< bytes: 1, 2 or 4
+  uint8_t size = 4;  ///< bytes: 1, 2 or 4
   bool writable = false;
   bool mappable = false;
   bool is_signed = false;

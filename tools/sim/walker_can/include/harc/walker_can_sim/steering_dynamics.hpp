@@ -6,11 +6,11 @@
 namespace harc::walker_can_sim {
 
 struct SteeringParams {
-  double inertia = 0.02;       ///< J, kg·m² about the steering axis
-  double viscous = 0.05;       ///< b, N·m·s/rad
-  double coulomb = 0.03;       ///< τ_c, N·m
-  double stiction = 0.05;      ///< τ_s, N·m (≥ τ_c)
-  double alpha_max = 1.5;      ///< rad
+  double inertia = 0.02;   ///< J, kg·m² about the steering axis
+  double viscous = 0.05;   ///< b, N·m·s/rad
+  double coulomb = 0.03;   ///< τ_c, N·m
+  double stiction = 0.05;  ///< τ_s, N·m (≥ τ_c)
+  double alpha_max = 1.5;  ///< rad
 };
 
 class SteeringDynamics {
@@ -20,7 +20,10 @@ class SteeringDynamics {
   void step(double dt, double tau_motor, double tau_hand);
   double angle() const { return alpha_; }
   double rate() const { return rate_; }
-  void reset(double angle = 0.0) { alpha_ = angle; rate_ = 0.0; }
+  void reset(double angle = 0.0) {
+    alpha_ = angle;
+    rate_ = 0.0;
+  }
 
  private:
   SteeringParams p_;

@@ -15,8 +15,8 @@
 namespace harc::walker_can_sim {
 
 struct WalkerSimParams {
-  std::array<uint8_t, 2> drive_ids{1, 2};     ///< right, left
-  std::array<uint8_t, 2> encoder_ids{3, 4};   ///< rear right, rear left
+  std::array<uint8_t, 2> drive_ids{1, 2};    ///< right, left
+  std::array<uint8_t, 2> encoder_ids{3, 4};  ///< rear right, rear left
   double rated_torque_nm = 1.0;
   double drive_counts_per_rad = 65190.0;
   double encoder_counts_per_rev = 4096.0;
