@@ -9,7 +9,7 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-const char* kFile = R"(name: t
+constexpr const char* kFile = R"(name: t
 domain_id: 9
 discovery: {mode: server, host: nuc, port: 11900}
 hosts:
