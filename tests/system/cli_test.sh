@@ -45,7 +45,7 @@ check "topic hz measures the rate" 0 'average rate: (1[5-9]|2[0-5])\.[0-9]+ Hz' 
 check "topic bw reports bytes per second" 0 'B/s from [0-9]+ messages' -- "$HARC" topic bw /chatter --duration 1.5
 check "topic delay from the header stamp" 0 'average delay: -?[0-9.]+s' -- "$HARC" topic delay /harc/health --duration 2.5
 check "topic delay without a header says so" 1 'has no header.stamp' -- "$HARC" topic delay /chatter --duration 1
-check "pub: malformed YAML gives line and shape" 2 '<command line>:1: YAML syntax error.*|line 1: data' -- "$HARC" topic pub /x std_msgs/msg/String '{data: [1'
+check "pub: malformed YAML gives line and shape" 2 '<command line>:1:[0-9]+: malformed YAML \(YAML syntax error.*|line 1: data' -- "$HARC" topic pub /x std_msgs/msg/String '{data: [1'
 check "pub: wrong field names the field and the shape" 2 'unknown field \(expected one of data\).*the shape is: \{data: ""\}' -- "$HARC" topic pub /x std_msgs/msg/String '{dat: hi}'
 check "pub: unknown type says type information is missing" 1 'type information for foo/msg/Bar is not available' -- "$HARC" topic pub /x foo/msg/Bar '{}'
 check "pub --template prints the shape" 0 'header: \{stamp: \{sec: 0, nanosec: 0\}, frame_id: ""\}' -- "$HARC" topic pub /x sensor_msgs/msg/JointState --template

@@ -36,7 +36,6 @@ OnlineStatus OnlineForecaster::push(const RawSkeleton& s, Forecast* out, std::st
     if (why) *why = w;
     return OnlineStatus::kRejected;
   };
-  if (!std::isfinite(s.stamp_s)) return reject("non-finite stamp");
   if (!s.person_tracked) {
     reset();
     return OnlineStatus::kPersonLost;
@@ -45,7 +44,7 @@ OnlineStatus OnlineForecaster::push(const RawSkeleton& s, Forecast* out, std::st
       s.tracking.size() != s.positions.size())
     return reject(std::to_string(s.positions.size()) + " joints, expected 25 (Kinect v2 layout)");
   Frame f;
-  f.t = s.stamp_s;
+  f.t = s.stamp.seconds();
   for (int j = 0; j < kJoints; ++j) {
     const int t = s.tracking[static_cast<std::size_t>(j)];
     if (t < 0 || t > 2)
@@ -59,13 +58,13 @@ OnlineStatus OnlineForecaster::push(const RawSkeleton& s, Forecast* out, std::st
   }
   const double period = 1.0 / cfg_.fps;
   if (last_stamp_) {
-    const double dt = s.stamp_s - *last_stamp_;
+    const double dt = to_seconds(s.stamp - *last_stamp_);
     if (std::abs(dt) < 1e-3) return OnlineStatus::kDuplicate;
     if (dt < 0) return OnlineStatus::kOutOfOrder;
     const int missing = static_cast<int>(std::lround(dt / period)) - 1;
     if (missing > cfg_.max_interpolated_frames) {
       reset();
-      last_stamp_ = s.stamp_s;
+      last_stamp_ = s.stamp;
       Pose p;
       if (filler_.push(f, &p)) append(p);
       return OnlineStatus::kGapReset;
@@ -80,7 +79,7 @@ OnlineStatus OnlineForecaster::push(const RawSkeleton& s, Forecast* out, std::st
       }
     }
   }
-  last_stamp_ = s.stamp_s;
+  last_stamp_ = s.stamp;
   Pose p;
   if (!filler_.push(f, &p)) {  // no joint usable at all: treat as a lost person
     reset();

@@ -6,15 +6,9 @@
 
 namespace harc::skeleton {
 
-double stamp_seconds(const std_msgs::msg::Header& h) { return harc::from_msg(h.stamp()).seconds(); }
-
-void set_stamp(std_msgs::msg::Header& h, double seconds) {
-  h.stamp(harc::to_msg(Time::from_seconds(seconds)));
-}
-
 RawSkeleton from_msg(const harc_msgs::msg::Skeleton& msg) {
   RawSkeleton s;
-  s.stamp_s = stamp_seconds(msg.header());
+  s.stamp = harc::from_msg(msg.header().stamp());
   s.person_tracked = msg.tracked();
   for (const auto& j : msg.joints()) {
     s.positions.push_back({j.position().x(), j.position().y(), j.position().z()});
@@ -23,10 +17,10 @@ RawSkeleton from_msg(const harc_msgs::msg::Skeleton& msg) {
   return s;
 }
 
-harc_msgs::msg::Skeleton to_msg(const Frame& f, double stamp_s, const std::string& frame_id,
+harc_msgs::msg::Skeleton to_msg(const Frame& f, Time stamp, const std::string& frame_id,
                                 std::uint32_t person_id) {
   harc_msgs::msg::Skeleton m;
-  set_stamp(m.header(), stamp_s);
+  m.header().stamp(harc::to_msg(stamp));
   m.header().frame_id(frame_id);
   m.person_id(person_id);
   bool any = false;

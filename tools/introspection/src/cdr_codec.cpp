@@ -413,10 +413,9 @@ std::vector<uint8_t> encode_cdr_yaml(const TypeDesc& type, const std::string& te
                                      const std::string& source) {
   YAML::Node n;
   try {
-    n = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw CodecError(source + ":" + std::to_string(e.mark.line + 1) +
-                     ": YAML syntax error: " + e.msg);
+    n = yaml::load_string(text, source).raw();
+  } catch (const ConfigError& e) {  // "source:line:col: malformed YAML (YAML syntax error: …)"
+    throw CodecError(e.what());
   }
   try {
     return encode_cdr(type, n);

@@ -95,7 +95,8 @@ TEST(CdrCodec, BadYamlNamesTheFieldAndLine) {
               HasSubstr("line 2: stamp.secs: unknown field (expected one of sec, nanosec)"));
   EXPECT_THAT(err("pair: [1, 2, 3]"), HasSubstr("expected exactly 2 elements"));
   EXPECT_THAT(err("xs: 3"), HasSubstr("expected a list"));
-  EXPECT_THAT(err("stamp: [1"), HasSubstr("<pub>:1: YAML syntax error"));
+  EXPECT_THAT(err("stamp: [1"), HasSubstr("<pub>:1:"));
+  EXPECT_THAT(err("stamp: [1"), HasSubstr("YAML syntax error"));
   EXPECT_THAT(err("- 1"), HasSubstr("expected a mapping"));
   EXPECT_THAT(err("- 1"), HasSubstr("the shape is: {stamp: {sec: 0, nanosec: 0}"));
 }

@@ -363,7 +363,7 @@ Deployment load_deployment(const std::string& path) {
       root = yaml::load_file(path);
     } catch (const ConfigError& e) {
       const DeploymentError error = as_deployment_error(e, path);
-      if (error.line() > 0) throw error;  // a syntax error, at its position
+      if (error.line() > 0) throw DeploymentError(error);  // a syntax error, at its position
       throw DeploymentError(path, 0, "cannot read the deployment file: " + error.message());
     }
     return parse(*root, path);

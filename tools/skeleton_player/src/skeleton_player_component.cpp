@@ -46,7 +46,7 @@ class SkeletonPlayer final : public harc::Component {
  private:
   void tick() {
     if (done_) return;
-    const double stamp = now().seconds();
+    const Time stamp = now();
     if (next_ >= seq_.frames.size()) {
       Frame lost;  // all joints not tracked → tracked = false
       pub_.publish(to_msg(lost, stamp, seq_.frame_id, person_id_));

@@ -7,6 +7,8 @@
 //   - longer gap, or person not tracked: history reset (forecasting resumes after 12 frames)
 //   - wrong joint count, tracking value outside 0..2, or a non-finite position on a joint
 //     reported as tracked/inferred: rejected (nothing forecast), the history is kept
+#include <harc/base/time.hpp>
+
 #include <array>
 #include <memory>
 #include <optional>
@@ -37,7 +39,7 @@ const char* to_string(OnlineStatus s);
 /// arrays, not Eigen, so that DDS-facing code instantiates no Eigen expression (see
 /// skeleton_msg.hpp).
 struct RawSkeleton {
-  double stamp_s = 0.0;
+  Time stamp;  ///< on the sender's clock
   bool person_tracked = true;
   std::vector<std::array<double, 3>> positions;
   std::vector<int> tracking;
@@ -60,7 +62,7 @@ class OnlineForecaster {
   OnlineConfig cfg_;
   GapFiller filler_;
   std::vector<Pose> history_;  // oldest first, at most kObserved
-  std::optional<double> last_stamp_;
+  std::optional<Time> last_stamp_;
 };
 
 }  // namespace harc::skeleton

@@ -11,14 +11,10 @@
 
 namespace harc::skeleton {
 
-/// Header stamp in seconds.
-double stamp_seconds(const std_msgs::msg::Header& h);
-void set_stamp(std_msgs::msg::Header& h, double seconds);
-
 /// Message → the online core's input (no validation here: OnlineForecaster::push does it).
 RawSkeleton from_msg(const harc_msgs::msg::Skeleton& msg);
 /// A recorded/generated frame → message; tracked = false when no joint is tracked.
-harc_msgs::msg::Skeleton to_msg(const Frame& f, double stamp_s, const std::string& frame_id,
+harc_msgs::msg::Skeleton to_msg(const Frame& f, Time stamp, const std::string& frame_id,
                                 std::uint32_t person_id);
 /// Forecast → message: hypotheses most probable first, positions frame-major (frames × 25 × 3,
 /// float, m), dt = 1/30 s, stamp of the last observed frame.

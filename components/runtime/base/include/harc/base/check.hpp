@@ -44,11 +44,11 @@ template <class Cond, class... Args>
 
 }  // namespace harc::detail
 
-// The condition is the first argument; HARC_FIRST_ picks it without a GNU extension.
-#define HARC_FIRST_(first, ...) first
+// The condition is the first argument; HARC_DETAIL_FIRST picks it without a GNU extension.
+#define HARC_DETAIL_FIRST(first, ...) first
 #define HARC_THROW_UNLESS(...)                                                      \
   do {                                                                              \
-    if (!(HARC_FIRST_(__VA_ARGS__, 0))) {                                           \
+    if (!(HARC_DETAIL_FIRST(__VA_ARGS__, 0))) {                                     \
       ::harc::detail::throw_invalid(__FILE__, __LINE__, #__VA_ARGS__, __VA_ARGS__); \
     }                                                                               \
   } while (false)
