@@ -7,7 +7,7 @@ using namespace harc::skeleton;
 namespace {
 RawSkeleton frame(double t, double x = 0.0) {
   RawSkeleton s;
-  s.stamp = Time::from_seconds(t);
+  s.stamp = harc::Time::from_seconds(t);
   for (int j = 0; j < kJoints; ++j)
     s.positions.push_back({x + 0.01 * j, 0.0, 1.0}), s.tracking.push_back(2);
   return s;
