@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <cstring>
+#include <type_traits>
 
 namespace harc::bag {
 
@@ -90,108 +91,117 @@ std::map<std::string, std::string> ByteReader::string_map(const char* field) {
   return m;
 }
 
-void encode(ByteWriter& w, const Schema& s) {
-  w.u16(s.id);
-  w.str(s.name);
-  w.str(s.encoding);
-  w.str(s.data);  // bytes: u32 length + data, same layout as a string
-}
+namespace {
 
-void encode(ByteWriter& w, const Channel& c) {
-  w.u16(c.id);
-  w.u16(c.schema_id);
-  w.str(c.topic);
-  w.str(c.message_encoding);
-  w.map(c.metadata);
-}
-
-void encode(ByteWriter& w, const Statistics& s) {
-  w.u64(s.message_count);
-  w.u16(s.schema_count);
-  w.u32(s.channel_count);
-  w.u32(s.attachment_count);
-  w.u32(s.metadata_count);
-  w.u32(s.chunk_count);
-  w.u64(s.message_start_time);
-  w.u64(s.message_end_time);
-  w.u32(static_cast<uint32_t>(s.channel_message_counts.size() * 10));
-  for (const auto& [id, n] : s.channel_message_counts) {
-    w.u16(id);
-    w.u64(n);
+// One field list per record serves both directions: FieldWriter appends each field,
+// FieldReader reads it into the record, naming the field in its errors.
+struct FieldWriter {
+  ByteWriter& w;
+  void u16(uint16_t v, const char*) { w.u16(v); }
+  void u32(uint32_t v, const char*) { w.u32(v); }
+  void u64(uint64_t v, const char*) { w.u64(v); }
+  void str(const std::string& v, const char*) { w.str(v); }
+  void map(const std::map<std::string, std::string>& m, const char*) { w.map(m); }
+  /// u32 byte count, then (u16 id, u64 value) pairs.
+  void id_map(const std::map<uint16_t, uint64_t>& m, const char*, const char*, const char*) {
+    w.u32(static_cast<uint32_t>(m.size() * 10));
+    for (const auto& [id, v] : m) {
+      w.u16(id);
+      w.u64(v);
+    }
   }
-}
+};
 
-void encode(ByteWriter& w, const ChunkIndex& c) {
-  w.u64(c.message_start_time);
-  w.u64(c.message_end_time);
-  w.u64(c.chunk_start_offset);
-  w.u64(c.chunk_length);
-  w.u32(static_cast<uint32_t>(c.message_index_offsets.size() * 10));
-  for (const auto& [id, off] : c.message_index_offsets) {
-    w.u16(id);
-    w.u64(off);
+struct FieldReader {
+  ByteReader& r;
+  void u16(uint16_t& v, const char* field) { v = r.u16(field); }
+  void u32(uint32_t& v, const char* field) { v = r.u32(field); }
+  void u64(uint64_t& v, const char* field) { v = r.u64(field); }
+  void str(std::string& v, const char* field) { v = r.str(field); }
+  void map(std::map<std::string, std::string>& m, const char* field) { m = r.string_map(field); }
+  void id_map(std::map<uint16_t, uint64_t>& m, const char* field, const char* id_field,
+              const char* value_field) {
+    const auto bytes = r.u32(field);
+    ByteReader in(r.take(bytes, field), bytes);
+    while (in.remaining() > 0) {
+      const auto id = in.u16(id_field);
+      m[id] = in.u64(value_field);
+    }
   }
-  w.u64(c.message_index_length);
-  w.str(c.compression);
-  w.u64(c.compressed_size);
-  w.u64(c.uncompressed_size);
+};
+
+// Fields in file order, one overload of fields() per record; the record is const when writing.
+template <class S, class Record>
+using IfRecord = std::enable_if_t<std::is_same_v<std::remove_const_t<S>, Record>>;
+
+template <class Io, class S>
+IfRecord<S, Schema> fields(Io& io, S& s) {
+  io.u16(s.id, "schema.id");
+  io.str(s.name, "schema.name");
+  io.str(s.encoding, "schema.encoding");
+  io.str(s.data, "schema.data");  // bytes: u32 length + data, same layout as a string
 }
 
-Schema decode_schema(ByteReader r) {
-  Schema s;
-  s.id = r.u16("schema.id");
-  s.name = r.str("schema.name");
-  s.encoding = r.str("schema.encoding");
-  s.data = r.str("schema.data");
-  return s;
+template <class Io, class C>
+IfRecord<C, Channel> fields(Io& io, C& c) {
+  io.u16(c.id, "channel.id");
+  io.u16(c.schema_id, "channel.schema_id");
+  io.str(c.topic, "channel.topic");
+  io.str(c.message_encoding, "channel.message_encoding");
+  io.map(c.metadata, "channel.metadata");
 }
 
-Channel decode_channel(ByteReader r) {
-  Channel c;
-  c.id = r.u16("channel.id");
-  c.schema_id = r.u16("channel.schema_id");
-  c.topic = r.str("channel.topic");
-  c.message_encoding = r.str("channel.message_encoding");
-  c.metadata = r.string_map("channel.metadata");
-  return c;
+template <class Io, class S>
+IfRecord<S, Statistics> fields(Io& io, S& s) {
+  io.u64(s.message_count, "statistics.message_count");
+  io.u16(s.schema_count, "statistics.schema_count");
+  io.u32(s.channel_count, "statistics.channel_count");
+  io.u32(s.attachment_count, "statistics.attachment_count");
+  io.u32(s.metadata_count, "statistics.metadata_count");
+  io.u32(s.chunk_count, "statistics.chunk_count");
+  io.u64(s.message_start_time, "statistics.message_start_time");
+  io.u64(s.message_end_time, "statistics.message_end_time");
+  io.id_map(s.channel_message_counts, "statistics.channel_message_counts",
+            "channel_message_counts.id", "channel_message_counts.count");
 }
 
-Statistics decode_statistics(ByteReader r) {
-  Statistics s;
-  s.message_count = r.u64("statistics.message_count");
-  s.schema_count = r.u16("statistics.schema_count");
-  s.channel_count = r.u32("statistics.channel_count");
-  s.attachment_count = r.u32("statistics.attachment_count");
-  s.metadata_count = r.u32("statistics.metadata_count");
-  s.chunk_count = r.u32("statistics.chunk_count");
-  s.message_start_time = r.u64("statistics.message_start_time");
-  s.message_end_time = r.u64("statistics.message_end_time");
-  const auto bytes = r.u32("statistics.channel_message_counts");
-  ByteReader m(r.take(bytes, "statistics.channel_message_counts"), bytes);
-  while (m.remaining() > 0) {
-    const auto id = m.u16("channel_message_counts.id");
-    s.channel_message_counts[id] = m.u64("channel_message_counts.count");
-  }
-  return s;
+template <class Io, class C>
+IfRecord<C, ChunkIndex> fields(Io& io, C& c) {
+  io.u64(c.message_start_time, "chunk_index.message_start_time");
+  io.u64(c.message_end_time, "chunk_index.message_end_time");
+  io.u64(c.chunk_start_offset, "chunk_index.chunk_start_offset");
+  io.u64(c.chunk_length, "chunk_index.chunk_length");
+  io.id_map(c.message_index_offsets, "chunk_index.message_index_offsets",
+            "message_index_offsets.id", "message_index_offsets.offset");
+  io.u64(c.message_index_length, "chunk_index.message_index_length");
+  io.str(c.compression, "chunk_index.compression");
+  io.u64(c.compressed_size, "chunk_index.compressed_size");
+  io.u64(c.uncompressed_size, "chunk_index.uncompressed_size");
 }
 
-ChunkIndex decode_chunk_index(ByteReader r) {
-  ChunkIndex c;
-  c.message_start_time = r.u64("chunk_index.message_start_time");
-  c.message_end_time = r.u64("chunk_index.message_end_time");
-  c.chunk_start_offset = r.u64("chunk_index.chunk_start_offset");
-  c.chunk_length = r.u64("chunk_index.chunk_length");
-  const auto bytes = r.u32("chunk_index.message_index_offsets");
-  ByteReader m(r.take(bytes, "chunk_index.message_index_offsets"), bytes);
-  while (m.remaining() > 0) {
-    const auto id = m.u16("message_index_offsets.id");
-    c.message_index_offsets[id] = m.u64("message_index_offsets.offset");
-  }
-  c.message_index_length = r.u64("chunk_index.message_index_length");
-  c.compression = r.str("chunk_index.compression");
-  c.compressed_size = r.u64("chunk_index.compressed_size");
-  c.uncompressed_size = r.u64("chunk_index.uncompressed_size");
-  return c;
+template <class Record>
+void write_fields(ByteWriter& w, const Record& x) {
+  FieldWriter io{w};
+  fields(io, x);
 }
+
+template <class Record>
+Record read_fields(ByteReader& r) {
+  Record x;
+  FieldReader io{r};
+  fields(io, x);
+  return x;
+}
+
+}  // namespace
+
+void encode(ByteWriter& w, const Schema& s) { write_fields(w, s); }
+void encode(ByteWriter& w, const Channel& c) { write_fields(w, c); }
+void encode(ByteWriter& w, const Statistics& s) { write_fields(w, s); }
+void encode(ByteWriter& w, const ChunkIndex& c) { write_fields(w, c); }
+Schema decode_schema(ByteReader r) { return read_fields<Schema>(r); }
+Channel decode_channel(ByteReader r) { return read_fields<Channel>(r); }
+Statistics decode_statistics(ByteReader r) { return read_fields<Statistics>(r); }
+ChunkIndex decode_chunk_index(ByteReader r) { return read_fields<ChunkIndex>(r); }
 
 }  // namespace harc::bag

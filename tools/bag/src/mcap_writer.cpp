@@ -42,9 +42,7 @@ uint16_t McapWriter::add_schema(const std::string& name, const std::string& enco
   Schema s{static_cast<uint16_t>(schemas_.size() + 1), name, encoding, data};
   std::vector<uint8_t> b;
   ByteWriter w(&b);
-  const auto r = w.begin_record(Op::kSchema);
-  encode(w, s);
-  w.end_record(r);
+  encode_record(w, Op::kSchema, s);
   put(b);  // outside chunks: before every message that uses it, whichever chunk that is in
   schemas_.push_back(std::move(s));
   stats_.schema_count = static_cast<uint16_t>(schemas_.size());
@@ -60,9 +58,7 @@ uint16_t McapWriter::add_channel(uint16_t schema_id, const std::string& topic,
   Channel c{static_cast<uint16_t>(channels_.size()), schema_id, topic, message_encoding, metadata};
   std::vector<uint8_t> b;
   ByteWriter w(&b);
-  const auto r = w.begin_record(Op::kChannel);
-  encode(w, c);
-  w.end_record(r);
+  encode_record(w, Op::kChannel, c);
   put(b);
   channels_.push_back(std::move(c));
   stats_.channel_count = static_cast<uint32_t>(channels_.size());
@@ -167,30 +163,14 @@ void McapWriter::close() {
     if (end > start) groups.push_back({op, start, end - start});
   };
   group(Op::kSchema, [&] {
-    for (const auto& x : schemas_) {
-      const auto r = w.begin_record(Op::kSchema);
-      encode(w, x);
-      w.end_record(r);
-    }
+    for (const auto& x : schemas_) encode_record(w, Op::kSchema, x);
   });
   group(Op::kChannel, [&] {
-    for (const auto& x : channels_) {
-      const auto r = w.begin_record(Op::kChannel);
-      encode(w, x);
-      w.end_record(r);
-    }
+    for (const auto& x : channels_) encode_record(w, Op::kChannel, x);
   });
-  group(Op::kStatistics, [&] {
-    const auto r = w.begin_record(Op::kStatistics);
-    encode(w, stats_);
-    w.end_record(r);
-  });
+  group(Op::kStatistics, [&] { encode_record(w, Op::kStatistics, stats_); });
   group(Op::kChunkIndex, [&] {
-    for (const auto& x : chunk_indexes_) {
-      const auto r = w.begin_record(Op::kChunkIndex);
-      encode(w, x);
-      w.end_record(r);
-    }
+    for (const auto& x : chunk_indexes_) encode_record(w, Op::kChunkIndex, x);
   });
   const uint64_t summary_offset_start = summary_start + s.size();
   for (const auto& g : groups) {

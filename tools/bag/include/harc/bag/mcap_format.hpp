@@ -134,4 +134,12 @@ Channel decode_channel(ByteReader r);
 Statistics decode_statistics(ByteReader r);
 ChunkIndex decode_chunk_index(ByteReader r);
 
+/// A whole record: opcode `op`, content length and encode(w, x) as the content.
+template <class Record>
+void encode_record(ByteWriter& w, Op op, const Record& x) {
+  const auto start = w.begin_record(op);
+  encode(w, x);
+  w.end_record(start);
+}
+
 }  // namespace harc::bag
