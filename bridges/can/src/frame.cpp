@@ -16,6 +16,17 @@ CanFrame CanFrame::make(uint32_t id, std::initializer_list<uint8_t> bytes) {
   return f;
 }
 
+CanFrame CanFrame::make_error(uint32_t cls, uint8_t ctrl, uint8_t tec, uint8_t rec) {
+  CanFrame f;
+  f.error = true;
+  f.id = cls;
+  f.len = 8;
+  f.data[1] = ctrl;
+  f.data[6] = tec;
+  f.data[7] = rec;
+  return f;
+}
+
 uint32_t CanFrame::raw_id() const {
   uint32_t raw = id & (extended || error ? kEffMask : kSffMask);
   if (extended) raw |= kEffFlag;

@@ -8,30 +8,19 @@ namespace {
 
 using namespace std::chrono_literals;
 
-CanFrame error_frame(uint32_t cls, uint8_t ctrl = 0, uint8_t tec = 0, uint8_t rec = 0) {
-  CanFrame f;
-  f.error = true;
-  f.id = cls;
-  f.len = 8;
-  f.data[1] = ctrl;
-  f.data[6] = tec;
-  f.data[7] = rec;
-  return f;
-}
-
 TEST(BusMonitor, ControllerWarningAndPassiveAreReportedWithTheErrorCounters) {
   BusMonitor m(500000);
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kCtrl, err::kCtrlTxWarning, 97, 3)),
+  EXPECT_EQ(m.on_error_frame(CanFrame::make_error(err::kCtrl, err::kCtrlTxWarning, 97, 3)),
             BusEvent::kWarning);
   EXPECT_EQ(m.status().state, BusState::kWarning);
   EXPECT_EQ(m.status().tx_error_count, 97u);
   EXPECT_EQ(m.status().rx_error_count, 3u);
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kCtrl, err::kCtrlRxPassive, 100, 130)),
+  EXPECT_EQ(m.on_error_frame(CanFrame::make_error(err::kCtrl, err::kCtrlRxPassive, 100, 130)),
             BusEvent::kPassive);
   EXPECT_EQ(m.status().state, BusState::kPassive);
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kCtrl, err::kCtrlActive)), BusEvent::kNone);
+  EXPECT_EQ(m.on_error_frame(CanFrame::make_error(err::kCtrl, err::kCtrlActive)), BusEvent::kNone);
   EXPECT_EQ(m.status().state, BusState::kActive);
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kProt)), BusEvent::kNone)
+  EXPECT_EQ(m.on_error_frame(CanFrame::make_error(err::kProt)), BusEvent::kNone)
       << "protocol errors alone change nothing";
   EXPECT_EQ(m.status().state, BusState::kActive);
 }
@@ -39,27 +28,31 @@ TEST(BusMonitor, ControllerWarningAndPassiveAreReportedWithTheErrorCounters) {
 TEST(BusMonitor, BusOffIsReportedThenEnteredAndLeftOnRestart) {
   BusMonitor m(500000);
   const CanFrame data = CanFrame::make(0x201, {1, 2, 3, 4});
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kBusOff, 0, 255, 0)), BusEvent::kBusOff);
+  EXPECT_EQ(m.on_error_frame(CanFrame::make_error(err::kBusOff, 0, 255, 0)), BusEvent::kBusOff);
   EXPECT_FALSE(m.bus_off()) << "the master trips first, then enters bus-off";
   EXPECT_TRUE(m.on_tx(data));
   m.enter_bus_off();
   EXPECT_TRUE(m.bus_off());
   EXPECT_EQ(m.status().tx_error_count, 255u);
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kBusOff)), BusEvent::kNone) << "reported once";
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kCtrl, err::kCtrlTxPassive)), BusEvent::kNone);
+  EXPECT_EQ(m.on_error_frame(CanFrame::make_error(err::kBusOff)), BusEvent::kNone)
+      << "reported once";
+  EXPECT_EQ(m.on_error_frame(CanFrame::make_error(err::kCtrl, err::kCtrlTxPassive)),
+            BusEvent::kNone);
   EXPECT_TRUE(m.bus_off()) << "passive does not leave bus-off";
   EXPECT_FALSE(m.on_tx(data)) << "a bus-off controller sends nothing";
   EXPECT_EQ(m.status().frames_tx, 1u);
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kRestarted)), BusEvent::kRestarted);
+  EXPECT_EQ(m.on_error_frame(CanFrame::make_error(err::kRestarted)), BusEvent::kRestarted);
   EXPECT_EQ(m.status().state, BusState::kActive);
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kRestarted)), BusEvent::kNone) << "already active";
+  EXPECT_EQ(m.on_error_frame(CanFrame::make_error(err::kRestarted)), BusEvent::kNone)
+      << "already active";
 }
 
 TEST(BusMonitor, ErrorActiveAfterBusOffCountsAsRestart) {
   BusMonitor m(500000);
-  ASSERT_EQ(m.on_error_frame(error_frame(err::kBusOff)), BusEvent::kBusOff);
+  ASSERT_EQ(m.on_error_frame(CanFrame::make_error(err::kBusOff)), BusEvent::kBusOff);
   m.enter_bus_off();
-  EXPECT_EQ(m.on_error_frame(error_frame(err::kCtrl, err::kCtrlActive)), BusEvent::kRestarted);
+  EXPECT_EQ(m.on_error_frame(CanFrame::make_error(err::kCtrl, err::kCtrlActive)),
+            BusEvent::kRestarted);
   EXPECT_FALSE(m.bus_off());
 }
 

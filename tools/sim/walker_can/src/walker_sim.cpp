@@ -6,17 +6,6 @@ namespace harc::walker_can_sim {
 
 namespace {
 constexpr uint32_t kErrBusOff = 0x040, kErrRestarted = 0x100, kErrCtrl = 0x004;
-
-CanFrame error_frame(uint32_t cls, uint8_t ctrl, uint8_t tec, uint8_t rec) {
-  CanFrame f;
-  f.error = true;
-  f.id = cls;
-  f.len = 8;
-  f.data[1] = ctrl;
-  f.data[6] = tec;
-  f.data[7] = rec;
-  return f;
-}
 }  // namespace
 
 WalkerSim::WalkerSim(WalkerSimParams p)
@@ -100,7 +89,8 @@ void WalkerSim::tick(Duration now) {
   std::vector<CanFrame> tx;
   if (bus_off() && now >= bus_off_until_) {
     bus_off_until_ = Duration(0);
-    tx.push_back(error_frame(kErrRestarted | kErrCtrl, 0x40 /* back to error active */, 0, 0));
+    tx.push_back(
+        CanFrame::make_error(kErrRestarted | kErrCtrl, 0x40 /* back to error active */, 0, 0));
   }
   for (int id = 0; id < 128; ++id) {
     if (silent_until_[id].count() > 0 && now >= silent_until_[id]) {
@@ -149,7 +139,8 @@ void WalkerSim::inject_emcy(uint8_t node_id, uint16_t code, Duration now) {
 
 void WalkerSim::inject_bus_off(Duration duration, Duration now) {
   advance(now);
-  std::vector<CanFrame> tx{error_frame(kErrBusOff | kErrCtrl, 0x20 /* TX passive */, 255, 0)};
+  std::vector<CanFrame> tx{
+      CanFrame::make_error(kErrBusOff | kErrCtrl, 0x20 /* TX passive */, 255, 0)};
   queue(tx, now);
   bus_off_until_ = now + duration;
 }

@@ -41,6 +41,9 @@ struct CanFrame {
 
   /// Classic 11-bit data frame. @pre id <= 0x7FF and bytes.size() <= 8 (checked by validate).
   static CanFrame make(uint32_t id, std::initializer_list<uint8_t> bytes);
+  /// Error frame as SocketCAN delivers it: class bits `cls` (err::k*) in `id`, 8 data bytes,
+  /// controller detail in data[1], TX / RX error counters in data[6] / data[7].
+  static CanFrame make_error(uint32_t cls, uint8_t ctrl = 0, uint8_t tec = 0, uint8_t rec = 0);
 
   /// SocketCAN-style can_id with EFF/RTR/ERR flags.
   uint32_t raw_id() const;
