@@ -10,39 +10,23 @@ using canopen::NmtState;
 
 namespace {
 
-SdoRequest write(uint8_t node, uint16_t idx, uint8_t sub, uint32_t v, uint8_t size,
-                 const char* what) {
-  SdoRequest r;
-  r.node = node;
-  r.index = idx;
-  r.sub = sub;
-  r.value = v;
-  r.size = size;
-  r.what = what;
-  return r;
-}
-
 NodeConfig drive_node_config(const DriveConfig& d, const DeviceConfig& cfg) {
   NodeConfig n{d.label, d.node_id, d.heartbeat_period, d.heartbeat_timeout, d.rpdos, d.tpdos,
                {},      {}};
   const uint8_t id = d.node_id;
   n.setup = {
-      write(id, 0x1016, 1,
-            (static_cast<uint32_t>(cfg.master_node_id) << 16) |
-                static_cast<uint32_t>(cfg.master_heartbeat_timeout.count() / 1000000),
-            4, "heartbeat consumer time (master)"),
-      write(id, 0x6060, 0, 10, 1, "modes of operation = cyclic synchronous torque"),
-      write(id, 0x605A, 0, static_cast<uint16_t>(d.quick_stop_option), 2, "quick stop option code"),
-      write(id, 0x6007, 0, static_cast<uint16_t>(d.abort_connection_option), 2,
-            "abort connection option code"),
-      write(id, 0x6071, 0, 0, 2, "target torque 0"),
+      sdo_write(id, 0x1016, 1,
+                (static_cast<uint32_t>(cfg.master_node_id) << 16) |
+                    static_cast<uint32_t>(cfg.master_heartbeat_timeout.count() / 1000000),
+                4, "heartbeat consumer time (master)"),
+      sdo_write(id, 0x6060, 0, 10, 1, "modes of operation = cyclic synchronous torque"),
+      sdo_write(id, 0x605A, 0, static_cast<uint16_t>(d.quick_stop_option), 2,
+                "quick stop option code"),
+      sdo_write(id, 0x6007, 0, static_cast<uint16_t>(d.abort_connection_option), 2,
+                "abort connection option code"),
+      sdo_write(id, 0x6071, 0, 0, 2, "target torque 0"),
   };
-  SdoRequest sw;
-  sw.node = id;
-  sw.write = false;
-  sw.index = 0x6041;
-  sw.what = "statusword";
-  n.readback = {sw};
+  n.readback = {sdo_read(id, 0x6041, 0, "statusword")};
   return n;
 }
 
@@ -113,8 +97,8 @@ void NodeManager::configure(ManagedNode& n, Duration now, std::vector<CanFrame>&
   n.retry_at = now + boot_retry_;
   if (EncoderNode* e = as_encoder(n)) e->counter.reset();
   tx.push_back(canopen::nmt(canopen::NmtCommand::kPreOperational, id));
-  sdo_.enqueue(write(id, 0x1017, 0, static_cast<uint32_t>(c.heartbeat_period.count() / 1000000), 2,
-                     "heartbeat producer time"));
+  sdo_.enqueue(sdo_write(id, 0x1017, 0, static_cast<uint32_t>(c.heartbeat_period.count() / 1000000),
+                         2, "heartbeat producer time"));
   for (const SdoRequest& r : c.setup) sdo_.enqueue(r);
   // Every PDO the file does not use is disabled (aborts tolerated), then each used one is
   // configured by the CiA 301 sequence. An encoder's RPDOs are not the master's business.

@@ -29,15 +29,8 @@ std::vector<SdoRequest> pdo_configuration(const PdoConfig& p, uint8_t node) {
   const uint16_t map = pdo_map_index(p);
   const uint32_t cob = pdo_cob_id(p, node);
   std::vector<SdoRequest> seq;
-  auto w = [&](uint16_t idx, uint8_t sub, uint32_t v, uint8_t size, std::string what) {
-    SdoRequest r;
-    r.node = node;
-    r.index = idx;
-    r.sub = sub;
-    r.value = v;
-    r.size = size;
-    r.what = name + " " + what;
-    seq.push_back(r);
+  auto w = [&](uint16_t idx, uint8_t sub, uint32_t v, uint8_t size, const std::string& what) {
+    seq.push_back(sdo_write(node, idx, sub, v, size, name + " " + what));
   };
   w(comm, 1, cob | 0x80000000u, 4, "COB-ID invalid");
   w(comm, 2, p.transmission_type, 1, "transmission type");
@@ -59,14 +52,10 @@ SdoRequest pdo_disable(bool transmit, int number, uint8_t node) {
   PdoConfig p;
   p.transmit = transmit;
   p.number = number;
-  SdoRequest r;
-  r.node = node;
-  r.index = pdo_comm_index(p);
-  r.sub = 1;
-  r.value = pdo_cob_id(p, node) | 0x80000000u;
-  r.size = 4;
+  SdoRequest r = sdo_write(
+      node, pdo_comm_index(p), 1, pdo_cob_id(p, node) | 0x80000000u, 4,
+      std::string(transmit ? "TPDO" : "RPDO") + std::to_string(number) + " disable unused");
   r.optional = true;
-  r.what = std::string(transmit ? "TPDO" : "RPDO") + std::to_string(number) + " disable unused";
   return r;
 }
 

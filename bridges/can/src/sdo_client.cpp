@@ -1,6 +1,7 @@
 #include "harc/can/sdo_client.hpp"
 
 #include <cstdio>
+#include <utility>
 
 namespace harc::can {
 
@@ -14,6 +15,28 @@ std::string label(const SdoRequest& r) {
   return s;
 }
 }  // namespace
+
+SdoRequest sdo_write(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, uint8_t size,
+                     std::string what) {
+  SdoRequest r;
+  r.node = node;
+  r.index = index;
+  r.sub = sub;
+  r.value = value;
+  r.size = size;
+  r.what = std::move(what);
+  return r;
+}
+
+SdoRequest sdo_read(uint8_t node, uint16_t index, uint8_t sub, std::string what) {
+  SdoRequest r;
+  r.node = node;
+  r.write = false;
+  r.index = index;
+  r.sub = sub;
+  r.what = std::move(what);
+  return r;
+}
 
 SdoClient::SdoClient(Duration timeout, int retries) : timeout_(timeout), retries_(retries) {}
 

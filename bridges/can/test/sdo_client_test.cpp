@@ -7,20 +7,11 @@ namespace {
 
 using namespace std::chrono_literals;
 
-SdoRequest write_req(uint8_t node, uint16_t idx, uint32_t v, uint8_t size) {
-  SdoRequest r;
-  r.node = node;
-  r.index = idx;
-  r.value = v;
-  r.size = size;
-  return r;
-}
-
 TEST(SdoClient, OneTransferPerNodeInOrder) {
   SdoClient c(100ms, 0);
-  c.enqueue(write_req(1, 0x1017, 20, 2));
-  c.enqueue(write_req(1, 0x6060, 10, 1));
-  c.enqueue(write_req(2, 0x1017, 20, 2));
+  c.enqueue(sdo_write(1, 0x1017, 0, 20, 2));
+  c.enqueue(sdo_write(1, 0x6060, 0, 10, 1));
+  c.enqueue(sdo_write(2, 0x1017, 0, 20, 2));
   std::vector<CanFrame> tx;
   c.poll(0ms, tx);
   ASSERT_EQ(tx.size(), 2u) << "one per node";
@@ -41,7 +32,7 @@ TEST(SdoClient, OneTransferPerNodeInOrder) {
 
 TEST(SdoClient, AbortIsReportedWithText) {
   SdoClient c(100ms, 0);
-  c.enqueue(write_req(1, 0x6060, 10, 1));
+  c.enqueue(sdo_write(1, 0x6060, 0, 10, 1));
   std::vector<CanFrame> tx;
   c.poll(0ms, tx);
   c.on_frame(CanFrame::make(0x581, {0x80, 0x60, 0x60, 0x00, 0x30, 0x00, 0x09, 0x06}), 1ms);
@@ -57,11 +48,7 @@ TEST(SdoClient, AbortIsReportedWithText) {
 
 TEST(SdoClient, TimeoutRetriesThenFailsAndAborts) {
   SdoClient c(100ms, 1);
-  SdoRequest r;
-  r.node = 3;
-  r.write = false;
-  r.index = 0x6041;
-  c.enqueue(r);
+  c.enqueue(sdo_read(3, 0x6041));
   std::vector<CanFrame> tx;
   c.poll(0ms, tx);
   c.poll(99ms, tx);
@@ -82,7 +69,7 @@ TEST(SdoClient, TimeoutRetriesThenFailsAndAborts) {
 TEST(SdoClient, StrayAndMismatchedResponsesAreNotConsumed) {
   SdoClient c(100ms, 0);
   EXPECT_FALSE(c.on_frame(CanFrame::make(0x585, {0x60, 0, 0, 0, 0, 0, 0, 0}), 0ms));
-  c.enqueue(write_req(1, 0x6060, 10, 1));
+  c.enqueue(sdo_write(1, 0x6060, 0, 10, 1));
   std::vector<CanFrame> tx;
   c.poll(0ms, tx);
   EXPECT_FALSE(c.on_frame(CanFrame::make(0x581, {0x60, 0x17, 0x10, 0, 0, 0, 0, 0}), 1ms))
@@ -96,10 +83,7 @@ TEST(SdoClient, StrayAndMismatchedResponsesAreNotConsumed) {
 
 TEST(SdoClient, UploadValueAndCancel) {
   SdoClient c(100ms, 0);
-  SdoRequest r;
-  r.node = 1;
-  r.write = false;
-  r.index = 0x6041;
+  const SdoRequest r = sdo_read(1, 0x6041);
   c.enqueue(r);
   std::vector<CanFrame> tx;
   c.poll(0ms, tx);

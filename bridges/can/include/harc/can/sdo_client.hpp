@@ -22,6 +22,12 @@ struct SdoRequest {
   std::string what;       ///< for messages: "TPDO1 mapping entry 2"
 };
 
+/// A download of the low `size` bytes of `value` to node's index:sub.
+SdoRequest sdo_write(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, uint8_t size,
+                     std::string what = {});
+/// An upload of node's index:sub.
+SdoRequest sdo_read(uint8_t node, uint16_t index, uint8_t sub = 0, std::string what = {});
+
 struct SdoResult {
   enum class Status { kOk, kAbort, kTimeout, kMalformed };
   SdoRequest request;
