@@ -93,4 +93,21 @@ int64_t arrival_steady_ns(const msghdr& msg) {
   return steady_now_ns();
 }
 
+ssize_t recv_stamped(int fd, void* buf, std::size_t size, sockaddr_in* from, int64_t& arrival_ns) {
+  alignas(cmsghdr) char ctrl[CMSG_SPACE(sizeof(timespec))];
+  iovec iov{buf, size};
+  msghdr msg{};
+  if (from != nullptr) {
+    msg.msg_name = from;
+    msg.msg_namelen = sizeof *from;
+  }
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = ctrl;
+  msg.msg_controllen = sizeof ctrl;
+  const ssize_t n = ::recvmsg(fd, &msg, 0);
+  if (n >= 0) arrival_ns = arrival_steady_ns(msg);
+  return n;
+}
+
 }  // namespace harc::can::internal

@@ -34,6 +34,11 @@ void enable_rx_timestamps(int fd);
 /// first datagrams of a freshly started machine may carry their read time instead.)
 int64_t arrival_steady_ns(const msghdr& msg);
 
+/// One recvmsg() of a datagram or frame into `buf` (`size` bytes), with room for its stamp.
+/// `from` (may be null) receives the sender's address. On success (>= 0, the byte count)
+/// `arrival_ns` is set to arrival_steady_ns() of the message; on failure errno is recvmsg's.
+ssize_t recv_stamped(int fd, void* buf, std::size_t size, sockaddr_in* from, int64_t& arrival_ns);
+
 /// Calls `op` (returns ssize_t, sets errno) again while it fails with ENOBUFS/EAGAIN, at most
 /// `retries` times with a short pause (the kernel queue drains in well under a millisecond
 /// at 500 kbit/s). `retried` counts the retries made.

@@ -192,21 +192,15 @@ std::size_t SocketCanTransport::receive(std::vector<CanFrame>& out,
   std::size_t got = 0;
   for (int i = 0; i < 256; ++i) {
     uint8_t buf[sizeof(canfd_frame)];
-    alignas(cmsghdr) char ctrl[CMSG_SPACE(sizeof(timespec))];
-    iovec iov{buf, sizeof buf};
-    msghdr msg{};
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = ctrl;
-    msg.msg_controllen = sizeof ctrl;
-    const ssize_t n = ::recvmsg(fd_sock_, &msg, 0);
+    int64_t arrival = 0;
+    const ssize_t n = internal::recv_stamped(fd_sock_, buf, sizeof buf, nullptr, arrival);
     if (n < 0) break;
     CanFrame f;
     if (!from_socketcan(buf, static_cast<std::size_t>(n), f)) {
       ++counters_.rx_malformed;
       continue;
     }
-    f.timestamp_ns = internal::arrival_steady_ns(msg);
+    f.timestamp_ns = arrival;
     out.push_back(f);
     ++got;
   }

@@ -153,20 +153,11 @@ std::size_t UdpTransport::receive(std::vector<CanFrame>& out, std::chrono::milli
   if (r <= 0) return 0;
   std::size_t got = 0;
   uint8_t buf[65536];
-  alignas(cmsghdr) char ctrl[CMSG_SPACE(sizeof(timespec))];
   for (int i = 0; i < 256; ++i) {
     sockaddr_in from{};
-    iovec iov{buf, sizeof buf};
-    msghdr msg{};
-    msg.msg_name = &from;
-    msg.msg_namelen = sizeof from;
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = ctrl;
-    msg.msg_controllen = sizeof ctrl;
-    const ssize_t n = ::recvmsg(fd_, &msg, 0);
+    int64_t t = 0;
+    const ssize_t n = internal::recv_stamped(fd_, buf, sizeof buf, &from, t);
     if (n < 0) break;
-    const int64_t t = internal::arrival_steady_ns(msg);
     cannelloni::DecodedPacket pkt = cannelloni::decode_packet(buf, static_cast<std::size_t>(n));
     if (pkt.status != cannelloni::DecodeStatus::kOk) {
       ++counters_.rx_malformed;
