@@ -16,6 +16,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -154,49 +155,27 @@ class ParameterStore {
   std::vector<std::string> order_;
 };
 
-/// Maps C++ types onto parameter values (bool, int, int64_t, double, std::string, const char*,
-/// and vectors of double, int64_t, std::string).
+namespace detail {
+/// The ParameterType of ParameterValue's alternative T: its index + 1 (ParameterType lists the
+/// alternatives in order, as parameters.cpp's type_of() also reads them).
+template <class T, std::size_t I = 0>
+constexpr ParameterType parameter_type_of() {
+  static_assert(I < std::variant_size_v<ParameterValue>, "not a parameter value type");
+  if constexpr (std::is_same_v<T, std::variant_alternative_t<I, ParameterValue>>) {
+    return static_cast<ParameterType>(I + 1);
+  } else {
+    return parameter_type_of<T, I + 1>();
+  }
+}
+}  // namespace detail
+
+/// Maps C++ types onto parameter values (bool, int, int64_t, double, std::string, and vectors
+/// of double, int64_t, std::string): `Stored` is the ParameterValue alternative a T is kept as
+/// (an int as int64_t), `kType` its ParameterType.
 template <class T>
-struct ParameterTraits;
-template <>
-struct ParameterTraits<bool> {
-  static constexpr ParameterType kType = ParameterType::kBool;
-  using Stored = bool;
-};
-template <>
-struct ParameterTraits<int> {
-  static constexpr ParameterType kType = ParameterType::kInteger;
-  using Stored = int64_t;
-};
-template <>
-struct ParameterTraits<int64_t> {
-  static constexpr ParameterType kType = ParameterType::kInteger;
-  using Stored = int64_t;
-};
-template <>
-struct ParameterTraits<double> {
-  static constexpr ParameterType kType = ParameterType::kDouble;
-  using Stored = double;
-};
-template <>
-struct ParameterTraits<std::string> {
-  static constexpr ParameterType kType = ParameterType::kString;
-  using Stored = std::string;
-};
-template <>
-struct ParameterTraits<std::vector<double>> {
-  static constexpr ParameterType kType = ParameterType::kDoubleArray;
-  using Stored = std::vector<double>;
-};
-template <>
-struct ParameterTraits<std::vector<int64_t>> {
-  static constexpr ParameterType kType = ParameterType::kIntegerArray;
-  using Stored = std::vector<int64_t>;
-};
-template <>
-struct ParameterTraits<std::vector<std::string>> {
-  static constexpr ParameterType kType = ParameterType::kStringArray;
-  using Stored = std::vector<std::string>;
+struct ParameterTraits {
+  using Stored = std::conditional_t<std::is_same_v<T, int>, int64_t, T>;
+  static constexpr ParameterType kType = detail::parameter_type_of<Stored>();
 };
 
 }  // namespace harc
