@@ -156,24 +156,7 @@ class Session::Listener : public dds::DomainParticipantListener {
   }
 
   void on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
-    std::lock_guard<std::mutex> g(s_.mutex_);
-    const auto guid = guid_text(info.info.guid());
-    if (info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
-      s_.graph_.remove_endpoint(guid);
-      return;
-    }
-    Endpoint e;
-    e.guid = guid;
-    e.participant_guid = guid_text(info.info.guid().guidPrefix);
-    e.is_writer = true;
-    e.topic = info.info.topicName().to_string();
-    e.type_name = info.info.typeName().to_string();
-    e.qos = summarize(info.info.m_qos);
-    e.has_type_information = info.info.has_type_information() || info.info.has_type();
-    if (info.info.has_type_information() && info.info.type_information().assigned()) {
-      s_.lookup_->advertised(e.type_name, info.info.type_information().type_information);
-    }
-    s_.graph_.upsert_endpoint(std::move(e));
+    on_endpoint(info.info, info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER, true);
   }
 
   void on_type_discovery(dds::DomainParticipant*, const rtps::SampleIdentity&,
@@ -187,24 +170,34 @@ class Session::Listener : public dds::DomainParticipantListener {
   }
 
   void on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
+    on_endpoint(info.info, info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER, false);
+  }
+
+ private:
+  /// A writer or reader discovered or removed (their proxy data name the same fields).
+  /// Writers that carry type information advertise it to the type lookup.
+  template <class ProxyData>
+  void on_endpoint(const ProxyData& d, bool removed, bool is_writer) {
     std::lock_guard<std::mutex> g(s_.mutex_);
-    const auto guid = guid_text(info.info.guid());
-    if (info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER) {
+    const auto guid = guid_text(d.guid());
+    if (removed) {
       s_.graph_.remove_endpoint(guid);
       return;
     }
     Endpoint e;
     e.guid = guid;
-    e.participant_guid = guid_text(info.info.guid().guidPrefix);
-    e.is_writer = false;
-    e.topic = info.info.topicName().to_string();
-    e.type_name = info.info.typeName().to_string();
-    e.qos = summarize(info.info.m_qos);
-    e.has_type_information = info.info.has_type_information() || info.info.has_type();
+    e.participant_guid = guid_text(d.guid().guidPrefix);
+    e.is_writer = is_writer;
+    e.topic = d.topicName().to_string();
+    e.type_name = d.typeName().to_string();
+    e.qos = summarize(d.m_qos);
+    e.has_type_information = d.has_type_information() || d.has_type();
+    if (is_writer && d.has_type_information() && d.type_information().assigned()) {
+      s_.lookup_->advertised(e.type_name, d.type_information().type_information);
+    }
     s_.graph_.upsert_endpoint(std::move(e));
   }
 
- private:
   Session& s_;
 };
 

@@ -7,36 +7,22 @@
 
 namespace harc::introspection {
 
-Value Value::boolean(bool v) {
+namespace {
+/// A scalar of kind `k` whose value sits in `field`.
+template <class T>
+Value scalar(Value::Kind k, T Value::*field, T v) {
   Value x;
-  x.kind = Kind::kBool;
-  x.b = v;
+  x.kind = k;
+  x.*field = std::move(v);
   return x;
 }
-Value Value::integer(int64_t v) {
-  Value x;
-  x.kind = Kind::kInt;
-  x.i = v;
-  return x;
-}
-Value Value::unsigned_integer(uint64_t v) {
-  Value x;
-  x.kind = Kind::kUInt;
-  x.u = v;
-  return x;
-}
-Value Value::real(double v) {
-  Value x;
-  x.kind = Kind::kFloat;
-  x.f = v;
-  return x;
-}
-Value Value::string(std::string v) {
-  Value x;
-  x.kind = Kind::kString;
-  x.s = std::move(v);
-  return x;
-}
+}  // namespace
+
+Value Value::boolean(bool v) { return scalar(Kind::kBool, &Value::b, v); }
+Value Value::integer(int64_t v) { return scalar(Kind::kInt, &Value::i, v); }
+Value Value::unsigned_integer(uint64_t v) { return scalar(Kind::kUInt, &Value::u, v); }
+Value Value::real(double v) { return scalar(Kind::kFloat, &Value::f, v); }
+Value Value::string(std::string v) { return scalar(Kind::kString, &Value::s, std::move(v)); }
 
 namespace {
 

@@ -45,6 +45,16 @@ TypeDescPtr sample_type() {
   return t;
 }
 
+// The message encode_cdr_yaml() throws for `text` (source "<pub>"), or "no error".
+std::string encode_error(const TypeDesc& t, const std::string& text) {
+  try {
+    encode_cdr_yaml(t, text, "<pub>");
+  } catch (const CodecError& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
 TEST(CdrCodec, EncodesWithCdrAlignmentAndDecodesBack) {
   const auto t = sample_type();
   const auto bytes = encode_cdr_yaml(
@@ -79,14 +89,7 @@ TEST(CdrCodec, MissingMembersAreZero) {
 
 TEST(CdrCodec, BadYamlNamesTheFieldAndLine) {
   const auto t = sample_type();
-  const auto err = [&](const std::string& text) {
-    try {
-      encode_cdr_yaml(*t, text, "<pub>");
-    } catch (const CodecError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto err = [&](const std::string& text) { return encode_error(*t, text); };
   EXPECT_THAT(err("flag: 256"), HasSubstr("flag: 256 is out of range [0, 255]"));
   EXPECT_THAT(err("flag: -1"), HasSubstr("out of range"));
   EXPECT_THAT(err("value: abc"), HasSubstr("value: expected a number"));
@@ -113,14 +116,7 @@ TEST(CdrCodec, ScalarsFollowTheStrictYamlRules) {
     const auto bytes = encode_cdr_yaml(*t, text);
     return decode_cdr(*t, bytes.data(), bytes.size());
   };
-  const auto err = [&](const std::string& text) {
-    try {
-      encode_cdr_yaml(*t, text, "<pub>");
-    } catch (const CodecError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto err = [&](const std::string& text) { return encode_error(*t, text); };
   auto v = decoded("{u: 18446744073709551615, i: 010, b: true, f: 010}");
   EXPECT_EQ(select(v, "u")->u, std::numeric_limits<uint64_t>::max());
   EXPECT_EQ(select(v, "i")->i, 10);
