@@ -18,23 +18,13 @@ std::string label(const SdoRequest& r) {
 
 SdoRequest sdo_write(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, uint8_t size,
                      std::string what) {
-  SdoRequest r;
-  r.node = node;
-  r.index = index;
-  r.sub = sub;
-  r.value = value;
-  r.size = size;
-  r.what = std::move(what);
+  SdoRequest r{node, /*write=*/true, index, sub, value, size, /*optional=*/false, std::move(what)};
   return r;
 }
 
 SdoRequest sdo_read(uint8_t node, uint16_t index, uint8_t sub, std::string what) {
-  SdoRequest r;
-  r.node = node;
+  SdoRequest r = sdo_write(node, index, sub, 0, 4, std::move(what));
   r.write = false;
-  r.index = index;
-  r.sub = sub;
-  r.what = std::move(what);
   return r;
 }
 
