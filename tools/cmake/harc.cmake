@@ -124,12 +124,9 @@ endfunction()
 # harc_benchmark(<name> SOURCES ... [DEPS ...] [COMPONENTS <component> ...])
 # COMPONENTS as for harc_test.
 function(harc_benchmark name)
-  if(NOT HARC_BUILD_BENCHMARKS)
-    return()
+  if(HARC_BUILD_BENCHMARKS)
+    harc_internal_executable(${name} bench ${ARGN})
   endif()
-  cmake_parse_arguments(A "" "" "SOURCES;DEPS;COMPONENTS" ${ARGN})
-  harc_internal_executable(${name} bench
-    SOURCES ${A_SOURCES} DEPS ${A_DEPS} COMPONENTS ${A_COMPONENTS})
 endfunction()
 
 # harc_fuzzer(<name> SOURCES ... [DEPS ...] [CORPUS dir] [ARGS ...])
