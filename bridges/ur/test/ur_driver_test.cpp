@@ -70,6 +70,11 @@ struct Runner {
     }
     return false;
   }
+  /// The latest actual joint positions, as a servo setpoint.
+  std::vector<double> last_q() const {
+    const auto& q = states.back().state.actual_q;
+    return {q.begin(), q.end()};
+  }
   /// Every log line, for failure messages.
   std::string dump() const {
     std::string out;
@@ -94,6 +99,10 @@ class DriverSimTest : public ::testing::Test {
     cfg.script_sender_port = sender;
     driver = std::make_unique<UrDriver>(cfg);
     sim->start();
+  }
+  /// The robot program is connected and `run` has seen a state sample.
+  bool program_streaming(const Runner& run) const {
+    return driver->status().program_connected && !run.states.empty();
   }
   std::unique_ptr<harc::ur_sim::UrControllerSim> sim;
   std::unique_ptr<UrDriver> driver;
@@ -134,10 +143,8 @@ TEST_F(DriverSimTest, StreamsStateAtControllerRateAndConnectsProgram) {
 
 TEST_F(DriverSimTest, ServoStreamMovesArmAndSilenceStopsIt) {
   Runner run{*driver};
-  ASSERT_TRUE(
-      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
-  std::vector<double> q(run.states.back().state.actual_q.begin(),
-                        run.states.back().state.actual_q.end());
+  ASSERT_TRUE(run.until([&] { return program_streaming(run); }, 5s));
+  std::vector<double> q = run.last_q();
   const double q0 = q[0];
   // 0.3 s of setpoints ramping joint 0 at 0.5 rad/s.
   const auto t0 = steady_clock::now();
@@ -161,8 +168,7 @@ TEST_F(DriverSimTest, ServoStreamMovesArmAndSilenceStopsIt) {
 
 TEST_F(DriverSimTest, BadSetpointsNeverReachTheArm) {
   Runner run{*driver};
-  ASSERT_TRUE(
-      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(run.until([&] { return program_streaming(run); }, 5s));
   const auto before = sim->snapshot().q;
   std::vector<double> q(before.begin(), before.end());
   q[0] = std::nan("");
@@ -177,8 +183,7 @@ TEST_F(DriverSimTest, BadSetpointsNeverReachTheArm) {
 
 TEST_F(DriverSimTest, ForwardsTrajectoryAndReportsSuccess) {
   Runner run{*driver};
-  ASSERT_TRUE(
-      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(run.until([&] { return program_streaming(run); }, 5s));
   auto q = run.states.back().state.actual_q;
   std::vector<Waypoint> traj;
   for (int i = 1; i <= 4; ++i) {
@@ -198,8 +203,7 @@ TEST_F(DriverSimTest, ForwardsTrajectoryAndReportsSuccess) {
 
 TEST_F(DriverSimTest, StopCancelsTrajectory) {
   Runner run{*driver};
-  ASSERT_TRUE(
-      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(run.until([&] { return program_streaming(run); }, 5s));
   auto q = run.states.back().state.actual_q;
   Waypoint w;
   w.positions.assign(q.begin(), q.end());
@@ -218,10 +222,8 @@ TEST_F(DriverSimTest, StopCancelsTrajectory) {
 
 TEST_F(DriverSimTest, SimulatorRestartReconnectsWithoutMotion) {
   Runner run{*driver};
-  ASSERT_TRUE(
-      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
-  std::vector<double> q(run.states.back().state.actual_q.begin(),
-                        run.states.back().state.actual_q.end());
+  ASSERT_TRUE(run.until([&] { return program_streaming(run); }, 5s));
+  std::vector<double> q = run.last_q();
   ASSERT_EQ(driver->servo(q, mono()), CommandStatus::kAccepted);
   const uint16_t port = sim->rtde_port();
   const uint16_t sender = driver->script_sender_port();
@@ -243,8 +245,7 @@ TEST_F(DriverSimTest, SimulatorRestartReconnectsWithoutMotion) {
 
 TEST_F(DriverSimTest, BridgeSilenceStopsTheProgramOnTheRobot) {
   Runner run{*driver};
-  ASSERT_TRUE(
-      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(run.until([&] { return program_streaming(run); }, 5s));
   // The program's first read waits 1 s; after the first message, word 0 (100 ms) applies.
   ASSERT_TRUE(run.until([&] { return sim->snapshot().program.reverse_messages > 0; }, 2s));
   std::this_thread::sleep_for(400ms);  // no poll(): no reverse messages for > 100 ms
@@ -376,10 +377,8 @@ TEST(DriverVersions, Cb3ControllerWithProtocol1StreamsAt125Hz) {
 
 TEST_F(DriverSimTest, ProtectiveStopIsReportedAndBlocksCommands) {
   Runner run{*driver};
-  ASSERT_TRUE(
-      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
-  std::vector<double> q(run.states.back().state.actual_q.begin(),
-                        run.states.back().state.actual_q.end());
+  ASSERT_TRUE(run.until([&] { return program_streaming(run); }, 5s));
+  std::vector<double> q = run.last_q();
   ASSERT_EQ(driver->servo(q, mono()), CommandStatus::kAccepted);
   sim->set_safety_mode(3);
   ASSERT_TRUE(run.until([&] { return driver->status().protective_stop; }, 2s));
@@ -398,8 +397,7 @@ TEST_F(DriverSimTest, ProtectiveStopIsReportedAndBlocksCommands) {
 
 TEST_F(DriverSimTest, SpeedSliderOverRtdeInputsScalesTheArm) {
   Runner run{*driver};
-  ASSERT_TRUE(
-      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(run.until([&] { return program_streaming(run); }, 5s));
   EXPECT_FALSE(driver->set_speed_fraction(1.5));
   EXPECT_FALSE(driver->set_speed_fraction(std::nan("")));
   ASSERT_TRUE(driver->set_speed_fraction(0.25));
@@ -407,8 +405,7 @@ TEST_F(DriverSimTest, SpeedSliderOverRtdeInputsScalesTheArm) {
       run.until([&] { return std::abs(driver->status().speed_scaling - 0.25) < 1e-9; }, 2s));
   EXPECT_TRUE(run.logged("speed slider set to 0.25"));
   // A far servo target now moves at most 0.25 × 180 °/s.
-  std::vector<double> q(run.states.back().state.actual_q.begin(),
-                        run.states.back().state.actual_q.end());
+  std::vector<double> q = run.last_q();
   q[0] += 0.4;
   const auto t0 = steady_clock::now();
   double peak = 0;
@@ -423,8 +420,7 @@ TEST_F(DriverSimTest, SpeedSliderOverRtdeInputsScalesTheArm) {
 TEST_F(DriverSimTest, ScriptCommandZeroesFtSensor) {
   Runner run{*driver};
   EXPECT_FALSE(driver->zero_ft_sensor());  // no program yet
-  ASSERT_TRUE(
-      run.until([&] { return driver->status().program_connected && !run.states.empty(); }, 5s));
+  ASSERT_TRUE(run.until([&] { return program_streaming(run); }, 5s));
   ASSERT_TRUE(run.until([&] { return driver->zero_ft_sensor(); }, 1s));
   ASSERT_TRUE(run.until([&] { return sim->snapshot().ft_zeroed; }, 1s));
   EXPECT_EQ(sim->snapshot().program.script_commands, 1);
