@@ -30,14 +30,8 @@ void parse_mode(ByteReader& r, RobotModeData* m) {
 }  // namespace
 
 const char* to_string(Status s) {
-  switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kIncomplete: return "incomplete";
-    case Status::kMalformed: return "malformed size";
-    case Status::kTruncated: return "truncated";
-    case Status::kUnknownType: return "unknown packet type";
-  }
-  return "?";
+  if (const char* text = framing_status_text(s)) return text;
+  return s == Status::kUnknownType ? "unknown packet type" : "?";
 }
 
 Status next_frame(const uint8_t* data, size_t size, Frame* frame, size_t* consumed) {

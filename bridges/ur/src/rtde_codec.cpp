@@ -87,17 +87,14 @@ bool is_known_type(uint8_t type) {
 }
 
 const char* to_string(Status s) {
+  if (const char* text = framing_status_text(s)) return text;
   switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kIncomplete: return "incomplete";
-    case Status::kMalformed: return "malformed size";
-    case Status::kTruncated: return "truncated";
     case Status::kOversize: return "oversize";
     case Status::kUnknownType: return "unknown package type";
     case Status::kRecipeMismatch: return "recipe mismatch";
     case Status::kBadTypeString: return "bad type string";
+    default: return "?";
   }
-  return "?";
 }
 
 std::string_view to_string(DataType t) {

@@ -2,7 +2,8 @@
 // Big-endian byte helpers shared by every UR socket codec (RTDE, primary, External Control)
 // and by the UR controller simulator. All multi-byte values on the UR sockets are big-endian
 // (ur-protocols.md). Readers never throw: a short buffer sets a sticky failure flag, so a
-// codec reads a whole layout and checks ok() once.
+// codec reads a whole layout and checks ok() once. Also the words for the framing outcomes
+// the codecs' Status enums share.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -113,5 +114,18 @@ class ByteReader {
   size_t pos_ = 0;
   bool ok_ = true;
 };
+
+/// Text of the framing outcomes that every UR codec's Status shares (kOk, kIncomplete,
+/// kMalformed, kTruncated); nullptr for the codec's own values, which its to_string() names.
+template <class Status>
+const char* framing_status_text(Status s) {
+  switch (s) {
+    case Status::kOk: return "ok";
+    case Status::kIncomplete: return "incomplete";
+    case Status::kMalformed: return "malformed size";
+    case Status::kTruncated: return "truncated";
+    default: return nullptr;
+  }
+}
 
 }  // namespace harc::ur
