@@ -158,12 +158,6 @@ TEST(RuntimeIntegration, BadConfigurationIsRejectedBeforeRunning) {
   EXPECT_TRUE(c.components().empty());
 }
 
-}  // namespace
-}  // namespace harc
-
-namespace harc {
-namespace {
-
 TEST(RuntimeIntegration, IncompatibleQosAndMissedDeadlinesAreReported) {
   Context ctx(testing::test_context_options());
   Container c(ctx);
@@ -190,12 +184,6 @@ TEST(RuntimeIntegration, IncompatibleQosAndMissedDeadlinesAreReported) {
   EXPECT_EQ(weak.matched_count(), 0);
   EXPECT_GE(sub_side.counters()["dds.deadline_missed"], 1);
 }
-
-}  // namespace
-}  // namespace harc
-
-namespace harc {
-namespace {
 
 // inline_when_idle: before the component is activated samples wait for its executor; then,
 // with the executor idle, the callback runs on the delivering thread (nobody spins); with it
