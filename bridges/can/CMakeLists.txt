@@ -11,9 +11,9 @@ harc_library(harc_can_transport ALIAS harc::can_transport
     src/socketcan_transport.cpp
   DEPS Threads::Threads)
 
-harc_test(can_frame_test SOURCES test/frame_test.cpp DEPS harc::can_transport)
-harc_test(can_cannelloni_test SOURCES test/cannelloni_test.cpp DEPS harc::can_transport)
-harc_test(can_transport_test SOURCES test/transport_test.cpp DEPS harc::can_transport)
+foreach(t frame cannelloni transport)
+  harc_test(can_${t}_test SOURCES test/${t}_test.cpp DEPS harc::can_transport)
+endforeach()
 harc_test(can_socketcan_test SOURCES test/socketcan_transport_test.cpp DEPS harc::can_transport)
 
 harc_library(harc_canopen ALIAS harc::canopen
@@ -30,14 +30,9 @@ harc_library(harc_canopen ALIAS harc::canopen
     src/walker_drives.cpp
   DEPS harc::can_transport yaml-cpp)
 
-harc_test(can_canopen_test SOURCES test/canopen_test.cpp DEPS harc::canopen)
-harc_test(can_sdo_client_test SOURCES test/sdo_client_test.cpp DEPS harc::canopen)
-harc_test(can_cia402_test SOURCES test/cia402_test.cpp DEPS harc::canopen)
-harc_test(can_pdo_test SOURCES test/pdo_test.cpp DEPS harc::canopen)
-harc_test(can_device_file_test SOURCES test/device_file_test.cpp DEPS harc::canopen)
-harc_test(can_bus_monitor_test SOURCES test/bus_monitor_test.cpp DEPS harc::canopen)
-harc_test(can_node_manager_test SOURCES test/node_manager_test.cpp DEPS harc::canopen)
-harc_test(can_torque_supervisor_test SOURCES test/torque_supervisor_test.cpp DEPS harc::canopen)
+foreach(t canopen sdo_client cia402 pdo device_file bus_monitor node_manager torque_supervisor)
+  harc_test(can_${t}_test SOURCES test/${t}_test.cpp DEPS harc::canopen)
+endforeach()
 # Runs the master against the simulated bus (tools/sim/walker_can) on simulated time.
 harc_test(can_walker_drives_test SOURCES test/walker_drives_test.cpp DEPS harc::canopen harc::walker_can_sim)
 

@@ -24,10 +24,6 @@ harc_library(harc_runtime SHARED ALIAS harc::runtime
     src/testing.cpp
   DEPS harc::base harc::msgs fastrtps fastcdr yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
 
-harc_test(runtime_parameters_test SOURCES test/parameters_test.cpp DEPS harc::runtime)
-harc_test(runtime_names_test SOURCES test/names_test.cpp DEPS harc::runtime)
-harc_test(runtime_qos_test SOURCES test/qos_test.cpp DEPS harc::runtime)
-harc_test(runtime_context_options_test SOURCES test/context_options_test.cpp DEPS harc::runtime)
-harc_test(runtime_participant_test SOURCES test/participant_test.cpp DEPS harc::runtime)
-harc_test(runtime_executor_test SOURCES test/executor_test.cpp DEPS harc::runtime)
-harc_test(runtime_service_test SOURCES test/service_test.cpp DEPS harc::runtime)
+foreach(t parameters names qos context_options participant executor service)
+  harc_test(runtime_${t}_test SOURCES test/${t}_test.cpp DEPS harc::runtime)
+endforeach()
