@@ -80,6 +80,11 @@ struct Loop {
     ASSERT_EQ(master.nodes()[0].drive, DriveState::kOperationEnabled);
     ASSERT_EQ(master.nodes()[1].drive, DriveState::kOperationEnabled);
   }
+  // Start-up (300 ms: every node configured), then both drives enabled.
+  void boot_and_enable() {
+    run(300ms);
+    enable_and_wait();
+  }
   // Last per-mille torque the master put in drive `d`'s RPDO1 at or before now.
   std::optional<int16_t> last_rpdo_torque(int d) const {
     const uint32_t id = 0x201u + static_cast<uint32_t>(d);
@@ -116,8 +121,7 @@ TEST(WalkerDrives, ConfiguresEveryNodeAtStartUp) {
 
 TEST(WalkerDrives, EnableThenTorqueReachesTheDrivesAndTheCastersTurn) {
   Loop l;
-  l.run(300ms);
-  l.enable_and_wait();
+  l.boot_and_enable();
   EXPECT_EQ(l.sim.motor_torque(0), 0.0) << "no torque before the first command";
   l.command_for(500ms, 0.3, -0.3);
   EXPECT_TRUE(l.master.torque_active());
@@ -136,8 +140,7 @@ TEST(WalkerDrives, EnableThenTorqueReachesTheDrivesAndTheCastersTurn) {
 
 TEST(WalkerDrives, WatchdogZeroesTorqueWithin50To60ms) {
   Loop l;
-  l.run(300ms);
-  l.enable_and_wait();
+  l.boot_and_enable();
   l.command_for(200ms, 0.4, 0.4);
   Duration last_sent = Duration(0);
   for (auto it = l.master_tx.rbegin(); it != l.master_tx.rend(); ++it) {
@@ -180,8 +183,7 @@ TEST(WalkerDrives, ZeroTorqueWatchdogKeepsDrivesEnabled) {
   DeviceConfig c = shipped();
   c.watchdog_stop = WatchdogStop::kZeroTorque;
   Loop l(c);
-  l.run(300ms);
-  l.enable_and_wait();
+  l.boot_and_enable();
   l.command_for(100ms, 0.2, 0.2);
   l.run(100ms);
   EXPECT_EQ(l.sim.motor_torque(0), 0.0);
@@ -192,8 +194,7 @@ TEST(WalkerDrives, ZeroTorqueWatchdogKeepsDrivesEnabled) {
 
 TEST(WalkerDrives, LivelinessLossStopsAtOnce) {
   Loop l;
-  l.run(300ms);
-  l.enable_and_wait();
+  l.boot_and_enable();
   l.command_for(50ms, 0.3, 0.3);
   l.master.command_stream_lost(l.t);
   l.flush();
@@ -204,8 +205,7 @@ TEST(WalkerDrives, LivelinessLossStopsAtOnce) {
 
 TEST(WalkerDrives, ClampSlewAndRejection) {
   Loop l;
-  l.run(300ms);
-  l.enable_and_wait();
+  l.boot_and_enable();
   EXPECT_EQ(l.master.command_torque(std::nan(""), 0.1, l.t), CommandStatus::kRejectedNotFinite);
   EXPECT_EQ(l.master.command_torque(0.1, INFINITY, l.t), CommandStatus::kRejectedNotFinite);
   EXPECT_EQ(l.master.command_torque(6.0, 0.1, l.t), CommandStatus::kRejectedRange);
@@ -240,8 +240,7 @@ TEST(WalkerDrives, ClampSlewAndRejection) {
 
 TEST(WalkerDrives, OneLostDriveHeartbeatZeroesBoth) {
   Loop l;
-  l.run(300ms);
-  l.enable_and_wait();
+  l.boot_and_enable();
   l.master.command_torque(0.3, 0.3, l.t);
   l.sim.inject_heartbeat_loss(1, 500ms, l.t);  // right drive dies
   l.command_for(120ms, 0.3, 0.3);
@@ -264,8 +263,7 @@ TEST(WalkerDrives, OneLostDriveHeartbeatZeroesBoth) {
 
 TEST(WalkerDrives, EmcyFaultNeedsResetThenEnable) {
   Loop l;
-  l.run(300ms);
-  l.enable_and_wait();
+  l.boot_and_enable();
   l.command_for(50ms, 0.3, 0.3);
   l.sim.inject_emcy(2, 0x2310, l.t);  // left over-current
   l.command_for(50ms, 0.3, 0.3);
@@ -287,8 +285,7 @@ TEST(WalkerDrives, EmcyFaultNeedsResetThenEnable) {
 
 TEST(WalkerDrives, BusOffIsReportedWaitedOutAndRecovered) {
   Loop l;
-  l.run(300ms);
-  l.enable_and_wait();
+  l.boot_and_enable();
   l.command_for(50ms, 0.3, 0.3);
   l.sim.inject_bus_off(300ms, l.t);
   l.step();
@@ -313,8 +310,7 @@ TEST(WalkerDrives, BusOffIsReportedWaitedOutAndRecovered) {
 
 TEST(WalkerDrives, MalformedFramesAreCountedAndIgnored) {
   Loop l;
-  l.run(300ms);
-  l.enable_and_wait();
+  l.boot_and_enable();
   l.command_for(30ms, 0.2, 0.2);
   l.sim.inject_malformed(l.t);
   l.command_for(30ms, 0.2, 0.2);
@@ -358,8 +354,7 @@ TEST(WalkerDrives, RearEncodersGiveWheelSpeedAndTicks) {
 
 TEST(WalkerDrives, SilentBridgeMakesDrivesQuickStopOnTheirOwn) {
   Loop l;
-  l.run(300ms);
-  l.enable_and_wait();
+  l.boot_and_enable();
   l.command_for(50ms, 0.3, 0.3);
   ASSERT_NEAR(l.sim.motor_torque(0), 0.3, 1e-3);
   l.bus_cut = true;  // the bridge process hangs: nothing it sends reaches the drives
