@@ -1,6 +1,7 @@
 #include "harc/can/sdo_client.hpp"
 
 #include <cstdio>
+#include <utility>
 
 namespace harc::can {
 
@@ -14,6 +15,18 @@ std::string label(const SdoRequest& r) {
   return s;
 }
 }  // namespace
+
+SdoRequest sdo_write(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, uint8_t size,
+                     std::string what) {
+  SdoRequest r{node, /*write=*/true, index, sub, value, size, /*optional=*/false, std::move(what)};
+  return r;
+}
+
+SdoRequest sdo_read(uint8_t node, uint16_t index, uint8_t sub, std::string what) {
+  SdoRequest r = sdo_write(node, index, sub, 0, 4, std::move(what));
+  r.write = false;
+  return r;
+}
 
 SdoClient::SdoClient(Duration timeout, int retries) : timeout_(timeout), retries_(retries) {}
 
