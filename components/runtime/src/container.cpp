@@ -151,6 +151,11 @@ std::string describe_registered_components(Context& context) {
           out << ", range [" << (d.options.min ? std::to_string(*d.options.min) : "-inf") << ", "
               << (d.options.max ? std::to_string(*d.options.max) : "inf") << "]";
         }
+        if (!d.options.choices.empty()) {
+          out << ", one of";
+          for (const auto& choice : d.options.choices) out << " " << choice;
+        }
+        if (d.options.file) out << ", file";
         if (!d.options.read_only) out << ", dynamic";
         out << "): " << d.description << "\n";
       }
