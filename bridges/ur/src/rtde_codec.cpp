@@ -87,14 +87,18 @@ bool is_known_type(uint8_t type) {
 }
 
 const char* to_string(Status s) {
-  if (const char* text = framing_status_text(s)) return text;
+  // Every value named (no default), so a new Status without a text is a compiler warning.
   switch (s) {
+    case Status::kOk:
+    case Status::kIncomplete:
+    case Status::kMalformed:
+    case Status::kTruncated: return framing_status_text(s);
     case Status::kOversize: return "oversize";
     case Status::kUnknownType: return "unknown package type";
     case Status::kRecipeMismatch: return "recipe mismatch";
     case Status::kBadTypeString: return "bad type string";
-    default: return "?";
   }
+  return "?";
 }
 
 std::string_view to_string(DataType t) {
