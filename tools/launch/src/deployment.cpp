@@ -68,22 +68,8 @@ namespace yaml = harc::yaml;
 
 // A harc::yaml error as a DeploymentError: its text is "FILE:LINE:COL: rest" or
 // "FILE: rest", and FILE is the name we gave, so the position reads back unambiguously.
-DeploymentError as_deployment_error(const ConfigError& e, const std::string& file) {
-  const std::string text = e.what();
-  if (text.compare(0, file.size() + 1, file + ":") != 0) return DeploymentError(file, 0, text);
-  std::size_t at = file.size() + 1;
-  auto number = [&]() {
-    std::size_t end = at;
-    while (end < text.size() && std::isdigit(static_cast<unsigned char>(text[end]))) ++end;
-    if (end == at || end >= text.size() || text[end] != ':' || end - at > 9) return 0;
-    const int v = std::stoi(text.substr(at, end - at));
-    at = end + 1;
-    return v;
-  };
-  const int line = number();
-  const int column = line > 0 ? number() : 0;
-  if (at < text.size() && text[at] == ' ') ++at;
-  return DeploymentError(file, line, column, text.substr(at));
+DeploymentError as_deployment_error(const yaml::Error& e) {
+  return DeploymentError(e.file(), e.line(), e.column(), e.message());
 }
 
 bool is_name(const std::string& s) {
@@ -338,33 +324,30 @@ Deployment parse(const yaml::Node& root, const std::string& file) {
   return d;
 }
 
-// Runs one read, turning harc::yaml's ConfigErrors into DeploymentErrors.
+// Runs one read, turning harc::yaml's errors into DeploymentErrors (same file, line, column).
 template <class F>
-Deployment reading(const std::string& file, F&& read) {
+Deployment reading(F&& read) {
   try {
     return read();
-  } catch (const DeploymentError&) {
-    throw;
-  } catch (const ConfigError& e) {
-    throw as_deployment_error(e, file);
+  } catch (const yaml::Error& e) {
+    throw as_deployment_error(e);
   }
 }
 
 }  // namespace
 
 Deployment parse_deployment(const std::string& text, const std::string& file) {
-  return reading(file, [&] { return parse(yaml::load_string(text, file), file); });
+  return reading([&] { return parse(yaml::load_string(text, file), file); });
 }
 
 Deployment load_deployment(const std::string& path) {
-  return reading(path, [&] {
+  return reading([&] {
     std::optional<yaml::Node> root;
     try {
       root = yaml::load_file(path);
-    } catch (const ConfigError& e) {
-      const DeploymentError error = as_deployment_error(e, path);
-      if (error.line() > 0) throw DeploymentError(error);  // a syntax error, at its position
-      throw DeploymentError(path, 0, "cannot read the deployment file: " + error.message());
+    } catch (const yaml::Error& e) {
+      if (e.line() > 0) throw as_deployment_error(e);  // a syntax error, at its position
+      throw DeploymentError(path, 0, "cannot read the deployment file: " + e.message());
     }
     return parse(*root, path);
   });

@@ -105,6 +105,16 @@ std::optional<double> parse_double(const std::string& s, bool allow_non_finite) 
   return v;
 }
 
+Error::Error(std::string file, int line, int column, std::string message)
+    : ConfigError(file +
+                  (line > 0 ? ":" + std::to_string(line) + ":" + std::to_string(column) : "") +
+                  ": " + message),
+      file_(std::move(file)),
+      line_(line),
+      column_(line > 0 ? column : 0),
+      message_(std::move(message)) {}
+Error::~Error() = default;
+
 Node::Node(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
@@ -134,7 +144,7 @@ std::string Node::describe() const {
 }
 
 void Node::fail(const std::string& why) const {
-  throw ConfigError(where() + ": " + (path_.empty() ? std::string() : path_ + ": ") + why);
+  throw Error(file_, line(), column(), (path_.empty() ? std::string() : path_ + ": ") + why);
 }
 
 Node Node::child(const YAML::Node& n, const std::string& path) const {
@@ -161,7 +171,7 @@ Node Node::at(const std::string& key) const {
   auto n = find(key);
   if (!n) {
     // Point at the mapping that lacks the key.
-    throw ConfigError(where() + ": " + (path_.empty() ? key : path_ + "." + key) + ": missing");
+    throw Error(file_, line(), column(), (path_.empty() ? key : path_ + "." + key) + ": missing");
   }
   return *n;
 }
@@ -309,10 +319,8 @@ Node load_string(const std::string& text, const std::string& source) {
   try {
     return Node(YAML::Load(text), source, "");
   } catch (const YAML::Exception& e) {
-    const std::string at = e.mark.line < 0 ? source
-                                           : source + ":" + std::to_string(e.mark.line + 1) + ":" +
-                                                 std::to_string(e.mark.column + 1);
-    throw ConfigError(at + ": malformed YAML (YAML syntax error: " + e.msg + ")");
+    throw Error(source, e.mark.line < 0 ? 0 : e.mark.line + 1, e.mark.column + 1,
+                "malformed YAML (YAML syntax error: " + e.msg + ")");
   }
 }
 
@@ -320,8 +328,12 @@ Node load_file(const std::string& path, std::size_t max_bytes) {
   std::string text;
   try {
     text = read_file(path, max_bytes);
-  } catch (const Error& e) {
-    throw ConfigError(e.what());
+  } catch (const harc::Error& e) {
+    // read_file's messages start with the path; keep the rest as the message.
+    const std::string what = e.what();
+    const std::string prefix = path + ": ";
+    throw Error(path, 0, 0,
+                what.compare(0, prefix.size(), prefix) == 0 ? what.substr(prefix.size()) : what);
   }
   return load_string(text, path);
 }

@@ -32,6 +32,26 @@ TEST(YamlTest, ErrorsNameFileLineColumnAndPath) {
             "d.yaml:3:11: hosts[0].port: expected an integer, got 'abc'");
 }
 
+TEST(YamlTest, ErrorsKeepFileLineColumnAndMessageApart) {
+  const Node root = load_string("a:\n  b: x\n", "f.yaml");
+  try {
+    root.at("a").at("b").as_int();
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), "f.yaml");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.column(), 6);
+    EXPECT_EQ(e.message(), "a.b: expected an integer, got 'x'");
+  }
+  try {
+    load_file("/nonexistent/y.yaml");
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_THAT(e.message(), StartsWith("cannot read"));
+  }
+}
+
 TEST(YamlTest, MissingKeyPointsAtTheMapping) {
   const Node root = load_string("a:\n  b: 1\n", "f.yaml");
   EXPECT_EQ(message_of([&] { root.at("a").at("c"); }), "f.yaml:2:3: a.c: missing");

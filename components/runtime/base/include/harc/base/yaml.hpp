@@ -13,6 +13,7 @@
 // booleans are true/false, numbers must be finite unless asked otherwise.
 
 #include <yaml-cpp/yaml.h>
+#include <harc/base/error.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -24,6 +25,25 @@
 #include <vector>
 
 namespace harc::yaml {
+
+/// What every reader error is: a ConfigError whose what() is "file[:line:col]: message", with
+/// the parts kept apart so that a caller can re-label the error without parsing its text.
+class Error : public ConfigError {
+ public:
+  Error(std::string file, int line, int column, std::string message);
+  ~Error() override;
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }      ///< 1-based; 0 when not tied to a position
+  int column() const { return column_; }  ///< 1-based; 0 when unknown
+  /// The text after "file:line:col: ".
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+  std::string message_;
+};
 
 /// Files larger than this are refused before parsing (a config file is kilobytes).
 constexpr std::size_t kDefaultMaxFileBytes = 16u << 20;
@@ -97,7 +117,7 @@ class Node {
                     double lo = -std::numeric_limits<double>::infinity(),
                     double hi = std::numeric_limits<double>::infinity()) const;
 
-  /// Throws ConfigError "where: path: why".
+  /// Throws yaml::Error "where: path: why".
   [[noreturn]] void fail(const std::string& why) const;
 
   /// The node as flow-style YAML text (`[1, 2]`, `{a: b}`, `"q"`), e.g. to store a value.
