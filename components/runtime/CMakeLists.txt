@@ -24,6 +24,6 @@ harc_library(harc_runtime SHARED ALIAS harc::runtime
     src/testing.cpp
   DEPS harc::base harc::msgs fastrtps fastcdr yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
 
-foreach(t parameters names qos context_options participant executor service)
+foreach(t parameters names qos context_options participant executor service logger)
   harc_test(runtime_${t}_test SOURCES test/${t}_test.cpp DEPS harc::runtime)
 endforeach()

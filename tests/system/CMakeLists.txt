@@ -86,3 +86,6 @@ set_target_properties(foreign_publisher PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CM
 add_test(NAME foreign_type_system
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/foreign_type_test.sh $<TARGET_FILE:harc> $<TARGET_FILE:foreign_publisher>)
 set_tests_properties(foreign_type_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE)
+
+# Hostile and broken peers (issue 12).
+add_subdirectory(hostile_peers)

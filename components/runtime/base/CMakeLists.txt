@@ -1,11 +1,12 @@
 # harc::base — what every core, tool and the runtime share, without DDS: the exception
-# hierarchy and check macros, time, the strict YAML reader, bounded file input, diagnostics.
+# hierarchy and check macros, time, the strict YAML reader, bounded file input, diagnostics, rate limits.
 # Shared, so that one copy of each exception's typeinfo serves the process and its plugins.
 harc_library(harc_base SHARED ALIAS harc::base
   SOURCES
     src/diagnostics.cpp
     src/error.cpp
     src/file.cpp
+    src/rate_limit.cpp
     src/yaml.cpp
   DEPS yaml-cpp)
 
@@ -13,3 +14,4 @@ harc_test(base_error_test SOURCES test/error_test.cpp DEPS harc::base)
 harc_test(base_yaml_test SOURCES test/yaml_test.cpp DEPS harc::base)
 harc_test(base_time_test SOURCES test/time_test.cpp DEPS harc::base)
 harc_test(base_diagnostics_test SOURCES test/diagnostics_test.cpp DEPS harc::base)
+harc_test(base_rate_limit_test SOURCES test/rate_limit_test.cpp DEPS harc::base)
