@@ -46,16 +46,15 @@ void print_line(LogLevel level, const std::string& name, const std::string& mess
                  name.c_str(), static_cast<int>(Logger::kMaxLineBytes), message.c_str(),
                  message.size() - Logger::kMaxLineBytes);
   } else {
-    std::fprintf(stderr, "[%s] [%.6f] [%s]: %s\n", label(level), t, name.c_str(),
-                 message.c_str());
+    std::fprintf(stderr, "[%s] [%.6f] [%s]: %s\n", label(level), t, name.c_str(), message.c_str());
   }
   std::fflush(stderr);
 }
 
 Time steady_now() {
-  return Time(std::chrono::duration_cast<Duration>(
-                  std::chrono::steady_clock::now().time_since_epoch())
-                  .count());
+  return Time(
+      std::chrono::duration_cast<Duration>(std::chrono::steady_clock::now().time_since_epoch())
+          .count());
 }
 
 }  // namespace
