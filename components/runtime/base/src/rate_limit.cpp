@@ -8,9 +8,9 @@ namespace harc {
 
 RateLimiter::RateLimiter(double per_second, double burst)
     : per_second_(per_second), burst_(burst), tokens_(burst) {
-  HARC_THROW_UNLESS(std::isfinite(per_second) && per_second > 0 && std::isfinite(burst) &&
-                        burst >= 1,
-                    per_second, burst);
+  HARC_THROW_UNLESS(
+      std::isfinite(per_second) && per_second > 0 && std::isfinite(burst) && burst >= 1, per_second,
+      burst);
 }
 
 bool RateLimiter::admit(Time now) {
