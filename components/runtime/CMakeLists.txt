@@ -20,10 +20,12 @@ harc_library(harc_runtime SHARED ALIAS harc::runtime
     src/qos.cpp
     src/registry.cpp
     src/service_endpoints.cpp
+    src/service_message.cpp
     src/signals.cpp
     src/testing.cpp
+    src/type_description.cpp
   DEPS harc::base harc::msgs fastrtps fastcdr yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
 
-foreach(t parameters names qos context_options participant executor service logger)
+foreach(t parameters names qos context_options participant executor service logger service_message)
   harc_test(runtime_${t}_test SOURCES test/${t}_test.cpp DEPS harc::runtime)
 endforeach()

@@ -89,3 +89,6 @@ set_tests_properties(foreign_type_system PROPERTIES LABELS system TIMEOUT 120 RU
 
 # Hostile and broken peers (issue 12).
 add_subdirectory(hostile_peers)
+
+# A second DDS implementation, Cyclone DDS (issue 11).
+add_subdirectory(cyclone)

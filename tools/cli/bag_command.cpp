@@ -143,7 +143,7 @@ int record(const Args& a) {
         if (auto it = schemas.find(type); it != schemas.end()) {
           schema = it->second;
         } else {
-          const auto text = schema_text(type);
+          const auto text = session.schema_for(type);
           if (!text.empty()) schema = writer.add_schema(display_type(type), "ros2idl", text);
           schemas[type] = schema;
         }

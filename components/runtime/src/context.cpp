@@ -27,9 +27,11 @@ DdsNode::DdsNode(fdds::DomainParticipant* participant) : participant_(participan
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr)
     throw DdsError("cannot create DDS publisher/subscriber");
+  descriptions_ = std::make_unique<TypeDescriptionWriter>(participant_, publisher_);
 }
 
 DdsNode::~DdsNode() {
+  descriptions_.reset();
   // Endpoints are deleted by their owners first; whatever is left goes with the participant.
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -49,15 +51,17 @@ fdds::Topic* DdsNode::acquire_topic(const std::string& dds_name,
     return it->second.topic;
   }
   if (participant_->find_type(type_name).empty()) {
-    // Advertise the type's hash (TypeInformation) and answer TypeLookup requests, but do not
-    // push whole TypeObjects in discovery: Fast DDS 2.9 receivers that lack a nested member's
-    // type crash on them (seen with sequences of structs).
+    // Nothing about the type in discovery: Cyclone DDS drops endpoints that carry Fast DDS
+    // 2.9's TypeInformation, and 2.9 receivers that lack a nested member's type crash on
+    // whole TypeObjects. The type is described on rt/_harc/type_information instead, and
+    // the participant still answers TypeLookup requests for the hashes given there.
     type->auto_fill_type_object(false);
-    type->auto_fill_type_information(true);
+    type->auto_fill_type_information(false);
     fdds::TypeSupport support(type.release());
     if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
       throw DdsError("cannot register type " + type_name);
     }
+    descriptions_->describe(type_name);
   }
   fdds::Topic* topic = participant_->create_topic(dds_name, type_name, fdds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr)

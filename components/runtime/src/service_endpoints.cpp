@@ -1,7 +1,10 @@
 // Service servers and clients on ROS 2's request/reply topics, built from the runtime's
-// writer and reader (endpoints_internal.hpp).
+// writer and reader (endpoints_internal.hpp). Servers answer both ROS 2 forms of a request
+// (service_message.hpp): rmw_fastrtps's, by related sample identity, and rmw_cyclonedds's,
+// by the header in the payload. Clients send the Fast DDS form.
 
 #include "endpoints_internal.hpp"
+#include "service_message.hpp"
 
 #include <harc/runtime/names.hpp>
 
@@ -22,42 +25,75 @@ namespace {
 // sample identity as its related sample identity.
 Qos service_qos() { return qos::reliable(100); }
 
+std::unique_ptr<fdds::TopicDataType> wire_form(std::unique_ptr<fdds::TopicDataType> type) {
+  return std::make_unique<ServiceMessageType>(std::move(type));
+}
+
+// The ServiceMessageType registered under `type_name` (this process registers service
+// types only through wire_form()).
+ServiceMessageType& wire_type_of(EndpointEnv& env, const std::string& type_name) {
+  auto* type =
+      dynamic_cast<ServiceMessageType*>(env.context.participant()->find_type(type_name).get());
+  if (type == nullptr)
+    throw DdsError("type " + type_name +
+                   " is used by a topic of this process, not only by services");
+  return *type;
+}
+
 class ServerImpl final : public ServiceServer {
  public:
   ServerImpl(EndpointEnv env, const std::string& service,
              std::unique_ptr<fdds::TopicDataType> request_type,
              std::unique_ptr<fdds::TopicDataType> response_type, Handler handler)
       : env_(env), handler_(std::move(handler)) {
+    const std::string request_type_name = request_type->getName();
     reply_ = std::make_unique<WriterImpl>(env, names::service_reply_topic(service), service,
-                                          std::move(response_type), service_qos());
-    reply_type_ =
-        env_.context.participant()->find_type(reply_->raw()->get_topic()->get_type_name()).get();
+                                          wire_form(std::move(response_type)), service_qos());
+    reply_type_ = &wire_type_of(env_, reply_->raw()->get_topic()->get_type_name());
     request_ = std::make_shared<ReaderImpl>(
-        env, names::service_request_topic(service), service, std::move(request_type), service_qos(),
-        [this](void* request, const fdds::SampleInfo& info) { serve(request, info); },
+        env, names::service_request_topic(service), service, wire_form(std::move(request_type)),
+        service_qos(),
+        [this](void* request, const fdds::SampleInfo& info) {
+          serve(*static_cast<ServiceMessage*>(request), info);
+        },
         SubscriptionOptions{});
+    request_type_ = &wire_type_of(env_, request_type_name);
     request_->enable();
   }
 
  private:
-  void serve(void* request, const fdds::SampleInfo& info) {
-    Sample response(reply_type_);
+  void serve(const ServiceMessage& received, const fdds::SampleInfo& info) {
+    const bool cyclone = uses_cyclone_header(info.sample_identity.writer_guid());
+    CycloneRequestHeader header;
+    Sample request(&request_type_->inner());
+    if (!request_type_->decode(received, cyclone, request.get(), &header)) {
+      env_.count("service_malformed_requests", 1);
+      return;
+    }
+    Sample response(&reply_type_->inner());
     try {
-      handler_(request, response.get());
+      handler_(request.get(), response.get());
     } catch (const std::exception& e) {
       env_.logger.error("service handler threw: ", e.what());
       env_.count("callback_exceptions", 1);
       return;
     }
+    ServiceMessage reply;
+    reply.body = response.get();
     WriteParams params;
-    params.related_sample_identity(info.sample_identity);
-    if (!reply_->raw()->write(response.get(), params)) env_.count("dds.write_failed", 1);
+    if (cyclone) {
+      reply.header = header;
+    } else {
+      params.related_sample_identity(info.sample_identity);
+    }
+    if (!reply_->raw()->write(&reply, params)) env_.count("dds.write_failed", 1);
   }
 
   EndpointEnv env_;
   Handler handler_;
   std::unique_ptr<WriterImpl> reply_;
-  fdds::TopicDataType* reply_type_ = nullptr;
+  ServiceMessageType* reply_type_ = nullptr;
+  ServiceMessageType* request_type_ = nullptr;
   std::shared_ptr<ReaderImpl> request_;
 };
 
@@ -70,10 +106,10 @@ class ClientImpl final : public ServiceClient, public fdds::DataReaderListener {
              std::unique_ptr<fdds::TopicDataType> response_type)
       : env_(env), service_(service) {
     request_ = std::make_unique<WriterImpl>(env, names::service_request_topic(service), service,
-                                            std::move(request_type), service_qos());
+                                            wire_form(std::move(request_type)), service_qos());
     topic_ = env_.context.dds().acquire_topic(names::service_reply_topic(service),
-                                              std::move(response_type));
-    reply_type_ = env_.context.participant()->find_type(topic_->get_type_name()).get();
+                                              wire_form(std::move(response_type)));
+    reply_type_ = &wire_type_of(env_, topic_->get_type_name());
     reader_ = env_.context.dds().subscriber()->create_datareader(
         topic_, to_reader_qos(service_qos()), this, fdds::StatusMask::all());
     if (reader_ == nullptr) {
@@ -90,8 +126,10 @@ class ClientImpl final : public ServiceClient, public fdds::DataReaderListener {
   bool call(const void* request, Duration timeout,
             const std::function<void(const void*)>& on_reply) override {
     WriteParams params;
+    ServiceMessage message;
+    message.body = const_cast<void*>(request);
     std::unique_lock<std::mutex> lock(mutex_);
-    if (!request_->raw()->write(const_cast<void*>(request), params)) {
+    if (!request_->raw()->write(&message, params)) {
       if (const auto guard = env_.guard(); guard.owns_lock()) env_.count("dds.write_failed", 1);
       return false;
     }
@@ -125,16 +163,18 @@ class ClientImpl final : public ServiceClient, public fdds::DataReaderListener {
   }
 
   void on_data_available(fdds::DataReader* reader) override {
+    ServiceMessage received;
     for (;;) {
-      auto sample = std::make_shared<Sample>(reply_type_);
       fdds::SampleInfo info;
-      if (reader->take_next_sample(sample->get(), &info) != ReturnCode_t::RETCODE_OK) break;
+      if (reader->take_next_sample(&received, &info) != ReturnCode_t::RETCODE_OK) break;
       if (!info.valid_data) continue;
       std::lock_guard<std::mutex> lock(mutex_);
       // Another client's reply, or one whose call timed out, is dropped.
       if (info.related_sample_identity.writer_guid() != request_->raw()->guid()) continue;
       auto it = pending_.find(info.related_sample_identity.sequence_number().to64long());
       if (it == pending_.end()) continue;
+      auto sample = std::make_shared<Sample>(&reply_type_->inner());
+      if (!reply_type_->decode(received, false, sample->get(), nullptr)) continue;
       it->second = sample;
       cv_.notify_all();
     }
@@ -145,7 +185,7 @@ class ClientImpl final : public ServiceClient, public fdds::DataReaderListener {
   std::string service_;
   std::unique_ptr<WriterImpl> request_;
   fdds::Topic* topic_ = nullptr;
-  fdds::TopicDataType* reply_type_ = nullptr;
+  ServiceMessageType* reply_type_ = nullptr;
   fdds::DataReader* reader_ = nullptr;
   std::mutex mutex_;
   std::condition_variable cv_;

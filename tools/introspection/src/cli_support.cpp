@@ -94,7 +94,7 @@ void print_endpoints(std::ostream& out, const Graph& graph, const std::string& d
     out << "\n"
         << (e.is_writer ? "Publisher" : "Subscription") << ":\n"
         << "  type: " << display_type(e.type_name)
-        << (e.has_type_information ? "" : " (no type information)") << "\n"
+        << (graph.type_known(e) ? "" : " (no type information)") << "\n"
         << "  process: " << (p && !p->process.empty() ? p->process : (p ? p->name : "?"));
     if (p && p->pid) out << " (pid " << p->pid << ")";
     out << "\n  host: " << graph.host_of(e) << "\n";

@@ -122,11 +122,18 @@ std::string Graph::host_of(const Endpoint& e) const {
   return p && !p->host.empty() ? p->host : "?";
 }
 
+bool is_hidden_topic(const std::string& dds_topic) {
+  for (std::size_t i = 0; i < dds_topic.size(); ++i) {
+    if (dds_topic[i] == '/' && i + 1 < dds_topic.size() && dds_topic[i + 1] == '_') return true;
+  }
+  return false;
+}
+
 std::vector<TopicSummary> Graph::topics(bool all) const {
   std::map<std::string, TopicSummary> by_name;
   std::map<std::string, std::set<std::string>> types, hosts;
   for (const auto& [guid, e] : endpoints_) {
-    if (!all && e.topic.rfind("rt/", 0) != 0) continue;
+    if (!all && (e.topic.rfind("rt/", 0) != 0 || is_hidden_topic(e.topic))) continue;
     auto& t = by_name[e.topic];
     t.topic = e.topic;
     (e.is_writer ? t.publishers : t.subscribers) += 1;

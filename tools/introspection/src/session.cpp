@@ -17,6 +17,7 @@
 #include <harc/runtime/dds_time.hpp>
 #include <harc/runtime/participant.hpp>
 #include <harc/runtime/qos_fastdds.hpp>
+#include <harc/runtime/type_description.hpp>
 
 #include <atomic>
 #include <cmath>
@@ -35,6 +36,12 @@ namespace xt = eprosima::fastrtps::types;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
+
+// Only Fast DDS's TypeInformation resolves over Fast DDS's TypeLookup: Cyclone DDS sends
+// XTypes 1.3 hashes that no Fast DDS participant can answer.
+bool is_eprosima(const rtps::GUID_t& guid) {
+  return guid.guidPrefix.value[0] == 0x01 && guid.guidPrefix.value[1] == 0x0f;
+}
 
 std::string guid_text(const rtps::GuidPrefix_t& p) {
   std::ostringstream os;
@@ -191,14 +198,70 @@ class Session::Listener : public dds::DomainParticipantListener {
     e.topic = d.topicName().to_string();
     e.type_name = d.typeName().to_string();
     e.qos = summarize(d.m_qos);
-    e.has_type_information = d.has_type_information() || d.has_type();
-    if (is_writer && d.has_type_information() && d.type_information().assigned()) {
+    e.has_type_information = is_eprosima(d.guid()) && (d.has_type_information() || d.has_type());
+    if (is_writer && e.has_type_information && d.has_type_information() &&
+        d.type_information().assigned()) {
       s_.lookup_->advertised(e.type_name, d.type_information().type_information);
     }
     s_.graph_.upsert_endpoint(std::move(e));
   }
 
   Session& s_;
+};
+
+/// This tool's side of rt/_harc/type_information: it reads what harc processes describe
+/// (feeding the type lookup, the graph and the schemas) and describes what it publishes.
+class Session::Descriptions final : public dds::DataReaderListener {
+ public:
+  static constexpr std::size_t kMaxSchemaBytes = 1 << 20;
+
+  Descriptions(Session& s, dds::DomainParticipant* p) : s_(s), participant_(p) {
+    publisher_ = p->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (!publisher_ || !subscriber_) throw DdsError("cannot create the type description endpoints");
+    writer_ = std::make_unique<TypeDescriptionWriter>(p, publisher_);
+    reader_ = subscriber_->create_datareader(type_description_topic(p),
+                                             type_description_reader_qos(), this);
+    if (!reader_) throw DdsError(std::string("cannot create a reader on ") + kTypeDescriptionTopic);
+  }
+  ~Descriptions() override {
+    reader_->set_listener(nullptr);
+    subscriber_->delete_datareader(reader_);
+    participant_->delete_subscriber(subscriber_);
+    writer_.reset();
+    participant_->delete_publisher(publisher_);
+  }
+  TypeDescriptionWriter& writer() { return *writer_; }
+
+  void on_data_available(dds::DataReader* reader) override {
+    harc_msgs::msg::TypeDescription d;
+    dds::SampleInfo info;
+    while (reader->take_next_sample(&d, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const std::string& name = d.type_name();
+      if (name.empty() || name.size() > kMaxTypeNameBytes) continue;
+      if (!d.fastdds_type_information().empty()) {
+        try {
+          s_.lookup_->advertised(name, decode_type_information(d.fastdds_type_information()));
+        } catch (const FormatError&) {
+          continue;  // a broken description: the type stays unknown, as without one
+        }
+      }
+      std::lock_guard<std::mutex> g(s_.mutex_);
+      if (s_.remote_schemas_.size() >= static_cast<std::size_t>(kMaxDescribedTypes)) continue;
+      s_.graph_.add_described_type(name);
+      if (!d.ros2idl().empty() && d.ros2idl().size() <= kMaxSchemaBytes)
+        s_.remote_schemas_[name] = d.ros2idl();
+    }
+  }
+
+ private:
+  Session& s_;
+  dds::DomainParticipant* participant_;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::unique_ptr<TypeDescriptionWriter> writer_;
+  dds::DataReader* reader_ = nullptr;
 };
 
 Session::Session(SessionOptions options)
@@ -220,9 +283,26 @@ Session::Session(SessionOptions options)
   po.type_lookup.server = true;
   po.type_lookup.client = true;
   participant_ = create_participant(po, listener_.get(), dds::StatusMask::none());
+  try {
+    descriptions_ = std::make_unique<Descriptions>(*this, participant_);
+  } catch (...) {
+    participant_->set_listener(nullptr);
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    throw;
+  }
+}
+
+std::string Session::schema_for(const std::string& type_name) const {
+  if (auto text = msg::TypeRegistry::instance().ros2idl_schema(type_name); !text.empty())
+    return text;
+  std::lock_guard<std::mutex> g(mutex_);
+  const auto it = remote_schemas_.find(type_name);
+  return it == remote_schemas_.end() ? std::string() : it->second;
 }
 
 Session::~Session() {
+  descriptions_.reset();
   if (participant_) {
     participant_->set_listener(nullptr);
     participant_->delete_contained_entities();
@@ -256,22 +336,20 @@ Graph Session::graph() const {
 namespace {
 
 // One topic per (name, type) in this participant: Fast DDS refuses a second create_topic.
+// `describe`: when set, a harc type published here is described to other tools as a harc
+// process describes it (type_description.hpp), its TypeObjects bound to answer TypeLookup.
 dds::Topic* topic_for(dds::DomainParticipant* p, const std::string& name,
-                      const std::string& type_name, bool advertise_type) {
+                      const std::string& type_name, TypeDescriptionWriter* describe) {
   if (!p->find_type(type_name)) {
     dds::TypeSupport raw(new RawType(type_name));
-    if (advertise_type) {
-      if (const auto* entry = msg::TypeRegistry::instance().find(type_name)) {
-        // The TypeObjects are bound under the wire name, so the raw type advertises the
-        // same TypeInformation a harc process does. Not the full TypeObject: 2.9 receivers
-        // crash building DynamicTypes from nested ones (as the runtime, see context.cpp).
-        entry->register_type_objects();
-        raw->auto_fill_type_information(true);
-        raw->auto_fill_type_object(false);
-      }
-    }
     if (raw.register_type(p) != ReturnCode_t::RETCODE_OK) {
       throw DdsError("cannot register type " + type_name);
+    }
+  }
+  if (describe) {
+    if (const auto* entry = msg::TypeRegistry::instance().find(type_name)) {
+      entry->register_type_objects();
+      describe->describe(type_name);
     }
   }
   if (auto* d = p->lookup_topicdescription(name)) return static_cast<dds::Topic*>(d);
@@ -355,14 +433,14 @@ class RawWriter final : public Session::Publication {
 std::unique_ptr<Session::Subscription> Session::subscribe(
     const std::string& dds_topic, const std::string& type_name, const Qos& qos,
     std::function<void(RawSample&&)> on_sample) {
-  auto* t = topic_for(participant_, dds_topic, type_name, false);
+  auto* t = topic_for(participant_, dds_topic, type_name, nullptr);
   return std::make_unique<RawReader>(participant_, t, qos, std::move(on_sample));
 }
 
 std::unique_ptr<Session::Publication> Session::advertise(const std::string& dds_topic,
                                                          const std::string& type_name,
                                                          const Qos& qos) {
-  auto* t = topic_for(participant_, dds_topic, type_name, true);
+  auto* t = topic_for(participant_, dds_topic, type_name, &descriptions_->writer());
   return std::make_unique<RawWriter>(participant_, t, qos);
 }
 

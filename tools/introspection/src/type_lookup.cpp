@@ -43,8 +43,11 @@ std::string walk(const xt::TypeObject& obj, std::vector<xt::TypeIdentifier>* ref
 }  // namespace
 
 void TypeLookup::advertised(const std::string& type_name, const xt::TypeInformation& info) {
-  std::lock_guard<std::mutex> lk(m_);
-  infos_[type_name] = info;
+  {
+    std::lock_guard<std::mutex> lk(m_);
+    infos_[type_name] = info;
+  }
+  cv_.notify_all();
 }
 
 void TypeLookup::reply(const xt::TypeIdentifier& id, const xt::TypeObject& obj) {
@@ -59,21 +62,24 @@ xt::DynamicType_ptr TypeLookup::resolve(dds::DomainParticipant& participant,
                                         const std::string& type_name,
                                         std::chrono::milliseconds timeout, std::string* why) {
   auto* factory = xt::TypeObjectFactory::get_instance();
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   xt::TypeIdentifier root;
   {
-    std::lock_guard<std::mutex> lk(m_);
-    auto it = infos_.find(type_name);
-    if (it == infos_.end()) {
-      if (why) *why = "no writer of " + type_name + " advertised TypeInformation";
+    // The description may still be on its way (it arrives once the tool matches the
+    // describing participant's latched writer).
+    std::unique_lock<std::mutex> lk(m_);
+    if (!cv_.wait_until(lk, deadline, [&] { return infos_.count(type_name) > 0; })) {
+      if (why)
+        *why = "no harc participant described " + type_name +
+               " and no Fast DDS writer advertised its TypeInformation";
       return xt::DynamicType_ptr();
     }
-    root = it->second.complete().typeid_with_size().type_id();
+    root = infos_.at(type_name).complete().typeid_with_size().type_id();
   }
   if (root._d() != xt::EK_COMPLETE) {
     if (why) *why = "the TypeInformation of " + type_name + " carries no complete type identifier";
     return xt::DynamicType_ptr();
   }
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::vector<xt::TypeIdentifier> wanted{root};
   int round_trips = 0;
   while (!wanted.empty()) {

@@ -5,6 +5,7 @@
 // discovery info into these values. Topic names here are DDS names ("rt/walker/odom").
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -50,7 +51,7 @@ struct Endpoint {
   std::string topic;      ///< DDS topic name
   std::string type_name;  ///< wire type name
   QosSummary qos;
-  bool has_type_information = false;  ///< the endpoint advertised TypeInformation/TypeObject
+  bool has_type_information = false;  ///< discovery carried its TypeInformation/TypeObject
 };
 
 struct TopicSummary {
@@ -77,7 +78,8 @@ class Graph {
 
   const Participant* participant(const std::string& guid) const;
   const std::map<std::string, Participant>& participants() const { return participants_; }
-  /// Topics sorted by name. @param all include non-ROS names (rq/, rr/, ros_discovery_info).
+  /// Topics sorted by name. @param all include non-ROS names (rq/, rr/, ros_discovery_info)
+  /// and hidden topics (a name part starting with '_', as ROS 2 hides them).
   std::vector<TopicSummary> topics(bool all = false) const;
   std::vector<Endpoint> endpoints(const std::string& topic) const;
   /// Every writer/reader pair on `topic` that cannot match, and why. Type names must be
@@ -86,10 +88,21 @@ class Graph {
   /// Host shown for an endpoint: its participant's, "?" when unknown.
   std::string host_of(const Endpoint& e) const;
 
+  /// A harc participant described `type_name` on rt/_harc/type_information.
+  void add_described_type(const std::string& type_name) { described_.insert(type_name); }
+  /// Whether a tool can learn the type of `e`: from discovery or from a harc description.
+  bool type_known(const Endpoint& e) const {
+    return e.has_type_information || described_.count(e.type_name) > 0;
+  }
+
  private:
   std::map<std::string, Participant> participants_;
   std::map<std::string, Endpoint> endpoints_;
+  std::set<std::string> described_;
 };
+
+/// "rt/_harc/type_information" and "rt/a/_b" are hidden; "rt/a_b" is not.
+bool is_hidden_topic(const std::string& dds_topic);
 
 /// Up to `n` candidates closest to `wanted` by edit distance (ties by name), for "unknown
 /// topic /x; did you mean ...". Candidates further than half the name's length are dropped.

@@ -9,6 +9,7 @@
 // (harc/runtime/qos_fastdds.hpp).
 #include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -92,25 +93,33 @@ class Session {
   std::unique_ptr<Publication> advertise(const std::string& dds_topic, const std::string& type_name,
                                          const Qos& qos);
 
-  /// Resolves a type this binary does not link over TypeLookup, from the TypeInformation
-  /// its writers advertised (TypeLookup::resolve, type_lookup.hpp). Returns nullptr and
-  /// sets `why` when no writer advertised TypeInformation or the replies did not arrive
-  /// within `timeout`.
+  /// Resolves a type this binary does not link over TypeLookup, from the TypeInformation a
+  /// harc participant described on rt/_harc/type_information or a foreign Fast DDS writer
+  /// advertised in discovery (TypeLookup::resolve, type_lookup.hpp). Waits up to `timeout`
+  /// for both the TypeInformation and the replies; returns nullptr and sets `why` otherwise.
   eprosima::fastrtps::types::DynamicType_ptr resolve_remote_type(const std::string& type_name,
                                                                  std::chrono::milliseconds timeout,
                                                                  std::string* why);
+
+  /// The ros2idl schema of `type_name` (MCAP, Foxglove): harc's registry for the types this
+  /// binary links, else what a remote harc participant described; "" when neither knows it.
+  std::string schema_for(const std::string& type_name) const;
 
   eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
 
  private:
   class Listener;
   friend class Listener;
+  class Descriptions;
+  friend class Descriptions;
   int domain_id_ = 0;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   std::unique_ptr<Listener> listener_;
   mutable std::mutex mutex_;
   Graph graph_;
   std::unique_ptr<TypeLookup> lookup_;
+  std::map<std::string, std::string> remote_schemas_;  // described ros2idl, by type name
+  std::unique_ptr<Descriptions> descriptions_;
 };
 
 }  // namespace harc::introspection

@@ -23,7 +23,8 @@ namespace harc::introspection {
 
 class TypeLookup {
  public:
-  /// A writer of `type_name` advertised `info` (discovery thread). The latest one wins.
+  /// `info` describes `type_name`: a harc description or a Fast DDS writer's discovery data
+  /// (listener threads). The latest one wins.
   void advertised(const std::string& type_name,
                   const eprosima::fastrtps::types::TypeInformation& info);
   /// A get_types reply (discovery thread: on_type_discovery with no topic name).
@@ -34,8 +35,7 @@ class TypeLookup {
   /// (walking members, bases, aliases and collection elements, in as many round trips as
   /// needed — 2.9's dependent_typeids are not transitive) through `participant`, adds them
   /// to the TypeObjectFactory and builds the DynamicType. Returns nullptr and sets `why`
-  /// when no writer advertised TypeInformation or the replies did not arrive within
-  /// `timeout`.
+  /// when no TypeInformation for it arrived, or the replies did not, within `timeout`.
   eprosima::fastrtps::types::DynamicType_ptr resolve(
       eprosima::fastdds::dds::DomainParticipant& participant, const std::string& type_name,
       std::chrono::milliseconds timeout, std::string* why);

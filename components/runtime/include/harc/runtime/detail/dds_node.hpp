@@ -1,13 +1,16 @@
 #pragma once
 // The DDS entities a process shares (internal): the participant, one Publisher, one
 // Subscriber, and topics reference-counted by name so that several components of a process
-// can use one topic.
+// can use one topic. Every type registered here is described on rt/_harc/type_information
+// (type_description.hpp) instead of in discovery.
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
+
+#include <harc/runtime/type_description.hpp>
 
 #include <map>
 #include <memory>
@@ -41,6 +44,7 @@ class DdsNode {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, TopicEntry> topics_;
+  std::unique_ptr<TypeDescriptionWriter> descriptions_;
 };
 
 }  // namespace harc::detail
