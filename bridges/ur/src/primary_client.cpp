@@ -3,9 +3,11 @@
 namespace harc::ur {
 
 bool PrimaryClient::connect(const std::string& host, uint16_t port,
-                            std::chrono::milliseconds timeout, std::string* error) {
+                            std::chrono::milliseconds timeout, std::string* error,
+                            const std::atomic<bool>* cancel) {
   disconnect();
-  socket_ = net::connect_tcp(host, port, timeout, error);
+  socket_ = connect_ ? connect_(host, port, timeout, error)
+                     : net::connect_tcp(host, port, timeout, error, cancel);
   return socket_.valid();
 }
 
@@ -21,36 +23,41 @@ PrimaryReadResult PrimaryClient::read() {
     return out;
   }
   const net::StreamEnd end = net::read_frames<primary::Frame>(
-      socket_, &buf_, primary::next_frame, [&](const primary::Frame& f) { decode_one(f, &out); });
+      socket_, &buf_, primary::next_frame, [&](const primary::Frame& f) { decode_one(f, &out); },
+      budget_, &out.more);
   if (end == net::StreamEnd::kMalformed) {
     ++out.rejected;
     out.errors.push_back("primary: malformed packet size, resetting the connection");
   }
   if (end != net::StreamEnd::kOpen) {
     out.closed = true;
+    out.more = false;
     disconnect();
   }
   return out;
 }
 
 void PrimaryClient::decode_one(const primary::Frame& f, PrimaryReadResult* out) {
+  auto reject = [out](const char* why) {
+    if (out->errors.size() < kMaxPrimaryLinesPerRead) out->errors.emplace_back(why);
+    ++out->rejected;
+  };
   if (f.type == primary::kRobotState) {
     primary::RobotState s;
     if (primary::parse_robot_state(f, &s) != primary::Status::kOk) {
-      ++out->rejected;
-      out->errors.push_back("primary: truncated robot state");
+      reject("primary: truncated robot state");
     } else if (s.mode) {
       out->mode = s.mode;
     }
   } else if (f.type == primary::kRobotMessage) {
     primary::RobotMessage m;
     if (primary::parse_robot_message(f, &m) != primary::Status::kOk) {
-      ++out->rejected;
-      out->errors.push_back("primary: truncated robot message");
+      reject("primary: truncated robot message");
     } else if (m.version) {
       out->version = m.version;
     } else if (m.message_type == primary::kTextMessage) {
-      out->texts.push_back(m.text);
+      if (out->texts.size() < kMaxPrimaryLinesPerRead) out->texts.push_back(m.text);
+      else ++out->texts_dropped;
     }
   } else {
     ++out->skipped;

@@ -1,5 +1,6 @@
 #include "harc/ur/rtde_client.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -14,57 +15,74 @@ void RtdeClient::disconnect() {
   buf_.clear();
 }
 
+void RtdeClient::keep_setup_message(rtde::TextMessage m) {
+  if (setup_messages_.size() < kMaxSetupMessages) setup_messages_.push_back(std::move(m));
+  else ++setup_messages_dropped_;
+}
+
+std::vector<rtde::TextMessage> RtdeClient::take_setup_messages(int64_t* dropped) {
+  *dropped = setup_messages_dropped_;
+  setup_messages_dropped_ = 0;
+  return std::move(setup_messages_);
+}
+
 bool RtdeClient::request(const std::vector<uint8_t>& pkg, uint8_t reply_type,
                          std::vector<uint8_t>* payload, std::string* error) {
   if (!net::write_all(socket_, pkg, config_.timeout)) {
     *error = "write failed";
     return false;
   }
-  const auto deadline = steady_clock::now() + config_.timeout;
+  // One package per read_frames() call, so nothing after the reply is consumed here.
+  net::ReadBudget one = config_.budget;
+  one.max_frames = 1;
+  bool got = false;
   while (true) {
-    rtde::Frame f;
-    size_t used = 0;
-    const auto st = rtde::next_frame(buf_.data(), buf_.size(), &f, &used);
-    if (st == rtde::Status::kMalformed) {
+    bool more = false;
+    const auto end = net::read_frames<rtde::Frame>(
+        socket_, &buf_, rtde::next_frame,
+        [&](const rtde::Frame& f) {
+          if (f.type == reply_type) {
+            payload->assign(f.payload, f.payload + f.payload_size);
+            got = true;
+          } else if (f.type == 'M') {
+            rtde::TextMessage m;
+            if (rtde::decode_text_message(f, protocol_, &m) == rtde::Status::kOk)
+              keep_setup_message(std::move(m));
+          }  // anything else during setup is ignored
+        },
+        one, &more);
+    if (got) return true;
+    if (end == net::StreamEnd::kMalformed) {
       *error = "malformed package size";
       return false;
     }
-    if (st == rtde::Status::kOk) {
-      const uint8_t type = f.type;
-      std::vector<uint8_t> body(f.payload, f.payload + f.payload_size);
-      buf_.erase(buf_.begin(), buf_.begin() + static_cast<long>(used));
-      if (type == reply_type) {
-        *payload = std::move(body);
-        return true;
-      }
-      if (type == 'M') {
-        rtde::Frame mf{type, body.data(), body.size()};
-        rtde::TextMessage m;
-        if (rtde::decode_text_message(mf, protocol_, &m) == rtde::Status::kOk)
-          setup_messages_.push_back(m);
-      }
-      continue;  // anything else during setup is ignored
-    }
-    const auto left = duration_cast<microseconds>(deadline - steady_clock::now());
-    if (left.count() <= 0) {
-      *error = std::string("no reply to '") + static_cast<char>(reply_type) + "' within " +
-               std::to_string(config_.timeout.count()) + " ms";
-      return false;
-    }
-    net::wait_readable({socket_.fd()}, left);
-    const auto r = net::read_available(socket_, &buf_);
-    if (r == net::IoResult::kClosed || r == net::IoResult::kError) {
+    if (end == net::StreamEnd::kClosed) {
       *error = "connection closed during setup";
       return false;
     }
+    if (config_.cancel && config_.cancel->load()) {
+      *error = "cancelled";
+      return false;
+    }
+    const auto left = duration_cast<microseconds>(setup_deadline_ - steady_clock::now());
+    if (left.count() <= 0) {
+      *error = std::string("no reply to '") + static_cast<char>(reply_type) + "' within the " +
+               std::to_string(config_.timeout.count()) + " ms setup deadline";
+      return false;
+    }
+    // Slices of 20 ms at most, so a cancel is seen promptly.
+    if (!more) net::wait_readable({socket_.fd()}, std::min(left, microseconds(20000)));
   }
 }
 
 bool RtdeClient::connect(std::string* error) {
   disconnect();
   inputs_.clear();
-  socket_ = net::connect_tcp(config_.host, config_.port, config_.timeout, error);
+  socket_ = config_.connect ? config_.connect(config_.host, config_.port, config_.timeout, error)
+                            : net::connect_tcp(config_.host, config_.port, config_.timeout, error,
+                                               config_.cancel);
   if (!socket_.valid()) return false;
+  setup_deadline_ = steady_clock::now() + config_.timeout;
   auto fail = [this](std::string* e, const std::string& what) {
     *e = what;
     disconnect();
@@ -124,7 +142,7 @@ bool RtdeClient::connect(std::string* error) {
         !in.all_valid() || in.types.size() != names.size()) {
       std::string types;
       for (const auto& t : in.types) types += (types.empty() ? "" : ",") + t;
-      setup_messages_.push_back(
+      keep_setup_message(
           {"input recipe refused: " + types, "ur_bridge", rtde::MessageLevel::kWarning});
       continue;
     }
@@ -139,20 +157,23 @@ bool RtdeClient::connect(std::string* error) {
 }
 
 void RtdeClient::decode_one(const rtde::Frame& f, RtdeReadResult* out) {
+  // Reasons are built only for the first few rejections of a read: a flood is counted.
+  auto reject = [out](auto make_reason) {
+    if (out->errors.size() < kMaxRtdeErrorsPerRead) out->errors.push_back(make_reason());
+    ++out->rejected;
+  };
   if (f.type == 'U') {
     const auto st = rtde::decode_data(f, output_, protocol_ >= 2, &scratch_);
     RobotState s;
     if (st != rtde::Status::kOk || !to_robot_state(scratch_, &s)) {
-      ++out->rejected;
-      out->errors.push_back(std::string("data package rejected: ") + rtde::to_string(st));
+      reject([&] { return std::string("data package rejected: ") + rtde::to_string(st); });
       return;
     }
     bool finite = std::isfinite(s.timestamp) && std::isfinite(s.speed_scaling);
     for (double v : s.actual_q) finite = finite && std::isfinite(v);
     for (double v : s.actual_qd) finite = finite && std::isfinite(v);
     if (!finite) {
-      ++out->rejected;
-      out->errors.push_back("data package rejected: non-finite joint state");
+      reject([] { return std::string("data package rejected: non-finite joint state"); });
       return;
     }
     out->states.push_back(s);
@@ -162,13 +183,13 @@ void RtdeClient::decode_one(const rtde::Frame& f, RtdeReadResult* out) {
     if (st == rtde::Status::kOk) {
       out->messages.push_back(std::move(m));
     } else {
-      ++out->rejected;
-      out->errors.push_back(std::string("text message rejected: ") + rtde::to_string(st));
+      reject([&] { return std::string("text message rejected: ") + rtde::to_string(st); });
     }
   } else {
-    ++out->rejected;
-    out->errors.push_back(std::string("unexpected package type ") + std::to_string(f.type) +
-                          (rtde::is_known_type(f.type) ? "" : " (unknown)"));
+    reject([&] {
+      return std::string("unexpected package type ") + std::to_string(f.type) +
+             (rtde::is_known_type(f.type) ? "" : " (unknown)");
+    });
   }
 }
 
@@ -179,13 +200,15 @@ RtdeReadResult RtdeClient::read() {
     return out;
   }
   const net::StreamEnd end = net::read_frames<rtde::Frame>(
-      socket_, &buf_, rtde::next_frame, [&](const rtde::Frame& f) { decode_one(f, &out); });
+      socket_, &buf_, rtde::next_frame, [&](const rtde::Frame& f) { decode_one(f, &out); },
+      config_.budget, &out.more);
   if (end == net::StreamEnd::kMalformed) {
     ++out.rejected;
     out.errors.push_back("malformed package size: resetting the RTDE connection");
   }
   if (end != net::StreamEnd::kOpen) {
     out.closed = true;
+    out.more = false;
     disconnect();
   }
   return out;

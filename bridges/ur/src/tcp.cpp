@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -47,8 +48,15 @@ void Socket::close() {
   }
 }
 
+bool parse_ipv4(const std::string& host, uint32_t* address) {
+  sockaddr_in addr;
+  if (!resolve(host, 0, &addr)) return false;
+  *address = ntohl(addr.sin_addr.s_addr);
+  return true;
+}
+
 Socket connect_tcp(const std::string& host, uint16_t port, std::chrono::milliseconds timeout,
-                   std::string* error) {
+                   std::string* error, const std::atomic<bool>* cancel) {
   sockaddr_in addr;
   if (!resolve(host, port, &addr)) {
     *error = "bad IPv4 address '" + host + "'";
@@ -65,8 +73,21 @@ Socket connect_tcp(const std::string& host, uint16_t port, std::chrono::millisec
       *error = std::strerror(errno);
       return {};
     }
-    pollfd p{s.fd(), POLLOUT, 0};
-    const int r = ::poll(&p, 1, static_cast<int>(timeout.count()));
+    // Wait in slices so that a cancel (process stopping) is seen within ~20 ms.
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    int r = 0;
+    while (r == 0) {
+      if (cancel && cancel->load()) {
+        *error = "cancelled";
+        return {};
+      }
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) break;
+      pollfd p{s.fd(), POLLOUT, 0};
+      r = ::poll(&p, 1, static_cast<int>(std::min<int64_t>(left.count(), 20)));
+      if (r < 0 && errno == EINTR) r = 0;
+    }
     if (r <= 0) {
       *error = r == 0 ? "connect timed out" : std::strerror(errno);
       return {};
@@ -101,9 +122,12 @@ Listener Listener::bind(const std::string& host, uint16_t port) {
   return l;
 }
 
-Socket Listener::accept() const {
-  const int fd = ::accept4(socket_.fd(), nullptr, nullptr, SOCK_CLOEXEC);
+Socket Listener::accept(uint32_t* peer) const {
+  sockaddr_in addr{};
+  socklen_t len = sizeof addr;
+  const int fd = ::accept4(socket_.fd(), reinterpret_cast<sockaddr*>(&addr), &len, SOCK_CLOEXEC);
   if (fd < 0) return {};
+  if (peer) *peer = addr.sin_family == AF_INET ? ntohl(addr.sin_addr.s_addr) : 0;
   set_nonblocking_nodelay(fd);
   return Socket(fd);
 }

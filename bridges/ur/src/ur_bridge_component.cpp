@@ -62,6 +62,13 @@ UrBridge::UrBridge(ComponentContext& ctx) : Component(ctx) {
       declare_parameter("headless", false,
                         "send the control program over the secondary interface instead of "
                         "waiting for the robot to fetch it");
+  config_.script_sender.max_clients = static_cast<size_t>(declare_parameter<int64_t>(
+      "script_sender_max_clients", 8,
+      "script sender connections held at once; the oldest is closed for a new one", range(1, 64)));
+  config_.script_sender.idle_timeout = milliseconds(declare_parameter<int64_t>(
+      "script_sender_idle_timeout_ms", 2000,
+      "a script sender client that has not asked for the program by then is closed [ms]",
+      range(100, 60000)));
   config_.supervisor.command_timeout = milliseconds(declare_parameter<int64_t>(
       "command_timeout_ms", 100, "servo silence that stops the arm [ms]", range(4, 2000)));
   config_.supervisor.read_timeout_ms = static_cast<int32_t>(declare_parameter<int64_t>(
@@ -134,6 +141,7 @@ UrBridge::UrBridge(ComponentContext& ctx) : Component(ctx) {
 
 UrBridge::~UrBridge() {
   running_ = false;
+  if (driver_) driver_->interrupt();  // a connect or RTDE setup in progress gives up now
   if (io_.joinable()) io_.join();
 }
 
@@ -155,12 +163,9 @@ void UrBridge::io_loop() {
     const auto r = driver_->process(steady_now());
     for (const auto& s : r.states) publish_state(s, stamp);
     if (r.status) publish_status(*r.status, stamp);
-    log().write(r.logs);  // errors among them show as last_error in /harc/health
-    for (auto res : r.trajectory_results) {
-      if (res == ec::TrajectoryResult::kSuccess) log().info("trajectory finished");
-      else
-        log().warn("trajectory ", res == ec::TrajectoryResult::kCanceled ? "canceled" : "failed");
-    }
+    // Rate-limited in the driver (trajectory results among them); errors show as
+    // last_error in /harc/health.
+    log().write(r.logs);
   }
 }
 
@@ -196,9 +201,14 @@ void UrBridge::publish_status(const UrStatus& s, Time stamp) {
   m.control_mode(s.control_mode);
   m.protective_stop(s.protective_stop);
   status_.publish(m);
-  if (s.protective_stop) log().warn("robot in protective stop");
-  if (is_stopping_safety_mode(s.safety_mode))
-    log().warn("safety mode ", safety_mode_name(s.safety_mode));
+  // The controller decides how often this changes: a flapping safety mode is counted.
+  if (!s.protective_stop && !is_stopping_safety_mode(s.safety_mode)) return;
+  if (!status_log_.admit(Time(steady_now().count()))) return;
+  const uint64_t suppressed = status_log_.take_suppressed();
+  const std::string more =
+      suppressed ? " (" + std::to_string(suppressed) + " similar lines suppressed)" : "";
+  if (s.protective_stop) log().warn("robot in protective stop", more);
+  else log().warn("safety mode ", safety_mode_name(s.safety_mode), more);
 }
 
 void UrBridge::on_trajectory(const trajectory_msgs::msg::JointTrajectory& msg) {
@@ -262,6 +272,10 @@ void UrBridge::sync_counters() {
   delta("primary_rejected", c.primary_rejected, reported_.primary_rejected);
   delta("programs_served", c.programs_served, reported_.programs_served);
   delta("reverse_messages", c.reverse_messages, reported_.reverse_messages);
+  delta("trajectory_results_rejected", c.trajectory_rejected, reported_.trajectory_rejected);
+  delta("links_refused", c.links_refused, reported_.links_refused);
+  delta("script_clients_dropped", c.script_clients_dropped, reported_.script_clients_dropped);
+  delta("logs_suppressed", c.logs_suppressed, reported_.logs_suppressed);
   delta("commands_rejected", c.supervisor.rejected_commands,
         reported_.supervisor.rejected_commands);
   delta("command_timeouts", c.supervisor.command_timeouts, reported_.supervisor.command_timeouts);

@@ -4,8 +4,10 @@
 // value rather than SIGPIPE. Shared by the bridge and the controller simulator.
 #include <harc/base/error.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,10 +31,20 @@ class Socket {
   int fd_ = -1;
 };
 
-/// Connects to host:port (IPv4 dotted address or "localhost") within `timeout`.
+/// Connects to host:port (IPv4 dotted address or "localhost") within `timeout`; gives up
+/// early (within ~20 ms) once `*cancel` is set, so a stopping process is never held up.
 /// @return an invalid Socket and `*error` set on failure (refused, timeout, bad address).
 Socket connect_tcp(const std::string& host, uint16_t port, std::chrono::milliseconds timeout,
-                   std::string* error);
+                   std::string* error, const std::atomic<bool>* cancel = nullptr);
+
+/// How a client opens its connection: connect_tcp by default; tests and fuzzers inject one
+/// end of a socket pair. Returns an invalid Socket with `*error` set on failure.
+using Connector = std::function<Socket(const std::string& host, uint16_t port,
+                                       std::chrono::milliseconds timeout, std::string* error)>;
+
+/// Parses a dotted IPv4 address ("localhost" = 127.0.0.1) into host byte order.
+/// @return false when it is not one.
+bool parse_ipv4(const std::string& host, uint32_t* address);
 
 /// A listening socket. Port 0 binds an ephemeral port (tests run in parallel).
 class Listener {
@@ -44,7 +56,8 @@ class Listener {
   int fd() const { return socket_.fd(); }
   bool valid() const { return socket_.valid(); }
   /// Accepts one pending connection (non-blocking); invalid Socket when none is pending.
-  Socket accept() const;
+  /// `*peer` (when given) receives the peer's IPv4 address in host byte order.
+  Socket accept(uint32_t* peer = nullptr) const;
 
  private:
   Socket socket_;
@@ -65,28 +78,52 @@ inline bool write_all(const Socket& s, const std::vector<uint8_t>& d,
 /// How a read_frames() call left the stream.
 enum class StreamEnd { kOpen, kClosed, kMalformed };
 
-/// Reads what `s` has now into `*buf`, then hands every complete frame to `on_frame`, as cut
-/// by a codec's `Status next_frame(const uint8_t*, size_t, Frame*, size_t* used)` (RTDE and
-/// primary share that contract); an incomplete tail stays in `*buf` for the next call.
+/// The work one read_frames() call may do, so a peer that sends faster than we parse costs
+/// bounded memory and time per wake-up: the caller returns to its loop (and its stop check)
+/// and TCP flow control pushes back on the peer.
+struct ReadBudget {
+  size_t max_bytes = 64 * 1024;  ///< bytes received per call
+  size_t max_frames = 256;       ///< frames handed to on_frame per call
+  size_t chunk = 16 * 1024;      ///< bytes per recv()
+};
+
+/// Parses what `*buf` holds and reads more from `s` as it goes, handing every complete frame
+/// to `on_frame`, as cut by a codec's `Status next_frame(const uint8_t*, size_t, Frame*,
+/// size_t* used)` (RTDE and primary share that contract), until the socket would block or
+/// the budget is spent; an incomplete tail (or frames beyond the budget) stays in `*buf` for
+/// the next call, so `*buf` never holds more than one frame plus one chunk. `*more` (when
+/// given) is set when frames may already be waiting in `*buf` (call again without waiting).
 /// kMalformed at the first frame whose size field is impossible (the stream cannot be
 /// resynchronised: the caller drops the connection); kClosed on EOF or a socket error.
 template <class Frame, class NextFrame, class OnFrame>
 StreamEnd read_frames(const Socket& s, std::vector<uint8_t>* buf, NextFrame next_frame,
-                      OnFrame on_frame) {
-  IoResult r;
-  while ((r = read_available(s, buf)) == IoResult::kOk) {
-  }
-  size_t pos = 0;
+                      OnFrame on_frame, const ReadBudget& budget = {}, bool* more = nullptr) {
+  size_t received = 0, frames = 0, pos = 0;
+  IoResult r = IoResult::kOk;
+  bool spent = false;
   while (true) {
-    Frame f;
-    size_t used = 0;
-    const auto st = next_frame(buf->data() + pos, buf->size() - pos, &f, &used);
-    if (st == decltype(st)::kIncomplete) break;
-    if (st == decltype(st)::kMalformed) return StreamEnd::kMalformed;
-    on_frame(f);
-    pos += used;
+    while (true) {
+      if (frames >= budget.max_frames) {
+        spent = true;
+        break;
+      }
+      Frame f;
+      size_t used = 0;
+      const auto st = next_frame(buf->data() + pos, buf->size() - pos, &f, &used);
+      if (st == decltype(st)::kIncomplete) break;
+      if (st == decltype(st)::kMalformed) return StreamEnd::kMalformed;
+      on_frame(f);
+      pos += used;
+      ++frames;
+    }
+    buf->erase(buf->begin(), buf->begin() + static_cast<long>(pos));
+    pos = 0;
+    if (spent || received >= budget.max_bytes || r != IoResult::kOk) break;
+    const size_t before = buf->size();
+    r = read_available(s, buf, budget.chunk);
+    received += buf->size() - before;
   }
-  buf->erase(buf->begin(), buf->begin() + static_cast<long>(pos));
+  if (more) *more = spent || received >= budget.max_bytes;
   return r == IoResult::kClosed || r == IoResult::kError ? StreamEnd::kClosed : StreamEnd::kOpen;
 }
 

@@ -51,6 +51,7 @@ class UrBridge final : public Component {
   CommandStatus last_rejection_ = CommandStatus::kAccepted;  // servo callback only
   Duration last_rejection_log_{0};
   int64_t rejected_since_log_ = 0;
+  RateLimiter status_log_{1, 5};  // protective-stop / safety-mode lines (I/O thread)
 };
 
 }  // namespace harc::ur

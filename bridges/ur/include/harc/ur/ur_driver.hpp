@@ -10,8 +10,16 @@
 // control program (when connected), so commands go out at the controller rate. A silent
 // bridge therefore also stops the arm: the robot program's read times out after
 // `read_timeout_ms` and stops (stopj).
+//
+// Bounds (a hostile controller or anything on the network): each process() reads at most
+// `read_budget` per socket and returns, so the I/O thread gets back to its stop check; the
+// External Control links accept only the robot's address; logs caused by peers pass a rate
+// limiter and a bounded Diagnostics buffer, with counts of what was suppressed; the RTDE
+// reconnect backoff resets only after `backoff_reset_after` of healthy streaming.
 #include <harc/base/diagnostics.hpp>
+#include <harc/base/rate_limit.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -53,7 +61,15 @@ struct UrDriverConfig {
   Duration headless_retry = std::chrono::seconds(2);
   Duration reconnect_min = std::chrono::milliseconds(100);
   Duration reconnect_max = std::chrono::seconds(5);
+  /// A connection that streamed valid data this long resets the backoff; one that fails
+  /// earlier (garbage after a good setup) keeps backing off.
+  Duration backoff_reset_after = std::chrono::seconds(3);
+  /// Connect timeout; also the deadline of the whole RTDE setup sequence.
   std::chrono::milliseconds io_timeout{1000};
+  net::ReadBudget read_budget;       ///< per socket and process() call (RTDE, primary)
+  size_t link_read_max = 4096;       ///< bytes per process() from each robot link
+  ScriptSenderLimits script_sender;  ///< concurrent clients and idle timeout
+  net::Connector connect;            ///< RTDE / primary / secondary; empty = TCP
   SupervisorConfig supervisor;
   ControlScriptParams script;  ///< host/ports are overwritten from the fields above
 };
@@ -84,7 +100,10 @@ struct DriverCounters {
   int64_t primary_rejected = 0;
   int64_t programs_served = 0;
   int64_t reverse_messages = 0;
-  int64_t trajectory_rejected = 0;  ///< malformed trajectory results from the robot
+  int64_t trajectory_rejected = 0;     ///< malformed trajectory results from the robot
+  int64_t links_refused = 0;           ///< External Control connections from another address
+  int64_t script_clients_dropped = 0;  ///< idle, evicted or non-request script-sender clients
+  int64_t logs_suppressed = 0;         ///< peer-caused log lines over the rate limit
   SupervisorCounters supervisor;
 };
 
@@ -102,11 +121,19 @@ struct PollResult {
 
 class UrDriver {
  public:
-  /// Binds the External Control servers. @throws harc::IoError if a port is taken.
+  /// Binds the External Control servers. @throws harc::IoError if a port is taken,
+  /// harc::InvalidArgument if robot_host is not an IPv4 address.
   explicit UrDriver(UrDriverConfig config);
   ~UrDriver();
 
-  /// Waits up to `max_wait` until a socket has input (the I/O thread's sleep).
+  /// Any thread: makes a blocking connect or RTDE setup in process() give up within ~20 ms
+  /// and prevents new ones (the process is stopping).
+  void interrupt() { cancel_ = true; }
+  /// Bytes and clients buffered inside the driver (bounded; fuzzers check it). I/O thread.
+  size_t buffered() const;
+
+  /// Waits up to `max_wait` until a socket has input (the I/O thread's sleep); returns at
+  /// once when the last process() left budgeted work undone.
   void wait(std::chrono::microseconds max_wait) const;
   /// Services every socket once without waiting: (re)connects with backoff, reads RTDE /
   /// primary / robot links, serves program requests, writes the reverse message for a new
@@ -145,13 +172,16 @@ class UrDriver {
     Duration delay{0};
   };
   void service_rtde(Duration now, PollResult* out);
-  void service_primary(Duration now, PollResult* out);
+  void service_primary(Duration now);
   void service_links(Duration now, PollResult* out);
   void send_cycle(Duration now, PollResult* out);
-  void send_headless(Duration now, PollResult* out);
-  void send_speed_fraction(PollResult* out);
+  void send_headless(Duration now);
+  void send_speed_fraction();
   void fail(Backoff* b, Duration now);
   void update_status(PollResult* out);
+  /// Reports a line caused by a peer if `gate` admits it; `make` builds the text only then.
+  template <class MakeText>
+  void peer_log(RateLimiter& gate, Duration now, LogLevel level, MakeText make);
 
   UrDriverConfig config_;
   std::string program_;
@@ -164,6 +194,14 @@ class UrDriver {
   Backoff rtde_backoff_, primary_backoff_;
   Duration next_headless_send_{0};
   bool rtde_was_connected_ = false;
+  Duration rtde_connected_at_{0};
+  Duration primary_connected_at_{0};
+  size_t reverse_inbox_size_ = 0, trajectory_inbox_size_ = 0;  // for buffered()
+  bool more_ = false;  // the last process() left budgeted input unread
+  std::atomic<bool> cancel_{false};
+  std::atomic<int64_t> logs_suppressed_{0};
+  Diagnostics diag_{64};
+  RateLimiter rtde_log_{5, 20}, primary_log_{5, 20}, link_log_{5, 20};
   double last_timestamp_ = -1;  // controller timestamp of the previous package
 
   mutable std::mutex mutex_;  // guards supervisor_, status_, counters_
