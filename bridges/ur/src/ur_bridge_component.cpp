@@ -37,8 +37,9 @@ UrBridge::UrBridge(ComponentContext& ctx) : Component(ctx) {
   auto port = [this](const char* name, int64_t def, const char* what) {
     return static_cast<uint16_t>(declare_parameter<int64_t>(name, def, what, range(0, 65535)));
   };
-  config_.robot_host =
-      declare_parameter<std::string>("robot_host", "127.0.0.1", "controller IPv4 address");
+  config_.robot_host = declare_parameter<std::string>(
+      "robot_host", "127.0.0.1",
+      "controller IPv4 address; External Control connections are accepted only from it");
   config_.rtde_port = port("rtde_port", 30004, "RTDE port");
   config_.primary_port =
       port("primary_port", 30001, "primary interface port (version, robot messages); 0 = off");
