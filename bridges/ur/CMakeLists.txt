@@ -17,6 +17,8 @@ harc_test(ur_rtde_codec_test SOURCES test/rtde_codec_test.cpp DEPS harc::ur_prot
 harc_test(ur_primary_codec_test SOURCES test/primary_codec_test.cpp DEPS harc::ur_protocol)
 harc_test(ur_external_control_test SOURCES test/external_control_test.cpp DEPS harc::ur_protocol)
 harc_test(ur_tcp_test SOURCES test/tcp_test.cpp DEPS harc::ur_io)
+harc_test(ur_external_control_server_test SOURCES test/external_control_server_test.cpp
+  DEPS harc::ur_driver)
 harc_test(ur_motion_supervisor_test SOURCES test/motion_supervisor_test.cpp DEPS harc::ur_driver)
 # UrDriver against the controller simulator over loopback TCP.
 harc_test(ur_driver_test SOURCES test/ur_driver_test.cpp DEPS harc::ur_driver harc::ur_sim_core TIMEOUT 120)

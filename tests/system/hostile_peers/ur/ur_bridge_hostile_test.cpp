@@ -48,10 +48,10 @@ class Bridge {
     p->command = static_cast<uint16_t>(std::stoi(m[4]));
     return true;
   }
-  /// SIGINT; @return how long until it exited (nullopt: not within 5 s).
-  std::optional<milliseconds> interrupt() {
+  /// Sends `sig`; @return how long until it exited (nullopt: not within 5 s).
+  std::optional<milliseconds> interrupt(int sig = SIGINT) {
     const auto start = steady_clock::now();
-    process_.signal(SIGINT);
+    process_.signal(sig);
     if (!process_.wait_exit(5s)) return std::nullopt;
     return duration_cast<milliseconds>(steady_clock::now() - start);
   }
@@ -162,8 +162,8 @@ TEST(UrBridgeHostile, RtdeAndPrimaryFloodKeepMemoryBoundedAndSigintStops) {
 }
 
 // Garbage on the reverse, trajectory and script-command ports from the robot's own address
-// (the links accept it): bounded memory, SIGINT within 1 s.
-TEST(UrBridgeHostile, ExternalControlFloodKeepsMemoryBoundedAndSigintStops) {
+// (the links accept it): bounded memory, SIGTERM within 1 s.
+TEST(UrBridgeHostile, ExternalControlFloodKeepsMemoryBoundedAndSigtermStops) {
   uint16_t rtde_port = 0;
   const int rtde_l = listen_on("127.0.0.1", &rtde_port);
   Bridge bridge(rtde_port, 0);
@@ -182,15 +182,15 @@ TEST(UrBridgeHostile, ExternalControlFloodKeepsMemoryBoundedAndSigintStops) {
     attackers.emplace_back([&, fd] { flood(fd, garbage, stop); });
   }
   const long peak = peak_rss_during(bridge.pid(), 3000ms);
-  const auto took = bridge.interrupt();
+  const auto took = bridge.interrupt(SIGTERM);
   stop = true;
   for (auto& t : attackers) t.join();
   for (int fd : fds) ::close(fd);
   ::close(rtde_l);
-  std::printf("idle RSS %ld KiB, peak under External Control flood %ld KiB, SIGINT stop %lld ms\n",
+  std::printf("idle RSS %ld KiB, peak under External Control flood %ld KiB, SIGTERM stop %lld ms\n",
               idle, peak, took ? static_cast<long long>(took->count()) : -1LL);
   EXPECT_LT(peak, kRssBoundKib) << "idle " << idle << " KiB";
-  ASSERT_TRUE(took.has_value()) << "SIGINT did not stop the bridge within 5 s";
+  ASSERT_TRUE(took.has_value()) << "SIGTERM did not stop the bridge within 5 s";
   EXPECT_LT(*took, 1000ms);
 }
 
