@@ -27,7 +27,7 @@ harc_fuzzer(ur_rtde_fuzz SOURCES fuzz/rtde_fuzz.cpp DEPS harc::ur_protocol ARGS 
 harc_fuzzer(ur_primary_fuzz SOURCES fuzz/primary_fuzz.cpp DEPS harc::ur_protocol ARGS -max_len=4096)
 # The stateful path: a fuzzed byte stream into a running UrDriver (bounds checked per poll).
 harc_fuzzer(ur_driver_stream_fuzz SOURCES fuzz/ur_driver_stream_fuzz.cpp DEPS harc::ur_driver
-  ARGS -max_len=4096)
+  CORPUS fuzz/corpus/ur_driver_stream ARGS -max_len=4096)
 
 # The DDS shell: topics and parameters onto UrDriver.
 harc_component(ur_bridge SOURCES src/ur_bridge_component.cpp DEPS harc::ur_driver harc::msgs)

@@ -6,7 +6,7 @@
 // stay within their bounds; it must never crash.
 //
 // Input: byte 0 bit 0 set = a valid RTDE handshake comes first (the stream path is reached
-// at once), clear = the fuzzer's bytes are the handshake replies. Then chunks of
+// at once), clear = the fuzzer's first chunk holds the handshake replies. Then chunks of
 // [tag][length][bytes]: tag % 4 picks RTDE, primary, trajectory link or reverse link;
 // tag / 4 is the time step in ms before the process() that follows.
 #include <fcntl.h>
@@ -122,7 +122,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     rtde.drain();
     primary.drain();
   };
-  step();
+  // No process() before the first chunk: without the canned handshake, that chunk is what
+  // the driver's setup reads.
   size_t pos = 1;
   while (pos + 2 <= size) {
     const uint8_t tag = data[pos];
