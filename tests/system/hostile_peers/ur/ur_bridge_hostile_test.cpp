@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <regex>
 #include <string>
 #include <thread>
@@ -314,6 +315,49 @@ TEST(UrBridgeHostile, GarbageAfterSetupDoesNotCauseAReconnectStorm) {
   std::printf("RTDE connections in 4 s of garbage-after-setup: %d\n", connections);
   EXPECT_GE(connections, 3);   // it does retry
   EXPECT_LE(connections, 10);  // ~6 with doubling backoff; ~40 if it reset at 10 Hz
+  ::close(rtde_l);
+}
+
+// A controller that answers the setup with nothing but text messages, on every connection,
+// for 3 s: the log stays a few lines a second (before the fix: 2 million lines in 15 s).
+TEST(UrBridgeHostile, TextFloodDuringSetupIsRateLimitedInTheLog) {
+  uint16_t rtde_port = 0;
+  const int rtde_l = listen_on("127.0.0.1", &rtde_port);
+  Bridge bridge(rtde_port, 0);
+  Bytes chunk;
+  for (int i = 0; i < 100; ++i) {
+    const Bytes t = text_package("setup flood " + std::to_string(i));
+    chunk.insert(chunk.end(), t.begin(), t.end());
+  }
+  ASSERT_TRUE(bridge.process().wait_for_output("script command", 15s));
+  const size_t before = bridge.process().output().size();
+  const auto end = steady_clock::now() + 3s;
+  std::thread attacker([&] {
+    while (steady_clock::now() < end) {
+      const int fd = accept_within(rtde_l, 100);
+      if (fd < 0) continue;
+      std::atomic<bool> this_one{false};
+      std::thread t([&] { flood(fd, chunk, this_one); });
+      // The bridge gives up on the setup after io_timeout and closes; flood() returns then.
+      while (!closed_by_peer(fd, 50) && steady_clock::now() < end) {
+      }
+      this_one = true;
+      t.join();
+      ::close(fd);
+    }
+  });
+  const long peak = peak_rss_during(bridge.pid(), 3000ms);
+  attacker.join();
+  const std::string out = bridge.process().output().substr(before);
+  const auto lines = std::count(out.begin(), out.end(), '\n');
+  const auto took = bridge.interrupt();
+  std::printf("log lines during 3 s of setup text flood: %ld, peak RSS %ld KiB\n",
+              static_cast<long>(lines), peak);
+  EXPECT_LT(lines, 200) << out.substr(0, 4000);
+  EXPECT_NE(out.find("setup flood"), std::string::npos) << out.substr(0, 4000);
+  EXPECT_LT(peak, kRssBoundKib);
+  ASSERT_TRUE(took.has_value());
+  EXPECT_LT(*took, 1000ms);
   ::close(rtde_l);
 }
 
