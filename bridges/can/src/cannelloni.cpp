@@ -81,8 +81,12 @@ const char* to_string(DecodeStatus s) {
 
 DecodedPacket decode_packet(const uint8_t* data, std::size_t size) {
   DecodedPacket r;
+  // A packet is one unit: frames decoded before the fault are dropped with it (an EMCY
+  // followed by junk must not reach the master).
   auto fail = [&r](DecodeStatus s, std::string why) {
     r.status = s;
+    r.opcode = kOpInvalid;
+    r.frames.clear();
     r.error = std::string(to_string(s)) + (why.empty() ? "" : ": " + why);
     return r;
   };
@@ -90,12 +94,17 @@ DecodedPacket decode_packet(const uint8_t* data, std::size_t size) {
   if (data[0] != kVersion) {
     return fail(DecodeStatus::kBadVersion, "version " + std::to_string(data[0]));
   }
-  r.opcode = data[1];
+  const uint8_t opcode = data[1];
   r.seq = data[2];
-  if (r.opcode > kOpNack) {
-    return fail(DecodeStatus::kBadOpcode, "opcode " + std::to_string(r.opcode));
-  }
+  if (opcode > kOpNack) return fail(DecodeStatus::kBadOpcode, "opcode " + std::to_string(opcode));
   const std::size_t count = bytes::get_be16(data + 3);
+  // Each frame takes at least 5 bytes: a count the bytes cannot hold is refused before any
+  // allocation.
+  if (count > (size - kHeaderSize) / 5) {
+    return fail(DecodeStatus::kTruncated,
+                std::to_string(count) + " frames announced in " + std::to_string(size) + " bytes");
+  }
+  r.frames.reserve(count);
   std::size_t pos = kHeaderSize;
   for (std::size_t i = 0; i < count; ++i) {
     CanFrame f;
@@ -116,6 +125,7 @@ DecodedPacket decode_packet(const uint8_t* data, std::size_t size) {
   if (pos != size) {
     return fail(DecodeStatus::kTrailingBytes, std::to_string(size - pos) + " bytes");
   }
+  r.opcode = opcode;
   return r;
 }
 

@@ -65,14 +65,19 @@ TEST(Cannelloni, RejectsMalformedPacketsWithReasons) {
   EXPECT_EQ(decode_packet(v1.data(), v1.size()).status, DecodeStatus::kBadVersion);
   const Bytes op = {0x02, 0x07, 0x00, 0x00, 0x00};
   EXPECT_EQ(decode_packet(op.data(), op.size()).status, DecodeStatus::kBadOpcode);
-  // count says 2, only one complete frame present: the complete one is kept.
-  const Bytes trunc = {0x02, 0x00, 0x01, 0x00, 0x02, 0x00, 0x00,
-                       0x01, 0x81, 0x01, 0x55, 0x00, 0x00, 0x01};
+  // count says 2, only one complete frame present: the packet is dropped whole.
+  const Bytes trunc = {0x02, 0x00, 0x01, 0x00, 0x02, 0x00, 0x00, 0x01, 0x81,
+                       0x01, 0x55, 0x00, 0x00, 0x01, 0x81, 0x02, 0x00};
   const DecodedPacket t = decode_packet(trunc.data(), trunc.size());
   EXPECT_EQ(t.status, DecodeStatus::kTruncated);
-  ASSERT_EQ(t.frames.size(), 1u);
-  EXPECT_EQ(t.frames[0].data[0], 0x55);
+  EXPECT_TRUE(t.frames.empty()) << "the complete first frame is not delivered";
+  EXPECT_EQ(t.opcode, kOpInvalid);
   EXPECT_NE(t.error.find("frame 2 of 2"), std::string::npos) << t.error;
+  // A count the bytes cannot hold (5 bytes a frame at least) is refused up front.
+  const Bytes huge = {0x02, 0x00, 0x01, 0xFF, 0xFF, 0x00, 0x00, 0x01, 0x81, 0x00};
+  const DecodedPacket h = decode_packet(huge.data(), huge.size());
+  EXPECT_EQ(h.status, DecodeStatus::kTruncated);
+  EXPECT_NE(h.error.find("65535 frames announced"), std::string::npos) << h.error;
   const Bytes dlc9 = {0x02, 0x00, 0x01, 0x00, 0x01, 0x00, 0x00, 0x01, 0x81, 0x09,
                       1,    2,    3,    4,    5,    6,    7,    8,    9};
   const DecodedPacket b = decode_packet(dlc9.data(), dlc9.size());
@@ -80,6 +85,32 @@ TEST(Cannelloni, RejectsMalformedPacketsWithReasons) {
   EXPECT_NE(b.error.find("exceeds 8"), std::string::npos) << b.error;
   const Bytes trailing = {0x02, 0x00, 0x01, 0x00, 0x00, 0xAB};
   EXPECT_EQ(decode_packet(trailing.data(), trailing.size()).status, DecodeStatus::kTrailingBytes);
+}
+
+TEST(Cannelloni, MalformedPacketDeliversNothingOfWhatPrecededTheFault) {
+  // An EMCY from drive 1 (0x081, error code 0x8130), then junk where the second frame should
+  // be: nothing of it may reach the master, and the opcode is not DATA.
+  const Bytes emcy_then_junk = {0x02, 0x00, 0x05, 0x00, 0x02, 0x00, 0x00, 0x00,
+                                0x81, 0x08, 0x30, 0x81, 0x11, 0,    0,    0,
+                                0,    0,    0xDE, 0xAD, 0xBE, 0xEF, 0x77};
+  const DecodedPacket d = decode_packet(emcy_then_junk.data(), emcy_then_junk.size());
+  EXPECT_EQ(d.status, DecodeStatus::kInvalidFrame) << d.error;
+  EXPECT_TRUE(d.frames.empty());
+  EXPECT_NE(d.opcode, kOpData);
+  // Trailing bytes after an otherwise valid packet: dropped whole as well.
+  Bytes trailing = emcy_then_junk;
+  trailing[4] = 0x01;
+  trailing.resize(18 + 1);
+  const DecodedPacket t = decode_packet(trailing.data(), trailing.size());
+  EXPECT_EQ(t.status, DecodeStatus::kTrailingBytes);
+  EXPECT_TRUE(t.frames.empty());
+  // The same EMCY alone decodes.
+  trailing.resize(18);
+  const DecodedPacket ok = decode_packet(trailing.data(), trailing.size());
+  ASSERT_EQ(ok.status, DecodeStatus::kOk) << ok.error;
+  EXPECT_EQ(ok.opcode, kOpData);
+  ASSERT_EQ(ok.frames.size(), 1u);
+  EXPECT_EQ(ok.frames[0].id, 0x081u);
 }
 
 TEST(Cannelloni, EncodeRefusesInvalidFrames) {

@@ -44,15 +44,20 @@ enum class DecodeStatus {
 };
 const char* to_string(DecodeStatus s);
 
+/// Opcode of a packet that could not be decoded: neither DATA nor ACK/NACK, so a caller that
+/// only looks at the opcode still takes nothing from it.
+inline constexpr uint8_t kOpInvalid = 0xFF;
+
 struct DecodedPacket {
   DecodeStatus status = DecodeStatus::kOk;
-  uint8_t opcode = kOpData;
+  uint8_t opcode = kOpInvalid;  ///< the header's opcode once status == kOk
   uint8_t seq = 0;
-  std::vector<CanFrame> frames;  ///< frames decoded before any error (never a partial one)
+  std::vector<CanFrame> frames;  ///< all `count` frames, or none when status != kOk
   std::string error;             ///< human-readable reason when status != kOk
 };
 
-/// Decodes one UDP packet. Never throws; a malformed packet yields status != kOk.
+/// Decodes one UDP packet, whole or not at all: a malformed packet (status != kOk) yields
+/// no frames and opcode kOpInvalid, whatever it held before the fault. Never throws.
 DecodedPacket decode_packet(const uint8_t* data, std::size_t size);
 
 /// Incremental decoder for the TCP stream (handshake, then frames split anywhere).
