@@ -24,6 +24,12 @@ sockaddr_in make_sockaddr(const std::string& host, uint16_t port) {
   return a;
 }
 
+std::string address_text(const sockaddr_in& a) {
+  char text[INET_ADDRSTRLEN] = "?";
+  inet_ntop(AF_INET, &a.sin_addr, text, sizeof text);
+  return std::string(text) + ":" + std::to_string(ntohs(a.sin_port));
+}
+
 void set_nonblocking(int fd) {
   const int flags = fcntl(fd, F_GETFL, 0);
   if (flags < 0 || fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0) {

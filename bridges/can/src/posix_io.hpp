@@ -17,6 +17,9 @@ inline std::string errno_text(int e) {
 /// IPv4 sockaddr for host:port. @throws TransportError for a non-numeric address.
 sockaddr_in make_sockaddr(const std::string& host, uint16_t port);
 
+/// "a.b.c.d:port".
+std::string address_text(const sockaddr_in& a);
+
 /// Sets O_NONBLOCK. @throws TransportError.
 void set_nonblocking(int fd);
 

@@ -29,9 +29,10 @@ bool write_all(int fd, const uint8_t* p, std::size_t n) {
 }
 }  // namespace
 
-TcpTransport::TcpTransport(Role role, std::string host, uint16_t port)
+TcpTransport::TcpTransport(Role role, std::string host, uint16_t port, const std::string& peer)
     : role_(role), host_(std::move(host)), port_(port) {
   const sockaddr_in addr = internal::make_sockaddr(host_, port_);  // validates early
+  peer_addr_ = internal::make_sockaddr(peer, 0).sin_addr.s_addr;
   if (role_ == Role::kServer) {
     listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
     if (listen_fd_ < 0) throw TransportError("tcp socket: " + internal::errno_text(errno));
@@ -146,8 +147,19 @@ std::size_t TcpTransport::receive(std::vector<CanFrame>& out, std::chrono::milli
   for (int i = 0; i < nfds; ++i) {
     if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
     if (fds[i].fd == listen_fd_) {
-      const int c = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
-      if (c >= 0) adopt_connection_locked(c);
+      sockaddr_in from{};
+      socklen_t from_len = sizeof from;
+      const int c =
+          ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&from), &from_len, SOCK_CLOEXEC);
+      if (c < 0) continue;
+      if (from.sin_addr.s_addr != peer_addr_) {
+        ::close(c);  // not the configured peer: it must not replace the connection
+        ++counters_.rx_foreign;
+        set_last_error("tcp: refused a connection from " + internal::address_text(from) +
+                       ", not the configured peer");
+        continue;
+      }
+      adopt_connection_locked(c);
       continue;
     }
     if (fds[i].fd != conn_fd_) continue;  // replaced meanwhile

@@ -1,11 +1,14 @@
 #include "harc/can/transport.hpp"
 
+#include <arpa/inet.h>
+
 #include <cstdlib>
 
 #include "harc/can/error.hpp"
 #include "harc/can/socketcan_transport.hpp"
 #include "harc/can/tcp_transport.hpp"
 #include "harc/can/udp_transport.hpp"
+#include "posix_io.hpp"
 
 namespace harc::can {
 
@@ -29,6 +32,7 @@ TransportStats CanTransport::stats() const {
   s.rx_malformed = counters_.rx_malformed;
   s.rx_sequence_gaps = counters_.rx_sequence_gaps;
   s.reconnects = counters_.reconnects;
+  s.rx_foreign = counters_.rx_foreign;
   return s;
 }
 
@@ -47,8 +51,8 @@ namespace {
 [[noreturn]] void bad_uri(const std::string& uri, const std::string& why) {
   throw TransportError("CAN transport '" + uri + "': " + why +
                        " (expected socketcan:<if>, udp-bus:<addr>:<port>[/<slots>], "
-                       "udp:<bind_port>@<host>:<port>, tcp-client:<host>:<port> or "
-                       "tcp-server:<addr>:<port>)");
+                       "udp:[<bind_addr>:]<bind_port>@<host>:<port>, tcp-client:<host>:<port> "
+                       "or tcp-server:<addr>:<port>[?peer=<addr>])");
 }
 
 long parse_number(const std::string& uri, const std::string& text, long lo, long hi,
@@ -62,12 +66,26 @@ long parse_number(const std::string& uri, const std::string& text, long lo, long
   return v;
 }
 
+void check_ipv4(const std::string& uri, const std::string& host) {
+  try {
+    internal::make_sockaddr(host, 0);
+  } catch (const TransportError& e) {
+    bad_uri(uri, e.what());
+  }
+}
+
+bool is_loopback(const std::string& host) {
+  return (internal::make_sockaddr(host, 0).sin_addr.s_addr & htonl(0xFF000000u)) ==
+         htonl(0x7F000000u);
+}
+
 // "host:port" -> (host, port)
 void split_host_port(const std::string& uri, const std::string& text, std::string& host,
                      uint16_t& port) {
   const auto colon = text.rfind(':');
   if (colon == std::string::npos || colon == 0) bad_uri(uri, "missing <host>:<port>");
   host = text.substr(0, colon);
+  check_ipv4(uri, host);
   port = static_cast<uint16_t>(parse_number(uri, text.substr(colon + 1), 0, 65535, "port"));
 }
 
@@ -118,13 +136,39 @@ TransportConfig parse_transport_uri(const std::string& uri) {
     c.kind = TransportConfig::Kind::kUdp;
     const auto at = rest.find('@');
     if (at == std::string::npos) bad_uri(uri, "missing <bind_port>@");
-    c.bind_port =
-        static_cast<uint16_t>(parse_number(uri, rest.substr(0, at), 0, 65535, "bind port"));
+    const std::string local = rest.substr(0, at);
+    const bool bind_named = local.find(':') != std::string::npos;
+    if (bind_named) {
+      split_host_port(uri, local, c.bind_address, c.bind_port);
+    } else {
+      c.bind_port = static_cast<uint16_t>(parse_number(uri, local, 0, 65535, "bind port"));
+    }
     split_host_port(uri, rest.substr(at + 1), c.address, c.port);
+    if (!bind_named && !is_loopback(c.address)) {
+      bad_uri(uri, "peer " + c.address +
+                       " is not on loopback, and udp binds 127.0.0.1 unless told: name the "
+                       "local address, e.g. udp:0.0.0.0:" +
+                       local + "@" + rest.substr(at + 1));
+    }
   } else if (scheme == "tcp-client" || scheme == "tcp-server") {
     c.kind = scheme == "tcp-client" ? TransportConfig::Kind::kTcpClient
                                     : TransportConfig::Kind::kTcpServer;
-    split_host_port(uri, rest, c.address, c.port);
+    const auto q = rest.find('?');
+    split_host_port(uri, rest.substr(0, q), c.address, c.port);
+    bool peer_named = false;
+    if (q != std::string::npos) {
+      const std::string opt = rest.substr(q + 1);
+      if (c.kind != TransportConfig::Kind::kTcpServer || opt.rfind("peer=", 0) != 0) {
+        bad_uri(uri, "unknown option '" + opt + "'");
+      }
+      c.peer = opt.substr(5);
+      check_ipv4(uri, c.peer);
+      peer_named = true;
+    }
+    if (c.kind == TransportConfig::Kind::kTcpServer && !peer_named && !is_loopback(c.address)) {
+      bad_uri(uri, "a tcp-server on " + c.address +
+                       " must name the one peer it accepts: tcp-server:" + rest + "?peer=<addr>");
+    }
   } else {
     bad_uri(uri, "unknown scheme '" + scheme + "'");
   }
@@ -138,12 +182,12 @@ std::unique_ptr<CanTransport> open_transport(const TransportConfig& c) {
                                                   c.fd);
     case TransportConfig::Kind::kUdpBus: return UdpTransport::open_bus(c.address, c.port, c.slots);
     case TransportConfig::Kind::kUdp:
-      return std::make_unique<UdpTransport>("0.0.0.0", c.bind_port,
+      return std::make_unique<UdpTransport>(c.bind_address, c.bind_port,
                                             std::vector<UdpEndpoint>{{c.address, c.port}});
     case TransportConfig::Kind::kTcpClient:
       return std::make_unique<TcpTransport>(TcpTransport::Role::kClient, c.address, c.port);
     case TransportConfig::Kind::kTcpServer:
-      return std::make_unique<TcpTransport>(TcpTransport::Role::kServer, c.address, c.port);
+      return std::make_unique<TcpTransport>(TcpTransport::Role::kServer, c.address, c.port, c.peer);
   }
   throw TransportError("unknown transport kind");
 }

@@ -13,6 +13,14 @@
 
 namespace harc::can {
 
+namespace {
+// bind() found the port taken: on the bus, the next slot is tried.
+class AddressInUse : public TransportError {
+ public:
+  using TransportError::TransportError;
+};
+}  // namespace
+
 UdpTransport::UdpTransport(const std::string& bind_address, uint16_t bind_port,
                            std::vector<UdpEndpoint> peers)
     : bind_address_(bind_address), peers_(std::move(peers)) {
@@ -28,8 +36,10 @@ UdpTransport::UdpTransport(const std::string& bind_address, uint16_t bind_port,
     const int e = errno;
     ::close(fd_);
     fd_ = -1;
-    throw TransportError("udp bind " + bind_address + ":" + std::to_string(bind_port) + ": " +
-                         internal::errno_text(e));
+    const std::string what = "udp bind " + bind_address + ":" + std::to_string(bind_port) + ": " +
+                             internal::errno_text(e);
+    if (e == EADDRINUSE) throw AddressInUse(what);
+    throw TransportError(what);
   }
   internal::set_nonblocking(fd_);
   try {
@@ -40,6 +50,7 @@ UdpTransport::UdpTransport(const std::string& bind_address, uint16_t bind_port,
     throw;
   }
   for (std::size_t i = 0; i < peers_.size(); ++i) send_order_.push_back(i);
+  rx_seq_.assign(peers_.size(), -1);
   send_msgs_.resize(peers_.size());
   for (auto& m : send_msgs_) {
     m.msg_hdr.msg_namelen = sizeof(sockaddr_in);
@@ -65,6 +76,7 @@ std::unique_ptr<UdpTransport> UdpTransport::open_bus(const std::string& address,
     throw TransportError("udp-bus: need 1..64 slots within the port range, got base " +
                          std::to_string(base_port) + " slots " + std::to_string(slots));
   }
+  internal::make_sockaddr(address, base_port);  // a bad address is that, not "slots taken"
   std::string last;
   for (int s = 0; s < slots; ++s) {
     std::vector<UdpEndpoint> peers;
@@ -77,7 +89,7 @@ std::unique_ptr<UdpTransport> UdpTransport::open_bus(const std::string& address,
       t->description_ = "udp-bus " + address + ":" + std::to_string(base_port) + " slot " +
                         std::to_string(s + 1) + "/" + std::to_string(slots);
       return t;
-    } catch (const TransportError& e) {
+    } catch (const AddressInUse& e) {
       last = e.what();  // port taken by another node: try the next slot
     }
   }
@@ -147,33 +159,59 @@ void UdpTransport::address_send_msgs() {
   }
 }
 
+int UdpTransport::peer_index(const sockaddr_in& from) const {
+  const auto* a = reinterpret_cast<const sockaddr_in*>(peer_addrs_.data());
+  for (std::size_t i = 0; i < peers_.size(); ++i) {
+    if (a[i].sin_port == from.sin_port && a[i].sin_addr.s_addr == from.sin_addr.s_addr) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+void UdpTransport::note_rx_error(const std::string& what) {
+  const int64_t now = internal::steady_now_ns();
+  if (now < next_rx_error_ns_) return;
+  next_rx_error_ns_ = now + 1'000'000'000;
+  set_last_error(what);
+}
+
 std::size_t UdpTransport::receive(std::vector<CanFrame>& out, std::chrono::milliseconds timeout) {
   pollfd p{fd_, POLLIN, 0};
   const int r = ::poll(&p, 1, static_cast<int>(timeout.count()));
   if (r <= 0) return 0;
-  std::size_t got = 0;
+  std::size_t got = 0, bytes = 0;
   uint8_t buf[65536];
-  for (int i = 0; i < 256; ++i) {
+  // Bounded per call (frames and bytes): the rest waits in the socket buffer, whose overflow
+  // the kernel drops; the caller's queue bounds what is handed on.
+  for (int i = 0; i < 256 && got < kMaxRxFramesPerCall && bytes < kMaxRxBytesPerCall; ++i) {
     sockaddr_in from{};
     int64_t t = 0;
     const ssize_t n = internal::recv_stamped(fd_, buf, sizeof buf, &from, t);
     if (n < 0) break;
+    bytes += static_cast<std::size_t>(n);
+    const int peer = peer_index(from);
+    if (peer < 0) {
+      ++counters_.rx_foreign;
+      note_rx_error("dropped datagrams from " + internal::address_text(from) +
+                    ", not a configured peer");
+      continue;
+    }
     cannelloni::DecodedPacket pkt = cannelloni::decode_packet(buf, static_cast<std::size_t>(n));
     if (pkt.status != cannelloni::DecodeStatus::kOk) {
       ++counters_.rx_malformed;
-      set_last_error("from port " + std::to_string(ntohs(from.sin_port)) + ": " + pkt.error);
+      note_rx_error("from " + internal::address_text(from) + ": " + pkt.error);
+      continue;  // dropped whole
     }
     if (pkt.opcode != cannelloni::kOpData) continue;
-    const uint32_t src =
-        (static_cast<uint32_t>(ntohl(from.sin_addr.s_addr)) << 16) ^ ntohs(from.sin_port);
-    auto it = rx_seq_.find(src);
-    if (it == rx_seq_.end()) {
+    int& last = rx_seq_[static_cast<std::size_t>(peer)];
+    if (last < 0) {
       std::lock_guard<std::mutex> lock(tx_mutex_);
       heard_from(from);
-    } else if (static_cast<uint8_t>(it->second + 1) != pkt.seq) {
+    } else if (static_cast<uint8_t>(last + 1) != pkt.seq) {
       ++counters_.rx_sequence_gaps;
     }
-    rx_seq_[src] = pkt.seq;
+    last = pkt.seq;
     for (auto& f : pkt.frames) {
       f.timestamp_ns = t;
       out.push_back(f);

@@ -38,18 +38,69 @@ TEST(TransportUri, ParsesEveryForm) {
   EXPECT_EQ(c.interface, "can0");
   EXPECT_EQ(c.filters, "181:7FF");
   EXPECT_FALSE(c.fd);
-  c = parse_transport_uri("udp:20001@192.168.7.2:20000");
+  c = parse_transport_uri("udp:20001@127.0.0.1:20000");
   EXPECT_EQ(c.kind, TransportConfig::Kind::kUdp);
+  EXPECT_EQ(c.bind_address, "127.0.0.1") << "loopback unless told";
+  EXPECT_EQ(c.bind_port, 20001);
+  EXPECT_EQ(c.address, "127.0.0.1");
+  c = parse_transport_uri("udp:192.168.7.1:20001@192.168.7.2:20000");
+  EXPECT_EQ(c.bind_address, "192.168.7.1");
   EXPECT_EQ(c.bind_port, 20001);
   EXPECT_EQ(c.address, "192.168.7.2");
-  c = parse_transport_uri("tcp-server:0.0.0.0:20010");
+  EXPECT_FALSE(c.local_controller());
+  c = parse_transport_uri("tcp-server:0.0.0.0:20010?peer=192.168.7.2");
   EXPECT_EQ(c.kind, TransportConfig::Kind::kTcpServer);
   EXPECT_EQ(c.port, 20010);
-  for (const char* bad : {"can0", "carrier:x", "udp-bus:127.0.0.1", "udp-bus:127.0.0.1:70000",
-                          "udp-bus:127.0.0.1:20000/0", "udp:127.0.0.1:1",
-                          "socketcan:", "socketcan:can0?filter=zz", "socketcan:can0?speed=1"}) {
+  EXPECT_EQ(c.peer, "192.168.7.2");
+  EXPECT_EQ(parse_transport_uri("tcp-server:127.0.0.1:20010").peer, "127.0.0.1");
+  EXPECT_TRUE(parse_transport_uri("socketcan:can0").local_controller());
+  for (const char* bad :
+       {"can0", "carrier:x", "udp-bus:127.0.0.1", "udp-bus:127.0.0.1:70000",
+        "udp-bus:127.0.0.1:20000/0", "udp:127.0.0.1:1", "socketcan:", "socketcan:can0?filter=zz",
+        "socketcan:can0?speed=1", "udp:20001@192.168.7.2:20000", "tcp-server:0.0.0.0:20010",
+        "tcp-server:127.0.0.1:20010?peer=1.2.3", "tcp-client:127.0.0.1:1?peer=127.0.0.1"}) {
     EXPECT_THROW(parse_transport_uri(bad), TransportError) << bad;
   }
+}
+
+// A mistyped address says so, at parse time and at open time (it used to be reported as
+// "all 8 slots are taken").
+TEST(TransportUri, BadIpv4AddressIsNamed) {
+  for (const char* uri : {"udp-bus:127.0.0.256:20000/8", "udp-bus:lokalhost:20000",
+                          "udp:20001@127.0.0.x:1", "tcp-client:10.0.0:1"}) {
+    try {
+      parse_transport_uri(uri);
+      ADD_FAILURE() << uri;
+    } catch (const TransportError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a numeric IPv4 address"), std::string::npos)
+          << e.what();
+      EXPECT_EQ(std::string(e.what()).find("slots are taken"), std::string::npos) << e.what();
+    }
+  }
+  try {
+    UdpTransport::open_bus("127.0.0.256", 20000, 8);
+    ADD_FAILURE();
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a numeric IPv4 address: '127.0.0.256'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(UdpTransport, BindsLoopbackByDefault) {
+  const uint16_t base = testing::free_port_range(2);
+  ASSERT_NE(base, 0);
+  auto t = open_transport(parse_transport_uri("udp:" + std::to_string(base) +
+                                              "@127.0.0.1:" + std::to_string(base + 1)));
+  EXPECT_NE(t->describe().find("udp 127.0.0.1:"), std::string::npos) << t->describe();
+  // The port is taken on 127.0.0.1 only: another address of the host can still bind it.
+  const int s = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(base);
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK + 1);  // 127.0.0.2
+  EXPECT_EQ(::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a), 0) << "not bound to 0.0.0.0";
+  ::close(s);
 }
 
 TEST(UdpTransport, PointToPointBothWays) {
@@ -147,28 +198,116 @@ TEST(UdpBus, EveryLiveNodeHearsEveryFrameWhateverTheSlotOrder) {
   EXPECT_EQ(a->stats().tx_failed, 0u);
 }
 
+// A raw UDP socket bound to 127.0.0.1:port (port 0: any), as an attacker or a peer would use.
+struct RawUdp {
+  explicit RawUdp(uint16_t port = 0, uint32_t addr = INADDR_LOOPBACK) {
+    fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(port);
+    a.sin_addr.s_addr = htonl(addr);
+    ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  }
+  ~RawUdp() { ::close(fd); }
+  void send_to(uint16_t port, const std::vector<uint8_t>& p) const {
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(port);
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::sendto(fd, p.data(), p.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  }
+  int fd = -1;
+  bool ok = false;
+};
+
 TEST(UdpTransport, MalformedPacketsAndGapsAreCounted) {
   const uint16_t base = testing::free_port_range(2);
   ASSERT_NE(base, 0);
-  UdpTransport rx("127.0.0.1", base, {});
-  const int s = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(base);
-  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  auto send_raw = [&](const std::vector<uint8_t>& p) {
-    ::sendto(s, p.data(), p.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
-  };
-  send_raw({0x09, 0x00});  // garbage
+  const uint16_t peer_port = static_cast<uint16_t>(base + 1);
+  UdpTransport rx("127.0.0.1", base, {{"127.0.0.1", peer_port}});
+  const RawUdp peer(peer_port);
+  ASSERT_TRUE(peer.ok);
+  peer.send_to(base, {0x09, 0x00});  // garbage
   const CanFrame f = CanFrame::make(0x181, {1});
-  send_raw(cannelloni::encode_packet(1, &f, 1));
-  send_raw(cannelloni::encode_packet(5, &f, 1));  // seq 2..4 lost
+  peer.send_to(base, cannelloni::encode_packet(1, &f, 1));
+  peer.send_to(base, cannelloni::encode_packet(5, &f, 1));  // seq 2..4 lost
   auto got = receive_n(rx, 2);
   EXPECT_EQ(got.size(), 2u);
   EXPECT_EQ(rx.stats().rx_malformed, 1u);
   EXPECT_EQ(rx.stats().rx_sequence_gaps, 1u);
   EXPECT_FALSE(rx.last_error().empty());
-  ::close(s);
+}
+
+// Bus state and EMCY only from configured peers: a datagram from any other source (another
+// port, another loopback address) is dropped whole and counted, whatever it carries.
+TEST(UdpTransport, DatagramsFromUnconfiguredSourcesAreDroppedAndCounted) {
+  const uint16_t base = testing::free_port_range(3);
+  ASSERT_NE(base, 0);
+  const uint16_t peer_port = static_cast<uint16_t>(base + 1);
+  UdpTransport rx("127.0.0.1", base, {{"127.0.0.1", peer_port}});
+  const RawUdp stranger(static_cast<uint16_t>(base + 2));
+  const RawUdp other_address(peer_port, INADDR_LOOPBACK + 1);  // 127.0.0.2, the peer's port
+  ASSERT_TRUE(stranger.ok);
+  ASSERT_TRUE(other_address.ok);
+  CanFrame bus_off;
+  bus_off.error = true;
+  bus_off.id = err::kBusOff;
+  bus_off.len = 8;
+  const CanFrame emcy = CanFrame::make(0x081, {0x30, 0x81, 0x11, 0, 0, 0, 0, 0});
+  stranger.send_to(base, cannelloni::encode_packet(0, &bus_off, 1));
+  other_address.send_to(base, cannelloni::encode_packet(0, &emcy, 1));
+  std::vector<CanFrame> got;
+  const auto deadline = std::chrono::steady_clock::now() + 2s;
+  while (rx.stats().rx_foreign < 2 && std::chrono::steady_clock::now() < deadline)
+    rx.receive(got, 20ms);
+  EXPECT_TRUE(got.empty());
+  EXPECT_EQ(rx.stats().rx_foreign, 2u);
+  EXPECT_NE(rx.last_error().find("not a configured peer"), std::string::npos) << rx.last_error();
+  // The configured peer is heard.
+  const RawUdp peer(peer_port);
+  ASSERT_TRUE(peer.ok);
+  peer.send_to(base, cannelloni::encode_packet(0, &emcy, 1));
+  got = receive_n(rx, 1);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].id, 0x081u);
+}
+
+TEST(UdpBus, OnlyTheOtherSlotsOfTheRangeAreHeard) {
+  const uint16_t base = testing::free_port_range(5);
+  ASSERT_NE(base, 0);
+  auto node = UdpTransport::open_bus("127.0.0.1", base, 4);
+  const RawUdp outside(static_cast<uint16_t>(base + 4));  // next to the range
+  const RawUdp member(static_cast<uint16_t>(base + 2));   // a free slot
+  ASSERT_TRUE(outside.ok && member.ok);
+  const CanFrame f = CanFrame::make(0x701, {0x05});
+  outside.send_to(base, cannelloni::encode_packet(0, &f, 1));
+  member.send_to(base, cannelloni::encode_packet(0, &f, 1));
+  const auto got = receive_n(*node, 1);
+  EXPECT_EQ(got.size(), 1u);
+  std::vector<CanFrame> more;
+  node->receive(more, 50ms);
+  EXPECT_TRUE(more.empty());
+  EXPECT_EQ(node->stats().rx_foreign, 1u);
+}
+
+// One receive() takes a bounded number of frames, however many wait in the socket.
+TEST(UdpTransport, ReceiveIsBoundedPerCall) {
+  const uint16_t base = testing::free_port_range(2);
+  ASSERT_NE(base, 0);
+  const uint16_t peer_port = static_cast<uint16_t>(base + 1);
+  UdpTransport rx("127.0.0.1", base, {{"127.0.0.1", peer_port}});
+  const RawUdp peer(peer_port);
+  ASSERT_TRUE(peer.ok);
+  std::vector<CanFrame> frames(500, CanFrame::make(0x181, {}));
+  for (int i = 0; i < 8; ++i)
+    peer.send_to(base, cannelloni::encode_packet(static_cast<uint8_t>(i), frames.data(), 500));
+  std::this_thread::sleep_for(50ms);
+  std::vector<CanFrame> got;
+  const std::size_t first = rx.receive(got, 100ms);
+  EXPECT_GE(first, 500u);
+  EXPECT_LT(first, kMaxRxFramesPerCall + 500) << "stops after the datagram that reaches the bound";
+  const auto rest = receive_n(rx, 4000 - first);
+  EXPECT_EQ(first + rest.size(), 4000u) << "the rest stays queued for the next calls";
 }
 
 TEST(TcpTransport, ClientServerHandshakeFramesAndReconnect) {
@@ -202,6 +341,34 @@ TEST(TcpTransport, ClientServerHandshakeFramesAndReconnect) {
   got = receive_n(server, 1);
   EXPECT_EQ(got.size(), 1u);
   EXPECT_EQ(server.stats().reconnects, 2u);
+}
+
+TEST(TcpTransport, ServerRefusesConnectionsFromOtherAddresses) {
+  TcpTransport server(TcpTransport::Role::kServer, "0.0.0.0", 0, "127.0.0.1");
+  ASSERT_NE(server.local_port(), 0);
+  // A client from 127.0.0.2 (another local address) is closed at once and counted.
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in from{};
+  from.sin_family = AF_INET;
+  from.sin_addr.s_addr = htonl(INADDR_LOOPBACK + 1);
+  ASSERT_EQ(::bind(s, reinterpret_cast<sockaddr*>(&from), sizeof from), 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(server.local_port());
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(s, reinterpret_cast<sockaddr*>(&to), sizeof to), 0);
+  std::vector<CanFrame> got;
+  const auto deadline = std::chrono::steady_clock::now() + 2s;
+  while (server.stats().rx_foreign == 0 && std::chrono::steady_clock::now() < deadline)
+    server.receive(got, 20ms);
+  EXPECT_EQ(server.stats().rx_foreign, 1u);
+  EXPECT_FALSE(server.connected());
+  EXPECT_NE(server.last_error().find("127.0.0.2"), std::string::npos) << server.last_error();
+  ::close(s);
+  // The configured peer is accepted.
+  TcpTransport client(TcpTransport::Role::kClient, "127.0.0.1", server.local_port());
+  ASSERT_EQ(client.send(CanFrame::make(0x701, {0x05})), SendResult::kSent);
+  EXPECT_EQ(receive_n(server, 1).size(), 1u);
 }
 
 TEST(TcpTransport, ClientWithoutServerDropsAndCounts) {

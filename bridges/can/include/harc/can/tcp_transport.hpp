@@ -1,7 +1,9 @@
 #pragma once
 // cannelloni over TCP (protocol v1): "CANNELLONIv1" both ways, then a stream of frames.
 // The client reconnects on its own (at most every 200 ms); the server accepts one peer at
-// a time, a new connection replacing the old one.
+// a time, only from its configured peer address (others are closed at once and counted as
+// rx_foreign), a new connection from it replacing the old one. One recv() of at most 4 KiB
+// per receive() call.
 #include <chrono>
 #include <cstdint>
 #include <mutex>
@@ -16,8 +18,9 @@ class TcpTransport final : public CanTransport {
  public:
   enum class Role { kClient, kServer };
   /// Client: connects to host:port (lazily, retried). Server: listens on host:port
-  /// (port 0 = any; see local_port()). @throws TransportError if the server cannot listen.
-  TcpTransport(Role role, std::string host, uint16_t port);
+  /// (port 0 = any; see local_port()) and accepts connections from `peer` only.
+  /// @throws TransportError for a non-numeric address or if the server cannot listen.
+  TcpTransport(Role role, std::string host, uint16_t port, const std::string& peer = "127.0.0.1");
   ~TcpTransport() override;
 
   SendResult send(const CanFrame& f) override;
@@ -37,6 +40,7 @@ class TcpTransport final : public CanTransport {
   std::string host_;
   uint16_t port_;
   uint16_t local_port_ = 0;
+  uint32_t peer_addr_ = 0;  // server: network byte order
   int listen_fd_ = -1;
   int conn_fd_ = -1;
   mutable std::mutex mutex_;

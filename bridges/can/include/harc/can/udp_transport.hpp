@@ -8,11 +8,14 @@
 // number of nodes up to `slots` — in one process or many — hear each other with no hub and
 // no configuration. Like a real bus, a sender does not receive its own frames. Received
 // frames carry the kernel's arrival time (SO_TIMESTAMPNS) on the steady clock.
+//
+// Only datagrams from a configured peer (point to point: the peer's address and port; on
+// the bus: another slot of the range) are decoded; the rest are dropped and counted
+// (rx_foreign), so a process elsewhere cannot inject frames, error frames or EMCY.
 #include <netinet/in.h>
 #include <sys/socket.h>
 
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -29,13 +32,15 @@ struct UdpEndpoint {
 
 class UdpTransport final : public CanTransport {
  public:
-  /// Binds `bind_address:bind_port` (0 = any free port) and sends to every peer.
-  /// @throws TransportError when the socket cannot be created or bound.
+  /// Binds `bind_address:bind_port` (0 = any free port), sends to every peer and receives
+  /// only from them. @throws TransportError when an address is not numeric IPv4 or the
+  /// socket cannot be created or bound.
   UdpTransport(const std::string& bind_address, uint16_t bind_port, std::vector<UdpEndpoint> peers);
   ~UdpTransport() override;
 
   /// Joins the user-space bus. @pre 1 <= slots <= 64.
-  /// @throws TransportError when all `slots` ports are taken.
+  /// @throws TransportError when `address` is not numeric IPv4, or all `slots` ports are
+  /// taken.
   static std::unique_ptr<UdpTransport> open_bus(const std::string& address, uint16_t base_port,
                                                 int slots);
 
@@ -55,6 +60,10 @@ class UdpTransport final : public CanTransport {
   void heard_from(const sockaddr_in& from);
   /// Points send_msgs_ at the peers in send_order_. Holds tx_mutex_ (or constructing).
   void address_send_msgs();
+  /// Index into peers_ of the datagram's sender, or -1 for a foreign source.
+  int peer_index(const sockaddr_in& from) const;
+  /// Sets last_error at most once a second (a flood must not build a string per datagram).
+  void note_rx_error(const std::string& what);
 
   std::vector<uint8_t> peer_addrs_;      // packed sockaddr_in, one per peer
   std::vector<std::size_t> send_order_;  // indices into peers_: heard-from peers first
@@ -65,7 +74,8 @@ class UdpTransport final : public CanTransport {
   std::string description_;
   std::mutex tx_mutex_;
   uint8_t tx_seq_ = 0;
-  std::map<uint32_t, uint8_t> rx_seq_;  // source port -> last seq_no
+  std::vector<int> rx_seq_;       // per peer: last seq_no, -1 before the first datagram
+  int64_t next_rx_error_ns_ = 0;  // receive thread only
 };
 
 }  // namespace harc::can
