@@ -9,9 +9,10 @@ harc_library(harc_can_transport ALIAS harc::can_transport
     src/udp_transport.cpp
     src/tcp_transport.cpp
     src/socketcan_transport.cpp
+    src/transport_pump.cpp
   DEPS Threads::Threads)
 
-foreach(t frame cannelloni transport)
+foreach(t frame cannelloni transport transport_pump)
   harc_test(can_${t}_test SOURCES test/${t}_test.cpp DEPS harc::can_transport)
 endforeach()
 harc_test(can_socketcan_test SOURCES test/socketcan_transport_test.cpp DEPS harc::can_transport)

@@ -157,9 +157,9 @@ class Bench {
     const auto base = static_cast<uint16_t>(std::stoi(bus_.substr(bus_.rfind(':') + 1)));
     if (!sniffer_) {
       sniffer_ = harc::can::UdpTransport::open_bus("127.0.0.1", base, 8);
-      pump_.start(*sniffer_, [this](std::vector<CanFrame>&& batch) {
+      pump_.start(*sniffer_, [this] {
         std::lock_guard<std::mutex> lock(mutex_);
-        for (const auto& f : batch) {
+        for (const auto& f : pump_.take()) {
           if (f.id == 0x201 && f.len == 4)
             frames_.emplace_back(f.timestamp_ns,
                                  static_cast<int16_t>(f.data[2] | (f.data[3] << 8)));
@@ -242,9 +242,9 @@ Result bus_hop(uint16_t base, double rate_hz, std::size_t n) {
   std::mutex m;
   std::vector<double> lat;
   harc::can::TransportPump pump;
-  pump.start(*rx, [&](std::vector<CanFrame>&& batch) {
+  pump.start(*rx, [&] {
     std::lock_guard<std::mutex> lock(m);
-    for (const auto& f : batch) {
+    for (const auto& f : pump.take()) {
       int64_t sent = 0;
       std::memcpy(&sent, f.data.data(), 8);
       lat.push_back(static_cast<double>(f.timestamp_ns - sent) / 1e3);

@@ -39,9 +39,9 @@ class CanRig {
     for (const auto& c : more_components) container_->add(c);
     probe_ = &container_->add_as<harc::testing::Probe>("probe");
     sniffer_ = UdpTransport::open_bus("127.0.0.1", base_port_, 8);
-    pump_.start(*sniffer_, [this](std::vector<CanFrame>&& batch) {
+    pump_.start(*sniffer_, [this] {
       std::lock_guard<std::mutex> lock(mutex_);
-      for (const auto& f : batch) frames_.push_back({ctx_.clock().now(), f});
+      for (const auto& f : pump_.take()) frames_.push_back({ctx_.clock().now(), f});
     });
     ctx_.sim_clock()->set(Time(0));
   }

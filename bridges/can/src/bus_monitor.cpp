@@ -24,7 +24,13 @@ uint64_t frame_bits(const CanFrame& f) {
 }
 }  // namespace
 
-BusMonitor::BusMonitor(uint32_t bitrate) : bitrate_(bitrate) {}
+BusMonitor::BusMonitor(uint32_t bitrate, BusLink link) : bitrate_(bitrate), link_(link) {}
+
+bool BusMonitor::traffic_resumed() {
+  if (link_ != BusLink::kTunnel || !bus_off()) return false;
+  status_.state = BusState::kActive;
+  return true;
+}
 
 void BusMonitor::start(Duration now) { load_window_start_ = now; }
 
@@ -34,7 +40,7 @@ void BusMonitor::on_rx(const CanFrame& f) {
 }
 
 bool BusMonitor::on_tx(const CanFrame& f) {
-  if (bus_off()) return false;
+  if (!may_send()) return false;
   ++status_.frames_tx;
   load_bits_ += frame_bits(f);
   return true;

@@ -1,7 +1,12 @@
 // can_bridge: the DDS shell around WalkerDrives (the CANopen master and its safety logic).
 //
 // Parameters: device_file (deploy/walker/walker_can.yaml), transport (overrides the device
-// file's bus.transport), debug_frames (raw /can/rx and /can/tx).
+// file's bus.transport), debug_frames (raw /can/rx and /can/tx), rx_queue_frames (bound of
+// the reader thread -> executor queue).
+// Received frames go through a bounded queue (TransportPump) with one pending drain on the
+// executor: a flooding peer costs dropped frames (counted: rx_queue_dropped), not memory.
+// Transport rejections (rx_foreign, rx_malformed) and drops are added to /can/devices'
+// counters and logged at most every 5 s with the count since the last line.
 // Topics out: /walker/wheels/state   harc_msgs/WheelState   sensor, at the SYNC rate and at
 //                                                            once when torque goes on or off
 //             /can/devices           harc_msgs/CanDevices   reliable, 2 Hz
@@ -12,12 +17,15 @@
 // Services:   ~/enable, ~/disable, ~/fault_reset   std_srvs/Trigger
 // A device file problem is a ConfigError (harc run exits with status 2).
 #include <harc/base/check.hpp>
+#include <harc/base/rate_limit.hpp>
 #include <harc/msg/can.hpp>
 #include <harc/msg/common.hpp>
 #include <harc/msg/walker.hpp>
 #include <harc/runtime/component.hpp>
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <memory>
 
 #include "harc/can/device_file.hpp"
@@ -40,6 +48,10 @@ class CanBridge final : public Component {
         "(socketcan:can0, udp-bus:127.0.0.1:20000/8, tcp-client:host:port, ...)");
     debug_frames_ =
         declare_parameter<bool>("debug_frames", false, "publish raw frames on /can/rx and /can/tx");
+    rx_queue_frames_ = static_cast<std::size_t>(declare_parameter<int>(
+        "rx_queue_frames", static_cast<int>(TransportPump::kDefaultCapacity),
+        "received frames queued for the executor at most; more are dropped and counted",
+        range(64, 65536)));
     if (listing_only()) return;     // `harc run --list`: parameters only, no files
     cfg_ = load_device_file(file);  // a DeviceFileError (ConfigError) names file:line:col
     if (!transport.empty()) {
@@ -101,8 +113,7 @@ class CanBridge final : public Component {
       flush();
       if (synced) publish_state();
     });
-    create_timer(std::chrono::milliseconds(500),
-                 [this] { devices_pub_.publish(to_msg(*drives_, now_ns())); });
+    create_timer(std::chrono::milliseconds(500), [this] { publish_devices(); });
   }
 
   ~CanBridge() override { pump_.stop(); }
@@ -115,16 +126,19 @@ class CanBridge final : public Component {
       throw ConfigError(std::string("can_bridge: ") + e.what());
     }
     log().info("CAN bus on ", transport_->describe(), ", device file ", cfg_.source);
-    pump_.start(*transport_, [this](std::vector<CanFrame>&& batch) {
-      executor().post([this, frames = std::move(batch)] {
-        const Duration t = now_ns();
-        for (const CanFrame& f : frames) {
-          if (debug_frames_) rx_pub_.publish(to_msg(f, t));
-          drives_->on_frame(f, t);
-        }
-        flush();
-      });
-    });
+    pump_.start(
+        *transport_,
+        [this] {
+          executor().post([this] {
+            const Duration t = now_ns();
+            for (const CanFrame& f : pump_.take()) {
+              if (debug_frames_) rx_pub_.publish(to_msg(f, t));
+              drives_->on_frame(f, t);
+            }
+            flush();
+          });
+        },
+        rx_queue_frames_);
     executor().post([this] {
       drives_->start(now_ns());
       flush();
@@ -152,6 +166,39 @@ class CanBridge final : public Component {
     if (drives_->wheel_state().enabled != published_enabled_) publish_state();
   }
 
+  // /can/devices with the transport's and the queue's counters next to the core's, and a
+  // rate-limited line when any of them grew (a flood is counted, never logged per frame).
+  void publish_devices() {
+    harc_msgs::msg::CanDevices m = to_msg(*drives_, now_ns());
+    if (transport_) {
+      const TransportStats s = transport_->stats();
+      const std::pair<const char*, uint64_t> extra[] = {{"rx_foreign", s.rx_foreign},
+                                                        {"rx_malformed", s.rx_malformed},
+                                                        {"rx_sequence_gaps", s.rx_sequence_gaps},
+                                                        {"rx_queue_dropped", pump_.dropped()}};
+      std::string grew;
+      for (std::size_t i = 0; i < std::size(extra); ++i) {
+        harc_msgs::msg::dds_::Counter_ c;
+        c.key(extra[i].first);
+        c.value(static_cast<int64_t>(extra[i].second));
+        m.rejected().push_back(c);
+        if (i != 2 && extra[i].second > reported_[i]) {
+          grew += std::string(grew.empty() ? "" : ", ") + extra[i].first + " +" +
+                  std::to_string(extra[i].second - reported_[i]);
+        }
+      }
+      if (!grew.empty() &&
+          rejection_log_.admit(Time(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::steady_clock::now().time_since_epoch())
+                                        .count()))) {
+        log().warn("CAN input rejected since the last report: ", grew, " (",
+                   transport_->last_error(), ")");
+        for (std::size_t i = 0; i < std::size(extra); ++i) reported_[i] = extra[i].second;
+      }
+    }
+    devices_pub_.publish(m);
+  }
+
   void publish_state() {
     const WheelValues w = drives_->wheel_state();
     published_enabled_ = w.enabled;
@@ -160,7 +207,10 @@ class CanBridge final : public Component {
 
   DeviceConfig cfg_;
   bool debug_frames_ = false;
-  bool published_enabled_ = false;  // `enabled` of the last /walker/wheels/state
+  std::size_t rx_queue_frames_ = TransportPump::kDefaultCapacity;
+  RateLimiter rejection_log_{0.2, 1};   // one line per 5 s at most
+  std::array<uint64_t, 4> reported_{};  // the counters of publish_devices() at the last line
+  bool published_enabled_ = false;      // `enabled` of the last /walker/wheels/state
   std::unique_ptr<WalkerDrives> drives_;
   std::unique_ptr<CanTransport> transport_;
   TransportPump pump_;

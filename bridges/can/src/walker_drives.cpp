@@ -23,6 +23,11 @@ CommandStatus to_command_status(TorqueVerdict v) {
   return CommandStatus::kNotEnabled;
 }
 
+BusLink bus_link(const std::string& transport_uri) {
+  return parse_transport_uri(transport_uri).local_controller() ? BusLink::kLocalController
+                                                               : BusLink::kTunnel;
+}
+
 const char* sdo_counter(SdoResult::Status s) {
   return s == SdoResult::Status::kAbort     ? "sdo_abort"
          : s == SdoResult::Status::kTimeout ? "sdo_timeout"
@@ -34,7 +39,7 @@ WalkerDrives::WalkerDrives(DeviceConfig cfg)
     : cfg_(std::move(cfg)),
       nodes_(cfg_),
       supervisor_(torque_supervisor_config(cfg_)),
-      bus_(cfg_.bitrate) {}
+      bus_(cfg_.bitrate, bus_link(cfg_.transport)) {}
 
 void WalkerDrives::event(LogLevel l, std::string text) { events_.report(l, std::move(text)); }
 
@@ -215,6 +220,17 @@ void WalkerDrives::handle_error_frame(const CanFrame& f, Duration now) {
   switch (bus_.on_error_frame(f)) {
     case BusEvent::kBusOff:
       count("bus_off");
+      if (bus_.link() == BusLink::kTunnel) {
+        // Torque off now, enable kept: traffic from the drives ends it (from_configured_node).
+        tx_.clear();
+        bus_.enter_bus_off();
+        wheel_.tau_applied = {0.0, 0.0};
+        wheel_.enabled = false;
+        event(LogLevel::kError,
+              "bus-off reported over the tunnel: torque 0 until the drives are heard again");
+        send_rpdos();  // torque 0 (the bus is off for the supervisor), controlwords kept
+        break;
+      }
       trip("bus-off");
       tx_.clear();
       bus_.enter_bus_off();
@@ -222,6 +238,7 @@ void WalkerDrives::handle_error_frame(const CanFrame& f, Duration now) {
       event(LogLevel::kError, "bus-off: transmission stopped until the controller restarts");
       break;
     case BusEvent::kRestarted:
+      if (bus_.link() == BusLink::kTunnel) trip("bus-off confirmed by the controller's restart");
       event(LogLevel::kWarn,
             "bus restarted after bus-off: reconfiguring every node; torque stays off until enable");
       for (ManagedNode* n : nodes_.all()) configure(*n, now);
@@ -310,13 +327,34 @@ void WalkerDrives::handle_emcy(ManagedNode& n, const CanFrame& f, Duration now) 
   }
 }
 
+bool WalkerDrives::from_configured_node(const CanFrame& f) const {
+  for (const DriveNode& n : nodes_.drives()) {
+    if (n.status->configured && n.tpdo_of(f)) return true;
+  }
+  for (const EncoderNode& n : nodes_.encoders()) {
+    if (n.status->configured && n.tpdo_of(f)) return true;
+  }
+  const canopen::CobId c = canopen::classify(f);
+  if (c.function != canopen::Function::kHeartbeat || !canopen::decode_heartbeat(f)) return false;
+  for (const NodeStatus& s : nodes_.statuses()) {
+    if (s.node_id == c.node) return true;
+  }
+  return false;
+}
+
 void WalkerDrives::on_frame(const CanFrame& f, Duration now) {
   bus_.on_rx(f);
   if (f.error) {
     handle_error_frame(f, now);
     return;
   }
-  if (bus_.bus_off()) return;
+  if (bus_.bus_off()) {
+    if (!from_configured_node(f) || !bus_.traffic_resumed()) return;
+    count("bus_off_ended_by_traffic");
+    event(LogLevel::kWarn,
+          "traffic from the drives after a tunnelled bus-off: bus taken as back; torque "
+          "follows the commands again");
+  }
   // TPDOs first: they may use non-default COB-IDs.
   for (int d = 0; d < 2; ++d) {
     const DriveNode& n = nodes_.drives()[d];
@@ -383,7 +421,7 @@ void WalkerDrives::run_watchdog(Duration now) {
 
 bool WalkerDrives::tick(Duration now) {
   if (!started_) start(now);
-  if (!bus_.bus_off()) {
+  if (bus_.may_send()) {
     poll_sdo(now);
     for (ManagedNode* n : nodes_.all()) {
       if (const auto silent = nodes_.heartbeat_overdue(*n, now)) {
@@ -401,7 +439,7 @@ bool WalkerDrives::tick(Duration now) {
   // Fault reset done: back to plain disabled.
   supervisor_.settle_fault_resets(drive_inputs());
   bus_.tick(now);
-  if (now >= next_heartbeat_ && !bus_.bus_off()) {
+  if (now >= next_heartbeat_ && bus_.may_send()) {
     emit(canopen::heartbeat(cfg_.master_node_id, NmtState::kOperational));
     next_heartbeat_ = now + cfg_.master_heartbeat;
   }

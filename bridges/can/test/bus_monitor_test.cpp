@@ -56,6 +56,26 @@ TEST(BusMonitor, ErrorActiveAfterBusOffCountsAsRestart) {
   EXPECT_FALSE(m.bus_off());
 }
 
+// Through a tunnel, bus-off may be a forgery and nothing may ever send "restarted": sending
+// stays allowed and traffic from a configured node ends it. Locally it does neither.
+TEST(BusMonitor, TunnelledBusOffEndsWithTrafficLocalDoesNot) {
+  const CanFrame data = CanFrame::make(0x201, {1, 2, 3, 4});
+  BusMonitor tunnel(500000, BusLink::kTunnel);
+  ASSERT_EQ(tunnel.on_error_frame(CanFrame::make_error(err::kBusOff)), BusEvent::kBusOff);
+  tunnel.enter_bus_off();
+  EXPECT_TRUE(tunnel.may_send());
+  EXPECT_TRUE(tunnel.on_tx(data));
+  EXPECT_TRUE(tunnel.traffic_resumed());
+  EXPECT_FALSE(tunnel.bus_off());
+  EXPECT_FALSE(tunnel.traffic_resumed()) << "only once per bus-off";
+  BusMonitor local(500000);
+  ASSERT_EQ(local.on_error_frame(CanFrame::make_error(err::kBusOff)), BusEvent::kBusOff);
+  local.enter_bus_off();
+  EXPECT_FALSE(local.may_send());
+  EXPECT_FALSE(local.traffic_resumed());
+  EXPECT_TRUE(local.bus_off()) << "only the controller's restart ends a local bus-off";
+}
+
 TEST(BusMonitor, LoadIsBitsOverTheLastSecond) {
   BusMonitor m(500000);
   m.start(Duration(0));

@@ -16,6 +16,13 @@ using walker_can_sim::WalkerSim;
 
 DeviceConfig shipped() { return load_device_file("deploy/walker/walker_can.yaml"); }
 
+// The same walker behind a local SocketCAN controller (error frames are the controller's own).
+DeviceConfig on_socketcan() {
+  DeviceConfig c = shipped();
+  c.transport = "socketcan:can0";
+  return c;
+}
+
 // Master and simulator joined by an ideal bus; time advances in 1 ms steps.
 struct Loop {
   explicit Loop(DeviceConfig cfg = shipped()) : master(cfg) {
@@ -284,7 +291,7 @@ TEST(WalkerDrives, EmcyFaultNeedsResetThenEnable) {
 }
 
 TEST(WalkerDrives, BusOffIsReportedWaitedOutAndRecovered) {
-  Loop l;
+  Loop l(on_socketcan());
   l.boot_and_enable();
   l.command_for(50ms, 0.3, 0.3);
   l.sim.inject_bus_off(300ms, l.t);
@@ -306,6 +313,85 @@ TEST(WalkerDrives, BusOffIsReportedWaitedOutAndRecovered) {
   l.enable_and_wait();
   l.command_for(50ms, 0.3, 0.3);
   EXPECT_NEAR(l.sim.motor_torque(0), 0.3, 1e-3);
+}
+
+// The shipped file's transport is the user-space bus, a tunnel: a bus-off error frame there
+// may be forged and nothing will ever send "restarted". It costs about one cycle of torque:
+// torque 0 at once, the cycle goes on, the drives answer the next SYNC, and the next command
+// has torque again. No trip, no enable needed.
+TEST(WalkerDrives, ForgedBusOffOnATunnelCostsAboutOneCycle) {
+  Loop l;
+  l.boot_and_enable();
+  l.command_for(50ms, 0.3, 0.3);
+  ASSERT_NEAR(l.sim.motor_torque(0), 0.3, 1e-3);
+  const Duration forged_at = l.t;
+  const std::size_t before = l.master_tx.size();
+  l.master.on_frame(CanFrame::make_error(err::kBusOff | err::kCtrl, err::kCtrlTxPassive, 255, 0),
+                    l.t);
+  EXPECT_EQ(l.master.bus().state, BusState::kBusOff);
+  EXPECT_FALSE(l.master.torque_active());
+  l.flush();
+  EXPECT_EQ(l.last_rpdo_torque(0), 0) << "torque 0 on the bus at once";
+  EXPECT_EQ(l.last_rpdo_torque(1), 0);
+  l.command_for(60ms, 0.3, 0.3);
+  EXPECT_EQ(l.master.bus().state, BusState::kActive);
+  EXPECT_EQ(l.counter("bus_off"), 1u);
+  EXPECT_EQ(l.counter("bus_off_ended_by_traffic"), 1u);
+  EXPECT_TRUE(l.master.torque_active());
+  EXPECT_TRUE(l.master.wheel_state().enabled);
+  EXPECT_NEAR(l.sim.motor_torque(0), 0.3, 1e-3);
+  // The first non-zero torque after the forgery, and nothing but zero before it.
+  std::optional<Duration> back;
+  for (std::size_t i = before; i < l.master_tx.size() && !back; ++i) {
+    const CanFrame& f = l.master_tx[i].second;
+    if (f.id == 0x201 && static_cast<int16_t>(f.data[2] | (f.data[3] << 8)) != 0)
+      back = l.master_tx[i].first;
+  }
+  ASSERT_TRUE(back.has_value());
+  EXPECT_LE(*back - forged_at, 20ms) << "at most one SYNC cycle and one command period";
+}
+
+// On a tunnel a real bus-off (the gateway's controller: silence, then "restarted") still
+// stops at once and, once confirmed by the restart, needs an explicit enable.
+TEST(WalkerDrives, GenuineBusOffOnATunnelStopsAtOnceAndNeverReEnables) {
+  Loop l;
+  l.boot_and_enable();
+  l.command_for(50ms, 0.3, 0.3);
+  l.sim.inject_bus_off(300ms, l.t);
+  l.step();
+  EXPECT_EQ(l.master.bus().state, BusState::kBusOff);
+  EXPECT_FALSE(l.master.torque_active());
+  EXPECT_EQ(l.last_rpdo_torque(0), 0) << "torque 0 at once";
+  const std::size_t before = l.master_tx.size();
+  l.command_for(200ms, 0.3, 0.3);
+  for (std::size_t i = before; i < l.master_tx.size(); ++i) {
+    const CanFrame& f = l.master_tx[i].second;
+    if (f.id == 0x201 || f.id == 0x202) {
+      ASSERT_EQ(f.data[2] | (f.data[3] << 8), 0) << "no torque while the tunnel is silent";
+    }
+  }
+  l.command_for(600ms, 0.3, 0.3);
+  EXPECT_EQ(l.master.bus().state, BusState::kActive);
+  EXPECT_TRUE(l.configured()) << "every node reconfigured after restart";
+  EXPECT_EQ(l.counter("bus_off_ended_by_traffic"), 0u);
+  EXPECT_EQ(l.sim.motor_torque(0), 0.0) << "never re-enabled by itself";
+  EXPECT_FALSE(l.master.wheel_state().enabled);
+  l.enable_and_wait();
+  l.command_for(50ms, 0.3, 0.3);
+  EXPECT_NEAR(l.sim.motor_torque(0), 0.3, 1e-3);
+}
+
+// Only a frame of a configured node ends a tunnelled bus-off: unknown COB-IDs do not.
+TEST(WalkerDrives, TunnelledBusOffIsNotEndedByStrangeFrames) {
+  Loop l;
+  l.boot_and_enable();
+  l.bus_cut = true;  // the simulator hears nothing: no TPDO answers
+  l.master.on_frame(CanFrame::make_error(err::kBusOff), l.t);
+  l.master.on_frame(CanFrame::make(0x123, {1, 2}), l.t);
+  l.master.on_frame(CanFrame::make(0x7F0, {0x05}), l.t);  // heartbeat of no configured node
+  EXPECT_EQ(l.master.bus().state, BusState::kBusOff);
+  l.master.on_frame(CanFrame::make(0x700 + l.master.nodes()[2].node_id, {0x05}), l.t);
+  EXPECT_EQ(l.master.bus().state, BusState::kActive) << "an encoder's heartbeat ends it";
 }
 
 TEST(WalkerDrives, MalformedFramesAreCountedAndIgnored) {

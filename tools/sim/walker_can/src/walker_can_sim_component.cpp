@@ -138,9 +138,11 @@ class WalkerCanSim final : public Component {
       throw ConfigError(std::string("walker_can_sim: ") + e.what());
     }
     log().info("simulated walker bus on ", transport_->describe());
-    pump_.start(*transport_, [this](std::vector<CanFrame>&& batch) {
-      executor().post([this, frames = std::move(batch)] {
-        for (const CanFrame& f : frames) sim_->on_frame(f, now_ns());
+    // Bounded hand-over: one pending drain on the executor, at most the pump's capacity in
+    // frames (a flood on the bus drops frames, counted, instead of growing the process).
+    pump_.start(*transport_, [this] {
+      executor().post([this] {
+        for (const CanFrame& f : pump_.take()) sim_->on_frame(f, now_ns());
         flush();
       });
     });

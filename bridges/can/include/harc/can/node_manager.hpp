@@ -103,6 +103,7 @@ class NodeManager {
   const std::array<DriveNode, 2>& drives() const { return drives_; }
   /// [0] rear_right, [1] rear_left.
   std::array<EncoderNode, 2>& encoders() { return encoders_; }
+  const std::array<EncoderNode, 2>& encoders() const { return encoders_; }
   /// Every node in the order of statuses().
   std::array<ManagedNode*, 4> all();
   /// right drive, left drive, rear_right encoder, rear_left encoder.

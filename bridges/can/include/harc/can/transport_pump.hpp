@@ -1,8 +1,14 @@
 #pragma once
-// A reader thread for a CanTransport: receives batches and hands each to `on_batch` (which,
-// in a component, posts the work to the component's executor: no CANopen logic runs here).
+// A reader thread for a CanTransport and the bounded queue between it and the component's
+// executor (no CANopen logic runs here). The thread appends what receive() returns to the
+// queue; when the queue was empty it calls `on_ready` once, which, in a component, posts one
+// drain to the executor that take()s everything queued. So the executor holds at most one
+// pending drain per pump, and the queue at most `capacity` frames: when it is full, newly
+// received frames are dropped (the oldest are kept, in order) and counted in dropped().
 #include <atomic>
+#include <cstdint>
 #include <functional>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -12,32 +18,34 @@ namespace harc::can {
 
 class TransportPump {
  public:
-  using Handler = std::function<void(std::vector<CanFrame>&&)>;
+  using Ready = std::function<void()>;
+  static constexpr std::size_t kDefaultCapacity = 4096;
+
   TransportPump() = default;
   ~TransportPump() { stop(); }
   TransportPump(const TransportPump&) = delete;
   TransportPump& operator=(const TransportPump&) = delete;
 
-  /// @pre `transport` outlives the pump (or stop() is called first).
-  void start(CanTransport& transport, Handler on_batch) {
-    stop();
-    running_ = true;
-    thread_ = std::thread([this, &transport, h = std::move(on_batch)] {
-      while (running_) {
-        std::vector<CanFrame> batch;
-        if (transport.receive(batch, std::chrono::milliseconds(20)) > 0) h(std::move(batch));
-      }
-    });
-  }
+  /// @pre `transport` outlives the pump (or stop() is called first); capacity >= 1.
+  /// `on_ready` runs on the reader thread each time frames arrive in an empty queue (not
+  /// again until take() has emptied it).
+  void start(CanTransport& transport, Ready on_ready, std::size_t capacity = kDefaultCapacity);
   /// Joins the thread (within one receive timeout). Idempotent.
-  void stop() {
-    running_ = false;
-    if (thread_.joinable()) thread_.join();
-  }
+  void stop();
+
+  /// Every queued frame, oldest first; the next arrival calls `on_ready` again.
+  std::vector<CanFrame> take();
+  /// Frames dropped because the queue was full, over the pump's life.
+  uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
 
  private:
   std::atomic<bool> running_{false};
   std::thread thread_;
+  std::mutex mutex_;
+  std::vector<CanFrame> queue_;   // guarded by mutex_
+  bool ready_signalled_ = false;  // guarded by mutex_: on_ready called, take() not yet
+  std::size_t capacity_ = kDefaultCapacity;
+  std::atomic<uint64_t> dropped_{0};
 };
 
 }  // namespace harc::can

@@ -21,8 +21,16 @@
 //    but every stop drops to 0 at once;
 //  * one drive's heartbeat lost, a drive in fault or an EMCY from a drive: both torques 0,
 //    both drives disabled, enable needed;
-//  * bus-off: both torques 0, nothing sent until the controller restarts, then every node
-//    is reconfigured (statusword and NMT state read again); never re-enabled by itself.
+//  * bus-off from the local controller (SocketCAN transport): both torques 0, nothing sent
+//    until the controller restarts, then every node is reconfigured (statusword and NMT
+//    state read again); never re-enabled by itself;
+//  * bus-off reported over a tunnel (every other transport, BusLink::kTunnel): torque 0 at
+//    once, enable kept, the cycle (SYNC, RPDOs with torque 0, heartbeat) goes on. The first
+//    valid frame from a configured drive or encoder ends it and torque follows the commands
+//    again (the supervisor's usual conditions: enabled, drives in Operation enabled, watchdog
+//    fed), so a forged error frame costs about one cycle of torque. A "restarted" frame while
+//    the tunnel is still silent confirms a real bus-off: trip, every node reconfigured, enable
+//    needed, as on SocketCAN. A long silence trips through the heartbeat consumer.
 #include <harc/base/diagnostics.hpp>
 
 #include <array>
@@ -62,7 +70,8 @@ enum class CommandStatus { kApplied, kClamped, kNotEnabled, kRejectedNotFinite, 
 
 class WalkerDrives {
  public:
-  /// @pre cfg came from parse_device_file (validated).
+  /// @pre cfg came from parse_device_file (validated). cfg.transport says whether error
+  /// frames come from the local controller or through a tunnel (BusLink).
   explicit WalkerDrives(DeviceConfig cfg);
 
   /// Starts NMT / SDO configuration of every node. Call once before the first tick.
@@ -105,6 +114,8 @@ class WalkerDrives {
   void handle_heartbeat(ManagedNode& n, const CanFrame& f, Duration now);
   void handle_emcy(ManagedNode& n, const CanFrame& f, Duration now);
   void handle_error_frame(const CanFrame& f, Duration now);
+  /// A frame of a configured node (TPDO or heartbeat): ends a tunnelled bus-off.
+  bool from_configured_node(const CanFrame& f) const;
   void run_watchdog(Duration now);
   DriveInputs drive_inputs() const;
   void count(const std::string& what, uint64_t n = 1) { counters_[what] += n; }
