@@ -191,8 +191,9 @@ class CanBridge final : public Component {
           rejection_log_.admit(Time(std::chrono::duration_cast<std::chrono::nanoseconds>(
                                         std::chrono::steady_clock::now().time_since_epoch())
                                         .count()))) {
-        log().warn("CAN input rejected since the last report: ", grew, " (",
-                   transport_->last_error(), ")");
+        const std::string last = transport_->last_error();
+        log().warn("CAN input rejected since the last report: ", grew,
+                   last.empty() ? "" : " (last: " + last + ")");
         for (std::size_t i = 0; i < std::size(extra); ++i) reported_[i] = extra[i].second;
       }
     }
