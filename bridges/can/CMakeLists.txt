@@ -40,6 +40,10 @@ harc_test(can_walker_drives_test SOURCES test/walker_drives_test.cpp DEPS harc::
 # libFuzzer on everything the bridge reads from outside: cannelloni packets and streams, frames
 # into a running master, device-file text (HARC_FUZZ builds only: tools/run-fuzzers).
 harc_fuzzer(can_input_fuzz SOURCES test/fuzz_can_input.cpp DEPS harc::canopen)
+# The stateful path: a fuzzed stream of time steps, commands, service calls, forged frames and
+# simulator faults into a running WalkerDrives, with safety and boundedness invariants.
+harc_fuzzer(can_walker_drives_fuzz SOURCES test/fuzz_walker_drives.cpp CORPUS test/fuzz_corpus/can_walker_drives
+  DEPS harc::canopen harc::walker_can_sim)
 
 # Core values <-> IDL messages, shared by the bridge and the ZeroMQ facade.
 harc_library(harc_can_msg_conversion ALIAS harc::can_msg_conversion
