@@ -4,6 +4,7 @@
 // from the repository root (it reads the device file) by tools/run-fuzzers:
 //   tools/run-fuzzers 60 build-fuzz can_input_fuzz
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -24,6 +25,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (mode == 0) {
     // A UDP packet, then its frames into a running master, with time moving on.
     const auto pkt = cannelloni::decode_packet(data, size);
+    // Whole or not at all: a malformed packet delivers nothing and is not DATA.
+    if (pkt.status != cannelloni::DecodeStatus::kOk &&
+        (!pkt.frames.empty() || pkt.opcode == cannelloni::kOpData)) {
+      std::abort();
+    }
     WalkerDrives d(cfg);
     Duration t{0};
     d.start(t);
