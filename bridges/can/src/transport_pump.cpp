@@ -14,6 +14,13 @@ void TransportPump::start(CanTransport& transport, Ready on_ready, std::size_t c
   thread_ = std::thread([this, &transport, ready = std::move(on_ready)] {
     std::vector<CanFrame> batch;
     while (running_) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (queue_.size() >= capacity_) {
+          room_.wait_for(lock, std::chrono::milliseconds(20));
+          continue;  // the socket buffer holds (or drops) what comes meanwhile
+        }
+      }
       batch.clear();
       if (transport.receive(batch, std::chrono::milliseconds(20)) == 0) continue;
       bool signal = false;
@@ -35,14 +42,18 @@ void TransportPump::start(CanTransport& transport, Ready on_ready, std::size_t c
 
 void TransportPump::stop() {
   running_ = false;
+  room_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
 
 std::vector<CanFrame> TransportPump::take() {
   std::vector<CanFrame> out;
-  std::lock_guard<std::mutex> lock(mutex_);
-  out.swap(queue_);
-  ready_signalled_ = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    out.swap(queue_);
+    ready_signalled_ = false;
+  }
+  room_.notify_all();
   return out;
 }
 

@@ -3,9 +3,13 @@
 // executor (no CANopen logic runs here). The thread appends what receive() returns to the
 // queue; when the queue was empty it calls `on_ready` once, which, in a component, posts one
 // drain to the executor that take()s everything queued. So the executor holds at most one
-// pending drain per pump, and the queue at most `capacity` frames: when it is full, newly
-// received frames are dropped (the oldest are kept, in order) and counted in dropped().
+// pending drain per pump, and the queue at most `capacity` frames: frames of a batch that
+// do not fit are dropped (the oldest are kept, in order) and counted in dropped(). While the
+// queue is full the thread stops reading (until take() or 20 ms): a flood then fills the
+// kernel's bounded socket buffer instead — UDP datagrams are dropped there at no cost to
+// the process, a TCP sender is slowed by flow control.
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <mutex>
@@ -42,6 +46,7 @@ class TransportPump {
   std::atomic<bool> running_{false};
   std::thread thread_;
   std::mutex mutex_;
+  std::condition_variable room_;  // take() made room
   std::vector<CanFrame> queue_;   // guarded by mutex_
   bool ready_signalled_ = false;  // guarded by mutex_: on_ready called, take() not yet
   std::size_t capacity_ = kDefaultCapacity;
