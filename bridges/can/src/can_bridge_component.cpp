@@ -172,19 +172,24 @@ class CanBridge final : public Component {
     harc_msgs::msg::CanDevices m = to_msg(*drives_, now_ns());
     if (transport_) {
       const TransportStats s = transport_->stats();
-      const std::pair<const char*, uint64_t> extra[] = {{"rx_foreign", s.rx_foreign},
-                                                        {"rx_malformed", s.rx_malformed},
-                                                        {"rx_sequence_gaps", s.rx_sequence_gaps},
-                                                        {"rx_queue_dropped", pump_.dropped()}};
+      struct Extra {
+        const char* key;
+        uint64_t value;
+        bool rejection;  // logged when it grows (sequence gaps are lost packets, not ours to log)
+      };
+      const Extra extra[] = {{"rx_foreign", s.rx_foreign, true},
+                             {"rx_malformed", s.rx_malformed, true},
+                             {"rx_sequence_gaps", s.rx_sequence_gaps, false},
+                             {"rx_queue_dropped", pump_.dropped(), true}};
       std::string grew;
       for (std::size_t i = 0; i < std::size(extra); ++i) {
         harc_msgs::msg::dds_::Counter_ c;
-        c.key(extra[i].first);
-        c.value(static_cast<int64_t>(extra[i].second));
+        c.key(extra[i].key);
+        c.value(static_cast<int64_t>(extra[i].value));
         m.rejected().push_back(c);
-        if (i != 2 && extra[i].second > reported_[i]) {
-          grew += std::string(grew.empty() ? "" : ", ") + extra[i].first + " +" +
-                  std::to_string(extra[i].second - reported_[i]);
+        if (extra[i].rejection && extra[i].value > reported_[i]) {
+          grew += std::string(grew.empty() ? "" : ", ") + extra[i].key + " +" +
+                  std::to_string(extra[i].value - reported_[i]);
         }
       }
       if (!grew.empty() &&
@@ -194,7 +199,7 @@ class CanBridge final : public Component {
         const std::string last = transport_->last_error();
         log().warn("CAN input rejected since the last report: ", grew,
                    last.empty() ? "" : " (last: " + last + ")");
-        for (std::size_t i = 0; i < std::size(extra); ++i) reported_[i] = extra[i].second;
+        for (std::size_t i = 0; i < std::size(extra); ++i) reported_[i] = extra[i].value;
       }
     }
     devices_pub_.publish(m);
