@@ -9,9 +9,10 @@ harc_library(harc_can_transport ALIAS harc::can_transport
     src/udp_transport.cpp
     src/tcp_transport.cpp
     src/socketcan_transport.cpp
+    src/transport_pump.cpp
   DEPS Threads::Threads)
 
-foreach(t frame cannelloni transport)
+foreach(t frame cannelloni transport transport_pump)
   harc_test(can_${t}_test SOURCES test/${t}_test.cpp DEPS harc::can_transport)
 endforeach()
 harc_test(can_socketcan_test SOURCES test/socketcan_transport_test.cpp DEPS harc::can_transport)
@@ -39,6 +40,10 @@ harc_test(can_walker_drives_test SOURCES test/walker_drives_test.cpp DEPS harc::
 # libFuzzer on everything the bridge reads from outside: cannelloni packets and streams, frames
 # into a running master, device-file text (HARC_FUZZ builds only: tools/run-fuzzers).
 harc_fuzzer(can_input_fuzz SOURCES test/fuzz_can_input.cpp DEPS harc::canopen)
+# The stateful path: a fuzzed stream of time steps, commands, service calls, forged frames and
+# simulator faults into a running WalkerDrives, with safety and boundedness invariants.
+harc_fuzzer(can_walker_drives_fuzz SOURCES test/fuzz_walker_drives.cpp CORPUS test/fuzz_corpus/can_walker_drives
+  DEPS harc::canopen harc::walker_can_sim)
 
 # Core values <-> IDL messages, shared by the bridge and the ZeroMQ facade.
 harc_library(harc_can_msg_conversion ALIAS harc::can_msg_conversion

@@ -4,3 +4,4 @@
 # stop it within 1 s, no permanent actuator stop from one forged packet.
 # One folder per target: ur/ (UR bridge), can/ (CAN bridge), tools/ (harc launch, harc bag).
 add_subdirectory(ur)
+add_subdirectory(can)
