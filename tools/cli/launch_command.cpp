@@ -10,10 +10,10 @@
 #include <harc/launch/dds_profile.hpp>
 #include <harc/launch/deployment.hpp>
 #include <harc/launch/launch_plan.hpp>
+#include <harc/launch/runtime_dir.hpp>
 #include <harc/launch/supervisor.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <set>
 
@@ -30,7 +30,10 @@ constexpr const char* kUsage =
     "Output lines are prefixed with the process name; crashed processes restart per their\n"
     "respawn policy; SIGINT/SIGTERM stop them in reverse start order.\n"
     "  --dry-run      print what would start where and the generated DDS profile\n"
-    "  --runtime-dir  where the DDS profile is written (default /tmp/harc-launch-UID)\n";
+    "  --runtime-dir  where the DDS profile is written (default $XDG_RUNTIME_DIR/harc-launch,\n"
+    "                 else /tmp/harc-launch-UID); it must be a directory of this user with\n"
+    "                 mode 0700 (created so when missing), never a symbolic link\n"
+    "exit status: 0 all processes ended well or were stopped, 1 one failed, 2 bad file/usage\n";
 
 std::set<std::string> local_addresses() {
   std::set<std::string> out;
@@ -119,26 +122,22 @@ int launch_main(const std::vector<std::string>& argv) {
       std::cerr << "harc launch: " << e.what() << "\n";
       return 2;
     }
-    const std::string dir =
-        a.value("--runtime-dir").value_or("/tmp/harc-launch-" + std::to_string(getuid()));
-    std::filesystem::create_directories(dir);
+    const std::string dir = a.value("--runtime-dir").value_or(default_runtime_dir());
     const std::string stem =
         (d.name.empty() ? std::filesystem::path(d.file).stem().string() : d.name) + "-" +
-        (host.empty() ? "all" : host);
-    const std::string profile = (std::filesystem::path(dir) / (stem + ".xml")).string();
+        (host.empty() ? "all" : host) + ".xml";
+    const std::string profile = (std::filesystem::path(dir) / stem).string();
     const std::string xml = dds_profile_xml(d, host);
     auto kids = launch_plan(d, host, profile, self_exe());
     if (a.flag("--dry-run")) {
       print_plan(d, host, kids, profile, xml);
       return 0;
     }
-    {
-      std::ofstream out(profile, std::ios::trunc);
-      out << xml;
-      if (!out) {
-        std::cerr << "harc launch: cannot write " << profile << "\n";
-        return 1;
-      }
+    try {
+      RuntimeDir(dir).write(stem, xml);
+    } catch (const harc::Error& e) {
+      std::cerr << "harc launch: " << e.what() << "\n";
+      return 1;
     }
     if (kids.empty()) {
       std::cerr << "harc launch: " << d.file << ": no process runs on host '" << host << "'\n";

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <queue>
 #include <set>
 
 namespace harc::launch {
@@ -49,6 +50,10 @@ const Host* Deployment::find_host(const std::string& host_name) const {
 }
 
 const Process* Deployment::find_process(const std::string& process_name) const {
+  if (process_index.size() == processes.size()) {  // kept by the parser
+    const auto it = process_index.find(process_name);
+    return it == process_index.end() ? nullptr : &processes[it->second];
+  }
   for (const auto& p : processes) {
     if (p.name == process_name) return &p;
   }
@@ -72,14 +77,23 @@ DeploymentError as_deployment_error(const yaml::Error& e) {
   return DeploymentError(e.file(), e.line(), e.column(), e.message());
 }
 
+// Deployment, host and process names become file names (the profile "<name>-<host>.xml")
+// and `--process` arguments: short enough for both.
+constexpr std::size_t kMaxDeploymentName = 100;
+
 bool is_name(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-  });
+  return !s.empty() && s.size() <= kMaxDeploymentName &&
+         std::all_of(s.begin(), s.end(), [](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+         });
 }
 
 std::string name(const yaml::Node& n, const std::string& what) {
   auto s = n.as_string();
+  if (s.size() > kMaxDeploymentName) {
+    fail(n, what + ": " + std::to_string(s.size()) + " characters, more than the limit of " +
+                std::to_string(kMaxDeploymentName));
+  }
   if (!is_name(s)) fail(n, what + ": '" + s + "' is not a name (letters, digits, _ - . only)");
   return s;
 }
@@ -208,8 +222,25 @@ std::string resolve(const std::string& path, const std::string& file) {
   return (fs::path(file).parent_path() / path).lexically_normal().string();
 }
 
+// A list longer than this in one process entry is refused (a file is at most
+// yaml::kDefaultMaxFileBytes anyway; this keeps the error to the point).
+constexpr std::size_t kMaxListEntries = 4096;
+
+std::vector<std::string> bounded_list(const yaml::Node& n, const std::string& what) {
+  if (n.is_sequence() && n.size() > kMaxListEntries) {
+    fail(n, what + ": " + std::to_string(n.size()) + " entries, more than the limit of " +
+                std::to_string(kMaxListEntries));
+  }
+  return string_list(n);
+}
+
 void parse_processes(const yaml::Node& n, Deployment* d) {
   n.expect_sequence("[{name: walker, host: nuc, components: [x]}]");
+  if (n.size() > kMaxProcesses) {
+    fail(n, "processes: " + std::to_string(n.size()) + " processes, more than the limit of " +
+                std::to_string(kMaxProcesses));
+  }
+  d->processes.reserve(n.size());
   for (const auto& body : n.items()) {
     body.expect_map("{name: walker, host: nuc, components: [walker_arbitration]}");
     Process p;
@@ -232,17 +263,20 @@ void parse_processes(const yaml::Node& n, Deployment* d) {
     } else {
       fail(body, what + ": missing 'host' (one of the hosts above)");
     }
-    if (const auto c = body.find("components")) p.components = string_list(*c);
-    if (const auto c = body.find("command")) p.command = string_list(*c);
+    if (const auto c = body.find("components"))
+      p.components = bounded_list(*c, what + " components");
+    if (const auto c = body.find("command")) p.command = bounded_list(*c, what + " command");
     if (p.components.empty() == p.command.empty()) {
       fail(body,
            what +
                ": give exactly one of 'components: [NAME, ...]' or 'command: [PROGRAM, ARG, ...]'");
     }
     if (const auto params = body.find("parameters")) {
-      for (auto& f : string_list(*params)) p.parameters.push_back(resolve(f, d->file));
+      for (auto& f : bounded_list(*params, what + " parameters")) {
+        p.parameters.push_back(resolve(f, d->file));
+      }
     }
-    if (const auto args = body.find("args")) p.args = string_list(*args);
+    if (const auto args = body.find("args")) p.args = bounded_list(*args, what + " args");
     if (!p.command.empty() && (!p.parameters.empty() || !p.args.empty())) {
       fail(body, what +
                      ": 'parameters' and 'args' apply to components; put arguments of a 'command' "
@@ -253,8 +287,11 @@ void parse_processes(const yaml::Node& n, Deployment* d) {
       for (const auto& [key, value] : env->entries()) p.env[key] = value.as_string();
     }
     if (const auto r = body.find("respawn")) p.respawn = respawn(*r, what);
-    if (const auto deps = body.find("depends_on")) p.depends_on = string_list(*deps);
+    if (const auto deps = body.find("depends_on")) {
+      p.depends_on = bounded_list(*deps, what + " depends_on");
+    }
     p.stop_timeout_s = body.get_double("stop_timeout_s", p.stop_timeout_s, 0.1, 600.0);
+    d->process_index.emplace(p.name, d->processes.size());
     d->processes.push_back(std::move(p));
   }
   if (d->processes.empty()) fail(n, "processes: the list is empty");
@@ -279,28 +316,50 @@ void validate(const yaml::Node& root, Deployment* d) {
       }
     }
   }
-  // Cycle check by depth-first search; the error names the cycle in order.
-  std::map<std::string, int> state;  // 0 new, 1 on stack, 2 done
-  std::vector<std::string> stack;
-  std::function<void(const Process&)> visit = [&](const Process& p) {
-    state[p.name] = 1;
-    stack.push_back(p.name);
-    for (const auto& dep : p.depends_on) {
-      if (state[dep] == 1) {
-        std::string cycle;
-        auto it = std::find(stack.begin(), stack.end(), dep);
-        for (; it != stack.end(); ++it) cycle += *it + " -> ";
-        cycle += dep;
-        fail(procs[static_cast<std::size_t>(&p - d->processes.data())],
-             "dependency cycle: " + cycle);
-      }
-      if (state[dep] == 0) visit(*d->find_process(dep));
+  // Cycle check by an iterative depth-first search (a 60 000-long chain must not exhaust
+  // the stack), each process and edge visited once; the error names the cycle in order.
+  enum : char { kNew, kOnStack, kDone };
+  const std::size_t count = d->processes.size();
+  std::vector<std::vector<std::size_t>> deps(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    for (const auto& dep : d->processes[i].depends_on) {
+      deps[i].push_back(d->process_index.at(dep));
     }
-    stack.pop_back();
-    state[p.name] = 2;
-  };
-  for (const auto& p : d->processes) {
-    if (state[p.name] == 0) visit(p);
+  }
+  std::vector<char> state(count, kNew);
+  std::vector<std::pair<std::size_t, std::size_t>> stack;  // (process, next dependency)
+  for (std::size_t root_index = 0; root_index < count; ++root_index) {
+    if (state[root_index] != kNew) continue;
+    stack.push_back({root_index, 0});
+    state[root_index] = kOnStack;
+    while (!stack.empty()) {
+      auto& [at, next] = stack.back();
+      if (next == deps[at].size()) {
+        state[at] = kDone;
+        stack.pop_back();
+        continue;
+      }
+      const std::size_t dep = deps[at][next++];
+      if (state[dep] == kOnStack) {
+        std::string cycle;
+        std::size_t k = stack.size();
+        while (stack[k - 1].first != dep) --k;
+        const std::size_t length = stack.size() - k + 1;
+        for (std::size_t shown = 0; k <= stack.size(); ++k, ++shown) {
+          if (length > 16 && shown == 8) {  // a message, not a dump of a 60 000-long cycle
+            cycle += "... (" + std::to_string(length - 16) + " more) -> ";
+            k += length - 16;
+          }
+          cycle += d->processes[stack[k - 1].first].name + " -> ";
+        }
+        cycle += d->processes[dep].name;
+        fail(procs[at], "dependency cycle: " + cycle);
+      }
+      if (state[dep] == kNew) {
+        state[dep] = kOnStack;
+        stack.push_back({dep, 0});  // `at`, `next` are not used after this
+      }
+    }
   }
 }
 
@@ -359,27 +418,38 @@ std::vector<const Process*> start_order(const Deployment& deployment, const std:
     for (const auto& h : deployment.hosts) hosts += (hosts.empty() ? "" : ", ") + h.name;
     throw DeploymentError(deployment.file, 0, "unknown host '" + host + "' (hosts: " + hosts + ")");
   }
-  // Kahn's algorithm over the whole graph, picking the earliest ready process in file
-  // order each time, so that independent processes keep the order the file gives them.
-  std::vector<const Process*> all;
-  for (const auto& p : deployment.processes) all.push_back(&p);
-  std::set<std::string> placed;
-  std::vector<const Process*> order;
-  while (order.size() < all.size()) {
-    bool progressed = false;
-    for (const auto* p : all) {
-      if (placed.count(p->name)) continue;
-      const bool ready = std::all_of(p->depends_on.begin(), p->depends_on.end(),
-                                     [&](const std::string& dep) { return placed.count(dep) > 0; });
-      if (ready) {
-        placed.insert(p->name);
-        order.push_back(p);
-        progressed = true;
-        break;
-      }
+  // Kahn's algorithm over the whole graph, taking the earliest ready process in file order
+  // each time (a min-heap of indexes), so that independent processes keep the order the
+  // file gives them. O((processes + edges) log processes).
+  const auto& all = deployment.processes;
+  std::vector<std::size_t> waiting(all.size(), 0);  // unplaced dependencies
+  std::vector<std::vector<std::size_t>> dependents(all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    std::set<std::size_t> distinct;  // `depends_on: [a, a]` waits for a once
+    for (const auto& dep : all[i].depends_on) {
+      const Process* p = deployment.find_process(dep);
+      if (!p) throw DeploymentError(deployment.file, 0, "unknown process '" + dep + "'");
+      distinct.insert(static_cast<std::size_t>(p - all.data()));
     }
-    if (!progressed)
-      throw DeploymentError(deployment.file, 0, "dependency cycle");  // parse rejects these
+    waiting[i] = distinct.size();
+    for (const auto k : distinct) dependents[k].push_back(i);
+  }
+  std::priority_queue<std::size_t, std::vector<std::size_t>, std::greater<>> ready;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (waiting[i] == 0) ready.push(i);
+  }
+  std::vector<const Process*> order;
+  order.reserve(all.size());
+  while (!ready.empty()) {
+    const std::size_t i = ready.top();
+    ready.pop();
+    order.push_back(&all[i]);
+    for (const auto k : dependents[i]) {
+      if (--waiting[k] == 0) ready.push(k);
+    }
+  }
+  if (order.size() < all.size()) {
+    throw DeploymentError(deployment.file, 0, "dependency cycle");  // parse rejects these
   }
   if (host.empty()) return order;
   std::vector<const Process*> mine;

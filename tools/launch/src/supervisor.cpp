@@ -1,5 +1,7 @@
 #include "harc/launch/supervisor.hpp"
 
+#include <harc/base/rate_limit.hpp>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -61,10 +63,17 @@ std::string describe(const Event& e, int max_restarts) {
 }
 
 struct Supervisor::Child {
+  Child(ChildSpec s, const SupervisorOptions& o)
+      : spec(std::move(s)),
+        out_lines(o.max_line_bytes),
+        err_lines(o.max_line_bytes),
+        limiter(o.lines_per_second, o.line_burst) {}
   ChildSpec spec;
   pid_t pid = -1;          // running process (its group id too), -1 when none
   int out = -1, err = -1;  // read ends
-  std::string out_buf, err_buf;
+  LineSplitter out_lines, err_lines;
+  RateLimiter limiter;  // output lines of both streams together
+  Time last_note;       // of the last "N output lines suppressed" (at most one a second)
   int restarts = 0;
   bool finished = false;  // will not run again
   bool last_ok = true;
@@ -88,11 +97,7 @@ void set_nonblocking_cloexec(int fd) {
 
 Supervisor::Supervisor(std::vector<ChildSpec> children, SupervisorOptions options)
     : options_(std::move(options)) {
-  for (auto& spec : children) {
-    Child c;
-    c.spec = std::move(spec);
-    children_.push_back(std::move(c));
-  }
+  for (auto& spec : children) children_.emplace_back(std::move(spec), options_);
   if (pipe(wake_) != 0) throw IoError(std::string("pipe: ") + std::strerror(errno));
   set_nonblocking_cloexec(wake_[0]);
   set_nonblocking_cloexec(wake_[1]);
@@ -155,8 +160,27 @@ void Supervisor::emit(const Event& event) {
   std::fflush(stderr);
 }
 
-void Supervisor::line(const Child& child, bool is_stderr, const std::string& text) {
-  options_.on_line(child.spec.name, is_stderr, text);
+Time Supervisor::now() { return Time(Clock::now().time_since_epoch().count()); }
+
+void Supervisor::line(Child& child, bool is_stderr, std::string_view text, bool cut) {
+  const Time t = now();
+  if (!child.limiter.admit(t)) return;  // counted; reported before a later line
+  if (t - child.last_note >= std::chrono::seconds(1)) {
+    child.last_note = t;
+    report_suppressed(child, is_stderr);
+  }
+  std::string l(text);
+  if (cut) l += " [line cut at " + std::to_string(options_.max_line_bytes) + " bytes]";
+  options_.on_line(child.spec.name, is_stderr, l);
+}
+
+void Supervisor::report_suppressed(Child& child, bool is_stderr) {
+  if (const auto n = child.limiter.take_suppressed()) {
+    options_.on_line(child.spec.name, is_stderr,
+                     "[launch: " + std::to_string(n) + " output lines suppressed (more than " +
+                         std::to_string(static_cast<long long>(options_.lines_per_second)) +
+                         " lines/s)]");
+  }
 }
 
 void Supervisor::start(Child& c) {
@@ -237,34 +261,38 @@ void Supervisor::start(Child& c) {
 }
 
 void Supervisor::drain(Child& c, bool final) {
-  const auto read_fd = [&](int& fd, std::string& buf, bool is_stderr) {
+  // Bounded per call: a child that writes without pause must not keep run() from its stop
+  // check. After the child exited (`final`) what is left is read up to the same bound and
+  // the pipe closed, so a grandchild holding it open cannot keep us here either.
+  const auto read_fd = [&](int& fd, LineSplitter& lines, bool is_stderr) {
+    const auto on_line = [&](std::string_view l, bool cut) { line(c, is_stderr, l, cut); };
     char tmp[4096];
-    while (fd >= 0) {
-      const auto n = read(fd, tmp, sizeof tmp);
+    std::size_t budget = options_.read_bytes_per_wake;
+    while (fd >= 0 && budget > 0) {
+      const auto n = read(fd, tmp, std::min(sizeof tmp, budget));
       if (n > 0) {
-        buf.append(tmp, static_cast<std::size_t>(n));
-        std::size_t pos;
-        while ((pos = buf.find('\n')) != std::string::npos) {
-          line(c, is_stderr, buf.substr(0, pos));
-          buf.erase(0, pos + 1);
-        }
+        budget -= static_cast<std::size_t>(n);
+        lines.feed(tmp, static_cast<std::size_t>(n), on_line);
         continue;
       }
-      if (n == 0 || (errno != EAGAIN && errno != EINTR) || final) {
-        if (n == 0 || final) {
-          close(fd);
-          fd = -1;
-        }
+      if (n < 0 && errno == EINTR) continue;
+      if (n == 0 || errno != EAGAIN || final) {
+        close(fd);
+        fd = -1;
       }
       break;
     }
-    if (final && !buf.empty()) {
-      line(c, is_stderr, buf);
-      buf.clear();
+    if (final && fd >= 0) {
+      close(fd);
+      fd = -1;
+    }
+    if (final) {
+      lines.finish(on_line);
+      report_suppressed(c, is_stderr);
     }
   };
-  read_fd(c.out, c.out_buf, false);
-  read_fd(c.err, c.err_buf, true);
+  read_fd(c.out, c.out_lines, false);
+  read_fd(c.err, c.err_lines, true);
 }
 
 void Supervisor::pump(int timeout_ms) {

@@ -181,6 +181,58 @@ TEST(Deployment, RejectsUnknownHostsDuplicatesAndBadDependencies) {
   EXPECT_THAT(e.message(), HasSubstr("dependency cycle: p -> q -> r -> p"));
 }
 
+// A chain p0 <- p1 <- ... <- p{n-1} (each depends on the one before), optionally closed
+// into a cycle by p0 depending on the last.
+std::string chain(int n, bool cycle) {
+  std::string t = "hosts: {a: {address: 127.0.0.1}}\nprocesses:\n";
+  for (int i = 0; i < n; ++i) {
+    t += "  - {name: p" + std::to_string(i) + ", command: [x]";
+    if (i > 0) t += ", depends_on: [p" + std::to_string(i - 1) + "]";
+    if (i == 0 && cycle) t += ", depends_on: [p" + std::to_string(n - 1) + "]";
+    t += "}\n";
+  }
+  return t;
+}
+
+TEST(Deployment, LongDependencyChainsAreCheckedWithoutRecursion) {
+  // 60 000 deep: a recursive check overflowed the stack here.
+  const auto d = parse_deployment(chain(60000, false));
+  const auto order = start_order(d, "a");
+  ASSERT_EQ(order.size(), 60000u);
+  EXPECT_EQ(order.front()->name, "p0");
+  EXPECT_EQ(order.back()->name, "p59999");
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    ASSERT_EQ(order[i]->name, "p" + std::to_string(i));
+  }
+  const auto e = error_of(chain(60000, true));
+  EXPECT_THAT(e.message(), HasSubstr("dependency cycle: p0 -> p59999 -> p59998"));
+  EXPECT_THAT(e.message(), HasSubstr("... (59984 more) -> "));
+  EXPECT_THAT(e.message(), HasSubstr("p2 -> p1 -> p0"));
+  EXPECT_LT(e.message().size(), 400u);
+}
+
+TEST(Deployment, StartOrderKeepsFileOrderAmongReadyProcesses) {
+  const auto d = parse_deployment(
+      "hosts: {a: {address: 1.2.3.4}}\nprocesses:\n"
+      " - {name: c, command: [x], depends_on: [b, b]}\n"
+      " - {name: b, command: [x]}\n"
+      " - {name: a, command: [x]}\n"
+      " - {name: d, command: [x], depends_on: [a]}\n");
+  std::vector<std::string> names;
+  for (const auto* p : start_order(d, "")) names.push_back(p->name);
+  EXPECT_THAT(names, ElementsAre("b", "c", "a", "d"));
+}
+
+TEST(Deployment, ListsAndNamesAreBounded) {
+  const std::string head = "hosts: {a: {address: 1.2.3.4}}\nprocesses:\n";
+  std::string args;
+  for (int i = 0; i < 5000; ++i) args += (i ? ", " : "") + std::string("x");
+  auto e = error_of(head + " - {name: p, command: [" + args + "]}\n");
+  EXPECT_THAT(e.message(), HasSubstr("command: 5000 entries, more than the limit of 4096"));
+  e = error_of(head + " - {name: " + std::string(101, 'p') + ", command: [x]}\n");
+  EXPECT_THAT(e.message(), HasSubstr("101 characters, more than the limit of 100"));
+}
+
 TEST(Deployment, LoadNamesAMissingFile) {
   try {
     load_deployment("/nonexistent/dir/file.yaml");

@@ -155,6 +155,47 @@ TEST(Supervisor, MissingProgramIsReportedAndNotRetried) {
   EXPECT_THAT(rec.events[0].detail, HasSubstr("No such file"));
 }
 
+TEST(Supervisor, AFloodingChildStillStopsPromptlyAndItsLinesAreRateLimited) {
+  Recorder rec;
+  auto opts = rec.options();
+  opts.lines_per_second = 100;
+  opts.line_burst = 50;
+  Supervisor s({sh("flood", "exec yes")}, opts);
+  int rc = -1;
+  const auto start = Clock::now();
+  std::thread t([&] { rc = s.run(); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto asked = Clock::now();
+  s.request_stop(SIGINT);
+  t.join();
+  const auto stopped = Clock::now();
+  EXPECT_EQ(rc, 0);
+  // Behavioural bound with margin for a loaded machine; before, run() never returned.
+  EXPECT_LT(stopped - asked, std::chrono::seconds(1));
+  std::lock_guard<std::mutex> g(rec.m);
+  std::size_t y = 0, notes = 0;
+  for (const auto& l : rec.lines) {
+    if (l == "[flood] y") ++y;
+    if (l.find("output lines suppressed (more than 100 lines/s)") != std::string::npos) ++notes;
+  }
+  const double elapsed = std::chrono::duration<double>(stopped - start).count();
+  EXPECT_GE(y, 50u);                                          // the burst got through
+  EXPECT_LE(static_cast<double>(y), 50 + 100 * elapsed + 1);  // then 100/s at most
+  EXPECT_GE(notes, 1u);  // what was dropped is counted, not silent ...
+  EXPECT_LE(static_cast<double>(notes), elapsed + 2);  // ... in a note at most once a second
+}
+
+TEST(Supervisor, AnOverlongLineIsCutAndSaysSo) {
+  Recorder rec;
+  auto opts = rec.options();
+  opts.max_line_bytes = 1000;
+  Supervisor s({sh("long", "head -c 300000 /dev/zero | tr '\\0' a; echo; echo after")}, opts);
+  EXPECT_EQ(s.run(), 0);
+  EXPECT_TRUE(rec.has_line("[long] " + std::string(1000, 'a') + " [line cut at 1000 bytes]"));
+  EXPECT_TRUE(rec.has_line("[long] after"));
+  EXPECT_EQ(rec.lines.size(), 2u);
+}
+
 TEST(Supervisor, StopForwardsTheSignalInReverseStartOrder) {
   Recorder rec;
   std::vector<ChildSpec> kids;

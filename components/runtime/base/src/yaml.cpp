@@ -5,7 +5,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <set>
 #include <sstream>
+#include <unordered_set>
 
 namespace harc::yaml {
 namespace {
@@ -48,6 +50,44 @@ std::optional<std::pair<bool, unsigned long long>> parse_magnitude(const std::st
   const unsigned long long magnitude = std::strtoull(text.c_str() + i, nullptr, base);
   if (errno == ERANGE) return std::nullopt;
   return std::make_pair(negative, magnitude);
+}
+
+int line_of(const YAML::Node& n) { return n.Mark().line < 0 ? 0 : n.Mark().line + 1; }
+int column_of(const YAML::Node& n) { return n.Mark().column < 0 ? 0 : n.Mark().column + 1; }
+
+// Every mapping key must be a plain scalar and appear once per mapping: yaml-cpp accepts
+// both, then a reader either fails without a position ("bad conversion") or silently takes
+// one of two values. Iterative (a deeply nested file must not exhaust the stack), and each
+// collection is walked once: aliases share nodes, so "billion laughs" stays linear. A
+// collection is known by its start position; yaml-cpp gives no other identity.
+void check_keys(const YAML::Node& root, const std::string& source) {
+  std::vector<YAML::Node> todo{root};
+  std::set<std::pair<int, int>> seen;
+  while (!todo.empty()) {
+    const YAML::Node n = todo.back();
+    todo.pop_back();
+    if (!n.IsMap() && !n.IsSequence()) continue;
+    if (!seen.insert({n.Mark().line, n.Mark().column}).second) continue;
+    if (n.IsSequence()) {
+      for (const auto& item : n) todo.push_back(item);
+      continue;
+    }
+    std::unordered_set<std::string> keys;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) {
+        throw Error(source, line_of(kv.first), column_of(kv.first),
+                    std::string("a mapping key must be a plain value, got ") +
+                        (kv.first.IsSequence() ? "a list"
+                         : kv.first.IsMap()    ? "a map"
+                                               : "nothing"));
+      }
+      if (!keys.insert(kv.first.Scalar()).second) {
+        throw Error(source, line_of(kv.first), column_of(kv.first),
+                    "duplicate key '" + kv.first.Scalar() + "' in this mapping");
+      }
+      todo.push_back(kv.second);
+    }
+  }
 }
 
 }  // namespace
@@ -317,7 +357,9 @@ std::string Node::to_flow_text() const {
 
 Node load_string(const std::string& text, const std::string& source) {
   try {
-    return Node(YAML::Load(text), source, "");
+    YAML::Node root = YAML::Load(text);
+    check_keys(root, source);
+    return Node(std::move(root), source, "");
   } catch (const YAML::Exception& e) {
     throw Error(source, e.mark.line < 0 ? 0 : e.mark.line + 1, e.mark.column + 1,
                 "malformed YAML (YAML syntax error: " + e.msg + ")");

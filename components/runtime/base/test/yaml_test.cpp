@@ -66,9 +66,33 @@ TEST(YamlTest, UnknownKeysAreRejectedWithTheAllowedList) {
   EXPECT_NO_THROW(root.allow_keys({"name", "depend_on"}));
 }
 
-TEST(YamlTest, ComplexKeysAreAClearError) {
-  const Node root = load_string("? [a, b]\n: 1\n", "f.yaml");
-  EXPECT_THAT(message_of([&] { root.entries(); }), HasSubstr("keys must be plain names"));
+TEST(YamlTest, ComplexKeysAreAClearErrorWithFileLineColumn) {
+  EXPECT_EQ(message_of([] { load_string("? [a, b]\n: 1\n", "f.yaml"); }),
+            "f.yaml:1:3: a mapping key must be a plain value, got a list");
+  EXPECT_EQ(message_of([] { load_string("x:\n  - {[1]: 2}\n", "f.yaml"); }),
+            "f.yaml:2:6: a mapping key must be a plain value, got a list");
+  EXPECT_EQ(message_of([] { load_string("{a: 1}: 2\n", "f.yaml"); }),
+            "f.yaml:1:1: a mapping key must be a plain value, got a map");
+}
+
+TEST(YamlTest, DuplicateKeysAreRejectedAtTheSecond) {
+  EXPECT_EQ(message_of([] { load_string("a: 1\nb: 2\na: 3\n", "f.yaml"); }),
+            "f.yaml:3:1: duplicate key 'a' in this mapping");
+  EXPECT_EQ(message_of([] { load_string("x: [{k: 1, k: 2}]\n", "f.yaml"); }),
+            "f.yaml:1:12: duplicate key 'k' in this mapping");
+  EXPECT_NO_THROW(load_string("a: {k: 1}\nb: {k: 1}\n", "f.yaml"));  // per mapping
+}
+
+TEST(YamlTest, SharedAliasesAreCheckedOnceNotPerUse) {
+  // "Billion laughs": 9 levels of 9 aliases would be 9^9 nodes if every use were walked.
+  std::string text = "l0: &l0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 10; ++i) {
+    const std::string p = "*l" + std::to_string(i - 1);
+    text += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [" + p;
+    for (int k = 0; k < 8; ++k) text += ", " + p;
+    text += "]\n";
+  }
+  EXPECT_NO_THROW(load_string(text, "f.yaml"));
 }
 
 TEST(YamlTest, ScalarsAreStrict) {

@@ -26,6 +26,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace harc::launch {
@@ -48,6 +49,10 @@ class DeploymentError : public ConfigError {
   int column_;
   std::string message_;
 };
+
+/// Processes one deployment file may list (a real deployment has tens; the limit keeps a
+/// generated or hostile file from costing more than seconds to check).
+inline constexpr std::size_t kMaxProcesses = 100000;
 
 enum class DiscoveryMode { kMulticast, kUnicast, kServer };
 const char* to_string(DiscoveryMode mode);
@@ -105,6 +110,9 @@ struct Deployment {
   Discovery discovery;
   std::vector<Host> hosts;         ///< in file order
   std::vector<Process> processes;  ///< in file order
+  /// Process name -> index into processes (filled by the parser; find_process() searches
+  /// linearly when it does not match the list, e.g. for a hand-built Deployment).
+  std::unordered_map<std::string, std::size_t> process_index;
 
   const Host* find_host(const std::string& name) const;
   const Process* find_process(const std::string& name) const;

@@ -14,7 +14,12 @@
 #include <string>
 #include <vector>
 
+#include <harc/base/time.hpp>
+
+#include <string_view>
+
 #include "harc/launch/deployment.hpp"
+#include "harc/launch/line_splitter.hpp"
 
 namespace harc::launch {
 
@@ -65,6 +70,16 @@ struct SupervisorOptions {
   std::function<void(const std::string& process, bool is_stderr, const std::string& line)> on_line;
   /// Receives lifecycle events. Default: "[launch] <describe(event)>" on stderr.
   std::function<void(const Event&)> on_event;
+  /// Output bounds per child: a longer line is cut (and says so); lines beyond the rate
+  /// (both streams together) are dropped and counted ("[launch: N output lines
+  /// suppressed ...]" before an admitted line, at most once a second, and when the child
+  /// ends); at most
+  /// read_bytes_per_wake are read per stream per wake-up, so a child writing without pause
+  /// cannot delay a stop.
+  std::size_t max_line_bytes = 64 * 1024;
+  double lines_per_second = 200;
+  double line_burst = 1000;
+  std::size_t read_bytes_per_wake = 64 * 1024;
 };
 
 class Supervisor {
@@ -98,7 +113,9 @@ class Supervisor {
   void pump(int timeout_ms);
   void drain(Child& child, bool final);
   void emit(const Event& event);
-  void line(const Child& child, bool is_stderr, const std::string& text);
+  void line(Child& child, bool is_stderr, std::string_view text, bool cut);
+  void report_suppressed(Child& child, bool is_stderr);
+  static Time now();
 
   std::vector<Child> children_;
   SupervisorOptions options_;

@@ -10,7 +10,9 @@
 // (line and column 1-based, left out when yaml-cpp knows no position). Readers are strict:
 // a key nobody reads is an error (`allow_keys`), a quoted scalar is a string and never a
 // number, integers are decimal (or 0x… hex, 0o… octal: "010" is ten, as in YAML 1.2),
-// booleans are true/false, numbers must be finite unless asked otherwise.
+// booleans are true/false, numbers must be finite unless asked otherwise. Loading already
+// refuses what no reader could mean: a mapping key that is not a plain value ("? [a, b]")
+// and a key given twice in one mapping.
 
 #include <yaml-cpp/yaml.h>
 #include <harc/base/error.hpp>
@@ -136,7 +138,8 @@ class Node {
 /// Throws ConfigError naming the file (unreadable, too large, not a file, syntax error at
 /// line:col).
 Node load_file(const std::string& path, std::size_t max_bytes = kDefaultMaxFileBytes);
-/// Parses YAML text; `source` names it in messages (a file name, "-p x.y:=…").
+/// Parses YAML text (rejecting complex and duplicate keys, at their line:col); `source` names it in
+/// messages (a file name, "-p x.y:=…").
 Node load_string(const std::string& text, const std::string& source);
 
 /// Strict scalar conversions without a Node (for values given on a command line).
