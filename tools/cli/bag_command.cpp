@@ -2,6 +2,7 @@
 #include <harc/bag/mcap_reader.hpp>
 #include <harc/bag/mcap_writer.hpp>
 #include <harc/bag/playback.hpp>
+#include <harc/base/time.hpp>
 #include <harc/cli/command.hpp>
 #include <harc/introspection/cli_support.hpp>
 #include <harc/introspection/dds_types.hpp>
@@ -10,6 +11,8 @@
 #include <harc/introspection/value.hpp>
 #include <harc/runtime/names.hpp>
 #include <harc/runtime/signals.hpp>
+
+#include <sys/stat.h>
 
 #include <atomic>
 #include <condition_variable>
@@ -31,17 +34,22 @@ using namespace harc::bag;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kUsage =
-    "usage: harc bag record (-a | TOPIC...) -o FILE [--duration S] [--chunk-kb K] [--max-queue-mb "
-    "M]\n"
-    "       harc bag play FILE [--rate R] [--loop] [--topics T1,T2,...] [--wait S]\n"
+    "usage: harc bag record (-a | TOPIC...) -o FILE [--overwrite|-f] [--duration S] [--chunk-kb "
+    "K]\n"
+    "                       [--max-queue-mb M]\n"
+    "       harc bag play FILE [--rate R] [--loop] [--topics T1,T2,...] [--wait S] [--max-gap S]\n"
     "       harc bag info FILE [--json]\n"
     "Bags are MCAP files: CDR messages, each channel's schema as ROS 2 IDL (ros2idl),\n"
-    "readable by Foxglove and the mcap tools. common options: --domain N, --wait S\n";
+    "readable by Foxglove and the mcap tools. common options: --domain N, --wait S\n"
+    "record refuses an existing FILE unless --overwrite (-f). play shortens a pause between\n"
+    "two messages to --max-gap S (default 5) and plays a message whose log time goes back at\n"
+    "once; it skips damaged records, plays the rest and then exits 1 (info too).\n";
 
-const std::set<std::string> kFlags = {"-a", "--all", "--loop", "--json", "-h", "--help"};
-const std::set<std::string> kOptions = {"--domain",       "--wait",     "-o",
-                                        "--output",       "--duration", "--rate",
-                                        "--max-queue-mb", "--topics",   "--chunk-kb"};
+const std::set<std::string> kFlags = {"-a", "--all",  "--loop",      "--json",
+                                      "-h", "--help", "--overwrite", "-f"};
+const std::set<std::string> kOptions = {"--domain",   "--wait",        "-o",       "--output",
+                                        "--duration", "--rate",        "--topics", "--chunk-kb",
+                                        "--max-gap",  "--max-queue-mb"};
 
 // ------------------------------------------------------------------ record
 struct Pending {
@@ -97,6 +105,11 @@ int record(const Args& a) {
   for (std::size_t i = 1; i < a.positionals().size(); ++i)
     wanted.push_back(to_dds_topic(a.positionals()[i]));
   if (all == !wanted.empty()) throw UsageError("bag record needs either -a or a list of topics");
+  // As `ros2 bag record`: an existing output is never replaced by accident.
+  struct stat existing {};
+  if (::lstat(out->c_str(), &existing) == 0 && !(a.flag("--overwrite") || a.flag("-f"))) {
+    throw UsageError(*out + " already exists; pass --overwrite (-f) to replace it");
+  }
   const double max_mb = a.number("--max-queue-mb", 512, 1, 1 << 20);
   WriterOptions wo;
   wo.chunk_size = static_cast<std::size_t>(a.integer("--chunk-kb", 1024, 1, 1 << 20)) * 1024;
@@ -286,6 +299,7 @@ int play(const Args& a) {
   if (a.positionals().size() != 2) throw UsageError("bag play needs exactly one FILE");
   const auto& path = a.positionals()[1];
   const double rate = a.number("--rate", 1.0, 1e-3, 1e3);
+  const auto max_gap = from_seconds(a.number("--max-gap", 5.0, 1e-3, 86400.0));
   std::set<std::string> only;
   for (const auto& list : a.values("--topics")) {  // repeatable and comma-separated
     std::stringstream ss(list);
@@ -295,10 +309,6 @@ int play(const Args& a) {
   }
   McapReader reader(path);
   const auto& s = reader.summary();
-  if (!s.problem.empty()) {
-    std::cerr << "harc bag play: warning: " << path << ": " << s.problem
-              << "; playing what is intact\n";
-  }
   SessionOptions so;
   so.domain_id = a.domain();
   so.tool_name = "harc bag play";
@@ -316,8 +326,16 @@ int play(const Args& a) {
       }
       type = names::type_from_ros(sc->second.name);
     }
-    std::string dds_topic = to_dds_topic(c.topic);
-    if (auto it = c.metadata.find("dds_topic"); it != c.metadata.end()) dds_topic = it->second;
+    std::string dds_topic;
+    if (auto it = c.metadata.find("dds_topic"); it != c.metadata.end()) {
+      dds_topic = it->second;
+    }
+    try {
+      dds_topic = to_dds_topic(dds_topic.empty() ? c.topic : dds_topic);  // validates it
+    } catch (const UsageError& e) {
+      std::cerr << "harc bag play: skipping channel " << id << ": " << e.what() << "\n";
+      continue;
+    }
     pubs[id] = session.advertise(dds_topic, type, qos_from_metadata(c.metadata));
   }
   if (pubs.empty()) {
@@ -326,7 +344,8 @@ int play(const Args& a) {
   }
   // Let subscribers match before the first message, so the start of the bag is not lost.
   session.settle(wait_option(a, 1.0));
-  uint64_t played = 0, refused = 0;
+  uint64_t played = 0, refused = 0, shortened = 0, backward = 0;
+  bool damaged = false;
   TimingStats timing;
   const auto t0 = Clock::now();
   do {
@@ -334,7 +353,7 @@ int play(const Args& a) {
     reader.read_messages([&](const MessageView& m) {
       auto it = pubs.find(m.channel->id);
       if (it == pubs.end()) return !shutdown_requested();
-      if (!clock) clock.emplace(m.log_time, Clock::now(), rate);
+      if (!clock) clock.emplace(m.log_time, Clock::now(), rate, max_gap);
       const auto due = clock->due(m.log_time);
       // Sleep until just before the due time (in slices, to notice Ctrl-C), then yield-spin
       // the last 100 us: timer slack makes a plain sleep ~50-100 us late, and a longer spin
@@ -354,8 +373,14 @@ int play(const Args& a) {
       }
       return !shutdown_requested();
     });
-    if (!reader.problem().empty())
-      std::cerr << "harc bag play: stopped early: " << reader.problem() << "\n";
+    if (clock) {
+      shortened += clock->gaps_shortened();
+      backward += clock->backward_jumps();
+    }
+    if (!reader.problem().empty() && !damaged) {  // once, not once per --loop pass
+      std::cerr << "harc bag play: " << path << ": damaged: " << reader.problem() << "\n";
+      damaged = true;
+    }
   } while (a.flag("--loop") && !shutdown_requested());
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // reliable delivery of the tail
   char buf[200];
@@ -366,8 +391,14 @@ int play(const Args& a) {
                 std::chrono::duration<double>(Clock::now() - t0).count(), rate,
                 timing.mean_abs_us(), timing.percentile_abs_us(99), timing.max_abs_us());
   std::cerr << buf;
+  if (shortened || backward) {
+    std::cerr << "harc bag play: log times: " << shortened << " gaps longer than "
+              << to_seconds(max_gap) << " s shortened to it, " << backward
+              << " jumps back in time played at once\n";
+  }
   if (refused) std::cerr << "harc bag play: DDS refused " << refused << " messages\n";
-  return refused ? 1 : 0;
+  if (damaged) std::cerr << "harc bag play: the bag is damaged (see above): exit status 1\n";
+  return refused || damaged ? 1 : 0;
 }
 
 int bag_main(const std::vector<std::string>& argv) {

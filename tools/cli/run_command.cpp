@@ -1,4 +1,5 @@
 // harc run NAME[:INSTANCE]... [options]: runs registered components in one process.
+#include <harc/base/yaml.hpp>
 #include <harc/cli/command.hpp>
 #include <harc/runtime/container.hpp>
 #include <harc/runtime/signals.hpp>
@@ -48,11 +49,11 @@ RunArgs parse(const std::vector<std::string>& args) {
     else if (a == "-p") assignments.push_back(value(i));
     else if (a == "--domain") {
       const std::string& v = value(i);
-      try {
-        r.context.domain_id = std::stoi(v);
-      } catch (const std::exception&) {
-        throw ConfigError("--domain: expected an integer, got '" + v + "'");
+      const auto id = yaml::parse_int(v);
+      if (!id || *id < 0 || *id > 232) {
+        throw UsageError("--domain: expected an integer in [0, 232], got '" + v + "'");
       }
+      r.context.domain_id = static_cast<int>(*id);
     } else if (a == "--clock") r.context.clock = parse_clock_type(value(i));
     else if (a == "--profile") r.context.profile_file = value(i);
     else if (a == "--profile-name") r.context.participant_profile = value(i);
@@ -60,11 +61,12 @@ RunArgs parse(const std::vector<std::string>& args) {
     else if (a == "--log-level") Logger::set_threshold(parse_log_level(value(i)));
     else if (a == "--duration") {
       const std::string& v = value(i);
-      try {
-        r.duration = std::stod(v);
-      } catch (const std::exception&) {
-        throw ConfigError("--duration: expected seconds, got '" + v + "'");
+      const auto s = yaml::parse_double(v);  // finite only: "nan" would never stop
+      if (!s || !(*s > 0) || *s > 1e9) {
+        throw UsageError("--duration: expected seconds, a finite number in (0, 1e9], got '" + v +
+                         "'");
       }
+      r.duration = *s;
     } else if (a == "--list") r.list = true;
     else if (!a.empty() && a[0] == '-') throw ConfigError("unknown option '" + a + "'");
     else {

@@ -1,5 +1,7 @@
 // harc topic list|info|echo|hz|bw|delay|pub: looks at DDS topics from a terminal, without
 // compile-time knowledge of their types (see tools/introspection).
+#include <harc/base/file.hpp>
+#include <harc/base/yaml.hpp>
 #include <harc/cli/command.hpp>
 #include <harc/introspection/cdr_codec.hpp>
 #include <harc/introspection/cli_support.hpp>
@@ -14,7 +16,6 @@
 #include <condition_variable>
 #include <cstdlib>
 #include <deque>
-#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <sstream>
@@ -370,11 +371,11 @@ int pub(const Args& a) {
   }
   std::string text, source = "<command line>";
   if (auto file = a.value("--file")) {
-    std::ifstream in(*file);
-    if (!in) throw UsageError("--file: cannot read " + *file);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    text = ss.str();
+    try {  // bounded, and only a regular file: a directory, FIFO or /dev/zero is refused
+      text = read_file(*file, yaml::kDefaultMaxFileBytes);
+    } catch (const harc::Error& e) {
+      throw UsageError(std::string("--file: ") + e.what());
+    }
     source = *file;
   } else if (p.size() == 4) {
     text = p[3];

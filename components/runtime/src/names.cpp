@@ -11,6 +11,11 @@ void validate(const std::string& full, const std::string& original) {
     throw InvalidArgument("invalid name '" + original + "': " + why);
   };
   if (full.size() < 2 || full[0] != '/') fail("must not be empty");
+  if (full.size() > kMaxNameLength) {
+    throw InvalidArgument("invalid name '" + original.substr(0, 64) +
+                          "...': " + std::to_string(full.size()) +
+                          " characters, more than the limit of " + std::to_string(kMaxNameLength));
+  }
   if (full.back() == '/') fail("must not end with '/'");
   bool token_start = true;
   for (size_t i = 1; i < full.size(); ++i) {

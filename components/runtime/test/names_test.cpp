@@ -21,6 +21,20 @@ TEST(Names, ResolvesLikeRos2) {
   }
 }
 
+TEST(Names, LengthIsBoundedSoTheDdsNameFitsFastDds) {
+  const std::string longest = "/" + std::string(kMaxNameLength - 1, 'a');
+  EXPECT_EQ(resolve(longest, "c"), longest);
+  EXPECT_LE(service_request_topic(longest).size(), 255u);  // Fast DDS's string_255
+  EXPECT_THROW(resolve(longest + "a", "c"), InvalidArgument);
+  EXPECT_THROW(resolve("~/" + std::string(kMaxNameLength, 'a'), "c"), InvalidArgument);
+  try {
+    resolve(std::string(20'000'000, 'a'), "c");
+    ADD_FAILURE() << "a 20 MB name was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_LT(std::string(e.what()).size(), 300u);  // the message does not repeat the name
+  }
+}
+
 TEST(Names, TopicsAndServicesOnTheWire) {
   EXPECT_EQ(topic_to_dds("/walker/odom"), "rt/walker/odom");
   EXPECT_EQ(topic_from_dds("rt/walker/odom"), std::optional<std::string>("/walker/odom"));

@@ -1,5 +1,9 @@
 #include "harc/bag/mcap_reader.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 
@@ -11,13 +15,31 @@ constexpr std::size_t kFooterRecord = kRecordHead + 20;  // + summary_start, off
 
 std::string at(uint64_t offset) { return "byte " + std::to_string(offset); }
 
+std::string hex(unsigned v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%02x", v);
+  return b;
+}
+
 }  // namespace
 
 McapReader::McapReader(const std::string& path) : path_(path) {
-  file_ = std::fopen(path.c_str(), "rb");
-  if (!file_) throw BagError(path + ": cannot open: " + std::strerror(errno));
-  std::fseek(file_, 0, SEEK_END);
-  summary_.file_size = static_cast<uint64_t>(std::ftell(file_));
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then refuses anything but
+  // a regular file (a FIFO or a device has no end to seek to).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw BagError(path + ": cannot open: " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    const bool dir = S_ISDIR(st.st_mode);
+    ::close(fd);
+    throw BagError(path + (dir ? ": is a directory, not a bag file" : ": not a regular file"));
+  }
+  file_ = ::fdopen(fd, "rb");
+  if (!file_) {
+    ::close(fd);
+    throw BagError(path + ": cannot open: " + std::strerror(errno));
+  }
+  summary_.file_size = static_cast<uint64_t>(st.st_size);
   uint8_t magic[8];
   if (!read_at(0, magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof magic) != 0) {
     std::fclose(file_);
@@ -128,6 +150,7 @@ bool McapReader::read_summary_section() {
 uint64_t McapReader::read_messages(const std::function<bool(const MessageView&)>& on_message) {
   summary();  // so that channels from the summary are known even before their records
   summary_.problem.clear();
+  summary_.problems = 0;
   return scan(&on_message);
 }
 
@@ -136,6 +159,10 @@ uint64_t McapReader::scan(const std::function<bool(const MessageView&)>* on_mess
   uint64_t delivered = 0;
   bool stop = false;
   auto& st = summary_.statistics;
+  // Keeps the first problem's text and counts them all; see BagSummary::problem.
+  const auto note = [&](const std::string& what) {
+    if (summary_.problems++ == 0) summary_.problem = what;
+  };
   // Handles one record found at `offset` (top level or inside a chunk).
   const auto handle = [&](Op op, ByteReader body, uint64_t offset) {
     switch (op) {
@@ -192,10 +219,18 @@ uint64_t McapReader::scan(const std::function<bool(const MessageView&)>* on_mess
       const auto op = static_cast<Op>(r.u8("opcode"));
       const auto len = r.u64("length");
       if (len > r.remaining()) {
-        if (!cut) throw BagError("record inside the chunk at " + at(base) + " overruns it");
+        if (!cut)
+          note("a record inside the chunk at " + at(base) +
+               " overruns it; skipped the rest of the chunk");
         break;
       }
-      handle(op, ByteReader(r.take(len, "record"), len), base + pos);
+      const auto* body = r.take(len, "record");
+      try {  // the record's frame is intact: a bad one is skipped, the chunk read on
+        handle(op, ByteReader(body, len), base + pos);
+      } catch (const BagError& e) {
+        note("bad record (opcode " + hex(static_cast<unsigned>(op)) + ") inside the chunk at " +
+             at(base) + ": " + e.what() + "; skipped it");
+      }
       pos += kRecordHead + len;
     }
   };
@@ -208,12 +243,11 @@ uint64_t McapReader::scan(const std::function<bool(const MessageView&)>* on_mess
     while (!stop) {
       uint8_t head[kRecordHead];
       if (offset == size) {
-        summary_.problem = "file ends at " + at(offset) + " without a Data End record (not closed)";
+        note("file ends at " + at(offset) + " without a Data End record (not closed)");
         break;
       }
       if (!read_at(offset, head, sizeof head)) {
-        summary_.problem =
-            "truncated at " + at(size) + ": a record header at " + at(offset) + " is cut off";
+        note("truncated at " + at(size) + ": a record header at " + at(offset) + " is cut off");
         break;
       }
       ByteReader h(head, sizeof head);
@@ -224,56 +258,62 @@ uint64_t McapReader::scan(const std::function<bool(const MessageView&)>* on_mess
       const bool cut = len > avail;
       const std::size_t n = static_cast<std::size_t>(cut ? avail : len);
       if (op != Op::kChunk && cut) {
-        summary_.problem = "truncated at " + at(size) + ": the record (opcode 0x" +
-                           std::to_string(static_cast<int>(op)) + ") at " + at(offset) +
-                           " declares " + std::to_string(len) + " bytes, " + std::to_string(avail) +
-                           " remain";
+        note("truncated at " + at(size) + ": the record (opcode " + hex(static_cast<unsigned>(op)) +
+             ") at " + at(offset) + " declares " + std::to_string(len) + " bytes, " +
+             std::to_string(avail) + " remain");
         break;
       }
       buf.resize(n);
       if (n > 0 && !read_at(offset + kRecordHead, buf.data(), n)) {
-        summary_.problem = "read error at " + at(offset);
+        note("read error at " + at(offset));
         break;
       }
-      if (op == Op::kChunk) {
-        ByteReader c(buf.data(), n);
-        c.u64("chunk.message_start_time");
-        c.u64("chunk.message_end_time");
-        const auto uncompressed = c.u64("chunk.uncompressed_size");
-        const auto crc = c.u32("chunk.uncompressed_crc");
-        const auto compression = c.str("chunk.compression");
-        const auto records_len = c.u64("chunk.records_length");
-        if (!compression.empty()) {
-          throw BagError("chunk at " + at(offset) + " uses compression '" + compression +
-                         "', which this reader does not support");
-        }
-        const std::size_t have = std::min<std::size_t>(c.remaining(), records_len);
-        const uint8_t* records = c.take(have, "chunk.records");
-        if (!cut && (records_len != uncompressed || have != records_len)) {
-          throw BagError("chunk at " + at(offset) + " has inconsistent sizes");
-        }
-        if (!cut && crc != 0 && crc32(0, records, have) != crc) {
-          summary_.problem = "chunk at " + at(offset) + " fails its CRC; skipped it";
-        } else {
-          const uint64_t before = counting ? st.message_count : delivered;
-          chunk_records(records, have, offset, cut);
-          if (counting) ++st.chunk_count;
-          if (cut) {
-            const uint64_t got = (counting ? st.message_count : delivered) - before;
-            summary_.problem = "truncated at " + at(size) + " inside the chunk at " + at(offset) +
-                               " (declares " + std::to_string(len) + " bytes, " +
-                               std::to_string(avail) + " remain); recovered " +
-                               std::to_string(got) + " messages from its intact part";
-            break;
+      try {
+        if (op == Op::kChunk) {
+          ByteReader c(buf.data(), n);
+          c.u64("chunk.message_start_time");
+          c.u64("chunk.message_end_time");
+          const auto uncompressed = c.u64("chunk.uncompressed_size");
+          const auto crc = c.u32("chunk.uncompressed_crc");
+          const auto compression = c.str("chunk.compression");
+          const auto records_len = c.u64("chunk.records_length");
+          if (!compression.empty()) {
+            throw BagError("chunk at " + at(offset) + " uses compression '" + compression +
+                           "', which this reader does not support");
           }
+          const std::size_t have = std::min<std::size_t>(c.remaining(), records_len);
+          const uint8_t* records = c.take(have, "chunk.records");
+          if (!cut && (records_len != uncompressed || have != records_len)) {
+            throw BagError("chunk at " + at(offset) + " has inconsistent sizes");
+          }
+          if (!cut && crc != 0 && crc32(0, records, have) != crc) {
+            note("chunk at " + at(offset) + " fails its CRC; skipped it");
+          } else {
+            const uint64_t before = counting ? st.message_count : delivered;
+            chunk_records(records, have, offset, cut);
+            if (counting) ++st.chunk_count;
+            if (cut) {
+              const uint64_t got = (counting ? st.message_count : delivered) - before;
+              note("truncated at " + at(size) + " inside the chunk at " + at(offset) +
+                   " (declares " + std::to_string(len) + " bytes, " + std::to_string(avail) +
+                   " remain); recovered " + std::to_string(got) + " messages from its intact part");
+              break;
+            }
+          }
+        } else {
+          handle(op, ByteReader(buf.data(), n), offset);
         }
-      } else {
-        handle(op, ByteReader(buf.data(), n), offset);
+      } catch (const BagError& e) {  // the record's frame is intact: skip it, read on
+        note("damaged record (opcode " + hex(static_cast<unsigned>(op)) + ") at " + at(offset) +
+             ": " + e.what() + "; skipped it");
       }
       offset += kRecordHead + len;
     }
   } catch (const BagError& e) {
-    summary_.problem = std::string("damaged at ") + at(offset) + ": " + e.what();
+    note(std::string("damaged at ") + at(offset) + ": " + e.what());
+  }
+  if (summary_.problems > 1) {
+    summary_.problem += " (and " + std::to_string(summary_.problems - 1) + " more problems)";
   }
   return delivered;
 }

@@ -1,5 +1,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -168,6 +169,64 @@ TEST_F(McapTest, CorruptChunkIsSkippedByItsCrc) {
   const auto got = read_all(r);
   EXPECT_LT(got.size(), total);
   EXPECT_THAT(r.problem(), HasSubstr("fails its CRC"));
+}
+
+// Byte surgery on the first chunk: its CRC zeroed (0 = not checked, as the spec allows),
+// and the `k`th message record inside it made to name channel 999, which does not exist.
+void corrupt_message(std::vector<uint8_t>& b, uint64_t chunk_start, int k) {
+  const auto u64 = [&](std::size_t at) {
+    uint64_t v = 0;
+    for (int i = 7; i >= 0; --i) v = v << 8 | b[at + static_cast<std::size_t>(i)];
+    return v;
+  };
+  const std::size_t body = chunk_start + 9;
+  for (std::size_t i = 24; i < 28; ++i) b[body + i] = 0;  // uncompressed_crc
+  ASSERT_EQ(u64(body + 28) & 0xffffffffu, 0u);            // compression "" (u32 length 0) ...
+  std::size_t at = body + 32 + 8;  // ... then records_length, then the records
+  const std::size_t end = at + u64(body + 32);
+  int seen = 0;
+  while (at < end) {
+    const uint64_t len = u64(at + 1);
+    if (b[at] == static_cast<uint8_t>(Op::kMessage) && seen++ == k) {
+      b[at + 9] = 999 & 0xff;
+      b[at + 10] = 999 >> 8;
+      return;
+    }
+    at += 9 + len;
+  }
+  FAIL() << "no message " << k << " in the chunk";
+}
+
+TEST_F(McapTest, ABadMessageInAChunkIsSkippedAndTheRestRead) {
+  const auto f = path("badmsg_src.mcap");
+  const auto written = write_sample(f, 1 << 20, 60);  // one chunk
+  auto b = bytes_of(f);
+  McapReader full(f);
+  corrupt_message(b, full.summary().chunks.at(0).chunk_start_offset, 2);
+  const auto bad = path("badmsg.mcap");
+  write_bytes(bad, b, b.size());
+  McapReader r(bad);
+  const auto got = read_all(r);
+  ASSERT_EQ(got.size(), 59u);  // before: reading stopped at the bad one (2 of 60)
+  EXPECT_EQ(got[2].data, written[3].data);
+  EXPECT_EQ(got.back().data, written.back().data);
+  EXPECT_THAT(r.problem(), HasSubstr("unknown channel 999"));
+  EXPECT_THAT(r.problem(), HasSubstr("skipped it"));
+  EXPECT_EQ(r.summary().problems, 1u);
+}
+
+TEST_F(McapTest, AFifoIsRefusedWithoutBlocking) {
+  const auto fifo = path("fifo.mcap");
+  ::unlink(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    McapReader r(fifo);  // before: blocked in open() until a writer came
+    ADD_FAILURE() << "a FIFO was opened";
+  } catch (const BagError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("not a regular file"));
+  }
+  ::unlink(fifo.c_str());
+  EXPECT_THROW(McapReader(::testing::TempDir()), BagError);  // a directory
 }
 
 TEST_F(McapTest, RandomGarbageNeverCrashes) {

@@ -11,8 +11,15 @@
 namespace harc::introspection {
 
 std::string to_dds_topic(const std::string& t) {
-  if (t.rfind("rt/", 0) == 0 || t.rfind("rq/", 0) == 0 || t.rfind("rr/", 0) == 0) return t;
-  return names::topic_to_dds(t.empty() || t[0] != '/' ? "/" + t : t);
+  const bool dds = t.rfind("rt/", 0) == 0 || t.rfind("rq/", 0) == 0 || t.rfind("rr/", 0) == 0;
+  // The runtime's own validator: a tool must not reach names `harc run` would refuse.
+  std::string name;
+  try {
+    name = names::resolve(dds ? t.substr(2) : t, "");
+  } catch (const InvalidArgument& e) {
+    throw UsageError(std::string("topic: ") + e.what());
+  }
+  return dds ? t : names::topic_to_dds(name);
 }
 
 std::string display_topic(const std::string& dds_topic) {

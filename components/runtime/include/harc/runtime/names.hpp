@@ -4,14 +4,20 @@
 //   service "/can_bridge/enable"  -> "rq/can_bridge/enableRequest", "rr/can_bridge/enableReply"
 //   type harc_msgs::msg::dds_::WheelState_  (the IDL already uses the ROS 2 wire names)
 
+#include <cstddef>
 #include <optional>
 #include <string>
 
 namespace harc::names {
 
+/// Longest resolved name: Fast DDS 2.9 keeps topic names in a string_255 (longer ones are
+/// cut silently), and the longest DDS form of a name is "rq<name>Request" (9 more).
+inline constexpr std::size_t kMaxNameLength = 246;
+
 /// Resolves a user-facing name for a component: "~/x" -> "/<component>/x", "x" -> "/x",
 /// "/x" unchanged. Throws InvalidArgument for an invalid name (empty, "//", a trailing "/",
-/// characters outside [A-Za-z0-9_/~], a token starting with a digit).
+/// characters outside [A-Za-z0-9_/~], a token starting with a digit, longer than
+/// kMaxNameLength).
 std::string resolve(const std::string& name, const std::string& component);
 
 /// "/walker/odom" -> "rt/walker/odom". @pre name is fully resolved.

@@ -1,9 +1,12 @@
 #pragma once
 // MCAP reader. summary() answers from the summary section at the end of the file when it
 // is intact (fast `info`), and otherwise scans the data section. read_messages() walks the
-// data section in file order. A truncated or damaged file is read up to the last intact
-// record — messages inside a cut-off uncompressed chunk included — and problem() says at
-// which byte reading stopped and why.
+// data section in file order. Damage is skipped where the framing allows: a bad record
+// (e.g. a message naming an unknown channel, or too short) is skipped and reading goes
+// on with the next one; a chunk with a bad CRC or inconsistent sizes is skipped whole; a
+// truncated file is read up to the last intact record — messages inside a cut-off
+// uncompressed chunk included. problem() says what was skipped or where reading stopped.
+// Only regular files are opened (a FIFO is refused at once, without blocking).
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -30,7 +33,10 @@ struct BagSummary {
   std::vector<ChunkIndex> chunks;  ///< only when read from the summary section
   bool from_summary = false;       ///< true: read from the index at the end (no scan)
   uint64_t file_size = 0;
-  std::string problem;  ///< "" when intact, else where and why reading stopped
+  /// "" when intact, else the first problem (where, and what was skipped or where reading
+  /// stopped), with "(and N more problems)" when there were more.
+  std::string problem;
+  uint64_t problems = 0;  ///< damaged records and chunks skipped, truncation, ...
 };
 
 class McapReader {
@@ -49,7 +55,7 @@ class McapReader {
   /// @return messages delivered. Channels/schemas seen on the way update summary().
   uint64_t read_messages(const std::function<bool(const MessageView&)>& on_message);
 
-  /// Why the last read stopped early ("" when it reached the end of the data cleanly).
+  /// What the last read skipped or why it stopped early ("" when the data was intact).
   const std::string& problem() const { return summary_.problem; }
 
  private:

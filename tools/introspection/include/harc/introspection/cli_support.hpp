@@ -13,7 +13,8 @@
 namespace harc::introspection {
 
 /// "/walker/odom" or "walker/odom" -> "rt/walker/odom"; an explicit DDS name ("rt/..",
-/// "rq/..", "rr/..") is kept.
+/// "rq/..", "rr/..") is kept. @throws UsageError for a name names::resolve() refuses
+/// (empty, "/a b", "//", longer than names::kMaxNameLength, ...).
 std::string to_dds_topic(const std::string& user_topic);
 /// "rt/walker/odom" -> "/walker/odom"; other DDS names unchanged.
 std::string display_topic(const std::string& dds_topic);
