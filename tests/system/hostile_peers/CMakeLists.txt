@@ -3,3 +3,4 @@
 # asserts what the issue demands: resident memory under a stated bound, SIGINT/SIGTERM still
 # stop it within 1 s, no permanent actuator stop from one forged packet.
 # One folder per target: ur/ (UR bridge), can/ (CAN bridge), tools/ (harc launch, harc bag).
+add_subdirectory(tools)
