@@ -13,3 +13,6 @@ harc_benchmark(bag_bench SOURCES bench/bag_bench.cpp DEPS harc::bag harc::intros
 if(TARGET bag_bench)
   add_dependencies(bag_bench harc)
 endif()
+
+harc_fuzzer(mcap_reader_fuzz SOURCES fuzz/mcap_reader_fuzz.cpp DEPS harc::bag CORPUS fuzz/corpus
+  ARGS -max_len=16384)

@@ -11,3 +11,5 @@ harc_test(supervisor_test SOURCES test/supervisor_test.cpp DEPS harc::launch TIM
 harc_test(launch_plan_test SOURCES test/launch_plan_test.cpp DEPS harc::launch)
 harc_test(line_splitter_test SOURCES test/line_splitter_test.cpp DEPS harc::launch)
 harc_test(runtime_dir_test SOURCES test/runtime_dir_test.cpp DEPS harc::launch)
+harc_fuzzer(deployment_fuzz SOURCES fuzz/deployment_fuzz.cpp DEPS harc::launch CORPUS ../../deploy
+  ARGS -max_len=8192)
