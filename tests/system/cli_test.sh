@@ -96,7 +96,7 @@ check "echo received the played messages" 0 "^data: 'Hello World: [0-9]+'$" -- c
 size=$(stat -c %s "$work/run.mcap")
 head -c $((size / 2)) "$work/run.mcap" > "$work/cut.mcap"
 check "truncated bag: info reads what is intact and says where it stops" 1 'Problem: +truncated at byte' -- "$HARC" bag info "$work/cut.mcap"
-check "truncated bag: play plays what is intact" 0 'warning: .*truncated at byte' -- "$HARC" bag play "$work/cut.mcap" --wait 0.2
+check "truncated bag: play plays what is intact, then exits 1" 1 'damaged: .*truncated at byte' -- "$HARC" bag play "$work/cut.mcap" --wait 0.2
 echo "not a bag" > "$work/bad.mcap"
 check "not a bag" 1 'not an MCAP file' -- "$HARC" bag info "$work/bad.mcap"
 

@@ -8,6 +8,9 @@ HARC=$(readlink -f "$1")
 work=$(mktemp -d /tmp/harc_launch.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; echo "--- launch output"; cat "$work/out.log"; exit 1; }
+# A runtime directory of this test's own (the default one in /tmp may have been made by
+# another harc with other permissions, which launch refuses).
+export XDG_RUNTIME_DIR=$work
 
 cat > "$work/respawn.yaml" <<'YAML'
 name: respawn_test

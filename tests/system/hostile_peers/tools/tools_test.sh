@@ -133,6 +133,19 @@ play "a damaged message is skipped, the rest played, exit 1" 1 \
   "played 99 messages.*" 10 badmsg.mcap
 check "the damage is reported" 1 "damaged: bad record \(opcode 0x05\) inside the chunk at byte [0-9]+: message at byte [0-9]+ names unknown channel 999; skipped it" -- \
   timeout 30 "$HARC" bag play "$work/badmsg.mcap" --wait 0
+# --loop in constant memory: the timing statistics used to keep every sample (~0.7 MB/s
+# here). 1000 messages, 10 us apart at --rate 100: as fast as playback goes.
+"$MAKE_BAG" "$work/loop.mcap" clean 1000 || exit 1
+"$HARC" bag play "$work/loop.mcap" --loop --rate 100 --wait 0 >/dev/null 2>&1 &
+player=$!
+sleep 2; rss1=$(awk '/^VmRSS/ {print $2}' "/proc/$player/status" 2>/dev/null)
+sleep 3; rss2=$(awk '/^VmRSS/ {print $2}' "/proc/$player/status" 2>/dev/null)
+kill -INT "$player"; wait "$player" 2>/dev/null
+if [ -n "$rss1" ] && [ -n "$rss2" ] && [ $((rss2 - rss1)) -lt 1024 ]; then
+  ok "play --loop: RSS ${rss1} -> ${rss2} kB over 3 s (< 1 MB growth)"
+else
+  fail "play --loop: RSS grows less than 1 MB over 3 s" "${rss1:-?} -> ${rss2:-?} kB"
+fi
 mkfifo "$work/fifo"
 check "bag info on a FIFO is refused at once" 1 "not a regular file" -- timeout 5 "$HARC" bag info "$work/fifo"
 echo keep >"$work/existing.mcap"
