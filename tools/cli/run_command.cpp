@@ -2,8 +2,10 @@
 #include <harc/base/yaml.hpp>
 #include <harc/cli/command.hpp>
 #include <harc/runtime/container.hpp>
+#include <harc/runtime/names.hpp>
 #include <harc/runtime/signals.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -72,7 +74,12 @@ RunArgs parse(const std::vector<std::string>& args) {
     else {
       const auto colon = a.find(':');
       const std::string type = a.substr(0, colon);
-      r.components.emplace_back(type, colon == std::string::npos ? type : a.substr(colon + 1));
+      const std::string instance = colon == std::string::npos ? type : a.substr(colon + 1);
+      if (std::max(type.size(), instance.size()) > names::kMaxNameLength) {
+        throw UsageError("component '" + a.substr(0, 64) + "...': a name longer than " +
+                         std::to_string(names::kMaxNameLength) + " characters");
+      }
+      r.components.emplace_back(type, instance);
     }
   }
   // Files first, in order, then -p: a later source wins.

@@ -1,3 +1,4 @@
+#include <harc/runtime/names.hpp>
 #include <harc/runtime/parameters.hpp>
 
 #include <harc/base/yaml.hpp>
@@ -104,6 +105,16 @@ std::vector<T> parse_list(const YAML::Node& n, const char* element, const std::s
     out.push_back(v);
   }
   return out;
+}
+
+// Component and parameter names are bounded as topic names are (they end up in topic and
+// service names and in every message about them).
+void check_name_length(const std::string& name, const std::string& where) {
+  if (name.size() > names::kMaxNameLength) {
+    throw ConfigError(where + ": name '" + name.substr(0, 64) + "...' has " +
+                      std::to_string(name.size()) + " characters, more than the limit of " +
+                      std::to_string(names::kMaxNameLength));
+  }
 }
 
 }  // namespace
@@ -222,8 +233,10 @@ ParameterOverrides load_parameter_file(const std::string& path) {
       throw ConfigError(where(component) + ": component '" + instance +
                         "': expected a map of parameter names to values, got " + params.describe());
     }
+    check_name_length(instance, where(component));
     const auto entries = params.entries();
     for (std::size_t i = 0; i < entries.size(); ++i) {
+      check_name_length(entries[i].first, where(params.key_node(i)));
       out[instance][entries[i].first] =
           ParameterOverride{entries[i].second.to_flow_text(), where(params.key_node(i))};
     }
@@ -237,6 +250,9 @@ void add_parameter_override(const std::string& assignment, ParameterOverrides& i
   if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 >= eq) {
     throw ConfigError("-p " + assignment + ": expected component.parameter:=value");
   }
+  const std::string where = "-p " + assignment.substr(0, std::min<std::size_t>(eq, 64));
+  check_name_length(assignment.substr(0, dot), where);
+  check_name_length(assignment.substr(dot + 1, eq - dot - 1), where);
   into[assignment.substr(0, dot)][assignment.substr(dot + 1, eq - dot - 1)] =
       ParameterOverride{assignment.substr(eq + 2), "-p " + assignment};
 }

@@ -1,3 +1,4 @@
+#include <harc/runtime/names.hpp>
 #include <harc/runtime/parameters.hpp>
 
 #include <gtest/gtest.h>
@@ -56,6 +57,20 @@ TEST(ParameterFile, WrongShapeAndMissingFile) {
       std::string::npos);
   EXPECT_NE(config_error([&] { load_parameter_file("/nonexistent/p.yaml"); }).find("cannot read"),
             std::string::npos);
+}
+
+TEST(ParameterOverride, NamesAreBounded) {
+  ParameterOverrides o;
+  const std::string longest(names::kMaxNameLength, 'p');
+  EXPECT_NO_THROW(add_parameter_override("c." + longest + ":=1", o));
+  EXPECT_THROW(add_parameter_override("c." + longest + "p:=1", o), ConfigError);
+  EXPECT_THROW(add_parameter_override(longest + "c.x:=1", o), ConfigError);
+  try {
+    add_parameter_override("c." + std::string(20'000'000, 'p') + ":=1", o);
+    ADD_FAILURE() << "a 20 MB parameter name was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 300u);
+  }
 }
 
 TEST(ParameterOverride, ParsesAndRejectsBadSyntax) {
