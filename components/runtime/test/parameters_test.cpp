@@ -173,6 +173,16 @@ TEST(ParameterStore, RunTimeSetHonoursReadOnlyRangeAndValidator) {
   EXPECT_EQ(std::get<double>(*s.get("gain")), 4.0);
 }
 
+TEST(ParameterValue, LeadingZerosAreDecimalAsInYaml12) {
+  const ParameterOptions none{};
+  EXPECT_EQ(std::get<int64_t>(parse_parameter("010", ParameterType::kInteger, none, "c")), 10);
+  EXPECT_EQ(std::get<double>(parse_parameter("010", ParameterType::kDouble, none, "c")), 10.0);
+  EXPECT_EQ(std::get<int64_t>(parse_parameter("0o10", ParameterType::kInteger, none, "c")), 8);
+  EXPECT_EQ(std::get<std::vector<int64_t>>(
+                parse_parameter("[010, 0x10]", ParameterType::kIntegerArray, none, "c")),
+            (std::vector<int64_t>{10, 16}));
+}
+
 TEST(ParameterValue, YamlRoundTrip) {
   for (const ParameterValue& v : std::vector<ParameterValue>{
            true, int64_t{-4}, 2.5, std::string("a: b"), std::vector<double>{1.0, 2.5},
