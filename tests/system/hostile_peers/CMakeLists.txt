@@ -5,3 +5,4 @@
 # One folder per target: ur/ (UR bridge), can/ (CAN bridge), tools/ (harc launch, harc bag).
 add_subdirectory(ur)
 add_subdirectory(can)
+add_subdirectory(tools)
