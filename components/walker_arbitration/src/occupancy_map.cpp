@@ -48,15 +48,15 @@ void classify_pixels(const cv::Mat& img, double max_value, const Thresholds& t,
       }
       const double shade = std::clamp(sum / count / max_value, 0.0, 1.0);
       const double p = t.negate ? shade : 1.0 - shade;
-      CellState state = CellState::unknown;
+      CellState state = CellState::kUnknown;
       std::int8_t value = -1;
       if (t.scale && !opaque) {
         // unknown
       } else if (p > t.occupied) {
-        state = CellState::occupied;
+        state = CellState::kOccupied;
         value = 100;
       } else if (p < t.free) {
-        state = CellState::free;
+        state = CellState::kFree;
         value = 0;
       } else if (t.scale) {
         value = static_cast<std::int8_t>(std::rint((p - t.free) / (t.occupied - t.free) * 100.0));
@@ -116,14 +116,17 @@ OccupancyMap::OccupancyMap(MapGeometry geometry, std::vector<CellState> cells,
   HARC_THROW_UNLESS(cells_.size() == n, cells_.size(), n);
   HARC_THROW_UNLESS(dangerous_.empty() || dangerous_.size() == n, dangerous_.size(), n);
   for (CellState s : cells_) {
-    HARC_THROW_UNLESS(s == CellState::free || s == CellState::occupied || s == CellState::unknown,
-                      static_cast<int>(s));
+    HARC_THROW_UNLESS(
+        s == CellState::kFree || s == CellState::kOccupied || s == CellState::kUnknown,
+        static_cast<int>(s));
   }
   cos_yaw_ = std::cos(g.origin.theta);
   sin_yaw_ = std::sin(g.origin.theta);
   occupancy_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    occupancy_[i] = cells_[i] == CellState::free ? 0 : cells_[i] == CellState::occupied ? 100 : -1;
+    occupancy_[i] = cells_[i] == CellState::kFree       ? 0
+                    : cells_[i] == CellState::kOccupied ? 100
+                                                        : -1;
   }
   for (std::uint8_t& d : dangerous_) d = d != 0 ? 1 : 0;
   compute_clearance();
@@ -222,7 +225,7 @@ void OccupancyMap::compute_clearance() {
   for (int y = 0; y < h; ++y) {
     std::uint8_t* row = free_space.ptr<std::uint8_t>(y + 1);
     for (int x = 0; x < w; ++x) {
-      row[x + 1] = cells_[static_cast<std::size_t>(y) * w + x] == CellState::free ? 255 : 0;
+      row[x + 1] = cells_[static_cast<std::size_t>(y) * w + x] == CellState::kFree ? 255 : 0;
     }
   }
   cv::Mat distance;
@@ -274,7 +277,7 @@ double OccupancyMap::clearance(CellIndex c) const { return clearance_[index(c)];
 
 CellState OccupancyMap::state_at(Point2 p) const {
   const auto c = cell_at(p);
-  return c ? state(*c) : CellState::unknown;
+  return c ? state(*c) : CellState::kUnknown;
 }
 
 bool OccupancyMap::dangerous_at(Point2 p) const {

@@ -77,11 +77,11 @@ TEST(OccupancyMap, ReadsMapServerTrinaryPgm) {
   EXPECT_EQ(map.source(), dir.file("map.yaml"));
   EXPECT_FALSE(map.has_dangerous_layer());
   // The image's top row is the map's last row.
-  EXPECT_EQ(map.state({0, 2}), CellState::occupied);
-  EXPECT_EQ(map.state({3, 2}), CellState::unknown);
-  EXPECT_EQ(map.state({2, 1}), CellState::occupied);
-  EXPECT_EQ(map.state({0, 0}), CellState::unknown);
-  EXPECT_EQ(map.state({1, 0}), CellState::free);
+  EXPECT_EQ(map.state({0, 2}), CellState::kOccupied);
+  EXPECT_EQ(map.state({3, 2}), CellState::kUnknown);
+  EXPECT_EQ(map.state({2, 1}), CellState::kOccupied);
+  EXPECT_EQ(map.state({0, 0}), CellState::kUnknown);
+  EXPECT_EQ(map.state({1, 0}), CellState::kFree);
   const std::vector<std::int8_t> expect{-1, 0, 0, 0, 0, 0, 100, 0, 100, 0, 0, -1};
   EXPECT_EQ(map.occupancy(), expect);
   // Origin (−1, 2) is the outer corner of cell (0, 0); cells are 0.5 m.
@@ -93,8 +93,8 @@ TEST(OccupancyMap, ReadsMapServerTrinaryPgm) {
   EXPECT_FALSE(map.cell_at({0.0, 1.99}));
   EXPECT_NEAR(map.center({1, 2}).x, -0.25, 1e-15);
   EXPECT_NEAR(map.center({1, 2}).y, 3.25, 1e-15);
-  EXPECT_EQ(map.state_at({-0.75, 3.25}), CellState::occupied);
-  EXPECT_EQ(map.state_at({100, 100}), CellState::unknown);
+  EXPECT_EQ(map.state_at({-0.75, 3.25}), CellState::kOccupied);
+  EXPECT_EQ(map.state_at({100, 100}), CellState::kUnknown);
   EXPECT_FALSE(map.free_at({100, 100}));
 }
 
@@ -106,17 +106,17 @@ TEST(OccupancyMap, NegateAndMaxvalScaleTheShade) {
   yaml.replace(yaml.find("negate: 0"), 9, "negate: 1");
   write(dir.file("map.yaml"), yaml);
   const OccupancyMap map = OccupancyMap::load(dir.file("map.yaml"));
-  EXPECT_EQ(map.state({0, 0}), CellState::occupied);
-  EXPECT_EQ(map.state({1, 0}), CellState::free);
-  EXPECT_EQ(map.state({2, 0}), CellState::unknown);
+  EXPECT_EQ(map.state({0, 0}), CellState::kOccupied);
+  EXPECT_EQ(map.state({1, 0}), CellState::kFree);
+  EXPECT_EQ(map.state({2, 0}), CellState::kUnknown);
   // true/false is read as well as 1/0; 16-bit PGM (maxval 1000).
   write_pgm(dir.file("map.pgm"), 3, 1, 1000, {1000, 0, 500});
   yaml.replace(yaml.find("negate: 1"), 9, "negate: false");
   write(dir.file("map.yaml"), yaml);
   const OccupancyMap wide = OccupancyMap::load(dir.file("map.yaml"));
-  EXPECT_EQ(wide.state({0, 0}), CellState::free);
-  EXPECT_EQ(wide.state({1, 0}), CellState::occupied);
-  EXPECT_EQ(wide.state({2, 0}), CellState::unknown);
+  EXPECT_EQ(wide.state({0, 0}), CellState::kFree);
+  EXPECT_EQ(wide.state({1, 0}), CellState::kOccupied);
+  EXPECT_EQ(wide.state({2, 0}), CellState::kUnknown);
 }
 
 TEST(OccupancyMap, PngWithAlphaInTrinaryAndScaleModes) {
@@ -132,16 +132,16 @@ TEST(OccupancyMap, PngWithAlphaInTrinaryAndScaleModes) {
   yaml.replace(yaml.find("map.pgm"), 7, "map.png");
   write(dir.file("map.yaml"), yaml);
   const OccupancyMap trinary = OccupancyMap::load(dir.file("map.yaml"));
-  EXPECT_EQ(trinary.state({0, 0}), CellState::free);
-  EXPECT_EQ(trinary.state({1, 0}), CellState::occupied);
+  EXPECT_EQ(trinary.state({0, 0}), CellState::kFree);
+  EXPECT_EQ(trinary.state({1, 0}), CellState::kOccupied);
   // Trinary averages alpha in: (255·3 + 0)/4 → p = 0.25, between the thresholds.
-  EXPECT_EQ(trinary.state({2, 0}), CellState::unknown);
+  EXPECT_EQ(trinary.state({2, 0}), CellState::kUnknown);
   EXPECT_EQ(trinary.occupancy()[3], -1);
   write(dir.file("map.yaml"), yaml + "mode: scale\n");
   const OccupancyMap scale = OccupancyMap::load(dir.file("map.yaml"));
-  EXPECT_EQ(scale.state({2, 0}), CellState::unknown);  // not opaque
+  EXPECT_EQ(scale.state({2, 0}), CellState::kUnknown);  // not opaque
   EXPECT_EQ(scale.occupancy()[2], -1);
-  EXPECT_EQ(scale.state({3, 0}), CellState::unknown);
+  EXPECT_EQ(scale.state({3, 0}), CellState::kUnknown);
   // p = 1 − 127.67/255 = 0.4993: (0.4993 − 0.196)/(0.65 − 0.196)·100 → 67.
   EXPECT_EQ(scale.occupancy()[3], 67);
   EXPECT_EQ(scale.occupancy()[0], 0);
@@ -151,7 +151,7 @@ TEST(OccupancyMap, PngWithAlphaInTrinaryAndScaleModes) {
 TEST(OccupancyMap, YawTurnsTheGrid) {
   // Rotated a quarter turn: the grid's x axis points along the world's y.
   const OccupancyMap map(MapGeometry{4, 2, 0.25, Pose2{1.0, 1.0, M_PI / 2}},
-                         std::vector<CellState>(8, CellState::free));
+                         std::vector<CellState>(8, CellState::kFree));
   const Point2 c = map.center({3, 1});
   EXPECT_NEAR(c.x, 1.0 - 0.375, 1e-12);
   EXPECT_NEAR(c.y, 1.0 + 0.875, 1e-12);
@@ -172,8 +172,8 @@ TEST(OccupancyMap, YawTurnsTheGrid) {
 
 TEST(OccupancyMap, ClearanceIsTheDistanceToTheNearestCellThatIsNotFree) {
   // 21 x 21 free cells, one occupied at (10, 10); the grid's edge counts as an obstacle.
-  std::vector<CellState> cells(21 * 21, CellState::free);
-  cells[10 * 21 + 10] = CellState::occupied;
+  std::vector<CellState> cells(21 * 21, CellState::kFree);
+  cells[10 * 21 + 10] = CellState::kOccupied;
   const OccupancyMap map(MapGeometry{21, 21, 0.1, Pose2{}}, cells);
   EXPECT_EQ(map.clearance({10, 10}), 0.0);
   EXPECT_NEAR(map.clearance({13, 14}), 0.5, 1e-6);  // (3, 4) cells: 5 cells
@@ -183,7 +183,7 @@ TEST(OccupancyMap, ClearanceIsTheDistanceToTheNearestCellThatIsNotFree) {
   EXPECT_NEAR(map.clearance_at(map.center({13, 14})), 0.5, 1e-6);
   EXPECT_EQ(map.clearance_at({-1, -1}), 0.0);
   // Unknown cells are obstacles for clearance too.
-  cells[10 * 21 + 10] = CellState::unknown;
+  cells[10 * 21 + 10] = CellState::kUnknown;
   EXPECT_NEAR(OccupancyMap(MapGeometry{21, 21, 0.1, Pose2{}}, cells).clearance({13, 14}), 0.5,
               1e-6);
 }
@@ -305,8 +305,8 @@ TEST(OccupancyMap, ShippedMaps) {
   // Arms 2 m wide: 1 m to either wall from the middle of an arm.
   EXPECT_NEAR(cross.clearance_at({1.5, 3.7}), 1.0, 0.06);
   EXPECT_NEAR(cross.clearance_at({3.7, 6.0}), 1.0, 0.06);
-  EXPECT_EQ(cross.state_at({1.0, 1.0}), CellState::unknown);    // behind the walls
-  EXPECT_EQ(cross.state_at({1.0, 2.65}), CellState::occupied);  // the wall along an arm
+  EXPECT_EQ(cross.state_at({1.0, 1.0}), CellState::kUnknown);    // behind the walls
+  EXPECT_EQ(cross.state_at({1.0, 2.65}), CellState::kOccupied);  // the wall along an arm
 
   const OccupancyMap floor = OccupancyMap::load("deploy/maps/department_floor.yaml");
   ASSERT_TRUE(floor.has_dangerous_layer());
@@ -325,7 +325,7 @@ TEST(OccupancyMap, ShippedMaps) {
 }
 
 TEST(OccupancyMap, RejectsBadValues) {
-  const std::vector<CellState> four(4, CellState::free);
+  const std::vector<CellState> four(4, CellState::kFree);
   EXPECT_THROW(OccupancyMap(MapGeometry{2, 2, 0.0, Pose2{}}, four), harc::InvalidArgument);
   EXPECT_THROW(
       OccupancyMap(MapGeometry{2, 2, std::numeric_limits<double>::quiet_NaN(), Pose2{}}, four),
@@ -334,7 +334,7 @@ TEST(OccupancyMap, RejectsBadValues) {
   EXPECT_THROW(OccupancyMap(MapGeometry{2, 2, 0.1, Pose2{}}, four, {1, 0}), harc::InvalidArgument);
   EXPECT_THROW(OccupancyMap(MapGeometry{0, 0, 0.1, Pose2{}}, {}), harc::InvalidArgument);
   EXPECT_THROW(OccupancyMap(MapGeometry{kMaxMapSide + 1, 1, 0.1, Pose2{}},
-                            std::vector<CellState>(kMaxMapSide + 1, CellState::free)),
+                            std::vector<CellState>(kMaxMapSide + 1, CellState::kFree)),
                harc::InvalidArgument);
   const OccupancyMap map(MapGeometry{2, 2, 0.1, Pose2{}}, four);
   EXPECT_THROW(map.state({2, 0}), harc::InvalidArgument);

@@ -36,7 +36,7 @@
 
 namespace harc::walker_arbitration {
 
-enum class CellState : std::uint8_t { free, occupied, unknown };
+enum class CellState : std::uint8_t { kFree, kOccupied, kUnknown };
 
 /// A cell: x along the map's x axis (image column), y from the bottom row up.
 struct CellIndex {
@@ -85,9 +85,9 @@ class OccupancyMap {
 
   // Cell queries. @throws InvalidArgument for a cell outside the grid.
   CellState state(CellIndex c) const;
-  bool is_free(CellIndex c) const { return state(c) == CellState::free; }
-  bool is_occupied(CellIndex c) const { return state(c) == CellState::occupied; }
-  bool is_unknown(CellIndex c) const { return state(c) == CellState::unknown; }
+  bool is_free(CellIndex c) const { return state(c) == CellState::kFree; }
+  bool is_occupied(CellIndex c) const { return state(c) == CellState::kOccupied; }
+  bool is_unknown(CellIndex c) const { return state(c) == CellState::kUnknown; }
   bool is_dangerous(CellIndex c) const;
   /// Distance from the centre of c to the centre of the nearest cell that is not free
   /// (occupied or unknown; outside the grid counts as not free), m; 0 for such a cell.
@@ -95,7 +95,7 @@ class OccupancyMap {
 
   // Point queries: outside the grid is unknown, not dangerous, clearance 0.
   CellState state_at(Point2 p) const;
-  bool free_at(Point2 p) const { return state_at(p) == CellState::free; }
+  bool free_at(Point2 p) const { return state_at(p) == CellState::kFree; }
   bool dangerous_at(Point2 p) const;
   double clearance_at(Point2 p) const;
 
