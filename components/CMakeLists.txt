@@ -3,4 +3,5 @@ add_subdirectory(demo)
 # Components with algorithm dependencies (Eigen, libtorch, OpenCV) belong to the full profile.
 if(HARC_PROFILE STREQUAL "full")
   add_subdirectory(skeleton_forecaster)
+  add_subdirectory(manipulator_planner)
 endif()

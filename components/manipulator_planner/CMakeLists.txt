@@ -1,0 +1,19 @@
+# Manipulator planner (issue 15), first slice: the DDS-free cell, UR5e and human models and
+# the FCL distance checks. No component yet.
+find_package(fcl QUIET)
+if(NOT fcl_FOUND)
+  message(FATAL_ERROR "manipulator_planner needs FCL (Debian: libfcl-dev, in tools/install-deps "
+                      "full); or configure the bridge profile (-DHARC_PROFILE=bridge)")
+endif()
+
+harc_library(harc_manipulator_planner ALIAS harc::manipulator_planner
+  SOURCES src/geometry.cpp src/ur5e_kinematics.cpp src/arm_model.cpp src/cell.cpp
+          src/human_model.cpp src/collision.cpp
+  DEPS Eigen3::Eigen harc::skeleton PRIVATE_DEPS fcl)
+
+harc_test(manipulator_planner_test
+  SOURCES test/kinematics_test.cpp test/cell_test.cpp test/human_model_test.cpp
+          test/collision_test.cpp
+  DEPS harc::manipulator_planner harc::ur_sim_core)
+target_compile_definitions(manipulator_planner_test PRIVATE
+  HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")

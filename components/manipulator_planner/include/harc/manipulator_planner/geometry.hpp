@@ -1,0 +1,33 @@
+#pragma once
+// Geometric value types shared by the cell, robot and human models and the collision checks.
+// Frames are right-handed, metres and radians; a pose is an Eigen::Isometry3d mapping a
+// child frame's coordinates into its parent's (world ← child).
+#include <Eigen/Geometry>
+
+namespace harc::manipulator_planner {
+
+/// All points within `radius` of the segment a–b (a == b is a sphere).
+struct Capsule {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
+/// A box of full edge lengths `size`, centred on `pose`'s origin, edges along its axes.
+struct Box {
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+};
+
+/// A cylinder of `radius` and full `length` along `pose`'s z axis, centred on its origin.
+struct Cylinder {
+  double radius = 0.0;
+  double length = 0.0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+};
+
+/// Pose from a translation and fixed-axis roll-pitch-yaw (URDF convention):
+/// R = Rz(yaw) · Ry(pitch) · Rx(roll).
+Eigen::Isometry3d pose_from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);
+
+}  // namespace harc::manipulator_planner
