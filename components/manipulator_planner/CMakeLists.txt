@@ -17,3 +17,10 @@ harc_test(manipulator_planner_test
   DEPS harc::manipulator_planner harc::ur_sim_core)
 target_compile_definitions(manipulator_planner_test PRIVATE
   HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
+
+harc_benchmark(manipulator_planner_bench SOURCES bench/geometry_bench.cpp
+  DEPS harc::manipulator_planner benchmark::benchmark)
+if(TARGET manipulator_planner_bench)
+  target_compile_definitions(manipulator_planner_bench PRIVATE
+    HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
+endif()

@@ -9,9 +9,9 @@
 // radius of its parts, so the model covers the published one. The DH table collapses the
 // links' offsets along the joint axes (d2 = d3 = 0, d4 = 0.1333 is their sum); the upper arm
 // and forearm tubes are placed at UR's physical offsets along the shoulder axis, 0.138 m and
-// 0.138 − 0.131 = 0.007 m (ROS-Industrial ur_e_description, ur5e: shoulder_offset,
-// elbow_offset), and the joint housings span the gaps, so no capsule sits on a DH line
-// that the real arm leaves.
+// 0.138 − 0.131 = 0.007 m (shoulder_offset, elbow_offset of ROS-Industrial's UR5e
+// description, as recalled and used by public UR5e models; not measured), and the joint
+// housings span the gaps, so no capsule sits on a DH line that the real arm leaves.
 #include "harc/manipulator_planner/geometry.hpp"
 #include "harc/manipulator_planner/ur5e_kinematics.hpp"
 
