@@ -15,8 +15,10 @@ harc_test(manipulator_planner_test
   SOURCES test/kinematics_test.cpp test/cell_test.cpp test/human_model_test.cpp
           test/collision_test.cpp
   DEPS harc::manipulator_planner harc::ur_sim_core)
-target_compile_definitions(manipulator_planner_test PRIVATE
-  HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
+if(TARGET manipulator_planner_test)
+  target_compile_definitions(manipulator_planner_test PRIVATE
+    HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
+endif()
 
 harc_benchmark(manipulator_planner_bench SOURCES bench/geometry_bench.cpp
   DEPS harc::manipulator_planner benchmark::benchmark)
@@ -24,3 +26,6 @@ if(TARGET manipulator_planner_bench)
   target_compile_definitions(manipulator_planner_bench PRIVATE
     HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
 endif()
+
+harc_fuzzer(manipulator_cell_fuzz SOURCES fuzz/cell_fuzz.cpp DEPS harc::manipulator_planner
+  CORPUS ../../deploy/cells ARGS -max_len=8192)

@@ -30,8 +30,8 @@ bool JointLimits::contains(const Joints& q) const {
 }
 
 std::vector<LinkCapsule> ur5e_link_capsules() {
-  const auto& d = Ur5eDh::d;
-  const auto& a = Ur5eDh::a;
+  const auto& d = Ur5eDh::kD;
+  const auto& a = Ur5eDh::kA;
   using V = Eigen::Vector3d;
   const double forearm_z = kShoulderOffset - kElbowOffset;
   return {

@@ -143,12 +143,15 @@ Separation CollisionChecker::distance(const Joints& q, const std::vector<Capsule
 bool CollisionChecker::in_collision(const Joints& q, const std::vector<Capsule>& human) const {
   HARC_THROW_UNLESS(finite(human), "human capsules must be finite with radius >= 0");
   const auto robot = impl_->robot(q);
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> person;
+  person.reserve(human.size());
+  for (const Capsule& c : human) person.push_back(capsule_object(c));
   for (std::size_t i = 0; i < robot.size(); ++i) {
     if (!impl_->is_base(i))
       for (const auto& s : impl_->static_objects)
         if (pair_collides(*robot[i], *s)) return true;
-    for (const Capsule& c : human)
-      if (pair_collides(*robot[i], *capsule_object(c))) return true;
+    for (const auto& h : person)
+      if (pair_collides(*robot[i], *h)) return true;
   }
   return false;
 }

@@ -31,11 +31,11 @@ Eigen::Isometry3d dh_transform(int joint, double theta) {
   HARC_THROW_UNLESS(joint >= 0 && joint < 6, joint);
   const auto i = static_cast<std::size_t>(joint);
   const double ct = std::cos(theta), st = std::sin(theta);
-  const double ca = std::cos(Ur5eDh::alpha[i]), sa = std::sin(Ur5eDh::alpha[i]);
+  const double ca = std::cos(Ur5eDh::kAlpha[i]), sa = std::sin(Ur5eDh::kAlpha[i]);
   Eigen::Matrix4d m;
-  m << ct, -st * ca, st * sa, Ur5eDh::a[i] * ct,  //
-      st, ct * ca, -ct * sa, Ur5eDh::a[i] * st,   //
-      0, sa, ca, Ur5eDh::d[i],                    //
+  m << ct, -st * ca, st * sa, Ur5eDh::kA[i] * ct,  //
+      st, ct * ca, -ct * sa, Ur5eDh::kA[i] * st,   //
+      0, sa, ca, Ur5eDh::kD[i],                    //
       0, 0, 0, 1;
   return Eigen::Isometry3d(m);
 }
@@ -70,8 +70,8 @@ IkResult inverse_kinematics(const Eigen::Isometry3d& flange_in_base, const Joint
   HARC_THROW_UNLESS(orthonormality < 1e-6 && r.determinant() > 0, orthonormality);
   HARC_THROW_UNLESS(singular_tolerance >= 0, singular_tolerance);
 
-  const auto& d = Ur5eDh::d;
-  const auto& a = Ur5eDh::a;
+  const auto& d = Ur5eDh::kD;
+  const auto& a = Ur5eDh::kA;
   IkResult result;
   bool singular = false;
 

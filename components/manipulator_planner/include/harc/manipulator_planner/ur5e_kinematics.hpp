@@ -27,10 +27,10 @@ namespace harc::manipulator_planner {
 using Joints = std::array<double, 6>;
 
 struct Ur5eDh {
-  static constexpr std::array<double, 6> d{0.1625, 0, 0, 0.1333, 0.0997, 0.0996};
-  static constexpr std::array<double, 6> a{0, -0.425, -0.3922, 0, 0, 0};
+  static constexpr std::array<double, 6> kD{0.1625, 0, 0, 0.1333, 0.0997, 0.0996};
+  static constexpr std::array<double, 6> kA{0, -0.425, -0.3922, 0, 0, 0};
   static constexpr double kHalfPi = 1.5707963267948966;
-  static constexpr std::array<double, 6> alpha{kHalfPi, 0, 0, kHalfPi, -kHalfPi, 0};
+  static constexpr std::array<double, 6> kAlpha{kHalfPi, 0, 0, kHalfPi, -kHalfPi, 0};
 };
 
 /// ^{i-1}T_i for joint i (0-based index 0..5) at angle θ.
