@@ -61,15 +61,15 @@ int column_of(const YAML::Node& n) { return n.Mark().column < 0 ? 0 : n.Mark().c
 // collection is walked once: aliases share nodes, so "billion laughs" stays linear. A
 // collection is known by its start position; yaml-cpp gives no other identity.
 void check_keys(const YAML::Node& root, const std::string& source) {
-  std::vector<YAML::Node> todo{root};
+  std::vector<YAML::Node> pending{root};
   std::set<std::pair<int, int>> seen;
-  while (!todo.empty()) {
-    const YAML::Node n = todo.back();
-    todo.pop_back();
+  while (!pending.empty()) {
+    const YAML::Node n = pending.back();
+    pending.pop_back();
     if (!n.IsMap() && !n.IsSequence()) continue;
     if (!seen.insert({n.Mark().line, n.Mark().column}).second) continue;
     if (n.IsSequence()) {
-      for (const auto& item : n) todo.push_back(item);
+      for (const auto& item : n) pending.push_back(item);
       continue;
     }
     std::unordered_set<std::string> keys;
@@ -85,7 +85,7 @@ void check_keys(const YAML::Node& root, const std::string& source) {
         throw Error(source, line_of(kv.first), column_of(kv.first),
                     "duplicate key '" + kv.first.Scalar() + "' in this mapping");
       }
-      todo.push_back(kv.second);
+      pending.push_back(kv.second);
     }
   }
 }
