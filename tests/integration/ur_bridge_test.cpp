@@ -13,6 +13,10 @@
 #include <thread>
 
 #include "harc/ur/tcp.hpp"
+
+#include <unistd.h>
+
+#include <random>
 #include "harc/ur_sim/ur_controller_sim.hpp"
 
 using namespace std::chrono_literals;
@@ -20,7 +24,21 @@ using harc::testing::Probe;
 
 namespace {
 
-uint16_t free_port() { return harc::ur::net::Listener::bind("127.0.0.1", 0).port(); }
+// A port below Linux's ephemeral range (32768-60999): a port the kernel hands out could be
+// taken as the source port of an outgoing connection (the bridge's own RTDE client) before
+// the bridge binds it (seen once in CI: "bind 127.0.0.1:46039: Address already in use").
+uint16_t free_port() {
+  static std::mt19937 pick(static_cast<unsigned>(getpid()));
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const auto port = static_cast<uint16_t>(20000 + pick() % 12000);
+    try {
+      harc::ur::net::Listener::bind("127.0.0.1", port);
+      return port;
+    } catch (const harc::IoError&) {
+    }
+  }
+  return harc::ur::net::Listener::bind("127.0.0.1", 0).port();
+}
 
 struct Ports {
   uint16_t rtde = free_port(), primary = free_port(), secondary = free_port(),
