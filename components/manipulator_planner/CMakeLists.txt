@@ -8,7 +8,7 @@ endif()
 
 harc_library(harc_manipulator_planner ALIAS harc::manipulator_planner
   SOURCES src/geometry.cpp src/ur5e_kinematics.cpp src/arm_model.cpp src/cell.cpp
-          src/human_model.cpp src/collision.cpp
+          src/human_model.cpp src/collision.cpp src/motion_planner.cpp
   DEPS Eigen3::Eigen harc::skeleton PRIVATE_DEPS fcl)
 
 harc_test(manipulator_planner_test

@@ -5,7 +5,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 harc_library(harc_walker_arbitration ALIAS harc::walker_arbitration
   SOURCES src/fresnel.cpp src/clothoid.cpp src/clothoid_spline.cpp src/occupancy_map.cpp
-          src/map_image.cpp
+          src/map_image.cpp src/maneuver.cpp
   PRIVATE_DEPS Eigen3::Eigen ${OpenCV_LIBS})
 
 harc_test(walker_clothoid_test
