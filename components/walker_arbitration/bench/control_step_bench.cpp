@@ -1,0 +1,126 @@
+// Latency of one ArbitrationController::step (the online control core, items 4-5 of issue 13)
+// in behavioural-map and baseline modes, along a walk that follows an 80 m G2 clothoid
+// reference through a behaviour grid: odometry, projection, reference class, segment from
+// the track, one classifier call, Ackermann, Eq. 4.5-4.7, disengagement monitor.
+//   walker_control_bench [--steps 8000] [--json out.json]
+// The classifier is the tests' FakeClassifier (a rule on the segment's curvature), NOT
+// Net1 + Net2: the nets come from the offline branch, and their own latency is measured
+// there. Wall time and thread CPU time per step; p50 / p99 / max.
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "../test/control_test_support.hpp"
+#include "harc/walker_arbitration/arbitration_controller.hpp"
+
+using namespace harc::walker_arbitration;
+
+namespace {
+
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, q * (v.size() - 1) + 0.5))];
+}
+
+struct Result {
+  std::string mode;
+  double p50, p99, max, cpu_p50, cpu_p99;
+};
+
+Result run(ControlMode mode, const ClothoidSpline& reference,
+           const std::shared_ptr<const BehaviourGrid>& grid, int steps) {
+  testing::FakeClassifier classifier;
+  ArbitrationController controller({}, classifier, grid, nullptr, {0, 0, 0});
+  controller.set_mode(mode);
+  controller.set_reference(reference);
+  testing::KinematicWalker walker;
+  std::vector<double> wall, cpu;
+  wall.reserve(static_cast<std::size_t>(steps));
+  cpu.reserve(static_cast<std::size_t>(steps));
+  double t = 0;
+  for (int k = 0; k < steps + 200; ++k) {
+    walker.advance(0.8, 0.01);
+    t += 0.01;
+    const ControllerInput in{harc::Time::from_seconds(t), walker.reading(), {0.0, 0.0}};
+    const double c0 = thread_cpu_us();
+    const auto t0 = std::chrono::steady_clock::now();
+    const ControllerOutput out = controller.step(in, harc::Time::from_seconds(t + 0.001));
+    const auto t1 = std::chrono::steady_clock::now();
+    const double c1 = thread_cpu_us();
+    if (!out.command) std::abort();  // never stale here
+    // The casters follow the reference's Ackermann angles (a user who complies).
+    const WheelPair a = ackermann_angles(out.reference.kappa, {});
+    walker.alpha = {a.right, a.left};
+    if (k >= 200) {  // after the first segment has been travelled
+      wall.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      cpu.push_back(c1 - c0);
+    }
+  }
+  return {mode == ControlMode::kBehaviourMap ? "behaviour_map" : "baseline",
+          quantile(wall, 0.5),
+          quantile(wall, 0.99),
+          quantile(wall, 1.0),
+          quantile(cpu, 0.5),
+          quantile(cpu, 0.99)};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int steps = 8000;
+  std::string json;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--steps")) steps = std::max(100, std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--json")) json = argv[i + 1];
+  }
+  // A gentle slalom along x: waypoints every 2 m, ±1 m.
+  std::vector<Point2> points;
+  for (int i = 0; i <= 40; ++i)
+    points.push_back({2.0 * i, i % 4 == 1 ? 1.0 : (i % 4 == 3 ? -1.0 : 0.0)});
+  const ClothoidSpline reference = fit_g2_spline(points, {0.0, std::nullopt}).spline;
+  auto grid = std::make_shared<BehaviourGrid>();
+  grid->origin = {-2, -5};
+  grid->width = 90;
+  grid->height = 10;
+  grid->cells.resize(900);
+  for (std::size_t i = 0; i < grid->cells.size(); ++i)  // a few entries per cell
+    grid->cells[i] = {{Maneuver::kStraight, 0.0},
+                      {Maneuver::kLeft, 0.6},
+                      {Maneuver::kRight, -0.6},
+                      {Maneuver::kStraight, M_PI}};
+  std::printf(
+      "| mode | p50 µs | p99 µs | max µs | CPU p50 µs | CPU p99 µs |\n|---|---|---|---|---|---|\n");
+  std::string out =
+      "{\n  \"steps\": " + std::to_string(steps) +
+      ",\n  \"classifier\": \"fake (rule on curvature), not Net1+Net2\",\n  \"modes\": [\n";
+  bool first = true;
+  for (ControlMode m : {ControlMode::kBehaviourMap, ControlMode::kBaseline}) {
+    const Result r = run(m, reference, grid, steps);
+    std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", r.mode.c_str(), r.p50, r.p99, r.max,
+                r.cpu_p50, r.cpu_p99);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "    %s{\"mode\": \"%s\", \"p50_us\": %.3f, \"p99_us\": %.3f, \"max_us\": %.3f, "
+                  "\"cpu_p50_us\": %.3f, \"cpu_p99_us\": %.3f}\n",
+                  first ? "" : ",", r.mode.c_str(), r.p50, r.p99, r.max, r.cpu_p50, r.cpu_p99);
+    out += line;
+    first = false;
+  }
+  out += "  ]\n}\n";
+  if (!json.empty()) std::ofstream(json) << out;
+  return 0;
+}
