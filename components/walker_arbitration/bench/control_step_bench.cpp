@@ -38,7 +38,7 @@ double quantile(std::vector<double> v, double q) {
 
 struct Result {
   std::string mode;
-  double p50, p99, max, cpu_p50, cpu_p99;
+  double p50, p99, max, cpu_p50, cpu_p99, cpu_max;
 };
 
 Result run(ControlMode mode, const ClothoidSpline& reference,
@@ -75,7 +75,8 @@ Result run(ControlMode mode, const ClothoidSpline& reference,
           quantile(wall, 0.99),
           quantile(wall, 1.0),
           quantile(cpu, 0.5),
-          quantile(cpu, 0.99)};
+          quantile(cpu, 0.99),
+          quantile(cpu, 1.0)};
 }
 
 }  // namespace
@@ -103,20 +104,22 @@ int main(int argc, char** argv) {
                       {Maneuver::kRight, -0.6},
                       {Maneuver::kStraight, M_PI}};
   std::printf(
-      "| mode | p50 µs | p99 µs | max µs | CPU p50 µs | CPU p99 µs |\n|---|---|---|---|---|---|\n");
+      "| mode | p50 µs | p99 µs | max µs | CPU p50 µs | CPU p99 µs | CPU max µs "
+      "|\n|---|---|---|---|---|---|---|\n");
   std::string out =
       "{\n  \"steps\": " + std::to_string(steps) +
       ",\n  \"classifier\": \"fake (rule on curvature), not Net1+Net2\",\n  \"modes\": [\n";
   bool first = true;
   for (ControlMode m : {ControlMode::kBehaviourMap, ControlMode::kBaseline}) {
     const Result r = run(m, reference, grid, steps);
-    std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", r.mode.c_str(), r.p50, r.p99, r.max,
-                r.cpu_p50, r.cpu_p99);
+    std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", r.mode.c_str(), r.p50, r.p99,
+                r.max, r.cpu_p50, r.cpu_p99, r.cpu_max);
     char line[256];
     std::snprintf(line, sizeof line,
                   "    %s{\"mode\": \"%s\", \"p50_us\": %.3f, \"p99_us\": %.3f, \"max_us\": %.3f, "
-                  "\"cpu_p50_us\": %.3f, \"cpu_p99_us\": %.3f}\n",
-                  first ? "" : ",", r.mode.c_str(), r.p50, r.p99, r.max, r.cpu_p50, r.cpu_p99);
+                  "\"cpu_p50_us\": %.3f, \"cpu_p99_us\": %.3f, \"cpu_max_us\": %.3f}\n",
+                  first ? "" : ",", r.mode.c_str(), r.p50, r.p99, r.max, r.cpu_p50, r.cpu_p99,
+                  r.cpu_max);
     out += line;
     first = false;
   }

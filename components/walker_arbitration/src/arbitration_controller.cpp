@@ -33,9 +33,12 @@ ArbitrationController::ArbitrationController(const ControllerConfig& config,
                         c.goal_tolerance >= 0 && c.max_rate_dt > 0,
                     c.stale_after_s, c.min_speed, c.max_heading_mismatch, c.track_spacing,
                     c.goal_tolerance, c.max_rate_dt);
-  HARC_THROW_UNLESS(
-      c.law.max_torque_nm > 0 && c.baseline.max_torque_nm > 0 && c.baseline.lookahead > 0,
-      c.law.max_torque_nm, c.baseline.max_torque_nm, c.baseline.lookahead);
+  HARC_THROW_UNLESS(c.law.max_torque_nm > 0 && c.baseline.max_torque_nm > 0 &&
+                        c.baseline.lookahead > 0 && c.law.gain_scale > 0 &&
+                        c.baseline.gain_scale > 0 && std::isfinite(c.law.gain_scale) &&
+                        std::isfinite(c.baseline.gain_scale),
+                    c.law.max_torque_nm, c.baseline.max_torque_nm, c.baseline.lookahead,
+                    c.law.gain_scale, c.baseline.gain_scale);
   HARC_THROW_UNLESS(c.projection.step > 0 && c.projection.back >= 0 && c.projection.ahead >= 0,
                     c.projection.step, c.projection.back, c.projection.ahead);
   check_detour_config(c.detour);

@@ -17,8 +17,8 @@ BaselineTorque baseline_torque(const BaselineInput& in, const BaselineConfig& co
   out.a = config.a0 * sigma;
   out.b = config.b0 * sigma;
   out.heading_target = in.theta_target - std::atan(in.lateral / config.lookahead);
-  const double tau =
-      -out.a * wrap_angle(in.theta - out.heading_target) - out.b * (in.omega - in.omega_target);
+  const double tau = -config.gain_scale * (out.a * wrap_angle(in.theta - out.heading_target) +
+                                           out.b * (in.omega - in.omega_target));
   const double clamped = clamp_torque(tau, config.max_torque_nm, out.clamped);
   out.tau = {clamped, clamped};
   return out;

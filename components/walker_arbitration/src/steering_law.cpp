@@ -65,8 +65,8 @@ SteeringTorque arbitration_torque(const SteeringState& state, double lambda,
   const double a_beta = config.direction.a(l), b_beta = config.direction.b(l);
   double tau_alpha[2], tau_beta[2], tau[2];
   for (int i = 0; i < 2; ++i) {
-    tau_alpha[i] = out.a * e[i].e_alpha + out.b * e[i].de_alpha;  // Eq. 4.5
-    tau_beta[i] = a_beta * e[i].e_beta + b_beta * e[i].de_beta;
+    tau_alpha[i] = config.gain_scale * (out.a * e[i].e_alpha + out.b * e[i].de_alpha);  // Eq. 4.5
+    tau_beta[i] = config.gain_scale * (a_beta * e[i].e_beta + b_beta * e[i].de_beta);
     tau[i] = clamp_torque(l * tau_alpha[i] + tau_beta[i], config.max_torque_nm,
                           out.clamped);  // Eq. 4.6
   }

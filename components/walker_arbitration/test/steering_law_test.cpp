@@ -68,7 +68,8 @@ SteeringState hand_state() {
 
 TEST(SteeringLaw, HandComputedEq45To47) {
   SteeringLawConfig c;
-  c.max_torque_nm = 100;  // the law itself, unclamped
+  c.max_torque_nm = 100;  // the law itself, unclamped, in the thesis's units
+  c.gain_scale = 1.0;
   // λ = 0.4 → a = 31, b = 19 (e_α); a_β = b_β = 25.
   // right: e_α = 0.02, ė_α = −0.05 → τ_α = 0.62 − 0.95 = −0.33
   //        e_β = (1.00 + 0.10) − (1.03 + 0.08) = −0.01, ė_β = (0.20 + 0.05) − (0.25 + 0.10)
@@ -89,6 +90,15 @@ TEST(SteeringLaw, HandComputedEq45To47) {
   EXPECT_NEAR(t.tau.left, -1.166, 1e-12);
 }
 
+TEST(SteeringLaw, GainScaleTurnsThesisUnitsIntoNewtonMetres) {
+  // The default scale 0.03 on the hand-computed case: −2.882 · 0.03, −1.166 · 0.03.
+  const SteeringTorque t = arbitration_torque(hand_state(), 0.4, {});
+  EXPECT_FALSE(t.clamped);
+  EXPECT_NEAR(t.tau.right, -2.882 * 0.03, 1e-12);
+  EXPECT_NEAR(t.tau.left, -1.166 * 0.03, 1e-12);
+  EXPECT_DOUBLE_EQ(t.a, 31.0);  // the published gains stay in the thesis's units
+}
+
 TEST(SteeringLaw, FullConfidenceLeavesOnlyTheDirectionTerm) {
   SteeringLawConfig c;
   c.max_torque_nm = 100;
@@ -100,7 +110,9 @@ TEST(SteeringLaw, FullConfidenceLeavesOnlyTheDirectionTerm) {
 }
 
 TEST(SteeringLaw, ClampedBelowTheBridgeLimit) {
-  const SteeringTorque t = arbitration_torque(hand_state(), 0.4, {});
+  SteeringLawConfig c;
+  c.gain_scale = 1.0;
+  const SteeringTorque t = arbitration_torque(hand_state(), 0.4, c);
   EXPECT_TRUE(t.clamped);
   EXPECT_DOUBLE_EQ(t.tau.right, -0.7);
   EXPECT_DOUBLE_EQ(t.tau.left, -0.7);
@@ -133,6 +145,7 @@ TEST(SteeringLaw, DirectionErrorWrapsAcrossPi) {
 TEST(Baseline, HandComputedViscoElasticLaw) {
   BaselineConfig c;
   c.max_torque_nm = 100;
+  c.gain_scale = 1.0;
   // d = 0.5 m: σ = 1.5, a = 37.5, b = 37.5; θ*_b = 0.2 − atan(0.5/1.5);
   // τ = −37.5 (0.3 − θ*_b) − 37.5 (0.1 − 0.05)
   BaselineInput in{0.3, 0.1, 0.2, 0.05, 0.5};
@@ -150,9 +163,10 @@ TEST(Baseline, StiffensWithDeviationUpToItsCap) {
   EXPECT_DOUBLE_EQ(baseline_torque({0, 0, 0, 0, 0.0}, c).a, 25.0);
   EXPECT_DOUBLE_EQ(baseline_torque({0, 0, 0, 0, -1.0}, c).a, 50.0);
   EXPECT_DOUBLE_EQ(baseline_torque({0, 0, 0, 0, 10.0}, c).a, 75.0);  // capped at 2 m
-  // On the path, heading right of it: the torque turns it left (positive), clamped.
-  const BaselineTorque t = baseline_torque({-0.2, 0, 0, 0, 0}, c);
-  EXPECT_DOUBLE_EQ(t.tau.right, 0.7);
+  // On the path, heading right of it: the torque turns it left (positive): 0.03·25·0.2.
+  EXPECT_NEAR(baseline_torque({-0.2, 0, 0, 0, 0}, c).tau.right, 0.15, 1e-12);
+  const BaselineTorque t = baseline_torque({-1.2, 0, 0, 0, 0}, c);
+  EXPECT_DOUBLE_EQ(t.tau.right, 0.7);  // 0.9 N·m asked: clamped
   EXPECT_TRUE(t.clamped);
   EXPECT_TRUE(baseline_torque({0, std::numeric_limits<double>::quiet_NaN(), 0, 0, 0}, c).fault);
 }

@@ -9,7 +9,8 @@
 // clamped to ±max_torque_nm. a and b stiffen linearly with the geometric deviation (the
 // further off the path, the harder it pulls), up to max_deviation. θ − θ*_b is wrapped.
 // The default a0, b0 are the thesis's direction gains (the τ_β of the behavioural-map law),
-// so both controllers pull equally hard on a walker that is on the path but heading off it.
+// so both controllers pull equally hard on a walker that is on the path but heading off it;
+// gain_scale turns them into N·m as SteeringLawConfig::gain_scale does (same value, same why).
 
 #include "harc/walker_arbitration/steering_law.hpp"
 
@@ -21,6 +22,7 @@ struct BaselineConfig {
   double stiffening = 1.0;     ///< 1/m: a and b double at 1 m off the path
   double max_deviation = 2.0;  ///< m
   double lookahead = 1.5;      ///< m
+  double gain_scale = 0.03;    ///< N·m per thesis unit of torque
   double max_torque_nm = 0.7;
 };
 
@@ -32,7 +34,7 @@ struct BaselineInput {
 
 struct BaselineTorque {
   WheelPair tau;
-  double a = 0.0, b = 0.0;      ///< a0 σ, b0 σ
+  double a = 0.0, b = 0.0;      ///< a0 σ, b0 σ (thesis units, before gain_scale)
   double heading_target = 0.0;  ///< θ*_b
   bool clamped = false;
   bool fault = false;  ///< a non-finite input: tau is zero

@@ -13,7 +13,12 @@
 //                                                  τ_β = a_β e_β + b_β ė_β
 //   τ = λ τ_α + τ_β                                                           (Eq. 4.6)
 //   λ = 1 − ε,  a = a0 + a1 λ,  b = b0 + b1 λ  (for τ_α and τ_β alike)        (Eq. 4.7)
-// with the gains used on the real walker as defaults. τ is clamped to ±max_torque_nm, below
+// with the gains used on the real walker as defaults, in the thesis's units; gain_scale turns
+// them into N·m on this actuator (τ_α and τ_β are reported after it). Why 0.03: on the
+// simulator's caster (tools/sim/walker_can: J = 0.02 kg·m²) at 100 Hz the derivative terms
+// are stable only for gain_scale · (λ b + b_β) · dt / J < 2, i.e. gain_scale < 0.08 at λ = 1;
+// unscaled, the law chatters between the clamps every step (docs/walker_arbitration.md,
+// "Online control", has the measured sweep). τ is clamped to ±max_torque_nm, below
 // the CAN bridge's clamp (deploy/walker/walker_can.yaml: max_torque_nm 0.8), so the bridge
 // never has to clamp. Any non-finite input gives zero torque and `fault`, never a NaN out.
 
@@ -45,6 +50,7 @@ struct PdGains {
 struct SteeringLawConfig {
   PdGains wheel{25.0, 15.0, 15.0, 10.0};    ///< for e_α (N·m/rad, N·m·s/rad)
   PdGains direction{25.0, 0.0, 25.0, 0.0};  ///< for e_β
+  double gain_scale = 0.03;                 ///< N·m per thesis unit of torque
   double max_torque_nm = 0.7;
 };
 
@@ -64,10 +70,10 @@ struct SteeringState {
 WheelErrors wheel_errors(const SteeringState& state, bool right);
 
 struct SteeringTorque {
-  WheelPair tau;        ///< the command, clamped
-  WheelPair tau_alpha;  ///< Eq. 4.5 per wheel, before λ
-  WheelPair tau_beta;
-  double a = 0.0, b = 0.0;  ///< the e_α gains at this λ (published on /walker/arbitration)
+  WheelPair tau;            ///< the command, clamped
+  WheelPair tau_alpha;      ///< Eq. 4.5 per wheel, before λ, N·m (gain_scale applied)
+  WheelPair tau_beta;       ///< N·m
+  double a = 0.0, b = 0.0;  ///< the e_α gains at this λ, thesis units (/walker/arbitration)
   bool clamped = false;
   bool fault = false;  ///< a non-finite input: tau is zero
 };
