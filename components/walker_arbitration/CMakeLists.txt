@@ -27,3 +27,5 @@ harc_test(walker_control_test
   DEPS harc::walker_arbitration harc::walker_can_sim)
 harc_benchmark(walker_control_bench SOURCES bench/control_step_bench.cpp
   DEPS harc::walker_arbitration)
+harc_benchmark(walker_gain_sweep SOURCES bench/gain_sweep.cpp
+  DEPS harc::walker_arbitration harc::walker_can_sim)

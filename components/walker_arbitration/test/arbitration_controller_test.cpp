@@ -7,13 +7,15 @@
 #include <limits>
 #include <memory>
 
+#include "closed_loop_support.hpp"
 #include "control_test_support.hpp"
-#include "harc/walker_can_sim/steering_dynamics.hpp"
 
 using namespace harc::walker_arbitration;
 using harc::Time;
+using harc::walker_arbitration::testing::close_the_loop;
 using harc::walker_arbitration::testing::FakeClassifier;
 using harc::walker_arbitration::testing::KinematicWalker;
+using harc::walker_arbitration::testing::LoopStats;
 
 namespace {
 
@@ -273,69 +275,15 @@ TEST(Controller, PoseFixMovesTheOdometry) {
   EXPECT_EQ(rig.controller->counters().refused_fixes, 1u);
 }
 
-struct LoopStats {
-  double rms_lateral = 0, mean_abs_torque = 0, sign_flips_per_step = 0, max_abs_torque = 0;
-  bool reached = false;
-};
-
-/// The controller closing the loop through the simulator's caster model (J α̈ = τ − b α̇ −
-/// friction, 1 ms steps) with the default gains; the user walks at 0.8 m/s without steering.
-LoopStats close_the_loop(ControlMode mode) {
-  FakeClassifier classifier;
-  classifier.fixed = std::array<double, 3>{0.2, 0.2, 0.6};
-  std::vector<Point2> points;
-  for (int i = 0; i <= 10; ++i)
-    points.push_back({2.0 * i, i % 4 == 1 ? 1.0 : (i % 4 == 3 ? -1.0 : 0.0)});
-  ArbitrationController c({}, classifier);
-  c.set_mode(mode);
-  c.set_reference(fit_g2_spline(points, {0.0, std::nullopt}).spline);
-  KinematicWalker w;
-  harc::walker_can_sim::SteeringDynamics caster[2];
-  WheelPair tau;
-  LoopStats st;
-  double previous = 0, t = 0;
-  int n = 0, flips = 0;
-  for (int k = 0; k < 3000; ++k) {
-    for (int j = 0; j < 10; ++j) {
-      caster[0].step(0.001, tau.right, 0.0);
-      caster[1].step(0.001, tau.left, 0.0);
-      w.alpha = {caster[0].angle(), caster[1].angle()};
-      w.advance(0.8, 0.001, 1);
-    }
-    t += 0.01;
-    const ControllerOutput o =
-        c.step({Time::from_seconds(t), w.reading(), {caster[0].rate(), caster[1].rate()}},
-               Time::from_seconds(t + 0.001));
-    if (o.at_goal) {
-      st.reached = true;
-      break;
-    }
-    tau = o.torque;
-    if (k > 100) {
-      flips += tau.right * previous < 0 ? 1 : 0;
-      st.rms_lateral += o.lateral * o.lateral;
-      st.mean_abs_torque += std::fabs(tau.right);
-      st.max_abs_torque =
-          std::max(st.max_abs_torque, std::max(std::fabs(tau.right), std::fabs(tau.left)));
-      ++n;
-    }
-    previous = tau.right;
-  }
-  st.rms_lateral = std::sqrt(st.rms_lateral / n);
-  st.mean_abs_torque /= n;
-  st.sign_flips_per_step = static_cast<double>(flips) / n;
-  return st;
-}
-
 TEST(Controller, DefaultGainsAreStableOnTheSimulatorsCasters) {
   // Unscaled (gain_scale 1) the derivative terms flip the torque's sign nearly every step
   // on this caster; the default scale must not (docs/walker_arbitration.md has the sweep).
-  const LoopStats map = close_the_loop(ControlMode::kBehaviourMap);
+  const LoopStats map = close_the_loop({}, ControlMode::kBehaviourMap);
   EXPECT_TRUE(map.reached);
   EXPECT_LT(map.sign_flips_per_step, 0.05);
   EXPECT_LE(map.max_abs_torque, 0.7);
   EXPECT_LT(map.rms_lateral, 0.3);  // the map law steers the direction, not onto the line
-  const LoopStats base = close_the_loop(ControlMode::kBaseline);
+  const LoopStats base = close_the_loop({}, ControlMode::kBaseline);
   EXPECT_TRUE(base.reached);
   EXPECT_LT(base.sign_flips_per_step, 0.05);
   EXPECT_LT(base.rms_lateral, 0.1);  // the baseline holds the walker on its path
