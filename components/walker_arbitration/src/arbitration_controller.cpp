@@ -53,6 +53,7 @@ void ArbitrationController::set_mode(ControlMode mode) {
 
 void ArbitrationController::set_reference(ClothoidSpline reference) {
   reference_ = std::move(reference);
+  path_class_.reset();
   s_hint_ = -1.0;  // search the whole new path once
   detour_active_ = false;
   replan_ = true;
@@ -102,6 +103,7 @@ void ArbitrationController::plan_around_obstacles(ControllerOutput& out) {
       plan_detour(*reference_, out.pose, p.state.s, obstacles_, map_.get(), config_.detour);
   if (d.status == DetourStatus::kDetour) {
     reference_ = *d.path;  // walker → around → the rest of the old reference
+    path_class_.reset();
     s_hint_ = 0.0;
     detour_active_ = true;
     ++counters_.detours;
@@ -114,8 +116,19 @@ void ArbitrationController::plan_around_obstacles(ControllerOutput& out) {
 void ArbitrationController::behaviour_map_law(const Projection& projection, double omega_target,
                                               double kappa_at_rest, double dt,
                                               const ControllerInput& in, ControllerOutput& out) {
-  out.reference_class = reference_class(grid_.get(), {out.pose.x, out.pose.y}, *reference_,
-                                        projection, classifier_, config_.max_heading_mismatch);
+  // The path's own class changes only as s moves on: classified again every δs (0.1 m) of
+  // reference, not every step, so the fallback costs one classifier call per 0.1 m.
+  if (auto from_grid = grid_reference_class(grid_.get(), {out.pose.x, out.pose.y},
+                                            projection.state.theta, config_.max_heading_mismatch)) {
+    out.reference_class = *from_grid;
+  } else {
+    if (!path_class_ || std::fabs(projection.state.s - path_class_s_) >= kSegmentStep) {
+      path_class_ = path_reference_class(*reference_, projection.state.s, classifier_);
+      path_class_s_ = projection.state.s;
+    }
+    out.reference_class = *path_class_;
+    out.reference_class.heading = projection.state.theta;
+  }
   double epsilon = 1.0;  // no segment travelled yet, or no class: trust the user
   if (out.reference_class.valid) {
     if (const std::optional<Segment> segment = segment_from_track(track_)) {

@@ -68,37 +68,46 @@ Maneuver most_likely(const std::array<double, kManeuverCount>& probabilities) {
   return static_cast<Maneuver>(it - probabilities.begin());
 }
 
+std::optional<ReferenceClass> grid_reference_class(const BehaviourGrid* grid, Point2 p,
+                                                   double theta_star, double max_heading_mismatch) {
+  if (grid == nullptr) return std::nullopt;
+  const std::vector<BehaviourEntry>* entries = grid->at(p);
+  if (entries == nullptr) return std::nullopt;
+  ReferenceClass out;
+  double best = std::numeric_limits<double>::infinity();
+  for (const BehaviourEntry& e : *entries) {
+    const double mismatch = std::fabs(wrap_angle(e.heading - theta_star));
+    if (mismatch < best) {
+      best = mismatch;
+      out.maneuver = e.maneuver;
+      out.heading = e.heading;
+    }
+  }
+  if (!(best <= max_heading_mismatch)) return std::nullopt;
+  out.from_grid = true;
+  out.valid = true;
+  return out;
+}
+
+ReferenceClass path_reference_class(const ClothoidSpline& curve, double s,
+                                    const ManeuverClassifier& classifier) {
+  if (curve.length() < kSegmentLength) return ReferenceClass{};  // too short to classify
+  const double s_begin = std::clamp(s, 0.0, curve.length() - kSegmentLength);
+  const std::optional<Segment> segment = sample_segment(curve, s_begin);
+  if (!segment) return ReferenceClass{};
+  ReferenceClass out;
+  out.maneuver = most_likely(classifier.classify(segment_features(*segment)));
+  out.heading = curve.at(std::clamp(s, 0.0, curve.length())).theta;
+  out.valid = true;
+  return out;
+}
+
 ReferenceClass reference_class(const BehaviourGrid* grid, Point2 p, const ClothoidSpline& curve,
                                const Projection& projection, const ManeuverClassifier& classifier,
                                double max_heading_mismatch) {
-  ReferenceClass out;
-  const double theta_star = projection.state.theta;
-  if (grid != nullptr) {
-    if (const std::vector<BehaviourEntry>* entries = grid->at(p)) {
-      double best = std::numeric_limits<double>::infinity();
-      for (const BehaviourEntry& e : *entries) {
-        const double mismatch = std::fabs(wrap_angle(e.heading - theta_star));
-        if (mismatch < best) {
-          best = mismatch;
-          out.maneuver = e.maneuver;
-          out.heading = e.heading;
-        }
-      }
-      if (best <= max_heading_mismatch) {
-        out.from_grid = true;
-        out.valid = true;
-        return out;
-      }
-    }
-  }
-  if (curve.length() < kSegmentLength) return ReferenceClass{};  // too short to classify
-  const double s_begin = std::clamp(projection.state.s, 0.0, curve.length() - kSegmentLength);
-  const std::optional<Segment> segment = sample_segment(curve, s_begin);
-  if (!segment) return ReferenceClass{};
-  out.maneuver = most_likely(classifier.classify(segment_features(*segment)));
-  out.heading = theta_star;
-  out.valid = true;
-  return out;
+  if (auto from_grid = grid_reference_class(grid, p, projection.state.theta, max_heading_mismatch))
+    return *from_grid;
+  return path_reference_class(curve, projection.state.s, classifier);
 }
 
 }  // namespace harc::walker_arbitration

@@ -155,6 +155,15 @@ TEST(Controller, NoAuthorityBeforeASegmentIsTravelled) {
   EXPECT_EQ(rig.classifier.calls, 1);  // only the reference path's own segment
 }
 
+TEST(Controller, ThePathsOwnClassIsClassifiedOncePerTenthOfAMetre) {
+  Rig rig;
+  rig.controller->set_mode(ControlMode::kBehaviourMap);
+  rig.controller->set_reference(straight(10));
+  for (int k = 0; k < 125; ++k) rig.step(0.8);  // 1.0 m, short of a walked segment
+  EXPECT_GE(rig.classifier.calls, 10);
+  EXPECT_LE(rig.classifier.calls, 11);  // not 125: one per δs of reference
+}
+
 TEST(Controller, BaselinePullsBackHarderWhenFurtherOff) {
   ControllerConfig cfg;
   cfg.baseline.max_torque_nm = 100.0;

@@ -137,6 +137,8 @@ class ArbitrationController {
   bool replan_ = false;
   bool detour_active_ = false;
   double s_hint_ = -1.0;
+  std::optional<ReferenceClass> path_class_;  ///< the fallback class, at path_class_s_
+  double path_class_s_ = 0.0;
   std::vector<Pose2> track_;
   std::optional<Time> last_stamp_;
   std::optional<WheelPair> last_alpha_target_;

@@ -50,6 +50,16 @@ struct ReferenceClass {
   bool valid = false;      ///< false: no grid entry and the path is shorter than a segment
 };
 
+/// The grid half of the rule: the best-matching entry of the cell holding p, nullopt when
+/// there is none within max_heading_mismatch (or no grid, or p outside it).
+std::optional<ReferenceClass> grid_reference_class(const BehaviourGrid* grid, Point2 p,
+                                                   double theta_star,
+                                                   double max_heading_mismatch = M_PI / 4);
+
+/// The fallback half: the class of the path's own segment from s (pulled back to fit).
+ReferenceClass path_reference_class(const ClothoidSpline& curve, double s,
+                                    const ManeuverClassifier& classifier);
+
 /// The rule above. `grid` may be null (no behaviour map: always the path's own segment).
 ReferenceClass reference_class(const BehaviourGrid* grid, Point2 p, const ClothoidSpline& curve,
                                const Projection& projection, const ManeuverClassifier& classifier,
