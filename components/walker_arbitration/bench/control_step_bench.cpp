@@ -5,7 +5,8 @@
 //   walker_control_bench [--steps 8000] [--json out.json]
 // The classifier is the tests' FakeClassifier (a rule on the segment's curvature), NOT
 // Net1 + Net2: the nets come from the offline branch, and their own latency is measured
-// there. Wall time and thread CPU time per step; p50 / p99 / max.
+// there. Wall time and thread CPU time per step; p50 / p99 / max. Then the cost of the step
+// that plans a detour after new obstacles (plan_detour alone).
 #include <time.h>
 
 #include <algorithm>
@@ -123,7 +124,29 @@ int main(int argc, char** argv) {
     out += line;
     first = false;
   }
-  out += "  ]\n}\n";
+  out += "  ],\n";
+  // The step after new obstacles plans a detour: its own cost, a person standing on the
+  // slalom 3 m ahead of the walker (200 plans).
+  std::vector<double> plan;
+  for (int i = 0; i < 200; ++i) {
+    const double s0 = 10.0 + 0.2 * i;
+    const CurveState c = reference.at(s0 + 3.0);
+    const CurveState w = reference.at(s0);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Detour d = plan_detour(reference, {w.x, w.y, w.theta}, s0, {{{c.x, c.y}, 0.3}}, nullptr);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (d.status != DetourStatus::kDetour) std::abort();
+    plan.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  std::printf(
+      "\nplan_detour, one person on the path 3 m ahead (200 plans): p50 %.0f µs, p99 %.0f µs, "
+      "max %.0f µs\n",
+      quantile(plan, 0.5), quantile(plan, 0.99), quantile(plan, 1.0));
+  char line[160];
+  std::snprintf(line, sizeof line,
+                "  \"plan_detour_us\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f}\n}\n",
+                quantile(plan, 0.5), quantile(plan, 0.99), quantile(plan, 1.0));
+  out += line;
   if (!json.empty()) std::ofstream(json) << out;
   return 0;
 }

@@ -99,8 +99,8 @@ void ArbitrationController::plan_around_obstacles(ControllerOutput& out) {
   replan_ = false;
   if (obstacles_.empty()) return;
   const Projection p = project(*reference_, {out.pose.x, out.pose.y}, s_hint_, config_.projection);
-  const Detour d =
-      plan_detour(*reference_, out.pose, p.state.s, obstacles_, map_.get(), config_.detour);
+  const Detour d = plan_detour(*reference_, out.pose, p.state.s, obstacles_, map_.get(),
+                               config_.detour, priors_ ? &*priors_ : nullptr);
   if (d.status == DetourStatus::kDetour) {
     reference_ = *d.path;  // walker → around → the rest of the old reference
     path_class_.reset();

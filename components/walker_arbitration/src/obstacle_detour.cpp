@@ -44,10 +44,11 @@ bool blocked_at(const ClothoidSpline& curve, double s, const std::vector<Circle>
 
 /// Every check_step of `path` clear of the obstacles and, with a map, on free, safe cells.
 bool path_valid(const ClothoidSpline& path, const std::vector<Circle>& obstacles,
-                const OccupancyMap* map, const DetourConfig& config) {
+                const OccupancyMap* map, const SemanticPriors* priors, const DetourConfig& config) {
   for (const CurveState& c : path.sample(config.check_step)) {
     const Point2 p{c.x, c.y};
     if (edge_distance(p, obstacles) < config.min_clearance) return false;
+    if (priors != nullptr && priors->stairs_at(p)) return false;
     if (map != nullptr && (!map->free_at(p) || map->clearance_at(p) < config.min_map_clearance ||
                            map->dangerous_at(p)))
       return false;
@@ -110,7 +111,7 @@ std::optional<std::pair<double, double>> blocked_stretch(const ClothoidSpline& r
 
 Detour plan_detour(const ClothoidSpline& reference, const Pose2& pose, double s_now,
                    const std::vector<Circle>& obstacles, const OccupancyMap* map,
-                   const DetourConfig& config) {
+                   const DetourConfig& config, const SemanticPriors* priors) {
   HARC_THROW_UNLESS(std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta),
                     pose.x, pose.y, pose.theta);
   Detour out;
@@ -180,7 +181,7 @@ Detour plan_detour(const ClothoidSpline& reference, const Pose2& pose, double s_
         const G2Fit fit = fit_g2_spline(points, {pose.theta, rejoin.theta});
         // Only the new part is checked: the rest of the reference was planned with the map,
         // and an obstacle further on is the next detour's.
-        if (!path_valid(fit.spline, obstacles, map, config)) continue;
+        if (!path_valid(fit.spline, obstacles, map, priors, config)) continue;
         std::vector<Clothoid> segments = fit.spline.segments();
         if (s_rejoin < length) {
           for (Clothoid& c : spline_tail(reference, s_rejoin, segments.back().theta_end()))

@@ -106,6 +106,23 @@ TEST(Detour, TheMapDecidesTheSide) {
   EXPECT_EQ(plan_detour(ref, {0, 0, 0}, 0.0, {o}, &closed).status, DetourStatus::kBlocked);
 }
 
+TEST(Detour, StairsInThePriorsAreAvoidedLikeDangerousCells) {
+  const ClothoidSpline ref = straight(12);
+  const Circle o{{5.0, 0.1}, 0.3};  // leans left: the right would be the first choice
+  SemanticPriors priors;
+  priors.origin = {0, -3};
+  priors.width = 12;
+  priors.height = 6;
+  priors.stairs.assign(72, 0);
+  for (int ix = 3; ix < 8; ++ix)
+    priors.stairs[static_cast<std::size_t>(2 * 12 + ix)] = 1;  // y ∈ [−1, 0)
+  const Detour d = plan_detour(ref, {0, 0, 0}, 0.0, {o}, nullptr, {}, &priors);
+  ASSERT_EQ(d.status, DetourStatus::kDetour);
+  EXPECT_EQ(d.side, 1);
+  for (const CurveState& c : d.path->sample(0.05)) ASSERT_FALSE(priors.stairs_at({c.x, c.y}));
+  EXPECT_EQ(plan_detour(ref, {0, 0, 0}, 0.0, {o}, nullptr).side, -1);  // without the priors
+}
+
 TEST(Detour, TailContinuesTheHeadingItIsGiven) {
   const ClothoidSpline arc({Clothoid({0, 0, 0}, 0.5, 0.0, 3.0)});
   const std::vector<Clothoid> tail = spline_tail(arc, 1.0, 0.5 + 2 * M_PI);

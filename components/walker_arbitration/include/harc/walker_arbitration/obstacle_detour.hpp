@@ -15,9 +15,9 @@
 // then the rest of the reference from there: the result runs from the walker to the goal.
 // A candidate is kept when every point of its new part, every check_step, is min_clearance clear of
 // every obstacle's edge and, with a map, in a free cell with clearance ≥ min_map_clearance that is
-// not dangerous. Candidates: both sides (+1 left, −1 right) at offset = margin, then at
-// 1.5 and 2 × margin; the shortest valid one at the smallest offset wins. None valid, or the
-// goal itself blocked: kBlocked (the caller keeps its reference and counts it).
+// not dangerous (nor stairs in the priors). Candidates: both sides (+1 left, −1 right) at offset =
+// margin, then at 1.5 and 2 × margin; the shortest valid one at the smallest offset wins. None
+// valid, or the goal itself blocked: kBlocked (the caller keeps its reference and counts it).
 
 #include <cstddef>
 #include <optional>
@@ -25,6 +25,7 @@
 
 #include "harc/walker_arbitration/clothoid_spline.hpp"
 #include "harc/walker_arbitration/occupancy_map.hpp"
+#include "harc/walker_arbitration/semantic_priors.hpp"
 
 namespace harc::walker_arbitration {
 
@@ -70,10 +71,11 @@ std::optional<std::pair<double, double>> blocked_stretch(const ClothoidSpline& r
                                                          const std::vector<Circle>& obstacles,
                                                          const DetourConfig& config = {});
 
-/// The rule above. `map` may be null (only the obstacles are checked).
+/// The rule above. `map` may be null (only the obstacles are checked); with `priors`, a
+/// cell flagged stairs is dangerous for the detour as the map's layer is.
 Detour plan_detour(const ClothoidSpline& reference, const Pose2& pose, double s_now,
                    const std::vector<Circle>& obstacles, const OccupancyMap* map,
-                   const DetourConfig& config = {});
+                   const DetourConfig& config = {}, const SemanticPriors* priors = nullptr);
 
 /// The part of `curve` from arc length s to its end, its heading shifted by a multiple of
 /// 2π to continue from `heading` (the G1 fit reaches a heading up to 2π).
