@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <random>
 
 #include "closed_loop_support.hpp"
 #include "control_test_support.hpp"
@@ -271,6 +272,44 @@ TEST(Controller, StopPriorLowersTheTargetYawRate) {
   }
   const ControllerOutput a = plain.step(0.8), b = slowed.step(0.8);
   EXPECT_NEAR(b.omega_target, a.omega_target * (1 - 0.8 * 0.5), 1e-9);
+}
+
+TEST(Controller, GarbageInNeverThrowsAndNeverCommandsOutOfRange) {
+  // Seeded random wheel states, stamps, fixes and obstacles, NaN/inf and huge values mixed
+  // in, in every mode: step never throws and every command is finite and within the clamp.
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double specials[] = {std::numeric_limits<double>::quiet_NaN(),
+                             std::numeric_limits<double>::infinity(), -1e300, 1e-300};
+  auto value = [&](double scale) { return rng() % 20 == 0 ? specials[rng() % 4] : scale * u(rng); };
+  Rig rig({}, nullptr, open_floor(false));
+  rig.controller->set_reference(ClothoidSpline({Clothoid({0, 0, 0}, 0.3, 0.0, 12.0)}));
+  std::int64_t ticks[2] = {0, 0};
+  int commands = 0;
+  for (int k = 0; k < 20000; ++k) {
+    if (k % 500 == 0) rig.controller->set_mode(static_cast<ControlMode>(rng() % 3));
+    if (k % 700 == 0) rig.controller->set_obstacles({{{4.0 + 3 * u(rng), u(rng)}, 0.3}});
+    if (k % 300 == 0)
+      rig.controller->apply_pose_fix(
+          {{value(5), value(5), value(4)}, {value(1), 0, 0, 0, 0.01, 0, 0, 0, 0.01}});
+    for (auto& t : ticks)
+      t += rng() % 50 == 0 ? static_cast<std::int64_t>(rng() % 1000000)
+                           : static_cast<std::int64_t>(rng() % 40);
+    const double t = 0.01 * k;
+    const ControllerInput in{Time::from_seconds(t + (rng() % 30 == 0 ? value(1) : 0.0)),
+                             {{ticks[0], ticks[1]}, {value(1.5), value(1.5)}},
+                             {value(3), value(3)}};
+    ControllerOutput out;
+    ASSERT_NO_THROW(out = rig.controller->step(in, Time::from_seconds(t + 0.005))) << k;
+    if (!out.command) continue;
+    ++commands;
+    ASSERT_TRUE(std::isfinite(out.torque.right) && std::isfinite(out.torque.left)) << k;
+    ASSERT_LE(std::fabs(out.torque.right), 0.7) << k;
+    ASSERT_LE(std::fabs(out.torque.left), 0.7) << k;
+  }
+  EXPECT_GT(commands, 15000);
+  EXPECT_GT(rig.controller->counters().faults, 100u);
+  EXPECT_GT(rig.controller->counters().refused_readings, 100u);
 }
 
 TEST(Controller, PoseFixMovesTheOdometry) {
