@@ -41,6 +41,12 @@ Projection project(const ClothoidSpline& curve, Point2 p, double s_hint,
       best_s = s;
     }
   }
+  // The nearest sample on an edge of the window that is not an end of the curve: the walker
+  // left the window (a pose fix moved it, it walked off faster than the window) and the
+  // nearest point lies outside. Search the whole curve once; the next hint is back inside.
+  const bool windowed = lo > 0.0 || hi < length;
+  if (windowed && ((best_s == lo && lo > 0.0) || (best_s >= hi - 1e-12 && hi < length)))
+    return project(curve, p, -1.0, window);
   // Fine: Newton on the tangency condition inside the bracket around the best sample.
   const double b_lo = std::max(lo, best_s - window.step), b_hi = std::min(hi, best_s + window.step);
   double s = best_s;

@@ -50,6 +50,14 @@ TEST(Projection, TheWindowKeepsToTheNearBranch) {
   EXPECT_NEAR(p.lateral, 0.65, 1e-9);
 }
 
+TEST(Projection, LeavingTheWindowSearchesTheWholeCurve) {
+  // A hint at s = 1 but the walker at x = 7 (a pose fix moved it): not stuck at the window's
+  // edge (s = 3), found at s = 7.
+  const Projection p = project(straight(10), {7.0, 0.2}, 1.0);
+  EXPECT_NEAR(p.state.s, 7.0, 1e-9);
+  EXPECT_NEAR(p.lateral, 0.2, 1e-9);
+}
+
 TEST(ReferenceClass, TheEntryWhoseHeadingMatchesWins) {
   BehaviourGrid grid;
   grid.width = 10;

@@ -6,7 +6,9 @@
 // s_hint + ahead] of the reference (the whole curve without a hint): the nearest of samples
 // every `step` metres, then Newton on the tangency condition f(s) = (p − c(s))·t(s) = 0,
 // f′(s) = −1 + κ(s) (p − c(s))·n(s), kept inside the sample's bracket. The window keeps the
-// projection from jumping to a far part of a path that loops back near itself. Gives
+// projection from jumping to a far part of a path that loops back near itself; when the
+// nearest sample is on an edge of the window (not an end of the curve) the walker has left
+// it, and the whole curve is searched instead. Gives
 // θ* = θ(s*), κ* = κ(s*) and the signed lateral deviation d = (p − c)·n (left of the path
 // positive); the caller sets ω* = v κ*.
 //
