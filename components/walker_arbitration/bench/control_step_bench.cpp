@@ -127,25 +127,30 @@ int main(int argc, char** argv) {
   out += "  ],\n";
   // The step after new obstacles plans a detour: its own cost, a person standing on the
   // slalom 3 m ahead of the walker (200 plans).
-  std::vector<double> plan;
+  std::vector<double> plan, plan_cpu;
   for (int i = 0; i < 200; ++i) {
     const double s0 = 10.0 + 0.2 * i;
     const CurveState c = reference.at(s0 + 3.0);
     const CurveState w = reference.at(s0);
+    const double c0 = thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     const Detour d = plan_detour(reference, {w.x, w.y, w.theta}, s0, {{{c.x, c.y}, 0.3}}, nullptr);
     const auto t1 = std::chrono::steady_clock::now();
+    plan_cpu.push_back(thread_cpu_us() - c0);
     if (d.status != DetourStatus::kDetour) std::abort();
     plan.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
   }
   std::printf(
-      "\nplan_detour, one person on the path 3 m ahead (200 plans): p50 %.0f µs, p99 %.0f µs, "
-      "max %.0f µs\n",
-      quantile(plan, 0.5), quantile(plan, 0.99), quantile(plan, 1.0));
-  char line[160];
+      "\nplan_detour, one person on the path 3 m ahead (200 plans): wall p50 %.0f µs, p99 %.0f µs, "
+      "max %.0f µs; CPU p50 %.0f µs, p99 %.0f µs, max %.0f µs\n",
+      quantile(plan, 0.5), quantile(plan, 0.99), quantile(plan, 1.0), quantile(plan_cpu, 0.5),
+      quantile(plan_cpu, 0.99), quantile(plan_cpu, 1.0));
+  char line[256];
   std::snprintf(line, sizeof line,
-                "  \"plan_detour_us\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f}\n}\n",
-                quantile(plan, 0.5), quantile(plan, 0.99), quantile(plan, 1.0));
+                "  \"plan_detour_us\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f, "
+                "\"cpu_p50\": %.1f, \"cpu_p99\": %.1f, \"cpu_max\": %.1f}\n}\n",
+                quantile(plan, 0.5), quantile(plan, 0.99), quantile(plan, 1.0),
+                quantile(plan_cpu, 0.5), quantile(plan_cpu, 0.99), quantile(plan_cpu, 1.0));
   out += line;
   if (!json.empty()) std::ofstream(json) << out;
   return 0;
