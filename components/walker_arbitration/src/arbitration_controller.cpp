@@ -52,6 +52,8 @@ void ArbitrationController::set_mode(ControlMode mode) {
 }
 
 void ArbitrationController::set_reference(ClothoidSpline reference) {
+  HARC_THROW_UNLESS(reference.length() <= kMaxReferenceLength, reference.length(),
+                    kMaxReferenceLength);
   reference_ = std::move(reference);
   path_class_.reset();
   s_hint_ = -1.0;  // search the whole new path once

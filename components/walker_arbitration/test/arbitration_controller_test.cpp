@@ -312,6 +312,15 @@ TEST(Controller, GarbageInNeverThrowsAndNeverCommandsOutOfRange) {
   EXPECT_GT(rig.controller->counters().refused_readings, 100u);
 }
 
+TEST(Controller, AReferenceLongerThanTheBoundIsRefused) {
+  Rig rig;
+  EXPECT_THROW(rig.controller->set_reference(straight(kMaxReferenceLength + 1)),
+               harc::InvalidArgument);
+  EXPECT_FALSE(rig.controller->reference());
+  rig.controller->set_reference(straight(kMaxReferenceLength));
+  EXPECT_TRUE(rig.controller->reference());
+}
+
 TEST(Controller, PoseFixMovesTheOdometry) {
   Rig rig;
   const PoseFix fix{{0.02, 0.0, 0.0}, {1e-4, 0, 0, 0, 1e-4, 0, 0, 0, 1e-4}};

@@ -40,6 +40,10 @@
 
 namespace harc::walker_arbitration {
 
+/// The longest reference accepted, m: a whole-path projection (a new reference, a walker
+/// outside the window) samples it every 5 cm, ~40 000 evaluations, a few ms.
+constexpr double kMaxReferenceLength = 2000.0;
+
 /// The values of harc_msgs SetMode (idl/walker.idl).
 enum class ControlMode : std::uint8_t { kPassive = 0, kBehaviourMap = 1, kBaseline = 2 };
 
@@ -103,6 +107,7 @@ class ArbitrationController {
   void set_mode(ControlMode mode);
   ControlMode mode() const { return mode_; }
   /// The reference from the current pose to the goal (the caller plans it).
+  /// @throws InvalidArgument for one longer than kMaxReferenceLength.
   void set_reference(ClothoidSpline reference);
   void clear_reference();
   const std::optional<ClothoidSpline>& reference() const { return reference_; }
