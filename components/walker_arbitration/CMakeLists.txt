@@ -29,3 +29,5 @@ harc_benchmark(walker_control_bench SOURCES bench/control_step_bench.cpp
   DEPS harc::walker_arbitration)
 harc_benchmark(walker_gain_sweep SOURCES bench/gain_sweep.cpp
   DEPS harc::walker_arbitration harc::walker_can_sim)
+harc_benchmark(walker_lane_probe SOURCES bench/lane_probe.cpp
+  DEPS harc::walker_arbitration harc::walker_can_sim)
