@@ -155,6 +155,9 @@ void ArbitrationController::behaviour_map_law(const Projection& projection, doub
   s.alpha = {in.wheels.alpha[0], in.wheels.alpha[1]};
   s.alpha_rate = {in.alpha_rate[0], in.alpha_rate[1]};
   s.theta_target = projection.state.theta;
+  if (config_.direction_reference == DirectionReference::kCell && out.reference_class.from_grid)
+    s.theta_target =
+        projection.state.theta + wrap_angle(out.reference_class.heading - projection.state.theta);
   s.omega_target = omega_target;
   s.theta = out.pose.theta;
   s.omega = out.omega;

@@ -146,6 +146,32 @@ TEST(Controller, GridCellsGiveTheReferenceClass) {
   EXPECT_EQ(out.cell_y, 2);
 }
 
+TEST(Controller, DirectionTermCanSteerTowardsTheCellsHeading) {
+  // The cells' entries say people head 0.2 rad left of the path here; the walker heads along
+  // the path. kPath: no direction error; kCell: e_β = 0.2 rad, a pull to the left.
+  auto grid = std::make_shared<BehaviourGrid>();
+  grid->width = 20;
+  grid->height = 4;
+  grid->origin = {0, -2};
+  grid->cells.assign(80, {{Maneuver::kStraight, 0.2}});
+  ControllerOutput out[2];
+  for (int i = 0; i < 2; ++i) {
+    ControllerConfig cfg;
+    cfg.direction_reference = i == 0 ? DirectionReference::kPath : DirectionReference::kCell;
+    Rig rig(cfg, grid);
+    rig.classifier.fixed = std::array<double, 3>{0.0, 0.0, 1.0};  // ε = 1: only τ_β
+    rig.controller->set_mode(ControlMode::kBehaviourMap);
+    rig.controller->set_reference(straight(15));
+    for (int k = 0; k < 150; ++k) out[i] = rig.step(0.8);
+    ASSERT_TRUE(out[i].reference_class.from_grid);
+    ASSERT_DOUBLE_EQ(out[i].lambda, 0.0);
+  }
+  EXPECT_NEAR(out[0].torque.left, 0.0, 1e-6);
+  // 0.03 · 25 · (0.2 − 0) from e_β, the rate terms zero on a straight walk.
+  EXPECT_NEAR(out[1].torque.left, 0.03 * 25 * 0.2, 1e-3);
+  EXPECT_NEAR(out[1].torque.right, out[1].torque.left, 1e-9);
+}
+
 TEST(Controller, NoAuthorityBeforeASegmentIsTravelled) {
   Rig rig;
   rig.controller->set_mode(ControlMode::kBehaviourMap);

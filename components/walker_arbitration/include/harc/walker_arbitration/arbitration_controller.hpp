@@ -47,6 +47,12 @@ constexpr double kMaxReferenceLength = 2000.0;
 /// The values of harc_msgs SetMode (idl/walker.idl).
 enum class ControlMode : std::uint8_t { kPassive = 0, kBehaviourMap = 1, kBaseline = 2 };
 
+/// The heading e_β (Eq. 4.6's direction term) steers towards: the reference path's θ* at the
+/// projection, or the heading of the cell's matched behaviour entry when the reference class
+/// came from the grid (what people do there; the path's θ* elsewhere). docs/walker_arbitration.md,
+/// "A first look at the compliance target", has why this is a choice.
+enum class DirectionReference : std::uint8_t { kPath, kCell };
+
 struct ControllerConfig {
   OdometryConfig odometry;
   SteeringLawConfig law;
@@ -61,6 +67,7 @@ struct ControllerConfig {
   double track_spacing = 0.02;             ///< m between the poses kept for the segment
   double goal_tolerance = 0.3;             ///< m
   double max_rate_dt = 0.2;                ///< s: a longer gap does not difference α*
+  DirectionReference direction_reference = DirectionReference::kPath;
 };
 
 struct ControllerInput {
