@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "control_test_support.hpp"
 
@@ -102,6 +103,43 @@ TEST(Odometry, DriftAgainstTheWalkerSimulatorStaysBounded) {
   const double error = std::hypot(odo.pose().x - truth.x, odo.pose().y - truth.y);
   EXPECT_LT(error, 0.01 * travelled) << "after " << travelled << " m";  // < 1 % of distance
   EXPECT_LT(std::fabs(odo.pose().theta - truth.theta), 0.02);
+}
+
+TEST(Odometry, FixesBoundTheDriftOfAMiscalibratedWalker) {
+  // The odometry believes the rear wheels are 3 % larger than they are and the casters turn
+  // 0.02 rad less than they read: dead reckoning alone drifts; fixes of the true pose every
+  // second (σ 5 cm, 0.03 rad, noise seeded) keep it within a few σ all the way round.
+  OdometryConfig wrong;
+  wrong.geometry.wheel_radius = 0.103;
+  Odometry fused(wrong), dead(wrong);
+  KinematicWalker w;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  auto reading = [&] {
+    WheelReading r = w.reading();
+    r.alpha = {w.alpha[0] + 0.02, w.alpha[1] + 0.02};
+    return r;
+  };
+  fused.update(reading(), 0.01);
+  dead.update(reading(), 0.01);
+  double worst_fused = 0;
+  for (int k = 1; k <= 6000; ++k) {  // 60 s at 0.8 m/s, a wide left loop and a slalom
+    w.alpha = {0.15 + 0.1 * std::sin(k * 0.002), 0.15 + 0.1 * std::sin(k * 0.002)};
+    w.advance(0.8, 0.01);
+    fused.update(reading(), 0.01);
+    dead.update(reading(), 0.01);
+    if (k % 100 == 0) {
+      const PoseFix fix{{w.pose.x + 0.05 * noise(rng), w.pose.y + 0.05 * noise(rng),
+                         w.pose.theta + 0.03 * noise(rng)},
+                        {0.0025, 0, 0, 0, 0.0025, 0, 0, 0, 0.0009}};
+      ASSERT_EQ(fused.apply_fix(fix), FixStatus::kApplied) << k;
+    }
+    worst_fused =
+        std::max(worst_fused, std::hypot(fused.pose().x - w.pose.x, fused.pose().y - w.pose.y));
+  }
+  const double dead_error = std::hypot(dead.pose().x - w.pose.x, dead.pose().y - w.pose.y);
+  EXPECT_GT(dead_error, 1.0);    // uncorrected, it is lost
+  EXPECT_LT(worst_fused, 0.25);  // corrected, never more than a few σ away
 }
 
 TEST(Odometry, BadReadingsAreRefusedAndCounted) {
