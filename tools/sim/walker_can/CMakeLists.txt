@@ -15,3 +15,23 @@ harc_test(walker_can_sim_dynamics_test SOURCES test/steering_dynamics_test.cpp D
 harc_component(walker_can_sim
   SOURCES src/walker_can_sim_component.cpp
   DEPS harc::walker_can_sim)
+
+# The walker in the world and its simulated user (issue 13 item 6, docs/walker_sim.md): the
+# pose on a map, contacts and clearance, the user's own grid route, pure pursuit and hands.
+# Full profile only: the map reader is walker_arbitration's (OpenCV). Without it the
+# component is the CAN simulator alone (its `map` parameter is then absent).
+if(HARC_PROFILE STREQUAL "full")
+  harc_library(harc_walker_world_sim ALIAS harc::walker_world_sim
+    SOURCES
+      src/walker_world.cpp
+      src/user_route.cpp
+      src/simulated_user.cpp
+      src/walker_world_sim.cpp
+    DEPS harc::walker_can_sim harc::walker_arbitration)
+  target_link_libraries(harc_component_walker_can_sim PUBLIC harc::walker_world_sim)
+  target_compile_definitions(harc_component_walker_can_sim PRIVATE HARC_WALKER_SIM_WORLD=1)
+
+  harc_test(walker_world_sim_test
+    SOURCES test/walker_world_test.cpp test/user_route_test.cpp test/simulated_user_test.cpp
+    DEPS harc::walker_world_sim)
+endif()

@@ -9,8 +9,16 @@
 //   "<t> bus_off <duration_s>"  "<t> malformed"  "<t> delay <seconds>"
 // Topics out: /walker/sim/truth  sensor_msgs/JointState  sensor, 100 Hz — the simulator's
 //             ground truth (steer_right, steer_left, rear_right, rear_left: rad, rad/s, N·m).
+//
+// The walker in the world (full profile, docs/walker_sim.md): with `map` (a map_server
+// YAML), the walker has a pose from `start` [x, y, θ] on, stops at walls, and a simulated
+// `user` (compliant | deviating | opposing, `seed`) pushes and steers it to the goal on their
+// own route; `walking_speed` and `hand_torque_*` are then the user's, not the parameters'.
+// Topics in:  /walker/goal       harc_msgs/WalkerGoal      latched
+// Topics out: /walker/sim/world  harc_msgs/WalkerSimTruth  sensor, 100 Hz
 #include <harc/base/check.hpp>
 #include <harc/msg/common.hpp>
+#include <harc/msg/walker.hpp>
 #include <harc/runtime/component.hpp>
 #include <harc/runtime/msg_time.hpp>
 
@@ -20,6 +28,12 @@
 #include "harc/can/error.hpp"
 #include "harc/can/transport_pump.hpp"
 #include "harc/walker_can_sim/walker_sim.hpp"
+#if HARC_WALKER_SIM_WORLD
+#include <cmath>
+#include <optional>
+
+#include "harc/walker_can_sim/walker_world_sim.hpp"
+#endif
 
 namespace harc::walker_can_sim {
 
@@ -107,9 +121,24 @@ class WalkerCanSim final : public Component {
         "hand_torque_left", 0.0, "user's torque on the left caster, N·m", range(-5, 5).dynamic());
     const auto faults = declare_parameter<std::vector<std::string>>(
         "faults", {}, "fault schedule: \"<t_s> <kind> [args]\" entries");
+#if HARC_WALKER_SIM_WORLD
+    const auto map = declare_parameter<std::string>(
+        "map", "", "map_server YAML of the world (empty: no pose, no user)", file_path());
+    const auto start = declare_parameter<std::vector<double>>(
+        "start", {1.0, 1.0, 0.0}, "start pose of the rear-axle centre: x, y (m), θ (rad)",
+        range(-1e4, 1e4));
+    const auto user =
+        declare_parameter<std::string>("user", "compliant", "the simulated user's behaviour",
+                                       one_of({"compliant", "deviating", "opposing"}));
+    const auto seed =
+        declare_parameter<int>("seed", 1, "the simulated user's seed", range(0, 2147483647));
+#endif
     if (listing_only()) return;
     for (const auto& f : faults) faults_.push_back(parse_fault(f));
     sim_ = std::make_unique<WalkerSim>(p);
+#if HARC_WALKER_SIM_WORLD
+    if (!map.empty()) make_world(map, start, user, static_cast<std::uint64_t>(seed));
+#endif
     sim_->set_walking_speed(v);
     sim_->set_hand_torque(hr, hl);
     parameters().on_change("walking_speed", [this](const ParameterValue& x) {
@@ -127,6 +156,90 @@ class WalkerCanSim final : public Component {
     create_timer(std::chrono::milliseconds(1), [this] { step(); });
     create_timer(std::chrono::milliseconds(10), [this] { publish_truth(); });
   }
+
+#if HARC_WALKER_SIM_WORLD
+  void make_world(const std::string& map, const std::vector<double>& start, const std::string& user,
+                  std::uint64_t seed) {
+    if (start.size() != 3) parameter_error("start", "expected [x, y, theta]");
+    map_ = std::make_unique<walker_arbitration::OccupancyMap>(
+        walker_arbitration::OccupancyMap::load(map));
+    const Pose2 pose{start[0], start[1], start[2]};
+    const UserBehaviour behaviour = parse_user_behaviour(user);
+    const WorldState at_start = initial_world_state(*map_, WorldParams{}, pose);
+    if (!(at_start.clearance > 0.0)) {
+      parameter_error("start", "the walker's footprint at (" + std::to_string(pose.x) + ", " +
+                                   std::to_string(pose.y) + ") touches a wall of " + map);
+    }
+    world_ = std::make_unique<WalkerWorldSim>(*sim_, *map_, pose, behaviour,
+                                              UserParams::for_behaviour(behaviour), seed);
+    world_pub_ =
+        create_publisher<harc_msgs::msg::WalkerSimTruth>("/walker/sim/world", qos::sensor());
+    create_subscription<harc_msgs::msg::WalkerGoal>(
+        "/walker/goal", qos::latched(),
+        [this](const harc_msgs::msg::WalkerGoal& g) { on_goal(g); });
+    create_timer(std::chrono::milliseconds(10), [this] { publish_world(); });
+  }
+
+  void on_goal(const harc_msgs::msg::WalkerGoal& msg) {
+    const Pose2 goal{msg.target().x(), msg.target().y(), msg.target().theta()};
+    if (!std::isfinite(goal.x) || !std::isfinite(goal.y) || !std::isfinite(goal.theta)) {
+      count("goals_rejected");
+      log().warn("goal rejected: not finite");
+      return;
+    }
+    const RouteStatus status = world_->set_goal(goal);
+    goal_ = goal;
+    if (status != RouteStatus::kFound) {
+      count("user_no_route");
+      log().warn("the simulated user finds no route to (", goal.x, ", ", goal.y,
+                 "): ", to_string(status));
+      return;
+    }
+    log().info("the simulated ", to_string(world_->user().behaviour()), " user walks to (", goal.x,
+               ", ", goal.y, ")");
+  }
+
+  void publish_world() {
+    const WorldState& w = world_->world();
+    const SimulatedUser& u = world_->user();
+    const UserAction& a = world_->last_action();
+    harc_msgs::msg::WalkerSimTruth m;
+    m.header().stamp(to_msg(now()));
+    m.header().frame_id("map");
+    m.pose().x(w.pose.x);
+    m.pose().y(w.pose.y);
+    m.pose().theta(w.pose.theta);
+    m.v(w.v);
+    m.omega(w.omega);
+    m.path_length(w.path_length);
+    m.alpha_right(sim_->angle(0));
+    m.alpha_left(sim_->angle(1));
+    m.motor_torque_right(sim_->motor_torque(0));
+    m.motor_torque_left(sim_->motor_torque(1));
+    m.hand_torque_right(a.hand_torque[0]);
+    m.hand_torque_left(a.hand_torque[1]);
+    m.user_behaviour(static_cast<uint8_t>(u.behaviour()));
+    m.user_phase(static_cast<uint8_t>(u.intent().phase));
+    m.has_goal(goal_.has_value());
+    if (goal_) {
+      m.goal().x(goal_->x);
+      m.goal().y(goal_->y);
+      m.goal().theta(goal_->theta);
+    }
+    m.user_target().x(u.intent().target.x);
+    m.user_target().y(u.intent().target.y);
+    m.user_speed_wanted(u.intent().speed_wanted);
+    m.user_alpha_wanted_right(u.intent().alpha_wanted[0]);
+    m.user_alpha_wanted_left(u.intent().alpha_wanted[1]);
+    m.user_lane_offset(u.intent().lane_offset_m);
+    m.collisions(w.collisions);
+    m.in_contact(w.in_contact);
+    m.clearance(w.clearance);
+    m.min_clearance(w.min_clearance);
+    m.inside_dangerous(w.inside_dangerous);
+    world_pub_.publish(m);
+  }
+#endif
 
   ~WalkerCanSim() override { pump_.stop(); }
 
@@ -161,6 +274,13 @@ class WalkerCanSim final : public Component {
     while (next_fault_ < faults_.size() && t - start_ >= faults_[next_fault_].at) {
       apply(faults_[next_fault_++], t);
     }
+#if HARC_WALKER_SIM_WORLD
+    if (world_) {
+      world_->step(t);
+      flush();
+      return;
+    }
+#endif
     sim_->tick(t);
     flush();
   }
@@ -203,6 +323,12 @@ class WalkerCanSim final : public Component {
   std::size_t next_fault_ = 0;
   Duration start_{0};
   Publisher<sensor_msgs::msg::JointState> truth_pub_;
+#if HARC_WALKER_SIM_WORLD
+  std::unique_ptr<walker_arbitration::OccupancyMap> map_;
+  std::unique_ptr<WalkerWorldSim> world_;  // after sim_ and map_: detaches from sim_ first
+  std::optional<Pose2> goal_;
+  Publisher<harc_msgs::msg::WalkerSimTruth> world_pub_;
+#endif
 };
 
 }  // namespace harc::walker_can_sim

@@ -4,6 +4,10 @@
 
 namespace harc::walker_can_sim {
 
+double bicycle_yaw_rate(double v, double alpha_right, double alpha_left, double wheelbase) {
+  return v * (std::tan(alpha_right) + std::tan(alpha_left)) / (2.0 * wheelbase);
+}
+
 namespace {
 constexpr uint32_t kErrBusOff = 0x040, kErrRestarted = 0x100, kErrCtrl = 0x004;
 }  // namespace
@@ -61,10 +65,15 @@ void WalkerSim::advance(Duration now) {
     motor_[i] = drives_[i]->motor_torque(steer_[i].rate());
     steer_[i].step(dt, motor_[i], hand_[i]);
   }
-  // Bicycle model about the rear axle; the casters' mean steering angle sets the turn.
-  yaw_rate_ =
-      v_ * (std::tan(steer_[0].angle()) + std::tan(steer_[1].angle())) / (2.0 * p_.wheelbase);
-  const double v_wheel[2] = {v_ + yaw_rate_ * p_.track / 2.0, v_ - yaw_rate_ * p_.track / 2.0};
+  // Bicycle model about the rear axle; the casters' mean steering angle sets the turn. A
+  // body in a world may stop the walker short: the wheels turn only as far as it moved.
+  const auto yaw = [this](double v) {
+    return bicycle_yaw_rate(v, steer_[0].angle(), steer_[1].angle(), p_.wheelbase);
+  };
+  v_travelled_ = body_ ? body_->move(v_, yaw(v_), dt) : v_;
+  yaw_rate_ = yaw(v_travelled_);
+  const double v = v_travelled_;
+  const double v_wheel[2] = {v + yaw_rate_ * p_.track / 2.0, v - yaw_rate_ * p_.track / 2.0};
   for (int i = 0; i < 2; ++i) {
     wheel_speed_[i] = v_wheel[i] / p_.wheel_radius;
     wheel_counts_[i] += wheel_speed_[i] * dt / (2.0 * M_PI) * p_.encoder_counts_per_rev;

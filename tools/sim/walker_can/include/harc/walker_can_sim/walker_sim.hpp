@@ -11,6 +11,7 @@
 
 #include "harc/walker_can_sim/drive_sim.hpp"
 #include "harc/walker_can_sim/steering_dynamics.hpp"
+#include "harc/walker_can_sim/walker_body.hpp"
 
 namespace harc::walker_can_sim {
 
@@ -41,6 +42,9 @@ class WalkerSim {
   // --- the user ---
   void set_hand_torque(double right_nm, double left_nm) { hand_ = {right_nm, left_nm}; }
   void set_walking_speed(double v_m_s) { v_ = v_m_s; }
+  /// The body the rear wheels roll on (not owned; nullptr: rolls freely). It must outlive
+  /// this simulator or be detached first.
+  void attach_body(WalkerBody* body) { body_ = body; }
 
   // --- fault injection ---
   /// Node goes silent (no frames out, none heard) for `duration`, then reboots.
@@ -63,6 +67,9 @@ class WalkerSim {
   double rate(int i) const { return steer_[i].rate(); }
   double motor_torque(int i) const { return motor_[i]; }
   double yaw_rate() const { return yaw_rate_; }
+  /// The speed the walker actually travelled at in the last step (the body may stop it), m/s.
+  double travelled_speed() const { return v_travelled_; }
+  const WalkerSimParams& params() const { return p_; }
   double wheel_speed(int i) const { return wheel_speed_[i]; }
   bool bus_off() const { return bus_off_until_.count() > 0; }
   uint64_t frames_in() const { return frames_in_; }
@@ -83,7 +90,9 @@ class WalkerSim {
   std::array<double, 2> wheel_speed_{0, 0};
   std::array<double, 2> wheel_counts_{0, 0};
   double v_ = 0.0;
+  double v_travelled_ = 0.0;
   double yaw_rate_ = 0.0;
+  WalkerBody* body_ = nullptr;
   Duration sim_time_{0};
   bool started_ = false;
   std::array<Duration, 128> silent_until_{};
