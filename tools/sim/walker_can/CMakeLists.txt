@@ -31,7 +31,13 @@ if(HARC_PROFILE STREQUAL "full")
   target_link_libraries(harc_component_walker_can_sim PUBLIC harc::walker_world_sim)
   target_compile_definitions(harc_component_walker_can_sim PRIVATE HARC_WALKER_SIM_WORLD=1)
 
+  add_executable(walker_user_walk src/walker_user_walk_main.cpp)
+  target_link_libraries(walker_user_walk PRIVATE harc::walker_world_sim)
+  target_compile_options(walker_user_walk PRIVATE ${HARC_WARNINGS})
+
   harc_test(walker_world_sim_test
     SOURCES test/walker_world_test.cpp test/user_route_test.cpp test/simulated_user_test.cpp
     DEPS harc::walker_world_sim)
+  harc_test(walker_world_component_test SOURCES test/walker_world_component_test.cpp
+    DEPS harc::runtime LABELS integration COMPONENTS walker_can_sim)
 endif()

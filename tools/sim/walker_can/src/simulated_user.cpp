@@ -98,7 +98,7 @@ RouteStatus SimulatedUser::plan(const Pose2& from) {
   return RouteStatus::kFound;
 }
 
-Point2 SimulatedUser::pursuit_target(const Pose2& pose) {
+Point2 SimulatedUser::pursuit_target(const Pose2& pose, double lookahead) {
   const Point2 p{pose.x, pose.y};
   // The nearest route point a few metres ahead of the last one: progress only grows, so a
   // route that comes back near itself is not short-cut.
@@ -109,7 +109,7 @@ Point2 SimulatedUser::pursuit_target(const Pose2& pose) {
   double ahead = 0.0;
   for (std::size_t i = progress_; i + 1 < route_.size(); ++i) {
     ahead += distance(route_[i], route_[i + 1]);
-    if (ahead >= params_.lookahead_m) return route_[i + 1];
+    if (ahead >= lookahead) return route_[i + 1];
   }
   return route_.back();
 }
@@ -167,12 +167,15 @@ UserAction SimulatedUser::act(const UserObservation& obs, double dt) {
   }
 
   // Steering: pure pursuit (Eq. U4) and Ackermann's caster angles (Eq. U5).
-  intent_.target = pursuit_target(obs.pose);
+  const double lookahead =
+      std::max(params_.lookahead_min_m,
+               params_.lookahead_m * std::min(1.0, obs.clearance / params_.tight_clearance_m));
+  intent_.target = pursuit_target(obs.pose, lookahead);
   const double eta = wrap_angle(
       std::atan2(intent_.target.y - obs.pose.y, intent_.target.x - obs.pose.x) - obs.pose.theta);
   const double kappa_max = std::tan(params_.alpha_max) / wheelbase_;
-  double kappa = std::fabs(eta) > M_PI / 2 ? std::copysign(kappa_max, eta)
-                                           : 2.0 * std::sin(eta) / params_.lookahead_m;
+  double kappa =
+      std::fabs(eta) > M_PI / 2 ? std::copysign(kappa_max, eta) : 2.0 * std::sin(eta) / lookahead;
   kappa = std::clamp(kappa, -kappa_max, kappa_max);
   intent_.curvature = kappa;
   const double side[2] = {1.0, -1.0};  // the right caster is outside a left turn

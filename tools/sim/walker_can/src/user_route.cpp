@@ -58,8 +58,19 @@ std::vector<Point2> resample(const std::vector<Point2>& in, double spacing) {
 /// Moving average of Eq. U2 with a window that shrinks symmetrically at the ends (so the
 /// ends stay put); a smoothed point that would come closer than c_hard to a wall is pulled
 /// back towards its original by bisection.
+/// Whether a walker whose rear axle is at q, heading along (dx, dy), keeps c_hard at its rear
+/// axle and at its front (front_reach ahead): a person minds the front of what they push.
+bool clear_enough(const OccupancyMap& map, Point2 q, double dx, double dy, double front_reach,
+                  const GridPlannerParams& p) {
+  const double norm = std::hypot(dx, dy);
+  if (map.clearance_at(q) < p.hard_clearance_m) return false;
+  if (norm < 1e-9) return true;
+  const Point2 front{q.x + front_reach * dx / norm, q.y + front_reach * dy / norm};
+  return map.clearance_at(front) >= p.hard_clearance_m;
+}
+
 std::vector<Point2> smooth(const OccupancyMap& map, const std::vector<Point2>& in, int half,
-                           const GridPlannerParams& p) {
+                           double front_reach, const GridPlannerParams& p) {
   const int n = static_cast<int>(in.size());
   std::vector<Point2> out(in);
   for (int i = 1; i + 1 < n; ++i) {
@@ -70,10 +81,10 @@ std::vector<Point2> smooth(const OccupancyMap& map, const std::vector<Point2>& i
       sum.y += in[j].y;
     }
     Point2 q{sum.x / (2 * k + 1), sum.y / (2 * k + 1)};
-    for (int it = 0; it < 6 && map.clearance_at(q) < p.hard_clearance_m; ++it) {
-      q = {0.5 * (q.x + in[i].x), 0.5 * (q.y + in[i].y)};
-    }
-    if (map.clearance_at(q) >= p.hard_clearance_m) out[i] = q;
+    const double dx = in[i + 1].x - in[i - 1].x, dy = in[i + 1].y - in[i - 1].y;
+    const auto ok = [&](Point2 r) { return clear_enough(map, r, dx, dy, front_reach, p); };
+    for (int it = 0; it < 6 && !ok(q); ++it) q = {0.5 * (q.x + in[i].x), 0.5 * (q.y + in[i].y)};
+    if (ok(q)) out[i] = q;
   }
   return out;
 }
@@ -158,7 +169,7 @@ ShapedRoute shape_route(const OccupancyMap& map, const GridRoute& route, Point2 
   if (distance(start, goal) < 1e-9) return {{start}, {start}};
   std::vector<Point2> pts = resample(raw, shape.spacing_m);
   const int half = static_cast<int>(std::lround(0.5 * shape.smoothing_m / shape.spacing_m));
-  pts = smooth(map, pts, half, planner);
+  pts = smooth(map, pts, half, shape.front_reach_m, planner);
 
   // The lane offset of Eq. U3: a side and size of one's own, drifting along the way.
   std::uniform_real_distribution<double> magnitude(shape.offset_min_m, shape.offset_max_m);
@@ -181,13 +192,13 @@ ShapedRoute shape_route(const OccupancyMap& map, const GridRoute& route, Point2 
     const Point2 normal{-ty / norm, tx / norm};
     for (double o = fade * (o0 + u); std::fabs(o) > 1e-3; o *= 0.7) {
       const Point2 q{pts[i].x + o * normal.x, pts[i].y + o * normal.y};
-      if (map.clearance_at(q) >= planner.hard_clearance_m) {
+      if (clear_enough(map, q, tx, ty, shape.front_reach_m, planner)) {
         shifted[i] = q;
         break;
       }
     }
   }
-  return {smooth(map, shifted, half, planner), std::move(pts)};
+  return {smooth(map, shifted, half, shape.front_reach_m, planner), std::move(pts)};
 }
 
 }  // namespace harc::walker_can_sim

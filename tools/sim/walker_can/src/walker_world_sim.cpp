@@ -38,6 +38,7 @@ void WalkerWorldSim::step(Duration now) {
     obs.t = std::chrono::duration<double>(*last_).count();
     obs.pose = world_.state().pose;
     obs.in_contact = world_.state().in_contact;
+    obs.clearance = world_.state().clearance;
     for (int i = 0; i < 2; ++i) {
       obs.alpha[i] = sim_.angle(i);
       obs.alpha_rate[i] = sim_.rate(i);

@@ -9,7 +9,9 @@
 // offset), never the arbitration's.
 // Steering: pure pursuit on the rear-axle centre with look-ahead ℓ_d: the target point lies ℓ_d
 // ahead along the route from the nearest point; η is its bearing in the body frame and
-// κ = 2 sin η / ℓ_d (Eq. U4; |η| > π/2: the tightest turn to its side). Each caster's wanted
+// κ = 2 sin η / ℓ_d (Eq. U4; |η| > π/2: the tightest turn to its side). Where it is tight a
+// person looks closer and steers more precisely: ℓ_d = max(ℓ_min, ℓ₀ min(1, c / c_tight)),
+// c the walker's clearance now. Each caster's wanted
 // angle is Ackermann's, α*_r = atan(L κ / (1 + κ W/2)), α*_l = atan(L κ / (1 − κ W/2)) (Eq. U5),
 // limited to ±alpha_max.
 // Hands: on each caster τ_h = s (k (α* − α) − d α̇) − c τ̃ (Eq. U6), limited to ±hand_max,
@@ -51,15 +53,17 @@ const char* to_string(UserPhase phase);
 struct UserParams {
   GridPlannerParams planner;
   RouteShapeParams route;
-  double lookahead_m = 0.9;  ///< ℓ_d, Eq. U4
-  double alpha_max = 1.2;    ///< rad
-  double stiffness = 2.0;    ///< k, N·m/rad, Eq. U6
-  double damping = 0.25;     ///< d, N·m·s/rad
-  double hand_max = 3.0;     ///< N·m
-  double reaction_s = 0.15;  ///< t_r
-  double feel_torque = 0.3;  ///< τ_feel, N·m
-  double yield = 0.8;        ///< Y
-  double speed_mean = 0.8;   ///< v_pref drawn from N(speed_mean, speed_spread) ...
+  double lookahead_m = 0.9;        ///< ℓ₀, Eq. U4
+  double lookahead_min_m = 0.5;    ///< ℓ_min
+  double tight_clearance_m = 0.4;  ///< c_tight
+  double alpha_max = 1.2;          ///< rad
+  double stiffness = 2.0;          ///< k, N·m/rad, Eq. U6
+  double damping = 0.25;           ///< d, N·m·s/rad
+  double hand_max = 3.0;           ///< N·m
+  double reaction_s = 0.15;        ///< t_r
+  double feel_torque = 0.3;        ///< τ_feel, N·m
+  double yield = 0.8;              ///< Y
+  double speed_mean = 0.8;         ///< v_pref drawn from N(speed_mean, speed_spread) ...
   double speed_spread = 0.08;
   double speed_min = 0.5, speed_max = 1.1;  ///< ... within these, m/s
   double speed_sigma = 0.06;                ///< σ_v, relative
@@ -69,7 +73,7 @@ struct UserParams {
   double accel = 0.5;                       ///< m/s²
   double goal_tolerance_m = 0.3;
   double backoff_speed = -0.2;  ///< m/s
-  double backoff_s = 0.8;
+  double backoff_s = 1.5;
   // Opposing users only: the fight starts when the felt push first exceeds feel_torque/2
   // and lasts a time drawn from [fight_min_s, fight_max_s].
   double fight_share = 1.0;
@@ -88,6 +92,7 @@ struct UserObservation {
   double alpha_rate[2] = {0.0, 0.0};    ///< rad/s
   double motor_torque[2] = {0.0, 0.0};  ///< the guidance on the casters, N·m
   bool in_contact = false;
+  double clearance = 1e9;  ///< the walker's clearance to walls, m (what the user sees)
 };
 
 struct UserAction {
@@ -128,7 +133,7 @@ class SimulatedUser {
 
  private:
   RouteStatus plan(const Pose2& from);
-  Point2 pursuit_target(const Pose2& pose);
+  Point2 pursuit_target(const Pose2& pose, double lookahead);
   double hand(int i, const UserObservation& obs, bool fighting) const;
 
   UserBehaviour behaviour_;

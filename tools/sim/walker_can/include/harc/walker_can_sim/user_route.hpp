@@ -16,6 +16,8 @@
 //    (correlation length ℓ_u, stationary deviation σ_u), along the smoothed route's left
 //    normal, faded in and out over `fade_m` at the ends and limited where the route passes
 //    close to walls to what keeps c ≥ c_hard (Eq. U3); smoothed once more.
+// Every smoothed or shifted point keeps c ≥ c_hard both at itself (the rear axle) and
+// front_reach_m ahead along the route (the walker's front), or stays where it was.
 // Expected outcomes are statuses (RouteStatus), not exceptions.
 #include <cstdint>
 #include <random>
@@ -40,6 +42,9 @@ struct RouteShapeParams {
   double drift_sigma_m = 0.05;  ///< σ_u of Eq. U3
   double drift_length_m = 3.0;  ///< ℓ_u of Eq. U3
   double fade_m = 1.0;
+  /// The walker's front (its front footprint circle) ahead of the rear axle: shifted and
+  /// smoothed points keep c_hard there too, along the route's direction.
+  double front_reach_m = 0.55;
 };
 
 enum class RouteStatus : std::uint8_t { kFound, kStartBlocked, kGoalBlocked, kNoPath };
