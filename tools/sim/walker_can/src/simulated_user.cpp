@@ -71,13 +71,17 @@ SimulatedUser::SimulatedUser(UserBehaviour behaviour, UserParams params,
                     params_.speed_time_s);
   std::normal_distribution<double> speed(params_.speed_mean, params_.speed_spread);
   v_pref_ = std::clamp(speed(rng_), params_.speed_min, params_.speed_max);
-  std::uniform_real_distribution<double> fight(params_.fight_min_s, params_.fight_max_s);
-  fight_s_ = fight(rng_);
 }
 
 RouteStatus SimulatedUser::set_goal(const OccupancyMap& map, const Pose2& pose, const Pose2& goal) {
   map_ = &map;
   goal_ = goal;
+  // Each goal is a new trip: an opposing user fights once on it, for a length of its own
+  // (drawn for every kind of user, so that the kinds share their draws).
+  std::uniform_real_distribution<double> fight(params_.fight_min_s, params_.fight_max_s);
+  fight_s_ = fight(rng_);
+  fight_started_.reset();
+  fought_ = false;
   return plan(pose);
 }
 
@@ -185,7 +189,8 @@ UserAction SimulatedUser::act(const UserObservation& obs, double dt) {
                    -params_.alpha_max, params_.alpha_max);
   }
 
-  // The opposing user's fight: from the first clear push, for fight_s_, then never again.
+  // The opposing user's fight: from the first clear push, for fight_s_, then not again on
+  // this trip.
   const double push = 0.5 * (felt_[0] + felt_[1]);
   if (behaviour_ == UserBehaviour::kOpposing && !fought_ && !fight_started_ &&
       std::fabs(push) > 0.5 * params_.feel_torque) {

@@ -171,6 +171,10 @@ TEST(SimulatedUser, OpposingUserFightsAPushForAWhileThenGivesIn) {
   }
   EXPECT_GT(fought, 1.0);
   EXPECT_GT(gave_in, 0.4);
+  // A new goal is a new trip: the opposing user fights the next push again.
+  ASSERT_EQ(opposing.set_goal(map, {1.5, 3.7, 0.0}, {6.0, 3.7, 0.0}), RouteStatus::kFound);
+  for (const double end = t + 1.0; t < end; t += dt) opposing.act(pushed(t, 0.4), dt);
+  EXPECT_EQ(opposing.intent().phase, UserPhase::kOpposing);
 }
 
 TEST(SimulatedUser, IsDeterministicForASeedAndVariesAcrossSeeds) {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "harc/walker_can_sim/walker_sim.hpp"
+#include "harc/walker_can_sim/walker_world_sim.hpp"
 #include "test_maps.hpp"
 
 namespace harc::walker_can_sim {
@@ -45,6 +46,36 @@ TEST(WalkerKinematics, CastersSetTheTurnAsTheEncodersReport) {
   EXPECT_NEAR(s.pose.theta, M_PI / 2, 1e-6);
   EXPECT_NEAR(s.path_length, M_PI / 2, 1e-6);
   EXPECT_EQ(s.collisions, 0U);
+}
+
+TEST(WalkerWorld, TheEncodersAndCastersDeadReckonTheTruthPose) {
+  // What the bridge reads — rear wheel speeds and caster angles — integrated with W1/W2 gives
+  // the world's pose: one geometry for both. 34 s of a user walking the department's loop.
+  const OccupancyMap map = OccupancyMap::load("deploy/maps/department_floor.yaml");
+  WalkerSim sim;
+  const WalkerSimParams& p = sim.params();
+  WalkerWorldSim world(sim, map, {10.0, 7.0, 0.0}, UserBehaviour::kCompliant,
+                       UserParams::for_behaviour(UserBehaviour::kCompliant), 4);
+  ASSERT_EQ(world.set_goal({35.0, 12.0, 0.0}), RouteStatus::kFound);
+  Pose2 reckoned = world.world().pose;
+  Duration t{0};
+  const Duration ms{1'000'000};
+  double worst_yaw_mismatch = 0.0;
+  while (!world.user().arrived() && t < Duration(std::chrono::seconds(60))) {
+    world.step(t += ms);
+    const double v = p.wheel_radius * (sim.wheel_speed(0) + sim.wheel_speed(1)) / 2.0;
+    const double omega = bicycle_yaw_rate(v, sim.angle(0), sim.angle(1), p.wheelbase);
+    const double omega_rear = p.wheel_radius * (sim.wheel_speed(0) - sim.wheel_speed(1)) / p.track;
+    worst_yaw_mismatch = std::max(worst_yaw_mismatch, std::fabs(omega - omega_rear));
+    reckoned = integrate_arc(reckoned, v, omega, 1e-3);
+  }
+  ASSERT_TRUE(world.user().arrived());
+  const Pose2& truth = world.world().pose;
+  EXPECT_GT(world.world().path_length, 25.0);
+  EXPECT_NEAR(reckoned.x, truth.x, 1e-6);
+  EXPECT_NEAR(reckoned.y, truth.y, 1e-6);
+  EXPECT_NEAR(walker_arbitration::wrap_angle(reckoned.theta - truth.theta), 0.0, 1e-6);
+  EXPECT_LT(worst_yaw_mismatch, 1e-9) << "the rear wheels' difference turns the walker as W1";
 }
 
 TEST(WalkerWorld, StopsAtTheWallAndCountsOneCollisionPerContact) {

@@ -74,8 +74,8 @@ struct UserParams {
   double goal_tolerance_m = 0.3;
   double backoff_speed = -0.2;  ///< m/s
   double backoff_s = 1.5;
-  // Opposing users only: the fight starts when the felt push first exceeds feel_torque/2
-  // and lasts a time drawn from [fight_min_s, fight_max_s].
+  // Opposing users only: on each trip (goal) the fight starts when the felt push first
+  // exceeds feel_torque/2 and lasts a time drawn from [fight_min_s, fight_max_s].
   double fight_share = 1.0;
   double opposing_bias = 0.25;  ///< rad
   double fight_min_s = 3.0, fight_max_s = 6.0;
@@ -150,7 +150,7 @@ class SimulatedUser {
   double felt_[2] = {0.0, 0.0};
   double fight_s_ = 0.0;  ///< drawn fight length
   std::optional<double> fight_started_;
-  bool fought_ = false;  ///< an opposing user fights once, then gives in
+  bool fought_ = false;  ///< an opposing user fights once per trip, then gives in
   double backoff_until_ = -1.0;
   UserIntent intent_;
 };
