@@ -38,6 +38,9 @@ if(HARC_PROFILE STREQUAL "full")
   harc_test(walker_world_sim_test
     SOURCES test/walker_world_test.cpp test/user_route_test.cpp test/simulated_user_test.cpp
     DEPS harc::walker_world_sim)
+  # The user under a guidance torque through the bridge's CANopen master (its DDS-free core).
+  harc_test(walker_guided_user_test SOURCES test/guided_user_test.cpp
+    DEPS harc::walker_world_sim harc::canopen)
   harc_test(walker_world_component_test SOURCES test/walker_world_component_test.cpp
     DEPS harc::runtime LABELS integration COMPONENTS walker_can_sim)
 endif()
