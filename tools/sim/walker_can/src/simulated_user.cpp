@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace harc::walker_can_sim {
 
@@ -82,6 +83,7 @@ RouteStatus SimulatedUser::set_goal(const OccupancyMap& map, const Pose2& pose, 
   fight_s_ = fight(rng_);
   fight_started_.reset();
   fought_ = false;
+  replanned_at_ = -std::numeric_limits<double>::infinity();
   return plan(pose);
 }
 
@@ -175,6 +177,15 @@ UserAction SimulatedUser::act(const UserObservation& obs, double dt) {
       std::max(params_.lookahead_min_m,
                params_.lookahead_m * std::min(1.0, obs.clearance / params_.tight_clearance_m));
   intent_.target = pursuit_target(obs.pose, lookahead);
+  // Taken far from their route (by the guidance, say), a person picks a new way from where
+  // they are rather than heading back to the old one.
+  const Point2 here{obs.pose.x, obs.pose.y};
+  if (distance(route_[progress_], here) > params_.replan_distance_m &&
+      obs.t - replanned_at_ >= params_.replan_interval_s) {
+    replanned_at_ = obs.t;
+    if (plan(obs.pose) != RouteStatus::kFound) return action;
+    intent_.target = pursuit_target(obs.pose, lookahead);
+  }
   const double eta = wrap_angle(
       std::atan2(intent_.target.y - obs.pose.y, intent_.target.x - obs.pose.x) - obs.pose.theta);
   const double kappa_max = std::tan(params_.alpha_max) / wheelbase_;

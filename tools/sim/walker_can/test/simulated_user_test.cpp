@@ -177,6 +177,27 @@ TEST(SimulatedUser, OpposingUserFightsAPushForAWhileThenGivesIn) {
   EXPECT_EQ(opposing.intent().phase, UserPhase::kOpposing);
 }
 
+TEST(SimulatedUser, TakenFarFromTheRoutePlansANewOneFromThere) {
+  const OccupancyMap map = OccupancyMap::load(kCrossing);
+  SimulatedUser user(UserBehaviour::kCompliant,
+                     UserParams::for_behaviour(UserBehaviour::kCompliant), WorldParams{}, 3);
+  ASSERT_EQ(user.set_goal(map, {0.8, 3.7, 0.0}, {6.6, 3.7, 0.0}), RouteStatus::kFound);
+  UserObservation o;
+  o.pose = {1.0, 3.7, 0.0};
+  user.act(o, 0.01);
+  EXPECT_NEAR(user.route().front().x, 0.8, 1e-12) << "on its route: no new plan";
+  o.t = 0.5;
+  o.pose = {3.7, 1.2, M_PI / 2};  // carried into the south arm
+  user.act(o, 0.01);
+  EXPECT_NEAR(user.route().front().x, 3.7, 1e-12) << "a new route from where it stands";
+  EXPECT_NEAR(user.route().front().y, 1.2, 1e-12);
+  EXPECT_NEAR(user.route().back().x, 6.6, 1e-12);
+  o.t = 1.0;
+  o.pose = {1.0, 3.7, 0.0};  // carried back west within replan_interval_s: no plan yet
+  user.act(o, 0.01);
+  EXPECT_NEAR(user.route().front().y, 1.2, 1e-12);
+}
+
 TEST(SimulatedUser, IsDeterministicForASeedAndVariesAcrossSeeds) {
   const Pose2 start{10.0, 7.0, 0.0}, goal{20.0, 7.0, 0.0};
   const Outcome a = walk(kDepartment, start, goal, UserBehaviour::kDeviating, 11, 6.0);

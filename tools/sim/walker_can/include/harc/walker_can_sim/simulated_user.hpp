@@ -24,7 +24,8 @@
 // v ≤ √(2 a_stop d_goal), slowed to a walk while the heading is far off (cos η); reached at
 // a rate of at most accel (Eq. U7). Within goal_tolerance of the goal the user stops.
 // Contact: pushed into a wall, the user backs off (backoff_speed for backoff_s) and plans
-// again from where they stand.
+// again from where they stand; so they do when taken farther than replan_distance_m from
+// their route.
 #include <cstdint>
 #include <optional>
 #include <random>
@@ -74,6 +75,10 @@ struct UserParams {
   double goal_tolerance_m = 0.3;
   double backoff_speed = -0.2;  ///< m/s
   double backoff_s = 1.5;
+  /// Farther than this from the nearest point of their route, the user plans a new one from
+  /// where they stand (at most once per replan_interval_s).
+  double replan_distance_m = 1.5;
+  double replan_interval_s = 2.0;
   // Opposing users only: on each trip (goal) the fight starts when the felt push first
   // exceeds feel_torque/2 and lasts a time drawn from [fight_min_s, fight_max_s].
   double fight_share = 1.0;
@@ -152,6 +157,7 @@ class SimulatedUser {
   std::optional<double> fight_started_;
   bool fought_ = false;  ///< an opposing user fights once per trip, then gives in
   double backoff_until_ = -1.0;
+  double replanned_at_ = 0.0;
   UserIntent intent_;
 };
 
