@@ -57,7 +57,8 @@ struct GridRoute {
 };
 
 /// A* of Eq. U1 from the cell of `start` to the cell of `goal`. The start and goal cells
-/// must be free; their own clearance may be below c_hard (a walker parked by a wall).
+/// must be free (kStartBlocked, kGoalBlocked), the goal not dangerous; their own clearance
+/// may be below c_hard (a walker parked by a wall).
 GridRoute plan_grid_route(const walker_arbitration::OccupancyMap& map,
                           walker_arbitration::Point2 start, walker_arbitration::Point2 goal,
                           const GridPlannerParams& params);
