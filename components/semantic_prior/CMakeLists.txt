@@ -19,7 +19,9 @@ target_link_libraries(semantic_campus_generate PRIVATE harc::semantic_prior)
 target_compile_options(semantic_campus_generate PRIVATE ${HARC_WARNINGS})
 
 harc_test(semantic_prior_data_test
-  SOURCES test/classes_test.cpp
-  DEPS harc::semantic_prior)
+  SOURCES test/classes_test.cpp test/npy_test.cpp test/semantic_map_test.cpp test/sdd_test.cpp
+          test/ground_truth_test.cpp test/metrics_test.cpp test/dataset_test.cpp
+  DEPS harc::semantic_prior ${OpenCV_LIBS})
+harc_test(semantic_campus_test SOURCES test/campus_test.cpp DEPS harc::semantic_prior)
 
 # --- models (harc_semantic_prior_dl) -----------------------------------------------------

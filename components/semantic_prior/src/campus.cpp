@@ -16,16 +16,17 @@ constexpr std::uint8_t idx(C c) { return static_cast<std::uint8_t>(c); }
 
 struct Road {
   cv::Point a, b;
-  int width = 7;        ///< road, cells
-  int bike = 0;         ///< bike lane width each side, cells (0 = none)
-  int sidewalk = 3;     ///< sidewalk width each side, cells
+  int width = 7;     ///< road, cells
+  int bike = 0;      ///< bike lane width each side, cells (0 = none)
+  int sidewalk = 3;  ///< sidewalk width each side, cells
   int crossings = 2;
 };
 
 /// The painting state of one scene: the class image, the roads still to paint, the places.
 class Canvas {
  public:
-  Canvas(int size, Rng& random) : m(size, size, CV_8U, cv::Scalar(idx(C::kGrass))), s(size), rng(random) {}
+  Canvas(int size, Rng& random)
+      : m(size, size, CV_8U, cv::Scalar(idx(C::kGrass))), s(size), rng(random) {}
 
   /// A length in the 256-cell design frame, scaled to the map.
   int u(double v) const { return static_cast<int>(std::lround(v * s / 256.0)); }
@@ -80,7 +81,8 @@ class Canvas {
   /// Paints every road added: sidewalks, then bike lanes, then carriageways, then the
   /// intersection zones where roads meet and the crossings along each road.
   void paint_roads() {
-    for (const Road& rd : roads) line(rd.a, rd.b, rd.width + 2 * rd.bike + 2 * rd.sidewalk, C::kPedestrianArea);
+    for (const Road& rd : roads)
+      line(rd.a, rd.b, rd.width + 2 * rd.bike + 2 * rd.sidewalk, C::kPedestrianArea);
     for (const Road& rd : roads) {
       if (rd.bike > 0) line(rd.a, rd.b, rd.width + 2 * rd.bike, C::kBicycleRoad);
     }
@@ -121,8 +123,12 @@ class Canvas {
     if (t < 0 || t > 1 || v < 0 || v > 1) return;
     const cv::Point c(p1 + t * d1);
     const int half = (std::max(r1.width, r2.width) + 2 * std::max(r1.bike, r2.bike)) / 2 + 1;
-    paint_over([&](cv::Mat& km) { cv::rectangle(km, cv::Rect(c - cv::Point(half, half), c + cv::Point(half, half)), cv::Scalar(1), cv::FILLED); },
-               {C::kVehicleRoad, C::kBicycleRoad}, C::kIntersectionZone);
+    paint_over(
+        [&](cv::Mat& km) {
+          cv::rectangle(km, cv::Rect(c - cv::Point(half, half), c + cv::Point(half, half)),
+                        cv::Scalar(1), cv::FILLED);
+        },
+        {C::kVehicleRoad, C::kBicycleRoad}, C::kIntersectionZone);
   }
 
   /// A building with `entrances` doors on sides that face a walkway where there is one; each
@@ -189,7 +195,9 @@ class Canvas {
     std::vector<cv::Point> walk{out_from};
     for (int k = 0; k < u(30) && inside(q.y, q.x); ++k) {
       const std::uint8_t c = at(q.y, q.x);
-      if (c == idx(C::kPedestrianArea) || c == idx(C::kIntersectionZone) || c == idx(C::kShadedArea)) break;
+      if (c == idx(C::kPedestrianArea) || c == idx(C::kIntersectionZone) ||
+          c == idx(C::kShadedArea))
+        break;
       if (c == idx(C::kVehicleRoad) || c == idx(C::kBuilding)) break;
       q += dir;
     }
@@ -249,15 +257,21 @@ void parking(Canvas& k, cv::Point a, cv::Point b) {
   b.x = std::clamp(b.x, 0, k.s);
   b.y = std::clamp(b.y, 0, k.s);
   if (b.x - a.x < 6 || b.y - a.y < 6) return;
-  k.paint_over([&](cv::Mat& km) { cv::rectangle(km, cv::Rect(a - cv::Point(2, 2), b + cv::Point(2, 2)), cv::Scalar(1), cv::FILLED); },
-               {C::kGrass, C::kTreeFoliage}, C::kPedestrianArea);
+  k.paint_over(
+      [&](cv::Mat& km) {
+        cv::rectangle(km, cv::Rect(a - cv::Point(2, 2), b + cv::Point(2, 2)), cv::Scalar(1),
+                      cv::FILLED);
+      },
+      {C::kGrass, C::kTreeFoliage}, C::kPedestrianArea);
   k.rect(a, b, C::kParking);
   // A driving aisle through the longer side.
   const cv::Rect box(a, b);
   if (box.width >= box.height) {
-    k.line({box.x, box.y + box.height / 2}, {box.x + box.width - 1, box.y + box.height / 2}, std::max(2, k.u(4)), C::kVehicleRoad);
+    k.line({box.x, box.y + box.height / 2}, {box.x + box.width - 1, box.y + box.height / 2},
+           std::max(2, k.u(4)), C::kVehicleRoad);
   } else {
-    k.line({box.x + box.width / 2, box.y}, {box.x + box.width / 2, box.y + box.height - 1}, std::max(2, k.u(4)), C::kVehicleRoad);
+    k.line({box.x + box.width / 2, box.y}, {box.x + box.width / 2, box.y + box.height - 1},
+           std::max(2, k.u(4)), C::kVehicleRoad);
   }
   k.parking_lots.push_back(box);
 }
@@ -267,11 +281,14 @@ void scatter_buildings(Canvas& k, int n, double wlo, double whi, double hlo, dou
   int placed = 0;
   for (int tries = 0; tries < 80 && placed < n; ++tries) {
     const int w = k.r(wlo, whi), h = k.r(hlo, hhi);
-    const int x = k.rng.integer(0, std::max(1, k.s - w)), y = k.rng.integer(0, std::max(1, k.s - h));
+    const int x = k.rng.integer(0, std::max(1, k.s - w)),
+              y = k.rng.integer(0, std::max(1, k.s - h));
     bool clear = true;
     for (int yy = y - 4; yy < y + h + 4 && clear; yy += 2) {
       for (int xx = x - 4; xx < x + w + 4 && clear; xx += 2) {
-        if (k.inside(yy, xx) && k.at(yy, xx) != idx(C::kGrass) && k.at(yy, xx) != idx(C::kTreeFoliage)) clear = false;
+        if (k.inside(yy, xx) && k.at(yy, xx) != idx(C::kGrass) &&
+            k.at(yy, xx) != idx(C::kTreeFoliage))
+          clear = false;
       }
     }
     if (!clear) continue;
@@ -293,7 +310,9 @@ void grid_blocks(Canvas& k) {
   // Buildings in the blocks, set back from the sidewalks.
   scatter_buildings(k, k.rng.integer(4, 7), 25, 60, 20, 50);
   for (int i = 0; i < 3; ++i) {
-    k.path({k.p(k.rng.uniform(0, 256), k.rng.uniform(0, 256)), k.p(k.rng.uniform(0, 256), k.rng.uniform(0, 256))}, std::max(2, k.r(2, 4)));
+    k.path({k.p(k.rng.uniform(0, 256), k.rng.uniform(0, 256)),
+            k.p(k.rng.uniform(0, 256), k.rng.uniform(0, 256))},
+           std::max(2, k.r(2, 4)));
   }
 }
 
@@ -310,12 +329,15 @@ void quad(Canvas& k) {
   const int gap = k.r(4, 10);
   // Buildings on three or four sides of the quad.
   const int sides = k.rng.integer(3, 4);
-  const cv::Rect boxes[4] = {cv::Rect(cv::Point(a.x, a.y - walk - gap - depth), cv::Point(b.x, a.y - walk - gap)),
-                             cv::Rect(cv::Point(a.x, b.y + walk + gap), cv::Point(b.x, b.y + walk + gap + depth)),
-                             cv::Rect(cv::Point(a.x - walk - gap - depth, a.y), cv::Point(a.x - walk - gap, b.y)),
-                             cv::Rect(cv::Point(b.x + walk + gap, a.y), cv::Point(b.x + walk + gap + depth, b.y))};
+  const cv::Rect boxes[4] = {
+      cv::Rect(cv::Point(a.x, a.y - walk - gap - depth), cv::Point(b.x, a.y - walk - gap)),
+      cv::Rect(cv::Point(a.x, b.y + walk + gap), cv::Point(b.x, b.y + walk + gap + depth)),
+      cv::Rect(cv::Point(a.x - walk - gap - depth, a.y), cv::Point(a.x - walk - gap, b.y)),
+      cv::Rect(cv::Point(b.x + walk + gap, a.y), cv::Point(b.x + walk + gap + depth, b.y))};
   for (int i = 0; i < sides; ++i) {
-    k.path({{boxes[i].x - 2, boxes[i].y + boxes[i].height / 2}, {boxes[i].x + boxes[i].width + 2, boxes[i].y + boxes[i].height / 2}}, walk);
+    k.path({{boxes[i].x - 2, boxes[i].y + boxes[i].height / 2},
+            {boxes[i].x + boxes[i].width + 2, boxes[i].y + boxes[i].height / 2}},
+           walk);
     k.building(boxes[i].tl(), boxes[i].br(), k.rng.integer(2, 3));
   }
   const int ry = k.s - k.r(8, 14);
@@ -360,7 +382,9 @@ void plaza(Canvas& k) {
   const double phase = k.rng.uniform(0, 2 * M_PI);
   for (int i = 0; i < rays; ++i) {
     const double a = phase + 2 * M_PI * i / rays + k.rng.uniform(-0.2, 0.2);
-    k.path({c, c + cv::Point(static_cast<int>(k.s * std::cos(a)), static_cast<int>(k.s * std::sin(a)))}, std::max(2, k.r(3, 6)));
+    k.path({c, c + cv::Point(static_cast<int>(k.s * std::cos(a)),
+                             static_cast<int>(k.s * std::sin(a)))},
+           std::max(2, k.r(3, 6)));
   }
   for (int i = 0; i < 4; ++i) {  // buildings in some corners
     if (!k.rng.chance(0.7)) continue;
@@ -374,25 +398,33 @@ void plaza(Canvas& k) {
   k.paint_roads();
   for (int i = 0; i < k.rng.integer(4, 8); ++i) {  // benches round the plaza edge
     const double a = k.rng.uniform(0, 2 * M_PI);
-    k.seats.push_back(c + cv::Point(static_cast<int>((radius - 4) * std::cos(a)), static_cast<int>((radius - 4) * std::sin(a))));
+    k.seats.push_back(c + cv::Point(static_cast<int>((radius - 4) * std::cos(a)),
+                                    static_cast<int>((radius - 4) * std::sin(a))));
   }
 }
 
 void park(Canvas& k) {
   if (k.rng.chance(0.6)) {  // a pond
     const cv::Point c = k.p(k.rng.uniform(70, 190), k.rng.uniform(70, 190));
-    cv::ellipse(k.m, c, cv::Size(k.r(12, 28), k.r(8, 18)), k.rng.uniform(0, 180), 0, 360, cv::Scalar(idx(C::kObstacle)), cv::FILLED);
+    cv::ellipse(k.m, c, cv::Size(k.r(12, 28), k.r(8, 18)), k.rng.uniform(0, 180), 0, 360,
+                cv::Scalar(idx(C::kObstacle)), cv::FILLED);
   }
   const int paths = k.rng.integer(3, 5);
   for (int i = 0; i < paths; ++i) {
     std::vector<cv::Point> pts;
     const int edge = k.rng.integer(0, 3);
     const double t = k.rng.uniform(20, 236);
-    pts.push_back(edge == 0 ? k.p(t, 0) : edge == 1 ? k.p(t, 255) : edge == 2 ? k.p(0, t) : k.p(255, t));
+    pts.push_back(edge == 0   ? k.p(t, 0)
+                  : edge == 1 ? k.p(t, 255)
+                  : edge == 2 ? k.p(0, t)
+                              : k.p(255, t));
     for (int w = 0; w < 3; ++w) pts.push_back(k.p(k.rng.uniform(40, 216), k.rng.uniform(40, 216)));
     const int edge2 = (edge + k.rng.integer(1, 3)) % 4;
     const double t2 = k.rng.uniform(20, 236);
-    pts.push_back(edge2 == 0 ? k.p(t2, 0) : edge2 == 1 ? k.p(t2, 255) : edge2 == 2 ? k.p(0, t2) : k.p(255, t2));
+    pts.push_back(edge2 == 0   ? k.p(t2, 0)
+                  : edge2 == 1 ? k.p(t2, 255)
+                  : edge2 == 2 ? k.p(0, t2)
+                               : k.p(255, t2));
     k.path(pts, std::max(2, k.r(3, 4)), {C::kGrass, C::kTreeFoliage, C::kPedestrianArea});
   }
   const int x = k.r(60, 180), y = k.r(60, 180);
@@ -401,8 +433,12 @@ void park(Canvas& k) {
   k.add_road(make_road(k, {-10, ry}, {k.s + 10, ry + k.r(-6, 6)}, 0.7));
   k.paint_roads();
   for (int i = 0; i < k.rng.integer(40, 80); ++i) {
-    k.paint_over([&](cv::Mat& km) { cv::circle(km, k.p(k.rng.uniform(0, 256), k.rng.uniform(0, 256)), std::max(2, k.r(2, 6)), cv::Scalar(1), cv::FILLED); },
-                 {C::kGrass}, C::kTreeFoliage);
+    k.paint_over(
+        [&](cv::Mat& km) {
+          cv::circle(km, k.p(k.rng.uniform(0, 256), k.rng.uniform(0, 256)), std::max(2, k.r(2, 6)),
+                     cv::Scalar(1), cv::FILLED);
+        },
+        {C::kGrass}, C::kTreeFoliage);
   }
 }
 
@@ -426,8 +462,12 @@ void courtyard(Canvas& k) {
   const int px = k.rng.integer(ia.x + 4, std::max(ia.x + 5, ib.x - 10));
   k.rect({px, ib.y}, {px + std::max(3, k.r(5, 7)), b.y}, C::kPedestrianArea);  // a passage
   for (int i = 0; i < k.rng.integer(6, 14); ++i) {
-    k.paint_over([&](cv::Mat& km) { cv::circle(km, cv::Point(k.rng.integer(ia.x, ib.x), k.rng.integer(ia.y, ib.y)), std::max(2, k.r(3, 5)), cv::Scalar(1), cv::FILLED); },
-                 {C::kGrass}, C::kTreeFoliage);
+    k.paint_over(
+        [&](cv::Mat& km) {
+          cv::circle(km, cv::Point(k.rng.integer(ia.x, ib.x), k.rng.integer(ia.y, ib.y)),
+                     std::max(2, k.r(3, 5)), cv::Scalar(1), cv::FILLED);
+        },
+        {C::kGrass}, C::kTreeFoliage);
   }
   k.add_road(make_road(k, {-10, k.s - m / 2}, {k.s + 10, k.s - m / 2}, 0.6));
   if (k.rng.chance(0.5)) k.add_road(make_road(k, {m / 2, -10}, {m / 2, k.s + 10}, 0.3));
@@ -451,7 +491,9 @@ void parking_campus(Canvas& k) {
   k.building({bx, by}, {bx + bw, by + k.r(45, 80)}, k.rng.integer(2, 3));
   const int lane_x = left ? x0 + lw + 3 : x0 - 3;
   k.path({{lane_x, y0}, {lane_x, y1}}, std::max(2, k.r(3, 5)));
-  for (int i = 0; i < 3; ++i) k.path({{lane_x, k.rng.integer(y0, y1)}, {bx + bw / 2, by + k.r(0, 60)}}, std::max(2, k.r(3, 5)));
+  for (int i = 0; i < 3; ++i)
+    k.path({{lane_x, k.rng.integer(y0, y1)}, {bx + bw / 2, by + k.r(0, 60)}},
+           std::max(2, k.r(3, 5)));
 }
 
 void terraces(Canvas& k) {
@@ -459,8 +501,10 @@ void terraces(Canvas& k) {
   std::vector<int> walls;
   for (int i = 1; i <= levels; ++i) walls.push_back(k.s * i / (levels + 1) + k.r(-12, 12));
   // Walkways along each terrace.
-  for (int y : walls) k.path({{0, y - k.r(8, 14)}, {k.s - 1, y - k.r(8, 14)}}, std::max(2, k.r(3, 5)));
-  for (int y : walls) k.line({0, y}, {k.s - 1, y}, std::max(2, k.u(3)), C::kObstacle);  // retaining wall
+  for (int y : walls)
+    k.path({{0, y - k.r(8, 14)}, {k.s - 1, y - k.r(8, 14)}}, std::max(2, k.r(3, 5)));
+  for (int y : walls)
+    k.line({0, y}, {k.s - 1, y}, std::max(2, k.u(3)), C::kObstacle);  // retaining wall
   // Stairs through each wall, walkways joining them.
   for (int y : walls) {
     for (int i = 0; i < k.rng.integer(1, 3); ++i) {
@@ -480,7 +524,8 @@ void terraces(Canvas& k) {
     const int y = top + (bottom - top - h) / 2;
     bool clear = true;
     for (int yy = y; yy < y + h && clear; ++yy) {
-      for (int xx = x; xx < x + w && clear; ++xx) clear = k.at(yy, xx) == idx(C::kGrass) || k.at(yy, xx) == idx(C::kTreeFoliage);
+      for (int xx = x; xx < x + w && clear; ++xx)
+        clear = k.at(yy, xx) == idx(C::kGrass) || k.at(yy, xx) == idx(C::kTreeFoliage);
     }
     if (clear) k.building({x, y}, {x + w, y + h}, k.rng.integer(1, 2));
   }
@@ -496,7 +541,8 @@ void bike_corridor(Canvas& k) {
   for (std::size_t i = 1; i < lane.size(); ++i) k.line(lane[i - 1], lane[i], bw, C::kBicycleRoad);
   for (int i = 0; i < k.rng.integer(3, 5); ++i) {  // walkways across the lane
     const int x = k.r(20, 236);
-    k.path({{x, 0}, {x + k.r(-40, 40), k.s - 1}}, std::max(2, k.r(3, 4)), {C::kGrass, C::kTreeFoliage, C::kPedestrianArea});
+    k.path({{x, 0}, {x + k.r(-40, 40), k.s - 1}}, std::max(2, k.r(3, 4)),
+           {C::kGrass, C::kTreeFoliage, C::kPedestrianArea});
   }
   scatter_buildings(k, k.rng.integer(3, 6), 25, 50, 20, 40);
   const int ry = k.s - k.r(8, 14);
@@ -507,9 +553,15 @@ void bike_corridor(Canvas& k) {
 using Family = void (*)(Canvas&);
 const std::vector<std::pair<std::string, Family>>& families() {
   static const std::vector<std::pair<std::string, Family>> kFamilies = {
-      {"grid_blocks", grid_blocks}, {"quad", quad},           {"boulevard", boulevard},
-      {"plaza", plaza},             {"park", park},           {"courtyard", courtyard},
-      {"parking_campus", parking_campus}, {"terraces", terraces}, {"bike_corridor", bike_corridor}};
+      {"grid_blocks", grid_blocks},
+      {"quad", quad},
+      {"boulevard", boulevard},
+      {"plaza", plaza},
+      {"park", park},
+      {"courtyard", courtyard},
+      {"parking_campus", parking_campus},
+      {"terraces", terraces},
+      {"bike_corridor", bike_corridor}};
   return kFamilies;
 }
 
@@ -524,16 +576,26 @@ void furnish(Canvas& k) {
     const cv::Point side(d.dir.y != 0 ? 1 : 0, d.dir.x != 0 ? 1 : 0);
     const cv::Point a = d.at - side * (d.width / 2);
     const cv::Point b = d.at + side * (d.width - d.width / 2) + d.dir * 3;
-    k.paint_over([&](cv::Mat& km) { cv::rectangle(km, cv::Rect(cv::Point(std::min(a.x, b.x), std::min(a.y, b.y)), cv::Point(std::max(a.x, b.x) + 1, std::max(a.y, b.y) + 1)), cv::Scalar(1), cv::FILLED); },
-                 {C::kPedestrianArea, C::kGrass}, C::kStairs);
+    k.paint_over(
+        [&](cv::Mat& km) {
+          cv::rectangle(km,
+                        cv::Rect(cv::Point(std::min(a.x, b.x), std::min(a.y, b.y)),
+                                 cv::Point(std::max(a.x, b.x) + 1, std::max(a.y, b.y) + 1)),
+                        cv::Scalar(1), cv::FILLED);
+        },
+        {C::kPedestrianArea, C::kGrass}, C::kStairs);
   }
   // Shade: paving within a few cells on the sun-far side (+x, +y) of each building.
   for (const cv::Rect& b : k.buildings) {
     const int depth = std::max(2, k.r(3, 7));
-    k.paint_over([&](cv::Mat& km) {
-      cv::rectangle(km, cv::Rect(b.x + 2, b.y + b.height, b.width + depth, depth), cv::Scalar(1), cv::FILLED);
-      cv::rectangle(km, cv::Rect(b.x + b.width, b.y + 2, depth, b.height + depth), cv::Scalar(1), cv::FILLED);
-    }, {C::kPedestrianArea}, C::kShadedArea);
+    k.paint_over(
+        [&](cv::Mat& km) {
+          cv::rectangle(km, cv::Rect(b.x + 2, b.y + b.height, b.width + depth, depth),
+                        cv::Scalar(1), cv::FILLED);
+          cv::rectangle(km, cv::Rect(b.x + b.width, b.y + 2, depth, b.height + depth),
+                        cv::Scalar(1), cv::FILLED);
+        },
+        {C::kPedestrianArea}, C::kShadedArea);
   }
   // Trees on grass, some over the edge of a walkway.
   for (int i = 0; i < k.rng.integer(12, 30); ++i) {
@@ -554,8 +616,11 @@ void furnish(Canvas& k) {
   std::vector<cv::Point> seat_cells;
   for (const cv::Point& s : k.seats) {
     const int w = std::max(2, k.u(3)), h = std::max(3, k.u(5));
-    k.paint_over([&](cv::Mat& km) { cv::rectangle(km, cv::Rect(s.x, s.y - h / 2, w, h), cv::Scalar(1), cv::FILLED); },
-                 {C::kGrass, C::kPedestrianArea, C::kTreeFoliage}, C::kSittingArea);
+    k.paint_over(
+        [&](cv::Mat& km) {
+          cv::rectangle(km, cv::Rect(s.x, s.y - h / 2, w, h), cv::Scalar(1), cv::FILLED);
+        },
+        {C::kGrass, C::kPedestrianArea, C::kTreeFoliage}, C::kSittingArea);
     if (k.inside(s.y, s.x) && k.at(s.y, s.x) == idx(C::kSittingArea)) seat_cells.push_back(s);
   }
   k.seats = seat_cells;
@@ -565,8 +630,9 @@ void furnish(Canvas& k) {
     const std::uint8_t c = k.at(y, x);
     if (c != idx(C::kPedestrianArea) && c != idx(C::kGrass)) continue;
     const int w = k.rng.integer(1, 3);
-    k.paint_over([&](cv::Mat& km) { cv::rectangle(km, cv::Rect(x, y, w, w), cv::Scalar(1), cv::FILLED); },
-                 {C::kPedestrianArea, C::kGrass}, C::kObstacle);
+    k.paint_over(
+        [&](cv::Mat& km) { cv::rectangle(km, cv::Rect(x, y, w, w), cv::Scalar(1), cv::FILLED); },
+        {C::kPedestrianArea, C::kGrass}, C::kObstacle);
   }
   // Every class at least once: what a family did not draw is added in a small form.
   const auto count = [&](C c) { return cv::countNonZero(k.m == idx(c)); };
@@ -574,7 +640,8 @@ void furnish(Canvas& k) {
     const int x = k.rng.integer(8, k.s - 60), y = k.rng.integer(8, k.s - 40);
     parking(k, {x, y}, {x + k.r(25, 40), y + k.r(14, 22)});
   }
-  if (count(C::kBicycleRoad) == 0 || count(C::kVehicleRoad) == 0 || count(C::kIntersectionZone) == 0) {
+  if (count(C::kBicycleRoad) == 0 || count(C::kVehicleRoad) == 0 ||
+      count(C::kIntersectionZone) == 0) {
     Road rd = make_road(k, {-10, k.r(4, 10)}, {k.s + 10, k.r(4, 10)}, 1.0);
     rd.bike = std::max(2, rd.bike);
     rd.crossings = std::max(1, rd.crossings);
@@ -585,7 +652,11 @@ void furnish(Canvas& k) {
     for (int tries = 0; tries < 2000; ++tries) {
       const int y = k.rng.integer(2, k.s - 6), x = k.rng.integer(2, k.s - 6);
       if (paved(k.at(y, x))) {
-        k.paint_over([&](cv::Mat& km) { cv::rectangle(km, cv::Rect(x, y, 4, 4), cv::Scalar(1), cv::FILLED); }, {C::kPedestrianArea}, C::kStairs);
+        k.paint_over(
+            [&](cv::Mat& km) {
+              cv::rectangle(km, cv::Rect(x, y, 4, 4), cv::Scalar(1), cv::FILLED);
+            },
+            {C::kPedestrianArea}, C::kStairs);
         break;
       }
     }
@@ -618,7 +689,8 @@ std::vector<Place> collect_places(const Canvas& k) {
     for (int i = 0; i < 4; ++i) {
       const int y = lot.y + 1 + static_cast<int>((lot.height - 2) * (i % 2 == 0 ? 0.2 : 0.8));
       const int x = lot.x + 1 + static_cast<int>((lot.width - 2) * (i < 2 ? 0.25 : 0.75));
-      if (k.inside(y, x) && k.at(y, x) == idx(C::kParking)) places.push_back({PlaceKind::kParking, y, x, 1.5});
+      if (k.inside(y, x) && k.at(y, x) == idx(C::kParking))
+        places.push_back({PlaceKind::kParking, y, x, 1.5});
     }
   }
   // Border: the middle of each run of paved, bike, road or crossing cells along each edge.
@@ -635,11 +707,19 @@ std::vector<Place> collect_places(const Canvas& k) {
       const int col = edge == 2 ? 0 : edge == 3 ? s - 1 : i;
       const bool ok = i < s && usable(k.at(row, col));
       const std::uint8_t cls = i < s ? k.at(row, col) : 255;
-      const bool same = ok && run_start >= 0 && (cls == run_class || (paved(cls) && run_class == idx(C::kShadedArea)) || (cls == idx(C::kShadedArea) && paved(run_class)));
+      const bool same = ok && run_start >= 0 &&
+                        (cls == run_class || (paved(cls) && run_class == idx(C::kShadedArea)) ||
+                         (cls == idx(C::kShadedArea) && paved(run_class)));
       if (run_start >= 0 && !same) {
         const int mid = (run_start + i - 1) / 2;
-        places.push_back({PlaceKind::kBorder, edge == 0 ? 0 : edge == 1 ? s - 1 : mid,
-                          edge == 2 ? 0 : edge == 3 ? s - 1 : mid, 2.0});
+        places.push_back({PlaceKind::kBorder,
+                          edge == 0   ? 0
+                          : edge == 1 ? s - 1
+                                      : mid,
+                          edge == 2   ? 0
+                          : edge == 3 ? s - 1
+                                      : mid,
+                          2.0});
         run_start = -1;
       }
       if (ok && run_start < 0) {

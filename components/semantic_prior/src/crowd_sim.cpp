@@ -122,7 +122,8 @@ class Simulator {
     const Place& a = scene_.places[static_cast<std::size_t>(from)];
     const auto cells = field(profile, to).route_from(a.row, a.col);
     std::vector<Point2> pts;
-    for (const auto& [r, c] : cells) pts.push_back({(c + 0.5) * map_.resolution, (r + 0.5) * map_.resolution});
+    for (const auto& [r, c] : cells)
+      pts.push_back({(c + 0.5) * map_.resolution, (r + 0.5) * map_.resolution});
     if (pts.size() < 2) return pts;
     // Moving average over 5 cells takes the grid's staircase out; the ends stay.
     std::vector<Point2> smooth = pts;
@@ -145,10 +146,12 @@ class Simulator {
       const double ramp = std::min({1.0, i / 6.0, (smooth.size() - 1 - i) / 6.0});
       for (double o = offset * ramp; std::fabs(o) > 0.02; o *= 0.5) {
         const Point2 q{smooth[i].x + o * nx, smooth[i].y + o * ny};
-        const int qc = static_cast<int>(q.x / map_.resolution), qr = static_cast<int>(q.y / map_.resolution);
+        const int qc = static_cast<int>(q.x / map_.resolution),
+                  qr = static_cast<int>(q.y / map_.resolution);
         if (qr < 0 || qc < 0 || qr >= map_.height || qc >= map_.width) continue;
         const std::uint8_t here = map_.cells[static_cast<std::size_t>(qr) * map_.width + qc];
-        if (cost[static_cast<std::size_t>(qr) * map_.width + qc] <= kCost[static_cast<std::size_t>(profile)][cls(smooth[i].x, smooth[i].y)] + 0.01F &&
+        if (cost[static_cast<std::size_t>(qr) * map_.width + qc] <=
+                kCost[static_cast<std::size_t>(profile)][cls(smooth[i].x, smooth[i].y)] + 0.01F &&
             here != idx_entrance()) {
           smooth[i] = q;
           break;
@@ -183,15 +186,17 @@ class Simulator {
   void agent(int id, double t0) {
     const double u = rng_.uniform();
     const AgentType type = u < config_.biker_share ? AgentType::kBiker
-                           : u < config_.biker_share + config_.skater_share ? AgentType::kSkater
-                                                                             : AgentType::kPedestrian;
-    const int profile = type == AgentType::kBiker    ? kBikerProfile
-                        : type == AgentType::kSkater ? kSkaterProfile
+                           : u < config_.biker_share + config_.skater_share
+                               ? AgentType::kSkater
+                               : AgentType::kPedestrian;
+    const int profile = type == AgentType::kBiker             ? kBikerProfile
+                        : type == AgentType::kSkater          ? kSkaterProfile
                         : rng_.chance(config_.shortcut_share) ? kShortcutWalker
                                                               : kWalker;
-    const double v_des = type == AgentType::kBiker    ? std::clamp(rng_.normal(4.2, 0.9), 2.0, 6.5)
-                         : type == AgentType::kSkater ? std::clamp(rng_.normal(2.8, 0.5), 1.5, 4.5)
-                                                      : std::clamp(rng_.normal(1.35, 0.25), 0.6, 2.0);
+    const double v_des = type == AgentType::kBiker ? std::clamp(rng_.normal(4.2, 0.9), 2.0, 6.5)
+                         : type == AgentType::kSkater
+                             ? std::clamp(rng_.normal(2.8, 0.5), 1.5, 4.5)
+                             : std::clamp(rng_.normal(1.35, 0.25), 0.6, 2.0);
     const double offset = rng_.normal(0.0, type == AgentType::kPedestrian ? 0.45 : 0.3);
 
     int from = pick_place(type, profile, -1, false);
@@ -226,7 +231,9 @@ class Simulator {
         if (origin.kind == PlaceKind::kEntrance) stops.push_back({0.0, rng_.uniform(0.5, 2.0)});
         if (origin.kind == PlaceKind::kParking) stops.push_back({0.0, rng_.uniform(2.0, 6.0)});
       }
-      const double p_wait = type == AgentType::kPedestrian ? 0.5 : type == AgentType::kSkater ? 0.4 : 0.3;
+      const double p_wait = type == AgentType::kPedestrian ? 0.5
+                            : type == AgentType::kSkater   ? 0.4
+                                                           : 0.3;
       const auto zone = static_cast<std::uint8_t>(C::kIntersectionZone);
       for (std::size_t i = 3; i < path.size(); ++i) {
         if (cls(path[i].x, path[i].y) == zone && cls(path[i - 1].x, path[i - 1].y) != zone &&
@@ -234,7 +241,8 @@ class Simulator {
           stops.push_back({s[i - 2], rng_.uniform(1.5, 8.0)});
         }
       }
-      if (rng_.chance(0.12)) stops.push_back({rng_.uniform(0.0, s.back()), rng_.uniform(3.0, 15.0)});
+      if (rng_.chance(0.12))
+        stops.push_back({rng_.uniform(0.0, s.back()), rng_.uniform(3.0, 15.0)});
       double end_dwell = 0.0;
       switch (dest.kind) {
         case PlaceKind::kEntrance: end_dwell = rng_.uniform(1.0, 4.0); break;
@@ -335,8 +343,9 @@ CrowdResult simulate_crowd(const CampusScene& scene, const CrowdConfig& config, 
   HARC_THROW_UNLESS(config.position_noise_m >= 0.0 && config.position_noise_m < 1.0,
                     config.position_noise_m);
   for (const Place& p : scene.places) {
-    HARC_THROW_UNLESS(p.row >= 0 && p.col >= 0 && p.row < scene.map.height && p.col < scene.map.width,
-                      p.row, p.col);
+    HARC_THROW_UNLESS(
+        p.row >= 0 && p.col >= 0 && p.row < scene.map.height && p.col < scene.map.width, p.row,
+        p.col);
   }
   return Simulator(scene, config, rng).run();
 }

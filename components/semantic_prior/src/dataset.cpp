@@ -71,13 +71,12 @@ GroundTruthPriors priors_from_annotations(const std::string& dir, const SddTrack
 
 void write_dataset_index(const std::string& path, const DatasetIndex& index) {
   std::ofstream out(path, std::ios::trunc);
-  out << "scenes:\n";
+  out << (index.scenes.empty() ? "scenes: []\n" : "scenes:\n");
   for (const SceneEntry& s : index.scenes) {
     out << "  - {name: " << s.name << ", layout: " << s.layout << ", dir: " << s.dir << "}\n";
   }
-  out << "unlabelled:\n";
+  out << (index.unlabelled.empty() ? "unlabelled: []\n" : "unlabelled:\n");
   for (const std::string& u : index.unlabelled) out << "  - " << u << "\n";
-  if (index.unlabelled.empty()) out << "  []\n";
   out.close();
   if (!out) throw IoError(str(path, ": cannot write the data set index"));
 }
@@ -92,7 +91,8 @@ DatasetIndex read_dataset_index(const std::string& path) {
   for (const yaml::Node& s : scenes.items()) {
     s.expect_map("{name: s, layout: quad, dir: s}");
     s.allow_keys({"name", "layout", "dir"});
-    index.scenes.push_back({s.at("name").as_string(), s.at("layout").as_string(), s.at("dir").as_string()});
+    index.scenes.push_back(
+        {s.at("name").as_string(), s.at("layout").as_string(), s.at("dir").as_string()});
   }
   if (const auto u = root.find("unlabelled")) {
     u->expect_sequence();

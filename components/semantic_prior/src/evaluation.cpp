@@ -34,8 +34,8 @@ std::string format_mean_std(const MeanStd& m, int digits) {
   return out.str();
 }
 
-void ResultsTable::add(const std::string& layer, const std::string& model,
-                       const std::string& scene, const PriorMetrics& metrics) {
+void ResultsTable::add(const std::string& layer, const std::string& model, const std::string& scene,
+                       const PriorMetrics& metrics) {
   if (std::find(layers_.begin(), layers_.end(), layer) == layers_.end()) layers_.push_back(layer);
   auto& models = model_order_[layer];
   if (std::find(models.begin(), models.end(), model) == models.end()) models.push_back(model);
@@ -54,7 +54,9 @@ std::vector<double> ResultsTable::values(const std::string& layer, const std::st
   HARC_THROW_UNLESS(metric == "kl" || metric == "rkl" || metric == "emd", metric);
   std::vector<double> v;
   for (const Row& r : it->second) {
-    v.push_back(metric == "kl" ? r.metrics.kl : metric == "rkl" ? r.metrics.reverse_kl : r.metrics.emd_m);
+    v.push_back(metric == "kl"    ? r.metrics.kl
+                : metric == "rkl" ? r.metrics.reverse_kl
+                                  : r.metrics.emd_m);
   }
   return v;
 }

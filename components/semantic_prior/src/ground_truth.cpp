@@ -61,8 +61,8 @@ GroundTruthPriors ground_truth_priors(const std::vector<Trajectory>& trajectorie
   for (const Trajectory& tr : trajectories) {
     for (std::size_t i = 0; i < tr.points.size(); ++i) {
       const TrackPoint& p = tr.points[i];
-      HARC_THROW_UNLESS(std::isfinite(p.t) && std::isfinite(p.x) && std::isfinite(p.y),
-                        tr.track_id, i, p.t, p.x, p.y);
+      HARC_THROW_UNLESS(std::isfinite(p.t) && std::isfinite(p.x) && std::isfinite(p.y), tr.track_id,
+                        i, p.t, p.x, p.y);
       if (i == 0) continue;
       const TrackPoint& a = tr.points[i - 1];
       const double dt = p.t - a.t;
@@ -78,7 +78,8 @@ GroundTruthPriors ground_truth_priors(const std::vector<Trajectory>& trajectorie
     }
   }
   for (int r = 0; r < height; ++r) {
-    for (int c = 0; c < width; ++c) out.dwell_time.at(r, c) = static_cast<float>(time.at<double>(r, c));
+    for (int c = 0; c < width; ++c)
+      out.dwell_time.at(r, c) = static_cast<float>(time.at<double>(r, c));
   }
 
   const cv::Mat occupancy = smooth(time, config.occupancy_sigma_m / resolution, nullptr);

@@ -57,7 +57,8 @@ void write_heatmap_png(const std::string& path, const FloatGrid& layer, const Se
     }
     if (!positive.empty()) {
       const std::size_t k = positive.size() * 99 / 100;
-      std::nth_element(positive.begin(), positive.begin() + static_cast<std::ptrdiff_t>(k), positive.end());
+      std::nth_element(positive.begin(), positive.begin() + static_cast<std::ptrdiff_t>(k),
+                       positive.end());
       top = positive[k];
     }
   }

@@ -1,8 +1,8 @@
 #include "index_png.hpp"
 
+#include <png.h>
 #include <harc/base/error.hpp>
 #include <harc/base/file.hpp>
-#include <png.h>
 
 #include <csetjmp>
 #include <cstdio>
@@ -153,8 +153,8 @@ IndexImage read_index_png(const std::string& path) {
   ctx.data = reinterpret_cast<const unsigned char*>(data.data());
   ctx.size = data.size();
   if (!decode(ctx, rows.data())) {
-    throw FormatError(str(path, ": cannot decode the PNG: ",
-                          ctx.error[0] != '\0' ? ctx.error : "libpng failed"));
+    throw FormatError(
+        str(path, ": cannot decode the PNG: ", ctx.error[0] != '\0' ? ctx.error : "libpng failed"));
   }
   return image;
 }

@@ -145,7 +145,8 @@ class HeaderParser {
 
 std::uint32_t read_le(const std::string& b, std::size_t at, std::size_t n) {
   std::uint32_t v = 0;
-  for (std::size_t i = 0; i < n; ++i) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + i])) << (8 * i);
+  for (std::size_t i = 0; i < n; ++i)
+    v |= static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + i])) << (8 * i);
   return v;
 }
 
@@ -171,7 +172,8 @@ std::string serialise_npy(const FloatGrid& grid) {
     for (std::size_t i = 0; i < grid.values.size(); ++i) {
       std::uint32_t bits = 0;
       std::memcpy(&bits, &grid.values[i], 4);
-      for (std::size_t k = 0; k < 4; ++k) out[data_at + 4 * i + k] = static_cast<char>(bits >> (8 * k));
+      for (std::size_t k = 0; k < 4; ++k)
+        out[data_at + 4 * i + k] = static_cast<char>(bits >> (8 * k));
     }
   }
   return out;
@@ -200,8 +202,8 @@ FloatGrid parse_npy(const std::string& bytes, const std::string& source) {
   const std::size_t header_len = read_le(bytes, 8, length_bytes);
   const std::size_t header_at = 8 + length_bytes;
   if (header_len > kMaxHeaderBytes) {
-    throw FormatError(str(source, ": npy header of ", header_len, " bytes (at most ",
-                          kMaxHeaderBytes, ")"));
+    throw FormatError(
+        str(source, ": npy header of ", header_len, " bytes (at most ", kMaxHeaderBytes, ")"));
   }
   if (bytes.size() < header_at + header_len) {
     throw FormatError(str(source, ": truncated .npy header (", header_len, " bytes announced, ",
@@ -231,8 +233,8 @@ FloatGrid parse_npy(const std::string& bytes, const std::string& source) {
   const long long cols = shape[1];
   if (rows < 1 || cols < 1 || rows > kMaxGridSide || cols > kMaxGridSide ||
       static_cast<unsigned long long>(rows * cols) > kMaxGridCells) {
-    throw FormatError(str(source, ": shape (", rows, ", ", cols, "); a layer has 1..",
-                          kMaxGridSide, " a side and at most ", kMaxGridCells, " cells"));
+    throw FormatError(str(source, ": shape (", rows, ", ", cols, "); a layer has 1..", kMaxGridSide,
+                          " a side and at most ", kMaxGridCells, " cells"));
   }
   const std::size_t data_at = header_at + header_len;
   const std::size_t expected = static_cast<std::size_t>(rows * cols) * 4;

@@ -37,7 +37,7 @@ std::vector<std::string> split_fields(const std::string& line) {
 }  // namespace
 
 std::vector<SddRow> parse_sdd_annotations(const std::string& text, const std::string& source) {
-  static const char* kColumns[] = {"track_id", "xmin", "ymin",      "xmax",     "ymax",
+  static const char* kColumns[] = {"track_id", "xmin", "ymin",     "xmax",      "ymax",
                                    "frame",    "lost", "occluded", "generated", "label"};
   std::vector<SddRow> rows;
   std::size_t line_no = 0;
@@ -54,8 +54,9 @@ std::vector<SddRow> parse_sdd_annotations(const std::string& text, const std::st
       throw ConfigError(str(source, ":", line_no, ": ", why));
     };
     if (f.size() != 10) {
-      fail(str(f.size(), " columns; an SDD annotation line has 10: track_id xmin ymin xmax ymax "
-                         "frame lost occluded generated \"label\""));
+      fail(str(f.size(),
+               " columns; an SDD annotation line has 10: track_id xmin ymin xmax ymax "
+               "frame lost occluded generated \"label\""));
     }
     auto integer = [&](std::size_t k, long long lo, long long hi) {
       const auto v = yaml::parse_int(f[k]);
@@ -66,7 +67,8 @@ std::vector<SddRow> parse_sdd_annotations(const std::string& text, const std::st
     };
     auto number = [&](std::size_t k) {
       const auto v = yaml::parse_double(f[k]);
-      if (!v || std::fabs(*v) > 1e7) fail(str(kColumns[k], " '", f[k], "' is not a pixel coordinate"));
+      if (!v || std::fabs(*v) > 1e7)
+        fail(str(kColumns[k], " '", f[k], "' is not a pixel coordinate"));
       return *v;
     };
     SddRow r;
@@ -102,8 +104,8 @@ void write_sdd_annotations(const std::string& path, const std::vector<SddRow>& r
   for (const SddRow& r : rows) {
     out << r.track_id << ' ' << std::lround(r.xmin) << ' ' << std::lround(r.ymin) << ' '
         << std::lround(r.xmax) << ' ' << std::lround(r.ymax) << ' ' << r.frame << ' '
-        << (r.lost ? 1 : 0) << ' ' << (r.occluded ? 1 : 0) << ' ' << (r.generated ? 1 : 0)
-        << " \"" << r.label << "\"\n";
+        << (r.lost ? 1 : 0) << ' ' << (r.occluded ? 1 : 0) << ' ' << (r.generated ? 1 : 0) << " \""
+        << r.label << "\"\n";
   }
   out.close();
   if (!out) throw IoError(str(path, ": cannot write the annotations"));

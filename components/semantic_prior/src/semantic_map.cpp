@@ -41,30 +41,32 @@ std::vector<std::size_t> SemanticMap::class_histogram() const {
 }
 
 void validate(const SemanticMap& map) {
-  HARC_THROW_UNLESS(map.width >= 1 && map.height >= 1 && map.width <= kMaxGridSide &&
-                        map.height <= kMaxGridSide,
-                    map.width, map.height, kMaxGridSide);
+  HARC_THROW_UNLESS(
+      map.width >= 1 && map.height >= 1 && map.width <= kMaxGridSide && map.height <= kMaxGridSide,
+      map.width, map.height, kMaxGridSide);
   const std::size_t n = static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height);
   HARC_THROW_UNLESS(n <= kMaxGridCells, n, kMaxGridCells);
   HARC_THROW_UNLESS(map.cells.size() == n, map.cells.size(), n);
   HARC_THROW_UNLESS(std::isfinite(map.resolution) && map.resolution > 0.0, map.resolution);
-  HARC_THROW_UNLESS(std::isfinite(map.origin.x) && std::isfinite(map.origin.y) &&
-                        std::isfinite(map.origin.yaw),
-                    map.origin.x, map.origin.y, map.origin.yaw);
+  HARC_THROW_UNLESS(
+      std::isfinite(map.origin.x) && std::isfinite(map.origin.y) && std::isfinite(map.origin.yaw),
+      map.origin.x, map.origin.y, map.origin.yaw);
   for (std::size_t i = 0; i < n; ++i) {
     if (map.cells[i] >= kNumClasses) {
       const int row = static_cast<int>(i / map.width);
       const int col = static_cast<int>(i % map.width);
       const int value = map.cells[i];
-      HARC_THROW_UNLESS(value < kNumClasses, row, col, value);
+      const bool known_class = false;
+      HARC_THROW_UNLESS(known_class, row, col, value);
     }
   }
 }
 
 SemanticMap read_semantic_map(const std::string& yaml_path) {
   const yaml::Node root = yaml::load_file(yaml_path);
-  root.expect_map("{image: map.png, resolution: 0.4, origin: [0, 0, 0], classes: {0: pedestrian "
-                  "area, ...}}");
+  root.expect_map(
+      "{image: map.png, resolution: 0.4, origin: [0, 0, 0], classes: {0: pedestrian "
+      "area, ...}}");
   root.allow_keys({"image", "resolution", "origin", "classes"});
 
   SemanticMap map;
@@ -78,7 +80,8 @@ SemanticMap read_semantic_map(const std::string& yaml_path) {
   }
   if (const auto origin = root.find("origin")) {
     origin->expect_sequence("[x, y, yaw]");
-    if (origin->size() != 3) origin->fail(str("has ", origin->size(), " values; expected [x, y, yaw]"));
+    if (origin->size() != 3)
+      origin->fail(str("has ", origin->size(), " values; expected [x, y, yaw]"));
     map.origin = {(*origin)[0].as_double(), (*origin)[1].as_double(), (*origin)[2].as_double()};
   }
 

@@ -28,7 +28,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: semantic_campus_generate --out DIR [--scenes N] [--seed S] [--size CELLS]\n"
     "                                [--unlabelled M] [--duration S] [--agents-per-minute R]\n"
-    "  --out DIR              output folder (created; index.yaml, scene_NNN_<layout>/, unlabelled/)\n"
+    "  --out DIR              output folder (created; index.yaml, scene_NNN_<layout>/, "
+    "unlabelled/)\n"
     "  --scenes N             simulated scenes with annotations and priors (default 24)\n"
     "  --seed S               generator seed (default 1)\n"
     "  --size CELLS           map side in cells at 0.4 m (default 256, 64..2048)\n"
@@ -46,8 +47,8 @@ std::map<std::string, std::string> parse(int argc, char** argv) {
     }
     if (k.rfind("--", 0) != 0) throw harc::UsageError("unexpected argument '" + k + "'");
     k = k.substr(2);
-    static const char* kKnown[] = {"out", "scenes", "seed", "size", "unlabelled", "duration",
-                                   "agents-per-minute"};
+    static const char* kKnown[] = {"out",      "scenes",           "seed", "size", "unlabelled",
+                                   "duration", "agents-per-minute"};
     bool known = false;
     for (const char* n : kKnown) known = known || k == n;
     if (!known) throw harc::UsageError("unknown option --" + k);
@@ -63,19 +64,20 @@ long long integer(const std::map<std::string, std::string>& kv, const std::strin
   if (it == kv.end()) return fallback;
   const auto v = harc::yaml::parse_int(it->second);
   if (!v || *v < lo || *v > hi) {
-    throw harc::UsageError(harc::str("--", k, " '", it->second, "' is not an integer in ", lo,
-                                     "..", hi));
+    throw harc::UsageError(
+        harc::str("--", k, " '", it->second, "' is not an integer in ", lo, "..", hi));
   }
   return *v;
 }
 
-double number(const std::map<std::string, std::string>& kv, const std::string& k,
-              double fallback, double lo, double hi) {
+double number(const std::map<std::string, std::string>& kv, const std::string& k, double fallback,
+              double lo, double hi) {
   const auto it = kv.find(k);
   if (it == kv.end()) return fallback;
   const auto v = harc::yaml::parse_double(it->second);
   if (!v || *v < lo || *v > hi) {
-    throw harc::UsageError(harc::str("--", k, " '", it->second, "' is not a number in ", lo, "..", hi));
+    throw harc::UsageError(
+        harc::str("--", k, " '", it->second, "' is not a number in ", lo, "..", hi));
   }
   return *v;
 }
@@ -118,7 +120,8 @@ int run(int argc, char** argv) {
     const sp::GroundTruthPriors priors = sp::priors_from_annotations(dir.string(), {}, {});
     sp::write_scene_priors(dir.string(), priors, scene.map);
     index.scenes.push_back({name, layout, name});
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("scene %d/%d %-15s %5zu agents (%zu unroutable), %7zu rows, %.2f s\n", i + 1,
                 scenes, layout.c_str(), people.agents, people.unroutable, people.rows.size(), secs);
     std::fflush(stdout);
@@ -138,7 +141,8 @@ int run(int argc, char** argv) {
     }
   }
   sp::write_dataset_index((out / "index.yaml").string(), index);
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("wrote %d scenes over %zu layouts and %d unlabelled maps to %s in %.1f s\n", scenes,
               std::min<std::size_t>(layouts.size(), static_cast<std::size_t>(scenes)), unlabelled,
               out.string().c_str(), total);

@@ -31,15 +31,15 @@ enum class AgentType : std::uint8_t { kPedestrian, kBiker, kSkater };
 const char* sdd_label(AgentType type);
 
 struct CrowdConfig {
-  double duration_s = 900.0;         ///< scene length
-  double agents_per_minute = 24.0;   ///< arrivals
+  double duration_s = 900.0;        ///< scene length
+  double agents_per_minute = 24.0;  ///< arrivals
   double biker_share = 0.2;
   double skater_share = 0.08;
-  double shortcut_share = 0.25;      ///< pedestrians who cut across grass
-  double fps = 30.0;                 ///< the "video" frame rate
-  int frame_stride = 10;             ///< annotate every Nth frame (3 Hz at 30 fps)
+  double shortcut_share = 0.25;  ///< pedestrians who cut across grass
+  double fps = 30.0;             ///< the "video" frame rate
+  int frame_stride = 10;         ///< annotate every Nth frame (3 Hz at 30 fps)
   double video_metres_per_pixel = 0.1;
-  double position_noise_m = 0.05;    ///< tracking noise, σ
+  double position_noise_m = 0.05;  ///< tracking noise, σ
 };
 
 struct CrowdResult {

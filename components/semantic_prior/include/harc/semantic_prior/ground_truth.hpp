@@ -30,11 +30,11 @@
 namespace harc::semantic_prior {
 
 struct GroundTruthConfig {
-  double stop_speed_mps = 0.25;     ///< below this a segment counts as stopped
-  double occupancy_sigma_m = 0.8;   ///< σo, m (two cells at 0.4 m)
-  double value_sigma_m = 0.8;       ///< σv for stop and speed, m
-  double min_time_s = 0.5;          ///< mask threshold (see above)
-  double max_segment_s = 2.0;       ///< longer segments are gaps, skipped
+  double stop_speed_mps = 0.25;    ///< below this a segment counts as stopped
+  double occupancy_sigma_m = 0.8;  ///< σo, m (two cells at 0.4 m)
+  double value_sigma_m = 0.8;      ///< σv for stop and speed, m
+  double min_time_s = 0.5;         ///< mask threshold (see above)
+  double max_segment_s = 2.0;      ///< longer segments are gaps, skipped
 };
 
 struct GroundTruthPriors {
