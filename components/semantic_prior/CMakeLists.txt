@@ -14,14 +14,24 @@ harc_library(harc_semantic_prior ALIAS harc::semantic_prior
           src/grid_planner.cpp src/crowd_sim.cpp src/dataset.cpp
   PRIVATE_DEPS ${OpenCV_LIBS} PNG::PNG)
 
-add_executable(semantic_campus_generate tools/campus_generate_main.cpp)
-target_link_libraries(semantic_campus_generate PRIVATE harc::semantic_prior)
-target_compile_options(semantic_campus_generate PRIVATE ${HARC_WARNINGS})
+foreach(tool campus_generate ground_truth)
+  add_executable(semantic_${tool} tools/${tool}_main.cpp)
+  target_link_libraries(semantic_${tool} PRIVATE harc::semantic_prior)
+  target_compile_options(semantic_${tool} PRIVATE ${HARC_WARNINGS})
+endforeach()
 
 harc_test(semantic_prior_data_test
   SOURCES test/classes_test.cpp test/npy_test.cpp test/semantic_map_test.cpp test/sdd_test.cpp
           test/ground_truth_test.cpp test/metrics_test.cpp test/dataset_test.cpp
   DEPS harc::semantic_prior ${OpenCV_LIBS})
 harc_test(semantic_campus_test SOURCES test/campus_test.cpp DEPS harc::semantic_prior)
+if(HARC_BUILD_TESTS)
+  add_test(NAME semantic_prior_tools
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test/tools_test.sh
+            $<TARGET_FILE:semantic_campus_generate> $<TARGET_FILE:semantic_ground_truth>)
+  set_tests_properties(semantic_prior_tools PROPERTIES LABELS unit TIMEOUT 120)
+endif()
+harc_benchmark(semantic_prior_data_bench SOURCES bench/data_bench.cpp
+  DEPS harc::semantic_prior ${OpenCV_LIBS} benchmark::benchmark)
 
 # --- models (harc_semantic_prior_dl) -----------------------------------------------------

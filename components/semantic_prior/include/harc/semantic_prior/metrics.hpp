@@ -40,7 +40,10 @@ double reverse_kl_divergence(const FloatGrid& p, const FloatGrid& q,
                              double epsilon = kKlEpsilon);
 
 struct EmdOptions {
-  int max_bins_side = 32;  ///< 1..256; cv::EMD's cost grows fast with the bin count
+  /// 1..256. cv::EMD's cost grows fast with the bin count: on a 256² map, measured
+  /// (docs/semantic_prior.md) 32 ms CPU at 16 bins a side, 0.41 s at 24, 1.4 s at 32, 6 s at
+  /// 48, while the distance moved by < 6% between 24 and 48 bins.
+  int max_bins_side = 24;
 };
 
 /// EMD in metres; `resolution` m per cell. Cells outside the mask are left out.
