@@ -107,6 +107,8 @@ class Canvas {
         const double reach = half + rd.sidewalk + 6;
         path({e0, cv::Point(at_pt + reach * normal)}, band, {C::kGrass, C::kTreeFoliage});
         path({e1, cv::Point(at_pt - reach * normal)}, band, {C::kGrass, C::kTreeFoliage});
+        crossing_ends.push_back({at_pt + reach * normal, normal, band});
+        crossing_ends.push_back({at_pt - reach * normal, -normal, band});
       }
     }
     roads.clear();
@@ -221,6 +223,35 @@ class Canvas {
     }
     return 100;
   }
+
+  /// Joins each crossing's walkway stub to the paving it points at, if there is some within
+  /// reach over grass (a crossing nobody can walk to would never be used).
+  void connect_crossings() {
+    for (const CrossingEnd& e : crossing_ends) {
+      cv::Point2d q = e.at;
+      bool found = false;
+      for (int k = 0; k < u(45); ++k) {
+        q += e.dir;
+        const cv::Point c(q);
+        if (!inside(c.y, c.x)) break;
+        const std::uint8_t here = at(c.y, c.x);
+        if (here == idx(C::kPedestrianArea) || here == idx(C::kShadedArea) ||
+            here == idx(C::kEntrance)) {
+          found = true;
+          break;
+        }
+        if (here != idx(C::kGrass) && here != idx(C::kTreeFoliage)) break;
+      }
+      if (found) path({cv::Point(e.at), cv::Point(q)}, e.width, {C::kGrass, C::kTreeFoliage});
+    }
+  }
+
+  struct CrossingEnd {
+    cv::Point2d at;
+    cv::Point2d dir;
+    int width;
+  };
+  std::vector<CrossingEnd> crossing_ends;
 
   struct DoorStep {
     cv::Point at;
@@ -570,6 +601,7 @@ const std::vector<std::pair<std::string, Family>>& families() {
 bool paved(std::uint8_t c) { return c == idx(C::kPedestrianArea); }
 
 void furnish(Canvas& k) {
+  k.connect_crossings();
   // Steps in front of some doors.
   for (const auto& d : k.door_steps) {
     if (!k.rng.chance(0.35)) continue;
