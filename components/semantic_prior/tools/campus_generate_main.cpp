@@ -16,6 +16,7 @@
 #include <iostream>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "harc/semantic_prior/campus.hpp"
 #include "harc/semantic_prior/crowd_sim.hpp"
@@ -103,6 +104,8 @@ int run(int argc, char** argv) {
   const auto& layouts = sp::campus_layouts();
   sp::DatasetIndex index;
   const auto start = std::chrono::steady_clock::now();
+  std::vector<std::size_t> class_cells(sp::kNumClasses, 0);
+  std::vector<int> class_scenes(sp::kNumClasses, 0);
   for (int i = 0; i < scenes; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::string& layout = layouts[static_cast<std::size_t>(i) % layouts.size()];
@@ -120,6 +123,11 @@ int run(int argc, char** argv) {
     const sp::GroundTruthPriors priors = sp::priors_from_annotations(dir.string(), {}, {});
     sp::write_scene_priors(dir.string(), priors, scene.map);
     index.scenes.push_back({name, layout, name});
+    const auto histogram = scene.map.class_histogram();
+    for (int c = 0; c < sp::kNumClasses; ++c) {
+      class_cells[static_cast<std::size_t>(c)] += histogram[static_cast<std::size_t>(c)];
+      if (histogram[static_cast<std::size_t>(c)] > 0) ++class_scenes[static_cast<std::size_t>(c)];
+    }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("scene %d/%d %-15s %5zu agents (%zu unroutable), %7zu rows, %.2f s\n", i + 1,
@@ -141,6 +149,17 @@ int run(int argc, char** argv) {
     }
   }
   sp::write_dataset_index((out / "index.yaml").string(), index);
+  if (scenes > 0) {
+    std::size_t all = 0;
+    for (std::size_t n : class_cells) all += n;
+    std::printf("classes over the scenes (share of cells, scenes with the class):\n");
+    for (int c = 0; c < sp::kNumClasses; ++c) {
+      std::printf("  %2d %-18s %5.1f %%  %d/%d\n", c, sp::class_name(c).c_str(),
+                  100.0 * static_cast<double>(class_cells[static_cast<std::size_t>(c)]) /
+                      static_cast<double>(all),
+                  class_scenes[static_cast<std::size_t>(c)], scenes);
+    }
+  }
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("wrote %d scenes over %zu layouts and %d unlabelled maps to %s in %.1f s\n", scenes,
