@@ -8,7 +8,7 @@ namespace harc::semantic_prior::detail {
 
 RouteField::RouteField(const std::vector<float>& cost, int height, int width, double resolution,
                        int goal_row, int goal_col)
-    : height_(height), width_(width) {
+    : width_(width) {
   const std::size_t n = static_cast<std::size_t>(height) * width;
   distance_.assign(n, kClosed);
   next_.assign(n, -1);

@@ -21,7 +21,6 @@ class RouteField {
   std::vector<std::pair<int, int>> route_from(int row, int col) const;
 
  private:
-  int height_;
   int width_;
   std::vector<float> distance_;
   std::vector<std::int32_t> next_;

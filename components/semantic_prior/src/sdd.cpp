@@ -37,8 +37,8 @@ std::vector<std::string> split_fields(const std::string& line) {
 }  // namespace
 
 std::vector<SddRow> parse_sdd_annotations(const std::string& text, const std::string& source) {
-  static const char* kColumns[] = {"track_id", "xmin", "ymin",     "xmax",      "ymax",
-                                   "frame",    "lost", "occluded", "generated", "label"};
+  static const char* const kColumns[] = {"track_id", "xmin", "ymin",     "xmax",      "ymax",
+                                         "frame",    "lost", "occluded", "generated", "label"};
   std::vector<SddRow> rows;
   std::size_t line_no = 0;
   std::size_t at = 0;

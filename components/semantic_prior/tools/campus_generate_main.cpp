@@ -48,8 +48,8 @@ std::map<std::string, std::string> parse(int argc, char** argv) {
     }
     if (k.rfind("--", 0) != 0) throw harc::UsageError("unexpected argument '" + k + "'");
     k = k.substr(2);
-    static const char* kKnown[] = {"out",      "scenes",           "seed", "size", "unlabelled",
-                                   "duration", "agents-per-minute"};
+    static const char* const kKnown[] = {
+        "out", "scenes", "seed", "size", "unlabelled", "duration", "agents-per-minute"};
     bool known = false;
     for (const char* n : kKnown) known = known || k == n;
     if (!known) throw harc::UsageError("unknown option --" + k);
