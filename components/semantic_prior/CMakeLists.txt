@@ -11,10 +11,10 @@ harc_library(harc_semantic_prior ALIAS harc::semantic_prior
   SOURCES src/classes.cpp src/grid.cpp src/npy.cpp src/index_png.cpp src/semantic_map.cpp
           src/heatmap.cpp src/sdd.cpp src/ground_truth.cpp src/metrics.cpp src/evaluation.cpp
           src/random.cpp src/campus.cpp
-          src/grid_planner.cpp src/crowd_sim.cpp src/dataset.cpp
+          src/grid_planner.cpp src/crowd_sim.cpp src/dataset.cpp src/class_baseline.cpp
   PRIVATE_DEPS ${OpenCV_LIBS} PNG::PNG)
 
-foreach(tool campus_generate ground_truth)
+foreach(tool campus_generate ground_truth baseline_evaluate)
   add_executable(semantic_${tool} tools/${tool}_main.cpp)
   target_link_libraries(semantic_${tool} PRIVATE harc::semantic_prior)
   target_compile_options(semantic_${tool} PRIVATE ${HARC_WARNINGS})
@@ -23,6 +23,7 @@ endforeach()
 harc_test(semantic_prior_data_test
   SOURCES test/classes_test.cpp test/npy_test.cpp test/semantic_map_test.cpp test/sdd_test.cpp
           test/ground_truth_test.cpp test/metrics_test.cpp test/dataset_test.cpp
+          test/class_baseline_test.cpp
   DEPS harc::semantic_prior ${OpenCV_LIBS})
 harc_test(semantic_campus_test SOURCES test/campus_test.cpp DEPS harc::semantic_prior)
 if(HARC_BUILD_TESTS)
