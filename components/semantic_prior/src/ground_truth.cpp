@@ -3,6 +3,7 @@
 #include <harc/base/check.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace harc::semantic_prior {
@@ -25,6 +26,27 @@ cv::Mat smooth(const cv::Mat& m, double sigma_cells, double* centre_weight) {
   cv::Mat out;
   cv::sepFilter2D(m, out, CV_64F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_CONSTANT);
   return out;
+}
+
+/// Clips the segment a + u (b − a), u ∈ [0, 1], to [0, w] × [0, h]; false when it misses.
+bool clip(double ax, double ay, double bx, double by, double w, double h, double* u0, double* u1) {
+  const double dx = bx - ax;
+  const double dy = by - ay;
+  const double p[4] = {-dx, dx, -dy, dy};
+  const double q[4] = {ax, w - ax, ay, h - ay};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0.0) {
+      if (q[i] < 0.0) return false;
+      continue;
+    }
+    const double r = q[i] / p[i];
+    if (p[i] < 0.0) {
+      *u0 = std::max(*u0, r);
+    } else {
+      *u1 = std::min(*u1, r);
+    }
+  }
+  return *u0 < *u1 || (*u0 == *u1 && dx == 0.0 && dy == 0.0);
 }
 
 }  // namespace
@@ -70,10 +92,16 @@ GroundTruthPriors ground_truth_priors(const std::vector<Trajectory>& trajectorie
       if (dt > config.max_segment_s) continue;
       const double dist = std::hypot(p.x - a.x, p.y - a.y);
       const double v = dist / dt;
-      const int pieces = std::max(1, static_cast<int>(std::ceil(dist / (0.5 * resolution))));
+      // Only the part inside the map is rasterised (bounded work for any input): clip the
+      // segment to the map's rectangle (Liang–Barsky), share its time by length.
+      double u0 = 0.0;
+      double u1 = 1.0;
+      if (!clip(a.x, a.y, p.x, p.y, width * resolution, height * resolution, &u0, &u1)) continue;
+      const double inside = (u1 - u0) * dist;
+      const int pieces = std::max(1, static_cast<int>(std::ceil(inside / (0.5 * resolution))));
       for (int k = 0; k < pieces; ++k) {
-        const double u = (k + 0.5) / pieces;
-        add(a.x + u * (p.x - a.x), a.y + u * (p.y - a.y), dt / pieces, v);
+        const double u = u0 + (u1 - u0) * (k + 0.5) / pieces;
+        add(a.x + u * (p.x - a.x), a.y + u * (p.y - a.y), dt * (u1 - u0) / pieces, v);
       }
     }
   }

@@ -115,7 +115,10 @@ bool encode(WriteContext& ctx, int width, int height, png_bytep* rows, const png
 }  // namespace
 
 IndexImage read_index_png(const std::string& path) {
-  const std::string data = read_file(path, kMaxPngBytes);
+  return decode_index_png(read_file(path, kMaxPngBytes), path);
+}
+
+IndexImage decode_index_png(const std::string& data, const std::string& path) {
   static const char kSignature[] = "\x89PNG\r\n\x1a\n";
   if (data.size() < 8 || data.compare(0, 8, kSignature, 8) != 0) {
     throw FormatError(str(path, ": not a PNG image (a semantic map is an 8-bit PNG)"));

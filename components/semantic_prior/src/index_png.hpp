@@ -22,6 +22,8 @@ struct IndexImage {
 /// @throws IoError (cannot read), FormatError naming the file: not a PNG, over the bounds,
 ///         a wrong image type (RGB, grey + alpha, 16 bit), corrupt data.
 IndexImage read_index_png(const std::string& path);
+/// The same over bytes in memory; `source` names them in messages.
+IndexImage decode_index_png(const std::string& data, const std::string& source);
 
 /// Writes an 8-bit greyscale PNG, or with `palette` a palette PNG whose colours are
 /// class_colours() (the indices are the same either way).

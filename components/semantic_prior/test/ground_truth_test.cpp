@@ -78,6 +78,19 @@ TEST(GroundTruth, SparseSamplesStillMarkEveryCellCrossed) {
   EXPECT_NEAR(p.speed.at(0, 5), 4.0, 1e-4);
 }
 
+TEST(GroundTruth, OnlyThePartOfASegmentInsideTheMapIsRasterised) {
+  // 2000 km in one second across a 6.4 m wide map: bounded work, the time shared by length.
+  Trajectory jump;
+  jump.points = {{0.0, -1e6, 0.2}, {1.0, 1e6, 0.2}};
+  const GroundTruthPriors p = ground_truth_priors({jump}, 4, 16, 0.4, {});
+  EXPECT_NEAR(p.dwell_time.sum(), 6.4 / 2e6, 1e-9);
+  EXPECT_GT(p.dwell_time.at(0, 8), 0.0F);
+  EXPECT_FLOAT_EQ(p.dwell_time.at(1, 8), 0.0F);
+  Trajectory outside;
+  outside.points = {{0.0, -5.0, -5.0}, {1.0, -4.0, -5.0}};
+  EXPECT_DOUBLE_EQ(ground_truth_priors({outside}, 4, 16, 0.4, {}).dwell_time.sum(), 0.0);
+}
+
 TEST(GroundTruth, GapsAreSkippedAndBadInputRefused) {
   Trajectory gap;
   gap.points = {{0.0, 0.2, 0.2}, {10.0, 4.2, 0.2}};

@@ -11,6 +11,7 @@
 #include <harc/base/yaml.hpp>
 
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -90,7 +91,7 @@ int run(int argc, char** argv) {
             << " scenes, EMD at <= " << emd.max_bins_side << " bins a side\n";
   for (const std::string& layer : table.layers()) {
     std::cout << "\n" << layer << "\n\n" << table.markdown(layer);
-    std::cout << "class lookup vs uniform: KL "
+    std::cout << std::fixed << std::setprecision(1) << "class lookup vs uniform: KL "
               << 100.0 * table.improvement(layer, "uniform", "class lookup", "kl") << " %, EMD "
               << 100.0 * table.improvement(layer, "uniform", "class lookup", "emd")
               << " % better\n";
