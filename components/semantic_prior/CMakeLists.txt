@@ -33,7 +33,7 @@ if(HARC_BUILD_TESTS)
   set_tests_properties(semantic_prior_tools PROPERTIES LABELS unit TIMEOUT 120)
 endif()
 harc_fuzzer(semantic_formats_fuzz SOURCES fuzz/formats_fuzz.cpp DEPS harc::semantic_prior
-  ARGS -max_len=65536)
+  CORPUS fuzz/corpus ARGS -max_len=65536)
 harc_benchmark(semantic_prior_data_bench SOURCES bench/data_bench.cpp
   DEPS harc::semantic_prior ${OpenCV_LIBS} benchmark::benchmark)
 

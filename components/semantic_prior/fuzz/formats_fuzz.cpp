@@ -1,6 +1,7 @@
 // libFuzzer target: the data formats a user hands in — .npy layers, SDD annotation text (then
 // tracks and ground-truth priors over a small grid) and class-index PNGs. The first byte picks
-// the format. Any input must parse or throw a harc::Error; never crash, hang or leak.
+// the format (so do the seeds in fuzz/corpus: 0x00 + .npy, 0x01 + annotations, 0x02 + PNG).
+// Any input must parse or throw a harc::Error; never crash, hang or leak.
 #include <harc/base/error.hpp>
 
 #include <cstddef>
