@@ -12,6 +12,8 @@
 #include <map>
 #include <sstream>
 
+#include "number_text.hpp"
+
 namespace harc::semantic_prior {
 namespace {
 
@@ -128,8 +130,8 @@ SddScale read_sdd_scale(const std::string& yaml_path) {
 
 void write_sdd_scale(const std::string& yaml_path, const SddScale& scale) {
   std::ofstream out(yaml_path, std::ios::trunc);
-  out << std::setprecision(17) << "scale: " << scale.metres_per_pixel << "  # m per video pixel\n"
-      << "fps: " << scale.fps << "\n";
+  out << "scale: " << detail::number_text(scale.metres_per_pixel) << "  # m per video pixel\n"
+      << "fps: " << detail::number_text(scale.fps) << "\n";
   out.close();
   if (!out) throw IoError(str(yaml_path, ": cannot write the scale file"));
 }

@@ -11,9 +11,11 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <string>
 
 #include "harc/semantic_prior/grid.hpp"
 #include "index_png.hpp"
+#include "number_text.hpp"
 
 namespace harc::semantic_prior {
 namespace {
@@ -142,10 +144,10 @@ void write_semantic_map(const SemanticMap& map, const std::string& yaml_path,
   detail::write_index_png(resolve(yaml_path, image), img, options.palette);
 
   std::ostringstream y;
-  y << std::setprecision(17);
   y << "image: " << image << "\n";
-  y << "resolution: " << map.resolution << "\n";
-  y << "origin: [" << map.origin.x << ", " << map.origin.y << ", " << map.origin.yaw << "]\n";
+  y << "resolution: " << detail::number_text(map.resolution) << "\n";
+  y << "origin: [" << detail::number_text(map.origin.x) << ", " << detail::number_text(map.origin.y)
+    << ", " << detail::number_text(map.origin.yaw) << "]\n";
   y << "classes:\n";
   for (int c = 0; c < kNumClasses; ++c) y << "  " << c << ": " << class_name(c) << "\n";
   std::ofstream out(yaml_path, std::ios::trunc);
