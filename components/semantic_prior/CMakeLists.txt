@@ -23,8 +23,8 @@ endforeach()
 harc_test(semantic_prior_data_test
   SOURCES test/classes_test.cpp test/npy_test.cpp test/semantic_map_test.cpp test/sdd_test.cpp
           test/ground_truth_test.cpp test/metrics_test.cpp test/dataset_test.cpp
-          test/class_baseline_test.cpp
-  DEPS harc::semantic_prior ${OpenCV_LIBS})
+          test/class_baseline_test.cpp test/palette_png_test.cpp
+  DEPS harc::semantic_prior ${OpenCV_LIBS} PNG::PNG)
 harc_test(semantic_campus_test SOURCES test/campus_test.cpp DEPS harc::semantic_prior)
 if(HARC_BUILD_TESTS)
   add_test(NAME semantic_prior_tools
