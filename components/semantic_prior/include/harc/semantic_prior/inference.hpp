@@ -1,0 +1,56 @@
+#pragma once
+// Whole-map inference (thesis ch. 3): the map is cut into overlapping crops (origins every
+// `stride` px along each axis, plus one flush with the far border so every pixel is covered),
+// each crop is predicted, and each prior of a pixel is the mean over all crops containing it.
+// The occupancy map is then normalised to sum 1 over the map (a likelihood, like the ground
+// truth). A map narrower or shorter than a crop is padded by repeating its border pixels.
+// libtorch-free: the predictor is any function from crops to priors (PriorModel::predict, or an
+// identity stand-in in tests).
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "harc/semantic_prior/model.hpp"
+
+namespace harc::semantic_prior {
+
+/// A semantic map as class indices, rows x cols, row-major.
+struct ClassGrid {
+  int rows = 0;
+  int cols = 0;
+  std::vector<std::uint8_t> labels;
+};
+
+/// The three priors over a whole map, each rows x cols, row-major.
+struct PriorMaps {
+  int rows = 0;
+  int cols = 0;
+  std::vector<float> occupancy;  ///< sums to 1 over the map
+  std::vector<float> stop;       ///< [0, 1]
+  std::vector<float> speed;      ///< m/s
+};
+
+struct InferenceConfig {
+  int crop = 64;    ///< crop side, px (the model's)
+  int stride = 32;  ///< px between crop origins, 1..crop
+  int batch = 32;   ///< crops per predictor call
+};
+
+using CropPredictor = std::function<PriorCrops(const CropBatch&)>;
+
+/// Crop origins along an axis of `size` px: 0, stride, 2 stride, ... and size - crop; {0} when
+/// size <= crop. @throws harc::InvalidArgument unless size, crop >= 1 and 1 <= stride <= crop.
+std::vector<int> crop_origins(int size, int crop, int stride);
+
+/// The crop of `map` at (row0, col0), border pixels repeated outside the map.
+void extract_crop(const ClassGrid& map, int row0, int col0, int crop, std::uint8_t* out);
+
+/// @throws harc::InvalidArgument for an empty or inconsistent map, a bad config, or a
+/// predictor answering with another crop count or size.
+PriorMaps predict_map(const ClassGrid& map, const CropPredictor& predict,
+                      const InferenceConfig& cfg);
+
+/// The same with a model; cfg.crop is taken from the model.
+PriorMaps predict_map(const ClassGrid& map, const PriorModel& model, InferenceConfig cfg);
+
+}  // namespace harc::semantic_prior
