@@ -23,3 +23,4 @@ harc_test(semantic_prior_data_test
   DEPS harc::semantic_prior)
 
 # --- models (harc_semantic_prior_dl) -----------------------------------------------------
+include(models.cmake)

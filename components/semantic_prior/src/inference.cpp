@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "harc/semantic_prior/classes.hpp"
+
 namespace harc::semantic_prior {
 
 std::vector<int> crop_origins(int size, int crop, int stride) {
@@ -17,23 +19,21 @@ std::vector<int> crop_origins(int size, int crop, int stride) {
   return origins;
 }
 
-void extract_crop(const ClassGrid& map, int row0, int col0, int crop, std::uint8_t* out) {
+void extract_crop(const SemanticMap& map, int row0, int col0, int crop, std::uint8_t* out) {
   for (int r = 0; r < crop; ++r) {
-    const int mr = std::clamp(row0 + r, 0, map.rows - 1);
-    const std::uint8_t* row = map.labels.data() + static_cast<std::size_t>(mr) * map.cols;
-    for (int c = 0; c < crop; ++c) out[r * crop + c] = row[std::clamp(col0 + c, 0, map.cols - 1)];
+    const int mr = std::clamp(row0 + r, 0, map.height - 1);
+    const std::uint8_t* row = map.cells.data() + static_cast<std::size_t>(mr) * map.width;
+    for (int c = 0; c < crop; ++c) out[r * crop + c] = row[std::clamp(col0 + c, 0, map.width - 1)];
   }
 }
 
-PriorMaps predict_map(const ClassGrid& map, const CropPredictor& predict,
+PriorMaps predict_map(const SemanticMap& map, const CropPredictor& predict,
                       const InferenceConfig& cfg) {
-  HARC_THROW_UNLESS(map.rows >= 1 && map.cols >= 1, map.rows, map.cols);
-  HARC_THROW_UNLESS(map.labels.size() == static_cast<std::size_t>(map.rows) * map.cols,
-                    map.labels.size(), map.rows, map.cols);
+  validate(map);
   HARC_THROW_UNLESS(cfg.batch >= 1, cfg.batch);
   const int crop = cfg.crop;
-  const std::vector<int> rows = crop_origins(map.rows, crop, cfg.stride);
-  const std::vector<int> cols = crop_origins(map.cols, crop, cfg.stride);
+  const std::vector<int> rows = crop_origins(map.height, crop, cfg.stride);
+  const std::vector<int> cols = crop_origins(map.width, crop, cfg.stride);
   struct Origin {
     int r, c;
   };
@@ -41,7 +41,7 @@ PriorMaps predict_map(const ClassGrid& map, const CropPredictor& predict,
   for (int r : rows)
     for (int c : cols) origins.push_back({r, c});
 
-  const std::size_t cells = static_cast<std::size_t>(map.rows) * map.cols;
+  const std::size_t cells = static_cast<std::size_t>(map.height) * map.width;
   const std::size_t crop_px = static_cast<std::size_t>(crop) * crop;
   std::vector<double> occ(cells, 0.0), stop(cells, 0.0), speed(cells, 0.0), count(cells, 0.0);
   CropBatch batch;
@@ -61,11 +61,11 @@ PriorMaps predict_map(const ClassGrid& map, const CropPredictor& predict,
     for (std::size_t i = b; i < e; ++i) {
       const std::size_t base = (i - b) * crop_px;
       // Only the part of a (padded) crop that lies on the map counts.
-      const int r_end = std::min(crop, map.rows - origins[i].r);
-      const int c_end = std::min(crop, map.cols - origins[i].c);
+      const int r_end = std::min(crop, map.height - origins[i].r);
+      const int c_end = std::min(crop, map.width - origins[i].c);
       for (int r = 0; r < r_end; ++r) {
         const std::size_t cell0 =
-            static_cast<std::size_t>(origins[i].r + r) * map.cols + origins[i].c;
+            static_cast<std::size_t>(origins[i].r + r) * map.width + origins[i].c;
         const std::size_t px0 = base + static_cast<std::size_t>(r) * crop;
         for (int c = 0; c < c_end; ++c) {
           occ[cell0 + c] += out.occupancy[px0 + c];
@@ -76,28 +76,30 @@ PriorMaps predict_map(const ClassGrid& map, const CropPredictor& predict,
       }
     }
   }
-  PriorMaps maps;
-  maps.rows = map.rows;
-  maps.cols = map.cols;
-  maps.occupancy.resize(cells);
-  maps.stop.resize(cells);
-  maps.speed.resize(cells);
+  PriorMaps maps{FloatGrid(map.height, map.width), FloatGrid(map.height, map.width),
+                 FloatGrid(map.height, map.width)};
   double occ_sum = 0.0;
   for (std::size_t i = 0; i < cells; ++i) {
     HARC_ASSERT(count[i] > 0.0);  // crop_origins covers every pixel
     occ[i] /= count[i];
     occ_sum += occ[i];
-    maps.stop[i] = static_cast<float>(stop[i] / count[i]);
-    maps.speed[i] = static_cast<float>(speed[i] / count[i]);
+    maps.stop.values[i] = static_cast<float>(stop[i] / count[i]);
+    maps.speed.values[i] = static_cast<float>(speed[i] / count[i]);
   }
   // A model's softmax is never all zero; a stand-in predictor may be: then a uniform map.
   for (std::size_t i = 0; i < cells; ++i)
-    maps.occupancy[i] = static_cast<float>(occ_sum > 0.0 ? occ[i] / occ_sum : 1.0 / cells);
+    maps.occupancy.values[i] = static_cast<float>(occ_sum > 0.0 ? occ[i] / occ_sum : 1.0 / cells);
   return maps;
 }
 
-PriorMaps predict_map(const ClassGrid& map, const PriorModel& model, InferenceConfig cfg) {
+PriorMaps predict_map(const SemanticMap& map, const PriorModel& model, InferenceConfig cfg) {
   cfg.crop = model.config().crop;
+  if (model.config().classes == kNumBaselineClasses) {
+    SemanticMap folded = map;
+    folded.cells = to_nine_classes(map.cells);
+    return predict_map(
+        folded, [&model](const CropBatch& crops) { return model.predict(crops); }, cfg);
+  }
   return predict_map(
       map, [&model](const CropBatch& crops) { return model.predict(crops); }, cfg);
 }

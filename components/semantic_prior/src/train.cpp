@@ -48,30 +48,36 @@ TrainingCrops make_training_crops(const std::vector<LabelledScene>& scenes, int 
   const std::size_t px = static_cast<std::size_t>(crop) * crop;
   std::vector<float> occ(px);
   for (const auto& s : scenes) {
-    const std::size_t cells = static_cast<std::size_t>(s.map.rows) * s.map.cols;
-    HARC_THROW_UNLESS(s.map.labels.size() == cells, s.map.labels.size(), cells);
-    HARC_THROW_UNLESS(s.priors.rows == s.map.rows && s.priors.cols == s.map.cols &&
-                          s.priors.occupancy.size() == cells && s.priors.stop.size() == cells &&
-                          s.priors.speed.size() == cells,
-                      s.priors.rows, s.priors.cols, s.map.rows, s.map.cols);
-    HARC_THROW_UNLESS(s.map.rows >= crop && s.map.cols >= crop, s.map.rows, s.map.cols, crop);
-    for (int r0 : crop_origins(s.map.rows, crop, stride))
-      for (int c0 : crop_origins(s.map.cols, crop, stride)) {
+    validate(s.map);
+    const std::size_t cells = s.map.cells.size();
+    const ScenePriors& p = s.priors;
+    for (const FloatGrid* g : {&p.occupancy, &p.stop, &p.speed})
+      HARC_THROW_UNLESS(g->height == s.map.height && g->width == s.map.width, g->height, g->width,
+                        s.map.height, s.map.width);
+    HARC_THROW_UNLESS(p.mask.empty() || p.mask.size() == cells, p.mask.size(), cells);
+    HARC_THROW_UNLESS(s.map.height >= crop && s.map.width >= crop, s.map.height, s.map.width, crop);
+    const double occ_total = p.occupancy.sum();
+    const double min_mass =
+        kMinCropOccupancyShare * static_cast<double>(px) / static_cast<double>(cells) * occ_total;
+    for (int r0 : crop_origins(s.map.height, crop, stride))
+      for (int c0 : crop_origins(s.map.width, crop, stride)) {
         const std::size_t at = out.inputs.labels.size();
         out.inputs.labels.resize(at + px);
         extract_crop(s.map, r0, c0, crop, out.inputs.labels.data() + at);
         double sum = 0.0;
         for (int r = 0; r < crop; ++r)
           for (int c = 0; c < crop; ++c) {
-            const std::size_t cell = static_cast<std::size_t>(r0 + r) * s.map.cols + c0 + c;
+            const std::size_t cell = static_cast<std::size_t>(r0 + r) * s.map.width + c0 + c;
             const std::size_t i = static_cast<std::size_t>(r) * crop + c;
-            occ[i] = s.priors.occupancy[cell];
+            occ[i] = p.occupancy.values[cell];
             sum += occ[i];
-            out.targets.stop.push_back(s.priors.stop[cell]);
-            out.targets.speed.push_back(s.priors.speed[cell]);
+            out.targets.stop.push_back(p.stop.values[cell]);
+            out.targets.speed.push_back(p.speed.values[cell]);
+            out.mask.push_back(p.mask.empty() ? 1 : p.mask[cell]);
           }
-        for (float v : occ) out.targets.occupancy.push_back(sum > 0 ? float(v / sum) : 0.0f);
-        out.has_occupancy.push_back(sum > 0 ? 1 : 0);
+        const bool has = sum > 0.0 && sum >= min_mass;
+        for (float v : occ) out.targets.occupancy.push_back(has ? float(v / sum) : 0.0f);
+        out.has_occupancy.push_back(has ? 1 : 0);
         ++out.inputs.n;
       }
   }
@@ -79,15 +85,14 @@ TrainingCrops make_training_crops(const std::vector<LabelledScene>& scenes, int 
   return out;
 }
 
-CropBatch make_unlabelled_crops(const std::vector<ClassGrid>& maps, int crop, int stride) {
+CropBatch make_unlabelled_crops(const std::vector<SemanticMap>& maps, int crop, int stride) {
   CropBatch out;
   out.crop = crop;
   const std::size_t px = static_cast<std::size_t>(crop) * crop;
   for (const auto& m : maps) {
-    HARC_THROW_UNLESS(m.labels.size() == static_cast<std::size_t>(m.rows) * m.cols, m.labels.size(),
-                      m.rows, m.cols);
-    for (int r0 : crop_origins(m.rows, crop, stride))
-      for (int c0 : crop_origins(m.cols, crop, stride)) {
+    validate(m);
+    for (int r0 : crop_origins(m.height, crop, stride))
+      for (int c0 : crop_origins(m.width, crop, stride)) {
         out.labels.resize(out.labels.size() + px);
         extract_crop(m, r0, c0, crop, out.labels.data() + out.labels.size() - px);
         ++out.n;
@@ -152,7 +157,7 @@ struct Trainer::State {
 
   // Inputs as uint8 N x S x S, prior targets N x 1 x S x S, has_occ N (float).
   struct Set {
-    torch::Tensor labels, occ, stop, speed, has_occ;
+    torch::Tensor labels, occ, stop, speed, mask, has_occ;
     std::int64_t n = 0;
   };
   static Set labels_only(const CropBatch& b) {
@@ -173,6 +178,10 @@ struct Trainer::State {
     s.occ = floats(t.targets.occupancy, t.inputs.n, t.inputs.crop);
     s.stop = floats(t.targets.stop, t.inputs.n, t.inputs.crop);
     s.speed = floats(t.targets.speed, t.inputs.n, t.inputs.crop);
+    HARC_THROW_UNLESS(t.mask.size() == want, t.mask.size(), want);
+    s.mask = torch::empty({t.inputs.n, 1, t.inputs.crop, t.inputs.crop}, torch::kUInt8);
+    std::memcpy(s.mask.data_ptr<std::uint8_t>(), t.mask.data(), want);
+    s.mask = s.mask.to(torch::kFloat32);
     s.has_occ = torch::empty({t.inputs.n}, torch::kFloat32);
     for (int i = 0; i < t.inputs.n; ++i) s.has_occ[i] = float(t.has_occupancy[std::size_t(i)]);
     return s;
@@ -181,14 +190,15 @@ struct Trainer::State {
   // Loss of a batch (rows `idx` of `set`), optionally augmented with `rng`.
   torch::Tensor loss(const Set& set, const torch::Tensor& idx, std::mt19937_64* rng) {
     auto labels = set.labels.index_select(0, idx);
-    torch::Tensor occ, stop, speed;
+    torch::Tensor occ, stop, speed, mask;
     if (stage == Stage::kPriors) {
       occ = set.occ.index_select(0, idx);
       stop = set.stop.index_select(0, idx);
       speed = set.speed.index_select(0, idx);
+      mask = set.mask.index_select(0, idx);
     }
     if (rng) {
-      std::vector<torch::Tensor> l, o, st, sp;
+      std::vector<torch::Tensor> l, o, st, sp, mk;
       for (std::int64_t i = 0; i < labels.size(0); ++i) {
         const int k = static_cast<int>((*rng)() % 4);
         const bool m = ((*rng)() & 1) != 0;
@@ -197,6 +207,7 @@ struct Trainer::State {
           o.push_back(orient(occ[i], k, m));
           st.push_back(orient(stop[i], k, m));
           sp.push_back(orient(speed[i], k, m));
+          mk.push_back(orient(mask[i], k, m));
         }
       }
       labels = torch::stack(l);
@@ -204,6 +215,7 @@ struct Trainer::State {
         occ = torch::stack(o);
         stop = torch::stack(st);
         speed = torch::stack(sp);
+        mask = torch::stack(mk);
       }
     }
     const auto onehot = internal::one_hot(labels, model.config().classes);

@@ -37,15 +37,15 @@ TEST(PredictMap, IdentityPredictorReturnsTheInput) {
   for (int stride : {1, 5, 16}) {
     SCOPED_TRACE(stride);
     for (const auto& [rows, cols] : {std::pair{37, 29}, std::pair{10, 12}, std::pair{16, 48}}) {
-      const ClassGrid map = testing::stripe_scene(rows, cols, 9).map;
+      const SemanticMap map = testing::stripe_scene(rows, cols, 9).map;
       const PriorMaps out = predict_map(map, identity, InferenceConfig{16, stride, 7});
-      ASSERT_EQ(out.rows, rows);
-      ASSERT_EQ(out.cols, cols);
-      const double sum = std::accumulate(map.labels.begin(), map.labels.end(), 0.0);
-      for (std::size_t i = 0; i < map.labels.size(); ++i) {
-        ASSERT_FLOAT_EQ(out.stop[i], map.labels[i]) << "pixel " << i;
-        ASSERT_FLOAT_EQ(out.speed[i], map.labels[i]) << "pixel " << i;
-        ASSERT_NEAR(out.occupancy[i], map.labels[i] / sum, 1e-6) << "pixel " << i;
+      ASSERT_EQ(out.occupancy.height, rows);
+      ASSERT_EQ(out.occupancy.width, cols);
+      const double sum = std::accumulate(map.cells.begin(), map.cells.end(), 0.0);
+      for (std::size_t i = 0; i < map.cells.size(); ++i) {
+        ASSERT_FLOAT_EQ(out.stop.values[i], map.cells[i]) << "pixel " << i;
+        ASSERT_FLOAT_EQ(out.speed.values[i], map.cells[i]) << "pixel " << i;
+        ASSERT_NEAR(out.occupancy.values[i], map.cells[i] / sum, 1e-6) << "pixel " << i;
       }
     }
   }
@@ -63,38 +63,42 @@ TEST(PredictMap, AveragesOverlappingCrops) {
     p.occupancy = p.speed = p.stop;
     return p;
   };
-  ClassGrid map{16, 32, std::vector<std::uint8_t>(16 * 32, 0)};
+  SemanticMap map;
+  map.height = 16;
+  map.width = 32;
+  map.cells.assign(16 * 32, 0);
   const PriorMaps out = predict_map(map, count_crops, InferenceConfig{16, 8, 2});
   EXPECT_EQ(calls, 3);
-  EXPECT_FLOAT_EQ(out.stop[3], 0.0f);   // crop 0 only
-  EXPECT_FLOAT_EQ(out.stop[10], 0.5f);  // crops 0, 1
-  EXPECT_FLOAT_EQ(out.stop[20], 1.5f);  // crops 1, 2
-  EXPECT_FLOAT_EQ(out.stop[31], 2.0f);  // crop 2 only
+  EXPECT_FLOAT_EQ(out.stop.values[3], 0.0f);   // crop 0 only
+  EXPECT_FLOAT_EQ(out.stop.values[10], 0.5f);  // crops 0, 1
+  EXPECT_FLOAT_EQ(out.stop.values[20], 1.5f);  // crops 1, 2
+  EXPECT_FLOAT_EQ(out.stop.values[31], 2.0f);  // crop 2 only
 }
 
 TEST(PredictMap, WithAModelGivesNormalisedPriors) {
   const PriorModel m(testing::tiny_vit(), 1);
-  const ClassGrid map = testing::stripe_scene(40, 56, 2).map;
+  const SemanticMap map = testing::stripe_scene(40, 56, 2).map;
   const PriorMaps out = predict_map(map, m, InferenceConfig{0, 8, 16});
-  ASSERT_EQ(out.occupancy.size(), map.labels.size());
-  EXPECT_NEAR(std::accumulate(out.occupancy.begin(), out.occupancy.end(), 0.0), 1.0, 1e-4);
+  ASSERT_EQ(out.occupancy.size(), map.cells.size());
+  EXPECT_NEAR(std::accumulate(out.occupancy.values.begin(), out.occupancy.values.end(), 0.0), 1.0,
+              1e-4);
   for (std::size_t i = 0; i < out.stop.size(); ++i) {
-    ASSERT_GE(out.stop[i], 0.0f);
-    ASSERT_LE(out.stop[i], 1.0f);
-    ASSERT_GE(out.speed[i], 0.0f);
+    ASSERT_GE(out.stop.values[i], 0.0f);
+    ASSERT_LE(out.stop.values[i], 1.0f);
+    ASSERT_GE(out.speed.values[i], 0.0f);
   }
 }
 
 TEST(PredictMap, RefusesBadMapsAndPredictors) {
-  const ClassGrid map = testing::stripe_scene(20, 20, 2).map;
+  const SemanticMap map = testing::stripe_scene(20, 20, 2).map;
   const CropPredictor short_answer = [](const CropBatch& b) {
     PriorCrops p = identity(b);
     p.stop.pop_back();
     return p;
   };
   EXPECT_THROW(predict_map(map, short_answer, InferenceConfig{16, 8, 4}), InvalidArgument);
-  ClassGrid broken = map;
-  broken.labels.pop_back();
+  SemanticMap broken = map;
+  broken.cells.pop_back();
   EXPECT_THROW(predict_map(broken, identity, InferenceConfig{16, 8, 4}), InvalidArgument);
   EXPECT_THROW(predict_map(map, identity, InferenceConfig{16, 0, 4}), InvalidArgument);
 }

@@ -16,7 +16,7 @@
 namespace harc::semantic_prior {
 namespace {
 
-CropBatch crops_of(const ClassGrid& map, int crop, int n) {
+CropBatch crops_of(const SemanticMap& map, int crop, int n) {
   CropBatch b;
   b.n = n;
   b.crop = crop;

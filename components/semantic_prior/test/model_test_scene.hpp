@@ -20,20 +20,21 @@ inline LabelledScene stripe_scene(int rows, int cols, std::uint64_t seed) {
     for (int i = 0; i < w && c < cols; ++i, ++c) column[static_cast<std::size_t>(c)] = k;
   }
   LabelledScene s;
-  s.map.rows = s.priors.rows = rows;
-  s.map.cols = s.priors.cols = cols;
-  double total = 0.0;
+  s.map.height = rows;
+  s.map.width = cols;
+  s.priors.occupancy = s.priors.stop = s.priors.speed = FloatGrid(rows, cols);
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
       const std::uint8_t k = column[static_cast<std::size_t>(c)];
-      s.map.labels.push_back(k);
-      const float occ = k == 0 ? 4.0f : k == 6 ? 2.0f : k == 3 ? 0.5f : 0.0f;
-      s.priors.occupancy.push_back(occ);
-      total += occ;
-      s.priors.stop.push_back(k == 6 ? 0.8f : 0.05f);
-      s.priors.speed.push_back(k == 0 ? 1.3f : k == 3 ? 0.6f : 0.0f);
+      s.map.cells.push_back(k);
+      s.priors.occupancy.at(r, c) = k == 0 ? 4.0f : k == 6 ? 2.0f : k == 3 ? 0.5f : 0.0f;
+      s.priors.stop.at(r, c) = k == 6 ? 0.8f : 0.05f;
+      s.priors.speed.at(r, c) = k == 0 ? 1.3f : k == 3 ? 0.6f : 0.0f;
+      // Nobody walks through buildings: stop and speed are unknown there.
+      s.priors.mask.push_back(k == 5 ? 0 : 1);
     }
-  for (float& v : s.priors.occupancy) v = static_cast<float>(v / total);
+  const double total = s.priors.occupancy.sum();
+  for (float& v : s.priors.occupancy.values) v = static_cast<float>(v / total);
   return s;
 }
 

@@ -45,10 +45,10 @@ TEST(TrainingCrops, CutEveryCropWithItsTargetsRenormalised) {
     else EXPECT_EQ(sum, 0.0);
   }
   // Crop 1 is at column 8: its pixel (0,0) is the scene's (0,8).
-  EXPECT_EQ(t.inputs.labels[256], scene.map.labels[8]);
-  EXPECT_EQ(t.targets.speed[256], scene.priors.speed[8]);
+  EXPECT_EQ(t.inputs.labels[256], scene.map.cells[8]);
+  EXPECT_EQ(t.targets.speed[256], scene.priors.speed.values[8]);
   LabelledScene bad = scene;
-  bad.priors.stop.pop_back();
+  bad.priors.stop = FloatGrid(32, 47);
   EXPECT_THROW(make_training_crops({bad}, 16, 8), InvalidArgument);
 }
 

@@ -10,24 +10,17 @@
 #include <functional>
 #include <vector>
 
+#include "harc/semantic_prior/grid.hpp"
 #include "harc/semantic_prior/model.hpp"
+#include "harc/semantic_prior/semantic_map.hpp"
 
 namespace harc::semantic_prior {
 
-/// A semantic map as class indices, rows x cols, row-major.
-struct ClassGrid {
-  int rows = 0;
-  int cols = 0;
-  std::vector<std::uint8_t> labels;
-};
-
-/// The three priors over a whole map, each rows x cols, row-major.
+/// The three priors over a whole map, each of the map's size.
 struct PriorMaps {
-  int rows = 0;
-  int cols = 0;
-  std::vector<float> occupancy;  ///< sums to 1 over the map
-  std::vector<float> stop;       ///< [0, 1]
-  std::vector<float> speed;      ///< m/s
+  FloatGrid occupancy;  ///< sums to 1 over the map
+  FloatGrid stop;       ///< [0, 1]
+  FloatGrid speed;      ///< m/s
 };
 
 struct InferenceConfig {
@@ -43,14 +36,15 @@ using CropPredictor = std::function<PriorCrops(const CropBatch&)>;
 std::vector<int> crop_origins(int size, int crop, int stride);
 
 /// The crop of `map` at (row0, col0), border pixels repeated outside the map.
-void extract_crop(const ClassGrid& map, int row0, int col0, int crop, std::uint8_t* out);
+void extract_crop(const SemanticMap& map, int row0, int col0, int crop, std::uint8_t* out);
 
-/// @throws harc::InvalidArgument for an empty or inconsistent map, a bad config, or a
+/// @throws harc::InvalidArgument for an invalid map (validate()), a bad config, or a
 /// predictor answering with another crop count or size.
-PriorMaps predict_map(const ClassGrid& map, const CropPredictor& predict,
+PriorMaps predict_map(const SemanticMap& map, const CropPredictor& predict,
                       const InferenceConfig& cfg);
 
-/// The same with a model; cfg.crop is taken from the model.
-PriorMaps predict_map(const ClassGrid& map, const PriorModel& model, InferenceConfig cfg);
+/// The same with a model; cfg.crop is taken from the model, and a 9-class model sees the map
+/// folded by to_nine_classes().
+PriorMaps predict_map(const SemanticMap& map, const PriorModel& model, InferenceConfig cfg);
 
 }  // namespace harc::semantic_prior

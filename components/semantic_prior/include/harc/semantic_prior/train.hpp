@@ -1,10 +1,11 @@
 #pragma once
 // Training of the prior networks as thesis ch. 3 describes it (libtorch in src/train.cpp only):
 //   - loss: weighted sum of one MSE per prior,
-//       L = w_occ * MSE(N q, N p) + w_stop * MSE(stop) + w_speed * MSE(speed [m/s]),
+//       L = w_occ * MSE(N q, N p) + w_stop * MSE_mask(stop) + w_speed * MSE_mask(speed [m/s]),
 //     q, p the predicted and true occupancy of a crop (each summing to 1 over its N = S^2
 //     pixels; scaling by N gives the occupancy term a per-pixel mean of 1, the scale of the
-//     other two); crops without any occupancy leave the occupancy term out;
+//     other two); crops with (almost) no occupancy leave the occupancy term out; stop and
+//     speed are compared on the ground truth's mask only (cells with data, ground_truth.hpp);
 //   - AdamW (weight decay 0.3 on weight matrices and kernels, none on biases, norms and
 //     embeddings), learning rate warmed up linearly for `warmup_epochs` then cosine-decayed
 //     to 0 at `epochs`;
@@ -23,29 +24,36 @@
 #include <string>
 #include <vector>
 
+#include "harc/semantic_prior/dataset.hpp"
 #include "harc/semantic_prior/inference.hpp"
 #include "harc/semantic_prior/model.hpp"
 
 namespace harc::semantic_prior {
 
-/// A map with its ground-truth priors (same size).
+/// A map with its ground-truth priors (same size; an empty mask = data everywhere).
 struct LabelledScene {
-  ClassGrid map;
-  PriorMaps priors;
+  SemanticMap map;
+  ScenePriors priors;
 };
 
 /// Training crops and their targets; occupancy renormalised to sum 1 within each crop.
 struct TrainingCrops {
   CropBatch inputs;
   PriorCrops targets;
-  std::vector<std::uint8_t> has_occupancy;  ///< per crop: 0 when the crop held no occupancy
+  std::vector<std::uint8_t> mask;           ///< n * crop * crop: 1 = stop and speed known
+  std::vector<std::uint8_t> has_occupancy;  ///< per crop: 0 when it held (almost) no mass
 };
 
+/// A crop holding less than this share of the occupancy a uniform map would put in it has no
+/// occupancy target (renormalising the tails of the smoothing would amplify noise).
+constexpr double kMinCropOccupancyShare = 0.01;
+
 /// Crops of side `crop` at crop_origins(.., stride) of every scene.
-/// @throws harc::InvalidArgument for a scene whose priors are not the map's size.
+/// @throws harc::InvalidArgument for a scene whose priors are not the map's size or a map
+/// smaller than a crop.
 TrainingCrops make_training_crops(const std::vector<LabelledScene>& scenes, int crop, int stride);
 /// The unlabelled crops (MAE pre-training) of every map.
-CropBatch make_unlabelled_crops(const std::vector<ClassGrid>& maps, int crop, int stride);
+CropBatch make_unlabelled_crops(const std::vector<SemanticMap>& maps, int crop, int stride);
 
 struct LossWeights {
   double occupancy = 1.0;
