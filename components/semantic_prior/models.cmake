@@ -13,3 +13,21 @@ target_include_directories(harc_semantic_prior_dl SYSTEM PRIVATE ${TORCH_INCLUDE
 harc_test(semantic_models_test
   SOURCES test/model_test.cpp test/train_test.cpp test/inference_test.cpp
   DEPS harc::semantic_prior_dl TIMEOUT 60)
+
+# The tools: trainer and whole-map prediction (the shipped model in models/ by default).
+add_executable(semantic_prior_train tools/train_main.cpp)
+add_executable(semantic_prior_predict tools/inference_predict_main.cpp)
+foreach(tool semantic_prior_train semantic_prior_predict)
+  target_link_libraries(${tool} PRIVATE harc::semantic_prior_dl harc::introspection_core)
+  target_compile_options(${tool} PRIVATE ${HARC_WARNINGS})
+endforeach()
+target_compile_definitions(semantic_prior_predict PRIVATE
+  HARC_SEMANTIC_PRIOR_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+
+# Whole-map inference latency, 256 x 256 and 512 x 512 (docs/benchmarks.md).
+harc_benchmark(semantic_prior_inference_bench SOURCES test/inference_bench.cpp
+  DEPS harc::semantic_prior_dl)
+if(TARGET semantic_prior_inference_bench)
+  target_compile_definitions(semantic_prior_inference_bench PRIVATE
+    HARC_SEMANTIC_PRIOR_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+endif()
