@@ -14,10 +14,11 @@ harc_test(semantic_models_test
   SOURCES test/model_test.cpp test/train_test.cpp test/inference_test.cpp
   DEPS harc::semantic_prior_dl TIMEOUT 60)
 
-# The tools: trainer and whole-map prediction (the shipped model in models/ by default).
+# The tools: trainer, whole-map prediction and held-out evaluation (the shipped model in models/ by default).
 add_executable(semantic_prior_train tools/train_main.cpp)
 add_executable(semantic_prior_predict tools/inference_predict_main.cpp)
-foreach(tool semantic_prior_train semantic_prior_predict)
+add_executable(semantic_prior_evaluate tools/inference_evaluate_main.cpp)
+foreach(tool semantic_prior_train semantic_prior_predict semantic_prior_evaluate)
   target_link_libraries(${tool} PRIVATE harc::semantic_prior_dl harc::introspection_core)
   target_compile_options(${tool} PRIVATE ${HARC_WARNINGS})
 endforeach()
