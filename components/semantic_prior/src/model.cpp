@@ -154,51 +154,54 @@ struct DenseBlockImpl : torch::nn::Module {
 };
 TORCH_MODULE(DenseBlock);
 
-// semapp (see model.hpp): a stride-2 stem, dense block + transition down (x2), bottleneck
-// dense block, transposed-conv up + skip concatenation + 1x1 compression + dense block (x2), a
-// transposed conv back to full resolution, one 1x1 head per prior. The stride-2 stem and the
-// compressions (DenseNet-BC) keep the cost per crop within a few times the ViT's on this CPU;
-// at full resolution the same parameters cost ~30x the ViT's operations.
+// semapp (see model.hpp): a 4 x 4 stride-4 stem, dense block + transition down (x2),
+// bottleneck dense block, transposed-conv up + skip concatenation + 1x1 compression + dense
+// block (x2), a 4 x 4 stride-4 transposed conv back to full resolution, one 1x1 head per prior.
+// The stem (a patch embedding of 4 px, as the ViT's of 8) and the compressions (DenseNet-BC)
+// keep the operations per crop near the ViT's (measured: docs/semantic_prior.md); the same
+// parameters at full resolution cost ~30x the ViT's, which this CPU cannot train in budget.
 struct FcnImpl : NetImpl {
   explicit FcnImpl(const ModelConfig& cfg) {
     const int g = cfg.fcn_growth;
     stem = register_module(
-        "stem", torch::nn::Conv2d(
-                    torch::nn::Conv2dOptions(cfg.classes, cfg.fcn_stem, 3).stride(2).padding(1)));
-    down1 = register_module("down1", DenseBlock(cfg.fcn_stem, g));  // S/2
+        "stem",
+        torch::nn::Conv2d(
+            torch::nn::Conv2dOptions(cfg.classes, cfg.fcn_stem, kStemStride).stride(kStemStride)));
+    down1 = register_module("down1", DenseBlock(cfg.fcn_stem, g));  // S/4
     const int c1 = down1->out_channels;
     trans1 = register_module("trans1", bn_relu_conv(c1, c1 / 2, 1));
-    down2 = register_module("down2", DenseBlock(c1 / 2, g));  // S/4
+    down2 = register_module("down2", DenseBlock(c1 / 2, g));  // S/8
     const int c2 = down2->out_channels;
     trans2 = register_module("trans2", bn_relu_conv(c2, c2 / 2, 1));
-    bottleneck = register_module("bottleneck", DenseBlock(c2 / 2, g));  // S/8
+    bottleneck = register_module("bottleneck", DenseBlock(c2 / 2, g));  // S/16
     const int c3 = bottleneck->out_channels;
     up2 = register_module("up2", torch::nn::ConvTranspose2d(
                                      torch::nn::ConvTranspose2dOptions(c3, c3 / 2, 2).stride(2)));
     const int m2 = c3 / 2 + c2;
     squeeze2 = register_module("squeeze2", bn_relu_conv(m2, m2 / 2, 1));
-    dec2 = register_module("dec2", DenseBlock(m2 / 2, g));  // S/4
+    dec2 = register_module("dec2", DenseBlock(m2 / 2, g));  // S/8
     const int d2 = dec2->out_channels;
     up1 = register_module("up1", torch::nn::ConvTranspose2d(
                                      torch::nn::ConvTranspose2dOptions(d2, d2 / 2, 2).stride(2)));
     const int m1 = d2 / 2 + c1;
     squeeze1 = register_module("squeeze1", bn_relu_conv(m1, m1 / 2, 1));
-    dec1 = register_module("dec1", DenseBlock(m1 / 2, g));  // S/2
+    dec1 = register_module("dec1", DenseBlock(m1 / 2, g));  // S/4
     const int d1 = dec1->out_channels;
     out_norm = register_module("out_norm", torch::nn::BatchNorm2d(d1));
-    up0 = register_module("up0",
-                          torch::nn::ConvTranspose2d(
-                              torch::nn::ConvTranspose2dOptions(d1, kHeadChannels, 2).stride(2)));
+    up0 = register_module(
+        "up0",
+        torch::nn::ConvTranspose2d(
+            torch::nn::ConvTranspose2dOptions(d1, kHeadChannels, kStemStride).stride(kStemStride)));
     occ_head = register_module("occ_head", torch::nn::Conv2d(kHeadChannels, 1, 1));
     stop_head = register_module("stop_head", torch::nn::Conv2d(kHeadChannels, 1, 1));
     speed_head = register_module("speed_head", torch::nn::Conv2d(kHeadChannels, 1, 1));
   }
   PriorTensors forward_priors(const torch::Tensor& onehot) override {
-    const auto s1 = down1(stem(onehot));                                    // S/2
-    const auto s2 = down2(torch::avg_pool2d(trans1->forward(s1), 2));       // S/4
-    const auto s3 = bottleneck(torch::avg_pool2d(trans2->forward(s2), 2));  // S/8
-    const auto u2 = dec2(squeeze2->forward(torch::cat({up2(s3), s2}, 1)));  // S/4
-    const auto u1 = dec1(squeeze1->forward(torch::cat({up1(u2), s1}, 1)));  // S/2
+    const auto s1 = down1(stem(onehot));                                    // S/4
+    const auto s2 = down2(torch::avg_pool2d(trans1->forward(s1), 2));       // S/8
+    const auto s3 = bottleneck(torch::avg_pool2d(trans2->forward(s2), 2));  // S/16
+    const auto u2 = dec2(squeeze2->forward(torch::cat({up2(s3), s2}, 1)));  // S/8
+    const auto u1 = dec1(squeeze1->forward(torch::cat({up1(u2), s1}, 1)));  // S/4
     const auto f = torch::relu(up0(torch::relu(out_norm(u1))));             // S
     const auto occ_logits = occ_head(f);
     const auto b = occ_logits.size(0);
@@ -206,6 +209,7 @@ struct FcnImpl : NetImpl {
             torch::sigmoid(stop_head(f)), torch::softplus(speed_head(f))};
   }
   static constexpr int kHeadChannels = 32;
+  static constexpr int kStemStride = 4;
   torch::nn::Conv2d stem{nullptr}, occ_head{nullptr}, stop_head{nullptr}, speed_head{nullptr};
   DenseBlock down1{nullptr}, down2{nullptr}, bottleneck{nullptr}, dec2{nullptr}, dec1{nullptr};
   torch::nn::Sequential trans1{nullptr}, trans2{nullptr}, squeeze2{nullptr}, squeeze1{nullptr};
@@ -274,8 +278,8 @@ void validate(const ModelConfig& c) {
   need(c.classes == 13 || c.classes == 9, str("classes = ", c.classes, ", want 13 or 9"));
   need(c.crop >= 8 && c.crop <= 256, str("crop = ", c.crop, ", want 8..256"));
   if (c.kind == ModelKind::kFcn) {
-    need(c.crop % 8 == 0,
-         str("crop = ", c.crop, " is not a multiple of 8 (a stride-2 stem, two 2x poolings)"));
+    need(c.crop % 16 == 0,
+         str("crop = ", c.crop, " is not a multiple of 16 (a stride-4 stem, two 2x poolings)"));
     need(c.fcn_growth >= 1 && c.fcn_growth <= 128, str("fcn_growth = ", c.fcn_growth));
     need(c.fcn_stem >= 2 && c.fcn_stem <= 256, str("fcn_stem = ", c.fcn_stem));
     return;

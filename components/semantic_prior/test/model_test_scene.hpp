@@ -55,8 +55,8 @@ inline ModelConfig tiny_fcn() {
   ModelConfig c;
   c.kind = ModelKind::kFcn;
   c.crop = 16;
-  c.fcn_growth = 4;
-  c.fcn_stem = 8;
+  c.fcn_growth = 8;
+  c.fcn_stem = 16;
   return c;
 }
 

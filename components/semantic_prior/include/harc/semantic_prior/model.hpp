@@ -2,7 +2,7 @@
 // The three prior networks of thesis ch. 3, behind one libtorch-free interface (libtorch lives
 // in src/model.cpp only):
 //   - kFcn: the semapp baseline (Rudenko et al. 2021), a fully convolutional encoder-decoder
-//     of DenseNet-style blocks (a stride-2 stem, two 2x downsamplings, skip connections);
+//     of DenseNet-style blocks (a stride-4 stem, two 2x downsamplings, skip connections);
 //   - kVit: semapp2, a ViT autoencoder: linear patch embedding + learned positional embedding,
 //     `depth` pre-norm transformer blocks, a light decoder (`decoder_depth` blocks, 1 in the
 //     thesis) and one linear projection per prior from each token back to its patch's pixels;
@@ -30,7 +30,7 @@ std::string to_string(ModelKind kind);
 struct ModelConfig {
   ModelKind kind = ModelKind::kVit;
   int classes = 13;  ///< 13, or 9 (the semapp classes 0-8)
-  int crop = 64;     ///< crop side, px; a multiple of `patch` (ViT) or of 8 (FCN)
+  int crop = 64;     ///< crop side, px; a multiple of `patch` (ViT) or of 16 (FCN)
   // ViT / MAE
   int patch = 8;  ///< patch side, px
   int dim = 96;   ///< token width
