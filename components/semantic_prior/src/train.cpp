@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -399,7 +400,7 @@ std::vector<EpochReport> Trainer::fit(const std::function<void(const EpochReport
       const double loss = step();
       if (on_progress && (s.steps % std::max(1, progress_every) == 0 || s.steps == total)) {
         Progress p;
-        p.epoch = static_cast<int>(s.steps / s.per_epoch) + 1;
+        p.epoch = static_cast<int>((s.steps - 1) / s.per_epoch) + 1;  // the step just taken
         p.epochs = s.cfg.epochs;
         p.step = s.steps;
         p.total_steps = total;
@@ -443,10 +444,14 @@ void Trainer::save_checkpoint(const std::string& path) const {
                             s.best_val, s.epoch_loss_sum, static_cast<double>(s.epoch_loss_n),
                             static_cast<double>(s.best.size()), static_cast<double>(s.per_epoch)},
                            torch::kFloat64));
-    ar.save_to(path);
+    // Written beside and renamed: an interrupted run never leaves a truncated checkpoint.
+    ar.save_to(path + ".tmp");
   } catch (const c10::Error& e) {
     throw IoError("cannot write checkpoint " + path + ": " + e.what_without_backtrace());
   }
+  std::error_code ec;
+  std::filesystem::rename(path + ".tmp", path, ec);
+  if (ec) throw IoError("cannot write checkpoint " + path + ": " + ec.message());
 }
 
 void Trainer::load_checkpoint(const std::string& path) {

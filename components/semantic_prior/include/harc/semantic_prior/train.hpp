@@ -129,7 +129,8 @@ class Trainer {
   /// The learning rate of step `step` (0-based) of the schedule.
   double learning_rate(std::int64_t step) const;
 
-  /// Model, optimiser, counters and best weights. @throws harc::IoError.
+  /// Model, optimiser, counters and best weights, written to path.tmp then renamed (an
+  /// interrupted run keeps its previous checkpoint). @throws harc::IoError.
   void save_checkpoint(const std::string& path) const;
   /// @throws harc::ConfigError for a missing file or one from another stage or architecture.
   void load_checkpoint(const std::string& path);
