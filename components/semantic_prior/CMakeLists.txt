@@ -11,10 +11,10 @@ harc_library(harc_semantic_prior ALIAS harc::semantic_prior
   SOURCES src/classes.cpp src/grid.cpp src/npy.cpp src/index_png.cpp src/semantic_map.cpp
           src/heatmap.cpp src/sdd.cpp src/ground_truth.cpp src/metrics.cpp src/evaluation.cpp
           src/random.cpp src/campus.cpp
-          src/grid_planner.cpp src/crowd_sim.cpp src/dataset.cpp
+          src/grid_planner.cpp src/crowd_sim.cpp src/dataset.cpp src/class_baseline.cpp
   PRIVATE_DEPS ${OpenCV_LIBS} PNG::PNG)
 
-foreach(tool campus_generate ground_truth)
+foreach(tool campus_generate ground_truth baseline_evaluate)
   add_executable(semantic_${tool} tools/${tool}_main.cpp)
   target_link_libraries(semantic_${tool} PRIVATE harc::semantic_prior)
   target_compile_options(semantic_${tool} PRIVATE ${HARC_WARNINGS})
@@ -23,7 +23,8 @@ endforeach()
 harc_test(semantic_prior_data_test
   SOURCES test/classes_test.cpp test/npy_test.cpp test/semantic_map_test.cpp test/sdd_test.cpp
           test/ground_truth_test.cpp test/metrics_test.cpp test/dataset_test.cpp
-  DEPS harc::semantic_prior ${OpenCV_LIBS})
+          test/class_baseline_test.cpp test/palette_png_test.cpp
+  DEPS harc::semantic_prior ${OpenCV_LIBS} PNG::PNG)
 harc_test(semantic_campus_test SOURCES test/campus_test.cpp DEPS harc::semantic_prior)
 if(HARC_BUILD_TESTS)
   add_test(NAME semantic_prior_tools
@@ -31,6 +32,8 @@ if(HARC_BUILD_TESTS)
             $<TARGET_FILE:semantic_campus_generate> $<TARGET_FILE:semantic_ground_truth>)
   set_tests_properties(semantic_prior_tools PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+harc_fuzzer(semantic_formats_fuzz SOURCES fuzz/formats_fuzz.cpp DEPS harc::semantic_prior
+  CORPUS fuzz/corpus ARGS -max_len=65536)
 harc_benchmark(semantic_prior_data_bench SOURCES bench/data_bench.cpp
   DEPS harc::semantic_prior ${OpenCV_LIBS} benchmark::benchmark)
 

@@ -12,6 +12,8 @@
 #include <map>
 #include <sstream>
 
+#include "number_text.hpp"
+
 namespace harc::semantic_prior {
 namespace {
 
@@ -37,8 +39,8 @@ std::vector<std::string> split_fields(const std::string& line) {
 }  // namespace
 
 std::vector<SddRow> parse_sdd_annotations(const std::string& text, const std::string& source) {
-  static const char* kColumns[] = {"track_id", "xmin", "ymin",     "xmax",      "ymax",
-                                   "frame",    "lost", "occluded", "generated", "label"};
+  static const char* const kColumns[] = {"track_id", "xmin", "ymin",     "xmax",      "ymax",
+                                         "frame",    "lost", "occluded", "generated", "label"};
   std::vector<SddRow> rows;
   std::size_t line_no = 0;
   std::size_t at = 0;
@@ -128,8 +130,8 @@ SddScale read_sdd_scale(const std::string& yaml_path) {
 
 void write_sdd_scale(const std::string& yaml_path, const SddScale& scale) {
   std::ofstream out(yaml_path, std::ios::trunc);
-  out << std::setprecision(17) << "scale: " << scale.metres_per_pixel << "  # m per video pixel\n"
-      << "fps: " << scale.fps << "\n";
+  out << "scale: " << detail::number_text(scale.metres_per_pixel) << "  # m per video pixel\n"
+      << "fps: " << detail::number_text(scale.fps) << "\n";
   out.close();
   if (!out) throw IoError(str(yaml_path, ": cannot write the scale file"));
 }
