@@ -38,3 +38,4 @@ harc_benchmark(semantic_prior_data_bench SOURCES bench/data_bench.cpp
   DEPS harc::semantic_prior ${OpenCV_LIBS} benchmark::benchmark)
 
 # --- models (harc_semantic_prior_dl) -----------------------------------------------------
+include(models.cmake)

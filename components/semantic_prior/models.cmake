@@ -1,0 +1,34 @@
+# Semantic priors, the models (issue 14 items 3 and 5): the FCN baseline, semapp2 and
+# MAE-semapp2 (libtorch), their trainer and whole-map inference; included from this folder's
+# CMakeLists.txt. libtorch stays inside harc_semantic_prior_dl: its headers never reach the core,
+# the component or the tests.
+find_package(Torch REQUIRED)
+
+harc_library(harc_semantic_prior_dl ALIAS harc::semantic_prior_dl
+  SOURCES src/model.cpp src/train.cpp src/inference.cpp
+  DEPS harc::semantic_prior PRIVATE_DEPS ${TORCH_LIBRARIES})
+# Torch's headers are not -Wshadow/-Wpedantic clean; they are system headers here.
+target_include_directories(harc_semantic_prior_dl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+
+harc_test(semantic_models_test
+  SOURCES test/model_test.cpp test/train_test.cpp test/inference_test.cpp
+  DEPS harc::semantic_prior_dl TIMEOUT 60)
+
+# The tools: trainer, whole-map prediction and held-out evaluation (the shipped model in models/ by default).
+add_executable(semantic_prior_train tools/train_main.cpp)
+add_executable(semantic_prior_predict tools/inference_predict_main.cpp)
+add_executable(semantic_prior_evaluate tools/inference_evaluate_main.cpp)
+foreach(tool semantic_prior_train semantic_prior_predict semantic_prior_evaluate)
+  target_link_libraries(${tool} PRIVATE harc::semantic_prior_dl harc::introspection_core)
+  target_compile_options(${tool} PRIVATE ${HARC_WARNINGS})
+endforeach()
+target_compile_definitions(semantic_prior_predict PRIVATE
+  HARC_SEMANTIC_PRIOR_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+
+# Whole-map inference latency, 256 x 256 and 512 x 512 (docs/benchmarks.md).
+harc_benchmark(semantic_prior_inference_bench SOURCES test/inference_bench.cpp
+  DEPS harc::semantic_prior_dl)
+if(TARGET semantic_prior_inference_bench)
+  target_compile_definitions(semantic_prior_inference_bench PRIVATE
+    HARC_SEMANTIC_PRIOR_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+endif()
