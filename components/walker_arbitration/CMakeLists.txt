@@ -2,14 +2,61 @@
 # OpenCV) and clothoids (G1 fitting, G2 splines; Eigen). The offline behavioural map, the
 # online control law and the component come next (docs/walker_arbitration.md).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(ompl REQUIRED)
+# libompl alone: omplConfig's OMPL_LIBRARIES also names the Boost .so development links,
+# which Debian ships in packages OMPL's own runtime does not need (libompl16 pulls the .so.N).
+find_library(HARC_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIRS} REQUIRED)
+find_package(Torch REQUIRED)
 
 harc_library(harc_walker_arbitration ALIAS harc::walker_arbitration
   SOURCES src/fresnel.cpp src/clothoid.cpp src/clothoid_spline.cpp src/occupancy_map.cpp
-          src/map_image.cpp src/maneuver.cpp
-  PRIVATE_DEPS Eigen3::Eigen ${OpenCV_LIBS})
+          src/map_image.cpp src/maneuver.cpp src/roadmap.cpp src/path_dataset.cpp
+          src/behaviour_grid_io.cpp src/maneuver_nets.cpp src/behaviour_map_render.cpp
+  PRIVATE_DEPS Eigen3::Eigen ${OpenCV_LIBS} ${HARC_OMPL_LIBRARY})
+# OMPL's headers (and the Boost ones they pull in) stay inside roadmap.cpp.
+target_include_directories(harc_walker_arbitration SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+
+# The offline behavioural map's trainer (libtorch): its headers never reach the core or the
+# controller, which run the trained nets in Eigen (maneuver_nets.hpp).
+harc_library(harc_walker_arbitration_dl ALIAS harc::walker_arbitration_dl
+  SOURCES src/maneuver_training.cpp
+  DEPS harc::walker_arbitration PRIVATE_DEPS ${TORCH_LIBRARIES})
+target_include_directories(harc_walker_arbitration_dl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+
+add_executable(walker_behaviour_map tools/walker_behaviour_map_main.cpp)
+target_link_libraries(walker_behaviour_map PRIVATE harc::walker_arbitration_dl
+  harc::introspection_core ${HARC_OMPL_LIBRARY})
+target_include_directories(walker_behaviour_map SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_compile_options(walker_behaviour_map PRIVATE ${HARC_WARNINGS})
 
 harc_test(walker_clothoid_test
   SOURCES test/fresnel_test.cpp test/clothoid_test.cpp test/clothoid_spline_test.cpp
   DEPS harc::walker_arbitration)
 harc_test(walker_map_test SOURCES test/occupancy_map_test.cpp
   DEPS harc::walker_arbitration ${OpenCV_LIBS})
+
+harc_test(walker_offline_test
+  SOURCES test/maneuver_test.cpp test/roadmap_test.cpp test/path_dataset_test.cpp
+          test/behaviour_grid_io_test.cpp test/maneuver_nets_test.cpp
+  DEPS harc::walker_arbitration)
+harc_test(walker_training_test SOURCES test/maneuver_training_test.cpp
+  DEPS harc::walker_arbitration_dl)
+if(TARGET walker_offline_test)
+  target_compile_definitions(walker_offline_test PRIVATE
+    HARC_MAPS_DIR="${CMAKE_SOURCE_DIR}/deploy/maps")
+  # The command line: bad arguments and files exit 2.
+  foreach(bad "--map" "--map;/nonexistent.yaml;--out;x" "--bogus;1" "--out;x"
+              "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--out;x;--paths;-3")
+    string(MAKE_C_IDENTIFIER "${bad}" id)
+    add_test(NAME walker_behaviour_map_bad_args.${id}
+      COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:walker_behaviour_map> ${bad})
+    set_tests_properties(walker_behaviour_map_bad_args.${id} PROPERTIES LABELS unit TIMEOUT 30)
+  endforeach()
+endif()
+
+harc_benchmark(walker_classifier_bench SOURCES bench/classifier_bench.cpp
+  DEPS harc::walker_arbitration)
+if(TARGET walker_classifier_bench)
+  target_compile_definitions(walker_classifier_bench PRIVATE
+    HARC_BEHAVIOUR_DIR="${CMAKE_SOURCE_DIR}/deploy/maps/behaviour")
+endif()
