@@ -86,7 +86,7 @@ MapBox map_box(const OccupancyMap& map) {
 }
 
 bool clear_at(const OccupancyMap& map, Point2 p, double clearance) {
-  return map.free_at(p) && map.clearance_at(p) >= clearance;
+  return map.free_at(p) && !map.dangerous_at(p) && map.clearance_at(p) >= clearance;
 }
 
 bool clear_segment(const OccupancyMap& map, Point2 a, Point2 b, double clearance) {
@@ -109,7 +109,9 @@ Roadmap build_roadmap(const OccupancyMap& map, const RoadmapOptions& options) {
   std::size_t valid_cells = 0;
   for (int y = 0; y < map.height(); ++y)
     for (int x = 0; x < map.width(); ++x)
-      if (map.is_free({x, y}) && map.clearance({x, y}) >= options.clearance) ++valid_cells;
+      if (map.is_free({x, y}) && !map.is_dangerous({x, y}) &&
+          map.clearance({x, y}) >= options.clearance)
+        ++valid_cells;
   roadmap.free_area_m2 = static_cast<double>(valid_cells) * map.resolution() * map.resolution();
   const double wanted = std::round(options.density * roadmap.free_area_m2);
   if (wanted > static_cast<double>(options.max_nodes))
@@ -268,16 +270,21 @@ std::vector<Point2> shortest_path_impl(const Roadmap& roadmap, const OccupancyMa
     path.push_back(roadmap.nodes[static_cast<std::size_t>(i)]);
   path.push_back(start);
   std::reverse(path.begin(), path.end());
+  // A start or goal on a node joins it at distance 0: one point, not two.
+  path.erase(std::unique(path.begin(), path.end(),
+                         [](Point2 p, Point2 q) { return distance(p, q) < 1e-6; }),
+             path.end());
+  if (path.size() == 1) path.push_back(goal);  // start and goal on the same node
   return path;
 }
 
 /// The lowest clearance along the curve, sampled every 5 cm, and where it is (arc length);
-/// a sample in a cell that is not free counts as clearance −1.
+/// a sample in a cell that is not free, or dangerous, counts as clearance −1.
 std::pair<double, double> lowest_clearance(const ClothoidSpline& curve, const OccupancyMap& map) {
   double lowest = std::numeric_limits<double>::infinity(), where = 0.0;
   for (const CurveState& c : curve.sample(0.05)) {
     const Point2 p{c.x, c.y};
-    const double cl = map.free_at(p) ? map.clearance_at(p) : -1.0;
+    const double cl = map.free_at(p) && !map.dangerous_at(p) ? map.clearance_at(p) : -1.0;
     if (cl < lowest) lowest = cl, where = c.s;
   }
   return {lowest, where};

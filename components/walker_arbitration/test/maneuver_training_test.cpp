@@ -40,8 +40,8 @@ TEST(ManeuverTraining, ACiSizeRunOnAFixedSeedReachesNinetyPercentOnValidation) {
   ASSERT_GE(data.size(), 300u);
   TrainOptions o;
   o.seed = 11;
-  o.max_epochs = 60;
-  o.patience = 15;
+  o.max_epochs = 40;
+  o.patience = 10;
   const TrainedNets t = train_maneuver_nets(data, o);
   const ValidationReport& r = t.report;
   EXPECT_EQ(r.train_count + r.validation_count, data.size());
@@ -51,9 +51,20 @@ TEST(ManeuverTraining, ACiSizeRunOnAFixedSeedReachesNinetyPercentOnValidation) {
   int total = 0;
   for (const auto& row : r.confusion) total += row[0] + row[1] + row[2];
   EXPECT_EQ(static_cast<std::size_t>(total), r.validation_count);
-  for (double rmse : r.net1_rmse) EXPECT_LT(rmse, 0.2);  // an autoencoder, not noise
+  // An autoencoder, not the mean: each channel's RMSE well below the channel's spread.
+  for (int c = 0; c < kFeatureChannels; ++c) {
+    double sum = 0.0, sum2 = 0.0;
+    for (const LabelledSegment& s : data)
+      for (int i = 0; i < kSegmentSamples; ++i) {
+        const double v = s.features[static_cast<std::size_t>(c * kSegmentSamples + i)];
+        sum += v, sum2 += v * v;
+      }
+    const double n = static_cast<double>(data.size()) * kSegmentSamples;
+    const double spread = std::sqrt(sum2 / n - (sum / n) * (sum / n));
+    EXPECT_LT(r.net1_rmse[static_cast<std::size_t>(c)], 0.5 * spread) << "channel " << c;
+  }
   EXPECT_GE(r.net1_epochs, 1);
-  EXPECT_LE(r.net1_epochs, 60);
+  EXPECT_LE(r.net1_epochs, 40);
 
   // The controller's Eigen forward pass equals libtorch's on the trained weights.
   const NetManeuverClassifier classifier(t.nets);

@@ -165,3 +165,19 @@ TEST(PlanReference, ReportsStartAndGoalNotFreeAndNoPathAsStatuses) {
             PlanStatus::kNoPath);
   EXPECT_THROW(plan_reference(rm, map, Point2{NAN, 1.0}, Point2{8.0, 1.5}), harc::InvalidArgument);
 }
+
+TEST(Roadmap, KeepsOffDangerousCellsAndPlansRoundThem) {
+  // Stairs across the middle of the room but for a 2 m passage at the top.
+  const OccupancyMap map = room(10.0, 6.0, {}, {{4.0, 0.0, 6.0, 4.0}});
+  const Roadmap rm = build_roadmap(map);
+  ASSERT_GT(rm.nodes.size(), 50u);
+  for (const Point2& n : rm.nodes) ASSERT_FALSE(map.dangerous_at(n)) << n.x << " " << n.y;
+  for (const RoadmapEdge& e : rm.edges)
+    ASSERT_TRUE(clear_segment(map, rm.nodes[static_cast<std::size_t>(e.a)],
+                              rm.nodes[static_cast<std::size_t>(e.b)], 0.0));
+  const ReferencePlan plan = plan_reference(rm, map, Point2{2.0, 1.5}, Point2{8.0, 1.5});
+  ASSERT_EQ(plan.status, PlanStatus::kOk) << to_string(plan.status);
+  for (const CurveState& c : plan.curve->sample(0.02)) ASSERT_FALSE(map.dangerous_at({c.x, c.y}));
+  EXPECT_EQ(plan_reference(rm, map, Point2{5.0, 2.0}, Point2{8.0, 1.5}).status,
+            PlanStatus::kStartNotFree);  // on the stairs
+}

@@ -26,8 +26,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: walker_behaviour_map --map FILE.yaml --out DIR [--seed N] [--paths 1800]\n"
-    "                            [--epochs 300] [--patience 20] [--density 4] [--clearance 0.4]\n"
-    "                            [--stride 0.25] [--threshold 0.2] [--max-segments 30000]\n"
+    "                            [--epochs 300] [--patience 10] [--density 4] [--clearance 0.4]\n"
+    "                            [--stride 0.25] [--threshold 0.2] [--max-segments 6000]\n"
     "                            [--quiet]\n"
     "Builds the behavioural map of a map_server map: PRM roadmap (density nodes/m², clearance\n"
     "m), --paths balanced reference paths, Net1 + Net2 trained on their segments (at most\n"
@@ -73,10 +73,11 @@ int run(const harc::introspection::Args& a, const std::string& command_line) {
   po.turn_threshold = a.number("--threshold", po.turn_threshold, 0.01, 3.0);
   wa::TrainOptions to;
   to.seed = seed;
+  to.patience = 10;  // the shipped runs: training on this 2-core machine is the long part
   to.max_epochs = static_cast<int>(a.integer("--epochs", to.max_epochs, 1, 100'000));
   to.patience = static_cast<int>(a.integer("--patience", to.patience, 1, 100'000));
   const auto max_segments =
-      static_cast<std::size_t>(a.integer("--max-segments", 30'000, 30, 10'000'000));
+      static_cast<std::size_t>(a.integer("--max-segments", 6'000, 30, 10'000'000));
   const bool quiet = a.flag("--quiet");
   std::ostream& log = std::cerr;
   if (!quiet) to.progress = &log;

@@ -8,8 +8,8 @@
 //   ReferencePlan plan = plan_reference(roadmap, map, start, goal);  // shortest + G2
 //
 // The roadmap is built with ompl::geometric::PRM on R² bounded by the map, a state being valid
-// when it lies in a free cell whose clearance (distance to the nearest cell that is not free)
-// is at least `clearance`; edges are checked every half cell. Node count = density × free
+// when it lies in a free cell, not dangerous (stairs: a reference path never leads onto them),
+// whose clearance (distance to the nearest cell that is not free) is at least `clearance`; edges are checked every half cell. Node count = density × free
 // area of the cells that are valid. Sampling uses the roadmap's own seeded generator and a
 // linear nearest-neighbour structure, so the same map and options give the same roadmap bit
 // for bit in any process, whatever else used OMPL's global RNG before.
@@ -60,7 +60,7 @@ struct MapBox {
 };
 MapBox map_box(const OccupancyMap& map);
 
-/// True when p is a valid roadmap state: a free cell with clearance ≥ `clearance`.
+/// True when p is a valid roadmap state: a free cell, not dangerous, clearance ≥ `clearance`.
 bool clear_at(const OccupancyMap& map, Point2 p, double clearance);
 /// True when every point of the segment a–b, checked every half cell, is clear_at.
 bool clear_segment(const OccupancyMap& map, Point2 a, Point2 b, double clearance);
@@ -73,7 +73,7 @@ std::vector<Point2> shortest_path(const Roadmap& roadmap, const OccupancyMap& ma
 
 enum class PlanStatus : std::uint8_t {
   kOk,
-  kStartNotFree,  ///< the start is outside the map, not free or closer than the clearance
+  kStartNotFree,  ///< the start is outside the map, not free, dangerous or too close to a wall
   kGoalNotFree,
   kNoPath,        ///< no roadmap path joins them (another component, a too-sparse roadmap)
   kCurveBlocked,  ///< the smoothed curve passes closer to an obstacle than curve_clearance
