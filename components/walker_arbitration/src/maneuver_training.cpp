@@ -94,10 +94,11 @@ std::vector<std::pair<std::string, Layer*>> named_layers(ManeuverNets& m) {
 
 void export_weights(nn::Module& module, ManeuverNets& nets) {
   torch::NoGradGuard no_grad;
+  // Held here: find() points into the dictionary, which named_parameters() returns by value.
+  const auto params = module.named_parameters();
   for (auto& [name, layer] : named_layers(nets)) {
     for (const bool is_weight : {true, false}) {
-      const torch::Tensor* t =
-          module.named_parameters().find(name + (is_weight ? ".weight" : ".bias"));
+      const torch::Tensor* t = params.find(name + (is_weight ? ".weight" : ".bias"));
       if (!t) continue;  // the other module's layer
       const torch::Tensor c = t->contiguous();
       std::vector<float>& dest = is_weight ? layer->weight : layer->bias;
@@ -110,9 +111,10 @@ void export_weights(nn::Module& module, ManeuverNets& nets) {
 void import_weights(const ManeuverNets& nets, nn::Module& module) {
   torch::NoGradGuard no_grad;
   ManeuverNets copy = nets;
+  auto params = module.named_parameters();  // find() points into it: keep it alive
   for (auto& [name, layer] : named_layers(copy))
     for (const bool is_weight : {true, false}) {
-      torch::Tensor* t = module.named_parameters().find(name + (is_weight ? ".weight" : ".bias"));
+      torch::Tensor* t = params.find(name + (is_weight ? ".weight" : ".bias"));
       if (!t) continue;
       std::vector<float>& src = is_weight ? layer->weight : layer->bias;
       t->copy_(torch::from_blob(src.data(), t->sizes(), torch::kFloat32));

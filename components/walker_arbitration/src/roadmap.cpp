@@ -252,8 +252,10 @@ std::vector<Point2> shortest_path_impl(const Roadmap& roadmap, const OccupancyMa
     closed[static_cast<std::size_t>(i)] = 1;
     if (i == n) break;
     const double gi = g[static_cast<std::size_t>(i)];
+    // A closed node keeps its parent: a rounding-level "improvement" could otherwise point
+    // it at its own descendant and make the parent chain a cycle.
     const auto relax = [&](int j, double w) {
-      if (gi + w < g[static_cast<std::size_t>(j)]) {
+      if (!closed[static_cast<std::size_t>(j)] && gi + w < g[static_cast<std::size_t>(j)]) {
         g[static_cast<std::size_t>(j)] = gi + w;
         parent[static_cast<std::size_t>(j)] = i;
         open.push({gi + w + heuristic(j), j});

@@ -24,7 +24,7 @@ const std::vector<LabelledSegment>& small_dataset() {
     const PathSet set = generate_paths(rm, map, o);
     std::vector<LabelledSegment> segments;
     for (std::size_t k = 0; k < set.paths.size(); ++k)
-      for (LabelledSegment& s : curve_segments(set.paths[k].curve, 0.3)) {
+      for (LabelledSegment& s : curve_segments(set.paths[k].curve, 0.1)) {
         s.path = static_cast<int>(k);
         segments.push_back(s);
       }
@@ -37,10 +37,10 @@ const std::vector<LabelledSegment>& small_dataset() {
 
 TEST(ManeuverTraining, ACiSizeRunOnAFixedSeedReachesNinetyPercentOnValidation) {
   const auto& data = small_dataset();
-  ASSERT_GE(data.size(), 300u);
+  ASSERT_GE(data.size(), 900u);
   TrainOptions o;
   o.seed = 11;
-  o.max_epochs = 40;
+  o.max_epochs = 60;
   o.patience = 10;
   const TrainedNets t = train_maneuver_nets(data, o);
   const ValidationReport& r = t.report;
@@ -64,7 +64,7 @@ TEST(ManeuverTraining, ACiSizeRunOnAFixedSeedReachesNinetyPercentOnValidation) {
     EXPECT_LT(r.net1_rmse[static_cast<std::size_t>(c)], 0.5 * spread) << "channel " << c;
   }
   EXPECT_GE(r.net1_epochs, 1);
-  EXPECT_LE(r.net1_epochs, 40);
+  EXPECT_LE(r.net1_epochs, 60);
 
   // The controller's Eigen forward pass equals libtorch's on the trained weights.
   const NetManeuverClassifier classifier(t.nets);

@@ -9,10 +9,11 @@
 //
 // The roadmap is built with ompl::geometric::PRM on R² bounded by the map, a state being valid
 // when it lies in a free cell, not dangerous (stairs: a reference path never leads onto them),
-// whose clearance (distance to the nearest cell that is not free) is at least `clearance`; edges are checked every half cell. Node count = density × free
-// area of the cells that are valid. Sampling uses the roadmap's own seeded generator and a
-// linear nearest-neighbour structure, so the same map and options give the same roadmap bit
-// for bit in any process, whatever else used OMPL's global RNG before.
+// whose clearance (distance to the nearest cell that is not free) is at least `clearance`; edges
+// are checked every half cell. Node count = density × free area of the cells that are valid.
+// Sampling uses the roadmap's own seeded generator and a linear nearest-neighbour structure, so the
+// same map and options give the same roadmap bit for bit in any process, whatever else used OMPL's
+// global RNG before.
 //
 // The roadmap itself is plain values (nodes, edges): no OMPL type leaves this header.
 
