@@ -1,6 +1,7 @@
-# Walker arbitration (issue 13), first slice: the DDS-free core for maps (map_server format,
-# OpenCV) and clothoids (G1 fitting, G2 splines; Eigen). The offline behavioural map, the
-# online control law and the component come next (docs/walker_arbitration.md).
+# Walker arbitration (issue 13): the DDS-free core — maps (map_server format, OpenCV),
+# clothoids (G1 fitting, G2 splines; Eigen), the roadmap and reference paths (OMPL), the
+# behavioural map's data, grid and nets (Eigen forward pass) — the libtorch trainer in its own
+# library, and the offline CLI walker_behaviour_map (docs/walker_arbitration.md).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(ompl REQUIRED)
 # libompl alone: omplConfig's OMPL_LIBRARIES also names the Boost .so development links,
