@@ -43,8 +43,6 @@ harc_test(walker_offline_test
 harc_test(walker_training_test SOURCES test/maneuver_training_test.cpp
   DEPS harc::walker_arbitration_dl)
 if(TARGET walker_offline_test)
-  target_compile_definitions(walker_offline_test PRIVATE
-    HARC_MAPS_DIR="${CMAKE_SOURCE_DIR}/deploy/maps")
   # The command line: bad arguments and files exit 2.
   foreach(bad "--map" "--map;/nonexistent.yaml;--out;x" "--bogus;1" "--out;x"
               "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--out;x;--paths;-3")
