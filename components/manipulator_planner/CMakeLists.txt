@@ -6,14 +6,28 @@ if(NOT fcl_FOUND)
                       "full); or configure the bridge profile (-DHARC_PROFILE=bridge)")
 endif()
 
+# OMPL_LIBRARIES also names Boost's development links (libboost-serialization-dev and more),
+# which libompl-dev does not install; libompl.so records its Boost dependencies itself.
+find_package(ompl QUIET)
+find_library(HARC_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS})
+if(NOT OMPL_FOUND OR NOT HARC_OMPL_LIBRARY)
+  message(FATAL_ERROR "manipulator_planner needs OMPL (Debian: libompl-dev, in tools/install-deps "
+                      "full); or configure the bridge profile (-DHARC_PROFILE=bridge)")
+endif()
+
 harc_library(harc_manipulator_planner ALIAS harc::manipulator_planner
   SOURCES src/geometry.cpp src/ur5e_kinematics.cpp src/arm_model.cpp src/cell.cpp
           src/human_model.cpp src/collision.cpp src/motion_planner.cpp
-  DEPS Eigen3::Eigen harc::skeleton PRIVATE_DEPS fcl)
+          # Planner core (item 3): roadmap, its cache, the timeline, SIPP, the thesis mode.
+          src/motion_bound.cpp src/edge_profile.cpp src/human_timeline.cpp
+          src/trajectory_check.cpp src/roadmap.cpp src/roadmap_cache.cpp
+          src/planning_graph.cpp src/sipp_planner.cpp
+  DEPS Eigen3::Eigen harc::skeleton PRIVATE_DEPS fcl ${HARC_OMPL_LIBRARY})
+target_include_directories(harc_manipulator_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 harc_test(manipulator_planner_test
   SOURCES test/kinematics_test.cpp test/cell_test.cpp test/human_model_test.cpp
-          test/collision_test.cpp
+          test/collision_test.cpp test/planner_test.cpp
   DEPS harc::manipulator_planner harc::ur_sim_core)
 if(TARGET manipulator_planner_test)
   target_compile_definitions(manipulator_planner_test PRIVATE

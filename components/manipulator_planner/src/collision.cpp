@@ -36,6 +36,9 @@ std::unique_ptr<fcl::CollisionObjectd> capsule_object(const Capsule& c) {
 
 double pair_distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   fcl::DistanceRequestd request;
+  // FCL's own GJK: about as accurate as libccd's here and several times faster on
+  // capsule-box pairs (the roadmap's static checks spent most of their time in libccd).
+  request.gjk_solver_type = fcl::GST_INDEP;
   fcl::DistanceResultd result;
   fcl::distance(&a, &b, request, result);
   // FCL reports overlap as a negative (or −1) distance.

@@ -26,6 +26,14 @@ struct Cylinder {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
 };
 
+/// Axis-aligned bounding boxes, for cheap lower bounds before an exact (FCL) distance.
+Eigen::AlignedBox3d bounding_box(const Capsule& c);
+Eigen::AlignedBox3d bounding_box(const Box& b);
+Eigen::AlignedBox3d bounding_box(const Cylinder& c);
+/// Gap between two boxes, 0 when they overlap: a lower bound of the distance between
+/// anything inside one and anything inside the other.
+double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b);
+
 /// Pose from a translation and fixed-axis roll-pitch-yaw (URDF convention):
 /// R = Rz(yaw) · Ry(pitch) · Rx(roll).
 Eigen::Isometry3d pose_from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);

@@ -1,0 +1,215 @@
+#include "harc/manipulator_planner/sipp_planner.hpp"
+
+#include "harc/manipulator_planner/edge_profile.hpp"
+#include "harc/manipulator_planner/motion_bound.hpp"
+#include "planning_graph.hpp"
+
+#include <harc/base/check.hpp>
+#include <harc/base/error.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <queue>
+#include <tuple>
+
+namespace harc::manipulator_planner {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct State {
+  std::uint32_t node = 0;
+  std::uint32_t interval = 0;
+  double arrival = 0.0;
+  double departure = 0.0;  ///< from the parent
+  std::int64_t parent = -1;
+};
+
+bool finite_joints(const Joints& q) {
+  return std::all_of(q.begin(), q.end(), [](double v) { return std::isfinite(v); });
+}
+
+}  // namespace
+
+void validate(const SippOptions& o) {
+  validate(o.timeline);
+  HARC_THROW_UNLESS(o.departure_step_s > 0.0 && o.departure_step_s <= 10.0, o.departure_step_s);
+  HARC_THROW_UNLESS(o.max_departure_tries >= 1 && o.max_departure_tries <= 1000,
+                    o.max_departure_tries);
+  HARC_THROW_UNLESS(o.goal_hold_s >= 0.0 && o.goal_hold_s <= 60.0, o.goal_hold_s);
+  HARC_THROW_UNLESS(o.connect_neighbours >= 1 && o.connect_neighbours <= 100, o.connect_neighbours);
+  HARC_THROW_UNLESS(o.static_margin_m >= 0.0, o.static_margin_m);
+  HARC_THROW_UNLESS(o.max_expansions >= 1, o.max_expansions);
+}
+
+SippPlanner::SippPlanner(const Cell& cell, Roadmap roadmap, SippOptions options)
+    : cell_(cell),
+      static_(cell_),
+      checker_(static_.checker()),
+      roadmap_(std::move(roadmap)),
+      options_(options),
+      lever_(lever_arms(cell_.arm)),
+      adjacency_(roadmap_.adjacency()) {
+  validate(options_);
+}
+
+PlanResult SippPlanner::plan(const PlanRequest& request) {
+  using Clock = std::chrono::steady_clock;
+  const auto wall_start = Clock::now();
+  stats_ = {};
+  PlanResult result;
+  auto finish = [&](PlanStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    result.planning_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    return result;
+  };
+  result.trajectory.start = request.now;
+
+  if (!finite_joints(request.start) || !finite_joints(request.goal))
+    return finish(PlanStatus::kInvalidInput, "start or goal is not finite");
+  if (!cell_.arm.limits().contains(request.start) || !cell_.arm.limits().contains(request.goal))
+    return finish(PlanStatus::kInvalidInput, "start or goal outside the joint limits");
+  if (checker_.distance_to_static(request.start).distance <= 0.0)
+    return finish(PlanStatus::kInvalidInput, "start touches the table or an obstacle");
+  if (checker_.distance_to_static(request.goal).distance < options_.static_margin_m)
+    return finish(PlanStatus::kInvalidInput,
+                  str("goal within ", options_.static_margin_m, " m of the table or an obstacle"));
+
+  std::optional<HumanTimeline> timeline;
+  try {
+    timeline.emplace(checker_, cell_.arm, request.human, request.now, options_.timeline);
+  } catch (const InvalidArgument& e) {
+    return finish(PlanStatus::kInvalidInput, str("prediction: ", e.what()));
+  }
+
+  PlanningGraph graph(roadmap_, adjacency_, cell_.arm.limits());
+  std::string why;
+  if (!graph.connect(request.start, request.goal, static_, 0.0, options_.static_margin_m,
+                     options_.connect_neighbours, options_.certify.min_progress_m, &why))
+    return finish(PlanStatus::kNoSolution, why);
+  const std::vector<double> h = graph.time_to_goal();
+  if (!std::isfinite(h[graph.start()]))
+    return finish(PlanStatus::kNoSolution, "the goal is not connected to the start in the roadmap");
+
+  // Safe intervals, computed when a node is first reached.
+  std::vector<std::optional<std::vector<SafeInterval>>> intervals(graph.size());
+  auto intervals_of = [&](std::uint32_t n) -> const std::vector<SafeInterval>& {
+    if (!intervals[n]) {
+      intervals[n] = timeline->safe_intervals(graph.q(n));
+      ++stats_.interval_queries;
+    }
+    return *intervals[n];
+  };
+
+  // Holding the start: how long that is safe from now on (the fallback when no plan exists).
+  const std::vector<SafeInterval>& start_intervals = intervals_of(graph.start());
+  if (start_intervals.empty() || start_intervals.front().begin > 0.0)
+    return finish(PlanStatus::kNoSolution,
+                  str("the start is within ", options_.timeline.safety_margin_m,
+                      " m of the predicted person now"));
+  auto wait_only = [&](std::string message) {
+    Trajectory& traj = result.trajectory;
+    traj.knots.clear();
+    const double hold = std::min(start_intervals.front().end,
+                                 std::max(timeline->horizon(), options_.departure_step_s));
+    traj.knots.push_back({0.0, request.start, {}});
+    traj.knots.push_back({std::isfinite(hold) ? hold : 1.0, request.start, {}});
+    const TrajectoryCheck c =
+        certify(traj, 0.0, traj.duration(), *timeline, lever_, 0.0, options_.certify);
+    result.min_predicted_separation_m = c.min_clearance_m;
+    stats_.distance_queries = timeline->exact_queries();
+    return finish(PlanStatus::kWaitOnly, std::move(message));
+  };
+
+  std::vector<State> states;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, double> best_arrival;
+  using Entry = std::tuple<double, std::int64_t>;  // f, state index (ties: first pushed)
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  auto push = [&](State s) {
+    const auto key = std::make_pair(s.node, s.interval);
+    const auto it = best_arrival.find(key);
+    if (it != best_arrival.end() && it->second <= s.arrival) return;
+    best_arrival[key] = s.arrival;
+    states.push_back(s);
+    open.emplace(s.arrival + h[s.node], static_cast<std::int64_t>(states.size() - 1));
+  };
+  push(State{graph.start(), 0, 0.0, 0.0, -1});
+
+  std::vector<std::uint32_t> next;
+  std::vector<TrajectoryKnot> edge_knots;
+  std::optional<std::int64_t> reached;
+  const double budget = request.budget.count();
+  while (!open.empty()) {
+    const auto [f, index] = open.top();
+    open.pop();
+    const State s = states[static_cast<std::size_t>(index)];
+    if (best_arrival[{s.node, s.interval}] < s.arrival) continue;  // superseded
+    const SafeInterval here = intervals_of(s.node)[s.interval];
+    if (s.node == graph.goal() && here.end >= s.arrival + options_.goal_hold_s) {
+      reached = index;
+      break;
+    }
+    if (++stats_.expansions > options_.max_expansions)
+      return wait_only(str("no plan within ", options_.max_expansions, " expansions"));
+    if (std::chrono::duration<double>(Clock::now() - wall_start).count() > budget)
+      return wait_only(str("no plan within the ", budget * 1e3, " ms budget"));
+    graph.neighbours(s.node, next);
+    for (std::uint32_t m : next) {
+      const EdgeProfile profile = edge_profile(cell_.arm.limits(), graph.q(s.node), graph.q(m));
+      const double tau = profile.duration;
+      const std::vector<SafeInterval>& target = intervals_of(m);
+      for (std::uint32_t j = 0; j < target.size(); ++j) {
+        const SafeInterval& iv = target[j];
+        if (iv.end <= s.arrival + tau || iv.begin > here.end + tau) continue;
+        double depart = std::max(s.arrival, iv.begin - tau);
+        for (unsigned attempt = 0; attempt < options_.max_departure_tries; ++attempt) {
+          if (depart > here.end || depart + tau >= iv.end) break;
+          edge_knots.clear();
+          append_edge(profile, graph.q(s.node), graph.q(m), depart, edge_knots);
+          Trajectory edge;
+          edge.knots = edge_knots;
+          ++stats_.edge_checks;
+          if (certify(edge, depart, depart + tau, *timeline, lever_, 0.0, options_.certify).safe) {
+            push(State{m, j, depart + tau, depart, index});
+            break;
+          }
+          depart += options_.departure_step_s;
+        }
+      }
+    }
+  }
+  stats_.distance_queries = timeline->exact_queries();
+  if (!reached) return wait_only("no safe path to the goal in the roadmap and the prediction");
+
+  // The chain of states, start first, as rest-to-rest edges with waits between them.
+  std::vector<const State*> chain;
+  for (std::int64_t i = *reached; i >= 0; i = states[static_cast<std::size_t>(i)].parent)
+    chain.push_back(&states[static_cast<std::size_t>(i)]);
+  std::reverse(chain.begin(), chain.end());
+  std::vector<TrajectoryKnot>& knots = result.trajectory.knots;
+  knots.push_back({0.0, graph.q(chain.front()->node), {}});
+  for (std::size_t i = 1; i < chain.size(); ++i) {
+    const Joints& a = graph.q(chain[i - 1]->node);
+    const Joints& b = graph.q(chain[i]->node);
+    append_edge(edge_profile(cell_.arm.limits(), a, b), a, b, chain[i]->departure, knots);
+  }
+  // The whole plan once more, including the hold at the goal: its separation, and a guard.
+  const double end = result.trajectory.duration() + options_.goal_hold_s;
+  const TrajectoryCheck check =
+      certify(result.trajectory, 0.0, end, *timeline, lever_, 0.0, options_.certify);
+  result.min_predicted_separation_m = check.min_clearance_m;
+  stats_.distance_queries = timeline->exact_queries();
+  if (!check.safe) {
+    result.trajectory.knots.clear();
+    return wait_only(
+        str("plan failed its final certification at t = ", check.first_unsafe_t, " s"));
+  }
+  return finish(PlanStatus::kSolved, "");
+}
+
+}  // namespace harc::manipulator_planner
