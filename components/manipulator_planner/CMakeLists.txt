@@ -21,13 +21,14 @@ harc_library(harc_manipulator_planner ALIAS harc::manipulator_planner
           # Planner core (item 3): roadmap, its cache, the timeline, SIPP, the thesis mode.
           src/motion_bound.cpp src/edge_profile.cpp src/human_timeline.cpp
           src/trajectory_check.cpp src/roadmap.cpp src/roadmap_cache.cpp
-          src/planning_graph.cpp src/sipp_planner.cpp
+          src/planning_graph.cpp src/sipp_planner.cpp src/replan_policy.cpp
   DEPS Eigen3::Eigen harc::skeleton PRIVATE_DEPS fcl ${HARC_OMPL_LIBRARY})
 target_include_directories(harc_manipulator_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 harc_test(manipulator_planner_test
   SOURCES test/kinematics_test.cpp test/cell_test.cpp test/human_model_test.cpp
           test/collision_test.cpp test/planner_test.cpp
+          test/roadmap_cache_test.cpp test/replan_test.cpp
   DEPS harc::manipulator_planner harc::ur_sim_core)
 if(TARGET manipulator_planner_test)
   target_compile_definitions(manipulator_planner_test PRIVATE

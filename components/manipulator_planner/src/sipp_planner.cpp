@@ -198,6 +198,64 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
     const Joints& b = graph.q(chain[i]->node);
     append_edge(edge_profile(cell_.arm.limits(), a, b), a, b, chain[i]->departure, knots);
   }
+
+  // Shortcut: every stop costs an acceleration and a deceleration, so skip the nodes a
+  // straight edge can skip (static check), then retime the shorter path greedily (earliest
+  // certified departure per edge, waits inside the nodes' safe intervals); keep it only when
+  // it arrives earlier.
+  if (options_.shortcut && chain.size() > 2) {
+    std::vector<std::uint32_t> path{chain.front()->node};
+    for (std::size_t i = 0; i + 1 < chain.size();) {
+      std::size_t j = chain.size() - 1;
+      for (; j > i + 1; --j) {
+        const double margin = i == 0 ? 0.0 : options_.static_margin_m;
+        if (static_.motion_valid(graph.q(chain[i]->node), graph.q(chain[j]->node), margin,
+                                 options_.certify.min_progress_m))
+          break;
+      }
+      path.push_back(chain[j]->node);
+      i = j;
+    }
+    if (path.size() < chain.size()) {
+      std::vector<TrajectoryKnot> shorter{{0.0, graph.q(path.front()), {}}};
+      double arrival = 0.0;
+      bool ok = true;
+      for (std::size_t e = 1; e < path.size() && ok; ++e) {
+        const Joints& a = graph.q(path[e - 1]);
+        const Joints& b = graph.q(path[e]);
+        const EdgeProfile profile = edge_profile(cell_.arm.limits(), a, b);
+        // The safe interval the arm waits in at a.
+        double wait_until = -kInf;
+        for (const SafeInterval& iv : intervals_of(path[e - 1]))
+          if (iv.begin <= arrival && arrival < iv.end) wait_until = iv.end;
+        ok = false;
+        for (unsigned attempt = 0; attempt < options_.max_departure_tries; ++attempt) {
+          const double depart = arrival + attempt * options_.departure_step_s;
+          if (depart > wait_until) break;
+          std::vector<TrajectoryKnot> edge_only;
+          append_edge(profile, a, b, depart, edge_only);
+          Trajectory edge;
+          edge.knots = edge_only;
+          ++stats_.edge_checks;
+          if (certify(edge, depart, depart + profile.duration, *timeline, lever_, 0.0,
+                      options_.certify)
+                  .safe) {
+            append_edge(profile, a, b, depart, shorter);
+            arrival = depart + profile.duration;
+            ok = true;
+            break;
+          }
+        }
+      }
+      if (ok) {
+        double hold_until = -kInf;
+        for (const SafeInterval& iv : intervals_of(path.back()))
+          if (iv.begin <= arrival && arrival < iv.end) hold_until = iv.end;
+        ok = hold_until >= arrival + options_.goal_hold_s;
+      }
+      if (ok && arrival < result.trajectory.duration()) knots = std::move(shorter);
+    }
+  }
   // The whole plan once more, including the hold at the goal: its separation, and a guard.
   const double end = result.trajectory.duration() + options_.goal_hold_s;
   const TrajectoryCheck check =

@@ -1,6 +1,8 @@
 // The planner core on the thesis cell: safe intervals on a hand-made timeline, certified
 // edges, the SIPP planner waiting when it must and refusing to pass through a person who
 // stays, the output's speed and acceleration limits, seeded determinism.
+#include "planner_fixture.hpp"
+
 #include "harc/manipulator_planner/edge_profile.hpp"
 #include "harc/manipulator_planner/human_timeline.hpp"
 #include "harc/manipulator_planner/motion_bound.hpp"
@@ -13,52 +15,6 @@
 #include <cmath>
 
 namespace mp = harc::manipulator_planner;
-
-namespace {
-
-const mp::Cell& cell() {
-  static const mp::Cell c = mp::load_cell(HARC_CELL_DIR "/thesis_cell.yaml");
-  return c;
-}
-
-mp::RoadmapOptions small_roadmap_options() {
-  mp::RoadmapOptions o;
-  o.nodes = 60;
-  o.seed = 7;
-  return o;
-}
-
-const mp::Roadmap& small_roadmap() {
-  static const mp::Roadmap r = mp::build_roadmap(cell(), small_roadmap_options());
-  return r;
-}
-
-const mp::Joints& location(const std::string& name) {
-  for (const mp::Location& l : cell().robot_locations)
-    if (l.name == name) return l.joints;
-  throw std::runtime_error("no location " + name);
-}
-
-mp::Capsule sphere(const Eigen::Vector3d& c, double r) { return {c, c, r}; }
-
-/// One hypothesis (probability 1) of `n` intervals of `dt`, the capsules of interval k given
-/// by `at(k)`.
-mp::HumanOccupancy occupancy(int n, double dt,
-                             const std::function<std::vector<mp::Capsule>(int)>& at) {
-  mp::HumanOccupancy occ;
-  occ.stamp = harc::Time(0);
-  occ.present = at(0);
-  mp::HypothesisOccupancy h;
-  h.probability = 1.0;
-  for (int k = 0; k < n; ++k) h.intervals.push_back({k * dt, (k + 1) * dt, at(k)});
-  occ.hypotheses.push_back(h);
-  return occ;
-}
-
-Eigen::Vector3d tcp(const mp::Joints& q) { return cell().arm.tcp_in_world(q).translation(); }
-const Eigen::Vector3d kFar(10.0, 10.0, 10.0);
-
-}  // namespace
 
 TEST(SafeIntervals, HandMadeTimeline) {
   const mp::CollisionChecker checker(cell());

@@ -19,6 +19,9 @@
 //   the roadmap's static margin to the table (the arm is where it is) but not touching.
 // - The plan stops at every roadmap node (each edge is a rest-to-rest trapezoid), which keeps
 //   every joint within its speed and acceleration limits by construction.
+// - Shortcut: the found path's nodes that a straight statically valid edge can skip are
+//   skipped and the shorter path retimed (earliest certified departures); kept when it
+//   arrives earlier.
 // - Without a solution within the budget or the search space: kWaitOnly holding the start for
 //   as long as it is certified safe (at most the horizon), else kNoSolution.
 #include "harc/manipulator_planner/cell.hpp"
@@ -43,6 +46,7 @@ struct SippOptions {
   double goal_hold_s = 0.5;
   unsigned connect_neighbours = 10;
   std::size_t max_expansions = 20000;
+  bool shortcut = true;  ///< skip roadmap nodes a straight edge can skip, then retime
 };
 /// @throws InvalidArgument for a non-positive step, a negative hold, 0 neighbours
 void validate(const SippOptions& options);
