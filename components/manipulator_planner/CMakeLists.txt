@@ -22,6 +22,7 @@ harc_library(harc_manipulator_planner ALIAS harc::manipulator_planner
           src/motion_bound.cpp src/edge_profile.cpp src/human_timeline.cpp
           src/trajectory_check.cpp src/roadmap.cpp src/roadmap_cache.cpp
           src/planning_graph.cpp src/sipp_planner.cpp src/replan_policy.cpp
+          src/thesis_planner.cpp
   DEPS Eigen3::Eigen harc::skeleton PRIVATE_DEPS fcl ${HARC_OMPL_LIBRARY})
 target_include_directories(harc_manipulator_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 

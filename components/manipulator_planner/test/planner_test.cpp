@@ -8,6 +8,7 @@
 #include "harc/manipulator_planner/motion_bound.hpp"
 #include "harc/manipulator_planner/roadmap.hpp"
 #include "harc/manipulator_planner/sipp_planner.hpp"
+#include "harc/manipulator_planner/thesis_planner.hpp"
 #include "harc/manipulator_planner/trajectory_check.hpp"
 
 #include <gtest/gtest.h>
@@ -316,4 +317,32 @@ TEST(Sipp, NoPlanThroughAPersonWhoStays) {
     if (k.q == goal) {
       EXPECT_GE(k.t, 2.0);
     }
+}
+
+TEST(ThesisPlanner, SolvesTheFreeCaseAndWaitsForTheHand) {
+  mp::ThesisPlannerOptions o;
+  o.timeline.beyond_horizon = mp::BeyondHorizon::kFree;
+  mp::ThesisPlanner planner(cell(), small_roadmap(), o);
+  mp::PlanRequest req;
+  req.start = location("robot_tray");
+  req.goal = location("robot_output");
+  req.budget = std::chrono::seconds(5);
+  const mp::PlanResult r = planner.plan(req);
+  ASSERT_EQ(r.status, mp::PlanStatus::kSolved) << r.message;
+  EXPECT_EQ(r.trajectory.knots.front().q, req.start);
+  EXPECT_EQ(r.trajectory.knots.back().q, req.goal);
+  expect_within_limits(r.trajectory);
+  // The hand on the goal for 5 s of a 6 s forecast: the arm gets there only afterwards.
+  const mp::HumanOccupancy occ = occupancy(60, 0.1, [&](int k) {
+    return std::vector<mp::Capsule>{sphere(k < 50 ? tcp(req.goal) : kFar, 0.12)};
+  });
+  req.human = &occ;
+  const mp::PlanResult waited = planner.plan(req);
+  ASSERT_EQ(waited.status, mp::PlanStatus::kSolved) << waited.message;
+  for (const auto& k : waited.trajectory.knots) {
+    if (k.q == req.goal) {
+      EXPECT_GE(k.t, 5.0);
+    }
+  }
+  expect_within_limits(waited.trajectory);
 }
