@@ -43,5 +43,15 @@ if(TARGET manipulator_planner_bench)
     HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
 endif()
 
+# Replanning latency on the thesis cell (SIPP and the thesis mode); the roadmap is cached in
+# the build tree.
+harc_benchmark(manipulator_replan_bench SOURCES bench/replan_bench.cpp
+  DEPS harc::manipulator_planner harc::skeleton benchmark::benchmark)
+if(TARGET manipulator_replan_bench)
+  target_compile_definitions(manipulator_replan_bench PRIVATE
+    HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells"
+    HARC_CACHE_DIR="${CMAKE_BINARY_DIR}/planner-cache")
+endif()
+
 harc_fuzzer(manipulator_cell_fuzz SOURCES fuzz/cell_fuzz.cpp DEPS harc::manipulator_planner
   CORPUS ../../deploy/cells ARGS -max_len=8192)

@@ -3,6 +3,7 @@
 #include <harc/base/check.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace harc::manipulator_planner {
@@ -143,20 +144,23 @@ double HumanTimeline::clearance(const Joints& q, std::size_t k) const {
     ++box_queries_;
     return whole;
   }
-  // Capsules whose boxes are far keep their box gap as the bound; the rest go to FCL.
-  double far_bound = kInf;
-  std::vector<Capsule> close;
-  for (const Capsule& c : slot.capsules) {
-    const double g = box_gap(arm_box, bounding_box(c));
-    if (g > near) far_bound = std::min(far_bound, g);
-    else close.push_back(c);
-  }
-  if (close.empty()) {
-    ++box_queries_;
-    return far_bound;
-  }
+  // Pair by pair: a box gap is the bound where it is large, the exact capsule distance
+  // (geometry.hpp; equal to FCL's, tested) where it is not.
   ++exact_queries_;
-  return std::min(far_bound, checker_->distance_to_human(q, close).distance);
+  std::array<Eigen::AlignedBox3d, 16> boxes;
+  const std::size_t n = std::min(arm.size(), boxes.size());
+  for (std::size_t i = 0; i < n; ++i) boxes[i] = bounding_box(arm[i]);
+  double best = kInf;
+  for (const Capsule& h : slot.capsules) {
+    const Eigen::AlignedBox3d hb = bounding_box(h);
+    if (box_gap(arm_box, hb) >= best) continue;
+    for (std::size_t i = 0; i < arm.size(); ++i) {
+      const double g = i < n ? box_gap(boxes[i], hb) : 0.0;
+      if (g >= best) continue;
+      best = std::min(best, g > near ? g : capsule_distance(arm[i], h));
+    }
+  }
+  return best;
 }
 
 std::vector<SafeInterval> HumanTimeline::safe_intervals(const Joints& q) const {

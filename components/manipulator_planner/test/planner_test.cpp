@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace mp = harc::manipulator_planner;
 
@@ -298,6 +299,7 @@ TEST(Sipp, NoPlanThroughAPersonWhoStays) {
   const mp::HumanOccupancy occ =
       occupancy(20, 0.1, [&](int) { return std::vector<mp::Capsule>{sphere(tcp(goal), 0.12)}; });
   mp::SippOptions o;  // kInflate: beyond the horizon the person may be anywhere near
+  o.timeline.beyond_horizon = mp::BeyondHorizon::kInflate;
   mp::SippPlanner planner(cell(), small_roadmap(), o);
   mp::PlanRequest req;
   req.start = start;
@@ -345,4 +347,26 @@ TEST(ThesisPlanner, SolvesTheFreeCaseAndWaitsForTheHand) {
     }
   }
   expect_within_limits(waited.trajectory);
+}
+
+TEST(CapsuleDistance, EqualsFclOnRandomCapsulesAroundTheArm) {
+  const mp::CollisionChecker checker(cell());
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.6, 0.6), r(0.0, 0.15);
+  int touching = 0;
+  for (int i = 0; i < 500; ++i) {
+    const mp::Joints& q =
+        small_roadmap().nodes[static_cast<std::size_t>(i) % small_roadmap().nodes.size()];
+    const Eigen::Vector3d c = tcp(q) + Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const mp::Capsule h{c, c + Eigen::Vector3d(u(rng), u(rng), u(rng)) * (i % 4 == 0 ? 0.0 : 0.5),
+                        r(rng)};
+    double mine = INFINITY;
+    for (const mp::Capsule& a : cell().arm.world_capsules(q))
+      mine = std::min(mine, mp::capsule_distance(a, h));
+    const double fcl = checker.distance_to_human(q, {h}).distance;
+    EXPECT_NEAR(mine, fcl, 1e-9) << i;
+    touching += mine == 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(touching, 10);
+  EXPECT_LT(touching, 490);
 }

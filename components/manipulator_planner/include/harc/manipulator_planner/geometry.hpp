@@ -34,6 +34,12 @@ Eigen::AlignedBox3d bounding_box(const Cylinder& c);
 /// anything inside one and anything inside the other.
 double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b);
 
+/// Surface distance between two capsules (0 when they touch or overlap): the closest points
+/// of their segments (C. Ericson, "Real-Time Collision Detection", 2005, §5.1.9, the same
+/// closed form FCL uses for capsule pairs) less both radii. No allocation: the planner's
+/// per-slot clearance calls it millions of times (FCL's per-call object set-up dominated).
+double capsule_distance(const Capsule& p, const Capsule& q);
+
 /// Pose from a translation and fixed-axis roll-pitch-yaw (URDF convention):
 /// R = Rz(yaw) · Ry(pitch) · Rx(roll).
 Eigen::Isometry3d pose_from_xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);

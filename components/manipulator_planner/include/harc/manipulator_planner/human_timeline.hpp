@@ -14,9 +14,11 @@
 //   against the forecast only and replanning (replan_policy.hpp) catches up.
 // Without a person: one unbounded empty slot.
 //
-// Clearance is a lower bound of the FCL distance between the arm and a slot's capsules: the
-// gap between axis-aligned boxes where they are far apart (> margin + near_band_m), FCL's
-// exact distance to the capsules near the arm otherwise. A configuration is safe in a slot
+// Clearance is a lower bound of the distance between the arm and a slot's capsules: the gap
+// between axis-aligned boxes where they are far apart (> margin + near_band_m), the exact
+// capsule-pair distance otherwise (geometry.hpp's capsule_distance: FCL's closed form for
+// capsule pairs without FCL's per-call set-up, which dominated the search; the tests check
+// it against CollisionChecker::distance_to_human). A configuration is safe in a slot
 // when its clearance is ≥ safety_margin_m.
 //
 // drift_to_next: every capsule of slot k+1 lies inside the same capsule of slot k inflated
@@ -38,7 +40,7 @@ enum class BeyondHorizon { kInflate, kFree };
 struct TimelineOptions {
   double risk_threshold = 0.1;    ///< hypotheses with probability ≥ this are avoided
   double safety_margin_m = 0.05;  ///< clearance the plan keeps to every counted capsule
-  BeyondHorizon beyond_horizon = BeyondHorizon::kInflate;
+  BeyondHorizon beyond_horizon = BeyondHorizon::kFree;
   double human_speed_mps = 1.6;  ///< v_h for kInflate (ISO/TS 15066)
   double beyond_slot_s = 0.1;    ///< slot length beyond the horizon (kInflate)
   double end_s = 8.0;            ///< s after zero: the end of what kInflate claims to know
