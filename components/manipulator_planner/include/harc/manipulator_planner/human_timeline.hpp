@@ -10,8 +10,10 @@
 // - beyond the horizon H (kInflate): slots of beyond_slot_s whose capsules are the last
 //   slot's inflated by v_h·(t_end − H): a person whose body moves at most v_h (ISO/TS 15066's
 //   1.6 m/s) stays inside them; past end_s nothing is known and no slot exists (unsafe);
-// - beyond the horizon (kFree): one unbounded slot without capsules: the plan is checked
-//   against the forecast only and replanning (replan_policy.hpp) catches up.
+// - beyond the horizon (kFree, the default): one unbounded slot without capsules: the plan is
+//   checked against the forecast only and replanning (replan_policy.hpp) catches up. (In the
+//   thesis cell the person's reach covers the robot's shared workspace within ~0.3 s of v_h
+//   growth, so kInflate leaves no goal that can be held once a move outlasts the horizon.)
 // Without a person: one unbounded empty slot.
 //
 // Clearance is a lower bound of the distance between the arm and a slot's capsules: the gap
