@@ -27,6 +27,7 @@ struct State {
   double arrival = 0.0;
   double departure = 0.0;  ///< from the parent
   std::int64_t parent = -1;
+  bool certified = false;  ///< the edge from the parent is proven safe at this departure
 };
 
 bool finite_joints(const Joints& q) {
@@ -126,19 +127,26 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
     return finish(PlanStatus::kWaitOnly, std::move(message));
   };
 
+  // Lazy evaluation (as in LazyPRM / lazy A*): a successor enters the open list with its
+  // optimistic arrival (earliest departure, not yet certified); its edge is certified only
+  // when it is popped, and if that departure fails, later ones are tried and the state goes
+  // back with its true arrival. Optimistic arrivals are lower bounds, so the order stays
+  // admissible, and edges towards states that are never popped cost nothing.
   std::vector<State> states;
-  std::map<std::pair<std::uint32_t, std::uint32_t>, double> best_arrival;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, double> best_certified;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, bool> expanded;
   using Entry = std::tuple<double, std::int64_t>;  // f, state index (ties: first pushed)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   auto push = [&](State s) {
     const auto key = std::make_pair(s.node, s.interval);
-    const auto it = best_arrival.find(key);
-    if (it != best_arrival.end() && it->second <= s.arrival) return;
-    best_arrival[key] = s.arrival;
+    if (expanded.count(key) != 0) return;
+    const auto it = best_certified.find(key);
+    if (it != best_certified.end() && it->second <= s.arrival) return;
+    if (s.certified) best_certified[key] = s.arrival;
     states.push_back(s);
     open.emplace(s.arrival + h[s.node], static_cast<std::int64_t>(states.size() - 1));
   };
-  push(State{graph.start(), 0, 0.0, 0.0, -1});
+  push(State{graph.start(), 0, 0.0, 0.0, -1, true});
 
   std::vector<std::uint32_t> next;
   std::vector<TrajectoryKnot> edge_knots;
@@ -147,39 +155,62 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
   while (!open.empty()) {
     const auto [f, index] = open.top();
     open.pop();
-    const State s = states[static_cast<std::size_t>(index)];
-    if (best_arrival[{s.node, s.interval}] < s.arrival) continue;  // superseded
+    State s = states[static_cast<std::size_t>(index)];
+    const auto key = std::make_pair(s.node, s.interval);
+    if (expanded.count(key) != 0) continue;
+    if (std::chrono::duration<double>(Clock::now() - wall_start).count() > budget)
+      return wait_only(str("no plan within the ", budget * 1e3, " ms budget"));
     const SafeInterval here = intervals_of(s.node)[s.interval];
+    if (!s.certified) {
+      const State& parent = states[static_cast<std::size_t>(s.parent)];
+      const SafeInterval from = intervals_of(parent.node)[parent.interval];
+      const Joints& a = graph.q(parent.node);
+      const Joints& b = graph.q(s.node);
+      const EdgeProfile profile = edge_profile(cell_.arm.limits(), a, b);
+      const double tau = profile.duration;
+      std::optional<double> departure;
+      double depart = s.departure;
+      for (unsigned attempt = 0; attempt < options_.max_departure_tries; ++attempt) {
+        if (depart > from.end || depart + tau >= here.end) break;
+        edge_knots.clear();
+        append_edge(profile, a, b, depart, edge_knots);
+        Trajectory edge;
+        edge.knots = edge_knots;
+        ++stats_.edge_checks;
+        if (certify(edge, depart, depart + tau, *timeline, lever_, 0.0, options_.certify).safe) {
+          departure = depart;
+          break;
+        }
+        depart += options_.departure_step_s;
+      }
+      if (!departure) continue;
+      s.departure = *departure;
+      s.arrival = *departure + tau;
+      s.certified = true;
+      if (*departure > states[static_cast<std::size_t>(index)].departure) {
+        push(s);  // later than hoped: back into the queue with its true arrival
+        continue;
+      }
+      states[static_cast<std::size_t>(index)] = s;
+      const auto best = best_certified.find(key);
+      if (best == best_certified.end() || s.arrival < best->second) best_certified[key] = s.arrival;
+    }
+    expanded[key] = true;
     if (s.node == graph.goal() && here.end >= s.arrival + options_.goal_hold_s) {
       reached = index;
       break;
     }
     if (++stats_.expansions > options_.max_expansions)
       return wait_only(str("no plan within ", options_.max_expansions, " expansions"));
-    if (std::chrono::duration<double>(Clock::now() - wall_start).count() > budget)
-      return wait_only(str("no plan within the ", budget * 1e3, " ms budget"));
     graph.neighbours(s.node, next);
     for (std::uint32_t m : next) {
-      const EdgeProfile profile = edge_profile(cell_.arm.limits(), graph.q(s.node), graph.q(m));
-      const double tau = profile.duration;
+      const double tau = graph.duration(s.node, m);
       const std::vector<SafeInterval>& target = intervals_of(m);
       for (std::uint32_t j = 0; j < target.size(); ++j) {
         const SafeInterval& iv = target[j];
         if (iv.end <= s.arrival + tau || iv.begin > here.end + tau) continue;
-        double depart = std::max(s.arrival, iv.begin - tau);
-        for (unsigned attempt = 0; attempt < options_.max_departure_tries; ++attempt) {
-          if (depart > here.end || depart + tau >= iv.end) break;
-          edge_knots.clear();
-          append_edge(profile, graph.q(s.node), graph.q(m), depart, edge_knots);
-          Trajectory edge;
-          edge.knots = edge_knots;
-          ++stats_.edge_checks;
-          if (certify(edge, depart, depart + tau, *timeline, lever_, 0.0, options_.certify).safe) {
-            push(State{m, j, depart + tau, depart, index});
-            break;
-          }
-          depart += options_.departure_step_s;
-        }
+        const double depart = std::max(s.arrival, iv.begin - tau);
+        push(State{m, j, depart + tau, depart, index, false});
       }
     }
   }

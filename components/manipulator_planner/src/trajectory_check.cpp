@@ -65,6 +65,7 @@ TrajectoryCheck certify(const Trajectory& traj, double t0, double t1, const Huma
       budget = d - margin;
     }
     // Spend the budget: robot motion within the slot, then the next slot's drift.
+    bool fresh = true;  // no time has passed since the clearance was measured
     while (true) {
       if (t >= t1) return out;
       double seg_end = 0.0;
@@ -75,6 +76,7 @@ TrajectoryCheck certify(const Trajectory& traj, double t0, double t1, const Huma
       if (cost < budget) {
         budget -= cost;
         t = until;
+        fresh = false;
         if (t >= t1) return out;
         if (until == slot_end) {
           budget -= slots[k].drift_to_next;
@@ -84,8 +86,13 @@ TrajectoryCheck certify(const Trajectory& traj, double t0, double t1, const Huma
           if (!(budget > 0.0)) break;  // re-evaluate at the slot boundary
         }
       } else {
-        // Moving with almost no budget left: the steps would shrink without end.
-        if (budget < options.min_progress_m) return fail(t);
+        // Moving with almost no budget left: measure again here (a wait or a slot crossing
+        // may have used it up); only a fresh measurement this close means the steps would
+        // shrink without end.
+        if (budget < options.min_progress_m) {
+          if (fresh) return fail(t);
+          break;
+        }
         t += budget / v;
         break;
       }
