@@ -72,7 +72,8 @@ mp::SkeletonForecast forecast_at(const sk::Sequence& seq, std::size_t i) {
   return f;
 }
 
-void run_replans(benchmark::State& state, mp::MotionPlanner& planner, double spread_scale = 1.0) {
+void run_replans(benchmark::State& state, mp::MotionPlanner& planner, double spread_scale = 1.0,
+                 std::chrono::milliseconds budget = std::chrono::milliseconds(200)) {
   const Setup& s = setup();
   const sk::Sequence& seq = s.operator_motion;
   const std::vector<mp::Joints> goals = {s.cell.robot_locations[0].joints,
@@ -101,7 +102,7 @@ void run_replans(benchmark::State& state, mp::MotionPlanner& planner, double spr
       req.goal = goals[goal];
       req.now = now;
       req.human = &occ;
-      req.budget = std::chrono::milliseconds(200);
+      req.budget = budget;
       timespec c0{}, c1{};
       clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
       const mp::PlanResult r = planner.plan(req);
@@ -152,6 +153,13 @@ void BM_ReplanSippMeanSpread(benchmark::State& state) {
   run_replans(state, planner, 0.5);
 }
 BENCHMARK(BM_ReplanSippMeanSpread)->Arg(150)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The same with PlanRequest's default 50 ms budget: latency bounded, fewer plans found.
+void BM_ReplanSippBudget50ms(benchmark::State& state) {
+  mp::SippPlanner planner(setup().cell, setup().roadmap.roadmap);
+  run_replans(state, planner, 1.0, std::chrono::milliseconds(50));
+}
+BENCHMARK(BM_ReplanSippBudget50ms)->Arg(150)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_ReplanThesis(benchmark::State& state) {
   mp::ThesisPlanner planner(setup().cell, setup().roadmap.roadmap);
