@@ -41,9 +41,9 @@ void validate(const TimelineOptions& o) {
   HARC_THROW_UNLESS(o.near_band_m >= 0.0, o.near_band_m);
 }
 
-HumanTimeline::HumanTimeline(const CollisionChecker& checker, const ArmModel& arm,
-                             const HumanOccupancy* human, Time zero, const TimelineOptions& options)
-    : checker_(&checker), arm_(&arm), zero_(zero), options_(options) {
+HumanTimeline::HumanTimeline(const ArmModel& arm, const HumanOccupancy* human, Time zero,
+                             const TimelineOptions& options)
+    : arm_(&arm), zero_(zero), options_(options) {
   validate(options);
   auto push = [&](double t0, double t1, std::vector<Capsule> capsules) {
     TimeSlot s;

@@ -83,7 +83,7 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
 
   std::optional<HumanTimeline> timeline;
   try {
-    timeline.emplace(checker_, cell_.arm, request.human, request.now, options_.timeline);
+    timeline.emplace(cell_.arm, request.human, request.now, options_.timeline);
   } catch (const InvalidArgument& e) {
     return finish(PlanStatus::kInvalidInput, str("prediction: ", e.what()));
   }

@@ -72,7 +72,7 @@ PlanResult ThesisPlanner::plan(const PlanRequest& request) {
 
   std::optional<HumanTimeline> timeline;
   try {
-    timeline.emplace(static_.checker(), cell_.arm, request.human, request.now, options_.timeline);
+    timeline.emplace(cell_.arm, request.human, request.now, options_.timeline);
   } catch (const InvalidArgument& e) {
     return finish(PlanStatus::kInvalidInput, str("prediction: ", e.what()));
   }

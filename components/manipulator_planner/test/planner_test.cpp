@@ -19,7 +19,6 @@
 namespace mp = harc::manipulator_planner;
 
 TEST(SafeIntervals, HandMadeTimeline) {
-  const mp::CollisionChecker checker(cell());
   const mp::Joints q = cell().home;
   // A ball on the TCP during intervals 10..19 (t in [1/3, 2/3) s), far away otherwise.
   const double dt = 1.0 / 30;
@@ -28,7 +27,7 @@ TEST(SafeIntervals, HandMadeTimeline) {
   });
   mp::TimelineOptions o;
   o.beyond_horizon = mp::BeyondHorizon::kFree;
-  const mp::HumanTimeline timeline(checker, cell().arm, &occ, harc::Time(0), o);
+  const mp::HumanTimeline timeline(cell().arm, &occ, harc::Time(0), o);
   const auto iv = timeline.safe_intervals(q);
   ASSERT_EQ(iv.size(), 2u);
   EXPECT_DOUBLE_EQ(iv[0].begin, 0.0);
@@ -38,12 +37,12 @@ TEST(SafeIntervals, HandMadeTimeline) {
   // Beyond the horizon the last capsules grow at v_h: the far ball reaches home only at
   // ~|far − arm| / 1.6 s, after the 8 s the timeline claims to know: the interval ends there.
   o.beyond_horizon = mp::BeyondHorizon::kInflate;
-  const mp::HumanTimeline inflated(checker, cell().arm, &occ, harc::Time(0), o);
+  const mp::HumanTimeline inflated(cell().arm, &occ, harc::Time(0), o);
   const auto iv2 = inflated.safe_intervals(q);
   ASSERT_EQ(iv2.size(), 2u);
   EXPECT_NEAR(iv2[1].end, 8.0, 1e-9);
   // A forecast stamped 0.7 s before the plan: the ball's slots are in the past.
-  const mp::HumanTimeline later(checker, cell().arm, &occ, harc::Time::from_seconds(0.7), o);
+  const mp::HumanTimeline later(cell().arm, &occ, harc::Time::from_seconds(0.7), o);
   const auto iv3 = later.safe_intervals(q);
   ASSERT_EQ(iv3.size(), 1u);
   EXPECT_DOUBLE_EQ(iv3[0].begin, 0.0);
@@ -51,14 +50,14 @@ TEST(SafeIntervals, HandMadeTimeline) {
   const mp::HumanOccupancy stays = occupancy(60, dt, [&](int k) {
     return std::vector<mp::Capsule>{sphere(k >= 50 ? tcp(q) : kFar, 0.05)};
   });
-  const mp::HumanTimeline stay(checker, cell().arm, &stays, harc::Time(0), o);
+  const mp::HumanTimeline stay(cell().arm, &stays, harc::Time(0), o);
   const auto iv4 = stay.safe_intervals(q);
   ASSERT_EQ(iv4.size(), 1u);
   EXPECT_NEAR(iv4[0].end, 50 * dt, 1e-12);
   // A hypothesis below the risk threshold is not avoided.
   mp::HumanOccupancy unlikely = occ;
   unlikely.hypotheses[0].probability = 0.05;
-  const mp::HumanTimeline ignored(checker, cell().arm, &unlikely, harc::Time(0), o);
+  const mp::HumanTimeline ignored(cell().arm, &unlikely, harc::Time(0), o);
   EXPECT_EQ(ignored.counted_hypotheses(), 0);
   EXPECT_EQ(ignored.safe_intervals(q).size(), 1u);
 }
@@ -66,7 +65,6 @@ TEST(SafeIntervals, HandMadeTimeline) {
 TEST(SafeIntervals, DriftSkippingAgreesWithEverySlotQueried) {
   // A ball sweeping past the arm: skipping slots by their drift must give the same intervals
   // as testing every slot.
-  const mp::CollisionChecker checker(cell());
   const double dt = 1.0 / 30;
   const Eigen::Vector3d a = tcp(cell().home) + Eigen::Vector3d(-1.0, 0.0, 0.0);
   const mp::HumanOccupancy occ = occupancy(60, dt, [&](int k) {
@@ -74,7 +72,7 @@ TEST(SafeIntervals, DriftSkippingAgreesWithEverySlotQueried) {
   });
   mp::TimelineOptions o;
   o.beyond_horizon = mp::BeyondHorizon::kFree;
-  const mp::HumanTimeline timeline(checker, cell().arm, &occ, harc::Time(0), o);
+  const mp::HumanTimeline timeline(cell().arm, &occ, harc::Time(0), o);
   for (const mp::Joints& q : small_roadmap().nodes) {
     std::vector<mp::SafeInterval> brute;
     bool open = false;
@@ -96,7 +94,6 @@ TEST(SafeIntervals, DriftSkippingAgreesWithEverySlotQueried) {
 TEST(Certify, CatchesAThinObstacleBetweenCoarseSamples) {
   // A 1 mm thin rod across the TCP's straight-line path, crossed in a fraction of a sample
   // period of 0.1 s: conservative advancement finds it; free space passes.
-  const mp::CollisionChecker checker(cell());
   const mp::Joints a = location("robot_tray"), b = location("robot_output");
   const mp::EdgeProfile p = mp::edge_profile(cell().arm.limits(), a, b);
   mp::Trajectory traj;
@@ -112,7 +109,7 @@ TEST(Certify, CatchesAThinObstacleBetweenCoarseSamples) {
   mp::TimelineOptions o;
   o.safety_margin_m = 0.0;
   o.beyond_horizon = mp::BeyondHorizon::kFree;
-  const mp::HumanTimeline timeline(checker, cell().arm, &rod, harc::Time(0), o);
+  const mp::HumanTimeline timeline(cell().arm, &rod, harc::Time(0), o);
   const mp::Joints lever = mp::lever_arms(cell().arm);
   // A 0.2 s sampler straddling the crossing (t_mid ± 0.1, ...) does not see the rod.
   int coarse_hits = 0;
@@ -125,7 +122,7 @@ TEST(Certify, CatchesAThinObstacleBetweenCoarseSamples) {
   const mp::HumanOccupancy away = occupancy(1, 10.0, [&](int) {
     return std::vector<mp::Capsule>{{kFar, kFar + across, 0.0005}};
   });
-  const mp::HumanTimeline free_timeline(checker, cell().arm, &away, harc::Time(0), o);
+  const mp::HumanTimeline free_timeline(cell().arm, &away, harc::Time(0), o);
   EXPECT_TRUE(mp::certify(traj, 0.0, p.duration, free_timeline, lever).safe);
 }
 

@@ -14,7 +14,6 @@ TEST(ReplanPolicy, NewForecastUnsafeRemainderAndNoPlan) {
   mp::SippOptions o;
   o.timeline.beyond_horizon = mp::BeyondHorizon::kFree;
   mp::SippPlanner planner(cell(), small_roadmap(), o);
-  const mp::CollisionChecker checker(cell());
   const mp::Joints lever = mp::lever_arms(cell().arm);
   mp::PlanRequest req;
   req.start = location("robot_tray");
@@ -36,7 +35,7 @@ TEST(ReplanPolicy, NewForecastUnsafeRemainderAndNoPlan) {
     return std::vector<mp::Capsule>{sphere(k == k_meet ? there : kFar, 0.06)};
   });
   occ.stamp = now;
-  const mp::HumanTimeline timeline(checker, cell().arm, &occ, now, o.timeline);
+  const mp::HumanTimeline timeline(cell().arm, &occ, now, o.timeline);
   const mp::ReplanDecision unsafe = mp::decide_replan(in_use, now, occ.stamp, &timeline, lever);
   ASSERT_EQ(unsafe.reason, mp::ReplanReason::kPlanUnsafe);
   EXPECT_LE(unsafe.unsafe_at, req.now + harc::from_seconds(meet));
@@ -57,7 +56,7 @@ TEST(ReplanPolicy, NewForecastUnsafeRemainderAndNoPlan) {
       occupancy(20, 0.1, [&](int) { return std::vector<mp::Capsule>{sphere(kFar, 0.06)}; });
   mp::HumanOccupancy away_now = away;
   away_now.stamp = now;
-  const mp::HumanTimeline far_timeline(checker, cell().arm, &away_now, now, o.timeline);
+  const mp::HumanTimeline far_timeline(cell().arm, &away_now, now, o.timeline);
   EXPECT_EQ(mp::decide_replan(in_use, now, now, &far_timeline, lever).reason,
             mp::ReplanReason::kNewForecast);
   EXPECT_EQ(mp::decide_replan(in_use, now, in_use.forecast_stamp, &far_timeline, lever).reason,

@@ -26,7 +26,7 @@
 // drift_to_next: every capsule of slot k+1 lies inside the same capsule of slot k inflated
 // by it (endpoint displacement plus radius growth), so clearance in slot k+1 ≥ clearance in
 // slot k − drift; safe_intervals() uses that to skip slots that cannot be unsafe.
-#include "harc/manipulator_planner/collision.hpp"
+#include "harc/manipulator_planner/arm_model.hpp"
 #include "harc/manipulator_planner/human_model.hpp"
 
 #include <harc/base/time.hpp>
@@ -65,9 +65,9 @@ struct SafeInterval {
 
 class HumanTimeline {
  public:
-  /// `human` may be nullptr (no person). The checker must outlive the timeline.
-  HumanTimeline(const CollisionChecker& checker, const ArmModel& arm, const HumanOccupancy* human,
-                Time zero, const TimelineOptions& options);
+  /// `human` may be nullptr (no person). The arm model must outlive the timeline.
+  HumanTimeline(const ArmModel& arm, const HumanOccupancy* human, Time zero,
+                const TimelineOptions& options);
 
   Time zero() const { return zero_; }
   const TimelineOptions& options() const { return options_; }
@@ -91,7 +91,6 @@ class HumanTimeline {
   std::size_t box_queries() const { return box_queries_; }
 
  private:
-  const CollisionChecker* checker_;
   const ArmModel* arm_;
   Time zero_;
   TimelineOptions options_;
