@@ -1,0 +1,57 @@
+#pragma once
+// Speed and separation monitoring (SSM) after ISO/TS 15066:2016, clause 5.5.4, formula (1):
+// the protective separation distance at the current instant
+//
+//   S_p = S_h + S_r + S_s + C + Z_d + Z_r
+//   S_h = v_h · (T_r + T_s)   the person approaching during the reaction and stopping time
+//   S_r = v_r · T_r           the robot moving on during its reaction time
+//   S_s = v_r · T_s / 2       the robot's stopping distance (speed falls linearly to 0)
+//
+// with v_h = 1.6 m/s (ISO 13855's walking speed, the TS's default), v_r the fastest point of
+// the arm's capsules (every capsule end point, tool included, at the joint velocity q̇), T_r
+// the system's reaction time and T_s = max_j |q̇_j| / a_j the time the arm needs to stop
+// with every joint decelerating at its limit a_j (what TrajectoryExecutor does: one time
+// scale for all joints, so the binding joint sets T_s). C (intrusion distance), Z_d (the
+// person's position uncertainty) and Z_r (the robot's) are configuration; the numbers and
+// why are in docs/planner.md.
+//
+// The speed scale (the reactive layer's output): 1 when the separation d is at least
+// S_p + comfort_band_m, 0 (protective stop) at or below S_p, linear in between.
+#include "harc/manipulator_planner/arm_model.hpp"
+
+namespace harc::manipulator_planner {
+
+struct SsmConfig {
+  double human_speed_m_s = 1.6;       ///< v_h, ISO/TS 15066 5.5.4 (after ISO 13855)
+  double reaction_time_s = 0.1;       ///< T_r: skeleton frame 33 ms + pipeline 33 ms + cycles
+  double intrusion_m = 0.0;           ///< C: 0, the limb capsules already hold the body
+  double human_uncertainty_m = 0.05;  ///< Z_d: skeleton joint error (Kinect v2 ≈ 2-5 cm)
+  double robot_uncertainty_m = 0.01;  ///< Z_r: capsule model and tracking error of the arm
+  double comfort_band_m = 0.30;       ///< full speed from S_p + this much separation
+};
+
+/// The parts of S_p, for reports and tests.
+struct ProtectiveSeparation {
+  double robot_speed_m_s = 0.0;  ///< v_r
+  double stopping_time_s = 0.0;  ///< T_s
+  double human_term_m = 0.0;     ///< S_h
+  double reaction_term_m = 0.0;  ///< S_r
+  double stopping_term_m = 0.0;  ///< S_s
+  double total_m = 0.0;          ///< S_p
+};
+
+/// Fastest Cartesian speed (m/s) of any capsule end point of `arm` at q moving with qd.
+double arm_point_speed(const ArmModel& arm, const Joints& q, const Joints& qd);
+
+/// T_s = max_j |qd_j| / a_j (s).
+double stopping_time(const JointLimits& limits, const Joints& qd);
+
+/// S_p and its parts for the arm at q moving with qd.
+/// @throws InvalidArgument for a negative or non-finite configuration value
+ProtectiveSeparation protective_separation(const ArmModel& arm, const Joints& q, const Joints& qd,
+                                           const SsmConfig& config);
+
+/// The reactive layer's speed scale in [0, 1] for separation `separation_m` and S_p.
+double ssm_speed_scale(double separation_m, double protective_m, const SsmConfig& config);
+
+}  // namespace harc::manipulator_planner

@@ -1,0 +1,80 @@
+#pragma once
+// Follows a Trajectory under the reactive layer (speed_separation.hpp): the trajectory's own
+// time τ advances at a rate σ = dτ/dt ∈ [0, 1] that tracks the SSM speed scale, so the arm
+// stays on the planned path and only its timing stretches (time scaling).
+//
+// Limits: the commanded velocity is q'(τ)·σ, within the speed limits because the trajectory
+// is (|q'| ≤ v_max) and σ ≤ 1. The acceleration is q̈ = q'(τ)·σ̇ + q''(τ)·σ²; each step picks
+// the σ̇ closest to the one that reaches the target scale in one step among those with
+// |q̈_j| ≤ a_j for every joint, so speeding up and slowing down, protective stops included,
+// stay within the acceleration limits (a trajectory within its limits leaves that set
+// non-empty: σ̇ = 0 satisfies it). Every joint speed then falls at up to its limit, which is
+// the stopping time T_s that S_p assumes.
+//
+// Counted: protective stops (the scale reaches 0 while following) and slowdowns (it falls
+// below 1 from 1).
+#include "harc/manipulator_planner/motion_planner.hpp"
+#include "harc/manipulator_planner/speed_separation.hpp"
+
+#include <cstdint>
+#include <optional>
+
+namespace harc::manipulator_planner {
+
+struct ExecutorStep {
+  Joints q{};                       ///< the setpoint to command now, rad
+  Joints qd{};                      ///< its velocity, rad/s
+  double ssm_scale = 1.0;           ///< the reactive layer's scale this step
+  double time_scale = 0.0;          ///< σ after this step
+  ProtectiveSeparation protective;  ///< S_p at the state before this step
+  bool finished = false;            ///< the trajectory's end is reached, arm at rest
+};
+
+struct ExecutorCounters {
+  std::int64_t protective_stops = 0;
+  std::int64_t slowdowns = 0;
+};
+
+class TrajectoryExecutor {
+ public:
+  /// Keeps a reference to `arm`, which must outlive the executor.
+  TrajectoryExecutor(const ArmModel& arm, SsmConfig config);
+
+  /// Starts following `trajectory` from its τ = 0 at the current time scale (a trajectory
+  /// that starts at rest may start at once; one that does not is entered with σ = 0).
+  /// @throws InvalidArgument for an empty trajectory or non-increasing knot times
+  void follow(Trajectory trajectory);
+  /// Slows to a stop on the current path (at the acceleration limits) and stays there; the
+  /// caller may follow() a new trajectory from the stopped position once stopped().
+  void halt() { halting_ = true; }
+  /// Holds `q` with no trajectory (start-up, after a stop of commanding).
+  void hold(const Joints& q);
+
+  /// One control step of `dt` s with the current separation between the arm (at the last
+  /// setpoint) and the person; +inf when there is no person. `max_scale` caps σ's target
+  /// further (1 = no cap).
+  /// @pre dt > 0
+  ExecutorStep step(double dt, double separation_m, double max_scale = 1.0);
+
+  bool following() const { return trajectory_.has_value(); }
+  bool stopped() const { return time_scale_ == 0.0 || !trajectory_; }
+  double progress_s() const { return tau_; }
+  double time_scale() const { return time_scale_; }
+  const Joints& setpoint() const { return q_; }
+  const Joints& setpoint_velocity() const { return qd_; }
+  const std::optional<Trajectory>& trajectory() const { return trajectory_; }
+  const ExecutorCounters& counters() const { return counters_; }
+
+ private:
+  const ArmModel& arm_;
+  SsmConfig config_;
+  std::optional<Trajectory> trajectory_;
+  double tau_ = 0.0;
+  double time_scale_ = 0.0;
+  double last_ssm_scale_ = 1.0;
+  bool halting_ = false;
+  Joints q_{}, qd_{};
+  ExecutorCounters counters_;
+};
+
+}  // namespace harc::manipulator_planner

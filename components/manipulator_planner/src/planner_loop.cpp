@@ -1,0 +1,217 @@
+#include "harc/manipulator_planner/planner_loop.hpp"
+
+#include "harc/manipulator_planner/baseline_planners.hpp"
+
+#include <harc/base/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace harc::manipulator_planner {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double age_s(Time now, Time then) { return to_seconds(now - then); }
+
+bool at(const Joints& a, const Joints& b, double tol) {
+  for (std::size_t j = 0; j < 6; ++j)
+    if (std::abs(a[j] - b[j]) > tol) return false;
+  return true;
+}
+
+}  // namespace
+
+const char* to_string(PlannerMode m) {
+  switch (m) {
+    case PlannerMode::kIdle: return "idle";
+    case PlannerMode::kProactive: return "proactive";
+    case PlannerMode::kReactive: return "reactive";
+    case PlannerMode::kStopped: return "stopped";
+  }
+  return "?";
+}
+
+std::vector<TaskLeg> default_task_loop(const Cell& cell) {
+  std::vector<const Location*> picks, places;
+  for (const Location& l : cell.robot_locations)
+    (l.kind == LocationKind::kPick ? picks : places).push_back(&l);
+  if (picks.empty() || places.empty())
+    throw ConfigError(cell.source +
+                      ": the task loop needs a robot pick and a robot place location");
+  std::vector<TaskLeg> legs;
+  const std::size_t n = std::max(picks.size(), places.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Location& p = *picks[i % picks.size()];
+    const Location& d = *places[i % places.size()];
+    legs.push_back({p.name, p.kind, p.joints});
+    legs.push_back({d.name, d.kind, d.joints});
+  }
+  return legs;
+}
+
+PlannerLoop::PlannerLoop(const Cell& cell, const CollisionChecker& checker, MotionPlanner& planner,
+                         PlannerTraits traits, PlannerLoopConfig config)
+    : cell_(cell),
+      checker_(checker),
+      planner_(planner),
+      traits_(traits),
+      config_(std::move(config)),
+      executor_(cell.arm, config_.ssm),
+      legs_(default_task_loop(cell)) {}
+
+void PlannerLoop::set_tasks(std::vector<TaskLeg> legs) {
+  pending_legs_ = legs.empty() ? default_task_loop(cell_) : std::move(legs);
+}
+
+void PlannerLoop::on_joint_state(Time stamp, const Joints& q) {
+  joints_stamp_ = stamp;
+  joints_ = q;
+}
+
+void PlannerLoop::on_skeleton(Time stamp, const ObservedSkeleton& skeleton, bool tracked) {
+  skeleton_stamp_ = stamp;
+  person_tracked_ = tracked;
+  if (tracked) {
+    skeleton_ = skeleton;
+    person_seen_ = true;
+  }
+}
+
+void PlannerLoop::on_forecast(const SkeletonForecast& forecast) {
+  // Validate now (throws for a malformed one) so that planning never meets a bad forecast.
+  (void)build_occupancy(skeleton_, forecast, config_.human);
+  forecast_ = forecast;
+}
+
+void PlannerLoop::update_person(Time now) {
+  if (!person_seen_) {
+    person_.clear();
+    forecast_fresh_ = false;
+    return;
+  }
+  const double age = age_s(now, *skeleton_stamp_);
+  const bool fresh = person_tracked_ && age <= config_.skeleton_timeout_s;
+  const double inflation =
+      fresh
+          ? 0.0
+          : std::min(config_.max_stale_inflation_m,
+                     config_.ssm.human_speed_m_s * std::max(0.0, age - config_.skeleton_timeout_s));
+  person_ = body_capsules(skeleton_.position, skeleton_.tracking, config_.human, inflation);
+  forecast_fresh_ =
+      fresh && forecast_ && age_s(now, forecast_->stamp) <= config_.forecast_timeout_s;
+}
+
+bool PlannerLoop::remaining_plan_unsafe() const {
+  if (!executor_.trajectory() || person_.empty()) return false;
+  return trajectory_clearance(checker_, *executor_.trajectory(), person_, executor_.progress_s()) <
+         config_.clearance_m;
+}
+
+void PlannerLoop::plan_leg(Time now, LoopStatus* status, std::optional<Trajectory>* adopted) {
+  const TaskLeg& leg = legs_[leg_];
+  if (at(executor_.setpoint(), leg.goal, config_.goal_tolerance_rad)) {
+    dwell_until_ = now + from_seconds(config_.dwell_s);
+    return;
+  }
+  HumanOccupancy occupancy;
+  occupancy.stamp = now;
+  if (traits_.uses_forecast && forecast_fresh_) {
+    occupancy = build_occupancy(skeleton_, *forecast_, config_.human);
+  }
+  occupancy.present = person_;
+  PlanRequest request;
+  request.start = executor_.setpoint();
+  request.goal = leg.goal;
+  request.now = now;
+  request.human = person_.empty() ? nullptr : &occupancy;
+  request.budget = config_.plan_budget;
+  PlanResult r = planner_.plan(request);
+  ++status->plans;
+  latencies_.push_back(r.planning_time_s);
+  status->plan_time_s = r.planning_time_s;
+  skeleton_checked_ = skeleton_stamp_;
+  last_check_ = now;
+  if (r.status == PlanStatus::kSolved && r.trajectory.knots.size() >= 2) {
+    r.trajectory.knots.front().q = executor_.setpoint();  // exact continuity
+    status->min_predicted_separation_m = r.min_predicted_separation_m;
+    executor_.follow(r.trajectory);
+    *adopted = std::move(r.trajectory);
+    return;
+  }
+  if (r.status != PlanStatus::kWaitOnly) ++status->plan_failures;
+  next_attempt_ = now + from_seconds(config_.retry_period_s);
+}
+
+LoopOutput PlannerLoop::step(Time now, double dt) {
+  LoopOutput out;
+  LoopStatus& st = status_;
+  const bool joints_fresh =
+      joints_stamp_ && age_s(now, *joints_stamp_) <= config_.joint_state_timeout_s;
+  if (!joints_fresh) {
+    commanding_ = false;
+    st.mode = PlannerMode::kStopped;
+    out.status = st;
+    return out;
+  }
+  if (!commanding_) {  // (re)start from where the arm is
+    executor_.hold(joints_);
+    halting_for_replan_ = false;
+    next_attempt_.reset();
+    commanding_ = true;
+  }
+  update_person(now);
+  st.separation_m =
+      person_.empty() ? kInf : checker_.distance_to_human(executor_.setpoint(), person_).distance;
+
+  // Task progress: dwell, then the next leg.
+  if (dwell_until_ && now >= *dwell_until_) {
+    dwell_until_.reset();
+    ++st.legs_completed;
+    if (pending_legs_) {
+      legs_ = std::move(*pending_legs_);
+      pending_legs_.reset();
+      leg_ = 0;
+    } else {
+      leg_ = (leg_ + 1) % legs_.size();
+    }
+  }
+  st.leg = legs_[leg_].location;
+
+  // Re-plan checks for planners that follow the person.
+  if (executor_.following() && traits_.replans_on_human && !halting_for_replan_ &&
+      skeleton_stamp_ != skeleton_checked_ &&
+      (!last_check_ || age_s(now, *last_check_) >= config_.replan_period_s)) {
+    skeleton_checked_ = skeleton_stamp_;
+    last_check_ = now;
+    if (remaining_plan_unsafe()) {
+      executor_.halt();
+      halting_for_replan_ = true;
+      ++st.replan_halts;
+    }
+  }
+  if (halting_for_replan_ && executor_.stopped()) {
+    executor_.hold(executor_.setpoint());
+    halting_for_replan_ = false;
+    next_attempt_.reset();
+  }
+  if (!executor_.following() && !dwell_until_ && (!next_attempt_ || now >= *next_attempt_))
+    plan_leg(now, &st, &out.new_plan);
+
+  const ExecutorStep s = executor_.step(dt, st.separation_m);
+  if (s.finished && out.new_plan == std::nullopt && !dwell_until_ && !executor_.following() &&
+      at(s.q, legs_[leg_].goal, config_.goal_tolerance_rad))
+    dwell_until_ = now + from_seconds(config_.dwell_s);
+  st.ssm_scale = s.ssm_scale;
+  st.protective_m = s.protective.total_m;
+  const bool protective_stop = executor_.following() && s.ssm_scale == 0.0;
+  st.mode = protective_stop                            ? PlannerMode::kStopped
+            : traits_.uses_forecast && forecast_fresh_ ? PlannerMode::kProactive
+                                                       : PlannerMode::kReactive;
+  out.setpoint = s.q;
+  out.status = st;
+  return out;
+}
+
+}  // namespace harc::manipulator_planner

@@ -1,0 +1,59 @@
+#include "harc/manipulator_planner/speed_separation.hpp"
+
+#include <harc/base/check.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace harc::manipulator_planner {
+
+double arm_point_speed(const ArmModel& arm, const Joints& q, const Joints& qd) {
+  // Central difference over a short time step: exact for the linear part of the motion,
+  // error O(h²) from the curvature (h = 1 ms: below 1e-6 m/s at the UR5e's speeds).
+  constexpr double kH = 1e-3;
+  Joints ahead = q, behind = q;
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    ahead[j] += qd[j] * kH;
+    behind[j] -= qd[j] * kH;
+  }
+  const auto a = arm.world_capsules(ahead);
+  const auto b = arm.world_capsules(behind);
+  double fastest = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    fastest = std::max(fastest, (a[i].a - b[i].a).norm() / (2 * kH));
+    fastest = std::max(fastest, (a[i].b - b[i].b).norm() / (2 * kH));
+  }
+  return fastest;
+}
+
+double stopping_time(const JointLimits& limits, const Joints& qd) {
+  double t = 0.0;
+  for (std::size_t j = 0; j < qd.size(); ++j)
+    t = std::max(t, std::abs(qd[j]) / limits.max_acceleration[j]);
+  return t;
+}
+
+ProtectiveSeparation protective_separation(const ArmModel& arm, const Joints& q, const Joints& qd,
+                                           const SsmConfig& c) {
+  HARC_THROW_UNLESS(c.human_speed_m_s >= 0 && c.reaction_time_s >= 0 && c.intrusion_m >= 0 &&
+                        c.human_uncertainty_m >= 0 && c.robot_uncertainty_m >= 0 &&
+                        c.comfort_band_m > 0,
+                    c.human_speed_m_s, c.reaction_time_s, c.intrusion_m, c.human_uncertainty_m,
+                    c.robot_uncertainty_m, c.comfort_band_m);
+  ProtectiveSeparation s;
+  s.robot_speed_m_s = arm_point_speed(arm, q, qd);
+  s.stopping_time_s = stopping_time(arm.limits(), qd);
+  s.human_term_m = c.human_speed_m_s * (c.reaction_time_s + s.stopping_time_s);
+  s.reaction_term_m = s.robot_speed_m_s * c.reaction_time_s;
+  s.stopping_term_m = s.robot_speed_m_s * s.stopping_time_s / 2;
+  s.total_m = s.human_term_m + s.reaction_term_m + s.stopping_term_m + c.intrusion_m +
+              c.human_uncertainty_m + c.robot_uncertainty_m;
+  return s;
+}
+
+double ssm_speed_scale(double separation_m, double protective_m, const SsmConfig& config) {
+  if (!(separation_m > protective_m)) return 0.0;  // NaN separation stops too
+  return std::clamp((separation_m - protective_m) / config.comfort_band_m, 0.0, 1.0);
+}
+
+}  // namespace harc::manipulator_planner

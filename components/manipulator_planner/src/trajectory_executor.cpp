@@ -1,0 +1,96 @@
+#include "harc/manipulator_planner/trajectory_executor.hpp"
+
+#include <harc/base/check.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace harc::manipulator_planner {
+
+TrajectoryExecutor::TrajectoryExecutor(const ArmModel& arm, SsmConfig config)
+    : arm_(arm), config_(config) {}
+
+void TrajectoryExecutor::follow(Trajectory trajectory) {
+  HARC_THROW_UNLESS(!trajectory.knots.empty(), trajectory.knots.size());
+  for (std::size_t i = 1; i < trajectory.knots.size(); ++i)
+    HARC_THROW_UNLESS(trajectory.knots[i].t > trajectory.knots[i - 1].t, i);
+  q_ = trajectory.knots.front().q;
+  bool at_rest = true;
+  for (double v : trajectory.knots.front().qd) at_rest = at_rest && v == 0.0;
+  if (!at_rest) time_scale_ = 0.0;
+  trajectory_ = std::move(trajectory);
+  tau_ = 0.0;
+  halting_ = false;
+}
+
+void TrajectoryExecutor::hold(const Joints& q) {
+  trajectory_.reset();
+  q_ = q;
+  qd_ = {};
+  tau_ = 0.0;
+  time_scale_ = 0.0;
+  halting_ = false;
+}
+
+ExecutorStep TrajectoryExecutor::step(double dt, double separation_m, double max_scale) {
+  HARC_THROW_UNLESS(dt > 0, dt);
+  ExecutorStep out;
+  out.protective = protective_separation(arm_, q_, qd_, config_);
+  out.ssm_scale = ssm_speed_scale(separation_m, out.protective.total_m, config_);
+  if (!trajectory_) {
+    out.q = q_;
+    out.finished = true;
+    last_ssm_scale_ = out.ssm_scale;
+    return out;
+  }
+  if (out.ssm_scale == 0.0 && last_ssm_scale_ > 0.0) ++counters_.protective_stops;
+  if (out.ssm_scale < 1.0 && last_ssm_scale_ == 1.0) ++counters_.slowdowns;
+  last_ssm_scale_ = out.ssm_scale;
+
+  const double target = halting_ ? 0.0 : std::clamp(std::min(out.ssm_scale, max_scale), 0.0, 1.0);
+  // Path derivatives at τ: q' from the Hermite, q'' by a central difference of q'.
+  constexpr double kH = 1e-4;
+  const TrajectoryKnot here = trajectory_->at(tau_);
+  const TrajectoryKnot ahead = trajectory_->at(tau_ + kH);
+  const TrajectoryKnot behind = trajectory_->at(std::max(0.0, tau_ - kH));
+  const double span = tau_ + kH - std::max(0.0, tau_ - kH);
+  const double s = time_scale_;
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < 6; ++j) {
+    const double d1 = here.qd[j];
+    const double d2 = (ahead.qd[j] - behind.qd[j]) / span;
+    const double a = arm_.limits().max_acceleration[j];
+    if (std::abs(d1) < 1e-9) continue;  // σ̇ does not move this joint
+    double l = (-a - d2 * s * s) / d1, h = (a - d2 * s * s) / d1;
+    if (l > h) std::swap(l, h);
+    lo = std::max(lo, l);
+    hi = std::min(hi, h);
+  }
+  double rate = (target - s) / dt;
+  if (lo <= hi) {
+    rate = std::clamp(rate, lo, hi);
+  } else {
+    rate = std::min(rate, 0.0);  // cannot happen within limits; never speed up then
+  }
+  const double next = std::clamp(s + rate * dt, 0.0, 1.0);
+  tau_ += 0.5 * (s + next) * dt;
+  time_scale_ = next;
+  const double duration = trajectory_->duration();
+  const TrajectoryKnot k = trajectory_->at(std::min(tau_, duration));
+  q_ = k.q;
+  for (std::size_t j = 0; j < 6; ++j) qd_[j] = k.qd[j] * time_scale_;
+  if (tau_ >= duration) {
+    qd_ = {};
+    out.finished = true;
+    trajectory_.reset();
+    time_scale_ = 0.0;
+  }
+  out.q = q_;
+  out.qd = qd_;
+  out.time_scale = time_scale_;
+  return out;
+}
+
+}  // namespace harc::manipulator_planner
