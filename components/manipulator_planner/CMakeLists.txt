@@ -23,7 +23,7 @@ if(NOT HARC_OMPL_LIBRARY OR NOT OMPL_INCLUDE_DIRS)
 endif()
 harc_library(harc_manipulator_control ALIAS harc::manipulator_control
   SOURCES src/speed_separation.cpp src/trajectory_executor.cpp src/time_parameterization.cpp
-          src/baseline_planners.cpp src/planner_loop.cpp
+          src/baseline_planners.cpp src/planner_loop.cpp src/planner_factory.cpp
   DEPS harc::manipulator_planner PRIVATE_DEPS ${HARC_OMPL_LIBRARY})
 target_include_directories(harc_manipulator_control SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
@@ -34,6 +34,36 @@ harc_test(manipulator_control_test
 if(TARGET manipulator_control_test)
   target_compile_definitions(manipulator_control_test PRIVATE
     HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
+endif()
+
+# Message conversions (the only code that knows both the core and the topics), then the
+# component.
+harc_library(harc_manipulator_msg ALIAS harc::manipulator_msg SOURCES src/planner_msg.cpp
+  DEPS harc::manipulator_control harc::msgs harc::runtime)
+harc_component(manipulator_planner SOURCES src/manipulator_planner_component.cpp
+  DEPS harc::manipulator_msg)
+target_compile_definitions(harc_component_manipulator_planner PRIVATE
+  HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
+
+# planner_scenario: the closed loop on simulated time (skeleton generator + GMM forecaster +
+# PlannerLoop + UrDriver + UrControllerSim in one process).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+add_executable(planner_scenario tools/planner_scenario_main.cpp tools/scenario.cpp)
+target_link_libraries(planner_scenario PRIVATE harc::manipulator_control harc::skeleton
+  harc::ur_driver harc::ur_sim_core ${OpenCV_LIBS})
+target_compile_options(planner_scenario PRIVATE ${HARC_WARNINGS})
+target_compile_definitions(planner_scenario PRIVATE HARC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(HARC_BUILD_TESTS)
+  # Exit 2 on bad arguments or files (no episode runs).
+  foreach(bad "--episodes;0;--seed;1;--planner;stop_and_go" "--episodes;1;--seed;1;--planner;nope"
+              "--episodes;1;--seed;1" "--episodes;2x;--seed;1;--planner;stop_and_go"
+              "--episodes;1;--seed;1;--planner;stop_and_go;--cell;/nonexistent.yaml"
+              "--episodes;1;--seed;1;--planner;stop_and_go;--bogus")
+    string(MAKE_C_IDENTIFIER "${bad}" id)
+    add_test(NAME planner_scenario_bad_args.${id}
+      COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:planner_scenario> ${bad})
+    set_tests_properties(planner_scenario_bad_args.${id} PROPERTIES LABELS unit TIMEOUT 20)
+  endforeach()
 endif()
 
 harc_test(manipulator_planner_test

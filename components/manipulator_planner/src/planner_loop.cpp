@@ -204,6 +204,7 @@ LoopOutput PlannerLoop::step(Time now, double dt) {
       at(s.q, legs_[leg_].goal, config_.goal_tolerance_rad))
     dwell_until_ = now + from_seconds(config_.dwell_s);
   st.ssm_scale = s.ssm_scale;
+  st.dwelling = dwell_until_.has_value();
   st.protective_m = s.protective.total_m;
   const bool protective_stop = executor_.following() && s.ssm_scale == 0.0;
   st.mode = protective_stop                            ? PlannerMode::kStopped

@@ -26,10 +26,10 @@ double arm_point_speed(const ArmModel& arm, const Joints& q, const Joints& qd) {
   return fastest;
 }
 
-double stopping_time(const JointLimits& limits, const Joints& qd) {
+double stopping_time(const JointLimits& limits, const Joints& qd, double braking_rad_s2) {
   double t = 0.0;
   for (std::size_t j = 0; j < qd.size(); ++j)
-    t = std::max(t, std::abs(qd[j]) / limits.max_acceleration[j]);
+    t = std::max(t, std::abs(qd[j]) / std::max(limits.max_acceleration[j], braking_rad_s2));
   return t;
 }
 
@@ -37,12 +37,12 @@ ProtectiveSeparation protective_separation(const ArmModel& arm, const Joints& q,
                                            const SsmConfig& c) {
   HARC_THROW_UNLESS(c.human_speed_m_s >= 0 && c.reaction_time_s >= 0 && c.intrusion_m >= 0 &&
                         c.human_uncertainty_m >= 0 && c.robot_uncertainty_m >= 0 &&
-                        c.comfort_band_m > 0,
+                        c.comfort_band_m > 0 && c.braking_deceleration_rad_s2 > 0,
                     c.human_speed_m_s, c.reaction_time_s, c.intrusion_m, c.human_uncertainty_m,
                     c.robot_uncertainty_m, c.comfort_band_m);
   ProtectiveSeparation s;
   s.robot_speed_m_s = arm_point_speed(arm, q, qd);
-  s.stopping_time_s = stopping_time(arm.limits(), qd);
+  s.stopping_time_s = stopping_time(arm.limits(), qd, c.braking_deceleration_rad_s2);
   s.human_term_m = c.human_speed_m_s * (c.reaction_time_s + s.stopping_time_s);
   s.reaction_term_m = s.robot_speed_m_s * c.reaction_time_s;
   s.stopping_term_m = s.robot_speed_m_s * s.stopping_time_s / 2;
@@ -54,6 +54,23 @@ ProtectiveSeparation protective_separation(const ArmModel& arm, const Joints& q,
 double ssm_speed_scale(double separation_m, double protective_m, const SsmConfig& config) {
   if (!(separation_m > protective_m)) return 0.0;  // NaN separation stops too
   return std::clamp((separation_m - protective_m) / config.comfort_band_m, 0.0, 1.0);
+}
+
+double ssm_time_scale(const ArmModel& arm, const Joints& q, const Joints& qd_path,
+                      double separation_m, const SsmConfig& c) {
+  if (!(separation_m >= 0)) return 0.0;  // NaN
+  const ProtectiveSeparation full = protective_separation(arm, q, qd_path, c);
+  const double a = c.human_speed_m_s * c.reaction_time_s + c.intrusion_m + c.human_uncertainty_m +
+                   c.robot_uncertainty_m;
+  if (separation_m <= a) return 0.0;
+  if (separation_m >= full.total_m + c.comfort_band_m) return 1.0;
+  const double b =
+      c.human_speed_m_s * full.stopping_time_s + full.robot_speed_m_s * c.reaction_time_s;
+  const double k = full.robot_speed_m_s * full.stopping_time_s / 2;
+  const double lin = b + c.comfort_band_m, rhs = separation_m - a;
+  const double sigma =
+      k < 1e-12 ? rhs / lin : (-lin + std::sqrt(lin * lin + 4 * k * rhs)) / (2 * k);
+  return std::clamp(sigma, 0.0, 1.0);
 }
 
 }  // namespace harc::manipulator_planner

@@ -8,8 +8,8 @@
 
 namespace harc::manipulator_planner {
 
-TrajectoryExecutor::TrajectoryExecutor(const ArmModel& arm, SsmConfig config)
-    : arm_(arm), config_(config) {}
+TrajectoryExecutor::TrajectoryExecutor(const ArmModel& arm, SsmConfig config, double resume_scale)
+    : arm_(arm), config_(config), resume_scale_(resume_scale) {}
 
 void TrajectoryExecutor::follow(Trajectory trajectory) {
   HARC_THROW_UNLESS(!trajectory.knots.empty(), trajectory.knots.size());
@@ -37,31 +37,45 @@ ExecutorStep TrajectoryExecutor::step(double dt, double separation_m, double max
   HARC_THROW_UNLESS(dt > 0, dt);
   ExecutorStep out;
   out.protective = protective_separation(arm_, q_, qd_, config_);
-  out.ssm_scale = ssm_speed_scale(separation_m, out.protective.total_m, config_);
   if (!trajectory_) {
+    out.ssm_scale = ssm_speed_scale(separation_m, out.protective.total_m, config_);
     out.q = q_;
     out.finished = true;
-    last_ssm_scale_ = out.ssm_scale;
+    in_protective_stop_ = false;
     return out;
   }
-  if (out.ssm_scale == 0.0 && last_ssm_scale_ > 0.0) ++counters_.protective_stops;
-  if (out.ssm_scale < 1.0 && last_ssm_scale_ == 1.0) ++counters_.slowdowns;
-  last_ssm_scale_ = out.ssm_scale;
-
-  const double target = halting_ ? 0.0 : std::clamp(std::min(out.ssm_scale, max_scale), 0.0, 1.0);
   // Path derivatives at τ: q' from the Hermite, q'' by a central difference of q'.
   constexpr double kH = 1e-4;
   const TrajectoryKnot here = trajectory_->at(tau_);
   const TrajectoryKnot ahead = trajectory_->at(tau_ + kH);
   const TrajectoryKnot behind = trajectory_->at(std::max(0.0, tau_ - kH));
   const double span = tau_ + kH - std::max(0.0, tau_ - kH);
+  out.ssm_scale = ssm_time_scale(arm_, q_, here.qd, separation_m, config_);
+  if (out.ssm_scale == 0.0 && !in_protective_stop_) {
+    in_protective_stop_ = true;
+    ++counters_.protective_stops;
+  } else if (in_protective_stop_ && out.ssm_scale >= resume_scale_) {
+    in_protective_stop_ = false;
+  }
+  if (out.ssm_scale < 0.9 && slowdown_armed_) {
+    ++counters_.slowdowns;
+    slowdown_armed_ = false;
+  } else if (out.ssm_scale >= 1.0) {
+    slowdown_armed_ = true;
+  }
+  const double target = halting_ || in_protective_stop_
+                            ? 0.0
+                            : std::clamp(std::min(out.ssm_scale, max_scale), 0.0, 1.0);
   const double s = time_scale_;
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < 6; ++j) {
     const double d1 = here.qd[j];
     const double d2 = (ahead.qd[j] - behind.qd[j]) / span;
-    const double a = arm_.limits().max_acceleration[j];
+    // Speeding up at the planning acceleration, braking at the braking deceleration.
+    const double a = target < s ? std::max(arm_.limits().max_acceleration[j],
+                                           config_.braking_deceleration_rad_s2)
+                                : arm_.limits().max_acceleration[j];
     if (std::abs(d1) < 1e-9) continue;  // σ̇ does not move this joint
     double l = (-a - d2 * s * s) / d1, h = (a - d2 * s * s) / d1;
     if (l > h) std::swap(l, h);

@@ -95,7 +95,9 @@ TEST(StopAndGo, PlansEveryLegOfTheTaskLoopWithinLimits) {
 
 TEST(RrtCurrent, GoesAroundAForearmAcrossTheStraightLineAndKeepsItsClearance) {
   const mp::CollisionChecker checker(cell());
-  mp::RrtCurrentPlanner planner(cell(), checker);
+  mp::RrtConfig rc;
+  rc.clearance_m = 0.15;  // the forearm ends 0.2 m from start and goal
+  mp::RrtCurrentPlanner planner(cell(), checker, rc);
   mp::PlanRequest r;
   r.start = joints_of("robot_tray");
   r.goal = joints_of("robot_output");

@@ -59,15 +59,15 @@ TEST(SpeedSeparation, ShoulderPanMatchesAHandComputation) {
       r_max = std::max(r_max, (v - v.dot(axis) * axis).norm());
     }
   const double v_r = omega * r_max;
-  const double a1 = 80.0 * M_PI / 180.0;  // the cell's acceleration limit
-  const double t_s = omega / a1;
+  const double b = 4.0;  // braking: stopj's 4 rad/s² (above the cell's 80 °/s²)
+  const double t_s = omega / b;
   const double expected = 1.6 * (0.1 + t_s) + v_r * 0.1 + v_r * t_s / 2 + 0.0 + 0.05 + 0.01;
   const auto s = mp::protective_separation(arm, q, qd, mp::SsmConfig{});
   EXPECT_NEAR(s.robot_speed_m_s, v_r, 1e-6);
   EXPECT_NEAR(s.stopping_time_s, t_s, 1e-12);
   EXPECT_NEAR(s.human_term_m, 1.6 * (0.1 + t_s), 1e-12);
   EXPECT_NEAR(s.total_m, expected, 1e-6);
-  EXPECT_GT(s.total_m, 0.8);  // 0.5 rad/s already asks for most of a metre
+  EXPECT_GT(s.total_m, 0.4);  // 0.5 rad/s already asks for twice the at-rest distance
 }
 
 TEST(SpeedSeparation, ScaleRampsFromProtectiveToComfort) {
@@ -81,6 +81,27 @@ TEST(SpeedSeparation, ScaleRampsFromProtectiveToComfort) {
   mp::SsmConfig bad;
   bad.reaction_time_s = -1;
   EXPECT_THROW(mp::protective_separation(cell().arm, cell().home, {}, bad), harc::InvalidArgument);
+}
+
+TEST(SpeedSeparation, TimeScaleSitsOnTheRampOfItsOwnProtectiveDistance) {
+  const mp::SsmConfig c;
+  const auto& arm = cell().arm;
+  const mp::Joints q = cell().home;
+  const mp::Joints qd{0.8, -0.6, 1.0, 0.3, 0.2, -0.4};  // the plan's velocity at full speed
+  const double a = 1.6 * 0.1 + 0.05 + 0.01;
+  const double full = mp::protective_separation(arm, q, qd, c).total_m;
+  EXPECT_EQ(mp::ssm_time_scale(arm, q, qd, a, c), 0.0);
+  EXPECT_EQ(mp::ssm_time_scale(arm, q, qd, full + c.comfort_band_m, c), 1.0);
+  int interior = 0;
+  for (double d = a + 0.01; d < full + c.comfort_band_m; d += 0.05) {
+    const double sigma = mp::ssm_time_scale(arm, q, qd, d, c);
+    mp::Joints scaled{};
+    for (std::size_t j = 0; j < 6; ++j) scaled[j] = sigma * qd[j];
+    const double sp = mp::protective_separation(arm, q, scaled, c).total_m;
+    ASSERT_NEAR(mp::ssm_speed_scale(d, sp, c), sigma, 1e-6) << "d = " << d;
+    interior += sigma > 0 && sigma < 1;
+  }
+  EXPECT_GT(interior, 10);
 }
 
 /// A hand (sphere) and forearm reaching from the person's side to `target` at 1.6 m/s, held
@@ -141,8 +162,8 @@ TEST(TrajectoryExecutor, StopsBeforeContactWhenAHandReachesIntoThePath) {
   EXPECT_GE(ex.counters().protective_stops, 1);
   EXPECT_GE(ex.counters().slowdowns, 1);
   EXPECT_LE(worst_speed_ratio, 1.0 + 1e-6);
-  // The executor's own velocity steps stay within the limits (one step of slack for the
-  // finite difference of q'' at the trapezoid's corners).
+  // The executor's own velocity steps stay within the braking deceleration (one step of
+  // slack for the finite difference of q'' at the trapezoid's corners).
   EXPECT_LE(worst_accel_ratio, 1.05);
   for (std::size_t j = 0; j < 6; ++j) EXPECT_NEAR(ex.setpoint()[j], goal[j], 1e-9);
 }

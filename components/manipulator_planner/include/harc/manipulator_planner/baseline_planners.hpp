@@ -46,7 +46,9 @@ class StopAndGoPlanner final : public MotionPlanner {
 };
 
 struct RrtConfig {
-  double clearance_m = 0.15;  ///< kept from the current skeleton's capsules
+  /// Kept from the current skeleton's capsules: above the reactive layer's S_p at rest
+  /// (0.22 m with the default SsmConfig), so that the plan leaves the arm room to move.
+  double clearance_m = 0.30;
   /// Each joint is searched within [min(start, goal) − margin, max(start, goal) + margin]
   /// (and the limits): the ±360° ranges would make the space 2^6 times larger for nothing.
   double joint_margin_rad = 1.2;

@@ -60,7 +60,7 @@ struct PlannerLoopConfig {
   double max_stale_inflation_m = 1.0;
   double replan_period_s = 0.2;  ///< at most one re-plan check per this period
   double retry_period_s = 0.1;   ///< after a plan that found no motion
-  double clearance_m = 0.15;     ///< a re-planning planner's plan is unsafe below this
+  double clearance_m = 0.25;     ///< a re-planning planner's plan is unsafe below this
   double dwell_s = 0.3;          ///< at a location (gripper open/close)
   double goal_tolerance_rad = 1e-3;
   std::chrono::duration<double> plan_budget{0.05};
@@ -73,7 +73,8 @@ struct LoopStatus {
   double separation_m = 0.0;  ///< arm (setpoint) to the person's capsules now; inf = none
   double protective_m = 0.0;  ///< S_p now
   double ssm_scale = 1.0;
-  std::string leg;  ///< location of the current leg
+  std::string leg;        ///< location of the current leg
+  bool dwelling = false;  ///< at a location, gripper working
   std::int64_t legs_completed = 0, plans = 0, plan_failures = 0, replan_halts = 0;
 };
 

@@ -9,9 +9,12 @@
 //
 // with v_h = 1.6 m/s (ISO 13855's walking speed, the TS's default), v_r the fastest point of
 // the arm's capsules (every capsule end point, tool included, at the joint velocity q̇), T_r
-// the system's reaction time and T_s = max_j |q̇_j| / a_j the time the arm needs to stop
-// with every joint decelerating at its limit a_j (what TrajectoryExecutor does: one time
-// scale for all joints, so the binding joint sets T_s). C (intrusion distance), Z_d (the
+// the system's reaction time and T_s = max_j |q̇_j| / b_j the time the arm needs to stop
+// with every joint braking at b_j = max(a_j, braking_deceleration) (what TrajectoryExecutor
+// does: one time scale for all joints, so the binding joint sets T_s). a_j is the cell's
+// planning acceleration (the thesis cell: 80 °/s², URScript's movej default); braking may use
+// the arm's stop deceleration (ur_sim's and URScript's stopj: 4 rad/s²), as a UR controller's
+// own protective stop does. C (intrusion distance), Z_d (the
 // person's position uncertainty) and Z_r (the robot's) are configuration; the numbers and
 // why are in docs/planner.md.
 //
@@ -28,6 +31,9 @@ struct SsmConfig {
   double human_uncertainty_m = 0.05;  ///< Z_d: skeleton joint error (Kinect v2 ≈ 2-5 cm)
   double robot_uncertainty_m = 0.01;  ///< Z_r: capsule model and tracking error of the arm
   double comfort_band_m = 0.30;       ///< full speed from S_p + this much separation
+  /// b: joint deceleration allowed when braking for the person, rad/s² (stopj's 4 rad/s²);
+  /// a joint whose planning acceleration is higher brakes at that instead.
+  double braking_deceleration_rad_s2 = 4.0;
 };
 
 /// The parts of S_p, for reports and tests.
@@ -43,8 +49,8 @@ struct ProtectiveSeparation {
 /// Fastest Cartesian speed (m/s) of any capsule end point of `arm` at q moving with qd.
 double arm_point_speed(const ArmModel& arm, const Joints& q, const Joints& qd);
 
-/// T_s = max_j |qd_j| / a_j (s).
-double stopping_time(const JointLimits& limits, const Joints& qd);
+/// T_s = max_j |qd_j| / max(a_j, braking) (s).
+double stopping_time(const JointLimits& limits, const Joints& qd, double braking_rad_s2);
 
 /// S_p and its parts for the arm at q moving with qd.
 /// @throws InvalidArgument for a negative or non-finite configuration value
@@ -53,5 +59,16 @@ ProtectiveSeparation protective_separation(const ArmModel& arm, const Joints& q,
 
 /// The reactive layer's speed scale in [0, 1] for separation `separation_m` and S_p.
 double ssm_speed_scale(double separation_m, double protective_m, const SsmConfig& config);
+
+/// The scale the executor runs at: the σ ∈ [0, 1] at which the arm, moving at σ·q̇_path
+/// (q̇_path: the plan's velocity at full speed), is exactly on the ramp of its own S_p,
+///     σ = ssm_speed_scale(d, S_p(q, σ·q̇_path)).
+/// S_p(σ) = A + B·σ + K·σ² with A = v_h·T_r + C + Z_d + Z_r, B = v_h·T_s1 + v_r1·T_r,
+/// K = v_r1·T_s1/2 (v_r1, T_s1 at σ = 1), so σ is the root of K·σ² + (B + band)·σ = d − A;
+/// 0 when d ≤ A (protective stop), 1 when S_p(1) + band ≤ d. A fixed point rather than the
+/// ramp at the current speed: that one would chatter (full speed → stop → full speed), since
+/// S_p grows with the speed it commands.
+double ssm_time_scale(const ArmModel& arm, const Joints& q, const Joints& qd_path,
+                      double separation_m, const SsmConfig& config);
 
 }  // namespace harc::manipulator_planner

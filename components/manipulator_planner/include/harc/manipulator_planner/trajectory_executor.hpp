@@ -6,13 +6,18 @@
 // Limits: the commanded velocity is q'(τ)·σ, within the speed limits because the trajectory
 // is (|q'| ≤ v_max) and σ ≤ 1. The acceleration is q̈ = q'(τ)·σ̇ + q''(τ)·σ²; each step picks
 // the σ̇ closest to the one that reaches the target scale in one step among those with
-// |q̈_j| ≤ a_j for every joint, so speeding up and slowing down, protective stops included,
-// stay within the acceleration limits (a trajectory within its limits leaves that set
-// non-empty: σ̇ = 0 satisfies it). Every joint speed then falls at up to its limit, which is
-// the stopping time T_s that S_p assumes.
+// |q̈_j| ≤ a_j for every joint when speeding up (the planning acceleration) and ≤
+// max(a_j, SsmConfig::braking_deceleration_rad_s2) when slowing down, so protective stops
+// included the motion stays within those limits (a trajectory within its limits leaves the
+// set non-empty: σ̇ = 0 satisfies it). Every joint speed then falls at up to the braking
+// deceleration, which is the stopping time T_s that S_p assumes.
+//
+// The target scale is ssm_time_scale() (the speed at which the arm sits on the ramp of its own
+// S_p). After a protective stop (scale 0) the arm stays stopped until the scale is back above
+// resume_scale, so a person standing at the edge of S_p does not make it start and stop.
 //
 // Counted: protective stops (the scale reaches 0 while following) and slowdowns (it falls
-// below 1 from 1).
+// below 0.9 after having been 1).
 #include "harc/manipulator_planner/motion_planner.hpp"
 #include "harc/manipulator_planner/speed_separation.hpp"
 
@@ -38,7 +43,7 @@ struct ExecutorCounters {
 class TrajectoryExecutor {
  public:
   /// Keeps a reference to `arm`, which must outlive the executor.
-  TrajectoryExecutor(const ArmModel& arm, SsmConfig config);
+  TrajectoryExecutor(const ArmModel& arm, SsmConfig config, double resume_scale = 0.1);
 
   /// Starts following `trajectory` from its τ = 0 at the current time scale (a trajectory
   /// that starts at rest may start at once; one that does not is entered with σ = 0).
@@ -71,7 +76,9 @@ class TrajectoryExecutor {
   std::optional<Trajectory> trajectory_;
   double tau_ = 0.0;
   double time_scale_ = 0.0;
-  double last_ssm_scale_ = 1.0;
+  double resume_scale_;
+  bool in_protective_stop_ = false;
+  bool slowdown_armed_ = true;
   bool halting_ = false;
   Joints q_{}, qd_{};
   ExecutorCounters counters_;
