@@ -19,3 +19,12 @@ if(TARGET harc_component_skeleton_forecaster)
     DEPS harc::runtime harc::msgs LABELS integration COMPONENTS skeleton_player skeleton_forecaster
     TIMEOUT 180)
 endif()
+# skeleton_player + skeleton_forecaster + manipulator_planner + ur_bridge + ur_sim (issue 15).
+if(TARGET harc_component_manipulator_planner)
+  harc_test(manipulator_planner_integration_test SOURCES manipulator_planner_integration_test.cpp
+    DEPS harc::runtime harc::msgs harc::manipulator_msg harc::ur_io LABELS integration
+    COMPONENTS skeleton_player skeleton_forecaster manipulator_planner ur_sim ur_bridge
+    TIMEOUT 120)
+  target_compile_definitions(manipulator_planner_integration_test PRIVATE
+    HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
+endif()

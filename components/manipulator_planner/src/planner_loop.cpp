@@ -165,17 +165,23 @@ LoopOutput PlannerLoop::step(Time now, double dt) {
   st.separation_m =
       person_.empty() ? kInf : checker_.distance_to_human(executor_.setpoint(), person_).distance;
 
+  // A new task replaces the current leg at once: brake on the path, then plan to its first.
+  if (pending_legs_) {
+    legs_ = std::move(*pending_legs_);
+    pending_legs_.reset();
+    leg_ = 0;
+    dwell_until_.reset();
+    next_attempt_.reset();
+    if (executor_.following()) {
+      executor_.halt();
+      halting_for_replan_ = true;
+    }
+  }
   // Task progress: dwell, then the next leg.
   if (dwell_until_ && now >= *dwell_until_) {
     dwell_until_.reset();
     ++st.legs_completed;
-    if (pending_legs_) {
-      legs_ = std::move(*pending_legs_);
-      pending_legs_.reset();
-      leg_ = 0;
-    } else {
-      leg_ = (leg_ + 1) % legs_.size();
-    }
+    leg_ = (leg_ + 1) % legs_.size();
   }
   st.leg = legs_[leg_].location;
 

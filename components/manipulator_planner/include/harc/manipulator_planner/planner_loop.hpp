@@ -91,7 +91,8 @@ class PlannerLoop {
   PlannerLoop(const Cell& cell, const CollisionChecker& checker, MotionPlanner& planner,
               PlannerTraits traits, PlannerLoopConfig config);
 
-  /// Replaces the task loop from the next leg on (empty: the cell's default loop).
+  /// Replaces the task loop (empty: the cell's default loop) at the next step: a motion in
+  /// progress brakes on its path, then the loop plans to the new first leg. The legs repeat.
   void set_tasks(std::vector<TaskLeg> legs);
   void on_joint_state(Time stamp, const Joints& q);
   /// `tracked` = false: the person is lost (the pose is not used).
