@@ -32,6 +32,7 @@ processes:
     host: local
     env: {HARC_SHM_SEGMENT_KIB: "1024"}
     components: [ur_sim]
+    parameters: [params/sim_planner.yaml]  # the arm starts at the cell's home (issue 15)
     respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
   - name: ur
     host: local
@@ -43,4 +44,12 @@ processes:
   - name: human
     host: local
     components: [skeleton_player, skeleton_forecaster]
+    respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
+  # The arm's planner (issue 15): the cell's pick-and-place loop beside the operator, through
+  # the UR bridge; `harc topic echo /planner/status` shows its mode and plan time.
+  - name: planner
+    host: local
+    components: [manipulator_planner]
+    parameters: [params/sim_planner.yaml]
+    depends_on: [ur, human]
     respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
