@@ -44,6 +44,11 @@ harc_component(manipulator_planner SOURCES src/manipulator_planner_component.cpp
   DEPS harc::manipulator_msg)
 target_compile_definitions(harc_component_manipulator_planner PRIVATE
   HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
+harc_test(manipulator_msg_test SOURCES test/planner_msg_test.cpp DEPS harc::manipulator_msg)
+if(TARGET manipulator_msg_test)
+  target_compile_definitions(manipulator_msg_test PRIVATE
+    HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
+endif()
 
 # planner_scenario: the closed loop on simulated time (skeleton generator + GMM forecaster +
 # PlannerLoop + UrDriver + UrControllerSim in one process).

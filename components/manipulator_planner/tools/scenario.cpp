@@ -194,7 +194,6 @@ EpisodeMetrics run_episode(const ScenarioConfig& c, const Cell& cell,
   const SsmConfig ssm;
 
   Arm arm(cell.home);
-  const Time t0(arm.now.count());
   const int legs_needed = 2 * c.tasks;
   int last_frame = -1;
   sk::Frame frame;
@@ -275,7 +274,6 @@ EpisodeMetrics run_episode(const ScenarioConfig& c, const Cell& cell,
     }
     if (status.legs_completed >= legs_needed) break;
   }
-  (void)t0;
   m.completion_time_s = static_cast<double>(steps) * kCycle;
   m.tasks_completed =
       static_cast<int>(std::min<std::int64_t>(status.legs_completed, legs_needed) / 2);
