@@ -29,13 +29,6 @@ target_include_directories(harc_manipulator_planner SYSTEM PRIVATE ${OMPL_INCLUD
 # Issue 15 items 3-5: the reactive layer (ISO/TS 15066 speed and separation monitoring), the
 # trajectory executor, the baselines (OMPL RRTConnect) and the control loop the component and
 # planner_scenario share.
-# libompl only: OMPL_LIBRARIES also lists Boost's unversioned .so files, which Debian ships in
-# -dev packages OMPL itself does not need at link time (libompl.so carries its own DT_NEEDED).
-find_package(ompl QUIET)
-find_library(HARC_OMPL_LIBRARY NAMES ompl)
-if(NOT HARC_OMPL_LIBRARY OR NOT OMPL_INCLUDE_DIRS)
-  message(FATAL_ERROR "manipulator_planner needs OMPL (Debian: libompl-dev, in tools/install-deps full)")
-endif()
 harc_library(harc_manipulator_control ALIAS harc::manipulator_control
   SOURCES src/speed_separation.cpp src/trajectory_executor.cpp src/time_parameterization.cpp
           src/baseline_planners.cpp src/planner_loop.cpp src/planner_factory.cpp

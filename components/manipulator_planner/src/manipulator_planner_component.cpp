@@ -6,7 +6,8 @@
 //   out: /ur/servo (harc_msgs/JointSetpoint, control QoS, at control_rate_hz), /planner/status
 //        (harc_msgs/PlannerStatus, reliable, every control step), /planner/plan
 //        (trajectory_msgs/JointTrajectory, latched, each adopted plan, for display)
-//   parameters: cell_file, planner, control_rate_hz, plan_budget_ms, timeouts, SSM numbers,
+//   parameters: cell_file, planner, roadmap_cache_dir, control_rate_hz, plan_budget_ms, timeouts,
+//   SSM numbers,
 //        dwell_s, joint_names, servo_deadline_ms
 //   counters: setpoints, plans, plan_failures, replan_halts, legs_completed, protective_stops,
 //        slowdowns, rejected_skeleton, rejected_forecast, rejected_joint_state,
@@ -35,6 +36,8 @@ class ManipulatorPlannerComponent final : public harc::Component {
                                                     "work cell file (YAML)", harc::file_path());
     const std::string planner = declare_parameter("planner", "stop_and_go", "motion planner",
                                                   harc::one_of(planner_names()));
+    const std::string cache_dir = declare_parameter(
+        "roadmap_cache_dir", "/tmp", "where the harc and thesis planners cache the cell's roadmap");
     const double rate = declare_parameter("control_rate_hz", 125.0,
                                           "setpoint rate on /ur/servo, Hz", harc::range(20, 500));
     PlannerLoopConfig lc;
@@ -81,7 +84,10 @@ class ManipulatorPlannerComponent final : public harc::Component {
     if (listing_only()) return;
     cell_ = std::make_unique<Cell>(load_cell(cell_file));  // a bad file is a start-up error
     checker_ = std::make_unique<CollisionChecker>(*cell_);
-    auto named = make_planner(planner, *cell_, *checker_);
+    PlannerSetup setup;
+    setup.cell_file = cell_file;
+    setup.cache_dir = cache_dir;
+    auto named = make_planner(planner, *cell_, *checker_, setup);
     planner_ = std::move(named.planner);
     loop_ = std::make_unique<PlannerLoop>(*cell_, *checker_, *planner_, named.traits, lc);
     period_s_ = 1.0 / rate;

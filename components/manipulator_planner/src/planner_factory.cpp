@@ -1,24 +1,38 @@
 #include "harc/manipulator_planner/planner_factory.hpp"
 
 #include "harc/manipulator_planner/baseline_planners.hpp"
+#include "harc/manipulator_planner/roadmap_cache.hpp"
+#include "harc/manipulator_planner/sipp_planner.hpp"
+#include "harc/manipulator_planner/thesis_planner.hpp"
+
+#include <harc/base/diagnostics.hpp>
 
 #include <harc/base/error.hpp>
 
 namespace harc::manipulator_planner {
 
 const std::vector<std::string>& planner_names() {
-  static const std::vector<std::string> names{"stop_and_go", "rrt_current"};
+  static const std::vector<std::string> names{"harc", "thesis", "stop_and_go", "rrt_current"};
   return names;
 }
 
 NamedPlanner make_planner(const std::string& name, const Cell& cell,
-                          const CollisionChecker& checker, std::uint32_t seed) {
+                          const CollisionChecker& checker, const PlannerSetup& setup) {
   NamedPlanner out;
-  if (name == "stop_and_go") {
+  if (name == "harc" || name == "thesis") {
+    Diagnostics diagnostics;
+    CachedRoadmap cached =
+        load_or_build_roadmap(setup.cell_file, setup.cache_dir, RoadmapOptions{}, diagnostics);
+    if (name == "harc")
+      out.planner = std::make_unique<SippPlanner>(cell, std::move(cached.roadmap));
+    else out.planner = std::make_unique<ThesisPlanner>(cell, std::move(cached.roadmap));
+    out.traits.uses_forecast = true;
+    out.traits.replans_on_human = true;
+  } else if (name == "stop_and_go") {
     out.planner = std::make_unique<StopAndGoPlanner>(cell, checker);
   } else if (name == "rrt_current") {
     RrtConfig rc;
-    rc.seed = seed;
+    rc.seed = setup.seed;
     out.planner = std::make_unique<RrtCurrentPlanner>(cell, checker, rc);
     out.traits.replans_on_human = true;
   } else {

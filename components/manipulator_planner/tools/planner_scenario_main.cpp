@@ -1,7 +1,8 @@
 // planner_scenario — the thesis's concurrent pick-and-place on simulated time (scenario.hpp).
-//   planner_scenario --episodes N --seed S --planner stop_and_go|rrt_current [--surprise]
+//   planner_scenario --episodes N --seed S --planner harc|thesis|stop_and_go|rrt_current
+//   [--surprise]
 //                    [--json OUT] [--png OUT] [--tasks N] [--cell FILE] [--model FILE]
-//                    [--max-episode-s S] [--budget-ms MS]
+//                    [--max-episode-s S] [--budget-ms MS] [--cache-dir DIR]
 // Prints the totals; exit 0 when it ran, 2 on bad arguments or files, 1 on a run-time failure.
 #include "scenario.hpp"
 
@@ -27,7 +28,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: planner_scenario --episodes N --seed S --planner NAME [--surprise] [--json OUT]\n"
     "                        [--png OUT] [--tasks N] [--cell FILE] [--model FILE]\n"
-    "                        [--max-episode-s S] [--budget-ms MS]\n";
+    "                        [--max-episode-s S] [--budget-ms MS] [--cache-dir DIR]\n";
 
 struct BadArguments : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -56,9 +57,9 @@ long integer(const std::string& key, const std::string& text, long lo, long hi) 
 
 mps::ScenarioConfig parse(int argc, char** argv, std::string* json, std::string* png) {
   static const std::set<std::string> flags{"surprise"};
-  static const std::set<std::string> valued{"episodes",      "seed",     "planner", "json",
-                                            "png",           "tasks",    "cell",    "model",
-                                            "max-episode-s", "budget-ms"};
+  static const std::set<std::string> valued{"episodes",      "seed",      "planner",  "json",
+                                            "png",           "tasks",     "cell",     "model",
+                                            "max-episode-s", "budget-ms", "cache-dir"};
   std::map<std::string, std::string> kv;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -93,6 +94,7 @@ mps::ScenarioConfig parse(int argc, char** argv, std::string* json, std::string*
                     "/components/skeleton_forecaster/models/gmm_default.bin";
   for (const std::string* f : {&c.cell_file, &c.gmm_model})
     if (!std::ifstream(*f)) throw BadArguments("cannot read " + *f);
+  if (kv.count("cache-dir")) c.cache_dir = kv["cache-dir"];
   if (kv.count("json")) *json = kv["json"];
   if (kv.count("png")) *png = kv["png"];
   return c;

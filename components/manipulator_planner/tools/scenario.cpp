@@ -183,7 +183,11 @@ EpisodeMetrics run_episode(const ScenarioConfig& c, const Cell& cell,
     m.surprise_at_s = sp.start;
   }
 
-  NamedPlanner named = make_planner(c.planner, cell, checker, static_cast<std::uint32_t>(seed));
+  PlannerSetup setup;
+  setup.cell_file = c.cell_file;
+  setup.cache_dir = c.cache_dir;
+  setup.seed = static_cast<std::uint32_t>(seed);
+  NamedPlanner named = make_planner(c.planner, cell, checker, setup);
   PlannerLoopConfig lc;
   lc.plan_budget = duration<double>(c.plan_budget_s);
   PlannerLoop loop(cell, checker, *named.planner, named.traits, lc);

@@ -24,7 +24,8 @@ namespace harc::manipulator_planner::scenario {
 struct ScenarioConfig {
   std::string cell_file;
   std::string planner = "stop_and_go";
-  std::string gmm_model;  ///< the forecaster's model file
+  std::string gmm_model;           ///< the forecaster's model file
+  std::string cache_dir = "/tmp";  ///< roadmap cache (harc, thesis)
   int episodes = 1;
   std::uint64_t seed = 1;
   bool surprise = false;

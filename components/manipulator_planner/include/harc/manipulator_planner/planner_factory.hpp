@@ -1,7 +1,9 @@
 #pragma once
 // Planners by name, for the component's `planner` parameter and planner_scenario's
-// --planner: "stop_and_go" and "rrt_current" (baseline_planners.hpp). harc's SIPP planner and
-// the thesis's planner join this list when they are merged (branch planner-core).
+// --planner: "harc" (SIPP over the cached roadmap, sipp_planner.hpp), "thesis" (PRM +
+// time-variant A* + potential, thesis_planner.hpp), "stop_and_go" and "rrt_current"
+// (baseline_planners.hpp). harc and thesis load or build the cell's roadmap in
+// PlannerSetup::cache_dir (roadmap_cache.hpp).
 #include "harc/manipulator_planner/cell.hpp"
 #include "harc/manipulator_planner/collision.hpp"
 #include "harc/manipulator_planner/motion_planner.hpp"
@@ -22,9 +24,14 @@ struct NamedPlanner {
   PlannerTraits traits;
 };
 
-/// @param seed for planners that sample (OMPL's seed is process-wide: the first one counts)
-/// @throws ConfigError for a name not in planner_names()
+struct PlannerSetup {
+  std::string cell_file;   ///< the file `cell` was read from (the roadmap cache's key)
+  std::string cache_dir;   ///< where roadmaps are cached
+  std::uint32_t seed = 1;  ///< for planners that sample (OMPL's seed is process-wide)
+};
+
+/// @throws ConfigError for a name not in planner_names() or a roadmap that cannot be built
 NamedPlanner make_planner(const std::string& name, const Cell& cell,
-                          const CollisionChecker& checker, std::uint32_t seed = 1);
+                          const CollisionChecker& checker, const PlannerSetup& setup);
 
 }  // namespace harc::manipulator_planner
