@@ -20,12 +20,22 @@ processes:
     host: local
     env: {HARC_SHM_SEGMENT_KIB: "1024"}
     components: [walker_can_sim]
+    parameters: [params/walker_sim.yaml]
     respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
   - name: can
     host: local
     env: {HARC_SHM_SEGMENT_KIB: "1024"}
     components: [can_bridge]
     depends_on: [walker_sim]
+    respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
+  # The walker's NUC side (issue 13): the behavioural-map arbitration guiding the simulated
+  # user around the department floor, a loop of goals (params/walker_sim.yaml). The drives
+  # stay off until `harc service call /can_bridge/enable`; `harc topic echo /walker/arbitration`.
+  - name: walker
+    host: local
+    components: [walker_arbitration, walker_goal_sequencer]
+    parameters: [params/walker_sim.yaml]
+    depends_on: [can]
     respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
   # The arm: a UR5e controller simulator speaking RTDE, primary/secondary and External Control.
   - name: ur_sim

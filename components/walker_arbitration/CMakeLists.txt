@@ -78,3 +78,45 @@ if(TARGET walker_classifier_bench)
   target_compile_definitions(walker_classifier_bench PRIVATE
     HARC_BEHAVIOUR_DIR="${CMAKE_SOURCE_DIR}/deploy/maps/behaviour")
 endif()
+
+# The component (issue 13 item 7): message conversions in their own library (tested), then
+# the thin DDS shell around ArbitrationController.
+harc_library(harc_walker_arbitration_msg ALIAS harc::walker_arbitration_msg
+  SOURCES src/arbitration_msg.cpp DEPS harc::walker_arbitration harc::msgs harc::runtime)
+harc_test(walker_arbitration_msg_test SOURCES test/arbitration_msg_test.cpp
+  DEPS harc::walker_arbitration_msg)
+harc_component(walker_arbitration SOURCES src/walker_arbitration_component.cpp
+  DEPS harc::walker_arbitration_msg)
+# The loop of goals the simulated deployment sends the walker around (deploy/sim.yaml).
+harc_library(harc_walker_goal_sequencer ALIAS harc::walker_goal_sequencer
+  SOURCES src/goal_sequencer.cpp DEPS harc::walker_arbitration)
+harc_test(walker_goal_sequencer_test SOURCES test/goal_sequencer_test.cpp
+  DEPS harc::walker_goal_sequencer)
+harc_component(walker_goal_sequencer SOURCES src/walker_goal_sequencer_component.cpp
+  DEPS harc::walker_goal_sequencer harc::msgs)
+
+# walker_scenario (issue 13 item 8): one guided walk on simulated time, as deployed.
+harc_library(harc_walker_scenario ALIAS harc::walker_scenario
+  SOURCES src/scenario_metrics.cpp DEPS harc::walker_arbitration)
+harc_test(walker_scenario_metrics_test SOURCES test/scenario_metrics_test.cpp
+  DEPS harc::walker_scenario)
+add_executable(walker_scenario tools/walker_scenario_main.cpp tools/scenario_plot.cpp)
+target_link_libraries(walker_scenario PRIVATE harc::walker_scenario harc::runtime harc::msgs
+  ${OpenCV_LIBS})
+target_compile_options(walker_scenario PRIVATE ${HARC_WARNINGS})
+harc_link_components(walker_scenario walker_can_sim can_bridge walker_arbitration)
+if(HARC_BUILD_TESTS)
+  # Bad arguments and files exit 2.
+  set(n 0)
+  foreach(bad "--map" "--bogus;1"
+              "--map;/nonexistent.yaml;--start;1,1,0;--goal;2,2,0;--user;compliant;--controller;map;--seed;1"
+              "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--start;1,1;--goal;2,2,0;--user;compliant;--controller;map;--seed;1"
+              "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--start;1,1,0;--goal;2,2,0;--user;lazy;--controller;map;--seed;1"
+              "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--start;1,1,0;--goal;2,2,0;--user;compliant;--controller;map;--seed;-4")
+    math(EXPR n "${n} + 1")
+    set(id case${n})
+    add_test(NAME walker_scenario_bad_args.${id}
+      COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:walker_scenario> ${bad})
+    set_tests_properties(walker_scenario_bad_args.${id} PROPERTIES LABELS unit TIMEOUT 30)
+  endforeach()
+endif()

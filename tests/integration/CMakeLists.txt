@@ -19,3 +19,10 @@ if(TARGET harc_component_skeleton_forecaster)
     DEPS harc::runtime harc::msgs LABELS integration COMPONENTS skeleton_player skeleton_forecaster
     TIMEOUT 180)
 endif()
+# walker_arbitration: the closed loop over can_bridge and walker_can_sim, and its stale-input
+# rule (issue 13 item 7).
+if(TARGET harc_component_walker_arbitration)
+  harc_test(walker_arbitration_integration_test SOURCES walker_arbitration_test.cpp
+    DEPS harc::runtime harc::msgs harc::can_transport LABELS integration
+    COMPONENTS walker_can_sim can_bridge walker_arbitration TIMEOUT 120)
+endif()

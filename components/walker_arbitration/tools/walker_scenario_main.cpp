@@ -1,0 +1,266 @@
+// walker_scenario (issue 13 item 8): one guided walk, in one process on simulated time, run
+// as deployed — walker_can_sim (the walker in the world and its simulated user) + can_bridge
+// over a private user-space CAN bus + walker_arbitration, over DDS — as fast as the machine
+// lets the bus and DDS keep up. Prints the outcome as JSON (scenario_metrics.hpp) and writes
+// it with --json; --png draws the map, the walked path coloured by torque, the goal, and the
+// torque and λ over time (thesis Figures 4.8–4.9).
+//   walker_scenario --map FILE.yaml --start X,Y,TH --goal X,Y,TH
+//       --user compliant|deviating|opposing --controller map|baseline|passive --seed N
+//       [--behaviour-map DIR] [--json OUT] [--png OUT] [--time-limit S]
+// Exit 0 when it ran (whatever the outcome), 2 on bad arguments or files, 1 when the
+// simulated stack itself failed (no bus, no drives).
+#include <harc/base/error.hpp>
+#include <harc/msg/common.hpp>
+#include <harc/msg/walker.hpp>
+#include <harc/runtime/container.hpp>
+#include <harc/runtime/testing.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "../../../bridges/can/test/test_ports.hpp"  // a private bus: a free port range
+#include "harc/walker_arbitration/occupancy_map.hpp"
+#include "harc/walker_arbitration/scenario_metrics.hpp"
+#include "scenario_plot.hpp"
+
+namespace wa = harc::walker_arbitration;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: walker_scenario --map FILE.yaml --start X,Y,TH --goal X,Y,TH\n"
+    "         --user compliant|deviating|opposing --controller map|baseline|passive --seed N\n"
+    "         [--behaviour-map DIR] [--json OUT] [--png OUT] [--time-limit S]\n";
+
+struct Args {
+  std::string map, user, controller, behaviour_map, json, png;
+  std::array<double, 3> start{}, goal{};
+  int seed = -1;
+  double time_limit = 180.0;
+};
+
+[[noreturn]] void usage_error(const std::string& why) {
+  std::cerr << "walker_scenario: " << why << "\n" << kUsage;
+  std::exit(2);
+}
+
+std::array<double, 3> parse_pose(const std::string& flag, const std::string& text) {
+  std::array<double, 3> v{};
+  std::istringstream in(text);
+  for (int i = 0; i < 3; ++i) {
+    std::string part;
+    if (!std::getline(in, part, ',')) usage_error(flag + " expects X,Y,TH, got '" + text + "'");
+    char* end = nullptr;
+    v[static_cast<std::size_t>(i)] = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || !std::isfinite(v[static_cast<std::size_t>(i)]))
+      usage_error(flag + ": '" + part + "' is not a finite number");
+  }
+  std::string rest;
+  if (std::getline(in, rest)) usage_error(flag + " expects three values, got '" + text + "'");
+  return v;
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  bool have_start = false, have_goal = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string f = argv[i];
+    if (f == "-h" || f == "--help") {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    if (i + 1 >= argc) usage_error(f + " needs a value");
+    const std::string v = argv[++i];
+    if (f == "--map") a.map = v;
+    else if (f == "--start") a.start = parse_pose(f, v), have_start = true;
+    else if (f == "--goal") a.goal = parse_pose(f, v), have_goal = true;
+    else if (f == "--user") a.user = v;
+    else if (f == "--controller") a.controller = v;
+    else if (f == "--behaviour-map") a.behaviour_map = v;
+    else if (f == "--json") a.json = v;
+    else if (f == "--png") a.png = v;
+    else if (f == "--seed" || f == "--time-limit") {
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !std::isfinite(x))
+        usage_error(f + ": bad number '" + v + "'");
+      if (f == "--seed") {
+        if (x < 0 || x > 2147483647 || x != std::floor(x))
+          usage_error("--seed must be an integer in [0, 2^31)");
+        a.seed = static_cast<int>(x);
+      } else {
+        if (!(x > 0 && x <= 3600)) usage_error("--time-limit must be in (0, 3600] s");
+        a.time_limit = x;
+      }
+    } else {
+      usage_error("unknown argument " + f);
+    }
+  }
+  if (a.map.empty() || !have_start || !have_goal || a.user.empty() || a.controller.empty() ||
+      a.seed < 0)
+    usage_error("--map, --start, --goal, --user, --controller and --seed are required");
+  if (a.user != "compliant" && a.user != "deviating" && a.user != "opposing")
+    usage_error("--user must be compliant, deviating or opposing");
+  if (a.controller != "map" && a.controller != "baseline" && a.controller != "passive")
+    usage_error("--controller must be map, baseline or passive");
+  return a;
+}
+
+std::string pose_param(const std::array<double, 3>& p) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "[" << p[0] << ", " << p[1] << ", " << p[2] << "]";
+  return s.str();
+}
+
+struct Shared {
+  std::mutex m;
+  std::optional<harc_msgs::msg::WalkerSimTruth> truth;
+  double lambda = 0.0;
+  bool enabled = false;
+};
+
+int run(const Args& a) {
+  // Bad files are exit 2 before anything starts (the components would say the same later).
+  const wa::OccupancyMap map = wa::OccupancyMap::load(a.map);
+  harc::Context ctx(harc::testing::test_context_options(harc::ClockType::kSimulated));
+  const uint16_t port = harc::can::testing::free_port_range(8);
+  if (port == 0) throw harc::Error("no free UDP port range for the private CAN bus");
+  const std::string bus = "udp-bus:127.0.0.1:" + std::to_string(port) + "/8";
+  const std::string mode = a.controller == "map" ? "1" : a.controller == "baseline" ? "2" : "0";
+  harc::ParameterOverrides p;
+  for (const std::string& o :
+       {"walker_can_sim.transport:=" + bus, "can_bridge.transport:=" + bus,
+        "walker_can_sim.map:=" + a.map, "walker_can_sim.start:=" + pose_param(a.start),
+        "walker_can_sim.user:=" + a.user, "walker_can_sim.seed:=" + std::to_string(a.seed),
+        "walker_arbitration.map:=" + a.map, "walker_arbitration.start:=" + pose_param(a.start),
+        "walker_arbitration.mode:=" + mode})
+    harc::add_parameter_override(o, p);
+  if (!a.behaviour_map.empty())
+    harc::add_parameter_override("walker_arbitration.behaviour_map_dir:=" + a.behaviour_map, p);
+  else if (a.controller != "map")  // the shipped map is needed for mode 1 only
+    harc::add_parameter_override("walker_arbitration.behaviour_map_dir:=none", p);
+  harc::Container container(ctx, p);
+  container.add("walker_can_sim");
+  container.add("can_bridge");
+  harc::Component& arbitration = container.add("walker_arbitration");
+  auto& probe = container.add_as<harc::testing::Probe>("probe");
+  Shared sh;
+  probe.create_subscription<harc_msgs::msg::WalkerSimTruth>(
+      "/walker/sim/world", harc::qos::sensor(), [&](const harc_msgs::msg::WalkerSimTruth& t) {
+        std::lock_guard<std::mutex> l(sh.m);
+        sh.truth = t;
+      });
+  probe.create_subscription<harc_msgs::msg::Arbitration>("/walker/arbitration", harc::qos::sensor(),
+                                                         [&](const harc_msgs::msg::Arbitration& m) {
+                                                           std::lock_guard<std::mutex> l(sh.m);
+                                                           sh.lambda = m.authority();
+                                                         });
+  probe.create_subscription<harc_msgs::msg::WheelState>("/walker/wheels/state", harc::qos::sensor(),
+                                                        [&](const harc_msgs::msg::WheelState& w) {
+                                                          std::lock_guard<std::mutex> l(sh.m);
+                                                          sh.enabled = w.enabled();
+                                                        });
+  auto enable = probe.create_client<std_srvs::srv::Trigger>("/can_bridge/enable");
+  auto goal_pub =
+      probe.create_publisher<harc_msgs::msg::WalkerGoal>("/walker/goal", harc::qos::latched());
+
+  harc::Time now(0);
+  ctx.sim_clock()->set(now);
+  auto advance = [&](harc::Duration d) {
+    for (const harc::Time end = now + d; now < end;) {
+      now += 1ms;
+      ctx.sim_clock()->set(now);
+      std::this_thread::sleep_for(std::chrono::microseconds(150));
+    }
+  };
+  container.start();
+  if (!enable.wait_for_service(10s)) throw harc::Error("can_bridge's enable service never came up");
+  advance(2s);  // the bridge configures the drives
+  bool enabled = false;
+  for (int attempt = 0; attempt < 5 && !enabled; ++attempt) {
+    const auto r = enable.call(std_srvs::srv::Trigger::Request{}, 5s);
+    advance(500ms);
+    std::lock_guard<std::mutex> l(sh.m);
+    enabled = r && r->success() && sh.enabled;
+  }
+  if (!enabled) throw harc::Error("the drives never enabled");
+
+  harc_msgs::msg::WalkerGoal g;
+  g.target().x(a.goal[0]);
+  g.target().y(a.goal[1]);
+  g.target().theta(a.goal[2]);
+  goal_pub.publish(g);
+  const harc::Time t0 = now;
+  wa::ScenarioMetrics metrics;
+  int64_t seen_disengagements = 0;
+  bool reached = false;
+  while (harc::to_seconds(now - t0) < a.time_limit) {
+    advance(10ms);
+    wa::ScenarioSample s;
+    {
+      std::lock_guard<std::mutex> l(sh.m);
+      if (!sh.truth) continue;
+      const auto& t = *sh.truth;
+      s.t = harc::to_seconds(now - t0);
+      s.pose = {t.pose().x(), t.pose().y(), t.pose().theta()};
+      s.torque_right = t.motor_torque_right();
+      s.torque_left = t.motor_torque_left();
+      s.lambda = sh.lambda;
+      s.clearance = t.clearance();
+      s.path_length = t.path_length();
+      s.collisions = t.collisions();
+      s.inside_dangerous = t.inside_dangerous();
+      reached = t.user_phase() == 4 &&
+                std::hypot(t.pose().x() - a.goal[0], t.pose().y() - a.goal[1]) < 0.5;
+    }
+    metrics.add(s);
+    const auto counters = arbitration.counters();
+    const auto it = counters.find("disengagements");
+    const int64_t d = it == counters.end() ? 0 : it->second;
+    for (; seen_disengagements < d; ++seen_disengagements)
+      metrics.add_disengagement(s.inside_dangerous);
+    if (reached) break;
+  }
+  container.stop();
+  const wa::ScenarioResult r = metrics.result(reached);
+  const std::string json = wa::to_json(r);
+  std::cout << json << "\n";
+  if (!a.json.empty()) {
+    std::ofstream out(a.json, std::ios::binary | std::ios::trunc);
+    out << json << "\n";
+    if (!out) throw harc::IoError("cannot write " + a.json);
+  }
+  if (!a.png.empty()) wa::write_scenario_png(map, metrics.samples(), {a.goal[0], a.goal[1]}, a.png);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args a = parse(argc, argv);
+  try {
+    return run(a);
+  } catch (const harc::ConfigError& e) {
+    std::cerr << "walker_scenario: " << e.what() << "\n";
+    return 2;
+  } catch (const harc::IoError& e) {  // also unreadable files
+    std::cerr << "walker_scenario: " << e.what() << "\n";
+    return 2;
+  } catch (const harc::FormatError& e) {
+    std::cerr << "walker_scenario: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "walker_scenario: " << e.what() << "\n";
+    return 1;
+  }
+}
