@@ -1,6 +1,7 @@
 // walker_arbitration in one process on simulated time (issue 13 item 7):
 //  - closed loop as deployed: walker_can_sim (world + compliant user) + can_bridge over the
-//    user-space CAN bus + walker_arbitration; the arbitration never enables the drives, and
+//    user-space CAN bus + walker_arbitration (behavioural map, and baseline); the arbitration
+//    never enables the drives, and
 //    once /can_bridge/enable is called its torques reach the casters while the user walks to
 //    the goal, its odometry tracking the simulator's truth;
 //  - the stale-input rule: no fresh /walker/wheels/state for 50 ms, no torque command;
@@ -34,13 +35,13 @@ struct Seen {
   int commands = 0;
 };
 
-TEST(WalkerArbitrationLoop, GuidesACompliantUserToTheGoalOverTheBridge) {
+/// mode: "1" the behavioural map (the shipped one of the map), "2" the baseline.
+void guided_walk(const std::string& mode) {
   can::testing::CanRig rig(
       {"walker_can_sim.map:=deploy/maps/crossing_corridors.yaml",
        "walker_can_sim.start:=[0.8, 3.7, 0.0]", "walker_can_sim.user:=compliant",
        "walker_can_sim.seed:=3", "walker_arbitration.map:=deploy/maps/crossing_corridors.yaml",
-       "walker_arbitration.start:=[0.8, 3.7, 0.0]", "walker_arbitration.mode:=2",
-       "walker_arbitration.behaviour_map_dir:=none"},
+       "walker_arbitration.start:=[0.8, 3.7, 0.0]", "walker_arbitration.mode:=" + mode},
       {"walker_arbitration"});
   auto& p = rig.probe();
   Seen seen;
@@ -78,7 +79,7 @@ TEST(WalkerArbitrationLoop, GuidesACompliantUserToTheGoalOverTheBridge) {
     std::lock_guard<std::mutex> l(seen.m);
     ASSERT_TRUE(seen.wheel && seen.arbitration) << "no wheel state or arbitration state";
     EXPECT_FALSE(seen.enabled_ever) << "something enabled the drives";
-    EXPECT_EQ(seen.arbitration->mode(), 2);
+    EXPECT_EQ(seen.arbitration->mode(), std::stoi(mode));
   }
   const auto r = enable.call(std_srvs::srv::Trigger::Request{}, 5s);
   ASSERT_TRUE(r && r->success()) << (r ? r->message() : "no reply");
@@ -107,6 +108,14 @@ TEST(WalkerArbitrationLoop, GuidesACompliantUserToTheGoalOverTheBridge) {
                        seen.odom->pose().y() - seen.truth->pose().y()),
             0.15);
   EXPECT_NEAR(seen.odom->pose().theta(), seen.truth->pose().theta(), 0.1);
+}
+
+TEST(WalkerArbitrationLoop, BehaviouralMapGuidesACompliantUserToTheGoalOverTheBridge) {
+  guided_walk("1");
+}
+
+TEST(WalkerArbitrationLoop, BaselineGuidesACompliantUserToTheGoalOverTheBridge) {
+  guided_walk("2");
 }
 
 // Only walker_arbitration and a probe that plays the bridge.

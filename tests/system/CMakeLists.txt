@@ -92,3 +92,11 @@ add_subdirectory(hostile_peers)
 
 # A second DDS implementation, Cyclone DDS (issue 11).
 add_subdirectory(cyclone)
+
+# The walker deployment, two processes through `harc launch` (issue 13).
+if(TARGET harc_component_walker_arbitration)
+  add_test(NAME walker_sim_launch_system
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/walker_sim_launch_test.sh $<TARGET_FILE:harc>
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(walker_sim_launch_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE)
+endif()

@@ -113,7 +113,10 @@ class WalkerArbitrationComponent final : public Component {
         create_publisher<harc_msgs::msg::BehaviourMap>("/walker/behaviour_map", qos::latched());
     create_subscription<harc_msgs::msg::WheelState>(
         "/walker/wheels/state", qos::sensor(), [this](const harc_msgs::msg::WheelState& m) {
-          accept(m, input_from_msg, "wheel_state", [this](ControllerInput in) { input_ = in; });
+          accept(m, input_from_msg, "wheel_state", [this](ControllerInput in) {
+            if (!input_) log().info("first wheel state from the bridge");
+            input_ = in;
+          });
         });
     create_subscription<harc_msgs::msg::WalkerGoal>(
         "/walker/goal", qos::latched(), [this](const harc_msgs::msg::WalkerGoal& m) {

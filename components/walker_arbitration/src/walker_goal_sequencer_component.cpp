@@ -63,7 +63,9 @@ class WalkerGoalSequencer final : public Component {
         if (drives_on_) return;
         const auto r =
             enable_.call(std_srvs::srv::Trigger::Request{}, std::chrono::milliseconds(300));
-        count(r && r->success() ? "enable_calls" : "enable_failed");
+        const bool ok = r && r->success();
+        count(ok ? "enable_calls" : "enable_failed");
+        if (ok) log().info("asked /can_bridge/enable: ", r->message());
       });
     }
   }
