@@ -1,6 +1,7 @@
-# Walker arbitration (issue 13), first slice: the DDS-free core for maps (map_server format,
-# OpenCV) and clothoids (G1 fitting, G2 splines; Eigen). The offline behavioural map, the
-# online control law and the component come next (docs/walker_arbitration.md).
+# Walker arbitration (issue 13): the DDS-free core — maps (map_server format, OpenCV),
+# clothoids (G1 fitting, G2 splines; Eigen), the roadmap and reference paths (OMPL), the
+# behavioural map's data, grid and nets (Eigen forward pass) — the libtorch trainer in its own
+# library, and the offline CLI walker_behaviour_map (docs/walker_arbitration.md).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(ompl REQUIRED)
 # libompl alone: omplConfig's OMPL_LIBRARIES also names the Boost .so development links,
@@ -60,8 +61,6 @@ harc_test(walker_offline_test
 harc_test(walker_training_test SOURCES test/maneuver_training_test.cpp
   DEPS harc::walker_arbitration_dl)
 if(TARGET walker_offline_test)
-  target_compile_definitions(walker_offline_test PRIVATE
-    HARC_MAPS_DIR="${CMAKE_SOURCE_DIR}/deploy/maps")
   # The command line: bad arguments and files exit 2.
   foreach(bad "--map" "--map;/nonexistent.yaml;--out;x" "--bogus;1" "--out;x"
               "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--out;x;--paths;-3")
