@@ -24,6 +24,7 @@
 #include <harc/runtime/registry.hpp>
 
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <optional>
 
@@ -185,26 +186,41 @@ class WalkerArbitrationComponent final : public Component {
     }
   }
 
+  /// Plans on a worker thread: a long reference (26 m on the department floor: ~0.5 s on a
+  /// loaded machine) must not stall the 100 Hz commands, or the bridge's 50 ms watchdog stops
+  /// the drives. The result is installed by step(); a newer request supersedes an older one.
   void plan(const char* why) {
     if (!goal_) return;
     last_plan_ = now();
     const Pose2 from = controller_->odometry().pose();
-    const ReferencePlan p = plan_reference(
-        roadmap_, *map_, Pose2{from.x, from.y, wrap_angle(from.theta)}, Point2{goal_->x, goal_->y});
+    const Pose2 start{from.x, from.y, wrap_angle(from.theta)};
+    const Point2 goal{goal_->x, goal_->y};
+    plan_why_ = why;
+    planning_ = std::async(std::launch::async, [this, start, goal] {
+      return plan_reference(roadmap_, *map_, start, goal);
+    });
+  }
+
+  void install_plan() {
+    if (!planning_.valid() ||
+        planning_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+      return;
+    const ReferencePlan p = planning_.get();
     if (p.status != PlanStatus::kOk || !p.curve) {
       count("plan_failed");
       controller_->clear_reference();
-      log().warn("no reference to (", goal_->x, ", ", goal_->y, ") (", why,
+      log().warn("no reference to (", goal_->x, ", ", goal_->y, ") (", plan_why_,
                  "): ", to_string(p.status));
       return;
     }
     count("plans");
     controller_->set_reference(*p.curve);
-    log().info("reference to (", goal_->x, ", ", goal_->y, "), ", p.curve->length(), " m (", why,
-               ")");
+    log().info("reference to (", goal_->x, ", ", goal_->y, "), ", p.curve->length(), " m (",
+               plan_why_, ")");
   }
 
   void step() {
+    install_plan();
     if (!input_) return;  // nothing heard from the bridge yet
     const Time t = now();
     const ControllerOutput out = controller_->step(*input_, t);
@@ -212,7 +228,7 @@ class WalkerArbitrationComponent final : public Component {
     if (out.command) torque_pub_.publish(torque_to_msg(out, t, seq_++));
     odom_pub_.publish(odom_to_msg(out, controller_->odometry().covariance(), t));
     arbitration_pub_.publish(arbitration_to_msg(out, t));
-    if (goal_ && !out.at_goal && std::abs(out.lateral) > replan_lateral_ &&
+    if (goal_ && !out.at_goal && std::abs(out.lateral) > replan_lateral_ && !planning_.valid() &&
         (!last_plan_ || t - *last_plan_ > std::chrono::seconds(2)))
       plan("off the reference");
   }
@@ -243,6 +259,8 @@ class WalkerArbitrationComponent final : public Component {
   std::optional<ControllerInput> input_;
   std::optional<Pose2> goal_;
   std::optional<Time> last_plan_;
+  std::future<ReferencePlan> planning_;
+  const char* plan_why_ = "";
   double replan_lateral_ = 1.5;
   std::uint32_t seq_ = 0;
   ControllerCounters seen_;

@@ -180,7 +180,7 @@ int run(const Args& a) {
     for (const harc::Time end = now + d; now < end;) {
       now += 1ms;
       ctx.sim_clock()->set(now);
-      std::this_thread::sleep_for(std::chrono::microseconds(150));
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
   };
   container.start();
@@ -200,7 +200,17 @@ int run(const Args& a) {
   g.target().y(a.goal[1]);
   g.target().theta(a.goal[2]);
   goal_pub.publish(g);
+  // Simulated time waits (in wall time) for the reference: planning takes CPU that the
+  // simulator's heartbeats would otherwise miss at this pace (the bridge then stops the drives).
+  auto counter = [&](const char* name) {
+    const auto c = arbitration.counters();
+    const auto it = c.find(name);
+    return it == c.end() ? int64_t{0} : it->second;
+  };
+  for (int i = 0; i < 3000 && counter("plans") + counter("plan_failed") == 0; ++i)
+    std::this_thread::sleep_for(1ms);
   const harc::Time t0 = now;
+  bool stopped_reported = false;
   wa::ScenarioMetrics metrics;
   int64_t seen_disengagements = 0;
   bool reached = false;
@@ -224,9 +234,15 @@ int run(const Args& a) {
                 std::hypot(t.pose().x() - a.goal[0], t.pose().y() - a.goal[1]) < 0.5;
     }
     metrics.add(s);
-    const auto counters = arbitration.counters();
-    const auto it = counters.find("disengagements");
-    const int64_t d = it == counters.end() ? 0 : it->second;
+    {
+      std::lock_guard<std::mutex> l(sh.m);
+      if (!sh.enabled && !stopped_reported) {
+        std::cerr << "walker_scenario: the bridge stopped the drives at t = " << s.t
+                  << " s (see its log); the rest of the walk is unguided\n";
+        stopped_reported = true;
+      }
+    }
+    const int64_t d = counter("disengagements");
     for (; seen_disengagements < d; ++seen_disengagements)
       metrics.add_disengagement(s.inside_dangerous);
     if (reached) break;
