@@ -200,15 +200,19 @@ int run(const Args& a) {
   g.target().y(a.goal[1]);
   g.target().theta(a.goal[2]);
   goal_pub.publish(g);
-  // Simulated time waits (in wall time) for the reference: planning takes CPU that the
-  // simulator's heartbeats would otherwise miss at this pace (the bridge then stops the drives).
+  // Simulated time runs at wall-clock pace while the reference is planned: the planning
+  // thread's CPU would make the simulator's heartbeats late at the fast pace, and a frozen
+  // clock would stop the commands in wall time (the torque stream's liveliness, 50 ms).
   auto counter = [&](const char* name) {
     const auto c = arbitration.counters();
     const auto it = c.find(name);
     return it == c.end() ? int64_t{0} : it->second;
   };
-  for (int i = 0; i < 3000 && counter("plans") + counter("plan_failed") == 0; ++i)
+  for (int i = 0; i < 5000 && counter("plans") + counter("plan_failed") == 0; ++i) {
+    now += 1ms;
+    ctx.sim_clock()->set(now);
     std::this_thread::sleep_for(1ms);
+  }
   const harc::Time t0 = now;
   bool stopped_reported = false;
   wa::ScenarioMetrics metrics;
