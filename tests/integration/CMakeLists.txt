@@ -28,3 +28,10 @@ if(TARGET harc_component_manipulator_planner)
   target_compile_definitions(manipulator_planner_integration_test PRIVATE
     HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
 endif()
+# walker_arbitration: the closed loop over can_bridge and walker_can_sim, and its stale-input
+# rule (issue 13 item 7).
+if(TARGET harc_component_walker_arbitration)
+  harc_test(walker_arbitration_integration_test SOURCES walker_arbitration_test.cpp
+    DEPS harc::runtime harc::msgs harc::can_transport LABELS integration
+    COMPONENTS walker_can_sim can_bridge walker_arbitration TIMEOUT 120)
+endif()
