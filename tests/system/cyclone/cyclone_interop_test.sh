@@ -38,6 +38,8 @@ rejections() {
 
 # --- 1. the simulated stack ----------------------------------------------------------------
 sed "s/^domain_id: .*/domain_id: $domain/" "$SIM" > "$work/sim.yaml"
+# Parameter files are named relative to the deployment file: the copy sees the originals.
+ln -s "$(dirname "$SIM")/params" "$work/params"
 "$HARC" launch "$work/sim.yaml" --all --runtime-dir "$work/launch" > "$work/launch.log" 2>&1 &
 pids+=($!)
 # Wait until the UR bridge streams (the last process to come up does so within seconds).

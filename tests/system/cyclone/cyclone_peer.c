@@ -179,15 +179,19 @@ static int call(dds_entity_t p, const char* service, int calls, int timeout_s) {
 }
 
 static void print_endpoints(dds_entity_t reader, const char* what, dds_instance_handle_t self) {
-  void* samples[64] = {0};
-  dds_sample_info_t infos[64];
-  const int n = dds_read(reader, samples, infos, 64, 64);
-  for (int k = 0; k < n; k++) {
-    const dds_builtintopic_endpoint_t* e = samples[k];
-    if (!infos[k].valid_data || e->participant_instance_handle == self) continue;
-    printf("%s %s %s\n", what, e->topic_name, e->type_name);
+  /* Taken in batches until none is left: a whole stack has more endpoints than one batch. */
+  for (;;) {
+    void* samples[64] = {0};
+    dds_sample_info_t infos[64];
+    const int n = dds_take(reader, samples, infos, 64, 64);
+    if (n <= 0) break;
+    for (int k = 0; k < n; k++) {
+      const dds_builtintopic_endpoint_t* e = samples[k];
+      if (!infos[k].valid_data || e->participant_instance_handle == self) continue;
+      printf("%s %s %s\n", what, e->topic_name, e->type_name);
+    }
+    dds_return_loan(reader, samples, n);
   }
-  if (n > 0) dds_return_loan(reader, samples, n);
 }
 
 static int discover(dds_entity_t p, int seconds) {
