@@ -131,8 +131,11 @@ void ArbitrationController::behaviour_map_law(const Projection& projection, doub
     out.reference_class = *path_class_;
     out.reference_class.heading = projection.state.theta;
   }
-  double epsilon = 1.0;  // no segment travelled yet, or no class: trust the user
-  if (out.reference_class.valid) {
+  // No segment travelled yet, no class, or not walking forwards: trust the user. The nets
+  // know forward paths only; a segment backed off a wall or shuffled on the spot is outside
+  // what they were trained on and would be classified with arbitrary confidence.
+  double epsilon = 1.0;
+  if (out.reference_class.valid && out.v >= config_.min_speed) {
     if (const std::optional<Segment> segment = segment_from_track(track_)) {
       out.probabilities = classifier_.classify(segment_features(*segment));
       epsilon = out.probabilities[static_cast<std::size_t>(out.reference_class.maneuver)];
@@ -202,6 +205,7 @@ ControllerOutput ArbitrationController::step(const ControllerInput& in, Time now
   out.pose = odometry_.pose();
   out.v = odometry_.speed();
   out.omega = odometry_.yaw_rate();
+  if (out.v < -config_.min_speed) track_.clear();  // a segment is forward travel only
   if (track_.empty() || std::hypot(out.pose.x - track_.back().x, out.pose.y - track_.back().y) >=
                             config_.track_spacing) {
     if (track_.size() == kMaxTrackPoses) track_.erase(track_.begin());
@@ -230,9 +234,10 @@ ControllerOutput ArbitrationController::step(const ControllerInput& in, Time now
   s_hint_ = projection.state.s;
   out.reference = projection.state;
   out.lateral = projection.lateral;
-  if (projection.state.s >= reference_->length() - config_.goal_tolerance &&
-      std::hypot(here.x - reference_->at(reference_->length()).x,
-                 here.y - reference_->at(reference_->length()).y) <= config_.goal_tolerance) {
+  // At the reference's end the guidance ends, whatever the lateral offset: past it there is no
+  // direction to guide towards, and holding the end heading would push a user who turns back
+  // to the goal into whatever lies beyond it.
+  if (projection.state.s >= reference_->length() - config_.goal_tolerance) {
     out.at_goal = true;
     return out;
   }

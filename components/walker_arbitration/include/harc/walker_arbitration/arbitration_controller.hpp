@@ -49,8 +49,9 @@ enum class ControlMode : std::uint8_t { kPassive = 0, kBehaviourMap = 1, kBaseli
 
 /// The heading e_β (Eq. 4.6's direction term) steers towards: the reference path's θ* at the
 /// projection, or the heading of the cell's matched behaviour entry when the reference class
-/// came from the grid (what people do there; the path's θ* elsewhere). docs/walker_arbitration.md,
-/// "A first look at the compliance target", has why this is a choice.
+/// came from the grid (what people do there; the path's θ* elsewhere). The thesis (§4.4.2)
+/// takes θ_i^(j) "retrieved from the behavioural map for the current cell j", so kCell is
+/// the default; docs/walker_arbitration.md, "A first look at the compliance target".
 enum class DirectionReference : std::uint8_t { kPath, kCell };
 
 struct ControllerConfig {
@@ -67,7 +68,7 @@ struct ControllerConfig {
   double track_spacing = 0.02;             ///< m between the poses kept for the segment
   double goal_tolerance = 0.3;             ///< m
   double max_rate_dt = 0.2;                ///< s: a longer gap does not difference α*
-  DirectionReference direction_reference = DirectionReference::kPath;
+  DirectionReference direction_reference = DirectionReference::kCell;
 };
 
 struct ControllerInput {
