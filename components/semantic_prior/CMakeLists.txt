@@ -10,7 +10,7 @@ find_package(PNG REQUIRED)
 harc_library(harc_semantic_prior ALIAS harc::semantic_prior
   SOURCES src/classes.cpp src/grid.cpp src/npy.cpp src/index_png.cpp src/semantic_map.cpp
           src/heatmap.cpp src/sdd.cpp src/ground_truth.cpp src/metrics.cpp src/evaluation.cpp
-          src/random.cpp src/campus.cpp
+          src/random.cpp src/campus.cpp src/prior_cache.cpp
           src/grid_planner.cpp src/crowd_sim.cpp src/dataset.cpp src/class_baseline.cpp
   PRIVATE_DEPS ${OpenCV_LIBS} PNG::PNG)
 
@@ -36,6 +36,16 @@ harc_fuzzer(semantic_formats_fuzz SOURCES fuzz/formats_fuzz.cpp DEPS harc::seman
   CORPUS fuzz/corpus ARGS -max_len=65536)
 harc_benchmark(semantic_prior_data_bench SOURCES bench/data_bench.cpp
   DEPS harc::semantic_prior ${OpenCV_LIBS} benchmark::benchmark)
+
+# --- the DDS side (item 6): message conversions, the map publisher ------------------------
+harc_library(harc_semantic_prior_msg ALIAS harc::semantic_prior_msg
+  SOURCES src/semantic_msg.cpp DEPS harc::semantic_prior harc::msgs harc::runtime)
+harc_test(semantic_prior_msg_test SOURCES test/semantic_msg_test.cpp test/prior_cache_test.cpp
+  DEPS harc::semantic_prior_msg)
+harc_component(semantic_map_publisher SOURCES src/semantic_map_publisher_component.cpp
+  DEPS harc::semantic_prior_msg)
+target_compile_definitions(harc_component_semantic_map_publisher PRIVATE
+  HARC_SEMANTIC_MAP_DIR="${CMAKE_CURRENT_SOURCE_DIR}/maps")
 
 # --- models (harc_semantic_prior_dl) -----------------------------------------------------
 include(models.cmake)

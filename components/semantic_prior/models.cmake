@@ -5,7 +5,7 @@
 find_package(Torch REQUIRED)
 
 harc_library(harc_semantic_prior_dl ALIAS harc::semantic_prior_dl
-  SOURCES src/model.cpp src/train.cpp src/inference.cpp
+  SOURCES src/model.cpp src/train.cpp src/inference.cpp src/inference_worker.cpp
   DEPS harc::semantic_prior PRIVATE_DEPS ${TORCH_LIBRARIES})
 # Torch's headers are not -Wshadow/-Wpedantic clean; they are system headers here.
 target_include_directories(harc_semantic_prior_dl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
@@ -30,5 +30,21 @@ harc_benchmark(semantic_prior_inference_bench SOURCES test/inference_bench.cpp
   DEPS harc::semantic_prior_dl)
 if(TARGET semantic_prior_inference_bench)
   target_compile_definitions(semantic_prior_inference_bench PRIVATE
+    HARC_SEMANTIC_PRIOR_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+endif()
+
+# The server component (item 6): inference on a worker thread, results cached by map content.
+harc_component(semantic_prior SOURCES src/semantic_prior_component.cpp
+  DEPS harc::semantic_prior_dl harc::semantic_prior_msg)
+target_compile_definitions(harc_component_semantic_prior PRIVATE
+  HARC_SEMANTIC_PRIOR_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+harc_test(semantic_inference_worker_test SOURCES test/inference_worker_test.cpp
+  DEPS harc::semantic_prior_dl TIMEOUT 60)
+# map publisher -> semantic_prior -> priors, in one process over real DDS (issue 14 tests).
+harc_test(semantic_prior_integration_test SOURCES test/semantic_prior_integration_test.cpp
+  DEPS harc::semantic_prior_dl harc::semantic_prior_msg harc::runtime LABELS integration
+  COMPONENTS semantic_map_publisher semantic_prior TIMEOUT 120)
+if(TARGET semantic_prior_integration_test)
+  target_compile_definitions(semantic_prior_integration_test PRIVATE
     HARC_SEMANTIC_PRIOR_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 endif()

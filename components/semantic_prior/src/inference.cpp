@@ -92,16 +92,34 @@ PriorMaps predict_map(const SemanticMap& map, const CropPredictor& predict,
   return maps;
 }
 
-PriorMaps predict_map(const SemanticMap& map, const PriorModel& model, InferenceConfig cfg) {
+namespace {
+
+PriorMaps predict_with_model(const SemanticMap& map, const PriorModel& model, InferenceConfig cfg,
+                             const std::atomic<bool>* abandon) {
   cfg.crop = model.config().crop;
+  const CropPredictor predict = [&model, abandon](const CropBatch& crops) {
+    if (abandon != nullptr && abandon->load()) throw InferenceAbandoned();
+    return model.predict(crops);
+  };
   if (model.config().classes == kNumBaselineClasses) {
     SemanticMap folded = map;
     folded.cells = to_nine_classes(map.cells);
-    return predict_map(
-        folded, [&model](const CropBatch& crops) { return model.predict(crops); }, cfg);
+    return predict_map(folded, predict, cfg);
   }
-  return predict_map(
-      map, [&model](const CropBatch& crops) { return model.predict(crops); }, cfg);
+  return predict_map(map, predict, cfg);
+}
+
+}  // namespace
+
+InferenceAbandoned::~InferenceAbandoned() = default;
+
+PriorMaps predict_map(const SemanticMap& map, const PriorModel& model, InferenceConfig cfg) {
+  return predict_with_model(map, model, cfg, nullptr);
+}
+
+PriorMaps predict_map(const SemanticMap& map, const PriorModel& model, InferenceConfig cfg,
+                      const std::atomic<bool>& abandon) {
+  return predict_with_model(map, model, cfg, &abandon);
 }
 
 }  // namespace harc::semantic_prior

@@ -6,6 +6,9 @@
 // truth). A map narrower or shorter than a crop is padded by repeating its border pixels.
 // libtorch-free: the predictor is any function from crops to priors (PriorModel::predict, or an
 // identity stand-in in tests).
+#include <harc/base/error.hpp>
+
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -46,5 +49,18 @@ PriorMaps predict_map(const SemanticMap& map, const CropPredictor& predict,
 /// The same with a model; cfg.crop is taken from the model, and a 9-class model sees the map
 /// folded by to_nine_classes().
 PriorMaps predict_map(const SemanticMap& map, const PriorModel& model, InferenceConfig cfg);
+
+/// What predict_map throws when `abandon` was set: a server shutting down gives up a running
+/// inference at the next crop batch instead of waiting for the whole map.
+class InferenceAbandoned : public Error {
+ public:
+  InferenceAbandoned() : Error("inference abandoned") {}
+  ~InferenceAbandoned() override;
+};
+
+/// predict_map with a model, checking `abandon` before each batch of cfg.batch crops.
+/// @throws InferenceAbandoned once `abandon` is true; otherwise as above.
+PriorMaps predict_map(const SemanticMap& map, const PriorModel& model, InferenceConfig cfg,
+                      const std::atomic<bool>& abandon);
 
 }  // namespace harc::semantic_prior

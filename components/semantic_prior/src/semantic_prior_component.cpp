@@ -1,0 +1,236 @@
+// Component semantic_prior — the DDS shell around whole-map inference (issue 14 item 6).
+//   in:  /semantic/map     harc_msgs/SemanticMap   latched
+//   out: /semantic/priors  harc_msgs/PriorLayers   latched; the priors of the latest map, with
+//        the map message's header (stamp and frame say which map they belong to)
+//   service: ~/predict (/semantic_prior/predict)  harc_msgs/Predict: the priors of the map in
+//        the request, success false and the reason for a refused map
+//   parameters: model_dir (a folder holding model.pt, or a model file; empty: the shipped
+//        model in HARC_SEMANTIC_PRIOR_MODEL_DIR), stride (px between crops, 1..crop, run-time
+//        changeable: the latest map is predicted again), threads (libtorch), cache_size,
+//        service_timeout_s
+//   health: counters maps_received, map_rejected, cache_hits, cache_misses, inferences,
+//        inference_failed, inference_abandoned, superseded, busy_refused, priors_published,
+//        predict_requests, predict_refused, predict_timeouts; gauges inference_last_us and
+//        inference_p50_us (over the last 64 inferences).
+// Inference runs on an InferenceWorker thread; results come back to the executor (post) and
+// go through the cache (prior_cache.hpp), so a republished map is answered at once. A service
+// request whose map is not cached waits for the worker on the executor (the runtime's
+// services answer synchronously), at most service_timeout_s and never past a stop request.
+#include <harc/base/error.hpp>
+#include <harc/msg/semantic.hpp>
+#include <harc/runtime/component.hpp>
+#include <harc/runtime/registry.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <filesystem>
+#include <future>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "harc/semantic_prior/inference_worker.hpp"
+#include "harc/semantic_prior/prior_cache.hpp"
+#include "harc/semantic_prior/semantic_msg.hpp"
+
+#ifndef HARC_SEMANTIC_PRIOR_MODEL_DIR
+#define HARC_SEMANTIC_PRIOR_MODEL_DIR "components/semantic_prior/models"
+#endif
+
+namespace harc::semantic_prior {
+
+class SemanticPriorComponent final : public Component {
+ public:
+  explicit SemanticPriorComponent(ComponentContext& ctx) : Component(ctx) {
+    std::string model_dir = declare_parameter("model_dir", "",
+                                              "folder holding model.pt, or a model file; empty: "
+                                              "the shipped " HARC_SEMANTIC_PRIOR_MODEL_DIR);
+    stride_ = declare_parameter("stride", 32, "px between crop origins, 1..crop (run time)",
+                                range(1, 1024).dynamic());
+    const int threads = declare_parameter("threads", 1, "libtorch intra-op threads", range(1, 16));
+    const int cache_size =
+        declare_parameter("cache_size", 8, "whole-map results kept, by map content", range(1, 64));
+    service_timeout_ = from_seconds(declare_parameter(
+        "service_timeout_s", 10.0, "longest wait of a predict request for its inference, s",
+        range(0.1, 120.0)));
+    if (listing_only()) return;
+    if (model_dir.empty()) model_dir = HARC_SEMANTIC_PRIOR_MODEL_DIR;
+    std::filesystem::path model_path(model_dir);
+    if (std::filesystem::is_directory(model_path)) model_path /= "model.pt";
+    try {
+      worker_ = std::make_unique<InferenceWorker>(PriorModel::load(model_path.string(), threads));
+    } catch (const Error& e) {  // a missing or foreign model file is a configuration error
+      parameter_error("model_dir", e.what());
+    }
+    crop_ = worker_->model_config().crop;
+    if (stride_ > crop_) parameter_error("stride", str(stride_, " > the model's crop ", crop_));
+    cache_ = std::make_unique<PriorCache>(static_cast<std::size_t>(cache_size));
+    parameters().set_validator("stride", [this](const ParameterValue& v) {
+      const auto s = std::get<int64_t>(v);
+      return s > crop_
+                 ? std::optional<std::string>(str("stride ", s, " > the model's crop ", crop_))
+                 : std::nullopt;
+    });
+    parameters().on_change("stride", [this](const ParameterValue& v) {
+      stride_ = static_cast<int>(std::get<int64_t>(v));
+      if (latest_) on_map(*latest_, latest_header_);
+    });
+    log().info("model ", model_path.string(), " (", to_string(worker_->model_config().kind),
+               ", crop ", crop_, "), stride ", stride_);
+
+    priors_pub_ = create_publisher<harc_msgs::msg::PriorLayers>("/semantic/priors", qos::latched());
+    create_subscription<harc_msgs::msg::SemanticMap>(
+        "/semantic/map", qos::latched(), [this](const harc_msgs::msg::SemanticMap& m) {
+          count("maps_received");
+          std::string why;
+          auto map = map_from_msg(m, &why);
+          if (!map) {
+            count("map_rejected");
+            report_error("/semantic/map refused: " + why);
+            return;
+          }
+          latest_ = std::make_shared<const SemanticMap>(std::move(*map));
+          latest_header_ = m.header();
+          ++latest_id_;
+          on_map(*latest_, latest_header_);
+        });
+    create_service<harc_msgs::srv::Predict>(
+        "~/predict",
+        [this](const harc_msgs::srv::Predict::Request& req) { return on_predict(req); });
+  }
+
+  ~SemanticPriorComponent() override {
+    if (worker_) worker_->stop();  // abandons a running inference: ~one crop batch
+  }
+
+ private:
+  using Header = std_msgs::msg::Header;
+
+  void on_map(const SemanticMap& map, const Header& header) {
+    if (auto priors = cache_->find(map, stride_)) {
+      count("cache_hits");
+      publish(*priors, map, header);
+      return;
+    }
+    count("cache_misses");
+    InferenceJob job;
+    job.map = map;
+    job.config.stride = stride_;
+    job.supersedes = true;
+    const std::uint64_t id = latest_id_;
+    const int stride = stride_;
+    auto map_copy = std::make_shared<const SemanticMap>(map);
+    job.done = [this, id, stride, map_copy, header](InferenceOutcome o) {
+      executor().post([this, id, stride, map_copy, header, o = std::move(o)] {
+        on_inferred(o, *map_copy, stride);
+        if (o.priors && id == latest_id_ && stride == stride_)
+          publish(*o.priors, *map_copy, header);
+      });
+    };
+    switch (worker_->submit(std::move(job))) {
+      case InferenceWorker::Submitted::kSupersededOne: count("superseded"); break;
+      case InferenceWorker::Submitted::kRefusedFull:
+        count("busy_refused");
+        report_error("inference queue full: /semantic/map dropped");
+        break;
+      default: break;
+    }
+  }
+
+  /// Bookkeeping of one finished inference (executor thread): counters, gauges, the cache.
+  void on_inferred(const InferenceOutcome& o, const SemanticMap& map, int stride) {
+    if (o.abandoned) {
+      count("inference_abandoned");
+      return;
+    }
+    if (!o.priors) {
+      count("inference_failed");
+      report_error("inference failed: " + o.error);
+      return;
+    }
+    count("inferences");
+    cache_->insert(map, stride, o.priors);
+    recent_ms_.push_back(o.milliseconds);
+    if (recent_ms_.size() > kLatencyWindow) recent_ms_.pop_front();
+    std::vector<double> sorted(recent_ms_.begin(), recent_ms_.end());
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    set_gauge("inference_last_us", static_cast<int64_t>(o.milliseconds * 1e3));
+    set_gauge("inference_p50_us", static_cast<int64_t>(sorted[sorted.size() / 2] * 1e3));
+  }
+
+  void publish(const PriorMaps& priors, const SemanticMap& map, const Header& header) {
+    if (priors_pub_.publish(priors_to_msg(priors, map, header))) count("priors_published");
+  }
+
+  harc_msgs::srv::Predict::Response on_predict(const harc_msgs::srv::Predict::Request& req) {
+    count("predict_requests");
+    harc_msgs::srv::Predict::Response rep;
+    auto refuse = [&](const std::string& why) {
+      count("predict_refused");
+      rep.success(false);
+      rep.message(why);
+      return rep;
+    };
+    std::string why;
+    const auto map = map_from_msg(req.semantic_map(), &why);
+    if (!map) return refuse("map refused: " + why);
+    const int stride = stride_;
+    std::shared_ptr<const PriorMaps> priors = cache_->find(*map, stride);
+    if (priors) {
+      count("cache_hits");
+    } else {
+      count("cache_misses");
+      auto promise = std::make_shared<std::promise<InferenceOutcome>>();
+      std::future<InferenceOutcome> result = promise->get_future();
+      InferenceJob job;
+      job.map = *map;
+      job.config.stride = stride;
+      job.done = [promise](InferenceOutcome o) { promise->set_value(std::move(o)); };
+      if (worker_->submit(std::move(job)) != InferenceWorker::Submitted::kQueued)
+        return refuse("busy: the inference queue is full");
+      // Wait in short slices: a stop request (SIGINT) ends the wait within one slice.
+      const auto deadline = std::chrono::steady_clock::now() + service_timeout_;
+      while (result.wait_for(std::chrono::milliseconds(20)) != std::future_status::ready) {
+        if (executor().stopped()) return refuse("shutting down");
+        if (std::chrono::steady_clock::now() > deadline) {
+          count("predict_timeouts");
+          return refuse("inference took longer than service_timeout_s");
+        }
+      }
+      const InferenceOutcome o = result.get();
+      on_inferred(o, *map, stride);
+      if (!o.priors) return refuse(o.abandoned ? "inference abandoned" : o.error);
+      priors = o.priors;
+    }
+    rep.success(true);
+    rep.message(str(map->width, " x ", map->height, ", stride ", stride));
+    rep.priors(priors_to_msg(*priors, *map, req.semantic_map().header()));
+    return rep;
+  }
+
+  /// A counter holding a value rather than a count (the health message has counters only).
+  void set_gauge(const std::string& name, int64_t value) {
+    int64_t& shown = gauges_[name];
+    count(name, value - shown);
+    shown = value;
+  }
+
+  static constexpr std::size_t kLatencyWindow = 64;
+
+  std::unique_ptr<InferenceWorker> worker_;
+  std::unique_ptr<PriorCache> cache_;
+  int crop_ = 64;
+  int stride_ = 32;
+  Duration service_timeout_ = std::chrono::seconds(10);
+  std::shared_ptr<const SemanticMap> latest_;
+  Header latest_header_;
+  std::uint64_t latest_id_ = 0;
+  std::deque<double> recent_ms_;
+  std::map<std::string, int64_t> gauges_;
+  Publisher<harc_msgs::msg::PriorLayers> priors_pub_;
+};
+
+}  // namespace harc::semantic_prior
+
+HARC_REGISTER_COMPONENT(harc::semantic_prior::SemanticPriorComponent, "semantic_prior")
