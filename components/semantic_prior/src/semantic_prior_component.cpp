@@ -7,7 +7,8 @@
 //   parameters: model_dir (a folder holding model.pt, or a model file; empty: the shipped
 //        model in HARC_SEMANTIC_PRIOR_MODEL_DIR), stride (px between crops, 1..crop, run-time
 //        changeable: the latest map is predicted again), threads (libtorch), cache_size,
-//        service_timeout_s
+//        service_timeout_s, max_cells (a larger map is refused with the reason: its priors,
+//        12 bytes a cell, would be a sample of over 12 MiB at the default 2^20)
 //   health: counters maps_received, map_rejected, cache_hits, cache_misses, inferences,
 //        inference_failed, inference_abandoned, superseded, busy_refused, priors_published,
 //        predict_requests, predict_refused, predict_timeouts; gauges inference_last_us and
@@ -51,6 +52,10 @@ class SemanticPriorComponent final : public Component {
     const int threads = declare_parameter("threads", 1, "libtorch intra-op threads", range(1, 16));
     const int cache_size =
         declare_parameter("cache_size", 8, "whole-map results kept, by map content", range(1, 64));
+    max_cells_ = declare_parameter(
+        "max_cells", 1 << 20,
+        "largest map served, cells (priors are 12 B a cell: 2^20 = 1024 x 1024, 12 MiB)",
+        range(1, static_cast<double>(kMaxGridCells)));
     service_timeout_ = from_seconds(declare_parameter(
         "service_timeout_s", 10.0, "longest wait of a predict request for its inference, s",
         range(0.1, 120.0)));
@@ -88,6 +93,11 @@ class SemanticPriorComponent final : public Component {
           if (!map) {
             count("map_rejected");
             report_error("/semantic/map refused: " + why);
+            return;
+          }
+          if (const auto too_big = over_limit(*map)) {
+            count("map_rejected");
+            report_error("/semantic/map refused: " + *too_big);
             return;
           }
           latest_ = std::make_shared<const SemanticMap>(std::move(*map));
@@ -175,6 +185,7 @@ class SemanticPriorComponent final : public Component {
     std::string why;
     const auto map = map_from_msg(req.semantic_map(), &why);
     if (!map) return refuse("map refused: " + why);
+    if (const auto too_big = over_limit(*map)) return refuse("map refused: " + *too_big);
     const int stride = stride_;
     std::shared_ptr<const PriorMaps> priors = cache_->find(*map, stride);
     if (priors) {
@@ -209,6 +220,13 @@ class SemanticPriorComponent final : public Component {
     return rep;
   }
 
+  std::optional<std::string> over_limit(const SemanticMap& map) const {
+    const std::int64_t cells = std::int64_t{map.width} * map.height;
+    if (cells <= max_cells_) return std::nullopt;
+    return str(map.width, " x ", map.height, " = ", cells, " cells, over max_cells ", max_cells_,
+               " (priors of ", 12 * cells / (1 << 20), " MiB)");
+  }
+
   /// A counter holding a value rather than a count (the health message has counters only).
   void set_gauge(const std::string& name, int64_t value) {
     int64_t& shown = gauges_[name];
@@ -222,6 +240,7 @@ class SemanticPriorComponent final : public Component {
   std::unique_ptr<PriorCache> cache_;
   int crop_ = 64;
   int stride_ = 32;
+  std::int64_t max_cells_ = 1 << 20;
   Duration service_timeout_ = std::chrono::seconds(10);
   std::shared_ptr<const SemanticMap> latest_;
   Header latest_header_;

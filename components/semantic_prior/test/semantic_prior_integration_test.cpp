@@ -248,6 +248,27 @@ TEST_F(SemanticPriorIntegration, MalformedMapOnTheTopicIsCountedAndNothingIsPubl
   c.stop();
 }
 
+TEST_F(SemanticPriorIntegration, AMapOverMaxCellsIsRefusedWithItsSize) {
+  Context ctx(harc::testing::test_context_options());
+  ParameterOverrides params;
+  add_parameter_override("semantic_prior.max_cells:=4095", params);
+  Container c(ctx, params);
+  Component& server = c.add("semantic_prior");
+  auto& probe = c.add_as<Probe>("probe");
+  auto client = probe.create_client<harc_msgs::srv::Predict>("/semantic_prior/predict");
+  c.start();
+  ASSERT_TRUE(client.wait_for_service(10s));
+  harc_msgs::srv::Predict::Request req;
+  req.semantic_map(map_to_msg(map_a_, Time(0), "map"));
+  const auto rep = client.call(req, 30s);
+  ASSERT_TRUE(rep);
+  EXPECT_FALSE(rep->success());
+  EXPECT_NE(rep->message().find("64 x 64 = 4096 cells, over max_cells 4095"), std::string::npos)
+      << rep->message();
+  EXPECT_EQ(server.counters()["inferences"], 0);
+  c.stop();
+}
+
 TEST_F(SemanticPriorIntegration, AMalformedMapFileIsAStartUpErrorNamingTheFile) {
   test::write_text(dir_.file("broken.yaml"), "image: a.png\nresolution: -1\n");
   Context ctx(harc::testing::test_context_options());
