@@ -26,3 +26,12 @@ if(TARGET harc::skeleton_dl)
       HARC_SKELETON_MODEL_DIR="${CMAKE_SOURCE_DIR}/components/skeleton_forecaster/models")
   endif()
 endif()
+# /semantic/priors across two processes, cached and uncached (issue 14), 256 and 512 maps.
+if(TARGET harc_component_semantic_prior)
+  harc_benchmark(semantic_priors_bench SOURCES semantic_priors_bench.cpp
+    DEPS harc::runtime harc::semantic_prior_msg COMPONENTS semantic_prior)
+  if(TARGET semantic_priors_bench)
+    target_compile_definitions(semantic_priors_bench PRIVATE
+      HARC_SEMANTIC_MAP_DIR="${CMAKE_SOURCE_DIR}/components/semantic_prior/maps")
+  endif()
+endif()
