@@ -63,3 +63,12 @@ processes:
     parameters: [params/sim_planner.yaml]
     depends_on: [ur, human]
     respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
+  # The semantic priors (issue 14): the shipped campus map (components/semantic_prior/maps/
+  # campus_demo.yaml, the publisher's default) latched on /semantic/map, and the semapp2
+  # server answering it on /semantic/priors (latched) and /semantic_prior/predict.
+  # `harc topic echo /semantic/priors -n 1 --max-elements 4`. The walker subscribes it: the
+  # campus is not the department floor, so its stop layer is in another place's frame.
+  - name: semantic
+    host: local
+    components: [semantic_map_publisher, semantic_prior]
+    respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}

@@ -224,7 +224,7 @@ class SemanticPriorComponent final : public Component {
     const std::int64_t cells = std::int64_t{map.width} * map.height;
     if (cells <= max_cells_) return std::nullopt;
     return str(map.width, " x ", map.height, " = ", cells, " cells, over max_cells ", max_cells_,
-               " (priors of ", 12 * cells / (1 << 20), " MiB)");
+               " (", 12 * cells, " bytes of priors)");
   }
 
   /// A counter holding a value rather than a count (the health message has counters only).
