@@ -42,11 +42,11 @@ SemanticMap campus_corner(int side, int row0, int col0) {
   return m;
 }
 
-/// What semantic_prior_predict computes for `map` (the same library call, stride 32).
-PriorMaps reference_priors(const SemanticMap& map) {
+/// What semantic_prior_predict computes for `map` (the same library call; its default stride).
+PriorMaps reference_priors(const SemanticMap& map, int stride = 32) {
   const PriorModel model = PriorModel::load(kModel, 1);
   InferenceConfig cfg;
-  cfg.stride = 32;
+  cfg.stride = stride;
   return predict_map(map, model, cfg);
 }
 
@@ -89,9 +89,11 @@ class SemanticPriorIntegration : public ::testing::Test {
     ASSERT_NE(map_a_.cells, map_b_.cells);
     write_semantic_map(map_a_, dir_.file("a.yaml"));
     write_semantic_map(map_b_, dir_.file("b.yaml"));
+    map_c_ = campus_corner(96, 32, 32);  // more than one crop a side: the stride matters
+    write_semantic_map(map_c_, dir_.file("c.yaml"));
   }
   test::TempDir dir_;
-  SemanticMap map_a_, map_b_;
+  SemanticMap map_a_, map_b_, map_c_;
 };
 
 TEST_F(SemanticPriorIntegration, PriorsArriveAndEqualTheLibraryAndRepublishIsACacheHit) {
@@ -245,6 +247,52 @@ TEST_F(SemanticPriorIntegration, MalformedMapOnTheTopicIsCountedAndNothingIsPubl
   EXPECT_EQ(inbox.size(), 1u);
   EXPECT_EQ(server.counters()["map_rejected"], 2);
   EXPECT_EQ(server.counters()["inferences"], 1);
+  c.stop();
+}
+
+TEST_F(SemanticPriorIntegration, AStrideChangePredictsTheLatestMapAgain) {
+  Context ctx(harc::testing::test_context_options());
+  ParameterOverrides params;
+  add_parameter_override("semantic_map_publisher.map_file:=" + dir_.file("c.yaml"), params);
+  Container c(ctx, params);
+  c.add("semantic_map_publisher");
+  Component& server = c.add("semantic_prior");
+  auto& probe = c.add_as<Probe>("probe");
+  PriorsInbox inbox;
+  probe.create_subscription<harc_msgs::msg::PriorLayers>("/semantic/priors", qos::latched(),
+                                                         [&](const harc_msgs::msg::PriorLayers& m) {
+                                                           std::lock_guard<std::mutex> l(inbox.m);
+                                                           inbox.msgs.push_back(m);
+                                                         });
+  auto set_params =
+      probe.create_client<harc_msgs::srv::SetParameters>("/semantic_prior/set_parameters");
+  c.start();
+  ASSERT_TRUE(wait_for([&] { return inbox.size() >= 1; }, 30s));
+  ASSERT_TRUE(set_params.wait_for_service(10s));
+  auto set_stride = [&](const std::string& value) {
+    harc_msgs::srv::SetParameters::Request req;
+    harc_msgs::msg::ParameterAssignment a;
+    a.name("stride");
+    a.value(value);
+    req.assignments().push_back(a);
+    return set_params.call(req, 10s);
+  };
+  auto rep = set_stride("65");  // over the model's crop of 64
+  ASSERT_TRUE(rep);
+  EXPECT_FALSE(rep->success());
+  EXPECT_NE(rep->message().find("stride 65 > the model's crop 64"), std::string::npos)
+      << rep->message();
+  rep = set_stride("8");
+  ASSERT_TRUE(rep && rep->success()) << (rep ? rep->message() : "no reply");
+  ASSERT_TRUE(wait_for([&] { return inbox.size() >= 2; }, 30s));
+  std::string why;
+  const auto got = priors_from_msg(inbox.last(), &why);
+  ASSERT_TRUE(got) << why;
+  const PriorMaps want8 = reference_priors(map_c_, 8);
+  expect_layers_near(*got, want8);
+  // not the stride-32 result: the change took effect
+  EXPECT_NE(want8.stop.values, reference_priors(map_c_, 32).stop.values);
+  EXPECT_EQ(server.counters()["inferences"], 2);
   c.stop();
 }
 
