@@ -2,7 +2,7 @@
 #   build/bin/harc launch deploy/sim.yaml --all
 # Every component and simulator that exists, mirroring the robot's split into processes:
 # the BeagleBone's CAN bridge and the walker's CAN simulator, the UR bridge and the UR
-# controller simulator, and the human side (skeleton player and forecaster).
+# controller simulator, the human side (skeleton player and forecaster) and the semantic priors.
 # The bridges and simulators carry small samples only: their processes run with a 1 MiB
 # shared-memory segment instead of 8 MiB (7 MB less resident memory, docs/architecture.md).
 # Look at it from another terminal: `build/bin/harc node list`, `build/bin/harc topic list -v`,
