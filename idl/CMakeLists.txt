@@ -27,6 +27,7 @@ foreach(stem IN LISTS HARC_IDL_FILES)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_msg_headers.py
             --idl ${idl} --include-dir ${gen_dir} --registry-cpp ${gen_dir}/${stem}_registry.cpp
     DEPENDS ${idl} ${CMAKE_CURRENT_SOURCE_DIR}/gen_msg_headers.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/ros2_interfaces.py
     COMMENT "harc message glue for ${stem}.idl"
     VERBATIM)
   list(APPEND generated_sources ${gen_dir}/harc/msg/${stem}.hpp ${gen_dir}/${stem}_registry.cpp)

@@ -1,6 +1,5 @@
 #include <harc/msg/type_registry.hpp>
 
-#include <regex>
 #include <set>
 
 namespace harc::msg {
@@ -23,6 +22,14 @@ const TypeRegistry& TypeRegistry::instance() {
 
 void TypeRegistry::add(TypeEntry entry) {
   std::string name = entry.wire_name;
+  if (!entry.ros_name.empty()) {
+    by_ros_name_[entry.ros_name] = name;
+    // "pkg/msg/Name" -> "pkg/Name", the form .msg files use for fields of type pkg/msg/Name.
+    const auto first = entry.ros_name.find('/');
+    const auto last = entry.ros_name.rfind('/');
+    if (first != last && entry.ros_name.compare(first, last - first, "/msg") == 0)
+      by_ros_name_[entry.ros_name.substr(0, first) + entry.ros_name.substr(last)] = name;
+  }
   entries_.emplace(std::move(name), std::move(entry));
 }
 
@@ -39,27 +46,52 @@ const std::string& TypeRegistry::idl_text(const std::string& file) const {
   return it == idl_.end() ? empty : it->second;
 }
 
+namespace {
+const char* const kSeparator =
+    "================================================================================\n";
+
+/// rosbag2's get_full_text: `own` text, then every dependency not yet `seen`, depth first.
+/// Bounded: harc's IDL has no cycles, and `seen` stops any.
+template <class TextOf, class DepsOf>
+std::string append_dependencies(const TypeEntry& entry, const char* tag, TextOf text_of,
+                                DepsOf deps_of, const TypeRegistry& registry,
+                                std::set<std::string>& seen) {
+  std::string out = text_of(entry);
+  for (const auto& dep : deps_of(entry)) {
+    if (!seen.insert(dep).second) continue;
+    const TypeEntry* d = registry.find_ros(dep);
+    if (d == nullptr) continue;  // cannot happen: fastddsgen compiled the reference
+    out += "\n";
+    out += kSeparator;
+    out += std::string(tag) + dep + "\n";
+    out += append_dependencies(*d, tag, text_of, deps_of, registry, seen);
+  }
+  return out;
+}
+}  // namespace
+
+const TypeEntry* TypeRegistry::find_ros(const std::string& ros_name) const {
+  auto it = by_ros_name_.find(ros_name);
+  return it == by_ros_name_.end() ? nullptr : find(it->second);
+}
+
 std::string TypeRegistry::ros2idl_schema(const std::string& wire_name) const {
   const TypeEntry* entry = find(wire_name);
   if (entry == nullptr) return {};
-  static const std::regex include_re(R"re(#include\s+"([\w.]+)")re");
-  std::string out = idl_text(entry->idl_file);
-  std::set<std::string> seen{entry->idl_file};
-  std::vector<std::string> pending{entry->idl_file};
-  while (!pending.empty()) {
-    const std::string text = idl_text(pending.back());
-    pending.pop_back();
-    for (std::sregex_iterator it(text.begin(), text.end(), include_re), end; it != end; ++it) {
-      const std::string dep = (*it)[1];
-      if (!seen.insert(dep).second) continue;
-      out +=
-          "\n================================================================================\nIDL:"
-          " " +
-          dep + "\n" + idl_text(dep);
-      pending.push_back(dep);
-    }
-  }
-  return out;
+  std::set<std::string> seen{entry->ros_name};
+  return kSeparator + ("IDL: " + entry->ros_name + "\n") +
+         append_dependencies(
+             *entry, "IDL: ", [](const TypeEntry& e) { return e.idl_text; },
+             [](const TypeEntry& e) -> const auto& { return e.idl_depends; }, *this, seen);
+}
+
+std::optional<std::string> TypeRegistry::ros2msg_schema(const std::string& wire_name) const {
+  const TypeEntry* entry = find(wire_name);
+  if (entry == nullptr) return std::nullopt;
+  std::set<std::string> seen;
+  return append_dependencies(
+      *entry, "MSG: ", [](const TypeEntry& e) { return e.msg_text; },
+      [](const TypeEntry& e) -> const auto& { return e.msg_depends; }, *this, seen);
 }
 
 void TypeRegistry::register_all_type_objects() const {

@@ -104,7 +104,8 @@ TEST(TypeDescription, CarriesTheTypeInformationAndTheIdl) {
   const std::string wire = MessageTraits<Response>::kTypeName;
   const auto d = describe_type(wire);
   EXPECT_EQ(d.type_name(), wire);
-  EXPECT_NE(d.ros2idl().find("Trigger_Response_"), std::string::npos);
+  EXPECT_NE(d.ros2idl().find("IDL: std_srvs/srv/Trigger_Response\n"), std::string::npos);
+  EXPECT_NE(d.ros2idl().find("struct Trigger_Response {"), std::string::npos);
   const auto* expected =
       eprosima::fastrtps::types::TypeObjectFactory::get_instance()->get_type_information(wire);
   ASSERT_NE(expected, nullptr);
