@@ -2,6 +2,7 @@
 #include <harc/bag/mcap_reader.hpp>
 #include <harc/bag/mcap_writer.hpp>
 #include <harc/bag/playback.hpp>
+#include <harc/bag/recorded_qos.hpp>
 #include <harc/base/time.hpp>
 #include <harc/cli/command.hpp>
 #include <harc/introspection/cli_support.hpp>
@@ -39,8 +40,9 @@ constexpr const char* kUsage =
     "                       [--max-queue-mb M]\n"
     "       harc bag play FILE [--rate R] [--loop] [--topics T1,T2,...] [--wait S] [--max-gap S]\n"
     "       harc bag info FILE [--json]\n"
-    "Bags are MCAP files: CDR messages, each channel's schema as ROS 2 IDL (ros2idl),\n"
-    "readable by Foxglove and the mcap tools. common options: --domain N, --wait S\n"
+    "Bags are MCAP files as rosbag2 writes them: CDR messages, each channel's schema as .msg\n"
+    "text (ros2msg), readable by Foxglove, rosbag2 and the mcap tools; play also reads\n"
+    "rosbag2's bags (ros2msg or ros2idl schemas, zstd chunks). options: --domain N, --wait S\n"
     "record refuses an existing FILE unless --overwrite (-f). play shortens a pause between\n"
     "two messages to --max-gap S (default 5) and plays a message whose log time goes back at\n"
     "once; it skips damaged records, plays the rest and then exits 1 (info too).\n";
@@ -156,8 +158,8 @@ int record(const Args& a) {
         if (auto it = schemas.find(type); it != schemas.end()) {
           schema = it->second;
         } else {
-          const auto text = session.schema_for(type);
-          if (!text.empty()) schema = writer.add_schema(display_type(type), "ros2idl", text);
+          if (const auto found = session.mcap_schema_for(type))
+            schema = writer.add_schema(display_type(type), found->encoding, found->text);
           schemas[type] = schema;
         }
         channel = writer.add_channel(
@@ -286,12 +288,14 @@ int info(const Args& a) {
 }
 
 // ------------------------------------------------------------------ play
-Qos qos_from_metadata(const std::map<std::string, std::string>& md) {
-  Qos q = qos::reliable(100);  // the safe default: delivers to any reader
-  if (auto it = md.find("qos"); it != md.end()) {
-    if (it->second.rfind("best_effort", 0) == 0) q.best_effort();
-    if (it->second.find("transient_local") != std::string::npos) q.transient_local();
+Qos qos_from_metadata(const std::string& topic, const std::map<std::string, std::string>& md) {
+  const RecordedQos r = recorded_qos(md);  // harc's "qos" or rosbag2's offered_qos_profiles
+  if (!r.problem.empty()) {
+    std::cerr << "harc bag play: " << topic << ": " << r.problem << "; playing it reliable\n";
   }
+  Qos q = qos::reliable(100);
+  if (!r.reliable) q.best_effort();
+  if (r.transient_local) q.transient_local();
   return q;
 }
 
@@ -336,7 +340,7 @@ int play(const Args& a) {
       std::cerr << "harc bag play: skipping channel " << id << ": " << e.what() << "\n";
       continue;
     }
-    pubs[id] = session.advertise(dds_topic, type, qos_from_metadata(c.metadata));
+    pubs[id] = session.advertise(dds_topic, type, qos_from_metadata(c.topic, c.metadata));
   }
   if (pubs.empty()) {
     std::cerr << "harc bag play: nothing to play (no channel selected)\n";

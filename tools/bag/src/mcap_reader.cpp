@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "zstd_chunk.hpp"
+
 namespace harc::bag {
 namespace {
 
@@ -277,13 +279,18 @@ uint64_t McapReader::scan(const std::function<bool(const MessageView&)>* on_mess
           const auto crc = c.u32("chunk.uncompressed_crc");
           const auto compression = c.str("chunk.compression");
           const auto records_len = c.u64("chunk.records_length");
-          if (!compression.empty()) {
-            throw BagError("chunk at " + at(offset) + " uses compression '" + compression +
-                           "', which this reader does not support");
-          }
-          const std::size_t have = std::min<std::size_t>(c.remaining(), records_len);
+          std::size_t have = std::min<std::size_t>(c.remaining(), records_len);
           const uint8_t* records = c.take(have, "chunk.records");
-          if (!cut && (records_len != uncompressed || have != records_len)) {
+          std::vector<uint8_t> inflated;  // the records of a zstd chunk (rosbag2's presets)
+          if (compression == "zstd") {
+            if (cut) throw BagError("the zstd chunk at " + at(offset) + " is cut off");
+            inflated = internal::zstd_decompress(records, have, uncompressed);
+            records = inflated.data();
+            have = inflated.size();
+          } else if (!compression.empty()) {
+            throw BagError("chunk at " + at(offset) + " uses compression '" + compression +
+                           "', which this reader does not support (only zstd)");
+          } else if (!cut && (records_len != uncompressed || have != records_len)) {
             throw BagError("chunk at " + at(offset) + " has inconsistent sizes");
           }
           if (!cut && crc != 0 && crc32(0, records, have) != crc) {

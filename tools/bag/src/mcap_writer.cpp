@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "zstd_chunk.hpp"
+
 namespace harc::bag {
 
 McapWriter::McapWriter(const std::string& path, WriterOptions options)
@@ -101,18 +103,26 @@ void McapWriter::flush_chunk() {
   ci.message_end_time = chunk_end_;
   ci.chunk_start_offset = offset_;
   ci.uncompressed_size = chunk_.size();
-  ci.compressed_size = chunk_.size();
+  std::vector<uint8_t> compressed;
+  if (options_.compression == "zstd") {
+    compressed = internal::zstd_compress(chunk_.data(), chunk_.size(), options_.zstd_level);
+  }
+  const bool zstd = options_.compression == "zstd";
+  const uint8_t* records = zstd ? compressed.data() : chunk_.data();
+  const std::size_t records_size = zstd ? compressed.size() : chunk_.size();
+  ci.compression = options_.compression;
+  ci.compressed_size = records_size;
   std::vector<uint8_t> b;
-  b.reserve(chunk_.size() + 64);
+  b.reserve(records_size + 64);
   ByteWriter w(&b);
   const auto r = w.begin_record(Op::kChunk);
   w.u64(chunk_start_);
   w.u64(chunk_end_);
   w.u64(chunk_.size());
-  w.u32(crc32(0, chunk_.data(), chunk_.size()));
-  w.str("");  // no compression
-  w.u64(chunk_.size());
-  w.raw(chunk_.data(), chunk_.size());
+  w.u32(options_.chunk_crc ? crc32(0, chunk_.data(), chunk_.size()) : 0);
+  w.str(options_.compression);
+  w.u64(records_size);
+  w.raw(records, records_size);
   w.end_record(r);
   ci.chunk_length = b.size();
   const uint64_t index_start = offset_ + b.size();

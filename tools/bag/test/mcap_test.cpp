@@ -283,5 +283,68 @@ TEST_F(McapTest, UnclosedFileKeepsFlushedChunks) {
   w.close();
 }
 
+// rosbag2's zstd_fast / zstd_small presets write zstd chunks; harc reads them (and can write
+// them, which is how this test makes one).
+TEST_F(McapTest, ZstdChunksRoundTrip) {
+  const auto f = path("zstd.mcap");
+  WriterOptions o;
+  o.chunk_size = 8192;
+  o.compression = "zstd";
+  std::vector<std::vector<uint8_t>> written;
+  {
+    McapWriter w(f, o);
+    const auto c = w.add_channel(w.add_schema("std_msgs/msg/String", "ros2msg", "string data\n"),
+                                 "/chatter", "cdr");
+    for (int i = 0; i < 300; ++i) {
+      std::vector<uint8_t> d(40 + i % 50, static_cast<uint8_t>(i));  // compressible
+      w.write(c, 1000 + static_cast<uint64_t>(i), 1000 + static_cast<uint64_t>(i), d.data(),
+              d.size());
+      written.push_back(d);
+    }
+    w.close();
+  }
+  McapReader r(f);
+  ASSERT_FALSE(r.summary().chunks.empty());
+  for (const auto& c : r.summary().chunks) {
+    EXPECT_EQ(c.compression, "zstd");
+    EXPECT_LT(c.compressed_size, c.uncompressed_size);
+  }
+  std::vector<std::vector<uint8_t>> got;
+  r.read_messages([&](const MessageView& m) {
+    got.emplace_back(m.data, m.data + m.size);
+    return true;
+  });
+  EXPECT_EQ(got, written);
+  EXPECT_EQ(r.problem(), "");
+}
+
+TEST_F(McapTest, DamagedZstdChunkIsReportedAndSkipped) {
+  const auto f = path("zstd_bad.mcap");
+  WriterOptions o;
+  o.compression = "zstd";
+  {
+    McapWriter w(f, o);
+    const auto c = w.add_channel(0, "/chatter", "cdr");
+    std::vector<uint8_t> d(500, 7);
+    w.write(c, 1, 1, d.data(), d.size());
+    w.close();
+  }
+  auto b = bytes_of(f);
+  McapReader probe(f);
+  ASSERT_EQ(probe.summary().chunks.size(), 1u);
+  const auto& ci = probe.summary().chunks[0];
+  // The zstd frame ends the chunk record: break its magic number.
+  const std::size_t frame_end = static_cast<std::size_t>(ci.chunk_start_offset + ci.chunk_length);
+  const std::size_t frame = frame_end - static_cast<std::size_t>(ci.compressed_size);
+  for (std::size_t i = frame; i < frame + 4; ++i) b[i] ^= 0x5a;
+  const auto bad = path("zstd_bad2.mcap");
+  write_bytes(bad, b, b.size());
+  McapReader r(bad);
+  std::size_t n = 0;
+  r.read_messages([&](const MessageView&) { return ++n, true; });
+  EXPECT_EQ(n, 0u);
+  EXPECT_THAT(r.problem(), HasSubstr("zstd"));
+}
+
 }  // namespace
 }  // namespace harc::bag

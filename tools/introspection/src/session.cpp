@@ -301,6 +301,13 @@ std::string Session::schema_for(const std::string& type_name) const {
   return it == remote_schemas_.end() ? std::string() : it->second;
 }
 
+std::optional<Session::McapSchema> Session::mcap_schema_for(const std::string& type_name) const {
+  if (auto text = msg::TypeRegistry::instance().ros2msg_schema(type_name))
+    return McapSchema{"ros2msg", std::move(*text)};
+  if (auto text = schema_for(type_name); !text.empty()) return McapSchema{"ros2idl", text};
+  return std::nullopt;
+}
+
 Session::~Session() {
   descriptions_.reset();
   if (participant_) {

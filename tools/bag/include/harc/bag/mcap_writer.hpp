@@ -1,5 +1,6 @@
 #pragma once
-// MCAP writer: schemas and channels in the data section, messages in uncompressed chunks
+// MCAP writer: schemas and channels in the data section, messages in chunks (uncompressed,
+// or zstd by option)
 // (each followed by its Message Index records), and on close() a summary (schemas,
 // channels, statistics, chunk indexes, summary offsets) so readers answer `info` from the
 // end of the file without scanning. CRCs are written for chunks, the data section and the
@@ -18,6 +19,11 @@ struct WriterOptions {
   std::size_t chunk_size = 1 << 20;  ///< a chunk is closed once it holds this many bytes
   /// Flush each finished chunk to the OS, so a crash loses at most the open chunk.
   bool flush_chunks = true;
+  /// Chunk compression: "" (none, rosbag2's default) or "zstd" (its zstd presets).
+  std::string compression;
+  int zstd_level = 1;
+  /// CRC of each chunk's records; rosbag2 leaves it 0 ("not computed", its noChunkCRC default).
+  bool chunk_crc = true;
 };
 
 class McapWriter {

@@ -105,6 +105,16 @@ class Session {
   /// binary links, else what a remote harc participant described; "" when neither knows it.
   std::string schema_for(const std::string& type_name) const;
 
+  /// A schema as an MCAP Schema record carries it (rosbag2's encodings, type_registry.hpp).
+  struct McapSchema {
+    std::string encoding;  ///< "ros2msg" or "ros2idl"
+    std::string text;
+  };
+  /// What a bag records for `type_name`, as rosbag2 does: the ros2msg schema of the types
+  /// this binary links, else the ros2idl schema a remote harc participant described;
+  /// nullopt when neither knows the type.
+  std::optional<McapSchema> mcap_schema_for(const std::string& type_name) const;
+
   eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
 
  private:
