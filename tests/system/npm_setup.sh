@@ -1,12 +1,25 @@
 #!/usr/bin/env bash
-# Test setup: installs @mcap/core@2 from the npm registry into the build tree (once).
+# Test setup: installs the npm packages the Node cross-checks use into the build tree (once):
+#   @mcap/core                          the reference MCAP reader (mcap_crosscheck.mjs)
+#   @foxglove/rosmsg, rosmsg2-serialization, ros2idl-parser
+#                                       Foxglove's decoder chain (mcap_decode_check.mjs,
+#                                       tools/ros2_msgs/test/ros2_msgs_crosscheck.mjs)
 #   npm_setup.sh BUILD_DIR/npm
 set -euo pipefail
 dir=$1
-if [ -f "$dir/node_modules/@mcap/core/package.json" ]; then
-  echo "npm_setup: @mcap/core already in $dir"
+packages=(@mcap/core@2 @foxglove/rosmsg@5.0.5 @foxglove/rosmsg2-serialization@3.1.0
+          @foxglove/ros2idl-parser@0.3.5)
+missing=0
+for p in "${packages[@]}"; do
+  name=${p%@*}
+  want=${p##*@}
+  have=$(node -p "require('$dir/node_modules/$name/package.json').version" 2>/dev/null || true)
+  case "$have" in "$want"|"$want".*) ;; *) missing=1 ;; esac
+done
+if [ "$missing" = 0 ]; then
+  echo "npm_setup: ${packages[*]} already in $dir"
   exit 0
 fi
 command -v npm >/dev/null || { echo "npm_setup: npm is not installed (Debian: nodejs npm)"; exit 1; }
 mkdir -p "$dir"
-npm install --prefix "$dir" --no-audit --no-fund --no-save @mcap/core@2
+npm install --prefix "$dir" --no-audit --no-fund --no-save "${packages[@]}"
