@@ -66,6 +66,28 @@ set_tests_properties(mcap_crosscheck_record PROPERTIES
   ENVIRONMENT "MCAP_NODE_MODULES=${HARC_NPM_DIR}/node_modules"
   PASS_REGULAR_EXPRESSION "mcap cross-check: OK")
 
+# Every message of a recording of the simulated stack, decoded by Foxglove's decoder chain
+# (issue 17 item 0), and the recording played back.
+add_test(NAME mcap_sim_decode_system
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap_sim_decode_test.sh $<TARGET_FILE:harc>
+          ${CMAKE_CURRENT_SOURCE_DIR}/mcap_decode_check.mjs ${PROJECT_SOURCE_DIR}/deploy/sim.yaml
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})  # parameters name files relative to the source tree
+set_tests_properties(mcap_sim_decode_system PROPERTIES
+  FIXTURES_REQUIRED mcap_core LABELS system TIMEOUT 120 RUN_SERIAL TRUE
+  ENVIRONMENT "MCAP_NODE_MODULES=${HARC_NPM_DIR}/node_modules"
+  PASS_REGULAR_EXPRESSION "mcap sim decode test: OK")
+
+# `harc bag play` of a bag in rosbag2's form (issue 17 item 0).
+add_executable(rosbag2_sample_writer rosbag2_sample_writer.cpp)
+target_link_libraries(rosbag2_sample_writer PRIVATE harc::bag)
+target_compile_options(rosbag2_sample_writer PRIVATE ${HARC_WARNINGS})
+set_target_properties(rosbag2_sample_writer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME rosbag2_play_system
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rosbag2_play_test.sh $<TARGET_FILE:harc>
+          $<TARGET_FILE:rosbag2_sample_writer>)
+set_tests_properties(rosbag2_play_system PROPERTIES LABELS system TIMEOUT 90 RUN_SERIAL TRUE
+                     PASS_REGULAR_EXPRESSION "rosbag2 play test: OK")
+
 # A publisher that is not harc (plain Fast DDS, its own IDL): echo resolves over TypeLookup.
 set(foreign_gen ${CMAKE_CURRENT_BINARY_DIR}/foreign)
 file(MAKE_DIRECTORY ${foreign_gen})

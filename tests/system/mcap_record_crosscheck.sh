@@ -16,10 +16,10 @@ sleep 1
 python3 - "$work/info.json" "$work/expected.json" <<'PY'
 import json, sys
 info = json.load(open(sys.argv[1]))
-chans = {c["topic"]: {"schema": c["type"], "schema_encoding": "ros2idl", "message_encoding": "cdr",
+chans = {c["topic"]: {"schema": c["type"], "schema_encoding": "ros2msg", "message_encoding": "cdr",
                       "count": c["messages"]} for c in info["channels"]}
 assert "/chatter" in chans and chans["/chatter"]["count"] > 100, chans
-chans["/chatter"]["schema_contains"] = "struct _String_"
+chans["/chatter"]["schema_contains"] = "string data"
 json.dump({"channels": chans}, open(sys.argv[2], "w"))
 PY
 [ $? -eq 0 ] || { echo "unexpected bag content"; cat "$work/info.json"; exit 1; }
