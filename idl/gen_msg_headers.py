@@ -19,7 +19,8 @@ import pathlib
 import re
 import sys
 
-import ros2_interfaces
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+import ros2_interfaces  # noqa: E402
 
 def main():
     ap = argparse.ArgumentParser()

@@ -15,6 +15,13 @@ std::vector<std::uint8_t> zstd_decompress(const std::uint8_t* data, std::size_t 
                    " uncompressed bytes, more than the " + std::to_string(kMaxInflatedChunk) +
                    " this reader inflates");
   }
+  // The frame header usually states its size too: a disagreement is refused before allocating.
+  const unsigned long long in_frame = ZSTD_getFrameContentSize(data, size);
+  if (in_frame == ZSTD_CONTENTSIZE_ERROR) throw BagError("zstd chunk: not a zstd frame");
+  if (in_frame != ZSTD_CONTENTSIZE_UNKNOWN && in_frame != declared) {
+    throw BagError("a zstd chunk's frame holds " + std::to_string(in_frame) + " bytes, not the " +
+                   std::to_string(declared) + " the chunk declares");
+  }
   std::vector<std::uint8_t> out(static_cast<std::size_t>(declared));
   const std::size_t n = ZSTD_decompress(out.data(), out.size(), data, size);
   if (ZSTD_isError(n)) throw BagError(std::string("zstd chunk: ") + ZSTD_getErrorName(n));
