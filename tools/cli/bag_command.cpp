@@ -164,7 +164,12 @@ int record(const Args& a) {
         }
         channel = writer.add_channel(
             schema, display_topic(t.topic), "cdr",
-            {{"dds_topic", t.topic}, {"dds_type", type}, {"qos", qos_metadata(qos)}});
+            {{"dds_topic", t.topic},
+             {"dds_type", type},
+             {"qos", qos_metadata(qos)},
+             {"offered_qos_profiles",  // for `ros2 bag play`
+              rosbag2_qos_profiles({qos.reliability == Qos::Reliability::kReliable,
+                                    qos.durability == Qos::Durability::kTransientLocal, ""})}});
       }
       channels[t.topic] = channel;
       subs[t.topic] = session.subscribe(t.topic, type, qos, [&queue, channel](RawSample&& s) {

@@ -49,4 +49,15 @@ RecordedQos recorded_qos(const std::map<std::string, std::string>& channel_metad
   return q;
 }
 
+std::string rosbag2_qos_profiles(const RecordedQos& qos) {
+  // rmw enums: history 3 unknown (as rosbag2 records it), reliability 1 reliable / 2 best
+  // effort, durability 1 transient local / 2 volatile, liveliness 1 automatic; durations
+  // "infinite" as rmw writes them.
+  const char* const infinite = "\n    sec: 9223372036\n    nsec: 854775807";
+  return std::string("- history: 3\n  depth: 0\n  reliability: ") + (qos.reliable ? "1" : "2") +
+         "\n  durability: " + (qos.transient_local ? "1" : "2") + "\n  deadline:" + infinite +
+         "\n  lifespan:" + infinite + "\n  liveliness: 1\n  liveliness_lease_duration:" + infinite +
+         "\n  avoid_ros_namespace_conventions: false";
+}
+
 }  // namespace harc::bag

@@ -61,5 +61,18 @@ TEST(RecordedQos, BrokenMetadataIsReportedNotThrown) {
   EXPECT_TRUE(q.reliable);
 }
 
+TEST(RecordedQos, WhatRecordWritesReadsBackAsRosbag2Metadata) {
+  for (const bool reliable : {true, false}) {
+    for (const bool latched : {true, false}) {
+      const auto text = rosbag2_qos_profiles({reliable, latched, ""});
+      EXPECT_NE(text.find("liveliness_lease_duration:"), std::string::npos);
+      const auto q = recorded_qos({{"offered_qos_profiles", text}});
+      EXPECT_TRUE(q.problem.empty()) << q.problem;
+      EXPECT_EQ(q.reliable, reliable);
+      EXPECT_EQ(q.transient_local, latched);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace harc::bag

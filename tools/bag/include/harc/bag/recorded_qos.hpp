@@ -19,4 +19,9 @@ struct RecordedQos {
 /// Never throws: metadata that cannot be read gives the defaults and says why in `problem`.
 RecordedQos recorded_qos(const std::map<std::string, std::string>& channel_metadata);
 
+/// The "offered_qos_profiles" value `harc bag record` writes so that `ros2 bag play` recreates
+/// the publisher: one profile in the numeric form Humble's rosbag2 writes into MCAP (not
+/// checked against a real rosbag2 here), other policies at ROS 2's defaults.
+std::string rosbag2_qos_profiles(const RecordedQos& qos);
+
 }  // namespace harc::bag
