@@ -5,14 +5,17 @@ rt/_harc/type_information) and by tools/ros2_msgs (the harc_msgs package for ROS
 
 Input: the IDL subset idl/*.idl uses, laid out as ROS 2 lays out its wire types —
 `module <pkg> { module msg|srv { module dds_ { struct <Name>_ { <type> <field>; ... }; }; }; };`.
-Anything outside that subset (const, enum, union, typedef, ...) is refused with the file and
-line, never guessed.
+Constants are written as ROS 2's DDS IDL writes them, in a module beside the struct:
+`module dds_ { module <Name>_Constants { const uint8 MODE_OFF = 0; }; struct <Name>_ {...}; };`.
+Anything outside that subset (enum, union, typedef, string constants, ...) is refused with the
+file and line, never guessed.
 
 Mapping (ROS 2 "About interfaces", field types table; design article "IDL interface definition"):
   boolean->bool, octet->byte, int8..uint64 (and short/long/long long/unsigned ...) -> intN/uintN,
   float->float32, double->float64, string->string, string<N>->string<=N,
   sequence<T>->T[], sequence<T, N>->T[<=N], T name[N]->T[N],
-  <pkg>::msg::dds_::<Name>_ -> pkg/Name in .msg, pkg::msg::Name in .idl (#include "pkg/msg/Name.idl").
+  <pkg>::msg::dds_::<Name>_ -> pkg/Name in .msg, pkg::msg::Name in .idl (#include "pkg/msg/Name.idl"),
+  const T NAME = v in <Name>_Constants -> `T NAME=v` first in the .msg, module Name_Constants in .idl.
 The placeholder member ROS 2 adds to empty structures (`uint8 structure_needs_at_least_one_member`)
 is not written to .msg (an empty .msg is what produces it); `@key` has no .msg form (kept in .idl).
 """
@@ -53,10 +56,16 @@ class Field:
         self.key, self.comment = key, comment
 
 
+class Constant:
+    def __init__(self, type_, name, value, comment):
+        self.type, self.name, self.value, self.comment = type_, name, value, comment
+
+
 class Struct:
     def __init__(self, pkg, kind, wire_name, comment, idl_file):
         self.pkg, self.kind, self.wire_name, self.comment, self.idl_file = pkg, kind, wire_name, comment, idl_file
         self.fields = []
+        self.constants = []
 
     @property
     def name(self):  # ROS 2 name, e.g. WheelState (wire WheelState_, IDL escape _String_ -> String)
@@ -133,9 +142,37 @@ class Parser:
         return out
 
     def parse(self):
-        structs = []
+        structs, self.constants_of = [], {}
         self.block([], structs)
+        for (path, base), (constants, line) in self.constants_of.items():
+            owner = [s for s in structs if [s.pkg, s.kind, 'dds_'] == list(path) and s.wire_name == base + '_']
+            if not owner:
+                raise IdlError(f'{self.path}:{line}: module {base}_Constants has no struct {base}_ beside it')
+            owner[0].constants = constants
         return structs
+
+    def constant(self, modules):
+        if len(modules) != 4 or modules[1] not in ('msg', 'srv') or modules[2] != 'dds_' \
+                or not modules[3].endswith('_Constants'):
+            self.fail('const outside <pkg>::msg|srv::dds_::<Name>_Constants')
+        line = self.take('const')[2]
+        t = self.type_()
+        if isinstance(t, tuple) or t.struct or t.primitive in ('string', 'wstring'):
+            self.fail('only numeric and boolean constants map to ROS 2 here')
+        name = self.take()[1]
+        self.take('=')
+        value = ''
+        while self.peek() != ';':
+            value += self.take()[1]
+        self.take(';')
+        if t.primitive == 'bool':
+            if value not in ('TRUE', 'FALSE'):
+                self.fail(f'boolean constant {name} = {value}: expected TRUE or FALSE')
+        elif not re.fullmatch(r'[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|[-+]?0[xX][0-9a-fA-F]+', value):
+            self.fail(f'constant {name} = {value}: expected a number')
+        key = (tuple(modules[:3]), modules[3][:-len('_Constants')])
+        self.constants_of.setdefault(key, ([], line))[0].append(
+            Constant(t, name, value, self.comments.get(line, ('',))[0]))
 
     def block(self, modules, structs):
         while self.peek() is not None and self.peek() != '}':
@@ -147,6 +184,8 @@ class Parser:
                 self.block(modules + [name], structs)
                 self.take('}')
                 self.take(';')
+            elif word == 'const':
+                self.constant(modules)
             elif word == 'struct':
                 if len(modules) != 3 or modules[1] not in ('msg', 'srv') or modules[2] != 'dds_':
                     self.fail(f'struct in {"::".join(modules) or "global scope"}: expected <pkg>::msg|srv::dds_')
@@ -165,7 +204,7 @@ class Parser:
                 self.take(';')
                 structs.append(s)
             else:
-                self.fail(f'"{word}" is outside the IDL subset harc maps to ROS 2 (module, struct)')
+                self.fail(f'"{word}" is outside the IDL subset harc maps to ROS 2 (module, struct, const)')
 
     def type_(self):
         words = [self.take()[1]]
@@ -257,6 +296,9 @@ def msg_type(f, own_pkg=None):
 def msg_text(s):
     """The .msg text of one struct (what msg/<Name>.msg holds), ending with a newline."""
     lines = [f'# {c}'.rstrip() for c in s.comment]
+    for c in s.constants:
+        value = {'TRUE': 'true', 'FALSE': 'false'}.get(c.value, c.value)
+        lines.append(f'{c.type.primitive} {c.name}={value}' + (f'  # {c.comment}' if c.comment else ''))
     for f in s.data_fields():
         line = f'{msg_type(f)} {f.name}'
         notes = [f.comment] if f.comment else []
@@ -300,6 +342,13 @@ def idl_text(s):
     if deps:
         out.append('')
     out += [f'module {s.pkg} {{', f'  module {s.kind} {{']
+    if s.constants:
+        out.append(f'    module {s.name}_Constants {{')
+        for c in s.constants:
+            if c.comment:
+                out.append(f'      // {c.comment}')
+            out.append(f'      const {IDL_SPELLING.get(c.type.primitive, c.type.primitive)} {c.name} = {c.value};')
+        out.append('    };')
     out += [f'    // {c}'.rstrip() for c in s.comment]
     out.append(f'    struct {s.name} {{')
     for f in s.fields:

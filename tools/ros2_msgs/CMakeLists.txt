@@ -16,6 +16,10 @@ add_custom_target(harc_ros2_msgs_package ALL DEPENDS ${ros2_msgs_out}/harc_msgs/
 if(NOT HARC_BUILD_TESTS)
   return()
 endif()
+# The IDL -> .msg/.idl mapping itself, constants and refusals included (no build needed).
+add_test(NAME ros2_interfaces_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/ros2_interfaces_test.py)
+set_tests_properties(ros2_interfaces_test PROPERTIES LABELS unit TIMEOUT 30)
 # Byte-for-byte: every idl/ type serialised by harc (fastddsgen CDR) and by Foxglove's
 # MessageWriter from the generated .msg text, decoded by MessageReader (.msg and .idl forms).
 add_executable(harc_msgs_cdr_samples test/cdr_samples_main.cpp ${ros2_msgs_samples})
