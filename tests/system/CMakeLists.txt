@@ -84,8 +84,10 @@ target_compile_options(rosbag2_sample_writer PRIVATE ${HARC_WARNINGS})
 set_target_properties(rosbag2_sample_writer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME rosbag2_play_system
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rosbag2_play_test.sh $<TARGET_FILE:harc>
-          $<TARGET_FILE:rosbag2_sample_writer>)
+          $<TARGET_FILE:rosbag2_sample_writer> ${CMAKE_CURRENT_SOURCE_DIR}/mcap_decode_check.mjs)
 set_tests_properties(rosbag2_play_system PROPERTIES LABELS system TIMEOUT 90 RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED mcap_core
+                     ENVIRONMENT "MCAP_NODE_MODULES=${HARC_NPM_DIR}/node_modules"
                      PASS_REGULAR_EXPRESSION "rosbag2 play test: OK")
 
 # A publisher that is not harc (plain Fast DDS, its own IDL): echo resolves over TypeLookup.

@@ -2,9 +2,11 @@
 # `harc bag play` reads bags in rosbag2's form (rosbag2_sample_writer.cpp: ros2msg and ros2idl
 # schemas, rosbag2's channel metadata and no harc keys, zstd chunks without CRCs): info lists
 # the types, play publishes them under their DDS names, and echo decodes what it hears.
-#   rosbag2_play_test.sh PATH/TO/harc PATH/TO/rosbag2_sample_writer
+# The uncompressed one is also read by Foxglove's chain (mcap_decode_check.mjs: @mcap/core has
+# no zstd without a plug-in), which checks harc's writer made a bag others read too.
+#   rosbag2_play_test.sh PATH/TO/harc PATH/TO/rosbag2_sample_writer PATH/TO/mcap_decode_check.mjs
 set -u
-HARC=$(readlink -f "$1"); WRITER=$(readlink -f "$2")
+HARC=$(readlink -f "$1"); WRITER=$(readlink -f "$2"); DECODE=$(readlink -f "$3")
 export HARC_DOMAIN_ID=$(( 160 + $$ % 40 ))
 work=$(mktemp -d /tmp/harc_rosbag2_play.XXXXXX)
 trap 'rm -rf "$work"' EXIT
@@ -12,6 +14,9 @@ fail() { echo "FAIL: $*"; exit 1; }
 for compression in zstd none; do
   bag="$work/rosbag2_$compression.mcap"
   "$WRITER" "$bag" $compression || fail "writer"
+  if [ $compression = none ]; then
+    node "$DECODE" "$bag" 2 || fail "Foxglove's decoders on the rosbag2-form bag"
+  fi
   "$HARC" bag info "$bag" > "$work/info.txt" 2>&1 || { cat "$work/info.txt"; fail "bag info ($compression)"; }
   grep -q "Topic: /chatter | Type: std_msgs/msg/String | Count: 50" "$work/info.txt" \
     && grep -q "Topic: /point | Type: geometry_msgs/msg/Point | Count: 50" "$work/info.txt" \

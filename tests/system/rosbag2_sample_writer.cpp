@@ -3,7 +3,8 @@
 // profile "ros2"; one schema per type named pkg/msg/Type, "ros2msg" where the type has a .msg
 // (std_msgs/msg/String) and "ros2idl" where only an .idl exists (geometry_msgs/msg/Point here);
 // channels with rosbag2's metadata only (offered_qos_profiles, topic_type_hash: no harc keys);
-// message sequence 0 and publish time = log time; chunks without CRC, zstd-compressed as with
+// message sequence 0 and publish time = log time; the "rosbag2" Metadata record at the end;
+// chunks without CRC, zstd-compressed as with
 // the zstd_fast preset (with "none" as the third argument: uncompressed, the default preset).
 //   rosbag2_sample_writer OUT.mcap [zstd|none]
 #include <cstdio>
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
     }
     w.write(c2, t + 1, t + 1, p.data(), p.size(), 0);
   }
+  w.add_metadata("rosbag2", {{"ROS_DISTRO", "humble"}});  // as update_metadata() writes it
   w.close();
   return 0;
 }

@@ -151,6 +151,12 @@ IfRecord<C, Channel> fields(Io& io, C& c) {
   io.map(c.metadata, "channel.metadata");
 }
 
+template <class Io, class M>
+IfRecord<M, Metadata> fields(Io& io, M& m) {
+  io.str(m.name, "metadata.name");
+  io.map(m.metadata, "metadata.metadata");
+}
+
 template <class Io, class S>
 IfRecord<S, Statistics> fields(Io& io, S& s) {
   io.u64(s.message_count, "statistics.message_count");
@@ -199,6 +205,7 @@ void encode(ByteWriter& w, const Schema& s) { write_fields(w, s); }
 void encode(ByteWriter& w, const Channel& c) { write_fields(w, c); }
 void encode(ByteWriter& w, const Statistics& s) { write_fields(w, s); }
 void encode(ByteWriter& w, const ChunkIndex& c) { write_fields(w, c); }
+void encode(ByteWriter& w, const Metadata& m) { write_fields(w, m); }
 Schema decode_schema(ByteReader r) { return read_fields<Schema>(r); }
 Channel decode_channel(ByteReader r) { return read_fields<Channel>(r); }
 Statistics decode_statistics(ByteReader r) { return read_fields<Statistics>(r); }

@@ -67,6 +67,15 @@ uint16_t McapWriter::add_channel(uint16_t schema_id, const std::string& topic,
   return channels_.back().id;
 }
 
+void McapWriter::add_metadata(const std::string& name,
+                              const std::map<std::string, std::string>& metadata) {
+  std::vector<uint8_t> b;
+  ByteWriter w(&b);
+  encode_record(w, Op::kMetadata, Metadata{name, metadata});
+  put(b);
+  ++stats_.metadata_count;
+}
+
 void McapWriter::write(uint16_t channel_id, uint64_t log_time, uint64_t publish_time,
                        const void* data, std::size_t size, uint32_t sequence) {
   if (channel_id >= channels_.size()) {

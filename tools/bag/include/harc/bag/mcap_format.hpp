@@ -57,6 +57,12 @@ struct Channel {
   std::map<std::string, std::string> metadata;
 };
 
+/// A Metadata record: a named string map (rosbag2 writes "rosbag2" {ROS_DISTRO: ...}).
+struct Metadata {
+  std::string name;
+  std::map<std::string, std::string> metadata;
+};
+
 struct Statistics {
   uint64_t message_count = 0;
   uint16_t schema_count = 0;
@@ -129,6 +135,7 @@ void encode(ByteWriter& w, const Schema& s);
 void encode(ByteWriter& w, const Channel& c);
 void encode(ByteWriter& w, const Statistics& s);
 void encode(ByteWriter& w, const ChunkIndex& c);
+void encode(ByteWriter& w, const Metadata& m);
 Schema decode_schema(ByteReader r);
 Channel decode_channel(ByteReader r);
 Statistics decode_statistics(ByteReader r);

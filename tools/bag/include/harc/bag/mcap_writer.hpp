@@ -41,6 +41,8 @@ class McapWriter {
   uint16_t add_channel(uint16_t schema_id, const std::string& topic,
                        const std::string& message_encoding,
                        const std::map<std::string, std::string>& metadata = {});
+  /// Writes a Metadata record into the data section (counted in the statistics).
+  void add_metadata(const std::string& name, const std::map<std::string, std::string>& metadata);
   /// Appends one message. @param log_time, publish_time ns since the epoch.
   /// @throws BagError for an unknown channel or a failed write.
   void write(uint16_t channel_id, uint64_t log_time, uint64_t publish_time, const void* data,
