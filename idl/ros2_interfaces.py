@@ -271,14 +271,14 @@ def parse_idl(text, path):
     return Parser(text, path).parse()
 
 
-def wire_to_ros(wire, sep='/'):
+def wire_to_ros(wire):
     """harc_msgs::msg::dds_::Joint_ -> ('harc_msgs', 'msg', 'Joint')."""
     pkg, kind, _, name = wire.split('::')
     name = name[1:] if name.startswith('_') else name
     return pkg, kind, name[:-1]
 
 
-def msg_type(f, own_pkg=None):
+def msg_type(f):
     """The .msg spelling of a field's type, e.g. float64[<=3], string<=8, std_msgs/Header[]."""
     t = f.type
     if t.struct:
