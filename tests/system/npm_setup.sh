@@ -7,7 +7,7 @@
 #   npm_setup.sh BUILD_DIR/npm
 set -euo pipefail
 dir=$1
-packages=(@mcap/core@2 @foxglove/rosmsg@5.0.5 @foxglove/rosmsg2-serialization@3.1.0
+packages=(@mcap/core@2.2.2 @foxglove/rosmsg@5.0.5 @foxglove/rosmsg2-serialization@3.1.0
           @foxglove/ros2idl-parser@0.3.5)
 missing=0
 for p in "${packages[@]}"; do
