@@ -6,14 +6,14 @@
 #                                       tools/ros2_msgs/test/ros2_msgs_crosscheck.mjs)
 #   npm_setup.sh BUILD_DIR/npm
 set -euo pipefail
-dir=$1
+dir=$(readlink -m "$1")
 packages=(@mcap/core@2.2.2 @foxglove/rosmsg@5.0.5 @foxglove/rosmsg2-serialization@3.1.0
           @foxglove/ros2idl-parser@0.3.5)
 missing=0
 for p in "${packages[@]}"; do
   name=${p%@*}
   want=${p##*@}
-  have=$(node -p "require('$dir/node_modules/$name/package.json').version" 2>/dev/null || true)
+  have=$(node -p 'require(process.argv[1]).version' "$dir/node_modules/$name/package.json" 2>/dev/null || true)
   case "$have" in "$want"|"$want".*) ;; *) missing=1 ;; esac
 done
 if [ "$missing" = 0 ]; then
