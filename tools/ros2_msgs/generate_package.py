@@ -18,6 +18,7 @@ with @foxglove/rosmsg2-serialization.
 import argparse
 import json
 import pathlib
+import re
 import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
@@ -41,9 +42,31 @@ def write_if_changed(path, text):
         path.write_text(text)
 
 
+# rosidl_adapter's naming rules (parser.py): what `rosidl_generate_interfaces` would reject.
+TYPE_NAME = re.compile(r'[A-Z][A-Za-z0-9]*')
+FIELD_NAME = re.compile(r'(?!.*__)(?!.*_$)[a-z][a-z0-9_]*')
+CONSTANT_NAME = re.compile(r'(?!.*__)(?!.*_$)[A-Z][A-Z0-9_]*')
+
+
+def rosidl_name_problems(s):
+    """Why rosidl would refuse the package's interface for struct `s` ([] when it would not)."""
+    base = s.name
+    for suffix in ('_Request', '_Response'):
+        if s.kind == 'srv' and base.endswith(suffix):
+            base = base[:-len(suffix)]
+    out = [] if TYPE_NAME.fullmatch(base) else [f'type name {base}']
+    out += [f'field {f.name}' for f in s.data_fields() if not FIELD_NAME.fullmatch(f.name)]
+    out += [f'constant {c.name}' for c in s.constants if not CONSTANT_NAME.fullmatch(c.name)]
+    return out
+
+
 def package_files(structs):
     """{relative path: text} of the harc_msgs package."""
     own = [s for s in structs if s.pkg == PACKAGE]
+    for s in own:
+        if rosidl_name_problems(s):
+            sys.exit(f'{s.idl_file}: {s.wire}: not a valid ROS 2 name for rosidl: '
+                     f'{", ".join(rosidl_name_problems(s))}')
     by_wire = {s.wire: s for s in structs}
     files, interfaces, deps = {}, [], set()
     for s in own:

@@ -9,7 +9,9 @@ import unittest
 
 sys.dont_write_bytecode = True
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[3] / 'idl'))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
 import ros2_interfaces as ri  # noqa: E402
+import generate_package as gp  # noqa: E402
 
 KINDS = '''
 module demo_msgs { module msg { module dds_ {
@@ -103,10 +105,24 @@ class Refusals(unittest.TestCase):
         self.refused(wrap % 'module S_Constants { const uint8 T = 1; };', 'has no struct S_ beside it')
         self.refused(wrap % 'const uint8 T = 1;', 'const outside')
 
+    def test_names_rosidl_would_reject(self):
+        s = parse('module harc_msgs { module msg { module dds_ { module Bad_name_Constants { '
+                  'const uint8 lower = 1; }; struct Bad_name_ { double Upper; double a__b; '
+                  'double ok_one; double trailing_; }; }; }; };')['harc_msgs/msg/Bad_name']
+        self.assertEqual(gp.rosidl_name_problems(s), ['type name Bad_name', 'field Upper', 'field a__b',
+                                                      'field trailing_', 'constant lower'])
+        with self.assertRaises(SystemExit):
+            gp.package_files([s])
+
     def test_repository_idl_maps_without_error(self):
         idl = pathlib.Path(__file__).resolve().parents[3] / 'idl'
-        n = sum(len(ri.parse_idl(p.read_text(), str(p))) for p in sorted(idl.glob('*.idl')))
-        self.assertGreater(n, 40)
+        structs = gp.load(idl)
+        self.assertGreater(len(structs), 40)
+        self.assertEqual([s.wire for s in structs if gp.rosidl_name_problems(s)
+                          and s.pkg == gp.PACKAGE], [])
+        files = gp.package_files(structs)
+        self.assertIn('package.xml', files)
+        self.assertIn('srv/SetMode.srv', files)
 
 
 if __name__ == '__main__':
