@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "zstd_chunk.hpp"
+
 namespace harc::bag {
 
 McapWriter::McapWriter(const std::string& path, WriterOptions options)
@@ -65,6 +67,15 @@ uint16_t McapWriter::add_channel(uint16_t schema_id, const std::string& topic,
   return channels_.back().id;
 }
 
+void McapWriter::add_metadata(const std::string& name,
+                              const std::map<std::string, std::string>& metadata) {
+  std::vector<uint8_t> b;
+  ByteWriter w(&b);
+  encode_record(w, Op::kMetadata, Metadata{name, metadata});
+  put(b);
+  ++stats_.metadata_count;
+}
+
 void McapWriter::write(uint16_t channel_id, uint64_t log_time, uint64_t publish_time,
                        const void* data, std::size_t size, uint32_t sequence) {
   if (channel_id >= channels_.size()) {
@@ -101,18 +112,26 @@ void McapWriter::flush_chunk() {
   ci.message_end_time = chunk_end_;
   ci.chunk_start_offset = offset_;
   ci.uncompressed_size = chunk_.size();
-  ci.compressed_size = chunk_.size();
+  std::vector<uint8_t> compressed;
+  if (options_.compression == "zstd") {
+    compressed = internal::zstd_compress(chunk_.data(), chunk_.size(), options_.zstd_level);
+  }
+  const bool zstd = options_.compression == "zstd";
+  const uint8_t* records = zstd ? compressed.data() : chunk_.data();
+  const std::size_t records_size = zstd ? compressed.size() : chunk_.size();
+  ci.compression = options_.compression;
+  ci.compressed_size = records_size;
   std::vector<uint8_t> b;
-  b.reserve(chunk_.size() + 64);
+  b.reserve(records_size + 64);
   ByteWriter w(&b);
   const auto r = w.begin_record(Op::kChunk);
   w.u64(chunk_start_);
   w.u64(chunk_end_);
   w.u64(chunk_.size());
-  w.u32(crc32(0, chunk_.data(), chunk_.size()));
-  w.str("");  // no compression
-  w.u64(chunk_.size());
-  w.raw(chunk_.data(), chunk_.size());
+  w.u32(options_.chunk_crc ? crc32(0, chunk_.data(), chunk_.size()) : 0);
+  w.str(options_.compression);
+  w.u64(records_size);
+  w.raw(records, records_size);
   w.end_record(r);
   ci.chunk_length = b.size();
   const uint64_t index_start = offset_ + b.size();

@@ -1,5 +1,6 @@
 #pragma once
-// MCAP writer: schemas and channels in the data section, messages in uncompressed chunks
+// MCAP writer: schemas and channels in the data section, messages in chunks (uncompressed,
+// or zstd by option)
 // (each followed by its Message Index records), and on close() a summary (schemas,
 // channels, statistics, chunk indexes, summary offsets) so readers answer `info` from the
 // end of the file without scanning. CRCs are written for chunks, the data section and the
@@ -18,6 +19,11 @@ struct WriterOptions {
   std::size_t chunk_size = 1 << 20;  ///< a chunk is closed once it holds this many bytes
   /// Flush each finished chunk to the OS, so a crash loses at most the open chunk.
   bool flush_chunks = true;
+  /// Chunk compression: "" (none, rosbag2's default) or "zstd" (its zstd presets).
+  std::string compression;
+  int zstd_level = 1;
+  /// CRC of each chunk's records; rosbag2 leaves it 0 ("not computed", its noChunkCRC default).
+  bool chunk_crc = true;
 };
 
 class McapWriter {
@@ -35,6 +41,8 @@ class McapWriter {
   uint16_t add_channel(uint16_t schema_id, const std::string& topic,
                        const std::string& message_encoding,
                        const std::map<std::string, std::string>& metadata = {});
+  /// Writes a Metadata record into the data section (counted in the statistics).
+  void add_metadata(const std::string& name, const std::map<std::string, std::string>& metadata);
   /// Appends one message. @param log_time, publish_time ns since the epoch.
   /// @throws BagError for an unknown channel or a failed write.
   void write(uint16_t channel_id, uint64_t log_time, uint64_t publish_time, const void* data,
