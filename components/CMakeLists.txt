@@ -6,4 +6,6 @@ if(HARC_PROFILE STREQUAL "full")
   add_subdirectory(walker_arbitration)
   add_subdirectory(manipulator_planner)
   add_subdirectory(semantic_prior)
+  # Boost.Beast (WebSocket) and nlohmann-json: full profile only.
+  add_subdirectory(foxglove_bridge)
 endif()
