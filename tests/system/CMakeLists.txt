@@ -100,3 +100,14 @@ if(TARGET harc_component_walker_arbitration)
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(walker_sim_launch_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE)
 endif()
+
+# --- issue 17: foxglove_bridge with Foxglove's own client library under Node ----------------
+if(TARGET harc_component_foxglove_bridge)
+  add_test(NAME foxglove_bridge_system
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/foxglove_bridge_test.sh $<TARGET_FILE:harc>
+            ${CMAKE_CURRENT_SOURCE_DIR}/foxglove_client_test.mjs)
+  set_tests_properties(foxglove_bridge_system PROPERTIES
+    FIXTURES_REQUIRED mcap_core LABELS system TIMEOUT 120 RUN_SERIAL TRUE
+    ENVIRONMENT "FOXGLOVE_NODE_MODULES=${HARC_NPM_DIR}/node_modules"
+    PASS_REGULAR_EXPRESSION "foxglove bridge system test: OK")
+endif()

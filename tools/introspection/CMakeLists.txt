@@ -12,6 +12,7 @@ harc_test(cdr_codec_test SOURCES test/cdr_codec_test.cpp DEPS harc::introspectio
 
 harc_library(harc_introspection ALIAS harc::introspection
   SOURCES src/dds_types.cpp src/session.cpp src/type_lookup.cpp src/cli_support.cpp
+          src/service_call.cpp
   DEPS harc::introspection_core harc::introspection_codec harc::runtime harc::msgs fastrtps)
 harc_test(dds_types_test SOURCES test/dds_types_test.cpp DEPS harc::introspection)
 harc_test(session_test SOURCES test/session_test.cpp DEPS harc::introspection)

@@ -80,6 +80,16 @@ std::string Component::resolve(const std::string& name) const {
   return names::resolve(name, instance_);
 }
 
+std::shared_ptr<detail::ServiceClient> Component::create_generic_client(
+    const std::string& name, std::unique_ptr<eprosima::fastdds::dds::TopicDataType> request_type,
+    std::unique_ptr<eprosima::fastdds::dds::TopicDataType> reply_type) {
+  if (listing_only_) return nullptr;
+  auto client = detail::ServiceClient::create(env(), resolve(name), std::move(request_type),
+                                              std::move(reply_type));
+  keep(client);
+  return client;
+}
+
 void Component::keep(std::shared_ptr<void> endpoint) {
   std::lock_guard<std::mutex> lock(state_mutex_);
   endpoints_.push_back(std::move(endpoint));

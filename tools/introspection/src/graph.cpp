@@ -149,6 +149,30 @@ std::vector<TopicSummary> Graph::topics(bool all) const {
   return out;
 }
 
+std::vector<ServiceSummary> Graph::services() const {
+  const std::string prefix = "rq/", suffix = "Request";
+  std::map<std::string, ServiceSummary> by_name;
+  std::map<std::string, std::set<std::string>> types;
+  for (const auto& [guid, e] : endpoints_) {
+    const auto& t = e.topic;
+    if (t.size() <= prefix.size() + suffix.size() || t.rfind(prefix, 0) != 0 ||
+        t.compare(t.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const std::string name =
+        "/" + t.substr(prefix.size(), t.size() - prefix.size() - suffix.size());
+    auto& s = by_name[name];
+    s.name = name;
+    (e.is_writer ? s.clients : s.servers) += 1;
+    types[name].insert(e.type_name);
+  }
+  std::vector<ServiceSummary> out;
+  for (auto& [n, s] : by_name) {
+    s.request_types.assign(types[n].begin(), types[n].end());
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 std::vector<Endpoint> Graph::endpoints(const std::string& topic) const {
   std::vector<Endpoint> out;
   for (const auto& [guid, e] : endpoints_) {

@@ -196,6 +196,13 @@ class Component {
       std::function<typename Srv::Response(const typename Srv::Request&)> handler);
   template <class Srv>
   Client<Srv> create_client(const std::string& name);
+  /// A service client for types known only at run time (bridges, generic tools): the
+  /// request and reply TopicDataTypes are the generated ones (msg::TypeRegistry's
+  /// make_type), and call() takes and hands out samples of them (their createData()).
+  /// nullptr in listing mode.
+  std::shared_ptr<detail::ServiceClient> create_generic_client(
+      const std::string& name, std::unique_ptr<eprosima::fastdds::dds::TopicDataType> request_type,
+      std::unique_ptr<eprosima::fastdds::dds::TopicDataType> reply_type);
 
   bool listing_only() const { return listing_only_; }
 

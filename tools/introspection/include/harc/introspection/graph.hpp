@@ -62,6 +62,14 @@ struct TopicSummary {
   std::vector<std::string> hosts;  ///< distinct hosts with endpoints on it
 };
 
+/// A service as its request topic shows it: "rq/<name>Request" (ROS 2's naming).
+struct ServiceSummary {
+  std::string name;                        ///< "/can_bridge/enable"
+  std::vector<std::string> request_types;  ///< wire names ("std_srvs::srv::dds_::Trigger_Request_")
+  int servers = 0;                         ///< readers of the request topic
+  int clients = 0;                         ///< writers of the request topic
+};
+
 struct Incompatibility {
   Endpoint writer;
   Endpoint reader;
@@ -82,6 +90,8 @@ class Graph {
   /// and hidden topics (a name part starting with '_', as ROS 2 hides them).
   std::vector<TopicSummary> topics(bool all = false) const;
   std::vector<Endpoint> endpoints(const std::string& topic) const;
+  /// Services sorted by name, from the endpoints of their request topics.
+  std::vector<ServiceSummary> services() const;
   /// Every writer/reader pair on `topic` that cannot match, and why. Type names must be
   /// equal too (Fast DDS 2.9 drops a type mismatch silently).
   std::vector<Incompatibility> incompatibilities(const std::string& topic) const;
