@@ -9,4 +9,9 @@ target_compile_options(harc PRIVATE ${HARC_WARNINGS})
 
 # Introspection, launch and bag subcommands (issue 3).
 target_sources(harc PRIVATE topic_command.cpp bag_command.cpp launch_command.cpp node_command.cpp param_command.cpp)
+# The rest of the ROS 2 command line (issue 17).
+target_sources(harc PRIVATE service_command.cpp interface_command.cpp)
 target_link_libraries(harc PRIVATE harc::introspection harc::launch harc::bag)
+
+# Bash completion (subcommands, live topics, services and nodes).
+install(FILES completion/harc.bash DESTINATION share/bash-completion/completions RENAME harc)

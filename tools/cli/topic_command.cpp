@@ -1,4 +1,4 @@
-// harc topic list|info|echo|hz|bw|delay|pub: looks at DDS topics from a terminal, without
+// harc topic list|info|echo|hz|bw|delay|pub|type|find: looks at DDS topics from a terminal, without
 // compile-time knowledge of their types (see tools/introspection).
 #include <harc/base/file.hpp>
 #include <harc/base/yaml.hpp>
@@ -18,6 +18,7 @@
 #include <deque>
 #include <iostream>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -37,6 +38,8 @@ constexpr const char* kUsage =
     "       harc topic delay TOPIC [--window N] [--duration S]\n"
     "       harc topic pub TOPIC TYPE YAML [--rate HZ | --once] [-n N] [--qos "
     "reliable|sensor|latched|control[:MS]]\n"
+    "       harc topic type TOPIC\n"
+    "       harc topic find TYPE\n"
     "common options: --domain N, --wait S (discovery time, default 2 s)\n"
     "TOPIC is a ROS-style name (/walker/odom); TYPE is pkg/msg/Name or a wire name;\n"
     "YAML is the message (`harc topic pub TOPIC TYPE --template` prints its shape).\n";
@@ -433,6 +436,35 @@ int pub(const Args& a) {
   return 0;
 }
 
+int type(const Args& a) {
+  if (a.positionals().size() != 2) throw UsageError("topic type needs exactly one TOPIC");
+  const auto topic = to_dds_topic(a.positionals()[1]);
+  Session s(session_options(a, "type"));
+  const auto g = discover(s, a, topic);
+  const auto endpoints = g.endpoints(topic);
+  if (endpoints.empty()) return unknown_topic(std::cerr, g, topic);
+  std::set<std::string> types;
+  for (const auto& e : endpoints) types.insert(display_type(e.type_name));
+  for (const auto& t : types) std::cout << t << "\n";
+  return 0;
+}
+
+int find(const Args& a) {
+  if (a.positionals().size() != 2) throw UsageError("topic find needs exactly one TYPE");
+  const std::string& wanted = a.positionals()[1];  // pkg/msg/Name or the wire name
+  Session s(session_options(a, "find"));
+  const auto g = discover(s, a);
+  for (const auto& t : g.topics()) {
+    for (const auto& type : t.types) {
+      if (type == wanted || display_type(type) == wanted) {
+        std::cout << display_topic(t.topic) << "\n";
+        break;
+      }
+    }
+  }
+  return 0;
+}
+
 int topic_main(const std::vector<std::string>& argv) {
   install_shutdown_handlers();
   const auto meter_as = [](const char* what) {
@@ -445,7 +477,9 @@ int topic_main(const std::vector<std::string>& argv) {
                          {"hz", meter_as("hz")},
                          {"bw", meter_as("bw")},
                          {"delay", meter_as("delay")},
-                         {"pub", pub}});
+                         {"pub", pub},
+                         {"type", type},
+                         {"find", find}});
 }
 
 }  // namespace
