@@ -82,6 +82,57 @@ check "param get" 0 '^20' -- "$HARC" param get demo_talker rate_hz --timeout 8
 check "param set rejected with the reason" 1 "rejected by /demo_talker: .*read-only" -- "$HARC" param set demo_talker rate_hz 5 --timeout 8
 check "param on a missing node" 1 'no component /nobody answers' -- "$HARC" param list nobody --timeout 1
 
+# --- issue 17: services, interfaces, topic type/find, param dump/load, completion ----------
+# The walker's CAN simulator and bridge: std_srvs/Trigger services and dynamic parameters.
+"$HARC" run walker_can_sim can_bridge --process robot >"$work/robot.log" 2>&1 &
+robot=$!
+sleep 1
+check "service list" 0 '^/can_bridge/enable$' -- "$HARC" service list --wait 4
+check "service list -t" 0 '^/can_bridge/enable \[std_srvs/srv/Trigger\]$' -- "$HARC" service list -t --wait 4
+check "service type" 0 '^std_srvs/srv/Trigger$' -- "$HARC" service type /can_bridge/enable
+check "service type unknown: exit 1 and the closest names" 1 'unknown service /can_bridge/enabl.*did you mean' -- "$HARC" service type /can_bridge/enabl --wait 3
+check "service call Trigger" 0 '^success: true$' -- "$HARC" service call /can_bridge/enable std_srvs/srv/Trigger
+check "service call prints the request" 0 '^requester: making request: std_srvs/srv/Trigger_Request' -- "$HARC" service call /can_bridge/disable std_srvs/srv/Trigger '{}'
+check "service call: a wrong field names it" 2 'unknown field \(expected one of structure_needs_at_least_one_member\)' -- "$HARC" service call /can_bridge/enable std_srvs/srv/Trigger '{x: 1}'
+check "service call: not a service type" 2 "'std_msgs/msg/String' is not a service type" -- "$HARC" service call /can_bridge/enable std_msgs/msg/String
+check "service call: nobody serves it" 1 'no server answers' -- "$HARC" service call /nobody std_srvs/srv/Trigger --timeout 0.5
+check "interface list: messages" 0 '^    std_msgs/msg/String$' -- "$HARC" interface list
+check "interface list: services" 0 '^    std_srvs/srv/Trigger$' -- "$HARC" interface list
+check "interface show a message" 0 'string data' -- "$HARC" interface show std_msgs/msg/String
+check "interface show a service: request --- response" 0 '^---$' -- "$HARC" interface show std_srvs/srv/Trigger
+check "interface show unknown" 1 'unknown type std_msgs/msg/Strin; did you mean' -- "$HARC" interface show std_msgs/msg/Strin
+check "topic type" 0 '^std_msgs/msg/String$' -- "$HARC" topic type /chatter
+check "topic type unknown" 1 'unknown topic /chatte' -- "$HARC" topic type /chatte --wait 2
+check "topic find" 0 '^/chatter$' -- "$HARC" topic find std_msgs/msg/String
+check "param dump" 0 '^  ros__parameters:$' -- "$HARC" param dump walker_can_sim --timeout 8
+# Round trip: a dump, changed, loaded by `harc run --params` and dumped again.
+"$HARC" param dump demo_talker --timeout 8 | sed -e 's/^demo_talker:/talker2:/' -e 's/rate_hz: .*/rate_hz: 7.0/' >"$work/talker2.yaml"
+"$HARC" run demo_talker:talker2 --params "$work/talker2.yaml" --process t2 >"$work/t2.log" 2>&1 &
+t2=$!
+sleep 1
+check "param dump loads back with harc run --params" 0 '^7' -- "$HARC" param get talker2 rate_hz --timeout 8
+"$HARC" param dump talker2 --timeout 8 >"$work/talker2.again.yaml"
+check "param dump of the reloaded node is the file" 0 '^$' -- diff "$work/talker2.yaml" "$work/talker2.again.yaml"
+kill -INT $t2; wait $t2
+"$HARC" param dump walker_can_sim --timeout 8 | sed 's/hand_torque_right: .*/hand_torque_right: 1.25/' >"$work/sim.yaml"
+check "param load sets what changed" 0 'Set parameter hand_torque_right successful' -- "$HARC" param load walker_can_sim "$work/sim.yaml" --timeout 8
+check "param load took effect" 0 '^1.25$' -- "$HARC" param get walker_can_sim hand_torque_right --timeout 8
+sed -i 's/seed: .*/seed: 99/' "$work/sim.yaml"
+check "param load of a read-only parameter fails with the reason" 1 'Set parameter seed failed: .*read-only' -- "$HARC" param load walker_can_sim "$work/sim.yaml" --timeout 8
+echo "walker_can_sim: [" >"$work/broken.yaml"
+check "param load of a malformed file" 2 'broken.yaml' -- "$HARC" param load walker_can_sim "$work/broken.yaml"
+check "param load of a file without the node" 1 'has no parameters for demo_talker' -- "$HARC" param load demo_talker "$work/sim.yaml" --timeout 8
+kill -INT $robot; wait $robot
+# Bash completion: commands, and live topics.
+complete_words() {  # complete_words WORD... : what completing the last word offers
+  bash -c 'source "$1"; shift; COMP_WORDS=("$@"); COMP_CWORD=$(( $# - 1 )); _harc; printf "%s\n" "${COMPREPLY[@]}"' _ \
+    "$(dirname "$0")/../../tools/cli/completion/harc.bash" "$@"
+}
+check "completion: commands" 0 '^service$' -- complete_words "$HARC" ser
+check "completion: subcommands" 0 '^dump$' -- complete_words "$HARC" param d
+check "completion: live topics" 0 '^/chatter$' -- complete_words "$HARC" topic echo /ch
+check "completion: live nodes" 0 '^demo_talker$' -- complete_words "$HARC" param list demo_t
+
 # bag record -> info -> play -> echo
 check "bag record" 0 'recorded [0-9]+ messages on 2 topics' -- "$HARC" bag record /chatter /harc/health -o "$work/run.mcap" --duration 4 --chunk-kb 2
 check "bag info lists channels and counts" 0 'Topic: /chatter \| Type: std_msgs/msg/String \| Count: [0-9]+' -- "$HARC" bag info "$work/run.mcap"
