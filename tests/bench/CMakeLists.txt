@@ -26,3 +26,9 @@ if(TARGET harc::skeleton_dl)
       HARC_SKELETON_MODEL_DIR="${CMAKE_SOURCE_DIR}/components/skeleton_forecaster/models")
   endif()
 endif()
+# foxglove_bridge (issue 17): DDS publish → WebSocket client, 1 kHz JointState and 256 KiB at
+# 10 Hz; latency p50/p99, loss and the bridge's CPU.
+if(TARGET harc_component_foxglove_bridge)
+  harc_benchmark(foxglove_bridge_bench SOURCES foxglove_bridge_bench.cpp
+    DEPS harc::runtime harc::msgs harc::foxglove_core COMPONENTS foxglove_bridge)
+endif()

@@ -113,6 +113,9 @@ class WebSocketServer::Impl::Connection : public std::enable_shared_from_this<Co
   Connection(tcp::socket socket, ClientId id, Impl& server)
       : ws_(std::move(socket)), id_(id), server_(server), queue_(server.options().queue) {
     beast::error_code ec;
+    // Small message frames go out at once: with Nagle's algorithm a 100-byte JointState
+    // waited for the previous frame's ACK (delayed ACK: up to 40 ms).
+    beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ec);
     const auto peer = beast::get_lowest_layer(ws_).socket().remote_endpoint(ec);
     if (!ec) remote_ = peer.address().to_string() + ":" + std::to_string(peer.port());
   }
