@@ -63,3 +63,9 @@ processes:
     parameters: [params/sim_planner.yaml]
     depends_on: [ur, human]
     respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
+  # The live view (issue 17): Foxglove or Lichtblick on ws://localhost:8765 (the bridge listens
+  # on 127.0.0.1 only), with the layout deploy/foxglove/harc_sim_layout.json.
+  - name: foxglove
+    host: local
+    components: [foxglove_bridge]
+    respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 4000}
