@@ -84,7 +84,8 @@ check "param on a missing node" 1 'no component /nobody answers' -- "$HARC" para
 
 # --- issue 17: services, interfaces, topic type/find, param dump/load, completion ----------
 # The walker's CAN simulator and bridge: std_srvs/Trigger services and dynamic parameters.
-"$HARC" run walker_can_sim can_bridge --process robot >"$work/robot.log" 2>&1 &
+# From the repository root: the bridge's default device file is deploy/walker/walker_can.yaml.
+(cd "$(dirname "$0")/../.." && exec "$HARC" run walker_can_sim can_bridge --process robot) >"$work/robot.log" 2>&1 &
 robot=$!
 sleep 1
 check "service list" 0 '^/can_bridge/enable$' -- "$HARC" service list --wait 4

@@ -19,7 +19,9 @@ trap cleanup EXIT
 fail() { echo "FAIL $*"; for f in "$work"/*.log; do echo "--- $f"; tail -20 "$f"; done; exit 1; }
 
 port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
-"$HARC" run demo_talker walker_can_sim can_bridge --process robot -p demo_talker.rate_hz:=100 \
+# From the repository root: the bridge's default device file is deploy/walker/walker_can.yaml.
+(cd "$(dirname "$0")/../.." &&
+  exec "$HARC" run demo_talker walker_can_sim can_bridge --process robot -p demo_talker.rate_hz:=100) \
   >"$work/robot.log" 2>&1 &
 pids+=($!)
 python3 -c 'print("{seq: 1, sent_ns: 0, data: [" + ", ".join(["7"] * 262144) + "]}")' >"$work/blob.yaml"
