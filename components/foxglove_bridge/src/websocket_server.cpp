@@ -19,7 +19,7 @@ namespace net = boost::asio;
 namespace beast = boost::beast;
 namespace http = beast::http;
 namespace websocket = beast::websocket;
-using tcp = net::ip::tcp;
+using Tcp = net::ip::tcp;
 
 /// Whether a Sec-WebSocket-Protocol list ("a, b") names `wanted`.
 bool offers(std::string_view list, const std::string& wanted) {
@@ -47,7 +47,7 @@ class WebSocketServer::Impl {
     beast::error_code ec;
     const auto address = net::ip::make_address(options_.address, ec);
     if (ec) throw IoError("foxglove bridge: invalid address '" + options_.address + "'");
-    const tcp::endpoint endpoint(address, options_.port);
+    const Tcp::endpoint endpoint(address, options_.port);
     const auto fail = [&](const char* what) {
       throw IoError("foxglove bridge: cannot " + std::string(what) + " " + options_.address + ":" +
                     std::to_string(options_.port) + ": " + ec.message());
@@ -101,7 +101,7 @@ class WebSocketServer::Impl {
   ServerOptions options_;
   ServerHandlers handlers_;
   net::io_context ioc_{1};
-  tcp::acceptor acceptor_;
+  Tcp::acceptor acceptor_;
   std::thread thread_;
   mutable std::mutex mutex_;
   std::map<ClientId, std::shared_ptr<Connection>> clients_;
@@ -110,12 +110,12 @@ class WebSocketServer::Impl {
 
 class WebSocketServer::Impl::Connection : public std::enable_shared_from_this<Connection> {
  public:
-  Connection(tcp::socket socket, ClientId id, Impl& server)
+  Connection(Tcp::socket socket, ClientId id, Impl& server)
       : ws_(std::move(socket)), id_(id), server_(server), queue_(server.options().queue) {
     beast::error_code ec;
     // Small message frames go out at once: with Nagle's algorithm a 100-byte JointState
     // waited for the previous frame's ACK (delayed ACK: up to 40 ms).
-    beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ec);
+    beast::get_lowest_layer(ws_).socket().set_option(Tcp::no_delay(true), ec);
     const auto peer = beast::get_lowest_layer(ws_).socket().remote_endpoint(ec);
     if (!ec) remote_ = peer.address().to_string() + ":" + std::to_string(peer.port());
   }
@@ -153,7 +153,7 @@ class WebSocketServer::Impl::Connection : public std::enable_shared_from_this<Co
     net::post(ws_.get_executor(), [self = shared_from_this()] {
       beast::error_code ec;
       auto& socket = beast::get_lowest_layer(self->ws_).socket();
-      socket.shutdown(tcp::socket::shutdown_both, ec);
+      socket.shutdown(Tcp::socket::shutdown_both, ec);
       socket.close(ec);
       self->closed();
     });
@@ -286,7 +286,7 @@ class WebSocketServer::Impl::Connection : public std::enable_shared_from_this<Co
 };
 
 void WebSocketServer::Impl::accept() {
-  acceptor_.async_accept(ioc_, [this](beast::error_code ec, tcp::socket socket) {
+  acceptor_.async_accept(ioc_, [this](beast::error_code ec, Tcp::socket socket) {
     if (ec == net::error::operation_aborted) return;
     if (!ec) {
       std::shared_ptr<Connection> connection;
