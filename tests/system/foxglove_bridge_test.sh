@@ -46,6 +46,17 @@ echo "$info" | grep "foxglove\." | sed 's/^ */bridge counter: /'
 [ -n "$dropped" ] && [ "$dropped" -gt 0 ] || fail "no dropped frames counted for the stalled client"
 echo "ok   the stalled client's drops are counted: $dropped"
 
+# Simulated time: a second bridge on --clock sim forwards /clock as time messages.
+port2=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
+"$HARC" topic pub /clock rosgraph_msgs/msg/Clock '{clock: {sec: 42, nanosec: 5}}' --rate 20 \
+  >"$work/clock.log" 2>&1 &
+pids+=($!)
+"$HARC" run foxglove_bridge --process foxglove_sim --clock sim -p foxglove_bridge.port:=$port2 \
+  >"$work/bridge_sim.log" 2>&1 &
+pids+=($!)
+for _ in $(seq 100); do grep -q "Foxglove WebSocket server on" "$work/bridge_sim.log" && break; sleep 0.1; done
+node "$CHECK" "ws://127.0.0.1:$port2" --time || fail "simulated time"
+
 start=$(date +%s%N)
 kill -INT $bridge
 wait $bridge

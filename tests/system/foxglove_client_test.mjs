@@ -72,6 +72,21 @@ const cdrString = (b, at) => {
   return new TextDecoder().decode(b.subarray(at + 4, at + 4 + n - 1));
 };
 
+// --time: a bridge under simulated time sends /clock as time messages, and says so.
+if (process.argv[3] === "--time") {
+  const t = connect();
+  const times = [];
+  t.client.on("time", (x) => times.push(x.timestamp));
+  check(await until(() => t.info !== null, 5000), "serverInfo received (simulated time)");
+  check(t.info && t.info.capabilities.includes("time"), "capability 'time' under simulated time");
+  check(await until(() => times.length >= 2, 8000) && times[0] === 42000000005n,
+        `time messages carry /clock (${times.length} received, first ${times[0]} ns)`);
+  t.client.close();
+  if (problems.length) process.exit(1);
+  console.log("foxglove client: OK");
+  process.exit(0);
+}
+
 const a = connect();
 check(await until(() => a.info !== null, 5000), "serverInfo received");
 const caps = a.info ? a.info.capabilities : [];
