@@ -45,6 +45,10 @@ constexpr const char* kMessageEncoding = "cdr";
 /// return (the same text `harc bag record` writes into MCAP).
 constexpr const char* kSchemaEncoding = "ros2idl";
 constexpr const char* kClockType = "rosgraph_msgs::msg::dds_::Clock_";
+// What one client may hold: each subscription costs a frame per sample, each client channel a
+// DDS writer.
+constexpr std::size_t kMaxSubscriptionsPerClient = 4096;
+constexpr std::size_t kMaxPublicationsPerClient = 256;
 
 std::vector<std::regex> compile(const std::vector<std::string>& patterns, const char* what,
                                 const std::function<void(const std::string&)>& fail) {
@@ -366,6 +370,12 @@ class FoxgloveBridge final : public Component {
                       "subscribe: unknown channel " + std::to_string(e.channel_id));
           continue;
         }
+        if (client.subscriptions.size() >= kMaxSubscriptionsPerClient) {
+          send_status(c, StatusLevel::kError,
+                      "subscribe: at most " + std::to_string(kMaxSubscriptionsPerClient) +
+                          " subscriptions per client");
+          continue;
+        }
         if (client.subscriptions.count(e.subscription_id)) {
           send_status(c, StatusLevel::kWarning,
                       "subscribe: subscription id " + std::to_string(e.subscription_id) +
@@ -461,6 +471,14 @@ class FoxgloveBridge final : public Component {
       } catch (const harc::Error& e) {
         refuse(e.what());
         continue;
+      }
+      {
+        std::lock_guard<std::mutex> g(mutex_);
+        if (clients_[c].publications.size() >= kMaxPublicationsPerClient) {
+          refuse("at most " + std::to_string(kMaxPublicationsPerClient) +
+                 " client channels per client");
+          continue;
+        }
       }
       if (!allowed(client_topics_, intro::display_topic(dds_topic))) {
         refuse("clients may not publish on this topic (client_topic_whitelist)");
