@@ -8,6 +8,7 @@
 set -u
 HARC=$(readlink -f "$1"); CHECK=$2
 export HARC_DOMAIN_ID=$(( 100 + $$ % 30 ))
+export FOXGLOVE_HARC=$HARC
 work=$(mktemp -d /tmp/harc_foxglove.XXXXXX)
 pids=()
 cleanup() {
@@ -40,10 +41,10 @@ sleep 2  # discovery
 
 node "$CHECK" "ws://127.0.0.1:$port" || fail "Foxglove client checks"
 
-info=$("$HARC" node info foxglove_bridge 2>&1)
+info=$("$HARC" node info foxglove_bridge --wait 6 2>&1)
 dropped=$(echo "$info" | sed -n 's/^ *foxglove.frames_dropped: \([0-9]*\)$/\1/p')
 echo "$info" | grep "foxglove\." | sed 's/^ */bridge counter: /'
-[ -n "$dropped" ] && [ "$dropped" -gt 0 ] || fail "no dropped frames counted for the stalled client"
+[ -n "$dropped" ] && [ "$dropped" -gt 0 ] || { echo "$info"; fail "no dropped frames counted for the stalled client"; }
 echo "ok   the stalled client's drops are counted: $dropped"
 
 # Simulated time: a second bridge on --clock sim forwards /clock as time messages.

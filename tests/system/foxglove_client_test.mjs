@@ -4,9 +4,10 @@
 // and set (and a refused value), client publishing (allowed, malformed, refused), and a
 // stalled client that must not slow another client down.
 //   node foxglove_client_test.mjs ws://127.0.0.1:PORT
-// Needs FOXGLOVE_NODE_MODULES (npm_setup.sh's node_modules). Prints "ok"/"FAIL"/"note" lines,
+// Needs FOXGLOVE_NODE_MODULES (npm_setup.sh's node_modules) and FOXGLOVE_HARC (the harc binary). Prints "ok"/"FAIL"/"note" lines,
 // "foxglove client: OK" and exit 0 when every check passed.
 import { createRequire } from "node:module";
+import { execFile } from "node:child_process";
 
 const require = createRequire(process.env.FOXGLOVE_NODE_MODULES + "/");
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
@@ -209,7 +210,15 @@ const rateOver = async (ms) => {
   await sleep(ms);
   return ((count(a, chatterSub) - n0) * 1000) / ms;
 };
-const before_hz = await rateOver(3000);
+// The publisher's own rate, as `harc topic hz` measures it on DDS (FOXGLOVE_HARC: the binary).
+const publisherHz = (seconds) => new Promise((resolve) => {
+  execFile(process.env.FOXGLOVE_HARC, ["topic", "hz", "/chatter", "--duration", String(seconds)],
+           (err, out) => {
+             const m = /average rate: ([0-9.]+) Hz/.exec(out || "");
+             resolve(m ? Number(m[1]) : 0);
+           });
+});
+const [before_hz, pub_before_hz] = await Promise.all([rateOver(3000), publisherHz(3)]);
 const b = connect();
 await until(() => channel(b, "/blob") && channel(b, "/chatter"), 5000);
 b.client.subscribe(channel(b, "/blob").id);
@@ -217,7 +226,10 @@ b.client.subscribe(channel(b, "/chatter").id);
 await sleep(300);
 b.ws._socket.pause();  // never reads again: the kernel buffers fill, then the bridge's queue
 await sleep(3000);
-const during_hz = await rateOver(3000);
+const [during_hz, pub_during_hz] = await Promise.all([rateOver(3000), publisherHz(3)]);
+check(pub_during_hz >= 0.9 * pub_before_hz && pub_before_hz > 50,
+      `publisher's /chatter rate on DDS with a stalled client: ${pub_during_hz.toFixed(1)} Hz ` +
+      `(before: ${pub_before_hz.toFixed(1)} Hz)`);
 check(during_hz >= 0.9 * before_hz && before_hz > 50,
       `other client's /chatter rate with a stalled client: ${during_hz.toFixed(1)} Hz ` +
       `(before: ${before_hz.toFixed(1)} Hz)`);
