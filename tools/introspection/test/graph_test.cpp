@@ -99,3 +99,29 @@ TEST(ClosestNames, SuggestsNearAndContainingNames) {
 
 }  // namespace
 }  // namespace harc::introspection
+
+namespace harc::introspection {
+namespace {
+
+TEST(Graph, ServicesComeFromTheirRequestTopics) {
+  Graph g;
+  auto server = ep("s1", "p1", false, "rq/can_bridge/enableRequest");
+  server.type_name = "std_srvs::srv::dds_::Trigger_Request_";
+  g.upsert_endpoint(server);
+  auto client = ep("c1", "p2", true, "rq/can_bridge/enableRequest");
+  client.type_name = "std_srvs::srv::dds_::Trigger_Request_";
+  g.upsert_endpoint(client);
+  g.upsert_endpoint(ep("r1", "p1", true, "rr/can_bridge/enableReply"));  // not a request topic
+  g.upsert_endpoint(ep("x1", "p1", false, "rq/Request"));                // no name
+  g.upsert_endpoint(ep("t1", "p1", true, "rt/chatter"));
+  const auto services = g.services();
+  ASSERT_EQ(services.size(), 1u);
+  EXPECT_EQ(services[0].name, "/can_bridge/enable");
+  EXPECT_EQ(services[0].servers, 1);
+  EXPECT_EQ(services[0].clients, 1);
+  EXPECT_EQ(services[0].request_types,
+            std::vector<std::string>{"std_srvs::srv::dds_::Trigger_Request_"});
+}
+
+}  // namespace
+}  // namespace harc::introspection
