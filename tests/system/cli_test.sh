@@ -126,7 +126,7 @@ check "param load of a file without the node" 1 'has no parameters for demo_talk
 kill -INT $robot; wait $robot
 # Bash completion: commands, and live topics.
 complete_words() {  # complete_words WORD... : what completing the last word offers
-  bash -c 'source "$1"; shift; COMP_WORDS=("$@"); COMP_CWORD=$(( $# - 1 )); _harc; printf "%s\n" "${COMPREPLY[@]}"' _ \
+  HARC_COMPLETION_WAIT=4 bash -c 'source "$1"; shift; COMP_WORDS=("$@"); COMP_CWORD=$(( $# - 1 )); _harc; printf "%s\n" "${COMPREPLY[@]}"' _ \
     "$(dirname "$0")/../../tools/cli/completion/harc.bash" "$@"
 }
 check "completion: commands" 0 '^service$' -- complete_words "$HARC" ser

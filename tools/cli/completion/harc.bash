@@ -1,13 +1,14 @@
 # bash completion for `harc`: commands and subcommands, and the topics, services and nodes of
-# the live graph (asked of the running system with a short discovery wait).
+# the live graph (asked of the running system with a short discovery wait:
+# $HARC_COMPLETION_WAIT seconds, default 1).
 # Installed as share/bash-completion/completions/harc; in a checkout:
 #   source tools/cli/completion/harc.bash
 _harc_live() {  # _harc_live HARC WHAT: topics | services | nodes | types
-  local harc=$1
+  local harc=$1 wait=${HARC_COMPLETION_WAIT:-1}
   case $2 in
-    topics) "$harc" topic list --wait 1 2>/dev/null ;;
-    services) "$harc" service list --wait 1 2>/dev/null ;;
-    nodes) "$harc" node list --wait 1 2>/dev/null | awk '{print $1}' | sed 's|^/||' ;;
+    topics) "$harc" topic list --wait "$wait" 2>/dev/null ;;
+    services) "$harc" service list --wait "$wait" 2>/dev/null ;;
+    nodes) "$harc" node list --wait "$wait" 2>/dev/null | awk '{print $1}' | sed 's|^/||' ;;
     types) "$harc" interface list 2>/dev/null | sed -n 's/^    //p' ;;
   esac
 }
