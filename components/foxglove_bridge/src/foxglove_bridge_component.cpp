@@ -127,6 +127,7 @@ class FoxgloveBridge final : public Component {
       channels.swap(channels_);
       clients.swap(clients_);
     }
+    delete_retired();
     std::lock_guard<std::mutex> d(dds_mutex_);
     clock_sub_.reset();
     channels.clear();
@@ -194,6 +195,7 @@ class FoxgloveBridge final : public Component {
   // ---- discovery → advertisements (executor) ----------------------------------------------
 
   void refresh() {
+    delete_retired();
     const intro::Graph graph = session_->graph();
     std::map<std::string, Channel> channels;       // key → channel without id
     std::map<std::string, ServiceState> services;  // key → service without id
@@ -416,13 +418,20 @@ class FoxgloveBridge final : public Component {
     if (reader) retire_later(std::move(reader));
   }
 
-  /// A reader nobody needs any more, deleted on the executor (never under mutex_ and never
-  /// on the DDS thread that may be delivering to it).
+  /// A reader nobody needs any more: deleted by the next refresh() or the destructor, never
+  /// under mutex_ and never on the DDS thread that may be delivering to it.
   void retire_later(std::shared_ptr<intro::Session::Subscription> reader) {
-    executor().post([this, r = std::move(reader)]() mutable {
-      std::lock_guard<std::mutex> d(dds_mutex_);
-      r.reset();
-    });
+    std::lock_guard<std::mutex> r(retired_mutex_);
+    retired_.push_back(std::move(reader));
+  }
+  void delete_retired() {
+    std::vector<std::shared_ptr<intro::Session::Subscription>> retired;
+    {
+      std::lock_guard<std::mutex> r(retired_mutex_);
+      retired.swap(retired_);
+    }
+    std::lock_guard<std::mutex> d(dds_mutex_);
+    retired.clear();
   }
 
   /// DDS thread: one sample to every subscribed client.
@@ -756,6 +765,8 @@ class FoxgloveBridge final : public Component {
   std::unique_ptr<WebSocketServer> server_;
   std::mutex dds_mutex_;  // Session's entity creation and deletion
   std::shared_ptr<intro::Session::Subscription> clock_sub_;
+  std::mutex retired_mutex_;
+  std::vector<std::shared_ptr<intro::Session::Subscription>> retired_;
 
   std::mutex mutex_;  // what follows: client handlers, DDS threads and the executor share it
   StableIds channel_ids_;
