@@ -44,6 +44,9 @@ class CdrServiceCall {
   std::unique_ptr<eprosima::fastdds::dds::TopicDataType> make_response_type() const;
 
   /// Sends `request` (CDR) through `client` and waits up to `timeout` for the reply (CDR).
+  /// As `harc param` does, a request unanswered after timeout / 3 is sent again (at most three
+  /// times: a server's reply writer can match a moment after its request reader), so a server
+  /// that answers later than that may run one request more than once.
   /// @return nullopt with `why` set when the request does not decode as the request type, no
   /// server is matched, or no reply came in time.
   std::optional<std::vector<uint8_t>> call(detail::ServiceClient& client,
