@@ -16,3 +16,4 @@ harc_library(harc_introspection ALIAS harc::introspection
   DEPS harc::introspection_core harc::introspection_codec harc::runtime harc::msgs fastrtps)
 harc_test(dds_types_test SOURCES test/dds_types_test.cpp DEPS harc::introspection)
 harc_test(session_test SOURCES test/session_test.cpp DEPS harc::introspection)
+harc_test(service_call_test SOURCES test/service_call_test.cpp DEPS harc::introspection)
