@@ -13,6 +13,7 @@ const require = createRequire(process.env.FOXGLOVE_NODE_MODULES + "/");
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const WebSocket = require("ws");
 const { parseRos2idl } = require("@foxglove/ros2idl-parser");
+const { parse: parseRos2msg } = require("@foxglove/rosmsg");
 const { MessageReader, MessageWriter } = require("@foxglove/rosmsg2-serialization");
 
 const url = process.argv[2];
@@ -58,10 +59,10 @@ const channel = (s, topic) => [...s.channels.values()].find((c) => c.topic === t
 const service = (s, name) => [...s.services.values()].find((x) => x.name === name);
 const count = (s, sub) => (s.messages.get(sub) || []).length;
 
-// Foxglove's decoder chain, as Foxglove and Lichtblick run it on a ros2idl channel.
-function decoderFor(schema) {
+// Foxglove's decoder chain, as Foxglove and Lichtblick run it on a ros2msg or ros2idl channel.
+function decoderFor(schema, encoding = "ros2idl") {
   try {
-    const defs = parseRos2idl(schema);
+    const defs = encoding === "ros2msg" ? parseRos2msg(schema, { ros2: true }) : parseRos2idl(schema);
     return { reader: new MessageReader(defs), writer: new MessageWriter(defs) };
   } catch (e) {
     return { error: String(e.message || e).split("\n")[0] };
@@ -97,28 +98,29 @@ check(await until(() => channel(a, "/chatter") && channel(a, "/blob") &&
                         service(a, "/can_bridge/enable"), 10000),
       "channels /chatter and /blob and service /can_bridge/enable advertised");
 
-// 1. Every channel carries a schema; which of them Foxglove's parser accepts.
+// 1. Every channel carries a schema, as the bags do, and Foxglove's parser accepts every one.
 const channels = [...a.channels.values()];
 check(channels.every((c) => c.encoding === "cdr" && c.schema.length > 0 &&
-                            c.schemaEncoding === "ros2idl" && c.schemaName.includes("/msg/")),
-      `${channels.length} channels, each with encoding cdr and a ros2idl schema`);
-const unparsed = channels.filter((c) => decoderFor(c.schema).error);
-if (unparsed.length) {
-  note(`${unparsed.length}/${channels.length} schemas do not parse with @foxglove/ros2idl-parser ` +
-       `(issue 17 item 0), e.g. ${unparsed[0].schemaName}: ${decoderFor(unparsed[0].schema).error}`);
-}
+                            ["ros2msg", "ros2idl"].includes(c.schemaEncoding) &&
+                            c.schemaName.includes("/msg/")),
+      `${channels.length} channels, each with encoding cdr and a ros2msg or ros2idl schema`);
+const unparsed = channels.filter((c) => decoderFor(c.schema, c.schemaEncoding).error);
+check(unparsed.length === 0,
+      unparsed.length ? `${unparsed.length}/${channels.length} schemas do not parse, e.g. ` +
+                        `${unparsed[0].schemaName}: ` +
+                        decoderFor(unparsed[0].schema, unparsed[0].schemaEncoding).error
+                      : `all ${channels.length} schemas parse with Foxglove's parsers`);
 
 // 2. /chatter: decoded with Foxglove's decoder where its schema parses, else from the CDR.
 const chatter = channel(a, "/chatter");
 const chatterSub = a.client.subscribe(chatter.id);
 check(await until(() => count(a, chatterSub) >= 3, 5000), "/chatter messages received");
-const chatterDecoder = decoderFor(chatter.schema);
+const chatterDecoder = decoderFor(chatter.schema, chatter.schemaEncoding);
 const first = (a.messages.get(chatterSub) || [])[0];
-if (first) {
-  const text = chatterDecoder.reader ? chatterDecoder.reader.readMessage(first.data).data
-                                     : cdrString(first.data, 4);
-  check(/^Hello World: \d+$/.test(text),
-        `/chatter decoded (${chatterDecoder.reader ? "rosmsg2-serialization" : "raw CDR"}): '${text}'`);
+check(chatterDecoder.reader !== undefined, "/chatter schema gives a MessageReader");
+if (first && chatterDecoder.reader) {
+  const text = chatterDecoder.reader.readMessage(first.data).data;
+  check(/^Hello World: \d+$/.test(text), `/chatter decoded (rosmsg2-serialization): '${text}'`);
   check(first.timestamp > 0n, "messageData carries a receive timestamp");
 }
 
@@ -127,9 +129,8 @@ const blob = channel(a, "/blob");
 const blobSub = a.client.subscribe(blob.id);
 check(await until(() => count(a, blobSub) >= 2, 5000), "/blob messages received");
 for (const m of (a.messages.get(blobSub) || []).slice(0, 2)) {
-  const blobDecoder = decoderFor(blob.schema);
-  const n = blobDecoder.reader ? blobDecoder.reader.readMessage(m.data).data.length
-                               : view(m.data).getUint32(20, true);
+  const blobDecoder = decoderFor(blob.schema, blob.schemaEncoding);
+  const n = blobDecoder.reader ? blobDecoder.reader.readMessage(m.data).data.length : -1;
   check(n >= 262144 && m.data.length >= 24 + 262144,
         `/blob message of ${m.data.length} bytes holds ${n} data bytes`);
 }

@@ -41,8 +41,8 @@ namespace intro = harc::introspection;
 using nlohmann::json;
 
 constexpr const char* kMessageEncoding = "cdr";
-/// The encoding of the schemas msg::TypeRegistry::ros2idl_schema() and Session::schema_for()
-/// return (the same text `harc bag record` writes into MCAP).
+/// The encoding of the service schemas Session::schema_for() returns (rosidl's generated
+/// form); topics carry what Session::mcap_schema_for() gives, as the bags do.
 constexpr const char* kSchemaEncoding = "ros2idl";
 constexpr const char* kClockType = "rosgraph_msgs::msg::dds_::Clock_";
 // What one client may hold: each subscription costs a frame per sample, each client channel a
@@ -205,11 +205,13 @@ class FoxgloveBridge final : public Component {
       const std::string topic = intro::display_topic(t.topic);
       if (!allowed(topics_, topic)) continue;
       for (const auto& type : t.types) {
-        const std::string schema = session_->schema_for(type);
-        if (schema.empty()) continue;  // no type information: nothing a client could decode
+        // The schema the bags carry (ros2msg where harc knows the type), so a live view and
+        // a recording decode alike.
+        auto schema = session_->mcap_schema_for(type);
+        if (!schema) continue;  // no type information: nothing a client could decode
         channels.emplace(t.topic + '\n' + type,
-                         Channel{0, topic, kMessageEncoding, intro::display_type(type), schema,
-                                 kSchemaEncoding});
+                         Channel{0, topic, kMessageEncoding, intro::display_type(type),
+                                 std::move(schema->text), schema->encoding});
       }
     }
     if (sim_time_ && !clock_sub_) subscribe_clock(graph);
