@@ -4,7 +4,8 @@ find_package(Torch REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 harc_library(harc_skeleton ALIAS harc::skeleton
-  SOURCES src/skeleton.cpp src/sequence_io.cpp src/synthetic.cpp src/dataset.cpp src/baselines.cpp
+  SOURCES src/skeleton.cpp src/sequence_io.cpp src/synthetic.cpp src/synthetic_body.cpp
+          src/synthetic_workcell.cpp src/dataset.cpp src/baselines.cpp
           src/pca.cpp src/gmm.cpp src/dtw.cpp src/gmr.cpp src/dct.cpp src/segmentation.cpp
           src/gmm_forecaster.cpp src/evaluation.cpp src/online.cpp
   DEPS Eigen3::Eigen)

@@ -1,8 +1,12 @@
 #include "harc/skeleton/sequence_io.hpp"
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <regex>
 #include <sstream>
 #include <vector>
 
@@ -87,7 +91,20 @@ Sequence read_hsk(std::istream& in, const std::string& src) {
              "', expected 'kinect_v2_25' (convert Azure Kinect data with read_ha4m_export)");
   Sequence seq;
   seq.subject = expect_key(in, src, line_no, "subject");
-  seq.frame_id = expect_key(in, src, line_no, "frame_id");
+  {  // optional "workcell <id>" (the layout of the recording), then frame_id
+    std::string k, v;
+    if (!next_content_line(in, line, line_no)) fail(src, line_no, "missing header line 'frame_id'");
+    std::istringstream ls(line);
+    ls >> k >> v;
+    if (k == "workcell" && !v.empty()) {
+      seq.workcell = v;
+      seq.frame_id = expect_key(in, src, line_no, "frame_id");
+    } else if (k == "frame_id" && !v.empty()) {
+      seq.frame_id = v;
+    } else {
+      fail(src, line_no, "expected 'frame_id <value>' (or 'workcell <id>'), got '" + line + "'");
+    }
+  }
   seq.fps = parse_double(expect_key(in, src, line_no, "fps"), src, line_no);
   if (seq.fps <= 0.0) fail(src, line_no, "fps must be > 0");
   const double frames_d = parse_double(expect_key(in, src, line_no, "frames"), src, line_no);
@@ -130,8 +147,10 @@ Sequence read_hsk_file(const std::string& path) {
 }
 
 void write_hsk(std::ostream& out, const Sequence& seq) {
-  out << "harc-skeleton 1\nlayout kinect_v2_25\nsubject " << seq.subject << "\nframe_id "
-      << seq.frame_id << "\nfps " << seq.fps << "\nframes " << seq.frames.size() << "\n";
+  out << "harc-skeleton 1\nlayout kinect_v2_25\nsubject " << seq.subject << "\n";
+  if (!seq.workcell.empty()) out << "workcell " << seq.workcell << "\n";
+  out << "frame_id " << seq.frame_id << "\nfps " << seq.fps << "\nframes " << seq.frames.size()
+      << "\n";
   out << "# t tracking x0 y0 z0 ... x24 y24 z24 (Kinect v2 order, metres)\n";
   out << std::fixed;
   for (const auto& fr : seq.frames) {
@@ -213,6 +232,66 @@ Sequence read_ha4m_export_file(const std::string& path, const std::string& subje
   std::ifstream in(path);
   if (!in) throw SkeletonError("cannot open HA4M export '" + path + "'");
   return read_ha4m_export(in, subject, path);
+}
+
+std::string subject_from_recording(const std::string& name, const std::string& pattern) {
+  std::regex re;
+  try {
+    re = std::regex(pattern, std::regex::ECMAScript);
+  } catch (const std::regex_error& e) {
+    throw SkeletonError("subject pattern '" + pattern +
+                        "' is not a regular expression: " + e.what());
+  }
+  std::smatch m;
+  if (!std::regex_search(name, m, re))
+    throw SkeletonError("recording name '" + name + "' does not match the subject pattern '" +
+                        pattern + "' (HA4M names look like IDU001V001)");
+  const std::string subject = m.size() > 1 ? m[1].str() : m[0].str();
+  if (subject.empty())
+    throw SkeletonError("subject pattern '" + pattern + "' gives an empty subject for '" + name +
+                        "'");
+  return subject;
+}
+
+Pose depth_camera_to_z_up(const Pose& cam, const CameraMount& mount) {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  const double s = std::sin(mount.pitch_deg * kDeg), c = std::cos(mount.pitch_deg * kDeg);
+  Eigen::Matrix3d level;  // rows: world x, y, z in camera coordinates
+  level << 1, 0, 0, 0, -s, c, 0, -c, -s;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(mount.yaw_deg * kDeg, Eigen::Vector3d::UnitZ()) * level;
+  Pose out = cam * R.transpose();
+  out.col(2).array() += mount.height_m;
+  return out;
+}
+
+void depth_camera_to_z_up(Sequence& seq, const CameraMount& mount) {
+  if (seq.frame_id != "azure_depth_camera")
+    throw SkeletonError("depth_camera_to_z_up: sequence of " + seq.subject + " is in frame '" +
+                        seq.frame_id + "', expected 'azure_depth_camera'");
+  for (auto& f : seq.frames) f.position = depth_camera_to_z_up(f.position, mount);
+  seq.frame_id = "z_up";
+}
+
+std::vector<Sequence> load_ha4m_folder(const std::string& dir, const std::string& pattern,
+                                       const CameraMount& mount) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw SkeletonError("HA4M folder '" + dir + "' does not exist");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const auto ext = e.path().extension().string();
+    if (e.is_regular_file() && (ext == ".txt" || ext == ".csv")) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw SkeletonError("no *.txt / *.csv HA4M exports in '" + dir + "'");
+  std::vector<Sequence> out;
+  for (const auto& f : files) {
+    Sequence seq =
+        read_ha4m_export_file(f.string(), subject_from_recording(f.stem().string(), pattern));
+    depth_camera_to_z_up(seq, mount);
+    out.push_back(std::move(seq));
+  }
+  return out;
 }
 
 }  // namespace harc::skeleton

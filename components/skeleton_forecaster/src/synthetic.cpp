@@ -7,17 +7,12 @@
 #include <string>
 
 #include "harc/skeleton/error.hpp"
+#include "synthetic_body.hpp"
 
 namespace harc::skeleton {
 namespace {
 
-using Vec3 = Eigen::Vector3d;
-constexpr double kPi = 3.14159265358979323846;
-
-double min_jerk(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
-}
+using namespace synth;
 
 // A wrist move: min-jerk from p0 to p1 over [t0, t1] with a vertical arc `lift`; an optional
 // circular "screwing" motion of radius `circle_r` at `circle_hz` superimposed while it lasts.
@@ -53,17 +48,6 @@ struct HandTrack {
   double end_time() const { return moves.empty() ? 0.0 : moves.back().t1; }
 };
 
-struct Body {
-  double spine1, spine2, neck, head, shoulder_w, hip_w, upper_arm, forearm, hand, tip, thumb, thigh,
-      shank, foot;
-};
-
-Body make_body(const SubjectProfile& s) {
-  const double h = s.height_scale, a = s.height_scale * s.arm_scale;
-  return {0.22 * h, 0.24 * h, 0.07 * h, 0.16 * h, 0.18 * h, 0.09 * h, 0.29 * a,
-          0.26 * a, 0.08 * a, 0.07 * a, 0.05 * a, 0.43 * h, 0.43 * h, 0.14 * h};
-}
-
 struct Layout {  // workbench in world coordinates (z up, y forward, x right)
   double table_z;
   Vec3 bins[4];
@@ -88,24 +72,6 @@ Layout make_layout(const SubjectProfile& s, double root_z, std::mt19937_64& rng)
   L.rest_r = on_table(0.17, 0.02, 0.04);
   L.face = Vec3(0.0, 0.08, root_z + 0.62 * s.height_scale);
   return L;
-}
-
-Vec3 two_bone_elbow(const Vec3& shoulder, Vec3& wrist, double a, double b, const Vec3& pole) {
-  Vec3 d = wrist - shoulder;
-  double dist = d.norm();
-  const double lo = std::abs(a - b) + 1e-3, hi = a + b - 1e-3;
-  if (dist > hi) {  // out of reach: the wrist stops at full stretch
-    wrist = shoulder + d * (hi / dist);
-    d = wrist - shoulder;
-    dist = hi;
-  }
-  dist = std::max(dist, lo);
-  const Vec3 u = d.normalized();
-  const double cos_a = std::clamp((a * a + dist * dist - b * b) / (2 * a * dist), -1.0, 1.0);
-  Vec3 v = pole - pole.dot(u) * u;
-  if (v.norm() < 1e-6) v = Vec3(0, 0, -1) - u.z() * u;
-  v.normalize();
-  return shoulder + a * cos_a * u + a * std::sqrt(1 - cos_a * cos_a) * v;
 }
 
 // Builds the schedule of both wrists plus head/torso events for one session.
@@ -243,13 +209,6 @@ class Planner {
   double unscripted_;
 };
 
-std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E019ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
 Vec3 shift_at(const std::vector<Move>& shifts, double t) {
   Vec3 cur = Vec3::Zero();
   for (const auto& m : shifts) {
@@ -261,6 +220,22 @@ Vec3 shift_at(const std::vector<Move>& shifts, double t) {
 }
 
 }  // namespace
+
+const char* to_string(Preset p) { return p == Preset::kThesis ? "thesis" : "workcell"; }
+
+Preset parse_preset(const std::string& s) {
+  if (s == "thesis") return Preset::kThesis;
+  if (s == "workcell") return Preset::kWorkcell;
+  throw SkeletonError("unknown generator preset '" + s + "' (thesis | workcell)");
+}
+
+int workcell_of(const GeneratorConfig& cfg, int subject_index, int session) {
+  if (cfg.workcells < 2 || cfg.held_out_workcells < 1 || cfg.held_out_workcells >= cfg.workcells)
+    throw SkeletonError("generator: need workcells >= 2 and 1 <= held_out_workcells < workcells");
+  const int seen = cfg.workcells - cfg.held_out_workcells;
+  if (subject_index % 4 == 3) return seen + (subject_index / 4 + session) % cfg.held_out_workcells;
+  return (subject_index + 3 * session) % seen;
+}
 
 SubjectProfile sample_subject(const GeneratorConfig& cfg, int index) {
   std::mt19937_64 rng(mix(cfg.seed, static_cast<std::uint64_t>(index) * 2 + 1));
@@ -275,12 +250,21 @@ SubjectProfile sample_subject(const GeneratorConfig& cfg, int index) {
   s.noise_m = cfg.noise_scale * (0.003 + 0.006 * u(rng));
   s.drop_rate = cfg.noise_scale * (0.5 + 1.5 * u(rng));
   s.bench_offset_y = -0.05 + 0.12 * u(rng);
+  if (cfg.preset == Preset::kWorkcell) {
+    // seated/standing × handedness balanced within every role of the split (index mod 4)
+    const int group = (index / 4) % 4;
+    s.seated = (group & 1) != 0;
+    s.left_handed = (group & 2) != 0;
+    s.speed = 0.7 + 0.7 * u(rng);
+    s.noise_m = cfg.noise_scale * (0.004 + 0.008 * u(rng));
+  }
   return s;
 }
 
 Sequence generate_session(const GeneratorConfig& cfg, const SubjectProfile& subj, int session) {
   if (cfg.fps <= 0 || cfg.seconds_per_session <= 0)
     throw SkeletonError("generator: fps and seconds_per_session must be > 0");
+  if (cfg.preset == Preset::kWorkcell) return generate_workcell_session(cfg, subj, session);
   std::mt19937_64 rng(mix(mix(cfg.seed, static_cast<std::uint64_t>(subj.index) * 2 + 2),
                           static_cast<std::uint64_t>(session)));
   const Body B = make_body(subj);
@@ -289,7 +273,6 @@ Sequence generate_session(const GeneratorConfig& cfg, const SubjectProfile& subj
   Planner planner(subj, L, rng, cfg.unscripted_rate);
   const Schedule sch = planner.plan(cfg.seconds_per_session);
 
-  std::normal_distribution<double> n01(0.0, 1.0);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   // rare lost-person bursts
   std::vector<std::pair<double, double>> lost;
@@ -303,9 +286,7 @@ Sequence generate_session(const GeneratorConfig& cfg, const SubjectProfile& subj
   seq.fps = cfg.fps;
   const int n = static_cast<int>(cfg.seconds_per_session * cfg.fps);
   seq.frames.reserve(static_cast<std::size_t>(n));
-  Pose bias = Pose::Zero();            // slowly varying per-joint tracking error (AR(1))
-  std::array<int, kJoints> dropped{};  // frames left of a dropout burst
-  Pose last = Pose::Zero();
+  KinectSensor sensor(subj, cfg.noise_scale);
   const double sway_f = 0.1 + 0.15 * u01(rng), sway_ph = 6.28 * u01(rng);
 
   for (int i = 0; i < n; ++i) {
@@ -314,96 +295,10 @@ Sequence generate_session(const GeneratorConfig& cfg, const SubjectProfile& subj
     root += shift_at(sch.root_shift, t);
     root.x() += (subj.seated ? 0.005 : 0.02) * std::sin(2 * kPi * sway_f * t + sway_ph);
     Vec3 wl = sch.left.at(t, L.rest_l), wr = sch.right.at(t, L.rest_r);
-    // torso: lean forward for far targets, turn towards the busier hand
-    const double reach = 0.85 * (B.upper_arm + B.forearm);
-    const Vec3 sh0 = root + Vec3(0, 0, B.spine1 + B.spine2);
-    const double need = std::max({0.0, (wl - sh0).norm() - reach, (wr - sh0).norm() - reach});
-    const double lean = std::clamp(0.12 + 1.6 * need, 0.0, 0.7);
-    const Vec3 mid = 0.5 * (wl + wr);
-    const double yaw = 0.35 * std::atan2(mid.x() - root.x(), std::max(0.1, mid.y() - root.y()));
-    const Eigen::Matrix3d R =
-        (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(-lean, Vec3::UnitX()))
-            .toRotationMatrix();
-    const Eigen::Matrix3d Ry = Eigen::AngleAxisd(0.6 * yaw, Vec3::UnitZ()).toRotationMatrix();
-    Pose P;
-    auto set = [&](int j, const Vec3& v) { P.row(j) = v.transpose(); };
-    set(kSpineBase, root);
-    const Vec3 spine_mid = root + R * Vec3(0, 0, B.spine1);
-    const Vec3 spine_sh = root + R * Vec3(0, 0, B.spine1 + B.spine2);
-    set(kSpineMid, spine_mid);
-    set(kSpineShoulder, spine_sh);
-    const Vec3 neck = spine_sh + R * Vec3(0, 0.01, B.neck);
-    set(kNeck, neck);
-    const Vec3 look = (sch.right.moves.empty() ? wr : wr) - neck;  // head pitches towards the work
-    const double pitch = std::clamp(0.5 * std::atan2(-look.z(), std::max(0.1, look.y())), 0.0, 0.5);
-    set(kHead, neck + Ry * Eigen::AngleAxisd(-pitch, Vec3::UnitX()) * Vec3(0, 0.02, B.head));
-    const Vec3 shl = spine_sh + R * Vec3(-B.shoulder_w, 0, -0.02),
-               shr = spine_sh + R * Vec3(B.shoulder_w, 0, -0.02);
-    set(kShoulderL, shl);
-    set(kShoulderR, shr);
-    auto arm = [&](const Vec3& sh, Vec3 w, double side, int je, int jw, int jh, int jt, int jth) {
-      const Vec3 e = two_bone_elbow(sh, w, B.upper_arm, B.forearm, Vec3(0.7 * side, -0.25, -1.0));
-      const Vec3 fwd = (w - e).normalized();
-      Vec3 hand_dir = (fwd + Vec3(0, 0, -0.35)).normalized();
-      set(je, e);
-      set(jw, w);
-      const Vec3 h = w + B.hand * hand_dir;
-      set(jh, h);
-      set(jt, h + B.tip * hand_dir);
-      const Vec3 inward = Vec3(-side, 0, 0.4).normalized();
-      set(jth, w + 0.6 * B.hand * hand_dir +
-                   B.thumb * (inward - inward.dot(hand_dir) * hand_dir).normalized());
-    };
-    arm(shl, wl, -1.0, kElbowL, kWristL, kHandL, kHandTipL, kThumbL);
-    arm(shr, wr, 1.0, kElbowR, kWristR, kHandR, kHandTipR, kThumbR);
-    const Eigen::Matrix3d Rp = Eigen::AngleAxisd(0.3 * yaw, Vec3::UnitZ()).toRotationMatrix();
-    for (int side = -1; side <= 1; side += 2) {
-      const bool left = side < 0;
-      const Vec3 hip = root + Rp * Vec3(side * B.hip_w, 0, -0.04);
-      Vec3 knee, ankle;
-      if (subj.seated) {
-        knee = hip + Vec3(side * 0.05, B.thigh * 0.97, 0.03);
-        ankle = knee + Vec3(0, 0.08, -B.shank);
-      } else {
-        knee = hip + Vec3(side * 0.02, 0.03, -B.thigh);
-        ankle = knee + Vec3(0, -0.03, -B.shank);
-      }
-      set(left ? kHipL : kHipR, hip);
-      set(left ? kKneeL : kKneeR, knee);
-      set(left ? kAnkleL : kAnkleR, ankle);
-      set(left ? kFootL : kFootR, ankle + Vec3(side * 0.02, B.foot, -0.04));
-    }
-    // sensor model
-    Frame fr;
-    fr.t = t;
+    const Pose P = body_pose(B, subj.seated, root, wl, wr);
     bool is_lost = false;
     for (const auto& [a, b] : lost) is_lost = is_lost || (t >= a && t < b);
-    for (int j = 0; j < kJoints; ++j) {
-      const bool distal = j == kHandL || j == kHandR || j == kHandTipL || j == kHandTipR ||
-                          j == kThumbL || j == kThumbR || j == kWristL || j == kWristR;
-      const double k = distal ? 1.6 : 1.0;
-      for (int c = 0; c < 3; ++c)
-        bias(j, c) = 0.97 * bias(j, c) + 0.243 * 0.004 * cfg.noise_scale * k * n01(rng);
-      auto& d = dropped[static_cast<std::size_t>(j)];
-      const double base_rate = (distal ? 0.004 : 0.0004) * subj.drop_rate;
-      if (d == 0 && u01(rng) < base_rate) d = 3 + static_cast<int>(27 * u01(rng));
-      Vec3 meas = P.row(j).transpose() + bias.row(j).transpose() +
-                  subj.noise_m * k * Vec3(n01(rng), n01(rng), n01(rng));
-      Tracking st = Tracking::kTracked;
-      if (d > 0) {
-        --d;
-        // Kinect keeps reporting a guess for a dropped joint: the last value plus a wander
-        st = u01(rng) < 0.5 ? Tracking::kNotTracked : Tracking::kInferred;
-        meas = last.row(j).transpose() + 0.01 * Vec3(n01(rng), n01(rng), n01(rng));
-      }
-      if (is_lost) st = Tracking::kNotTracked;
-      fr.position.row(j) = meas.transpose();
-      fr.tracking[static_cast<std::size_t>(j)] = st;
-    }
-    if (i == 0) last = fr.position;
-    for (int j = 0; j < kJoints; ++j)
-      if (fr.tracking[static_cast<std::size_t>(j)] == Tracking::kTracked)
-        last.row(j) = fr.position.row(j);
+    const Frame fr = sensor.measure(P, t, is_lost, rng);
     seq.frames.push_back(fr);
   }
   return seq;

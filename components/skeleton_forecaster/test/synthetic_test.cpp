@@ -5,6 +5,7 @@
 #include <set>
 
 #include "harc/skeleton/dataset.hpp"
+#include "harc/skeleton/error.hpp"
 
 using namespace harc::skeleton;
 
@@ -94,4 +95,87 @@ TEST(Dataset, WindowsSkipLostPersonAndFillDroppedJoints) {
   EXPECT_EQ(d.filled[0][50].row(kWristL), d.filled[0][49].row(kWristL));
   EXPECT_FALSE(d.valid[0][50][kWristL]);
   EXPECT_GT(d.windows.size(), 100u);
+}
+
+namespace {
+GeneratorConfig workcell_config(double seconds) {
+  GeneratorConfig g;
+  g.preset = Preset::kWorkcell;
+  g.seconds_per_session = seconds;
+  return g;
+}
+}  // namespace
+
+TEST(SyntheticWorkcell, DeterministicPerSeedAndDifferentFromTheThesisPreset) {
+  GeneratorConfig g = workcell_config(6);
+  const auto a = generate_session(g, sample_subject(g, 5), 1);
+  const auto b = generate_session(g, sample_subject(g, 5), 1);
+  ASSERT_EQ(a.frames.size(), 180u);
+  for (std::size_t i = 0; i < a.frames.size(); ++i) {
+    EXPECT_EQ(a.frames[i].position, b.frames[i].position);
+    EXPECT_EQ(a.frames[i].tracking, b.frames[i].tracking);
+  }
+  EXPECT_EQ(a.workcell, b.workcell);
+  g.seed = 2;
+  EXPECT_GT((generate_session(g, sample_subject(g, 5), 1).frames[120].position -
+             a.frames[120].position)
+                .norm(),
+            1e-3);
+  GeneratorConfig t = workcell_config(6);
+  t.preset = Preset::kThesis;
+  EXPECT_GT((generate_session(t, sample_subject(t, 5), 1).frames[120].position -
+             a.frames[120].position)
+                .norm(),
+            1e-3);
+  EXPECT_EQ(parse_preset("workcell"), Preset::kWorkcell);
+  EXPECT_THROW(parse_preset("hard"), harc::skeleton::SkeletonError);
+}
+
+TEST(SyntheticWorkcell, TestSubjectsWorkInHeldOutWorkcellsAndGroupsAreBalanced) {
+  GeneratorConfig g = workcell_config(3);
+  g.subjects = 32;
+  const Split sp = split_by_subject(generate_dataset(g));
+  std::set<std::string> seen, held_out;
+  for (const auto* part : {&sp.train, &sp.val})
+    for (const auto& s : *part) seen.insert(s.workcell);
+  for (const auto& s : sp.test) held_out.insert(s.workcell);
+  EXPECT_EQ(seen.size(), 4u);
+  EXPECT_EQ(held_out.size(), 2u);
+  for (const auto& w : held_out) EXPECT_FALSE(seen.count(w)) << w;
+  // seated/standing × handedness: every role of the split has every group equally often
+  for (int role = 0; role < 4; ++role) {
+    int groups[4] = {};
+    for (int i = role; i < g.subjects; i += 4) {
+      const SubjectProfile p = sample_subject(g, i);
+      ++groups[(p.seated ? 1 : 0) + (p.left_handed ? 2 : 0)];
+    }
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(groups[k], 2) << "role " << role << " group " << k;
+  }
+}
+
+TEST(SyntheticWorkcell, TrackingErrorsLikeTheAzureKinect) {
+  // Over two minutes: arms swap sides (the left wrist reported right of the right wrist in
+  // the body's own frame while the hands are apart), joints jump ≥ 8 cm within a frame while
+  // reported tracked, and frames freeze (every joint exactly repeated).
+  GeneratorConfig g = workcell_config(120);
+  g.noise_scale = 1.0;
+  const auto seq = generate_session(g, sample_subject(g, 2), 0);
+  int jumps = 0, frozen = 0, swapped = 0;
+  for (std::size_t i = 1; i < seq.frames.size(); ++i) {
+    const Frame& f = seq.frames[i];
+    const Frame& p = seq.frames[i - 1];
+    if (f.position == p.position) ++frozen;
+    for (int j : {kWristL, kWristR, kHandTipL, kHandTipR})
+      if (f.tracking[static_cast<std::size_t>(j)] == Tracking::kTracked &&
+          p.tracking[static_cast<std::size_t>(j)] == Tracking::kTracked &&
+          (f.position.row(j) - p.position.row(j)).norm() > 0.08)
+        ++jumps;
+    const Eigen::RowVector3d across = f.position.row(kShoulderR) - f.position.row(kShoulderL);
+    const Eigen::RowVector3d across_prev = p.position.row(kShoulderR) - p.position.row(kShoulderL);
+    if (across.dot(across_prev) < 0) ++swapped;  // the shoulder line flipped within a frame
+  }
+  EXPECT_GT(jumps, 3);
+  EXPECT_GT(frozen, 3);
+  EXPECT_GT(swapped, 0);
+  EXPECT_LT(frozen, static_cast<int>(0.05 * seq.frames.size()));
 }

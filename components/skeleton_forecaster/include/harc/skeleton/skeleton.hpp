@@ -62,6 +62,7 @@ struct Frame {
 struct Sequence {
   std::string subject;  ///< subject id, the unit of the train/test split
   std::string frame_id = "world";
+  std::string workcell;  ///< layout of the recording (empty: unknown), for per-layout results
   double fps = 30.0;
   std::vector<Frame> frames;
 };

@@ -10,7 +10,20 @@
 // Kinematics: wrists follow minimum-jerk point-to-point moves with a lift arc while carrying,
 // elbows come from two-bone inverse kinematics with an outward-down pole, the torso leans and
 // turns towards far targets, the head looks at the active hand's goal.
+//
+// Two presets (GeneratorConfig::preset):
+//  - thesis: the data set of the first results table (one bench layout, fixed cycle order,
+//    point-to-point moves, Gaussian noise + drift + dropouts). Unchanged, so that table
+//    reproduces.
+//  - workcell: harder and closer to HA4M (synthetic_workcell.cpp): a workcell drawn per layout
+//    family (bin, fixture and tray positions, table height, camera pose) with the test subjects
+//    (index mod 4 = 3) in held-out families only, a varied task order, co-articulated
+//    (overlapping, superposed minimum-jerk) and two-handed moves, curved reaches, idle and
+//    unscripted motion, head and torso moving on their own, seated/standing × handedness
+//    balanced by subject index, and Azure-Kinect-like tracking errors: joint jumps,
+//    left/right arm swaps, flapping hand joints, frozen (dropped) frames.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "harc/skeleton/skeleton.hpp"
@@ -29,7 +42,13 @@ struct SubjectProfile {
   double bench_offset_y = 0.0;  ///< how far the person sits from the bench, m
 };
 
+enum class Preset { kThesis, kWorkcell };
+const char* to_string(Preset p);
+/// "thesis" | "workcell". @throws SkeletonError otherwise.
+Preset parse_preset(const std::string& s);
+
 struct GeneratorConfig {
+  Preset preset = Preset::kThesis;
   std::uint64_t seed = 1;
   int subjects = 24;
   int sessions = 2;                 ///< sequences per subject
@@ -37,12 +56,19 @@ struct GeneratorConfig {
   double fps = 30.0;
   double unscripted_rate = 0.08;  ///< probability that an unscripted motion follows a step
   double noise_scale = 1.0;       ///< scales every sensor noise and dropout
+  int workcells = 6;              ///< workcell preset: layout families
+  int held_out_workcells = 2;     ///< of them only the test subjects' (the last ones)
 };
+
+/// Workcell preset: the layout family of (subject, session). Test subjects (index mod 4 = 3)
+/// get one of the last `held_out_workcells` families, everybody else one of the others.
+int workcell_of(const GeneratorConfig& cfg, int subject_index, int session);
 
 /// Draws the profile of subject `index` (independent of how many subjects are generated).
 SubjectProfile sample_subject(const GeneratorConfig& cfg, int index);
 
-/// One session of one subject. subject id "S<index, 2 digits>".
+/// One session of one subject. subject id "S<index, 2 digits>"; workcell preset: workcell id
+/// "W<family>".
 Sequence generate_session(const GeneratorConfig& cfg, const SubjectProfile& subject, int session);
 
 /// Every session of subjects [0, cfg.subjects).
