@@ -7,7 +7,8 @@ harc_library(harc_skeleton ALIAS harc::skeleton
   SOURCES src/skeleton.cpp src/sequence_io.cpp src/synthetic.cpp src/synthetic_body.cpp
           src/synthetic_workcell.cpp src/dataset.cpp src/baselines.cpp
           src/pca.cpp src/gmm.cpp src/dtw.cpp src/gmr.cpp src/dct.cpp src/segmentation.cpp
-          src/gmm_forecaster.cpp src/evaluation.cpp src/online.cpp
+          src/gmm_forecaster.cpp src/evaluation.cpp src/online.cpp src/knn.cpp
+          src/guarded_forecaster.cpp
   DEPS Eigen3::Eigen)
 # -O3 for the dense maths. Not -march=native: Eigen's alignment (and so its allocation ABI)
 # depends on the instruction set, and this library's objects are freed by code compiled
@@ -27,6 +28,8 @@ foreach(tool generate train evaluate ablation plot)
   target_compile_options(skeleton_${tool} PRIVATE ${HARC_WARNINGS})
 endforeach()
 target_link_libraries(skeleton_plot PRIVATE ${OpenCV_LIBS})
+target_compile_definitions(skeleton_evaluate PRIVATE
+  HARC_SKELETON_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 
 harc_test(skeleton_core_test
   SOURCES test/skeleton_test.cpp test/sequence_io_test.cpp test/synthetic_test.cpp test/pca_test.cpp

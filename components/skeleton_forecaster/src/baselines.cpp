@@ -42,4 +42,36 @@ Forecast ConstantVelocity::predict(const Pose* history) const {
   return single(std::move(out));
 }
 
+DampedVelocity::DampedVelocity(int span, double tau) : span_(span), tau_(tau) {
+  if (span < 2 || span > kObserved)
+    throw SkeletonError("damped velocity span must be in [2, " + std::to_string(kObserved) +
+                        "], got " + std::to_string(span));
+  if (!(tau >= 0) || !std::isfinite(tau))
+    throw SkeletonError("damped velocity tau must be finite and >= 0, got " + std::to_string(tau));
+}
+
+Forecast DampedVelocity::predict(const Pose* history) const {
+  // least squares on u = k − ū over the last span frames: v = Σ u·x / Σ u², p̂ = x̄ + v·u_last
+  const int n = span_;
+  const double u_mean = 0.5 * (n - 1);
+  Pose mean = Pose::Zero(), num = Pose::Zero();
+  double den = 0;
+  for (int k = 0; k < n; ++k) {
+    const Pose& x = history[kObserved - n + k];
+    const double u = k - u_mean;
+    mean += x;
+    num += u * x;
+    den += u * u;
+  }
+  mean /= n;
+  const Pose v = num / den;
+  const Pose start = mean + u_mean * v;
+  std::vector<Pose> out(kHorizon);
+  for (int k = 0; k < kHorizon; ++k) {
+    const double gain = tau_ > 0 ? tau_ * (1.0 - std::exp(-(k + 1) / tau_)) : 0.0;
+    out[static_cast<std::size_t>(k)] = start + gain * v;
+  }
+  return single(std::move(out));
+}
+
 }  // namespace harc::skeleton

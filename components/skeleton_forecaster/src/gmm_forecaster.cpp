@@ -15,7 +15,7 @@ namespace harc::skeleton {
 namespace {
 
 constexpr char kMagic[8] = {'H', 'A', 'R', 'C', 'G', 'M', 'M', 'F'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: + familiarity guard; 1 still read
 constexpr const char* kLayout = "kinect_v2_25";
 using Vec75 = Eigen::Matrix<double, 3 * kJoints, 1>;
 
@@ -194,10 +194,24 @@ std::vector<Pose> GmmForecaster::decode(const Pose& current, const Eigen::Vector
   return out;
 }
 
-Forecast GmmForecaster::predict(const Pose* history) const {
+Eigen::VectorXd GmmForecaster::output_features(const Pose& current, const Pose* future) const {
+  return output_features_of(pca_, out_basis_, current, future);
+}
+
+double GmmForecaster::familiarity(const Pose* history) const {
+  double log_p = 0;
+  gmr_->responsibilities(input_features(history), &log_p);
+  return log_p / input_dim();
+}
+
+Forecast GmmForecaster::predict(const Pose* history) const { return predict(history, nullptr); }
+
+Forecast GmmForecaster::predict(const Pose* history, double* familiarity) const {
   const Eigen::VectorXd x = input_features(history);
   Eigen::VectorXd h;
-  const Eigen::VectorXd mean = gmr_->predict(x, &h);
+  double log_p = 0;
+  const Eigen::VectorXd mean = gmr_->predict(x, &h, &log_p);
+  if (familiarity) *familiarity = log_p / input_dim();
   const Pose& current = history[kObserved - 1];
   Forecast f;
   f.mean = decode(current, mean);
@@ -357,6 +371,11 @@ void GmmForecaster::write(std::ostream& out) const {
     w.mat(gmm_.means[static_cast<std::size_t>(k)]);
     w.sym_f32(gmm_.covs[static_cast<std::size_t>(k)]);
   }
+  w.i32(guard_.enabled ? 1 : 0);
+  w.f64(guard_.full_trust);
+  w.f64(guard_.no_trust);
+  w.i32(guard_.fallback_span);
+  w.f64(guard_.fallback_tau);
   if (!out) throw SkeletonError("GMM model: write failed");
 }
 
@@ -373,7 +392,7 @@ std::unique_ptr<GmmForecaster> GmmForecaster::read(std::istream& in, const std::
   if (std::memcmp(magic, kMagic, sizeof magic) != 0)
     r.fail("not a harc GMM forecaster model (bad magic)");
   const auto version = r.u32();
-  if (version != kVersion)
+  if (version != kVersion && version != 1)
     r.fail("GMM model version " + std::to_string(version) + ", this build reads version " +
            std::to_string(kVersion) + " (retrain it)");
   const std::string layout = r.str();
@@ -409,7 +428,21 @@ std::unique_ptr<GmmForecaster> GmmForecaster::read(std::istream& in, const std::
     g.means.push_back(r.mat(d, 1, "component mean"));
     g.covs.push_back(r.sym_f32(d, "component covariance"));
   }
-  return std::unique_ptr<GmmForecaster>(new GmmForecaster(cfg, std::move(pca), std::move(g)));
+  FamiliarityGuard guard;
+  if (version >= 2) {
+    guard.enabled = r.i32() != 0;
+    guard.full_trust = r.f64();
+    guard.no_trust = r.f64();
+    guard.fallback_span = r.i32();
+    guard.fallback_tau = r.f64();
+    if (guard.enabled && !(guard.no_trust < guard.full_trust))
+      r.fail("familiarity guard: no_trust must be below full_trust");
+    if (guard.fallback_span < 2 || guard.fallback_span > kObserved || guard.fallback_tau < 0)
+      r.fail("familiarity guard: fallback span must be in [2, 12] and tau >= 0");
+  }
+  auto m = std::unique_ptr<GmmForecaster>(new GmmForecaster(cfg, std::move(pca), std::move(g)));
+  m->guard_ = guard;
+  return m;
 }
 
 std::unique_ptr<GmmForecaster> GmmForecaster::load(const std::string& path) {

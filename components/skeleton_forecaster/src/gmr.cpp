@@ -35,7 +35,7 @@ Gmr::Gmr(const Gmm& g, int input_dim) : din_(input_dim), dout_(g.dim() - input_d
   }
 }
 
-Eigen::VectorXd Gmr::responsibilities(const Eigen::VectorXd& x) const {
+Eigen::VectorXd Gmr::responsibilities(const Eigen::VectorXd& x, double* log_marginal) const {
   const int K = size();
   Eigen::VectorXd lp(K);
   for (int k = 0; k < K; ++k)
@@ -44,7 +44,9 @@ Eigen::VectorXd Gmr::responsibilities(const Eigen::VectorXd& x) const {
                       .squaredNorm();
   const double mx = lp.maxCoeff();
   Eigen::VectorXd h = (lp.array() - mx).exp();
-  return h / h.sum();
+  const double total = h.sum();
+  if (log_marginal) *log_marginal = mx + std::log(total);
+  return h / total;
 }
 
 Eigen::VectorXd Gmr::conditional_mean(int k, const Eigen::VectorXd& x) const {
@@ -52,8 +54,9 @@ Eigen::VectorXd Gmr::conditional_mean(int k, const Eigen::VectorXd& x) const {
   return mu_out_[i] + reg_[i] * (x - mu_in_[i]);
 }
 
-Eigen::VectorXd Gmr::predict(const Eigen::VectorXd& x, Eigen::VectorXd* h_out) const {
-  const Eigen::VectorXd h = responsibilities(x);
+Eigen::VectorXd Gmr::predict(const Eigen::VectorXd& x, Eigen::VectorXd* h_out,
+                             double* log_marginal) const {
+  const Eigen::VectorXd h = responsibilities(x, log_marginal);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(dout_);
   for (int k = 0; k < size(); ++k)
     if (h(k) > 1e-12)

@@ -26,13 +26,13 @@ namespace harc::skeleton {
 class SkeletonForecasterComponent final : public harc::Component {
  public:
   explicit SkeletonForecasterComponent(harc::ComponentContext& ctx) : Component(ctx) {
-    method_name_ =
-        declare_parameter("method", "gmm", "forecasting method",
-                          harc::one_of({"zero_velocity", "constant_velocity", "gmm", "dct_mlp"}));
-    std::string model = declare_parameter(
-        "model_file", "",
-        "model for gmm / dct_mlp; empty: the committed default in " HARC_SKELETON_MODEL_DIR,
-        harc::file_path());
+    method_name_ = declare_parameter(
+        "method", kDefaultMethod, "forecasting method",
+        harc::one_of({"zero_velocity", "constant_velocity", "gmm", "gmm_guarded", "dct_mlp"}));
+    std::string model = declare_parameter("model_file", "",
+                                          "model for gmm / gmm_guarded / dct_mlp; empty: the "
+                                          "committed default in " HARC_SKELETON_MODEL_DIR,
+                                          harc::file_path());
     const int threads =
         declare_parameter("threads", 1, "libtorch threads (dct_mlp)", harc::range(1, 16));
     OnlineConfig oc;
@@ -41,10 +41,7 @@ class SkeletonForecasterComponent final : public harc::Component {
     oc.max_interpolated_frames = declare_parameter(
         "max_interpolated_frames", 3, "missing frames bridged by interpolation; longer gaps reset",
         harc::range(0, 10));
-    if (model.empty() && method_name_ == "gmm")
-      model = std::string(HARC_SKELETON_MODEL_DIR) + "/gmm_default.bin";
-    if (model.empty() && method_name_ == "dct_mlp")
-      model = std::string(HARC_SKELETON_MODEL_DIR) + "/dct_mlp_default.pt";
+    if (model.empty()) model = default_model_path(method_name_, HARC_SKELETON_MODEL_DIR);
     if (listing_only()) return;
     method_ =
         make_forecaster(method_name_, model, threads);  // a bad model file is a start-up error

@@ -6,6 +6,8 @@
 
 #include "harc/skeleton/error.hpp"
 #include "harc/skeleton/evaluation.hpp"
+#include "harc/skeleton/guarded_forecaster.hpp"
+#include "harc/skeleton/knn.hpp"
 #include "harc/skeleton/synthetic.hpp"
 
 using namespace harc::skeleton;
@@ -59,6 +61,13 @@ TEST(GmmForecaster, LearnsTheTaskBetterThanConstantVelocity) {
 
 TEST(GmmForecaster, ModelFileRoundTripsAndRejectsOtherFiles) {
   const auto m = GmmForecaster::train(data().train, small_cfg(ClusterInit::kKMeans));
+  FamiliarityGuard g;
+  g.enabled = true;
+  g.full_trust = -1.5;
+  g.no_trust = -4.0;
+  g.fallback_span = 6;
+  g.fallback_tau = 8.0;
+  m->set_guard(g);
   std::stringstream buf;
   m->write(buf);
   const std::string bytes = buf.str();
@@ -68,6 +77,11 @@ TEST(GmmForecaster, ModelFileRoundTripsAndRejectsOtherFiles) {
   const Forecast a = m->predict(h), b = r->predict(h);
   for (int k = 0; k < kHorizon; ++k)
     EXPECT_LT((a.mean[k] - b.mean[k]).cwiseAbs().maxCoeff(), 1e-3);  // float32 covariances
+  EXPECT_TRUE(r->guard().enabled);
+  EXPECT_EQ(r->guard().full_trust, -1.5);
+  EXPECT_EQ(r->guard().no_trust, -4.0);
+  EXPECT_EQ(r->guard().fallback_span, 6);
+  EXPECT_EQ(r->guard().fallback_tau, 8.0);
 
   auto fails_with = [](std::string text, const std::string& needle) {
     std::istringstream s(text);
@@ -80,8 +94,8 @@ TEST(GmmForecaster, ModelFileRoundTripsAndRejectsOtherFiles) {
     ADD_FAILURE() << "no error for " << needle;
   };
   std::string v2 = bytes;
-  v2[8] = 2;  // version field follows the 8-byte magic
-  fails_with(v2, "version 2");
+  v2[8] = 3;  // version field follows the 8-byte magic
+  fails_with(v2, "version 3");
   std::string other = bytes;
   other[0] = 'X';
   fails_with(other, "bad magic");
@@ -102,4 +116,109 @@ TEST(GmmForecaster, RejectsEmptyOrTooSmallTrainingSets) {
   c = small_cfg(ClusterInit::kKMeans);
   c.output_dct = 0;
   EXPECT_THROW(GmmForecaster::train(data().train, c), SkeletonError);
+}
+
+TEST(KnnForecaster, OneNeighbourOfATrainingWindowIsItsOwnFutureAndKAveragesThem) {
+  std::shared_ptr<const GmmForecaster> m =
+      GmmForecaster::train(data().train, small_cfg(ClusterInit::kKMeans));
+  Dataset few = data().train;
+  few.windows.resize(50);
+  KnnForecaster knn(m, few, 1);
+  EXPECT_EQ(knn.stored(), 50);
+  const Pose* h = few.history(few.windows[17]);
+  const auto own = m->decode(h[kObserved - 1], m->output_features(h[kObserved - 1], h + kObserved));
+  const Forecast f = knn.predict(h);
+  for (int k = 0; k < kHorizon; ++k) EXPECT_LT((f.mean[k] - own[k]).cwiseAbs().maxCoeff(), 1e-9);
+  knn.set_k(50);  // every stored window: the mean of all futures, decoded from this pose
+  Eigen::VectorXd mean_y =
+      Eigen::VectorXd::Zero(m->output_features(h[kObserved - 1], h + kObserved).size());
+  for (const auto& w : few.windows) {
+    const Pose* hw = few.history(w);
+    mean_y += m->output_features(hw[kObserved - 1], hw + kObserved) / 50.0;
+  }
+  const auto all = m->decode(h[kObserved - 1], mean_y);
+  const Forecast g = knn.predict(h);
+  for (int k = 0; k < kHorizon; ++k) EXPECT_LT((g.mean[k] - all[k]).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_THROW(knn.set_k(0), SkeletonError);
+}
+
+TEST(GuardedForecaster, TrustsFamiliarInputAndFallsBackOnUnfamiliarInput) {
+  auto trained = GmmForecaster::train(data().train, small_cfg(ClusterInit::kKMeans));
+  EXPECT_THROW(GuardedForecaster(std::shared_ptr<const GmmForecaster>(
+                   GmmForecaster::train(data().train, small_cfg(ClusterInit::kKMeans)))),
+               SkeletonError);  // no guard calibrated
+  trained->set_guard(calibrate_guard(*trained, data().test, 5, 10.0, 0.02, 1.0));
+  std::shared_ptr<const GmmForecaster> m(std::move(trained));
+  const GuardedForecaster guarded(m);
+  int trusted = 0;
+  for (const auto& w : data().test.windows)
+    trusted += guarded.trust(m->familiarity(data().test.history(w))) == 1.0;
+  EXPECT_GT(trusted, 0.95 * data().test.windows.size());  // ~98 % by construction
+  // unfamiliar: the person lies on its side (pose rotated 90° about the forward axis) and moves
+  std::vector<Pose> odd(kObserved + kHorizon);
+  const Pose* h = data().test.history(data().test.windows[5]);
+  Eigen::Matrix3d R;
+  R << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  for (int k = 0; k < kObserved; ++k) odd[k] = h[k] * R.transpose() + Pose::Constant(0.02 * k);
+  const double fam = m->familiarity(odd.data());
+  EXPECT_LT(fam, m->guard().no_trust);
+  const Forecast f = guarded.predict(odd.data());
+  const Forecast fb = DampedVelocity(5, 10.0).predict(odd.data());
+  ASSERT_EQ(f.hypotheses.size(), 4u);  // the GMM's 3 + the fallback
+  EXPECT_DOUBLE_EQ(f.probabilities[0], 1.0);
+  EXPECT_EQ(f.hypotheses[0][59], fb.mean[59]);
+  EXPECT_LT((f.mean[59] - fb.mean[59]).cwiseAbs().maxCoeff(), 1e-12);
+  // familiar input: the GMM's forecast and hypotheses, fallback at probability 0, last
+  const Pose* good = data().test.history(data().test.windows[0]);
+  ASSERT_EQ(guarded.trust(m->familiarity(good)), 1.0);
+  const Forecast g = guarded.predict(good), plain = m->predict(good);
+  EXPECT_EQ(g.mean[30], plain.mean[30]);
+  EXPECT_EQ(g.probabilities.back(), 0.0);
+  double sum = 0;
+  for (std::size_t k = 0; k < g.probabilities.size(); ++k) {
+    sum += g.probabilities[k];
+    if (k) {
+      EXPECT_LE(g.probabilities[k], g.probabilities[k - 1]);
+    }
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+}
+
+TEST(Evaluation, MixtureNllRewardsProbabilityOnTheRightHypothesisAndCisCoverTheMean) {
+  // an oracle that knows the truth puts it as hypothesis 2 with probability p
+  struct Oracle final : Forecaster {
+    const Dataset* d;
+    double p;
+    mutable std::size_t next = 0;
+    std::string name() const override { return "oracle"; }
+    Forecast predict(const Pose* history) const override {
+      const WindowRef& w = d->windows[next++];
+      std::vector<Pose> truth(kHorizon), wrong(kHorizon, history[kObserved - 1]);
+      for (int k = 0; k < kHorizon; ++k) truth[k] = d->future_frame(w, k).position;
+      Forecast f;
+      f.mean = truth;
+      f.hypotheses = {wrong, truth};
+      f.probabilities = {1 - p, p};
+      return f;
+    }
+  };
+  const Dataset& d = data().test;
+  const std::vector<double> sigma(kHorizon, 0.05);
+  Oracle sure, unsure;
+  sure.d = unsure.d = &d;
+  sure.p = 0.9;
+  unsure.p = 0.1;
+  std::vector<WindowScore> ws;
+  const MethodSummary a = evaluate(sure, d, 1, &sigma, &ws), b = evaluate(unsure, d, 1, &sigma);
+  EXPECT_LT(a.nll, b.nll);
+  EXPECT_NEAR(a.best_of_k_mm, 0.0, 1e-9);
+  ASSERT_EQ(ws.size(), static_cast<std::size_t>(a.windows));
+  const MethodSummary z = evaluate(ZeroVelocity(), d, 1, nullptr, &ws);
+  const GroupResult g = summarise(ws, d, [](int) { return true; });
+  EXPECT_NEAR(g.mean_mm, z.mean_mm, 1e-9);
+  EXPECT_LE(g.ci_lo_mm, g.mean_mm);
+  EXPECT_GE(g.ci_hi_mm, g.mean_mm);
+  EXPECT_LT(g.ci_lo_mm, g.ci_hi_mm);  // two test subjects differ
+  const GroupResult none = summarise(ws, d, [](int) { return false; });
+  EXPECT_EQ(none.windows, 0);
 }

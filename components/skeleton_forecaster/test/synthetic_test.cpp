@@ -117,16 +117,16 @@ TEST(SyntheticWorkcell, DeterministicPerSeedAndDifferentFromTheThesisPreset) {
   }
   EXPECT_EQ(a.workcell, b.workcell);
   g.seed = 2;
-  EXPECT_GT((generate_session(g, sample_subject(g, 5), 1).frames[120].position -
-             a.frames[120].position)
-                .norm(),
-            1e-3);
+  EXPECT_GT(
+      (generate_session(g, sample_subject(g, 5), 1).frames[120].position - a.frames[120].position)
+          .norm(),
+      1e-3);
   GeneratorConfig t = workcell_config(6);
   t.preset = Preset::kThesis;
-  EXPECT_GT((generate_session(t, sample_subject(t, 5), 1).frames[120].position -
-             a.frames[120].position)
-                .norm(),
-            1e-3);
+  EXPECT_GT(
+      (generate_session(t, sample_subject(t, 5), 1).frames[120].position - a.frames[120].position)
+          .norm(),
+      1e-3);
   EXPECT_EQ(parse_preset("workcell"), Preset::kWorkcell);
   EXPECT_THROW(parse_preset("hard"), harc::skeleton::SkeletonError);
 }

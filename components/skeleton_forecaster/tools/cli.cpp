@@ -56,35 +56,37 @@ void Args::only(const std::string& known) const {
       throw SkeletonError("unknown option --" + k + " (known: " + known + ")");
 }
 
+GeneratorConfig generator_config(const Args& a) {
+  GeneratorConfig g;
+  g.preset = parse_preset(a.str("preset", "thesis"));
+  g.seed = static_cast<std::uint64_t>(a.integer("seed", 7));
+  g.subjects = a.integer("subjects", 32);
+  g.sessions = a.integer("sessions", 2);
+  g.seconds_per_session = a.num("seconds", 90);
+  return g;
+}
+
 Split load_split(const Args& a) {
   std::vector<Sequence> all;
-  namespace fs = std::filesystem;
-  if (a.has("data") || a.has("ha4m")) {
-    const bool ha4m = a.has("ha4m");
-    const fs::path dir = ha4m ? a.str("ha4m", "") : a.str("data", "");
+  if (a.has("ha4m")) {
+    CameraMount mount;
+    mount.pitch_deg = a.num("camera-pitch", mount.pitch_deg);
+    mount.yaw_deg = a.num("camera-yaw", mount.yaw_deg);
+    mount.height_m = a.num("camera-height", mount.height_m);
+    all = load_ha4m_folder(a.str("ha4m", ""), a.str("subject-regex", kHa4mSubjectPattern), mount);
+  } else if (a.has("data")) {
+    namespace fs = std::filesystem;
+    const fs::path dir = a.str("data", "");
     if (!fs::is_directory(dir))
       throw SkeletonError("data folder '" + dir.string() + "' does not exist");
     std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(dir)) {
-      const auto ext = e.path().extension().string();
-      if (ha4m ? (ext == ".txt" || ext == ".csv") : ext == ".hsk") files.push_back(e.path());
-    }
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".hsk") files.push_back(e.path());
     std::sort(files.begin(), files.end());
-    for (const auto& f : files) {
-      const std::string stem = f.stem().string();
-      all.push_back(ha4m ? read_ha4m_export_file(f.string(), stem.substr(0, stem.find('_')))
-                         : read_hsk_file(f.string()));
-    }
-    if (all.empty())
-      throw SkeletonError("no " + std::string(ha4m ? "*.txt/*.csv" : "*.hsk") + " files in '" +
-                          dir.string() + "'");
+    for (const auto& f : files) all.push_back(read_hsk_file(f.string()));
+    if (all.empty()) throw SkeletonError("no *.hsk files in '" + dir.string() + "'");
   } else {
-    GeneratorConfig g;
-    g.seed = static_cast<std::uint64_t>(a.integer("seed", 7));
-    g.subjects = a.integer("subjects", 32);
-    g.sessions = a.integer("sessions", 2);
-    g.seconds_per_session = a.num("seconds", 90);
-    all = generate_dataset(g);
+    all = generate_dataset(generator_config(a));
   }
   Split s = split_by_subject(all);
   if (s.train.empty() || s.test.empty())

@@ -24,9 +24,15 @@ class Args {
   std::map<std::string, std::string> kv_;
 };
 
-/// Data options: --data DIR (*.hsk) | --ha4m DIR (*.txt/*.csv, subject = file name up to the
-/// first '_') | synthetic: --seed --subjects --sessions --seconds (defaults 7, 32, 2, 90).
-inline constexpr const char* kDataOptions = "data,ha4m,seed,subjects,sessions,seconds";
+/// Data options: --data DIR (*.hsk) | --ha4m DIR (*.txt/*.csv; subject from the file name by
+/// --subject-regex, default "^([A-Za-z]+[0-9]+)": IDU001V001 → IDU001; depth camera → z-up with
+/// --camera-pitch DEG (0) --camera-yaw DEG (180) --camera-height M (0)) | synthetic: --preset
+/// thesis|workcell --seed --subjects --sessions --seconds (defaults thesis, 7, 32, 2, 90).
+inline constexpr const char* kDataOptions =
+    "data,ha4m,subject-regex,camera-pitch,camera-yaw,camera-height,preset,seed,subjects,sessions,"
+    "seconds";
+/// The synthetic generator's configuration from the data options.
+GeneratorConfig generator_config(const Args& a);
 Split load_split(const Args& a);
 
 /// Runs `body`, printing a SkeletonError or other exception as "error: …" and returning 1.

@@ -1,29 +1,106 @@
 // skeleton_evaluate: every method on the held-out test subjects, one table (thesis Table 5.1
-// layout plus horizon points, best-of-K, top-hypothesis rate and inference time).
-// The constant-velocity span is chosen on the validation subjects, not on the test subjects.
-//   skeleton_evaluate --gmm models/gmm_default.bin --dct-mlp models/dct_mlp_default.pt [--every 3]
+// layout plus a subject-bootstrap 95 % CI, horizon points, best-of-K, mixture NLL,
+// top-hypothesis rate and inference time), then per test-subject group (seated/standing ×
+// handedness) and per workcell with CIs.
+// Every tuned baseline is tuned on the validation subjects only: constant-velocity span,
+// damped velocity (span × τ), kNN k. The NLL's σ_t is zero velocity's validation RMS error.
+//   skeleton_evaluate --gmm models/gmm_default.bin [--dct-mlp FILE] [--knn 1] [--default 1]
+//                     [--ood-preset workcell|thesis] [--every 3] [data options]
+// --default 1 adds the row "default": kDefaultMethod with the committed model, built exactly
+// as the skeleton_forecaster component builds it. --ood-preset P scores every method a second
+// time on the test subjects of generator preset P (motion the models were not trained on).
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
+#include <sstream>
 
 #include "cli.hpp"
+#include "harc/skeleton/error.hpp"
 #include "harc/skeleton/evaluation.hpp"
 #include "harc/skeleton/forecaster_factory.hpp"
+#include "harc/skeleton/guarded_forecaster.hpp"
+#include "harc/skeleton/knn.hpp"
+
+#ifndef HARC_SKELETON_MODEL_DIR
+#define HARC_SKELETON_MODEL_DIR "components/skeleton_forecaster/models"
+#endif
 
 using namespace harc::skeleton;
 
+namespace {
+
+struct Method {
+  std::string label;
+  std::shared_ptr<const Forecaster> f;
+};
+
+// Group label of a sequence: "seated/standing, right/left-handed" for synthetic subjects.
+std::string group_of(const GeneratorConfig* g, const Sequence& s) {
+  if (!g || s.subject.size() < 2 || s.subject[0] != 'S') return "all";
+  const SubjectProfile p = sample_subject(*g, std::stoi(s.subject.substr(1)));
+  return std::string(p.seated ? "seated" : "standing") + (p.left_handed ? " L" : " R");
+}
+
+void score(const std::vector<Method>& methods, const Dataset& test, int every,
+           const std::vector<double>& sigma, const GeneratorConfig* gen, const std::string& title,
+           std::ostream& out) {
+  std::vector<MethodSummary> rows;
+  std::vector<std::vector<WindowScore>> all(methods.size());
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    rows.push_back(evaluate(*methods[m].f, test, every, &sigma, &all[m]));
+    rows.back().method = methods[m].label;
+    const GroupResult g = summarise(all[m], test, [](int) { return true; });
+    rows.back().ci_lo_mm = g.ci_lo_mm;
+    rows.back().ci_hi_mm = g.ci_hi_mm;
+    std::cerr << "scored " << methods[m].label << ": " << rows.back().mean_mm << " mm\n";
+  }
+  out << "\n### " << title << "\n\n" << format_table(rows);
+  // per group and per workcell
+  std::map<std::string, std::vector<int>> groups;
+  for (std::size_t s = 0; s < test.sequences.size(); ++s) {
+    groups["group " + group_of(gen, test.sequences[s])].push_back(static_cast<int>(s));
+    if (!test.sequences[s].workcell.empty())
+      groups["workcell " + test.sequences[s].workcell].push_back(static_cast<int>(s));
+  }
+  out << "\nMPJPE mm [95 % subject-bootstrap CI] per test-subject group / workcell:\n\n| method |";
+  for (const auto& [name, seqs] : groups) out << ' ' << name << " |";
+  out << "\n|---|";
+  for (std::size_t i = 0; i < groups.size(); ++i) out << "---|";
+  out << "\n";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    out << "| " << methods[m].label << " |";
+    for (const auto& [name, seqs] : groups) {
+      const GroupResult g = summarise(all[m], test, [&](int s) {
+        return std::find(seqs.begin(), seqs.end(), s) != seqs.end();
+      });
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " %.1f [%.1f, %.1f] (%d subj.) |", g.mean_mm, g.ci_lo_mm,
+                    g.ci_hi_mm, g.subjects);
+      out << buf;
+    }
+    out << "\n";
+  }
+}
+
+}  // namespace
+
 static int run(const cli::Args& a) {
-  a.only(std::string("gmm,dct-mlp,every,out,threads,stride,") + cli::kDataOptions);
+  a.only(std::string("gmm,dct-mlp,knn,default,ood-preset,every,out,threads,stride,") +
+         cli::kDataOptions);
   if (a.has("help")) {
-    std::cout << "usage: skeleton_evaluate [--gmm FILE] [--dct-mlp FILE] [--every 3] [--out "
-                 "table.md] [--threads 1] [data options]\n";
+    std::cout << "usage: skeleton_evaluate [--gmm FILE] [--dct-mlp FILE] [--knn 1] [--default 1] "
+                 "[--ood-preset thesis|workcell] [--every 3] [--out table.md] [--threads 1] "
+                 "[data options]\n";
     return 0;
   }
   const Split split = cli::load_split(a);
+  const bool synthetic = !a.has("data") && !a.has("ha4m");
+  const GeneratorConfig gen = cli::generator_config(a);
   const int stride = a.integer("stride", 1), every = a.integer("every", 3);
   const Dataset val = make_dataset(split.val.empty() ? split.train : split.val, 6);
   const Dataset test = make_dataset(split.test, stride);
-  // good-faith tuning of the constant-velocity baseline on validation data
+  // good-faith tuning of the baselines on validation data
   int best_span = 1;
   double best = std::numeric_limits<double>::infinity();
   for (int span : {1, 2, 3, 5, 8, 11}) {
@@ -31,24 +108,68 @@ static int run(const cli::Args& a) {
     std::cout << "constant velocity span " << span << ": validation MPJPE " << e << " mm\n";
     if (e < best) best = e, best_span = span;
   }
-  std::vector<MethodSummary> rows;
-  rows.push_back(evaluate(ZeroVelocity(), test, every));
-  rows.push_back(evaluate(ConstantVelocity(best_span), test, every));
-  rows.back().method += " (span " + std::to_string(best_span) + ")";
-  if (a.has("gmm"))
-    rows.push_back(evaluate(*make_forecaster("gmm", a.str("gmm", "")), test, every));
+  std::string log;
+  const DampedVelocity damped = tune_damped_velocity(val, 2, &log);
+  std::cout << log << "damped velocity chosen: span " << damped.span() << ", tau " << damped.tau()
+            << " frames\n";
+  const std::vector<double> sigma = rms_per_horizon(ZeroVelocity(), val);
+
+  std::vector<Method> methods;
+  methods.push_back({"zero_velocity", std::make_shared<ZeroVelocity>()});
+  methods.push_back({"constant_velocity (span " + std::to_string(best_span) + ")",
+                     std::make_shared<ConstantVelocity>(best_span)});
+  char dv[64];
+  std::snprintf(dv, sizeof dv, "damped_velocity (span %d, τ %.0f)", damped.span(), damped.tau());
+  methods.push_back({dv, std::make_shared<DampedVelocity>(damped)});
+  std::shared_ptr<const GmmForecaster> gmm;
+  if (a.has("gmm")) {
+    gmm = GmmForecaster::load(a.str("gmm", ""));
+    if (a.integer("knn", 0)) {
+      const Dataset train = make_dataset(split.train, 2);
+      auto knn = std::make_shared<KnnForecaster>(gmm, train, 1);
+      int best_k = 1;
+      double best_e = std::numeric_limits<double>::infinity();
+      for (int k : {1, 5, 10, 20, 40, 80}) {
+        knn->set_k(k);
+        const double e = evaluate(*knn, val, 2).mean_mm;
+        std::cout << "kNN k " << k << " (" << knn->stored()
+                  << " training windows): validation MPJPE " << e << " mm\n";
+        if (e < best_e) best_e = e, best_k = k;
+      }
+      knn->set_k(best_k);
+      methods.push_back({"knn (k " + std::to_string(best_k) + ")", knn});
+    }
+    methods.push_back({"gmm", gmm});
+    if (gmm->guard().enabled)
+      methods.push_back({"gmm_guarded", std::make_shared<GuardedForecaster>(gmm)});
+  } else if (a.integer("knn", 0)) {
+    throw SkeletonError("--knn 1 needs --gmm FILE (it uses the GMM's features)");
+  }
   if (a.has("dct-mlp"))
-    rows.push_back(evaluate(
-        *make_forecaster("dct_mlp", a.str("dct-mlp", ""), a.integer("threads", 1)), test, every));
-  const std::string table = format_table(rows);
-  std::cout << "\ntest subjects: " << split.test.size() << " sequences, every " << every
-            << "th window\n"
-            << table;
-  for (const auto& r : rows)
-    if (r.method == "gmm" || r.method == "dct_mlp")
-      std::cout << r.method << " / constant velocity MPJPE ratio: " << r.mean_mm / rows[1].mean_mm
-                << "\n";
-  if (a.has("out")) std::ofstream(a.str("out", "")) << table;
+    methods.push_back({"dct_mlp", std::shared_ptr<const Forecaster>(make_forecaster(
+                                      "dct_mlp", a.str("dct-mlp", ""), a.integer("threads", 1)))});
+  if (a.integer("default", 0))
+    methods.push_back(
+        {"default", std::shared_ptr<const Forecaster>(make_forecaster(
+                        kDefaultMethod, default_model_path(kDefaultMethod, HARC_SKELETON_MODEL_DIR),
+                        a.integer("threads", 1)))});
+
+  std::ostringstream out;
+  score(methods, test, every, sigma, synthetic ? &gen : nullptr,
+        "test subjects (" + std::to_string(split.test.size()) + " sequences, every " +
+            std::to_string(every) + "th window)",
+        out);
+  if (a.has("ood-preset")) {
+    GeneratorConfig other = gen;
+    other.preset = parse_preset(a.str("ood-preset", ""));
+    const Dataset ood = make_dataset(split_by_subject(generate_dataset(other)).test, stride);
+    score(methods, ood, every, sigma, &other,
+          std::string("test subjects of the '") + to_string(other.preset) +
+              "' generator (not trained on)",
+          out);
+  }
+  std::cout << out.str();
+  if (a.has("out")) std::ofstream(a.str("out", "")) << out.str();
   return 0;
 }
 

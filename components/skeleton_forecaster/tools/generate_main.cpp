@@ -1,5 +1,6 @@
 // skeleton_generate: writes the synthetic operator data set as .hsk files, one per session.
-//   skeleton_generate --out DIR [--seed 7 --subjects 32 --sessions 2 --seconds 90]
+//   skeleton_generate --out DIR [--preset thesis|workcell --seed 7 --subjects 32 --sessions 2
+//                     --seconds 90]
 #include <filesystem>
 #include <iostream>
 
@@ -9,17 +10,13 @@
 using namespace harc::skeleton;
 
 static int run(const cli::Args& a) {
-  a.only("out,seed,subjects,sessions,seconds");
+  a.only("out,preset,seed,subjects,sessions,seconds");
   if (!a.has("out") || a.has("help")) {
-    std::cout << "usage: skeleton_generate --out DIR [--seed 7 --subjects 32 --sessions 2 "
-                 "--seconds 90]\n";
+    std::cout << "usage: skeleton_generate --out DIR [--preset thesis|workcell --seed 7 "
+                 "--subjects 32 --sessions 2 --seconds 90]\n";
     return a.has("help") ? 0 : 2;
   }
-  GeneratorConfig g;
-  g.seed = static_cast<std::uint64_t>(a.integer("seed", 7));
-  g.subjects = a.integer("subjects", 32);
-  g.sessions = a.integer("sessions", 2);
-  g.seconds_per_session = a.num("seconds", 90);
+  const GeneratorConfig g = cli::generator_config(a);
   const std::filesystem::path dir = a.str("out", "");
   std::filesystem::create_directories(dir);
   int n = 0;

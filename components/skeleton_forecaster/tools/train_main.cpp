@@ -8,12 +8,14 @@
 
 #include "common_options.hpp"
 #include "harc/skeleton/error.hpp"
+#include "harc/skeleton/evaluation.hpp"
+#include "harc/skeleton/guarded_forecaster.hpp"
 
 using namespace harc::skeleton;
 
 static int run(const cli::Args& a) {
-  a.only(std::string("method,out,curve,stride,") + cli::kDataOptions + "," + cli::kGmmOptions +
-         "," + cli::kMlpOptions);
+  a.only(std::string("method,out,curve,stride,guard,guard-quantile,guard-depth,") +
+         cli::kDataOptions + "," + cli::kGmmOptions + "," + cli::kMlpOptions);
   if (!a.has("method") || !a.has("out") || a.has("help")) {
     std::cout
         << "usage: skeleton_train --method gmm|dct_mlp --out FILE [--curve CSV] [--stride 2]\n"
@@ -21,6 +23,8 @@ static int run(const cli::Args& a) {
            "  gmm: --pcs --clusters --input-dct --output-dct --reg --init random|kmeans|dtw_kmeans "
            "--band\n"
            "       --max-windows --hypotheses --em-iters --balance 0|1\n"
+           "       --guard 1|0 --guard-quantile 0.02 --guard-depth 1 (familiarity guard, "
+           "calibrated on the validation subjects)\n"
            "  dct_mlp: --blocks --epochs --batch --lr --threads --max-train-windows\n";
     return a.has("help") ? 0 : 2;
   }
@@ -34,6 +38,17 @@ static int run(const cli::Args& a) {
   if (method == "gmm") {
     GmmTrainReport rep;
     auto m = GmmForecaster::train(train, cli::gmm_config(a), &rep);
+    if (a.integer("guard", 1) != 0) {
+      if (split.val.empty()) throw SkeletonError("the familiarity guard needs validation subjects");
+      const Dataset val = make_dataset(split.val, 6);
+      const DampedVelocity fb = tune_damped_velocity(val, 2);
+      const FamiliarityGuard g = calibrate_guard(
+          *m, val, fb.span(), fb.tau(), a.num("guard-quantile", 0.02), a.num("guard-depth", 1.0));
+      m->set_guard(g);
+      std::cout << "guard: full trust at familiarity " << g.full_trust << ", none at " << g.no_trust
+                << "; fallback damped velocity span " << g.fallback_span << " tau "
+                << g.fallback_tau << " frames\n";
+    }
     m->save(a.str("out", ""));
     std::cout << "segments " << rep.segments << ", windows used " << rep.windows_used
               << ", PCA keeps " << 100 * rep.pca_kept_variance << " % of the variance\ninit "

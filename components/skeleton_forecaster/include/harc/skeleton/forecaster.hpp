@@ -49,4 +49,22 @@ class ConstantVelocity final : public Forecaster {
   int span_;
 };
 
+/// Damped, smoothed velocity: per coordinate a least-squares line through the last `span`
+/// frames gives a smoothed current position p̂ and velocity v (per frame); the forecast decays
+/// the velocity with time constant τ frames:  x(k) = p̂ + v·τ·(1 − e^(−k/τ)),  k = 1…60.
+/// τ = 0: zero velocity from the smoothed start; τ → ∞: constant velocity from p̂.
+class DampedVelocity final : public Forecaster {
+ public:
+  /// @throws SkeletonError for span outside [2, 12] or τ < 0 / not finite.
+  DampedVelocity(int span, double tau_frames);
+  std::string name() const override { return "damped_velocity"; }
+  Forecast predict(const Pose* history) const override;
+  int span() const { return span_; }
+  double tau() const { return tau_; }
+
+ private:
+  int span_;
+  double tau_;
+};
+
 }  // namespace harc::skeleton

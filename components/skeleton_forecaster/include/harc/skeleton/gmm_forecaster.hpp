@@ -12,8 +12,11 @@
 //  5. at run time GMR gives E[x_O | x_I] and, per component, m_k with weight h_k: the
 //     `hypotheses` most responsible components are the K hypotheses, probabilities h_k
 //     renormalised over them.
-// Model file: binary, little-endian, magic "HARCGMMF", version 1, layout "kinect_v2_25",
-// window sizes, config, PCA, DCT sizes, mixture (float64). Loading checks all of it.
+// Familiarity: log p(x_I) / d_I under the mixture's input marginal (gmr.hpp), in nats per input
+// dimension; low values flag input unlike the training data (guarded_forecaster.hpp uses it).
+// Model file: binary, little-endian, magic "HARCGMMF", version 2 (reads 1), layout
+// "kinect_v2_25", window sizes, config, PCA, DCT sizes, mixture (float64), then (version 2) the
+// familiarity guard. Loading checks all of it.
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
@@ -51,6 +54,17 @@ struct GmmForecasterConfig {
   SegmentationConfig segmentation{};
 };
 
+/// When to distrust the GMM and blend towards a damped velocity (calibrated on validation
+/// subjects, see calibrate_guard in guarded_forecaster.hpp). Familiarity f: the GMM's weight is
+/// w = clamp((f − no_trust) / (full_trust − no_trust), 0, 1).
+struct FamiliarityGuard {
+  bool enabled = false;
+  double full_trust = 0.0;  ///< f at or above which the GMM alone is used
+  double no_trust = -1.0;   ///< f at or below which only the fallback is used
+  int fallback_span = 5;    ///< DampedVelocity span
+  double fallback_tau = 0;  ///< DampedVelocity τ, frames
+};
+
 struct GmmTrainReport {
   int windows_available = 0, windows_used = 0, segments = 0;
   double pca_kept_variance = 0.0;
@@ -78,19 +92,30 @@ class GmmForecaster final : public Forecaster {
 
   const GmmForecasterConfig& config() const { return cfg_; }
   const Gmm& mixture() const { return gmm_; }
-  /// Input features x_I of a history (exposed for tests and the ablation).
+  /// Input features x_I of a history (exposed for tests, the ablation and the kNN baseline).
   Eigen::VectorXd input_features(const Pose* history) const;
+  /// Output features x_O of `future` (kHorizon poses) relative to `current`.
+  Eigen::VectorXd output_features(const Pose& current, const Pose* future) const;
+  /// kHorizon poses from output features (current + decoded displacement).
+  std::vector<Pose> decode(const Pose& current, const Eigen::VectorXd& x_out) const;
+  /// log p(x_I) / d_I of the history's input features (nats per dimension).
+  double familiarity(const Pose* history) const;
+  /// predict() and the familiarity of the same history in one pass.
+  Forecast predict(const Pose* history, double* familiarity) const;
+  int input_dim() const { return cfg_.pose_components * (1 + cfg_.input_dct); }
+
+  const FamiliarityGuard& guard() const { return guard_; }
+  void set_guard(const FamiliarityGuard& g) { guard_ = g; }
 
  private:
   GmmForecaster(GmmForecasterConfig cfg, Pca pca, Gmm gmm);
-  int input_dim() const { return cfg_.pose_components * (1 + cfg_.input_dct); }
-  std::vector<Pose> decode(const Pose& current, const Eigen::VectorXd& x_out) const;
 
   GmmForecasterConfig cfg_;
   Pca pca_;
   Gmm gmm_;
   Eigen::MatrixXd in_basis_, out_basis_;  // DCT bases (11 × c_in, 60 × c_out)
   std::unique_ptr<Gmr> gmr_;
+  FamiliarityGuard guard_;
 };
 
 }  // namespace harc::skeleton

@@ -1,0 +1,33 @@
+#pragma once
+// k-nearest-neighbour lookup baseline: the forecast is the mean future of the k training windows
+// whose GMM input features x_I (gmm_forecaster.hpp: current pose in PCA space + DCT of the
+// observed motion), standardised per dimension, are closest in Euclidean distance; futures are
+// stored as the GMM's output features x_O and decoded from the query's current pose. K = 1.
+// Cost per query: N·d_I multiply-adds (N stored windows) — a brute-force scan.
+#include <memory>
+
+#include "harc/skeleton/gmm_forecaster.hpp"
+
+namespace harc::skeleton {
+
+class KnnForecaster final : public Forecaster {
+ public:
+  /// @param codec the GMM whose features are used (shared, not copied)
+  /// @param train every window of `train` is stored
+  /// @throws SkeletonError for k < 1 or an empty training set.
+  KnnForecaster(std::shared_ptr<const GmmForecaster> codec, const Dataset& train, int k);
+  std::string name() const override { return "knn"; }
+  Forecast predict(const Pose* history) const override;
+  void set_k(int k);
+  int k() const { return k_; }
+  int stored() const { return static_cast<int>(x_.cols()); }
+
+ private:
+  std::shared_ptr<const GmmForecaster> codec_;
+  Eigen::MatrixXd x_;  // d_I × N standardised inputs, one column per stored window
+  Eigen::MatrixXd y_;  // d_O × N outputs
+  Eigen::VectorXd mean_, inv_std_;
+  int k_;
+};
+
+}  // namespace harc::skeleton
