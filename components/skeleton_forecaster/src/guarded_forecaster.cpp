@@ -21,7 +21,14 @@ const FamiliarityGuard& enabled_guard(const std::shared_ptr<const GmmForecaster>
 
 GuardedForecaster::GuardedForecaster(std::shared_ptr<const GmmForecaster> gmm)
     : gmm_(std::move(gmm)),
-      fallback_(enabled_guard(gmm_).fallback_span, gmm_->guard().fallback_tau) {}
+      fallback_(enabled_guard(gmm_).fallback_span, gmm_->guard().fallback_tau),
+      name_("gmm_guarded") {}
+
+GuardedForecaster::GuardedForecaster(std::shared_ptr<const KnnForecaster> knn)
+    : gmm_(knn ? knn->codec() : nullptr),
+      knn_(std::move(knn)),
+      fallback_(enabled_guard(gmm_).fallback_span, gmm_->guard().fallback_tau),
+      name_("knn_guarded") {}
 
 double GuardedForecaster::trust(double f) const {
   const FamiliarityGuard& g = gmm_->guard();
@@ -30,7 +37,13 @@ double GuardedForecaster::trust(double f) const {
 
 Forecast GuardedForecaster::predict(const Pose* history) const {
   double fam = 0;
-  Forecast f = gmm_->predict(history, &fam);
+  Forecast f;
+  if (knn_) {
+    fam = gmm_->familiarity(history);
+    f = knn_->predict(history);
+  } else {
+    f = gmm_->predict(history, &fam);
+  }
   const double w = trust(fam);
   Forecast fb = fallback_.predict(history);
   for (std::size_t t = 0; t < f.mean.size(); ++t) f.mean[t] = w * f.mean[t] + (1 - w) * fb.mean[t];

@@ -1,6 +1,9 @@
 #include "harc/skeleton/knn.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
 #include <numeric>
 #include <string>
 
@@ -51,6 +54,83 @@ Forecast KnnForecaster::predict(const Pose* history) const {
   f.hypotheses = {f.mean};
   f.probabilities = {1.0};
   return f;
+}
+
+namespace {
+constexpr char kMagic[8] = {'H', 'A', 'R', 'C', 'K', 'N', 'N', 'F'};
+constexpr std::uint32_t kVersion = 1;
+template <typename T>
+void put(std::ostream& o, T v) {
+  o.write(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <typename T>
+T get(std::istream& in, const std::string& src) {
+  T v;
+  in.read(reinterpret_cast<char*>(&v), sizeof v);
+  if (in.gcount() != static_cast<std::streamsize>(sizeof v))
+    throw SkeletonError(src + ": truncated kNN model file");
+  return v;
+}
+}  // namespace
+
+void KnnForecaster::write(std::ostream& out) const {
+  codec_->write(out);
+  out.write(kMagic, sizeof kMagic);
+  put<std::uint32_t>(out, kVersion);
+  put<std::int32_t>(out, k_);
+  put<std::int32_t>(out, static_cast<std::int32_t>(x_.cols()));
+  put<std::int32_t>(out, static_cast<std::int32_t>(x_.rows()));
+  put<std::int32_t>(out, static_cast<std::int32_t>(y_.rows()));
+  for (Eigen::Index i = 0; i < mean_.size(); ++i) put<double>(out, mean_(i));
+  for (Eigen::Index i = 0; i < inv_std_.size(); ++i) put<double>(out, inv_std_(i));
+  for (const Eigen::MatrixXd* m : {&x_, &y_})
+    for (Eigen::Index i = 0; i < m->size(); ++i) put<float>(out, static_cast<float>(m->data()[i]));
+  if (!out) throw SkeletonError("kNN model: write failed");
+}
+
+void KnnForecaster::save(const std::string& path) const {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw SkeletonError("cannot write kNN model '" + path + "'");
+  write(out);
+}
+
+std::unique_ptr<KnnForecaster> KnnForecaster::read(std::istream& in, const std::string& src) {
+  std::unique_ptr<KnnForecaster> m(new KnnForecaster());
+  m->codec_ = GmmForecaster::read(in, src);
+  char magic[8] = {};
+  in.read(magic, sizeof magic);
+  if (in.gcount() != sizeof magic || std::memcmp(magic, kMagic, sizeof magic) != 0)
+    throw SkeletonError(src + ": no kNN block after the GMM codec (bad magic)");
+  const auto version = get<std::uint32_t>(in, src);
+  if (version != kVersion)
+    throw SkeletonError(src + ": kNN model version " + std::to_string(version) +
+                        ", this build reads version " + std::to_string(kVersion));
+  m->k_ = get<std::int32_t>(in, src);
+  const auto n = get<std::int32_t>(in, src), din = get<std::int32_t>(in, src),
+             dout = get<std::int32_t>(in, src);
+  const int expect_out = m->codec_->config().pose_components * m->codec_->config().output_dct;
+  if (m->k_ < 1 || n < 1 || n > 10'000'000 || din != m->codec_->input_dim() || dout != expect_out)
+    throw SkeletonError(
+        src + ": kNN sizes k " + std::to_string(m->k_) + ", N " + std::to_string(n) + ", d_I " +
+        std::to_string(din) + ", d_O " + std::to_string(dout) + " do not fit the codec (d_I " +
+        std::to_string(m->codec_->input_dim()) + ", d_O " + std::to_string(expect_out) + ")");
+  m->mean_.resize(din);
+  m->inv_std_.resize(din);
+  for (int i = 0; i < din; ++i) m->mean_(i) = get<double>(in, src);
+  for (int i = 0; i < din; ++i) m->inv_std_(i) = get<double>(in, src);
+  m->x_.resize(din, n);
+  m->y_.resize(dout, n);
+  for (Eigen::MatrixXd* mat : {&m->x_, &m->y_})
+    for (Eigen::Index i = 0; i < mat->size(); ++i) mat->data()[i] = get<float>(in, src);
+  if (!m->mean_.allFinite() || !m->inv_std_.allFinite() || !m->x_.allFinite() || !m->y_.allFinite())
+    throw SkeletonError(src + ": non-finite values in the kNN model");
+  return m;
+}
+
+std::unique_ptr<KnnForecaster> KnnForecaster::load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SkeletonError("cannot open kNN model '" + path + "'");
+  return read(in, path);
 }
 
 }  // namespace harc::skeleton

@@ -26,11 +26,12 @@ namespace harc::skeleton {
 class SkeletonForecasterComponent final : public harc::Component {
  public:
   explicit SkeletonForecasterComponent(harc::ComponentContext& ctx) : Component(ctx) {
-    method_name_ = declare_parameter(
-        "method", kDefaultMethod, "forecasting method",
-        harc::one_of({"zero_velocity", "constant_velocity", "gmm", "gmm_guarded", "dct_mlp"}));
+    method_name_ =
+        declare_parameter("method", kDefaultMethod, "forecasting method",
+                          harc::one_of({"zero_velocity", "constant_velocity", "gmm", "gmm_guarded",
+                                        "knn", "knn_guarded", "dct_mlp"}));
     std::string model = declare_parameter("model_file", "",
-                                          "model for gmm / gmm_guarded / dct_mlp; empty: the "
+                                          "model of a learned method; empty: the "
                                           "committed default in " HARC_SKELETON_MODEL_DIR,
                                           harc::file_path());
     const int threads =

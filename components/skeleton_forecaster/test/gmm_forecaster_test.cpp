@@ -222,3 +222,29 @@ TEST(Evaluation, MixtureNllRewardsProbabilityOnTheRightHypothesisAndCisCoverTheM
   const GroupResult none = summarise(ws, d, [](int) { return false; });
   EXPECT_EQ(none.windows, 0);
 }
+
+TEST(KnnForecaster, ModelFileRoundTripsWithItsCodecAndGuard) {
+  auto trained = GmmForecaster::train(data().train, small_cfg(ClusterInit::kKMeans));
+  trained->set_guard(calibrate_guard(*trained, data().test, 5, 0.0));
+  Dataset few = data().train;
+  few.windows.resize(300);
+  KnnForecaster knn(std::shared_ptr<const GmmForecaster>(std::move(trained)), few, 7);
+  std::stringstream buf;
+  knn.write(buf);
+  const std::string bytes = buf.str();
+  std::istringstream in(bytes);
+  std::shared_ptr<const KnnForecaster> r = KnnForecaster::read(in, "k.bin");
+  EXPECT_EQ(r->k(), 7);
+  EXPECT_EQ(r->stored(), 300);
+  EXPECT_TRUE(r->codec()->guard().enabled);
+  const Pose* h = data().test.history(data().test.windows[2]);
+  const Forecast a = knn.predict(h), b = r->predict(h);
+  for (int k = 0; k < kHorizon; ++k)
+    EXPECT_LT((a.mean[k] - b.mean[k]).cwiseAbs().maxCoeff(), 1e-4);  // float32 storage
+  const Forecast g = GuardedForecaster(r).predict(h);
+  EXPECT_EQ(g.hypotheses.size(), 2u);  // the lookup + the fallback
+  std::istringstream cut(bytes.substr(0, bytes.size() - 100));
+  EXPECT_THROW(KnnForecaster::read(cut, "k.bin"), SkeletonError);
+  std::istringstream gmm_only(bytes.substr(0, bytes.find("HARCKNNF")));
+  EXPECT_THROW(KnnForecaster::read(gmm_only, "k.bin"), SkeletonError);
+}

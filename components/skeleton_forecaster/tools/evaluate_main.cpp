@@ -86,7 +86,7 @@ void score(const std::vector<Method>& methods, const Dataset& test, int every,
 }  // namespace
 
 static int run(const cli::Args& a) {
-  a.only(std::string("gmm,dct-mlp,knn,default,ood-preset,every,out,threads,stride,") +
+  a.only(std::string("gmm,dct-mlp,knn,knn-stride,default,ood-preset,every,out,threads,stride,") +
          cli::kDataOptions);
   if (a.has("help")) {
     std::cout << "usage: skeleton_evaluate [--gmm FILE] [--dct-mlp FILE] [--knn 1] [--default 1] "
@@ -124,12 +124,13 @@ static int run(const cli::Args& a) {
   std::shared_ptr<const GmmForecaster> gmm;
   if (a.has("gmm")) {
     gmm = GmmForecaster::load(a.str("gmm", ""));
+    std::shared_ptr<KnnForecaster> knn;
     if (a.integer("knn", 0)) {
-      const Dataset train = make_dataset(split.train, 2);
-      auto knn = std::make_shared<KnnForecaster>(gmm, train, 1);
+      const Dataset train = make_dataset(split.train, a.integer("knn-stride", 4));
+      knn = std::make_shared<KnnForecaster>(gmm, train, 1);
       int best_k = 1;
       double best_e = std::numeric_limits<double>::infinity();
-      for (int k : {1, 5, 10, 20, 40, 80}) {
+      for (int k : {1, 5, 10, 20, 40, 80, 160, 320}) {
         knn->set_k(k);
         const double e = evaluate(*knn, val, 2).mean_mm;
         std::cout << "kNN k " << k << " (" << knn->stored()

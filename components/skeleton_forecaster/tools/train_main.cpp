@@ -10,15 +10,18 @@
 #include "harc/skeleton/error.hpp"
 #include "harc/skeleton/evaluation.hpp"
 #include "harc/skeleton/guarded_forecaster.hpp"
+#include "harc/skeleton/knn.hpp"
 
 using namespace harc::skeleton;
 
 static int run(const cli::Args& a) {
-  a.only(std::string("method,out,curve,stride,guard,guard-quantile,guard-depth,") +
+  a.only(std::string("method,out,curve,stride,guard,guard-quantile,guard-depth,codec,knn-stride,") +
          cli::kDataOptions + "," + cli::kGmmOptions + "," + cli::kMlpOptions);
   if (!a.has("method") || !a.has("out") || a.has("help")) {
     std::cout
-        << "usage: skeleton_train --method gmm|dct_mlp --out FILE [--curve CSV] [--stride 2]\n"
+        << "usage: skeleton_train --method gmm|knn|dct_mlp --out FILE [--curve CSV] [--stride 2]\n"
+           "  knn: --codec GMM_FILE (else a GMM is trained, as for --method gmm) --knn-stride 4 "
+           "(k is chosen on the validation subjects)\n"
            "  data: --data DIR | --ha4m DIR | --seed --subjects --sessions --seconds\n"
            "  gmm: --pcs --clusters --input-dct --output-dct --reg --init random|kmeans|dtw_kmeans "
            "--band\n"
@@ -35,7 +38,7 @@ static int run(const cli::Args& a) {
   std::cout << "training windows: " << train.windows.size() << " from " << split.train.size()
             << " sequences\n";
   const std::string method = a.str("method", "");
-  if (method == "gmm") {
+  auto train_gmm = [&] {
     GmmTrainReport rep;
     auto m = GmmForecaster::train(train, cli::gmm_config(a), &rep);
     if (a.integer("guard", 1) != 0) {
@@ -49,11 +52,35 @@ static int run(const cli::Args& a) {
                 << "; fallback damped velocity span " << g.fallback_span << " tau "
                 << g.fallback_tau << " frames\n";
     }
-    m->save(a.str("out", ""));
     std::cout << "segments " << rep.segments << ", windows used " << rep.windows_used
               << ", PCA keeps " << 100 * rep.pca_kept_variance << " % of the variance\ninit "
               << rep.seconds_init << " s, EM " << rep.em_iterations << " iterations "
               << rep.seconds_em << " s, mean log-likelihood " << rep.mean_log_likelihood << "\n";
+    return m;
+  };
+  if (method == "gmm") {
+    train_gmm()->save(a.str("out", ""));
+  } else if (method == "knn") {
+    std::shared_ptr<const GmmForecaster> codec;
+    if (a.has("codec")) codec = GmmForecaster::load(a.str("codec", ""));
+    else codec = train_gmm();
+    if (!codec->guard().enabled)
+      throw SkeletonError("--codec model has no familiarity guard (train it with --guard 1)");
+    const Dataset db = make_dataset(split.train, a.integer("knn-stride", 4));
+    const Dataset val = make_dataset(split.val, 6);
+    KnnForecaster knn(codec, db, 1);
+    int best_k = 1;
+    double best = 1e300;
+    for (int k : {1, 5, 10, 20, 40, 80, 160, 320}) {
+      knn.set_k(k);
+      const double e = evaluate(knn, val, 2).mean_mm;
+      std::cout << "kNN k " << k << " (" << knn.stored() << " windows): validation MPJPE " << e
+                << " mm" << std::endl;
+      if (e < best) best = e, best_k = k;
+    }
+    knn.set_k(best_k);
+    knn.save(a.str("out", ""));
+    std::cout << "kNN: k " << best_k << ", " << knn.stored() << " stored windows\n";
   } else if (method == "dct_mlp") {
     const Dataset val = make_dataset(split.val, stride);
     TrainCurve c;
@@ -79,7 +106,7 @@ static int run(const cli::Args& a) {
             << c.seconds[e] << "\n";
     }
   } else {
-    throw SkeletonError("--method must be gmm or dct_mlp, got '" + method + "'");
+    throw SkeletonError("--method must be gmm, knn or dct_mlp, got '" + method + "'");
   }
   std::cout << "wrote " << a.str("out", "") << " in "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
