@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
   const std::vector<M> methods{{"zero_velocity", ""},
                                {"constant_velocity", ""},
                                {"gmm", dir + "/gmm_default.bin"},
+                               {"gmm_guarded", dir + "/gmm_default.bin"},
+                               {"knn", dir + "/knn_default.bin"},
+                               {"knn_guarded (default)", dir + "/knn_default.bin"},
                                {"dct_mlp", dir + "/dct_mlp_default.pt"}};
   std::string out = "{\n  \"iterations\": " + std::to_string(iterations) + ",\n  \"methods\": [\n";
   std::printf(
@@ -60,7 +63,7 @@ int main(int argc, char** argv) {
       std::printf("| %s | skipped: no model at %s |||||\n", m.method.c_str(), m.model.c_str());
       continue;
     }
-    auto f = make_forecaster(m.method, m.model, 1);
+    auto f = make_forecaster(m.method.substr(0, m.method.find(' ')), m.model, 1);
     for (int i = 0; i < 50; ++i)
       f->predict(test.history(
           test.windows[static_cast<std::size_t>(i) % test.windows.size()]));  // warm-up

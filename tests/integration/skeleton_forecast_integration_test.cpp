@@ -29,7 +29,8 @@ double stamp(const harc_msgs::msg::SkeletonForecast& f) {
 }
 
 TEST(SkeletonIntegration, PlayerAndForecasterForecastAt30HzWithKHypotheses) {
-  for (const std::string method : {"gmm", "constant_velocity"}) {
+  // knn_guarded is the component's default: the lookup plus the damped-velocity fallback (K = 2)
+  for (const std::string method : {"gmm", "constant_velocity", "knn_guarded"}) {
     SCOPED_TRACE(method);
     Context ctx(testing::test_context_options());
     ParameterOverrides params;
@@ -51,7 +52,7 @@ TEST(SkeletonIntegration, PlayerAndForecasterForecastAt30HzWithKHypotheses) {
         << "got " << rx.size() << " forecasts";
     c.stop();
     std::lock_guard<std::mutex> l(rx.m);
-    const std::size_t expected_k = method == "gmm" ? 3u : 1u;
+    const std::size_t expected_k = method == "gmm" ? 3u : method == "knn_guarded" ? 2u : 1u;
     for (const auto& f : rx.msgs) {
       ASSERT_EQ(f.frames(), 60u);
       ASSERT_EQ(f.joint_count(), 25u);

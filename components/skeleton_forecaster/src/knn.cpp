@@ -31,6 +31,7 @@ KnnForecaster::KnnForecaster(std::shared_ptr<const GmmForecaster> codec, const D
   const Eigen::VectorXd var = (X.colwise() - mean_).array().square().rowwise().mean();
   inv_std_ = (var.array() + 1e-12).rsqrt();
   x_ = (X.colwise() - mean_).array().colwise() * inv_std_.array();
+  norm2_ = x_.colwise().squaredNorm().transpose();
 }
 
 void KnnForecaster::set_k(int k) {
@@ -40,7 +41,8 @@ void KnnForecaster::set_k(int k) {
 
 Forecast KnnForecaster::predict(const Pose* history) const {
   const Eigen::VectorXd q = (codec_->input_features(history) - mean_).array() * inv_std_.array();
-  const Eigen::VectorXd d2 = (x_.colwise() - q).colwise().squaredNorm().transpose();
+  // ‖x_i − q‖² = ‖x_i‖² − 2 x_i·q + ‖q‖²; the last term is the same for every i
+  const Eigen::VectorXd d2 = norm2_ - 2.0 * (x_.transpose() * q);
   std::vector<int> idx(static_cast<std::size_t>(d2.size()));
   std::iota(idx.begin(), idx.end(), 0);
   const int k = std::min<int>(k_, static_cast<int>(idx.size()));
@@ -124,6 +126,7 @@ std::unique_ptr<KnnForecaster> KnnForecaster::read(std::istream& in, const std::
     for (Eigen::Index i = 0; i < mat->size(); ++i) mat->data()[i] = get<float>(in, src);
   if (!m->mean_.allFinite() || !m->inv_std_.allFinite() || !m->x_.allFinite() || !m->y_.allFinite())
     throw SkeletonError(src + ": non-finite values in the kNN model");
+  m->norm2_ = m->x_.colwise().squaredNorm().transpose();
   return m;
 }
 

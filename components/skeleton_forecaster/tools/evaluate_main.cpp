@@ -143,6 +143,9 @@ static int run(const cli::Args& a) {
     methods.push_back({"gmm", gmm});
     if (gmm->guard().enabled)
       methods.push_back({"gmm_guarded", std::make_shared<GuardedForecaster>(gmm)});
+    if (gmm->guard().enabled && knn)
+      methods.push_back({"knn_guarded", std::make_shared<GuardedForecaster>(
+                                            std::shared_ptr<const KnnForecaster>(knn))});
   } else if (a.integer("knn", 0)) {
     throw SkeletonError("--knn 1 needs --gmm FILE (it uses the GMM's features)");
   }

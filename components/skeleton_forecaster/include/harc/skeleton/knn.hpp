@@ -38,8 +38,9 @@ class KnnForecaster final : public Forecaster {
  private:
   KnnForecaster() = default;
   std::shared_ptr<const GmmForecaster> codec_;
-  Eigen::MatrixXd x_;  // d_I × N standardised inputs, one column per stored window
-  Eigen::MatrixXd y_;  // d_O × N outputs
+  Eigen::MatrixXd x_;      // d_I × N standardised inputs, one column per stored window
+  Eigen::MatrixXd y_;      // d_O × N outputs
+  Eigen::VectorXd norm2_;  // ‖x_i‖² per stored window
   Eigen::VectorXd mean_, inv_std_;
   int k_ = 1;
 };
