@@ -1,7 +1,8 @@
 // Component skeleton_player — plays one person's skeleton sequence at its frame rate.
 //   out: /human/skeleton (harc_msgs/Skeleton, sensor QoS), stamped with the component clock
 //   parameters: file (.hsk, or an HA4M-style export with ha4m = true; empty: the synthetic
-//        generator), seed / subject / seconds (synthetic), rate_hz, loop, person_id
+//        generator), preset (thesis | workcell) / seed / subject / seconds (synthetic), rate_hz,
+//        loop, person_id; an HA4M export is mapped to z-up (CameraMount defaults)
 //   At the end of the sequence it publishes one "person lost" sample (tracked = false) and
 //   starts again when loop is true, so a forecaster resets instead of seeing a teleport.
 // harc/skeleton headers (Eigen) first: see skeleton_msg.hpp
@@ -21,6 +22,8 @@ class SkeletonPlayer final : public harc::Component {
         declare_parameter("file", "", "skeleton file to play; empty: generate a synthetic operator",
                           harc::file_path());
     const bool ha4m = declare_parameter("ha4m", false, "file is an HA4M-style Azure Kinect export");
+    const std::string preset = declare_parameter("preset", "thesis", "synthetic generator preset",
+                                                 harc::one_of({"thesis", "workcell"}));
     const int seed = declare_parameter("seed", 7, "synthetic generator seed", harc::range(0, 1e9));
     const int subject = declare_parameter(
         "subject", 3, "synthetic subject index (3, 7, … are test subjects)", harc::range(0, 1000));
@@ -32,9 +35,15 @@ class SkeletonPlayer final : public harc::Component {
         declare_parameter("person_id", 1, "person id in the messages", harc::range(0, 1e6)));
     if (listing_only()) return;
     if (!file.empty()) {
-      seq_ = ha4m ? read_ha4m_export_file(file, "ha4m") : read_hsk_file(file);
+      if (ha4m) {
+        seq_ = read_ha4m_export_file(file, "ha4m");
+        depth_camera_to_z_up(seq_, CameraMount{});  // the frame the models are trained in
+      } else {
+        seq_ = read_hsk_file(file);
+      }
     } else {
       GeneratorConfig g;
+      g.preset = parse_preset(preset);
       g.seed = static_cast<std::uint64_t>(seed);
       g.seconds_per_session = seconds;
       seq_ = generate_session(g, sample_subject(g, subject), 0);
