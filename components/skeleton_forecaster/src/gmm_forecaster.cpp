@@ -15,25 +15,42 @@ namespace harc::skeleton {
 namespace {
 
 constexpr char kMagic[8] = {'H', 'A', 'R', 'C', 'G', 'M', 'M', 'F'};
-constexpr std::uint32_t kVersion = 2;  // 2: + familiarity guard; 1 still read
+constexpr std::uint32_t kVersion = 3;  // 3: + canonical_yaw; 2: + familiarity guard; 1, 2 read
 constexpr const char* kLayout = "kinect_v2_25";
 using Vec75 = Eigen::Matrix<double, 3 * kJoints, 1>;
 
 Vec75 flat(const Pose& p) { return Eigen::Map<const Vec75>(p.data()); }
 
-Eigen::MatrixXd pca_trajectory(const Pca& pca, const Pose* frames, int n, const Pose& ref) {
+// Rotation about z that turns the body's left→right axis (shoulders + hips, in the ground plane)
+// of `p` onto +x: the body-centred frame (identity when `on` is false).
+Eigen::Matrix3d facing(const Pose& p, bool on) {
+  if (!on) return Eigen::Matrix3d::Identity();
+  const Eigen::RowVector3d across =
+      p.row(kShoulderR) - p.row(kShoulderL) + p.row(kHipR) - p.row(kHipL);
+  const double yaw =
+      std::hypot(across.x(), across.y()) > 1e-6 ? std::atan2(across.y(), across.x()) : 0.0;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  Eigen::Matrix3d R;
+  R << c, s, 0, -s, c, 0, 0, 0, 1;  // R_z(−yaw)
+  return R;
+}
+
+Eigen::MatrixXd pca_trajectory(const Pca& pca, const Pose* frames, int n, const Pose& ref,
+                               bool canonical) {
   Eigen::MatrixXd Z(n, pca.components.cols());
   const Eigen::RowVector3d root = ref.row(kSpineBase);
+  const Eigen::Matrix3d Rt = facing(ref, canonical).transpose();
   for (int t = 0; t < n; ++t) {
-    const Pose rel = frames[t].rowwise() - root;
+    const Pose rel = (frames[t].rowwise() - root) * Rt;
     Z.row(t) = pca.project(flat(rel)).transpose();
   }
   return Z;
 }
 
-Eigen::VectorXd input_features_of(const Pca& pca, const Eigen::MatrixXd& in_basis, const Pose* h) {
+Eigen::VectorXd input_features_of(const Pca& pca, const Eigen::MatrixXd& in_basis, const Pose* h,
+                                  bool canonical) {
   const auto P = pca.components.cols();
-  const Eigen::MatrixXd Z = pca_trajectory(pca, h, kObserved, h[kObserved - 1]);
+  const Eigen::MatrixXd Z = pca_trajectory(pca, h, kObserved, h[kObserved - 1], canonical);
   const Eigen::RowVectorXd now = Z.row(kObserved - 1);
   const Eigen::MatrixXd past = Z.topRows(kObserved - 1).rowwise() - now;
   const Eigen::MatrixXd C = in_basis.transpose() * past;  // c_in × P
@@ -45,10 +62,11 @@ Eigen::VectorXd input_features_of(const Pca& pca, const Eigen::MatrixXd& in_basi
 
 // x_O: DCT coefficients (c_out × P, column-major) of the future displacements in PCA space.
 Eigen::VectorXd output_features_of(const Pca& pca, const Eigen::MatrixXd& out_basis,
-                                   const Pose& current, const Pose* future) {
+                                   const Pose& current, const Pose* future, bool canonical) {
   Eigen::MatrixXd Y(kHorizon, pca.components.cols());
+  const Eigen::Matrix3d Rt = facing(current, canonical).transpose();
   for (int t = 0; t < kHorizon; ++t)
-    Y.row(t) = (pca.components.transpose() * flat(Pose(future[t] - current))).transpose();
+    Y.row(t) = (pca.components.transpose() * flat(Pose((future[t] - current) * Rt))).transpose();
   const Eigen::MatrixXd C = out_basis.transpose() * Y;
   return Eigen::Map<const Eigen::VectorXd>(C.data(), C.size());
 }
@@ -181,21 +199,22 @@ GmmForecaster::GmmForecaster(GmmForecasterConfig cfg, Pca pca, Gmm gmm)
       gmr_(std::make_unique<Gmr>(gmm_, input_dim())) {}
 
 Eigen::VectorXd GmmForecaster::input_features(const Pose* h) const {
-  return input_features_of(pca_, in_basis_, h);
+  return input_features_of(pca_, in_basis_, h, cfg_.canonical_yaw);
 }
 
 std::vector<Pose> GmmForecaster::decode(const Pose& current, const Eigen::VectorXd& x_out) const {
   const Eigen::Map<const Eigen::MatrixXd> C(x_out.data(), cfg_.output_dct, cfg_.pose_components);
-  const Eigen::MatrixXd Y = out_basis_ * C;                   // 60 × P displacement
-  const Eigen::MatrixXd D = pca_.components * Y.transpose();  // 75 × 60
+  const Eigen::MatrixXd Y = out_basis_ * C;                       // 60 × P displacement
+  const Eigen::MatrixXd D = pca_.components * Y.transpose();      // 75 × 60
+  const Eigen::Matrix3d R = facing(current, cfg_.canonical_yaw);  // body frame → input frame
   std::vector<Pose> out(kHorizon);
   for (int t = 0; t < kHorizon; ++t)
-    out[static_cast<std::size_t>(t)] = current + Eigen::Map<const Pose>(D.col(t).data());
+    out[static_cast<std::size_t>(t)] = current + Eigen::Map<const Pose>(D.col(t).data()) * R;
   return out;
 }
 
 Eigen::VectorXd GmmForecaster::output_features(const Pose& current, const Pose* future) const {
-  return output_features_of(pca_, out_basis_, current, future);
+  return output_features_of(pca_, out_basis_, current, future, cfg_.canonical_yaw);
 }
 
 double GmmForecaster::familiarity(const Pose* history) const {
@@ -293,8 +312,9 @@ std::unique_ptr<GmmForecaster> GmmForecaster::train(const Dataset& data,
     for (const auto& w : use) {
       const Pose* f = frames_of(w);
       const Eigen::RowVector3d root = f[kObserved - 1].row(kSpineBase);
+      const Eigen::Matrix3d Rt = facing(f[kObserved - 1], cfg.canonical_yaw).transpose();
       for (int t = 0; t < kObserved + kHorizon; t += 6)
-        rows.push_back(flat(Pose(f[t].rowwise() - root)));
+        rows.push_back(flat(Pose((f[t].rowwise() - root) * Rt)));
     }
     Eigen::MatrixXd X(static_cast<Eigen::Index>(rows.size()), 3 * kJoints);
     for (std::size_t i = 0; i < rows.size(); ++i)
@@ -311,8 +331,10 @@ std::unique_ptr<GmmForecaster> GmmForecaster::train(const Dataset& data,
   Eigen::MatrixXd X(static_cast<Eigen::Index>(use.size()), din + dout);
   for (std::size_t i = 0; i < use.size(); ++i) {
     const Pose* f = frames_of(use[i]);
-    X.row(static_cast<Eigen::Index>(i)) << input_features_of(pca, in_basis, f).transpose(),
-        output_features_of(pca, out_basis, f[kObserved - 1], f + kObserved).transpose();
+    X.row(static_cast<Eigen::Index>(i))
+        << input_features_of(pca, in_basis, f, cfg.canonical_yaw).transpose(),
+        output_features_of(pca, out_basis, f[kObserved - 1], f + kObserved, cfg.canonical_yaw)
+            .transpose();
   }
 
   // 4. clustering initialisation, then EM
@@ -327,7 +349,8 @@ std::unique_ptr<GmmForecaster> GmmForecaster::train(const Dataset& data,
     std::vector<Series> series;
     for (const auto& w : use) {
       const Pose* f = frames_of(w);
-      const Eigen::MatrixXd Z = pca_trajectory(pca, f, kObserved + kHorizon, f[kObserved - 1]);
+      const Eigen::MatrixXd Z =
+          pca_trajectory(pca, f, kObserved + kHorizon, f[kObserved - 1], cfg.canonical_yaw);
       Series s((kObserved + kHorizon + cfg.dtw_subsample - 1) / cfg.dtw_subsample, Z.cols());
       for (Eigen::Index r = 0; r < s.rows(); ++r) s.row(r) = Z.row(r * cfg.dtw_subsample);
       series.push_back(std::move(s));
@@ -362,6 +385,7 @@ void GmmForecaster::write(std::ostream& out) const {
   w.i32(cfg_.hypotheses);
   w.f64(cfg_.reg);
   w.str(to_string(cfg_.init));
+  w.i32(cfg_.canonical_yaw ? 1 : 0);
   w.mat(pca_.mean);
   w.mat(pca_.components);
   w.mat(pca_.explained_variance);
@@ -392,7 +416,7 @@ std::unique_ptr<GmmForecaster> GmmForecaster::read(std::istream& in, const std::
   if (std::memcmp(magic, kMagic, sizeof magic) != 0)
     r.fail("not a harc GMM forecaster model (bad magic)");
   const auto version = r.u32();
-  if (version != kVersion && version != 1)
+  if (version < 1 || version > kVersion)
     r.fail("GMM model version " + std::to_string(version) + ", this build reads version " +
            std::to_string(kVersion) + " (retrain it)");
   const std::string layout = r.str();
@@ -411,6 +435,7 @@ std::unique_ptr<GmmForecaster> GmmForecaster::read(std::istream& in, const std::
   cfg.hypotheses = r.i32();
   cfg.reg = r.f64();
   cfg.init = parse_cluster_init(r.str());
+  cfg.canonical_yaw = version >= 3 && r.i32() != 0;
   cfg.max_windows = std::max(cfg.max_windows, cfg.clusters);
   check_config(cfg);
   Pca pca;

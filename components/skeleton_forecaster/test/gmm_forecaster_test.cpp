@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "harc/skeleton/error.hpp"
@@ -94,8 +95,8 @@ TEST(GmmForecaster, ModelFileRoundTripsAndRejectsOtherFiles) {
     ADD_FAILURE() << "no error for " << needle;
   };
   std::string v2 = bytes;
-  v2[8] = 3;  // version field follows the 8-byte magic
-  fails_with(v2, "version 3");
+  v2[8] = 4;  // version field follows the 8-byte magic
+  fails_with(v2, "version 4");
   std::string other = bytes;
   other[0] = 'X';
   fails_with(other, "bad magic");
@@ -247,4 +248,26 @@ TEST(KnnForecaster, ModelFileRoundTripsWithItsCodecAndGuard) {
   EXPECT_THROW(KnnForecaster::read(cut, "k.bin"), SkeletonError);
   std::istringstream gmm_only(bytes.substr(0, bytes.find("HARCKNNF")));
   EXPECT_THROW(KnnForecaster::read(gmm_only, "k.bin"), SkeletonError);
+}
+
+TEST(GmmForecaster, BodyCentredFeaturesIgnoreTheCameraYaw) {
+  GmmForecasterConfig c = small_cfg(ClusterInit::kKMeans);
+  ASSERT_TRUE(c.canonical_yaw);
+  const auto m = GmmForecaster::train(data().train, c);
+  const Pose* h = data().test.history(data().test.windows[4]);
+  Eigen::Matrix3d R;  // the whole scene seen by a camera turned 40° and shifted
+  const double a = 40 * M_PI / 180;
+  R << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
+  const Eigen::RowVector3d shift(0.7, -0.3, 0.0);
+  std::vector<Pose> turned(kObserved);
+  for (int k = 0; k < kObserved; ++k) turned[k] = (h[k] * R.transpose()).rowwise() + shift;
+  EXPECT_LT((m->input_features(h) - m->input_features(turned.data())).cwiseAbs().maxCoeff(), 1e-9);
+  const Forecast f = m->predict(h), g = m->predict(turned.data());
+  for (int k = 0; k < kHorizon; k += 7) {
+    const Pose expect = (f.mean[k] * R.transpose()).rowwise() + shift;
+    EXPECT_LT((g.mean[k] - expect).cwiseAbs().maxCoeff(), 1e-9);
+  }
+  c.canonical_yaw = false;  // without it the features see the turn
+  const auto plain = GmmForecaster::train(data().train, c);
+  EXPECT_GT((plain->input_features(h) - plain->input_features(turned.data())).norm(), 1e-3);
 }

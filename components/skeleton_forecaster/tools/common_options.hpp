@@ -8,7 +8,7 @@ namespace harc::skeleton::cli {
 
 inline constexpr const char* kGmmOptions =
     "pcs,clusters,input-dct,output-dct,reg,init,band,max-windows,hypotheses,em-iters,balance,gmm-"
-    "seed";
+    "seed,canonical";
 inline GmmForecasterConfig gmm_config(const Args& a) {
   GmmForecasterConfig c;
   c.pose_components = a.integer("pcs", c.pose_components);
@@ -23,6 +23,7 @@ inline GmmForecasterConfig gmm_config(const Args& a) {
   c.em_iterations = a.integer("em-iters", c.em_iterations);
   c.balance_segments = a.integer("balance", c.balance_segments ? 1 : 0) != 0;
   c.seed = static_cast<std::uint64_t>(a.integer("gmm-seed", 1));
+  c.canonical_yaw = a.integer("canonical", c.canonical_yaw ? 1 : 0) != 0;
   return c;
 }
 

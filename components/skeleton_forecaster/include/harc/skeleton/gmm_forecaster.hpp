@@ -14,9 +14,9 @@
 //     renormalised over them.
 // Familiarity: log p(x_I) / d_I under the mixture's input marginal (gmr.hpp), in nats per input
 // dimension; low values flag input unlike the training data (guarded_forecaster.hpp uses it).
-// Model file: binary, little-endian, magic "HARCGMMF", version 2 (reads 1), layout
-// "kinect_v2_25", window sizes, config, PCA, DCT sizes, mixture (float64), then (version 2) the
-// familiarity guard. Loading checks all of it.
+// Model file: binary, little-endian, magic "HARCGMMF", version 3 (reads 1 and 2), layout
+// "kinect_v2_25", window sizes, config (version 3: + canonical_yaw), PCA, DCT sizes, mixture
+// (float64), then (version ≥ 2) the familiarity guard. Loading checks all of it.
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
@@ -50,6 +50,11 @@ struct GmmForecasterConfig {
   bool balance_segments = false;  ///< gesture-balanced sampling (lost 2.5 mm on validation: off)
   int em_iterations = 60;
   int hypotheses = 3;  ///< K hypotheses published
+  /// Features in the body-centred frame: every window is turned about z (around the root) so
+  /// that the current pose's left→right axis (shoulders + hips) is +x; forecasts are turned
+  /// back. Makes the features independent of the camera's yaw (issue 19: layouts and cameras
+  /// differ per workcell). Model files of version < 3 have it off.
+  bool canonical_yaw = true;
   std::uint64_t seed = 1;
   SegmentationConfig segmentation{};
 };
