@@ -1,11 +1,14 @@
 # Summarise build/fc_runs/eval_s*_g*.md: MPJPE [CI] on the workcell test split and on the thesis
 # generator's test subjects, per method and run.
-import glob, re, statistics
-runs = sorted(glob.glob('build/fc_runs/eval_s*_g*.md'))
+import glob, re, statistics, sys
+# argument: the run prefix, 'eval_' (camera-frame features, seeds.sh) or 'eval_c_' (body-centred,
+# seeds_canonical.sh)
+prefix = sys.argv[1] if len(sys.argv) > 1 else 'eval_'
+runs = sorted(glob.glob(f'build/fc_runs/{prefix}s*_g*.md'))
 want = ['zero_velocity', 'damped_velocity', 'knn', 'gmm', 'gmm_guarded', 'knn_guarded', 'default']
 rows = {}
 for f in runs:
-    tag = re.search(r'eval_(s\d+_g\d+)', f).group(1)
+    tag = re.search(r'(s\d+_g\d+)\.md', f).group(1)
     parts = open(f).read().split('### ')[1:]
     for pi, part in enumerate(parts[:2]):
         for line in part.split('MPJPE mm [95')[0].splitlines():
@@ -14,7 +17,7 @@ for f in runs:
             name = c[0].split(' (')[0]
             if name not in want: continue
             rows.setdefault((pi, name), {})[tag] = (float(c[2]), c[3])
-tags = [re.search(r'eval_(s\d+_g\d+)', f).group(1) for f in runs]
+tags = [re.search(r'(s\d+_g\d+)\.md', f).group(1) for f in runs]
 for pi, title in enumerate(['workcell preset, cross-layout test subjects', "thesis generator's test subjects (not trained on)"]):
     print(f'\n{title}: MPJPE mm [95 % subject CI] per data seed s / training seed g\n')
     print('| method | ' + ' | '.join(tags) + ' | mean over runs |')
