@@ -37,7 +37,9 @@ struct Method {
 
 // Group label of a sequence: "seated/standing, right/left-handed" for synthetic subjects.
 std::string group_of(const GeneratorConfig* g, const Sequence& s) {
-  if (!g || s.subject.size() < 2 || s.subject[0] != 'S') return "all";
+  if (!g || s.subject.size() < 2 || s.subject[0] != 'S' ||
+      s.subject.find_first_not_of("0123456789", 1) != std::string::npos)
+    return "all";
   const SubjectProfile p = sample_subject(*g, std::stoi(s.subject.substr(1)));
   return std::string(p.seated ? "seated" : "standing") + (p.left_handed ? " L" : " R");
 }
