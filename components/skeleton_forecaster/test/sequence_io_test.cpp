@@ -42,6 +42,16 @@ TEST(SequenceIo, HskRoundTripKeepsEverythingTo10Micrometres) {
   }
 }
 
+TEST(SequenceIo, HskKeepsTheOptionalWorkcell) {
+  Sequence s = small();
+  s.workcell = "W4";
+  std::istringstream in(hsk(s));
+  const Sequence r = read_hsk(in);
+  EXPECT_EQ(r.workcell, "W4");
+  EXPECT_EQ(r.frame_id, "world");
+  EXPECT_EQ(r.frames.size(), s.frames.size());
+}
+
 TEST(SequenceIo, HskRejectsMalformedFilesWithTheLine) {
   const std::string good = hsk(small());
   auto fails_with = [](const std::string& text, const std::string& needle) {
