@@ -1,4 +1,5 @@
 add_subdirectory(base)
+add_subdirectory(security)
 
 # The framework every component links: context, component base, pub/sub, services, timers,
 # clocks, parameters, executor, registry, container.
@@ -24,7 +25,7 @@ harc_library(harc_runtime SHARED ALIAS harc::runtime
     src/signals.cpp
     src/testing.cpp
     src/type_description.cpp
-  DEPS harc::base harc::msgs fastrtps fastcdr yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
+  DEPS harc::base harc::msgs harc::security fastrtps fastcdr yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
 
 foreach(t parameters names qos context_options participant executor service logger service_message)
   harc_test(runtime_${t}_test SOURCES test/${t}_test.cpp DEPS harc::runtime)

@@ -27,6 +27,8 @@ constexpr const char* kUsage =
     "  --process NAME       process name shown by `harc node list`\n"
     "  --duration S         stop after S seconds (default: until SIGINT/SIGTERM)\n"
     "  --log-level L        debug | info | warn | error\n"
+    "  --keystore DIR       DDS-Security keystore (default $HARC_SECURITY_KEYSTORE)\n"
+    "  --enclave /NAME      enclave in it (default $HARC_SECURITY_ENCLAVE); both or neither\n"
     "  --list               print every registered component and its parameters\n";
 
 struct RunArgs {
@@ -61,6 +63,8 @@ RunArgs parse(const std::vector<std::string>& args) {
     else if (a == "--profile-name") r.context.participant_profile = value(i);
     else if (a == "--process") r.context.process_name = value(i);
     else if (a == "--log-level") Logger::set_threshold(parse_log_level(value(i)));
+    else if (a == "--keystore") r.context.security.keystore = value(i);
+    else if (a == "--enclave") r.context.security.enclave = value(i);
     else if (a == "--duration") {
       const std::string& v = value(i);
       const auto s = yaml::parse_double(v);  // finite only: "nan" would never stop

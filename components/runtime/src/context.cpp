@@ -130,6 +130,7 @@ Context::Context(ContextOptions options)
   po.profile_file = options.profile_file;
   po.participant_profile = options.participant_profile;
   po.shm_segment_bytes = options.shm_segment_bytes;
+  po.security = options.security;
   std::string components;
   for (const auto& c : options.component_names) components += (components.empty() ? "" : ",") + c;
   po.properties = {{"harc.host", host_},

@@ -4,6 +4,7 @@
 #include <harc/runtime/dds_time.hpp>
 
 #include <harc/msg/type_registry.hpp>
+#include <harc/security/enclave.hpp>
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -12,6 +13,7 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 
 namespace harc {
@@ -55,6 +57,24 @@ std::optional<size_t> resolve_shm_segment_bytes(std::optional<size_t> explicit_b
                       " KiB out of range [64 KiB, 1 GiB]");
   }
   return bytes;
+}
+
+SecurityOptions resolve_security(const SecurityOptions& explicit_options) {
+  SecurityOptions s = explicit_options;
+  auto env = [](const char* name) {
+    const char* v = std::getenv(name);
+    return std::string(v != nullptr ? v : "");
+  };
+  if (s.keystore.empty()) s.keystore = env("HARC_SECURITY_KEYSTORE");
+  if (s.enclave.empty()) s.enclave = env("HARC_SECURITY_ENCLAVE");
+  if (s.keystore.empty() != s.enclave.empty()) {
+    throw ConfigError(s.keystore.empty()
+                          ? "enclave " + s.enclave +
+                                " given without a keystore (--keystore or HARC_SECURITY_KEYSTORE)"
+                          : "keystore " + s.keystore +
+                                " given without an enclave (--enclave or HARC_SECURITY_ENCLAVE)");
+  }
+  return s;
 }
 
 std::string host_name() {
@@ -127,13 +147,28 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options,
       to_dds(options.discovery.announcement_period);
   auto& props = pq.properties().properties();
   for (const auto& [name, value] : options.properties) props.emplace_back(name, value, true);
-  const std::string enclave = "enclave=/;";
+  const SecurityOptions security = resolve_security(options.security);
+  if (security.enabled()) {
+    // Checked here so that every way the material can be wrong is one line naming the file
+    // (Fast DDS would log a dozen lines and return no participant).
+    const auto files = security::enclave_files(security.keystore, security.enclave);
+    security::check_enclave(files, std::chrono::system_clock::now());
+    for (const auto& [name, value] : security::security_properties(files))
+      props.emplace_back(name, value, false);  // local: never sent in discovery
+  }
+  const std::string enclave =
+      "enclave=" + (security.enabled() ? security.enclave : std::string("/")) + ";";
   pq.user_data().data_vec(
       std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
 
   fdds::DomainParticipant* participant =
       factory->create_participant(options.domain_id, pq, listener, mask);
   if (participant == nullptr) {
+    if (security.enabled()) {
+      throw ConfigError("Fast DDS refused the secured participant on domain " +
+                        std::to_string(options.domain_id) + " with enclave " + security.enclave +
+                        " of " + security.keystore + " (its log above says why)");
+    }
     throw DdsError("cannot create the DDS participant on domain " +
                    std::to_string(options.domain_id));
   }

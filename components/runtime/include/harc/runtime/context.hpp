@@ -43,6 +43,8 @@ struct ContextOptions {
   /// (256 KiB samples at 100 Hz need several MiB). Default: $HARC_SHM_SEGMENT_KIB, else
   /// 8 MiB. Either one also overrides the segment size of an XML profile's SHM transport.
   std::optional<size_t> shm_segment_bytes;
+  /// DDS-Security keystore and enclave; empty: $HARC_SECURITY_KEYSTORE/_ENCLAVE, else off.
+  SecurityOptions security;
 };
 
 class Context {

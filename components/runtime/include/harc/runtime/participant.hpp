@@ -7,7 +7,12 @@
 //   - a profile file: its participant profile (or its default one) decides; an explicit
 //     size or $HARC_SHM_SEGMENT_KIB still overrides the segment of its SHM transports;
 //   - always: the participant name, the discovery lease and announcement period, TypeLookup
-//     as configured, `properties` propagated in discovery and ROS 2's `enclave=/;` user data.
+//     as configured, `properties` propagated in discovery and ROS 2's `enclave=<E>;` user
+//     data (E = the enclave, "/" when unsecured);
+//   - security (a keystore and an enclave, explicit or $HARC_SECURITY_KEYSTORE and
+//     $HARC_SECURITY_ENCLAVE): the enclave is checked first (harc/security/enclave.hpp: one
+//     ConfigError line naming the file at fault), then the builtin PKI-DH, Access-Permissions
+//     and AES-GCM-GMAC plugins are turned on with its files.
 // Every harc TypeObject is registered before the participant exists (Fast DDS 2.9 resolves
 // the type information of discovered endpoints on its own threads from the first
 // announcement).
@@ -40,6 +45,17 @@ struct TypeLookupSettings {
   bool client = false;  ///< ask others for theirs (introspection's resolve_remote_type)
 };
 
+/// DDS-Security: both set or both empty (off).
+struct SecurityOptions {
+  std::string keystore;  ///< keystore root (SROS2 layout, harc/security/keystore.hpp)
+  std::string enclave;   ///< "/walker"
+  bool enabled() const { return !keystore.empty() || !enclave.empty(); }
+};
+
+/// Explicit values, else $HARC_SECURITY_KEYSTORE / $HARC_SECURITY_ENCLAVE (each one
+/// separately). @throws ConfigError when only one of the two is given.
+SecurityOptions resolve_security(const SecurityOptions& explicit_options);
+
 struct ParticipantOptions {
   /// DDS domain. @pre 0..232 (resolve_domain_id()).
   int domain_id = 0;
@@ -56,13 +72,16 @@ struct ParticipantOptions {
   std::vector<std::pair<std::string, std::string>> properties;
   DiscoveryTiming discovery;
   TypeLookupSettings type_lookup;
+  /// Resolved with resolve_security() (so the environment turns security on too).
+  SecurityOptions security;
 };
 
 /// Creates the participant described by `options`, without a listener.
 /// @return never null; the caller owns it (delete_contained_entities(), then
 /// DomainParticipantFactory::delete_participant()).
 /// @throws ConfigError bad domain id, profile file that does not load, unknown participant
-/// profile, bad $HARC_SHM_SEGMENT_KIB; DdsError when Fast DDS refuses the participant.
+/// profile, bad $HARC_SHM_SEGMENT_KIB, a keystore or enclave that fails its check; DdsError
+/// when Fast DDS refuses the participant.
 eprosima::fastdds::dds::DomainParticipant* create_participant(const ParticipantOptions& options);
 /// As above, with `listener` (not null, outliving the participant) for the statuses in
 /// `mask`; discovery callbacks reach it whatever the mask.
