@@ -9,4 +9,5 @@ target_compile_options(harc PRIVATE ${HARC_WARNINGS})
 
 # Introspection, launch and bag subcommands (issue 3).
 target_sources(harc PRIVATE topic_command.cpp bag_command.cpp launch_command.cpp node_command.cpp param_command.cpp)
+target_sources(harc PRIVATE security_command.cpp deploy_command.cpp agent_command.cpp launch_agents.cpp)
 target_link_libraries(harc PRIVATE harc::introspection harc::launch harc::bag)

@@ -40,7 +40,11 @@ Component::Component(ComponentContext& ctx)
     last_error_ = message;
     last_error_stamp_ = process_.clock().now();
   });
-  if (listing_only_) return;
+  if (listing_only_) {
+    declare_topic(DeclaredEndpoint::Direction::kPublish, "/harc/health");
+    create_parameter_services();  // only declares them in listing mode
+    return;
+  }
   MessageTraits<harc_msgs::msg::Health>::register_type_objects();
   health_writer_ = detail::Writer::create(
       env(), "/harc/health", std::make_unique<MessageTraits<harc_msgs::msg::Health>::PubSubType>(),
@@ -74,6 +78,18 @@ detail::EndpointEnv Component::env() {
   return detail::EndpointEnv{process_, executor_, logger_,
                              [this](const std::string& counter, int64_t n) { count(counter, n); },
                              liveness_};
+}
+
+void Component::declare_topic(DeclaredEndpoint::Direction direction, const std::string& topic) {
+  declared_.push_back({direction, names::topic_to_dds(resolve(topic))});
+}
+
+void Component::declare_service(bool server, const std::string& name) {
+  using D = DeclaredEndpoint::Direction;
+  const std::string resolved = resolve(name);
+  declared_.push_back(
+      {server ? D::kSubscribe : D::kPublish, names::service_request_topic(resolved)});
+  declared_.push_back({server ? D::kPublish : D::kSubscribe, names::service_reply_topic(resolved)});
 }
 
 std::string Component::resolve(const std::string& name) const {

@@ -166,4 +166,23 @@ std::string describe_registered_components(Context& context) {
   return out.str();
 }
 
+std::vector<DeclaredEndpoint> declared_endpoints(Context& context, const std::string& type,
+                                                 const std::string& instance,
+                                                 const ParameterOverrides& overrides) {
+  const ComponentFactory* factory = ComponentRegistry::instance().find(type);
+  if (factory == nullptr) {
+    std::string hint;
+    for (const auto& n : ComponentRegistry::instance().closest(type)) hint += " " + n;
+    throw ConfigError("unknown component '" + type + "'" +
+                      (hint.empty() ? std::string() : " (did you mean:" + hint + "?)"));
+  }
+  ComponentContext ctx{context, instance, type, {}, true};
+  if (auto it = overrides.find(instance); it != overrides.end()) ctx.overrides = it->second;
+  try {
+    return (*factory)(ctx)->declared_endpoints();
+  } catch (...) {
+    rethrow_as_config_error(instance, type, "listing");
+  }
+}
+
 }  // namespace harc

@@ -134,6 +134,15 @@ class Client {
   std::shared_ptr<detail::ServiceClient> impl_;
 };
 
+/// A DDS topic a component declared it writes or reads (a service server reads its request
+/// and writes its reply topic, a client the other way round): what `harc security policy`
+/// grants. Recorded in listing mode only, where endpoints are inert.
+struct DeclaredEndpoint {
+  enum class Direction { kPublish, kSubscribe };
+  Direction direction;
+  std::string dds_topic;  ///< "rt/walker/odom", "rq/can_bridge/enableRequest"
+};
+
 enum class LifecycleState : uint8_t { kActive = 1, kDegraded = 2, kError = 3, kFinalizing = 4 };
 
 class Component {
@@ -199,7 +208,14 @@ class Component {
 
   bool listing_only() const { return listing_only_; }
 
+ public:
+  /// Listing mode: every topic the constructor declared, /harc/health and the parameter
+  /// services included, in declaration order. Empty outside listing mode.
+  const std::vector<DeclaredEndpoint>& declared_endpoints() const { return declared_; }
+
  private:
+  void declare_topic(DeclaredEndpoint::Direction direction, const std::string& topic);
+  void declare_service(bool server, const std::string& name);
   detail::EndpointEnv env();
   std::string resolve(const std::string& name) const;
   void keep(std::shared_ptr<void> endpoint);
@@ -220,6 +236,7 @@ class Component {
   std::string last_error_;
   Time last_error_stamp_;
   std::vector<std::shared_ptr<void>> endpoints_;
+  std::vector<DeclaredEndpoint> declared_;
   std::shared_ptr<detail::Writer> health_writer_;
   std::shared_ptr<detail::Liveness> liveness_ = std::make_shared<detail::Liveness>();
 };
@@ -245,7 +262,10 @@ T Component::declare_parameter(const std::string& name, const T& default_value,
 
 template <class Msg>
 Publisher<Msg> Component::create_publisher(const std::string& topic, const Qos& qos) {
-  if (listing_only_) return Publisher<Msg>();
+  if (listing_only_) {
+    declare_topic(DeclaredEndpoint::Direction::kPublish, topic);
+    return Publisher<Msg>();
+  }
   MessageTraits<Msg>::register_type_objects();
   auto writer = detail::Writer::create(
       env(), resolve(topic), std::make_unique<typename MessageTraits<Msg>::PubSubType>(), qos);
@@ -256,7 +276,10 @@ Publisher<Msg> Component::create_publisher(const std::string& topic, const Qos& 
 template <class Msg, class F>
 Subscription Component::create_subscription(const std::string& topic, const Qos& qos, F callback,
                                             SubscriptionOptions options) {
-  if (listing_only_) return Subscription();
+  if (listing_only_) {
+    declare_topic(DeclaredEndpoint::Direction::kSubscribe, topic);
+    return Subscription();
+  }
   MessageTraits<Msg>::register_type_objects();
   detail::Reader::Callback erased;
   if constexpr (std::is_invocable_v<F, const Msg&, const MessageInfo&>) {
@@ -282,7 +305,10 @@ template <class Srv>
 Service Component::create_service(
     const std::string& name,
     std::function<typename Srv::Response(const typename Srv::Request&)> handler) {
-  if (listing_only_) return Service();
+  if (listing_only_) {
+    declare_service(/*server=*/true, name);
+    return Service();
+  }
   using Req = typename Srv::Request;
   using Rep = typename Srv::Response;
   MessageTraits<Req>::register_type_objects();
@@ -298,7 +324,10 @@ Service Component::create_service(
 
 template <class Srv>
 Client<Srv> Component::create_client(const std::string& name) {
-  if (listing_only_) return Client<Srv>();
+  if (listing_only_) {
+    declare_service(/*server=*/false, name);
+    return Client<Srv>();
+  }
   using Req = typename Srv::Request;
   using Rep = typename Srv::Response;
   MessageTraits<Req>::register_type_objects();

@@ -69,4 +69,11 @@ class Container {
 /// each is constructed in listing mode on `context`.
 std::string describe_registered_components(Context& context);
 
+/// The topics component `type` declares as instance `instance` with `overrides` (a
+/// parameter may rename a topic): it is constructed in listing mode on `context`, so it
+/// opens nothing. @throws ConfigError for an unknown type or a parameter error.
+std::vector<DeclaredEndpoint> declared_endpoints(Context& context, const std::string& type,
+                                                 const std::string& instance,
+                                                 const ParameterOverrides& overrides);
+
 }  // namespace harc
