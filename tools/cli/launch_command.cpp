@@ -6,13 +6,16 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <harc/cli/command.hpp>
+#include <harc/cli/launch_agents.hpp>
 #include <harc/introspection/cli_args.hpp>
 #include <harc/launch/dds_profile.hpp>
 #include <harc/launch/deployment.hpp>
 #include <harc/launch/launch_plan.hpp>
 #include <harc/launch/runtime_dir.hpp>
 #include <harc/launch/supervisor.hpp>
+#include <harc/security/enclave.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <set>
@@ -25,8 +28,13 @@ using harc::introspection::Args;
 
 constexpr const char* kUsage =
     "usage: harc launch FILE.yaml [--host NAME | --all] [--dry-run] [--runtime-dir DIR]\n"
-    "Starts the processes the deployment file puts on this host (NAME, or the host whose\n"
-    "address is one of this machine's; --all: every host's processes here, for development).\n"
+    "       harc launch FILE.yaml [--agents] [--status | --stop] [--wait S]\n"
+    "With several hosts and neither --host nor --all (or with --agents): hands every host its\n"
+    "processes through its agent (`harc agent --host NAME` there), prints their merged output\n"
+    "as [process@host], Ctrl-C stops them everywhere; --status / --stop address a running\n"
+    "launch of this deployment from another terminal; --wait S for agents to answer (5).\n"
+    "With --host NAME (or a one-host file): starts the processes the deployment file puts on\n"
+    "this host (--all: every host's processes here, for development).\n"
     "Output lines are prefixed with the process name; crashed processes restart per their\n"
     "respawn policy; SIGINT/SIGTERM stop them in reverse start order.\n"
     "  --dry-run      print what would start where and the generated DDS profile\n"
@@ -102,7 +110,8 @@ void print_plan(const Deployment& d, const std::string& host, const std::vector<
 
 int launch_main(const std::vector<std::string>& argv) {
   try {
-    Args a(argv, {"--all", "--dry-run", "-h", "--help"}, {"--host", "--runtime-dir"});
+    Args a(argv, {"--all", "--dry-run", "-h", "--help", "--agents", "--status", "--stop"},
+           {"--host", "--runtime-dir", "--wait"});
     if (a.flag("-h") || a.flag("--help")) {
       std::cout << kUsage;
       return 0;
@@ -114,6 +123,20 @@ int launch_main(const std::vector<std::string>& argv) {
     } catch (const DeploymentError& e) {
       std::cerr << "harc launch: " << e.what() << "\n";
       return 2;
+    }
+    const bool agent_mode =
+        a.flag("--agents") || a.flag("--status") || a.flag("--stop") ||
+        (!a.value("--host") && !a.flag("--all") && !a.flag("--dry-run") && d.hosts.size() > 1);
+    if (agent_mode) {
+      if (a.value("--host") || a.flag("--all") || a.flag("--dry-run"))
+        throw UsageError("--agents/--status/--stop exclude --host, --all and --dry-run");
+      if (a.flag("--status") && a.flag("--stop")) throw UsageError("--status or --stop, not both");
+      AgentLaunchOptions o;
+      o.mode = a.flag("--status") ? AgentLaunchMode::kStatus
+               : a.flag("--stop") ? AgentLaunchMode::kStop
+                                  : AgentLaunchMode::kRun;
+      o.wait_s = a.number("--wait", 5.0, 0.1, 600.0);
+      return launch_through_agents(d, a.positionals()[0], o);
     }
     std::string host;
     try {
@@ -132,6 +155,21 @@ int launch_main(const std::vector<std::string>& argv) {
     if (a.flag("--dry-run")) {
       print_plan(d, host, kids, profile, xml);
       return 0;
+    }
+    // Every enclave is checked before anything starts: a broken one is one line, and
+    // nothing is left half-started.
+    for (const auto& kid : kids) {
+      const auto ks = kid.env.find("HARC_SECURITY_KEYSTORE");
+      if (ks == kid.env.end()) continue;
+      try {
+        harc::security::check_enclave(
+            harc::security::enclave_files(ks->second, kid.env.at("HARC_SECURITY_ENCLAVE")),
+            std::chrono::system_clock::now());
+      } catch (const harc::ConfigError& e) {
+        std::cerr << "harc launch: " << d.file << ": process '" << kid.name << "': " << e.what()
+                  << "\n";
+        return 2;
+      }
     }
     try {
       RuntimeDir(dir).write(stem, xml);

@@ -234,6 +234,17 @@ std::vector<std::string> bounded_list(const yaml::Node& n, const std::string& wh
   return string_list(n);
 }
 
+// SROS2's enclave names (harc/security/documents.hpp checks the same at start-up).
+bool valid_enclave(const std::string& e) {
+  if (e.size() < 2 || e.size() > 200 || e[0] != '/' || e.back() == '/') return false;
+  for (std::size_t i = 1; i < e.size(); ++i) {
+    const char c = e[i];
+    if (c == '/' ? e[i - 1] == '/' : !(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
+      return false;
+  }
+  return true;
+}
+
 void parse_processes(const yaml::Node& n, Deployment* d) {
   n.expect_sequence("[{name: walker, host: nuc, components: [x]}]");
   if (n.size() > kMaxProcesses) {
@@ -250,7 +261,7 @@ void parse_processes(const yaml::Node& n, Deployment* d) {
     p.name = name(*name_node, "process name");
     const std::string what = "process '" + p.name + "'";
     body.allow_keys({"name", "host", "components", "command", "parameters", "args", "env",
-                     "respawn", "depends_on", "stop_timeout_s"});
+                     "respawn", "depends_on", "stop_timeout_s", "enclave"});
     if (d->find_process(p.name)) fail(*name_node, "process '" + p.name + "' is defined twice");
     const auto host = body.find("host");
     if (host) {
@@ -291,6 +302,13 @@ void parse_processes(const yaml::Node& n, Deployment* d) {
       p.depends_on = bounded_list(*deps, what + " depends_on");
     }
     p.stop_timeout_s = body.get_double("stop_timeout_s", p.stop_timeout_s, 0.1, 600.0);
+    if (const auto e = body.find("enclave")) {
+      p.enclave = e->as_string();
+      if (!valid_enclave(p.enclave)) {
+        fail(*e, what + ": enclave '" + p.enclave.substr(0, 64) +
+                     "' is not an absolute name of [A-Za-z0-9_] tokens (e.g. /walker)");
+      }
+    }
     d->process_index.emplace(p.name, d->processes.size());
     d->processes.push_back(std::move(p));
   }
@@ -369,10 +387,19 @@ Deployment parse(const yaml::Node& root, const std::string& file) {
   if (!root.is_map()) {
     fail(root, "expected a mapping with keys name, domain_id, discovery, hosts, processes");
   }
-  root.allow_keys({"name", "domain_id", "discovery", "hosts", "processes"});
+  root.allow_keys({"name", "domain_id", "discovery", "hosts", "processes", "security"});
   if (const auto n = root.find("name")) d.name = name(*n, "name");
   d.domain_id = static_cast<int>(root.get_int("domain_id", d.domain_id, 0, 232));
   if (const auto n = root.find("discovery")) parse_discovery(*n, &d.discovery);
+  if (const auto n = root.find("security")) {
+    n->expect_map("{keystore: PATH}");
+    n->allow_keys({"keystore"});
+    const auto ks = n->find("keystore");
+    if (!ks) fail(*n, "security: missing 'keystore' (the keystore directory)");
+    const std::string path = ks->as_string();
+    if (path.empty()) fail(*ks, "security: keystore: an empty path");
+    d.keystore = resolve(path, file);
+  }
   const auto hosts = root.find("hosts");
   if (!hosts) fail(root, "missing 'hosts' (expected hosts: {NAME: {address: IP, role: TEXT}})");
   parse_hosts(*hosts, &d);
@@ -410,6 +437,10 @@ Deployment load_deployment(const std::string& path) {
     }
     return parse(*root, path);
   });
+}
+
+std::string enclave_of(const Process& process) {
+  return process.enclave.empty() ? "/" + process.name : process.enclave;
 }
 
 std::vector<const Process*> start_order(const Deployment& deployment, const std::string& host) {

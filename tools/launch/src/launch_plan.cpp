@@ -57,6 +57,12 @@ std::vector<ChildSpec> launch_plan(const Deployment& d, const std::string& host,
     c.env["HARC_DOMAIN_ID"] = std::to_string(d.domain_id);
     c.env["HARC_DDS_PROFILE"] = profile;  // harc tools started as commands use it
     c.env["HARC_HOST"] = p->host;         // the deployment's host name, for listings
+    if (!d.keystore.empty()) {
+      // Through the environment, so that `command:` processes that are harc tools are
+      // secured as well as `harc run` (the participant builder reads both).
+      c.env["HARC_SECURITY_KEYSTORE"] = d.keystore;
+      c.env["HARC_SECURITY_ENCLAVE"] = enclave_of(*p);
+    }
     for (const auto& [k, v] : p->env) c.env[k] = v;
     c.respawn = p->respawn;
     c.stop_timeout_s = p->stop_timeout_s;

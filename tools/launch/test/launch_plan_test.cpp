@@ -85,5 +85,39 @@ TEST(ChooseHost, ByNameByLocalAddressOrAll) {
   EXPECT_EQ(choose_host(one, "", false, {}), "solo");
 }
 
+TEST(LaunchPlan, KeystoreAndEnclavesReachEveryChildThroughTheEnvironment) {
+  const auto d = parse_deployment(R"(security: {keystore: ks}
+hosts: {nuc: {address: 10.1.0.1}}
+processes:
+  - {name: walker, components: [walker_arbitration], enclave: /friwalk/nuc}
+  - {name: tool, command: [harc, topic, list]}
+)",
+                                  "deploy/f.yaml");
+  EXPECT_EQ(d.keystore, "deploy/ks");
+  const auto plan = launch_plan(d, "nuc", "/run/f.xml", "/usr/bin/harc");
+  ASSERT_EQ(plan.size(), 2u);
+  EXPECT_EQ(plan[0].env.at("HARC_SECURITY_KEYSTORE"), "deploy/ks");
+  EXPECT_EQ(plan[0].env.at("HARC_SECURITY_ENCLAVE"), "/friwalk/nuc");
+  EXPECT_EQ(plan[1].env.at("HARC_SECURITY_ENCLAVE"), "/tool");  // the default: /<process>
+  const auto plain = parse_deployment(kFile, "deploy/t.yaml");
+  for (const auto& c : launch_plan(plain, "nuc", "/run/t.xml", "/usr/bin/harc"))
+    EXPECT_EQ(c.env.count("HARC_SECURITY_KEYSTORE"), 0u) << c.name;
+}
+
+TEST(LaunchPlan, BadSecuritySettingsAreFileErrors) {
+  const char* head = "hosts: {nuc: {address: 10.1.0.1}}\nprocesses:\n";
+  for (const char* bad : {"  - {name: w, components: [x], enclave: walker}\n",
+                          "  - {name: w, components: [x], enclave: /a//b}\n",
+                          "  - {name: w, components: [x], enclave: /a-b}\n"}) {
+    EXPECT_THROW(parse_deployment(std::string(head) + bad), DeploymentError) << bad;
+  }
+  EXPECT_THROW(
+      parse_deployment(std::string("security: {}\n") + head + "  - {name: w, components: [x]}\n"),
+      DeploymentError);
+  EXPECT_THROW(parse_deployment(std::string("security: {keystore: k, typo: 1}\n") + head +
+                                "  - {name: w, components: [x]}\n"),
+               DeploymentError);
+}
+
 }  // namespace
 }  // namespace harc::launch

@@ -15,6 +15,8 @@
 //       env: {HARC_LOG: info}
 //       respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 8000}
 //       depends_on: [can]
+//       enclave: /walker                   # DDS-Security enclave (default /<process name>)
+//   security: {keystore: ../keystore}      # optional: every process runs secured
 //
 // parse_deployment() is pure (text in, model out); every error names file:line:col and what
 // was expected there, so an operator fixes the file without reading code. The file is read
@@ -100,6 +102,8 @@ struct Process {
   Respawn respawn;
   std::vector<std::string> depends_on;
   double stop_timeout_s = 5.0;  ///< SIGKILL after this long without exiting
+  /// DDS-Security enclave when the deployment names a keystore; empty: "/<name>".
+  std::string enclave;
   int line = 0;
 };
 
@@ -108,6 +112,8 @@ struct Deployment {
   std::string name;
   int domain_id = 0;
   Discovery discovery;
+  /// DDS-Security keystore (resolved against the file's directory); empty: unsecured.
+  std::string keystore;
   std::vector<Host> hosts;         ///< in file order
   std::vector<Process> processes;  ///< in file order
   /// Process name -> index into processes (filled by the parser; find_process() searches
@@ -117,6 +123,9 @@ struct Deployment {
   const Host* find_host(const std::string& name) const;
   const Process* find_process(const std::string& name) const;
 };
+
+/// The enclave `process` runs in: its `enclave`, else "/<process name>".
+std::string enclave_of(const Process& process);
 
 /// Parses and validates deployment text.
 /// @param text YAML text; @param file name used in error messages and to resolve relative

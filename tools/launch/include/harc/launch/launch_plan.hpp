@@ -22,7 +22,8 @@ std::string choose_host(const Deployment& deployment, const std::string& request
 /// server first on the server host, then start_order(). Component processes become
 /// `<harc_exe> run COMPONENTS --process NAME --profile PROFILE --domain D --params F... ARGS...`;
 /// every child gets HARC_DOMAIN_ID, HARC_DDS_PROFILE and HARC_HOST (its deployment host),
-/// `command:` children also FASTRTPS_DEFAULT_PROFILES_FILE; the process's env wins.
+/// `command:` children also FASTRTPS_DEFAULT_PROFILES_FILE; with a keystore,
+/// HARC_SECURITY_KEYSTORE and HARC_SECURITY_ENCLAVE (enclave_of()); the process's env wins.
 std::vector<ChildSpec> launch_plan(const Deployment& deployment, const std::string& host,
                                    const std::string& profile_path, const std::string& harc_exe);
 
