@@ -1,4 +1,7 @@
-# Two-host example: the FriWalk split (DESIGN.md "Hosts"). The NUC runs the heavy
+# Two-host example of the launch mechanics with the demo pair. The robots' own deployments
+# are deploy/friwalk.yaml and deploy/ur5e_cell.yaml (docs/deploy.md); this file stays as the
+# smallest two-host example.
+# The FriWalk split (DESIGN.md "Hosts"). The NUC runs the heavy
 # components, the BeagleBone Black runs the CAN bridge next to the motors.
 #   harc launch deploy/two_host.yaml --host nuc     (on the NUC)
 #   harc launch deploy/two_host.yaml --host bbb     (on the BeagleBone)
