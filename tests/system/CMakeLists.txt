@@ -100,3 +100,24 @@ if(TARGET harc_component_walker_arbitration)
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(walker_sim_launch_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE)
 endif()
+
+# DDS-Security end to end (issue 16 item 2): keystore, policy from the components'
+# declarations, a secured deployment, intruders without certificates, without access
+# control and with the wrong permissions, one-line start-up errors.
+add_executable(intruder security/intruder.cpp)
+target_link_libraries(intruder PRIVATE harc::msgs fastrtps fastcdr)
+target_compile_options(intruder PRIVATE ${HARC_WARNINGS})
+set_target_properties(intruder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME security_system
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh $<TARGET_FILE:harc> $<TARGET_FILE:intruder>)
+set_tests_properties(security_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "security test: OK")
+
+# One-command launch through host agents in network namespaces (issue 16 item 1).
+if(TARGET harc_component_walker_arbitration)
+  add_test(NAME agent_launch_system
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/agent_launch_test.sh $<TARGET_FILE:harc>
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(agent_launch_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77)
+endif()

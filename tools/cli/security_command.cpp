@@ -1,8 +1,10 @@
 // harc security create-keystore|create-enclave|policy|check: DDS-Security material
 // (components/runtime/security for the keystore layout, documents and checks).
+#include <harc/cli/agent_topics.hpp>
 #include <harc/cli/command.hpp>
 #include <harc/introspection/cli_args.hpp>
 #include <harc/launch/deployment.hpp>
+#include <harc/launch/systemd_unit.hpp>
 #include <harc/runtime/container.hpp>
 #include <harc/runtime/names.hpp>
 #include <harc/runtime/type_description.hpp>
@@ -28,6 +30,7 @@ constexpr const char* kUsage =
     "policy           each process's enclave may publish and subscribe exactly the topics its\n"
     "                 components declare (listed by constructing them in listing mode), plus\n"
     "                 the runtime's own (health, parameter services, type information);\n"
+    "                 and /harc/agents, /harc/launch for the agents and their launcher;\n"
     "                 missing enclaves are created; --dry-run prints the grants only\n"
     "check            the start-up check of an enclave (files, signatures, validity, subject)\n"
     "exit status: 0 done, 2 bad usage, a bad keystore, enclave or deployment\n";
@@ -59,7 +62,10 @@ void add_process_topics(Context& context, const launch::Process& p,
       (e.direction == DeclaredEndpoint::Direction::kPublish ? pub : sub).insert(e.dds_topic);
     }
   }
+  // Type information both ways: the process writes it, a tool run in the same enclave
+  // (`harc topic ...` with HARC_SECURITY_ENCLAVE) reads it.
   pub.insert(kTypeDescriptionTopic);
+  sub.insert(kTypeDescriptionTopic);
   if (sim_clock) sub.insert(names::topic_to_dds("/clock"));
   grant->publish.assign(pub.begin(), pub.end());
   grant->subscribe.assign(sub.begin(), sub.end());
@@ -81,6 +87,20 @@ int policy(const introspection::Args& a) {
   for (const auto& p : d.processes) {
     if (p.components.empty()) continue;  // a `command:` program declares nothing we can list
     add_process_topics(context, p, &grants[launch::enclave_of(p)]);
+  }
+  // The agents and the launcher (`harc agent`, `harc launch FILE` in agent mode): the agent
+  // topics, and their own health, parameter services and type information.
+  {
+    const std::string announce = names::topic_to_dds(agent_topics::kAnnounce);
+    const std::string request = names::topic_to_dds(agent_topics::kRequest);
+    const std::string event = names::topic_to_dds(agent_topics::kEvent);
+    const std::string health = names::topic_to_dds("/harc/health");
+    grants[launch::kAgentEnclave] = {
+        {announce, event, health, kTypeDescriptionTopic, "rr/harc_agent/*"},
+        {request, "rq/harc_agent/*"}};
+    grants[launch::kLauncherEnclave] = {
+        {request, health, kTypeDescriptionTopic, "rr/harc_launch/*"},
+        {announce, event, "rq/harc_launch/*"}};
   }
   for (const auto& [enclave, grant] : grants) {
     std::cout << enclave << ": publish " << grant.publish.size() << ", subscribe "
