@@ -12,10 +12,12 @@ namespace harc::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: harc deploy systemd FILE.yaml --host NAME [--output DIR] [--user USER]\n"
+    "usage: harc deploy systemd FILE.yaml --host NAME [--launch] [--output DIR] [--user USER]\n"
     "                          [--workdir DIR]\n"
-    "Writes the unit that starts NAME's processes at boot (`harc launch FILE --host NAME`)\n"
-    "to DIR/harc-<deployment>-<host>.service, or prints it without --output.\n"
+    "Writes the unit of host NAME's agent (`harc agent --host NAME` on the deployment's\n"
+    "domain, with its keystore; DIR/harc-agent-<host>.service), or with --launch the unit that\n"
+    "starts NAME's processes at boot itself (`harc launch FILE --host NAME`,\n"
+    "DIR/harc-<deployment>-<host>.service); printed without --output.\n"
     "  --workdir  where relative parameter paths start (default: the current directory)\n"
     "  --user     User= of the unit (default: none, i.e. root)\n"
     "Install: copy it to /etc/systemd/system, then systemctl enable --now UNIT.\n";
@@ -23,7 +25,8 @@ constexpr const char* kUsage =
 int deploy_main(const std::vector<std::string>& argv) {
   namespace fs = std::filesystem;
   try {
-    introspection::Args a(argv, {"-h", "--help"}, {"--host", "--output", "--user", "--workdir"});
+    introspection::Args a(argv, {"-h", "--help", "--launch"},
+                          {"--host", "--output", "--user", "--workdir"});
     if (a.flag("-h") || a.flag("--help")) {
       std::cout << kUsage;
       return 0;
@@ -42,13 +45,14 @@ int deploy_main(const std::vector<std::string>& argv) {
                         .lexically_normal()
                         .string();
     o.user = a.value("--user").value_or("");
+    o.kind = a.flag("--launch") ? launch::UnitKind::kLaunch : launch::UnitKind::kAgent;
     const std::string unit = launch::systemd_unit(d, *host, o);
     const auto out = a.value("--output");
     if (!out) {
       std::cout << unit;
       return 0;
     }
-    const fs::path path = fs::path(*out) / launch::systemd_unit_name(d, *host);
+    const fs::path path = fs::path(*out) / launch::systemd_unit_name(d, *host, o.kind);
     std::ofstream f(path);
     if (!(f << unit) || !(f.close(), f)) {
       std::cerr << "harc deploy: cannot write " << path.string() << "\n";

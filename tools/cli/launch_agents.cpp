@@ -2,6 +2,7 @@
 #include <harc/cli/agent_topics.hpp>
 #include <harc/cli/launch_agents.hpp>
 #include <harc/launch/agent_protocol.hpp>
+#include <harc/launch/systemd_unit.hpp>
 #include <harc/msg/common.hpp>
 #include <harc/runtime/container.hpp>
 #include <harc/runtime/signals.hpp>
@@ -9,6 +10,7 @@
 #include <unistd.h>
 
 #include <condition_variable>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <iostream>
@@ -113,6 +115,10 @@ int launch_through_agents(const Deployment& d, const std::string& path,
   ContextOptions co;
   co.domain_id = d.domain_id;
   co.process_name = "harc_launch";
+  // A secured deployment: the launcher joins in the launchers' enclave unless the
+  // environment names one (HARC_SECURITY_*).
+  if (!d.keystore.empty() && std::getenv("HARC_SECURITY_ENCLAVE") == nullptr)
+    co.security = {d.keystore, kLauncherEnclave};
   Context context(co);
   Container container(context);
   auto& node = container.add_as<LauncherNode>("harc_launch");

@@ -56,14 +56,14 @@ void Agent::handle(const AgentRequest& r) {
     }
     case AgentVerb::kStatus: {
       std::map<std::string, std::string> states;
-      std::string id;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         if (!running_ || !addresses(r.launch_id, launch_id_)) break;
         states = states_;
-        id = launch_id_;
       }
-      for (const auto& [process, state] : states) send(id, AgentEventKind::kState, state);
+      // Answered under the request's id: a launcher asking from another terminal matches
+      // it, the running launch's own launcher (which filters on its id) ignores it.
+      for (const auto& [process, state] : states) send(r.launch_id, AgentEventKind::kState, state);
       break;
     }
   }

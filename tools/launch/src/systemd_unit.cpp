@@ -27,7 +27,8 @@ std::string stem(const Deployment& d) {
 
 }  // namespace
 
-std::string systemd_unit_name(const Deployment& d, const std::string& host) {
+std::string systemd_unit_name(const Deployment& d, const std::string& host, UnitKind kind) {
+  if (kind == UnitKind::kAgent) return "harc-agent-" + host + ".service";
   return "harc-" + stem(d) + "-" + host + ".service";
 }
 
@@ -46,14 +47,28 @@ std::string systemd_unit(const Deployment& d, const std::string& host,
   std::ostringstream u;
   u << "# Written by `harc deploy systemd " << d.file << " --host " << host << "`.\n"
     << "[Unit]\n"
-    << "Description=harc " << stem(d) << " on " << host << " (" << names << ")\n"
+    << "Description=harc " << (o.kind == UnitKind::kAgent ? "agent of " : "") << stem(d) << " on "
+    << host << " (" << names << ")\n"
     << "Wants=network-online.target\n"
     << "After=network-online.target\n\n"
     << "[Service]\n"
-    << "Type=simple\n"
-    << "ExecStart=" << systemd_word(o.harc_exe) << " launch " << systemd_word(o.deployment_path)
-    << " --host " << systemd_word(host) << "\n"
-    << "WorkingDirectory=" << o.working_dir << "\n";
+    << "Type=simple\n";
+  if (o.kind == UnitKind::kAgent) {
+    u << "ExecStart=" << systemd_word(o.harc_exe) << " agent --host " << systemd_word(host) << "\n"
+      << "Environment=HARC_DOMAIN_ID=" << d.domain_id << "\n";
+    if (!d.keystore.empty()) {
+      const auto ks = std::filesystem::path(d.keystore).is_absolute()
+                          ? std::filesystem::path(d.keystore)
+                          : std::filesystem::path(o.working_dir) / d.keystore;
+      u << "Environment="
+        << systemd_word("HARC_SECURITY_KEYSTORE=" + ks.lexically_normal().string()) << "\n"
+        << "Environment=HARC_SECURITY_ENCLAVE=" << kAgentEnclave << "\n";
+    }
+  } else {
+    u << "ExecStart=" << systemd_word(o.harc_exe) << " launch " << systemd_word(o.deployment_path)
+      << " --host " << systemd_word(host) << "\n";
+  }
+  u << "WorkingDirectory=" << o.working_dir << "\n";
   if (!o.user.empty()) u << "User=" << o.user << "\n";
   u << "KillSignal=SIGINT\n"
     << "TimeoutStopSec=" << static_cast<long>(std::ceil(stop_s)) + 5 << "\n"

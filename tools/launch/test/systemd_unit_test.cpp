@@ -16,8 +16,9 @@ processes:
   - {name: walker, host: nuc, components: [walker_arbitration]}
 )",
                                   "deploy/friwalk.yaml");
-  SystemdUnitOptions o{"/usr/bin/harc", "/opt/harc/deploy/friwalk.yaml", "/opt/harc", "harc"};
-  EXPECT_EQ(systemd_unit_name(d, "bbb"), "harc-friwalk-bbb.service");
+  SystemdUnitOptions o{"/usr/bin/harc", "/opt/harc/deploy/friwalk.yaml", "/opt/harc", "harc",
+                       UnitKind::kLaunch};
+  EXPECT_EQ(systemd_unit_name(d, "bbb", UnitKind::kLaunch), "harc-friwalk-bbb.service");
   const std::string unit = systemd_unit(d, "bbb", o);
   EXPECT_THAT(unit, HasSubstr("ExecStart=\"/usr/bin/harc\" launch "
                               "\"/opt/harc/deploy/friwalk.yaml\" --host \"bbb\"\n"));
@@ -35,11 +36,29 @@ TEST(SystemdUnit, QuotesPathsForSystemd) {
       "hosts: {h: {address: 10.0.0.1}}\n"
       "processes: [{name: p, components: [x]}]\n",
       "/tmp/a.yaml");
-  const std::string unit =
-      systemd_unit(d, "h", {"/opt/my harc/harc", "/tmp/100%\"q\".yaml", "/tmp", ""});
+  const std::string unit = systemd_unit(
+      d, "h", {"/opt/my harc/harc", "/tmp/100%\"q\".yaml", "/tmp", "", UnitKind::kLaunch});
   EXPECT_THAT(unit,
               HasSubstr("ExecStart=\"/opt/my harc/harc\" launch \"/tmp/100%%\\\"q\\\".yaml\""));
   EXPECT_EQ(unit.find("User="), std::string::npos);
+}
+
+TEST(SystemdUnit, AgentUnitRunsTheSecuredAgentOnTheDeploymentsDomain) {
+  const auto d = parse_deployment(R"(name: friwalk
+domain_id: 21
+security: {keystore: keystore}
+hosts: {bbb: {address: 10.1.0.2}}
+processes: [{name: can, components: [can_bridge]}]
+)",
+                                  "deploy/friwalk.yaml");
+  SystemdUnitOptions o{"/usr/bin/harc", "/opt/harc/deploy/friwalk.yaml", "/opt/harc", ""};
+  EXPECT_EQ(systemd_unit_name(d, "bbb"), "harc-agent-bbb.service");
+  const std::string unit = systemd_unit(d, "bbb", o);
+  EXPECT_THAT(unit, HasSubstr("ExecStart=\"/usr/bin/harc\" agent --host \"bbb\"\n"));
+  EXPECT_THAT(unit, HasSubstr("Environment=HARC_DOMAIN_ID=21\n"));
+  EXPECT_THAT(unit,
+              HasSubstr("Environment=\"HARC_SECURITY_KEYSTORE=/opt/harc/deploy/keystore\"\n"));
+  EXPECT_THAT(unit, HasSubstr("Environment=HARC_SECURITY_ENCLAVE=/harc/agents\n"));
 }
 
 }  // namespace
