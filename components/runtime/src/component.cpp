@@ -31,6 +31,7 @@ Component::Component(ComponentContext& ctx)
       instance_(ctx.instance),
       type_(ctx.type),
       listing_only_(ctx.listing_only),
+      inert_(ctx.listing_only || ctx.declare_only),
       logger_(ctx.instance),
       parameters_(ctx.instance, ctx.overrides, ctx.listing_only),
       started_(wall_clock_.now()) {
@@ -40,7 +41,7 @@ Component::Component(ComponentContext& ctx)
     last_error_ = message;
     last_error_stamp_ = process_.clock().now();
   });
-  if (listing_only_) {
+  if (inert_) {
     declare_topic(DeclaredEndpoint::Direction::kPublish, "/harc/health");
     create_parameter_services();  // only declares them in listing mode
     return;
@@ -119,7 +120,7 @@ void Component::parameter_error(const std::string& name, const std::string& why)
 
 Timer Component::create_timer(Duration period, std::function<void()> callback) {
   HARC_THROW_UNLESS(period.count() > 0, period.count());
-  if (listing_only_) return Timer();
+  if (inert_) return Timer();
   const int id = executor_.add_timer(process_.clock(), period, std::move(callback));
   if (SimClock* sim = process_.sim_clock()) {
     // Simulated time moves on the /clock listener thread: wake the executor then.
@@ -132,7 +133,7 @@ Timer Component::create_timer(Duration period, std::function<void()> callback) {
 
 Timer Component::create_wall_timer(Duration period, std::function<void()> callback) {
   HARC_THROW_UNLESS(period.count() > 0, period.count());
-  if (listing_only_) return Timer();
+  if (inert_) return Timer();
   return Timer(&executor_, executor_.add_timer(wall_clock_, period, std::move(callback)));
 }
 

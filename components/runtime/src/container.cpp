@@ -176,7 +176,7 @@ std::vector<DeclaredEndpoint> declared_endpoints(Context& context, const std::st
     throw ConfigError("unknown component '" + type + "'" +
                       (hint.empty() ? std::string() : " (did you mean:" + hint + "?)"));
   }
-  ComponentContext ctx{context, instance, type, {}, true};
+  ComponentContext ctx{context, instance, type, {}, false, true};
   if (auto it = overrides.find(instance); it != overrides.end()) ctx.overrides = it->second;
   try {
     return (*factory)(ctx)->declared_endpoints();

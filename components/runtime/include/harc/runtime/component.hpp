@@ -53,6 +53,9 @@ struct ComponentContext {
   std::string type;      ///< registered type name
   std::map<std::string, ParameterOverride> overrides;
   bool listing_only = false;  ///< constructed only to list its parameters
+  /// Constructed for real (parameters checked, files loaded) but every endpoint is inert and
+  /// only recorded (declared_endpoints()): `harc security policy`. Never activated.
+  bool declare_only = false;
 };
 
 template <class Msg>
@@ -136,7 +139,7 @@ class Client {
 
 /// A DDS topic a component declared it writes or reads (a service server reads its request
 /// and writes its reply topic, a client the other way round): what `harc security policy`
-/// grants. Recorded in listing mode only, where endpoints are inert.
+/// grants. Recorded when endpoints are inert (ComponentContext::declare_only, listing_only).
 struct DeclaredEndpoint {
   enum class Direction { kPublish, kSubscribe };
   Direction direction;
@@ -209,8 +212,8 @@ class Component {
   bool listing_only() const { return listing_only_; }
 
  public:
-  /// Listing mode: every topic the constructor declared, /harc/health and the parameter
-  /// services included, in declaration order. Empty outside listing mode.
+  /// With inert endpoints (declare_only, listing_only): every topic the constructor declared,
+  /// /harc/health and the parameter services included, in declaration order; else empty.
   const std::vector<DeclaredEndpoint>& declared_endpoints() const { return declared_; }
 
  private:
@@ -226,6 +229,7 @@ class Component {
   std::string instance_;
   std::string type_;
   bool listing_only_;
+  bool inert_;  ///< endpoints are recorded, not created (listing_only or declare_only)
   Logger logger_;
   Executor executor_;
   SteadyClock wall_clock_;
@@ -262,7 +266,7 @@ T Component::declare_parameter(const std::string& name, const T& default_value,
 
 template <class Msg>
 Publisher<Msg> Component::create_publisher(const std::string& topic, const Qos& qos) {
-  if (listing_only_) {
+  if (inert_) {
     declare_topic(DeclaredEndpoint::Direction::kPublish, topic);
     return Publisher<Msg>();
   }
@@ -276,7 +280,7 @@ Publisher<Msg> Component::create_publisher(const std::string& topic, const Qos& 
 template <class Msg, class F>
 Subscription Component::create_subscription(const std::string& topic, const Qos& qos, F callback,
                                             SubscriptionOptions options) {
-  if (listing_only_) {
+  if (inert_) {
     declare_topic(DeclaredEndpoint::Direction::kSubscribe, topic);
     return Subscription();
   }
@@ -305,7 +309,7 @@ template <class Srv>
 Service Component::create_service(
     const std::string& name,
     std::function<typename Srv::Response(const typename Srv::Request&)> handler) {
-  if (listing_only_) {
+  if (inert_) {
     declare_service(/*server=*/true, name);
     return Service();
   }
@@ -324,7 +328,7 @@ Service Component::create_service(
 
 template <class Srv>
 Client<Srv> Component::create_client(const std::string& name) {
-  if (listing_only_) {
+  if (inert_) {
     declare_service(/*server=*/false, name);
     return Client<Srv>();
   }

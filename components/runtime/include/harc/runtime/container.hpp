@@ -70,8 +70,9 @@ class Container {
 std::string describe_registered_components(Context& context);
 
 /// The topics component `type` declares as instance `instance` with `overrides` (a
-/// parameter may rename a topic): it is constructed in listing mode on `context`, so it
-/// opens nothing. @throws ConfigError for an unknown type or a parameter error.
+/// parameter may rename a topic): it is constructed with ComponentContext::declare_only on
+/// `context` (its files loaded, its endpoints inert, never activated), so it opens nothing. @throws
+/// ConfigError for an unknown type or a parameter error.
 std::vector<DeclaredEndpoint> declared_endpoints(Context& context, const std::string& type,
                                                  const std::string& instance,
                                                  const ParameterOverrides& overrides);
