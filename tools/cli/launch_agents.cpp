@@ -155,7 +155,7 @@ int launch_through_agents(const Deployment& d, const std::string& path,
       }
     }
     container.stop();
-    return busy.empty() ? 0 : 1;
+    return o.mode == AgentLaunchMode::kStop && !busy.empty() ? 1 : 0;
   }
 
   std::string text;
