@@ -2,7 +2,10 @@
 // at 100 Hz and 1 kHz command rates, with the bridge in the benchmark's process and in a
 // process of its own, `harc run can_bridge` (whose resident memory is reported too).
 //
-//   can_bridge_bench [--quick] [--json FILE]
+//   can_bridge_bench [--quick] [--json FILE] [--only two|same|zmq|hop] [--secure]
+// --secure: the two-process path runs twice in the same invocation, unsecured and then with
+// DDS-Security (PKI-DH, access control, AES-GCM encryption of data and discovery; a fresh
+// keystore in a temporary directory), so that their ratio is measured under one load.
 // The walker simulator (walker_can_sim) keeps the drives enabled; a sniffer node on the same
 // user-space CAN bus timestamps each RPDO1 of the right drive (steady clock, same host as the
 // publisher). Each command carries a new torque (1 per mille steps, inside the slew limit) so
@@ -34,6 +37,7 @@
 #include "../../bridges/can/test/test_ports.hpp"
 #include "harc/can/transport_pump.hpp"
 #include "harc/can/udp_transport.hpp"
+#include "harc/security/keystore.hpp"
 
 namespace {
 
@@ -70,10 +74,12 @@ long rss_kib(pid_t pid, const char* field) {
 
 class Bench {
  public:
-  Bench(const std::string& bus, bool bridge_here, int domain, const std::string& zmq_rep = "")
+  Bench(const std::string& bus, bool bridge_here, int domain, const std::string& zmq_rep = "",
+        const harc::SecurityOptions& security = {})
       : bus_(bus) {
     harc::ContextOptions o = harc::testing::test_context_options();
     o.domain_id = domain;
+    o.security = security;
     o.process_name = "can_bridge_bench";
     ctx_ = std::make_unique<harc::Context>(o);
     harc::ParameterOverrides p;
@@ -277,7 +283,8 @@ Result bus_hop(uint16_t base, double rate_hz, std::size_t n) {
 // The bridge alone in a process of its own, started as deploy/sim.yaml starts it: `harc run
 // can_bridge` (which loads only the can_bridge plugin), with the deployment's 1 MiB
 // shared-memory segment (HARC_SHM_SEGMENT_KIB, see deploy/sim.yaml).
-pid_t start_bridge_process(const std::string& bus, int domain) {
+pid_t start_bridge_process(const std::string& bus, int domain,
+                           const harc::SecurityOptions& security = {}) {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::string harc = (exe.parent_path().parent_path() / "bin" / "harc").string();
@@ -285,6 +292,10 @@ pid_t start_bridge_process(const std::string& bus, int domain) {
   if (pid != 0) return pid;
   setenv("HARC_DOMAIN_ID", std::to_string(domain).c_str(), 1);
   setenv("HARC_SHM_SEGMENT_KIB", "1024", 0);
+  if (security.enabled()) {
+    setenv("HARC_SECURITY_KEYSTORE", security.keystore.c_str(), 1);
+    setenv("HARC_SECURITY_ENCLAVE", security.enclave.c_str(), 1);
+  }
   const std::string transport = "can_bridge.transport:=" + bus;
   execl(harc.c_str(), harc.c_str(), "run", "can_bridge", "-p", transport.c_str(),
         static_cast<char*>(nullptr));
@@ -300,10 +311,11 @@ void print(const Result& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
+  bool quick = false, secure = false;
   std::string json, only;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+    else if (std::strcmp(argv[i], "--secure") == 0) secure = true;
     else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc)
       only = argv[++i];  // two|same|zmq|hop
     else if (std::strcmp(argv[i], "--json") == 0 && i + 1 < argc) json = argv[++i];
@@ -314,28 +326,47 @@ int main(int argc, char** argv) {
   std::vector<Result> results;
   long rss = -1, hwm = -1;
 
-  const uint16_t base2 =
-      static_cast<uint16_t>(base1 == 0 ? 0 : harc::can::testing::free_port_range(8));
-  const std::string bus2 = "udp-bus:127.0.0.1:" + std::to_string(base2) + "/8";
-  const pid_t child =
-      only.empty() || only == "two" ? start_bridge_process(bus2, (domain + 1) % 233) : -1;
-  if (child > 0) {
-    Bench b(bus2, false, (domain + 1) % 233);
-    if (!b.enable()) {
-      std::fprintf(stderr, "can_bridge_bench: the bridge in the child process never enabled\n");
-    } else {
-      b.run("warm-up", 100, 100);
-      results.push_back(b.run("bridge in its own process", 100, n100));
-      results.push_back(b.dds_hop());
-      results.push_back(b.run("bridge in its own process", 1000, n1k));
-      results.push_back(b.dds_hop());
-      rss = rss_kib(child, "VmRSS:");
-      hwm = rss_kib(child, "VmHWM:");
+  // The bridge in a process of its own, as deployed; `label` names the figures.
+  auto run_two = [&](const std::string& label, int dom, const harc::SecurityOptions& bench_sec,
+                     const harc::SecurityOptions& bridge_sec) {
+    const uint16_t base2 = harc::can::testing::free_port_range(8);
+    const std::string bus2 = "udp-bus:127.0.0.1:" + std::to_string(base2) + "/8";
+    const pid_t child = start_bridge_process(bus2, dom, bridge_sec);
+    if (child <= 0) return;
+    {
+      Bench b(bus2, false, dom, "", bench_sec);
+      if (!b.enable()) {
+        std::fprintf(stderr,
+                     "can_bridge_bench: the bridge in the child process never enabled (%s)\n",
+                     label.c_str());
+      } else {
+        b.run("warm-up", 100, 100);
+        results.push_back(b.run(label, 100, n100));
+        results.push_back(b.dds_hop());
+        results.push_back(b.run(label, 1000, n1k));
+        results.push_back(b.dds_hop());
+        rss = rss_kib(child, "VmRSS:");
+        hwm = rss_kib(child, "VmHWM:");
+      }
     }
-  }
-  if (child > 0) {
     kill(child, SIGTERM);
     waitpid(child, nullptr, 0);
+  };
+  if (only.empty() || only == "two") {
+    run_two("bridge in its own process", (domain + 1) % 233, {}, {});
+  }
+  std::string keystore;
+  if (secure) {
+    keystore = (std::filesystem::temp_directory_path() /
+                ("can_bridge_bench_ks_" + std::to_string(getpid())))
+                   .string();
+    std::filesystem::remove_all(keystore);
+    harc::security::create_keystore(keystore);
+    harc::security::create_enclave(keystore, "/bench");
+    harc::security::create_enclave(keystore, "/bridge");
+    run_two("secured, own process", (domain + 3) % 233, {keystore, "/bench"},
+            {keystore, "/bridge"});
+    std::filesystem::remove_all(keystore);
   }
 
   if (only.empty() || only == "same") {
@@ -386,6 +417,18 @@ int main(int argc, char** argv) {
   }
 
   for (const auto& r : results) print(r);
+  // The cost of security, from the same run: secured over unsecured, per rate.
+  for (const auto& sec : results) {
+    if (sec.name != "secured, own process" || sec.matched == 0) continue;
+    for (const auto& plain : results) {
+      if (plain.name == "bridge in its own process" && plain.rate_hz == sec.rate_hz &&
+          plain.matched > 0 && plain.p50_us > 0 && plain.p99_us > 0) {
+        std::printf("secured/unsecured at %.0f Hz: p50 x%.2f (%+.1f us), p99 x%.2f (%+.1f us)\n",
+                    sec.rate_hz, sec.p50_us / plain.p50_us, sec.p50_us - plain.p50_us,
+                    sec.p99_us / plain.p99_us, sec.p99_us - plain.p99_us);
+      }
+    }
+  }
   std::printf("can_bridge process: VmRSS %ld KiB, VmHWM %ld KiB\n", rss, hwm);
   if (!json.empty()) {
     std::ofstream out(json);
