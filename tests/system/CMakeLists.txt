@@ -109,7 +109,8 @@ target_link_libraries(intruder PRIVATE harc::msgs fastrtps fastcdr)
 target_compile_options(intruder PRIVATE ${HARC_WARNINGS})
 set_target_properties(intruder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME security_system
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh $<TARGET_FILE:harc> $<TARGET_FILE:intruder>)
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh $<TARGET_FILE:harc> $<TARGET_FILE:intruder>
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(security_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE
   PASS_REGULAR_EXPRESSION "security test: OK")
 
