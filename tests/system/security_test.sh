@@ -114,6 +114,29 @@ grep -q "^555" "$work/witness.log" || fail "the witness did not receive the perm
 grep -q "^777" "$work/witness.log" && fail "an intruder's torque reached the witness"
 echo "witness: received the permitted torque, no intruder sample"
 
+# A secured agent: a secured launcher (enclave /harc/launch, from the deployment's keystore)
+# finds it; an unsecured one does not.
+cat > "$work/agents.yaml" <<YAML
+name: agents
+domain_id: $domain
+security: {keystore: ks}
+hosts: {x: {address: 10.1.1.1}, y: {address: 10.1.1.2}}
+processes:
+  - {name: px, host: x, components: [demo_listener]}
+  - {name: py, host: y, components: [demo_listener]}
+YAML
+sed '/^security/d' "$work/agents.yaml" > "$work/agents_plain.yaml"
+for h in x y; do
+  HARC_SECURITY_KEYSTORE=$ks HARC_SECURITY_ENCLAVE=/harc/agents "$HARC" agent --host $h \
+    --runtime-dir "$work/rt_$h" >"$work/agent_$h.log" 2>&1 &
+  pids+=($!)
+done
+out=$("$HARC" launch "$work/agents.yaml" --status --wait 5 2>&1) || fail "secured --status: $out"
+echo "$out" | grep -q "^x: agent pid" || fail "the secured launcher does not see agent x: $out"
+out=$("$HARC" launch "$work/agents_plain.yaml" --status --wait 2 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q "no agent for host" || fail "an unsecured launcher reached a secured agent: $out"
+echo "secured agents: seen by the secured launcher, not by a plain one"
+
 # Start-up errors: one line, exit 2.
 out=$("$HARC" run demo_talker --keystore "$ks" --enclave /absent --duration 1 2>&1); rc=$?
 [ $rc -eq 2 ] && [ "$(echo "$out" | wc -l)" -eq 1 ] || fail "missing enclave: rc $rc: $out"
