@@ -122,3 +122,13 @@ if(TARGET harc_component_walker_arbitration)
   set_tests_properties(agent_launch_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE
     SKIP_RETURN_CODE 77)
 endif()
+
+# Link cut and kill -9 between the FriWalk's NUC and BeagleBone (issue 16 item 4 b, c):
+# the bridge's watchdog figure is printed on every run.
+if(TARGET harc_component_walker_arbitration)
+  add_test(NAME fault_system
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh $<TARGET_FILE:harc>
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(fault_system PROPERTIES LABELS system TIMEOUT 150 RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "fault test: OK")
+endif()
