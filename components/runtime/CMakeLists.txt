@@ -27,6 +27,7 @@ harc_library(harc_runtime SHARED ALIAS harc::runtime
     src/type_description.cpp
   DEPS harc::base harc::msgs harc::security fastrtps fastcdr yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
 
-foreach(t parameters names qos context_options participant executor service logger service_message)
+foreach(t parameters names qos context_options participant executor service logger service_message
+    declared_endpoints)
   harc_test(runtime_${t}_test SOURCES test/${t}_test.cpp DEPS harc::runtime)
 endforeach()

@@ -179,7 +179,9 @@ std::vector<DeclaredEndpoint> declared_endpoints(Context& context, const std::st
   ComponentContext ctx{context, instance, type, {}, false, true};
   if (auto it = overrides.find(instance); it != overrides.end()) ctx.overrides = it->second;
   try {
-    return (*factory)(ctx)->declared_endpoints();
+    const std::unique_ptr<Component> component = (*factory)(ctx);
+    component->parameters().check_all_overrides_used();  // a typo is an error, as in add()
+    return component->declared_endpoints();
   } catch (...) {
     rethrow_as_config_error(instance, type, "listing");
   }
