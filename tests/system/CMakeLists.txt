@@ -132,3 +132,12 @@ if(TARGET harc_component_walker_arbitration)
   set_tests_properties(fault_system PROPERTIES LABELS system TIMEOUT 150 RUN_SERIAL TRUE
     SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "fault test: OK")
 endif()
+
+# A short soak of deploy/sim.yaml in a namespace of its own (issue 16 item 4 e); the
+# 10-minute one: tests/system/soak_test.sh build/bin/harc 600 (docs/deploy.md).
+if(TARGET harc_component_walker_arbitration)
+  add_test(NAME soak_system COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.sh $<TARGET_FILE:harc> 20
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(soak_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "soak test: OK")
+endif()
