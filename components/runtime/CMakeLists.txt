@@ -28,6 +28,6 @@ harc_library(harc_runtime SHARED ALIAS harc::runtime
   DEPS harc::base harc::msgs harc::security fastrtps fastcdr yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
 
 foreach(t parameters names qos context_options participant executor service logger service_message
-    declared_endpoints)
+    declared_endpoints participant_security)
   harc_test(runtime_${t}_test SOURCES test/${t}_test.cpp DEPS harc::runtime)
 endforeach()
