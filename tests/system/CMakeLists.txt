@@ -135,3 +135,44 @@ if(TARGET harc_component_foxglove_bridge)
     ENVIRONMENT "FOXGLOVE_NODE_MODULES=${HARC_NPM_DIR}/node_modules"
     PASS_REGULAR_EXPRESSION "foxglove bridge system test: OK")
 endif()
+
+# DDS-Security end to end (issue 16 item 2): keystore, policy from the components'
+# declarations, a secured deployment, intruders without certificates, without access
+# control and with the wrong permissions, one-line start-up errors.
+add_executable(intruder security/intruder.cpp)
+target_link_libraries(intruder PRIVATE harc::msgs fastrtps fastcdr)
+target_compile_options(intruder PRIVATE ${HARC_WARNINGS})
+set_target_properties(intruder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME security_system
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh $<TARGET_FILE:harc> $<TARGET_FILE:intruder>
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(security_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "security test: OK")
+
+# One-command launch through host agents in network namespaces (issue 16 item 1).
+if(TARGET harc_component_walker_arbitration)
+  add_test(NAME agent_launch_system
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/agent_launch_test.sh $<TARGET_FILE:harc>
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(agent_launch_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77)
+endif()
+
+# Link cut and kill -9 between the FriWalk's NUC and BeagleBone (issue 16 item 4 b, c):
+# the bridge's watchdog figure is printed on every run.
+if(TARGET harc_component_walker_arbitration)
+  add_test(NAME fault_system
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh $<TARGET_FILE:harc>
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(fault_system PROPERTIES LABELS system TIMEOUT 150 RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "fault test: OK")
+endif()
+
+# A short soak of deploy/sim.yaml in a namespace of its own (issue 16 item 4 e); the
+# 10-minute one: tests/system/soak_test.sh build/bin/harc 600 (docs/deploy.md).
+if(TARGET harc_component_walker_arbitration)
+  add_test(NAME soak_system COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.sh $<TARGET_FILE:harc> 20
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(soak_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "soak test: OK")
+endif()

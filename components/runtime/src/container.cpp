@@ -166,4 +166,25 @@ std::string describe_registered_components(Context& context) {
   return out.str();
 }
 
+std::vector<DeclaredEndpoint> declared_endpoints(Context& context, const std::string& type,
+                                                 const std::string& instance,
+                                                 const ParameterOverrides& overrides) {
+  const ComponentFactory* factory = ComponentRegistry::instance().find(type);
+  if (factory == nullptr) {
+    std::string hint;
+    for (const auto& n : ComponentRegistry::instance().closest(type)) hint += " " + n;
+    throw ConfigError("unknown component '" + type + "'" +
+                      (hint.empty() ? std::string() : " (did you mean:" + hint + "?)"));
+  }
+  ComponentContext ctx{context, instance, type, {}, false, true};
+  if (auto it = overrides.find(instance); it != overrides.end()) ctx.overrides = it->second;
+  try {
+    const std::unique_ptr<Component> component = (*factory)(ctx);
+    component->parameters().check_all_overrides_used();  // a typo is an error, as in add()
+    return component->declared_endpoints();
+  } catch (...) {
+    rethrow_as_config_error(instance, type, "listing");
+  }
+}
+
 }  // namespace harc

@@ -53,6 +53,9 @@ struct ComponentContext {
   std::string type;      ///< registered type name
   std::map<std::string, ParameterOverride> overrides;
   bool listing_only = false;  ///< constructed only to list its parameters
+  /// Constructed for real (parameters checked, files loaded) but every endpoint is inert and
+  /// only recorded (declared_endpoints()): `harc security policy`. Never activated.
+  bool declare_only = false;
 };
 
 template <class Msg>
@@ -134,6 +137,15 @@ class Client {
   std::shared_ptr<detail::ServiceClient> impl_;
 };
 
+/// A DDS topic a component declared it writes or reads (a service server reads its request
+/// and writes its reply topic, a client the other way round): what `harc security policy`
+/// grants. Recorded when endpoints are inert (ComponentContext::declare_only, listing_only).
+struct DeclaredEndpoint {
+  enum class Direction { kPublish, kSubscribe };
+  Direction direction;
+  std::string dds_topic;  ///< "rt/walker/odom", "rq/can_bridge/enableRequest"
+};
+
 enum class LifecycleState : uint8_t { kActive = 1, kDegraded = 2, kError = 3, kFinalizing = 4 };
 
 class Component {
@@ -206,7 +218,14 @@ class Component {
 
   bool listing_only() const { return listing_only_; }
 
+ public:
+  /// With inert endpoints (declare_only, listing_only): every topic the constructor declared,
+  /// /harc/health and the parameter services included, in declaration order; else empty.
+  const std::vector<DeclaredEndpoint>& declared_endpoints() const { return declared_; }
+
  private:
+  void declare_topic(DeclaredEndpoint::Direction direction, const std::string& topic);
+  void declare_service(bool server, const std::string& name);
   detail::EndpointEnv env();
   std::string resolve(const std::string& name) const;
   void keep(std::shared_ptr<void> endpoint);
@@ -217,6 +236,7 @@ class Component {
   std::string instance_;
   std::string type_;
   bool listing_only_;
+  bool inert_;  ///< endpoints are recorded, not created (listing_only or declare_only)
   Logger logger_;
   Executor executor_;
   SteadyClock wall_clock_;
@@ -227,6 +247,7 @@ class Component {
   std::string last_error_;
   Time last_error_stamp_;
   std::vector<std::shared_ptr<void>> endpoints_;
+  std::vector<DeclaredEndpoint> declared_;
   std::shared_ptr<detail::Writer> health_writer_;
   std::shared_ptr<detail::Liveness> liveness_ = std::make_shared<detail::Liveness>();
 };
@@ -252,7 +273,10 @@ T Component::declare_parameter(const std::string& name, const T& default_value,
 
 template <class Msg>
 Publisher<Msg> Component::create_publisher(const std::string& topic, const Qos& qos) {
-  if (listing_only_) return Publisher<Msg>();
+  if (inert_) {
+    declare_topic(DeclaredEndpoint::Direction::kPublish, topic);
+    return Publisher<Msg>();
+  }
   MessageTraits<Msg>::register_type_objects();
   auto writer = detail::Writer::create(
       env(), resolve(topic), std::make_unique<typename MessageTraits<Msg>::PubSubType>(), qos);
@@ -263,7 +287,10 @@ Publisher<Msg> Component::create_publisher(const std::string& topic, const Qos& 
 template <class Msg, class F>
 Subscription Component::create_subscription(const std::string& topic, const Qos& qos, F callback,
                                             SubscriptionOptions options) {
-  if (listing_only_) return Subscription();
+  if (inert_) {
+    declare_topic(DeclaredEndpoint::Direction::kSubscribe, topic);
+    return Subscription();
+  }
   MessageTraits<Msg>::register_type_objects();
   detail::Reader::Callback erased;
   if constexpr (std::is_invocable_v<F, const Msg&, const MessageInfo&>) {
@@ -289,7 +316,10 @@ template <class Srv>
 Service Component::create_service(
     const std::string& name,
     std::function<typename Srv::Response(const typename Srv::Request&)> handler) {
-  if (listing_only_) return Service();
+  if (inert_) {
+    declare_service(/*server=*/true, name);
+    return Service();
+  }
   using Req = typename Srv::Request;
   using Rep = typename Srv::Response;
   MessageTraits<Req>::register_type_objects();
@@ -305,7 +335,10 @@ Service Component::create_service(
 
 template <class Srv>
 Client<Srv> Component::create_client(const std::string& name) {
-  if (listing_only_) return Client<Srv>();
+  if (inert_) {
+    declare_service(/*server=*/false, name);
+    return Client<Srv>();
+  }
   using Req = typename Srv::Request;
   using Rep = typename Srv::Response;
   MessageTraits<Req>::register_type_objects();
