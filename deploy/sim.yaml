@@ -66,11 +66,12 @@ processes:
   # The semantic priors (issue 14): the shipped campus map (components/semantic_prior/maps/
   # campus_demo.yaml, the publisher's default) latched on /semantic/map, and the semapp2
   # server answering it on /semantic/priors (latched) and /semantic_prior/predict.
-  # `harc topic echo /semantic/priors -n 1 --max-elements 4`. The walker subscribes it: the
-  # campus is not the department floor, so its stop layer is in another place's frame.
+  # `harc topic echo /semantic/priors -n 1 --max-elements 4`. The campus is not the department
+  # floor: its map is in frame "campus", which the walker refuses (it wants "map").
   - name: semantic
     host: local
     components: [semantic_map_publisher, semantic_prior]
+    parameters: [params/sim_semantic.yaml]
   # The live view (issue 17): Foxglove or Lichtblick on ws://localhost:8765 (the bridge listens
   # on 127.0.0.1 only), with the layout deploy/foxglove/harc_sim_layout.json.
   - name: foxglove

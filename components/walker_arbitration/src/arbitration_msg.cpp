@@ -13,7 +13,7 @@ bool finite(std::initializer_list<double> values) {
   return true;
 }
 template <typename T>
-std::optional<T> refuse(std::string* why, const char* reason) {
+std::optional<T> refuse(std::string* why, const std::string& reason) {
   if (why) *why = reason;
   return std::nullopt;
 }
@@ -85,6 +85,11 @@ std::optional<Pose2> goal_from_msg(const harc_msgs::msg::WalkerGoal& m, std::str
 
 std::optional<SemanticPriors> priors_from_msg(const harc_msgs::msg::PriorLayers& m,
                                               std::string* why) {
+  // Priors of another place (the campus demo map, say) would put stop mass on the wrong cells.
+  if (m.header().frame_id() != kMapFrame)
+    return refuse<SemanticPriors>(why, "priors: frame '" + m.header().frame_id() +
+                                           "' is not the walker's map frame '" +
+                                           std::string(kMapFrame) + "'");
   const auto& info = m.info();
   const auto& o = info.origin();
   if (!finite({o.position().x(), o.position().y(), static_cast<double>(info.resolution())}) ||
@@ -121,7 +126,7 @@ harc_msgs::msg::WalkerOdom odom_to_msg(const ControllerOutput& out, const Covari
                                        Time stamp) {
   harc_msgs::msg::WalkerOdom m;
   m.header().stamp(to_msg(stamp));
-  m.header().frame_id("map");
+  m.header().frame_id(kMapFrame);
   m.pose().x(out.pose.x);
   m.pose().y(out.pose.y);
   m.pose().theta(wrap_angle(out.pose.theta));
@@ -134,7 +139,7 @@ harc_msgs::msg::WalkerOdom odom_to_msg(const ControllerOutput& out, const Covari
 harc_msgs::msg::Arbitration arbitration_to_msg(const ControllerOutput& out, Time stamp) {
   harc_msgs::msg::Arbitration m;
   m.header().stamp(to_msg(stamp));
-  m.header().frame_id("map");
+  m.header().frame_id(kMapFrame);
   m.cell_x(out.cell_x);
   m.cell_y(out.cell_y);
   m.reference_maneuver(static_cast<std::uint8_t>(out.reference_class.maneuver));
@@ -150,7 +155,7 @@ harc_msgs::msg::Arbitration arbitration_to_msg(const ControllerOutput& out, Time
 harc_msgs::msg::BehaviourMap behaviour_map_to_msg(const BehaviourGrid& grid, Time stamp) {
   harc_msgs::msg::BehaviourMap m;
   m.header().stamp(to_msg(stamp));
-  m.header().frame_id("map");
+  m.header().frame_id(kMapFrame);
   m.cell_size(grid.cell_size);
   m.origin().x(grid.origin.x);
   m.origin().y(grid.origin.y);

@@ -142,6 +142,7 @@ TEST(ArbitrationMsg, GoalMustBeFinite) {
 
 harc_msgs::msg::PriorLayers priors() {
   harc_msgs::msg::PriorLayers m;
+  m.header().frame_id("map");
   m.info().resolution(0.5f);
   m.info().width(3);
   m.info().height(2);
@@ -176,6 +177,10 @@ TEST(ArbitrationMsg, PriorsCarryTheStopLayer) {
   bad.info().width(1U << 13);
   bad.info().height(1U << 13);  // 2^26 cells
   EXPECT_FALSE(priors_from_msg(bad, &why));
+  bad = priors();
+  bad.header().frame_id("campus");  // another place's priors
+  EXPECT_FALSE(priors_from_msg(bad, &why));
+  EXPECT_NE(why.find("'campus'"), std::string::npos) << why;
 }
 
 TEST(ArbitrationMsg, OutputsCarryTheControllersDecision) {

@@ -16,6 +16,9 @@
 
 namespace harc::walker_arbitration {
 
+/// The frame of the walker's map: odometry, goals and plans are in it, priors must be.
+inline constexpr const char* kMapFrame = "map";
+
 /// /walker/wheels/state → the controller's input (stamp, encoder ticks, angles, rates).
 std::optional<ControllerInput> input_from_msg(const harc_msgs::msg::WheelState& m,
                                               std::string* why);
@@ -29,7 +32,8 @@ std::optional<std::vector<Circle>> obstacles_from_msg(const harc_msgs::msg::Walk
 /// /walker/goal: the target pose.
 std::optional<Pose2> goal_from_msg(const harc_msgs::msg::WalkerGoal& m, std::string* why);
 /// /semantic/priors: the stop layer (stairs come with the map's dangerous layer: PriorLayers
-/// has no class layer). The grid must be axis-aligned (identity orientation).
+/// has no class layer). The grid must be axis-aligned (identity orientation) and in the
+/// walker's frame, kMapFrame.
 std::optional<SemanticPriors> priors_from_msg(const harc_msgs::msg::PriorLayers& m,
                                               std::string* why);
 
