@@ -17,7 +17,7 @@ harc_library(harc_walker_arbitration ALIAS harc::walker_arbitration
           # reference projection, the exceptions and the controller tying them together
           src/odometry.cpp src/steering_law.cpp src/baseline.cpp src/reference_tracking.cpp
           src/obstacle_detour.cpp src/disengagement.cpp src/semantic_priors.cpp
-          src/arbitration_controller.cpp
+          src/arbitration_controller.cpp src/confidence.cpp
   PRIVATE_DEPS Eigen3::Eigen ${OpenCV_LIBS} ${HARC_OMPL_LIBRARY})
 # OMPL's headers (and the Boost ones they pull in) stay inside roadmap.cpp.
 target_include_directories(harc_walker_arbitration SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
@@ -69,10 +69,14 @@ endif()
 harc_test(walker_control_test
   SOURCES test/odometry_test.cpp test/steering_law_test.cpp test/reference_tracking_test.cpp
           test/obstacle_detour_test.cpp test/disengagement_test.cpp
-          test/arbitration_controller_test.cpp
+          test/arbitration_controller_test.cpp test/confidence_test.cpp
   DEPS harc::walker_arbitration harc::walker_can_sim)
 harc_benchmark(walker_control_bench SOURCES bench/control_step_bench.cpp
   DEPS harc::walker_arbitration)
+if(TARGET walker_control_bench)
+  target_compile_definitions(walker_control_bench PRIVATE
+    HARC_BEHAVIOUR_DIR="${CMAKE_SOURCE_DIR}/deploy/maps/behaviour")
+endif()
 harc_benchmark(walker_gain_sweep SOURCES bench/gain_sweep.cpp
   DEPS harc::walker_arbitration harc::walker_can_sim)
 harc_benchmark(walker_lane_probe SOURCES bench/lane_probe.cpp

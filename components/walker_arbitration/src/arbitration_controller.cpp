@@ -25,7 +25,8 @@ ArbitrationController::ArbitrationController(const ControllerConfig& config,
       grid_(std::move(grid)),
       map_(std::move(map)),
       odometry_(config.odometry, start),
-      disengagement_(config.disengagement) {
+      disengagement_(config.disengagement),
+      epsilon_filter_(config.epsilon_time_constant_s) {
   const ControllerConfig& c = config;
   HARC_THROW_UNLESS(c.stale_after_s > 0 && c.min_speed > 0 && c.max_heading_mismatch >= 0 &&
                         c.track_spacing > 0 &&
@@ -42,11 +43,17 @@ ArbitrationController::ArbitrationController(const ControllerConfig& config,
   HARC_THROW_UNLESS(c.projection.step > 0 && c.projection.back >= 0 && c.projection.ahead >= 0,
                     c.projection.step, c.projection.back, c.projection.ahead);
   check_detour_config(c.detour);
+  HARC_THROW_UNLESS(c.neighbourhood.radius_cells >= 0 && c.neighbourhood.radius_cells <= 8 &&
+                        c.neighbourhood.max_heading_mismatch >= 0,
+                    c.neighbourhood.radius_cells, c.neighbourhood.max_heading_mismatch);
   track_.reserve(kMaxTrackPoses);
 }
 
 void ArbitrationController::set_mode(ControlMode mode) {
-  if (mode != mode_) disengagement_.reset();
+  if (mode != mode_) {
+    disengagement_.reset();
+    epsilon_filter_.reset();
+  }
   mode_ = mode;
   last_alpha_target_.reset();
 }
@@ -139,10 +146,16 @@ void ArbitrationController::behaviour_map_law(const Projection& projection, doub
     if (const std::optional<Segment> segment = segment_from_track(track_)) {
       out.probabilities = classifier_.classify(segment_features(*segment));
       epsilon = out.probabilities[static_cast<std::size_t>(out.reference_class.maneuver)];
+      if (config_.confidence == ConfidenceSource::kNeighbourhood) {
+        if (const auto normal = normal_maneuvers(grid_.get(), {out.pose.x, out.pose.y},
+                                                 out.pose.theta, config_.neighbourhood))
+          epsilon = normal_confidence(*normal, out.probabilities);
+      }
     }
   }
-  out.epsilon = epsilon;
-  out.lambda = 1.0 - epsilon;
+  out.epsilon_raw = epsilon;
+  out.epsilon = epsilon_filter_.update(epsilon, dt);
+  out.lambda = 1.0 - out.epsilon;
   const double kappa = target_curvature(omega_target, out.v, config_.min_speed, kappa_at_rest);
   const WheelPair target = ackermann_angles(kappa, config_.odometry.geometry);
   out.alpha_target = target;

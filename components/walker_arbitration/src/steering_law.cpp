@@ -67,8 +67,9 @@ SteeringTorque arbitration_torque(const SteeringState& state, double lambda,
   for (int i = 0; i < 2; ++i) {
     tau_alpha[i] = config.gain_scale * (out.a * e[i].e_alpha + out.b * e[i].de_alpha);  // Eq. 4.5
     tau_beta[i] = config.gain_scale * (a_beta * e[i].e_beta + b_beta * e[i].de_beta);
-    tau[i] = clamp_torque(l * tau_alpha[i] + tau_beta[i], config.max_torque_nm,
-                          out.clamped);  // Eq. 4.6
+    const double beta_share = config.direction_gate == DirectionGate::kLambda ? l : 1.0;
+    tau[i] = clamp_torque(l * tau_alpha[i] + beta_share * tau_beta[i], config.max_torque_nm,
+                          out.clamped);  // Eq. 4.6 (kNone), λ (τ_α + τ_β) (kLambda)
   }
   out.tau_alpha = {tau_alpha[0], tau_alpha[1]};
   out.tau_beta = {tau_beta[0], tau_beta[1]};

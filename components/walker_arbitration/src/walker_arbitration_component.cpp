@@ -72,6 +72,21 @@ class WalkerArbitrationComponent final : public Component {
     cc.law.max_torque_nm = cc.baseline.max_torque_nm =
         declare_parameter("max_torque_nm", cc.law.max_torque_nm,
                           "torque clamp, N·m (below the bridge's 0.8)", range(0.0, 0.8));
+    const std::string confidence = declare_parameter<std::string>(
+        "confidence", "neighbourhood",
+        "ε: neighbourhood (the manoeuvres people make around the walker in its direction) or "
+        "reference_class (the thesis's p of the cell's one class)",
+        one_of({"neighbourhood", "reference_class"}));
+    cc.confidence = confidence == "neighbourhood" ? ConfidenceSource::kNeighbourhood
+                                                  : ConfidenceSource::kReferenceClass;
+    cc.epsilon_time_constant_s =
+        declare_parameter("epsilon_time_constant_s", cc.epsilon_time_constant_s,
+                          "time constant of the low-pass on ε, s (0: none)", range(0.0, 10.0));
+    const std::string gate = declare_parameter<std::string>(
+        "direction_gate", "lambda",
+        "what multiplies τ_β: lambda (τ = λ(τ_α + τ_β)) or none (Eq. 4.6 as written)",
+        one_of({"lambda", "none"}));
+    cc.law.direction_gate = gate == "lambda" ? DirectionGate::kLambda : DirectionGate::kNone;
     const int seed =
         declare_parameter<int>("roadmap_seed", 1, "PRM sampling seed", range(0, 2147483647));
     replan_lateral_ = declare_parameter("replan_lateral_m", 1.5,

@@ -24,6 +24,15 @@ ClothoidSpline straight(double length) {
   return ClothoidSpline({Clothoid({0, 0, 0}, 0.0, 0.0, length)});
 }
 
+/// The thesis's law literally: ε = p(reference class), unfiltered, τ = λ τ_α + τ_β.
+ControllerConfig thesis_config() {
+  ControllerConfig cfg;
+  cfg.confidence = ConfidenceSource::kReferenceClass;
+  cfg.epsilon_time_constant_s = 0.0;
+  cfg.law.direction_gate = DirectionGate::kNone;
+  return cfg;
+}
+
 /// Drives the controller at 100 Hz from a kinematic walker.
 struct Rig {
   FakeClassifier classifier;
@@ -80,7 +89,7 @@ TEST(Controller, NonFiniteWheelStateGivesZeroTorqueAndACountedFault) {
 }
 
 TEST(Controller, PassiveModeAndNoReferenceGiveZeroTorque) {
-  Rig rig({}, nullptr, nullptr, {0, 0.5, 0.3});  // off the path and heading away
+  Rig rig(thesis_config(), nullptr, nullptr, {0, 0.5, 0.3});  // off the path and heading away
   rig.walker.alpha = {0.2, 0.2};
   ControllerOutput out = rig.step(0.8);
   EXPECT_TRUE(out.command);
@@ -95,7 +104,7 @@ TEST(Controller, PassiveModeAndNoReferenceGiveZeroTorque) {
 }
 
 TEST(Controller, BehaviourMapStepIsEq45To47OfItsOwnState) {
-  ControllerConfig cfg;
+  ControllerConfig cfg = thesis_config();
   cfg.law.max_torque_nm = 100.0;  // compare the law unclamped
   Rig rig(cfg, nullptr, nullptr, {0, 0.2, 0.1});
   // Without a grid the reference class is the argmax for the path's own segment (left) and
@@ -133,7 +142,7 @@ TEST(Controller, GridCellsGiveTheReferenceClass) {
   grid->cells.resize(80);
   for (int ix = 0; ix < 20; ++ix)
     grid->cells[static_cast<std::size_t>(2 * 20 + ix)] = {{Maneuver::kRight, 0.05}};
-  Rig rig({}, grid);
+  Rig rig(thesis_config(), grid);
   rig.classifier.fixed = std::array<double, 3>{0.2, 0.7, 0.1};
   rig.controller->set_mode(ControlMode::kBehaviourMap);
   rig.controller->set_reference(straight(15));
@@ -156,7 +165,7 @@ TEST(Controller, DirectionTermCanSteerTowardsTheCellsHeading) {
   grid->cells.assign(80, {{Maneuver::kStraight, 0.2}});
   ControllerOutput out[2];
   for (int i = 0; i < 2; ++i) {
-    ControllerConfig cfg;
+    ControllerConfig cfg = thesis_config();
     cfg.direction_reference = i == 0 ? DirectionReference::kPath : DirectionReference::kCell;
     Rig rig(cfg, grid);
     rig.classifier.fixed = std::array<double, 3>{0.0, 0.0, 1.0};  // ε = 1: only τ_β
@@ -170,6 +179,77 @@ TEST(Controller, DirectionTermCanSteerTowardsTheCellsHeading) {
   // 0.03 · 25 · (0.2 − 0) from e_β, the rate terms zero on a straight walk.
   EXPECT_NEAR(out[1].torque.left, 0.03 * 25 * 0.2, 1e-3);
   EXPECT_NEAR(out[1].torque.right, out[1].torque.left, 1e-9);
+}
+
+/// A 20 × 4 grid of 1 m cells from (0, −2), every cell holding `entries`.
+std::shared_ptr<BehaviourGrid> uniform_grid(std::vector<BehaviourEntry> entries) {
+  auto grid = std::make_shared<BehaviourGrid>();
+  grid->width = 20;
+  grid->height = 4;
+  grid->origin = {0, -2};
+  grid->cells.assign(80, entries);
+  return grid;
+}
+
+TEST(Controller, ConfidenceIsTheProbabilityOfWhatPeopleDoAround) {
+  // People here go straight or turn left, heading along x. The walked segment: p = (0.6 left,
+  // 0.1 right, 0.3 straight). The thesis's ε = p(reference class straight) = 0.3; the
+  // neighbourhood's ε = p(left) + p(straight) = 0.9.
+  ControllerConfig cfg;
+  cfg.epsilon_time_constant_s = 0.0;
+  ControllerOutput out[2];
+  for (int i = 0; i < 2; ++i) {
+    cfg.confidence = i == 0 ? ConfidenceSource::kReferenceClass : ConfidenceSource::kNeighbourhood;
+    Rig rig(cfg, uniform_grid({{Maneuver::kStraight, 0.0}, {Maneuver::kLeft, 0.3}}));
+    rig.classifier.fixed = std::array<double, 3>{0.6, 0.1, 0.3};
+    rig.controller->set_mode(ControlMode::kBehaviourMap);
+    rig.controller->set_reference(straight(15));
+    for (int k = 0; k < 200; ++k) out[i] = rig.step(0.8);
+    ASSERT_EQ(out[i].reference_class.maneuver, Maneuver::kStraight);
+  }
+  EXPECT_NEAR(out[0].epsilon, 0.3, 1e-12);
+  EXPECT_NEAR(out[1].epsilon, 0.9, 1e-12);
+  EXPECT_NEAR(out[1].lambda, 0.1, 1e-12);
+}
+
+TEST(Controller, NobodyWalkingThisWayGivesFullAuthority) {
+  // The only entries are of people walking the other way: this direction is not normal here
+  // (ε = 0, λ = 1) even though the classifier is sure of "straight". The reference class falls
+  // back to the path's own (no entry within 45° of θ*).
+  ControllerConfig cfg;
+  cfg.epsilon_time_constant_s = 0.0;
+  Rig rig(cfg, uniform_grid({{Maneuver::kStraight, M_PI}}));
+  rig.classifier.fixed = std::array<double, 3>{0.0, 0.0, 1.0};
+  rig.controller->set_mode(ControlMode::kBehaviourMap);
+  rig.controller->set_reference(straight(15));
+  ControllerOutput out;
+  for (int k = 0; k < 200; ++k) out = rig.step(0.8);
+  EXPECT_FALSE(out.reference_class.from_grid);
+  EXPECT_EQ(out.epsilon_raw, 0.0);
+  EXPECT_EQ(out.lambda, 1.0);
+}
+
+TEST(Controller, EpsilonIsLowPassed) {
+  // ε = 1 until a segment is travelled (step 138 at 0.8 m/s), then the classifier's 0.3 for
+  // "straight": the filtered ε decays as 0.3 + 0.7 e^(−t/T), T = 0.5 s.
+  ControllerConfig cfg;
+  cfg.confidence = ConfidenceSource::kReferenceClass;
+  Rig rig(cfg, uniform_grid({{Maneuver::kStraight, 0.0}}));
+  rig.classifier.fixed = std::array<double, 3>{0.6, 0.1, 0.3};
+  rig.controller->set_mode(ControlMode::kBehaviourMap);
+  rig.controller->set_reference(straight(15));
+  int first = -1;
+  ControllerOutput out;
+  for (int k = 0; k < 400; ++k) {
+    out = rig.step(0.8);
+    if (first < 0 && out.epsilon_raw < 1.0) first = k;
+    if (first >= 0 && k == first + 50) {  // 0.5 s = T after the first classified step (incl.)
+      EXPECT_NEAR(out.epsilon, 0.3 + 0.7 * std::exp(-51 * 0.01 / 0.5), 1e-9);
+    }
+  }
+  ASSERT_GT(first, 100);
+  EXPECT_NEAR(out.epsilon, 0.3 + 0.7 * std::exp(-(400 - first) * 0.01 / 0.5), 1e-9);
+  EXPECT_LT(out.epsilon, 0.31);  // after ~2.6 s, five time constants
 }
 
 TEST(Controller, NoAuthorityBeforeASegmentIsTravelled) {
@@ -361,11 +441,18 @@ TEST(Controller, PoseFixMovesTheOdometry) {
 TEST(Controller, DefaultGainsAreStableOnTheSimulatorsCasters) {
   // Unscaled (gain_scale 1) the derivative terms flip the torque's sign nearly every step
   // on this caster; the default scale must not (docs/walker_arbitration.md has the sweep).
-  const LoopStats map = close_the_loop({}, ControlMode::kBehaviourMap);
+  // Eq. 4.6 as written (τ_β in full: the stiffer case) and the default gated law.
+  ControllerConfig eq46;
+  eq46.law.direction_gate = DirectionGate::kNone;
+  const LoopStats map = close_the_loop(eq46, ControlMode::kBehaviourMap);
   EXPECT_TRUE(map.reached);
   EXPECT_LT(map.sign_flips_per_step, 0.05);
   EXPECT_LE(map.max_abs_torque, 0.7);
   EXPECT_LT(map.rms_lateral, 0.3);  // the map law steers the direction, not onto the line
+  const LoopStats gated = close_the_loop({}, ControlMode::kBehaviourMap);
+  EXPECT_TRUE(gated.reached);  // at λ = 0.4 (the fake's ε = 0.6) the gate keeps 40 % of τ_β
+  EXPECT_LT(gated.sign_flips_per_step, 0.05);
+  EXPECT_LE(gated.max_abs_torque, 0.7);
   const LoopStats base = close_the_loop({}, ControlMode::kBaseline);
   EXPECT_TRUE(base.reached);
   EXPECT_LT(base.sign_flips_per_step, 0.05);

@@ -68,7 +68,8 @@ SteeringState hand_state() {
 
 TEST(SteeringLaw, HandComputedEq45To47) {
   SteeringLawConfig c;
-  c.max_torque_nm = 100;  // the law itself, unclamped, in the thesis's units
+  c.direction_gate = DirectionGate::kNone;  // Eq. 4.6 as written
+  c.max_torque_nm = 100;                    // the law itself, unclamped, in the thesis's units
   c.gain_scale = 1.0;
   // λ = 0.4 → a = 31, b = 19 (e_α); a_β = b_β = 25.
   // right: e_α = 0.02, ė_α = −0.05 → τ_α = 0.62 − 0.95 = −0.33
@@ -92,15 +93,41 @@ TEST(SteeringLaw, HandComputedEq45To47) {
 
 TEST(SteeringLaw, GainScaleTurnsThesisUnitsIntoNewtonMetres) {
   // The default scale 0.03 on the hand-computed case: −2.882 · 0.03, −1.166 · 0.03.
-  const SteeringTorque t = arbitration_torque(hand_state(), 0.4, {});
+  SteeringLawConfig c;
+  c.direction_gate = DirectionGate::kNone;
+  const SteeringTorque t = arbitration_torque(hand_state(), 0.4, c);
   EXPECT_FALSE(t.clamped);
   EXPECT_NEAR(t.tau.right, -2.882 * 0.03, 1e-12);
   EXPECT_NEAR(t.tau.left, -1.166 * 0.03, 1e-12);
   EXPECT_DOUBLE_EQ(t.a, 31.0);  // the published gains stay in the thesis's units
 }
 
+TEST(SteeringLaw, DirectionGateScalesBothTermsByLambda) {
+  // The default gate: τ = λ (τ_α + τ_β). By hand from the case above (gain_scale 1):
+  // right 0.4 · (−0.33 − 2.75) = −1.232, left 0.4 · (0.21 − 1.25) = −0.416.
+  SteeringLawConfig c;
+  c.max_torque_nm = 100;
+  c.gain_scale = 1.0;
+  ASSERT_EQ(c.direction_gate, DirectionGate::kLambda);
+  SteeringTorque t = arbitration_torque(hand_state(), 0.4, c);
+  EXPECT_NEAR(t.tau.right, -1.232, 1e-12);
+  EXPECT_NEAR(t.tau.left, -0.416, 1e-12);
+  EXPECT_NEAR(t.tau_beta.right, -2.75, 1e-12);  // τ_β itself is reported before the gate
+  // Full confidence: the user steers alone.
+  t = arbitration_torque(hand_state(), 0.0, c);
+  EXPECT_EQ(t.tau.right, 0.0);
+  EXPECT_EQ(t.tau.left, 0.0);
+  // No confidence: both terms in full, as Eq. 4.6 at λ = 1.
+  const SteeringTorque full = arbitration_torque(hand_state(), 1.0, c);
+  c.direction_gate = DirectionGate::kNone;
+  const SteeringTorque eq46 = arbitration_torque(hand_state(), 1.0, c);
+  EXPECT_DOUBLE_EQ(full.tau.right, eq46.tau.right);
+  EXPECT_DOUBLE_EQ(full.tau.left, eq46.tau.left);
+}
+
 TEST(SteeringLaw, FullConfidenceLeavesOnlyTheDirectionTerm) {
   SteeringLawConfig c;
+  c.direction_gate = DirectionGate::kNone;
   c.max_torque_nm = 100;
   const SteeringTorque t = arbitration_torque(hand_state(), 0.0, c);  // ε = 1
   EXPECT_DOUBLE_EQ(t.a, 25.0);
@@ -111,6 +138,7 @@ TEST(SteeringLaw, FullConfidenceLeavesOnlyTheDirectionTerm) {
 
 TEST(SteeringLaw, ClampedBelowTheBridgeLimit) {
   SteeringLawConfig c;
+  c.direction_gate = DirectionGate::kNone;
   c.gain_scale = 1.0;
   const SteeringTorque t = arbitration_torque(hand_state(), 0.4, c);
   EXPECT_TRUE(t.clamped);

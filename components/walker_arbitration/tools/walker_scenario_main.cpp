@@ -7,6 +7,8 @@
 //   walker_scenario --map FILE.yaml --start X,Y,TH --goal X,Y,TH
 //       --user compliant|deviating|opposing --controller map|baseline|passive --seed N
 //       [--behaviour-map DIR] [--json OUT] [--png OUT] [--time-limit S]
+//       [--set COMPONENT.PARAM:=VALUE]...   (a parameter override, e.g.
+//        walker_arbitration.epsilon_time_constant_s:=0, for measuring a variant)
 // Exit 0 when it ran (whatever the outcome), 2 on bad arguments or files, 1 when the
 // simulated stack itself failed (no bus, no drives).
 #include <harc/base/error.hpp>
@@ -25,6 +27,7 @@
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "../../../bridges/can/test/test_ports.hpp"  // a private bus: a free port range
 #include "harc/walker_arbitration/occupancy_map.hpp"
@@ -39,10 +42,12 @@ namespace {
 constexpr const char* kUsage =
     "usage: walker_scenario --map FILE.yaml --start X,Y,TH --goal X,Y,TH\n"
     "         --user compliant|deviating|opposing --controller map|baseline|passive --seed N\n"
-    "         [--behaviour-map DIR] [--json OUT] [--png OUT] [--time-limit S]\n";
+    "         [--behaviour-map DIR] [--json OUT] [--png OUT] [--time-limit S]\n"
+    "         [--set COMPONENT.PARAM:=VALUE]...\n";
 
 struct Args {
   std::string map, user, controller, behaviour_map, json, png;
+  std::vector<std::string> overrides;  ///< --set, applied after the runner's own
   std::array<double, 3> start{}, goal{};
   int seed = -1;
   double time_limit = 180.0;
@@ -88,6 +93,7 @@ Args parse(int argc, char** argv) {
     else if (f == "--behaviour-map") a.behaviour_map = v;
     else if (f == "--json") a.json = v;
     else if (f == "--png") a.png = v;
+    else if (f == "--set") a.overrides.push_back(v);
     else if (f == "--seed" || f == "--time-limit") {
       char* end = nullptr;
       const double x = std::strtod(v.c_str(), &end);
@@ -149,6 +155,7 @@ int run(const Args& a) {
     harc::add_parameter_override("walker_arbitration.behaviour_map_dir:=" + a.behaviour_map, p);
   else if (a.controller != "map")  // the shipped map is needed for mode 1 only
     harc::add_parameter_override("walker_arbitration.behaviour_map_dir:=none", p);
+  for (const std::string& o : a.overrides) harc::add_parameter_override(o, p);
   harc::Container container(ctx, p);
   container.add("walker_can_sim");
   container.add("can_bridge");

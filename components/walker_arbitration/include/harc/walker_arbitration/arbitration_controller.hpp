@@ -12,10 +12,14 @@
 //     the detour when the reference is blocked;
 //  6. the projection on the reference (reference_tracking.hpp) gives θ*, κ*, d; with priors,
 //     ω* = v · factor(p) · κ* (semantic_priors.hpp), else ω* = v κ*;
-//  7. behavioural map: the reference class of the cell, ε = the classifier's probability of it
-//     for the segment from odometry (ε = 1 — no authority from τ_α — until the walker has
-//     travelled one segment, 1.1 m), λ = 1 − ε, Ackermann targets, Eq. 4.5–4.7
-//     (steering_law.hpp); baseline: baseline.hpp;
+//  7. behavioural map: the reference class of the cell; ε from the classifier's probabilities
+//     for the segment from odometry — by default the probability that the user's manoeuvre is
+//     one people make in the cell's neighbourhood in the user's direction (confidence.hpp),
+//     the thesis's p(reference class) where the grid says nothing or with
+//     ConfidenceSource::kReferenceClass — (ε = 1 until the walker has travelled one segment,
+//     1.1 m, and while not walking forwards), low-passed (epsilon_time_constant_s),
+//     λ = 1 − ε, Ackermann targets, Eq. 4.5–4.7 (steering_law.hpp; τ_β gated by λ by
+//     default); baseline: baseline.hpp;
 //  8. sustained opposition disengages guidance (disengagement.hpp; never in a dangerous
 //     cell, from the map's layer or the stairs prior): zero torque while disengaged.
 // The classifier is only borrowed: it must outlive the controller.
@@ -29,6 +33,7 @@
 #include <harc/base/time.hpp>
 
 #include "harc/walker_arbitration/baseline.hpp"
+#include "harc/walker_arbitration/confidence.hpp"
 #include "harc/walker_arbitration/disengagement.hpp"
 #include "harc/walker_arbitration/maneuver.hpp"
 #include "harc/walker_arbitration/obstacle_detour.hpp"
@@ -54,6 +59,12 @@ enum class ControlMode : std::uint8_t { kPassive = 0, kBehaviourMap = 1, kBaseli
 /// the default; docs/walker_arbitration.md, "A first look at the compliance target".
 enum class DirectionReference : std::uint8_t { kPath, kCell };
 
+/// Where ε comes from: kReferenceClass, the thesis's softmax probability of the cell's one
+/// reference class; kNeighbourhood (default), the probability of the manoeuvres people make
+/// around the walker in its direction (confidence.hpp), kReferenceClass where that has no
+/// answer. docs/walker_arbitration.md, "Compliance", has the measured effect of each.
+enum class ConfidenceSource : std::uint8_t { kReferenceClass, kNeighbourhood };
+
 struct ControllerConfig {
   OdometryConfig odometry;
   SteeringLawConfig law;
@@ -69,6 +80,9 @@ struct ControllerConfig {
   double goal_tolerance = 0.3;             ///< m
   double max_rate_dt = 0.2;                ///< s: a longer gap does not difference α*
   DirectionReference direction_reference = DirectionReference::kCell;
+  ConfidenceSource confidence = ConfidenceSource::kNeighbourhood;
+  NeighbourhoodConfig neighbourhood;
+  double epsilon_time_constant_s = 0.5;  ///< T of the low-pass on ε (0: none)
 };
 
 struct ControllerInput {
@@ -81,7 +95,8 @@ struct ControllerOutput {
   bool command = false;  ///< false: send nothing this step (stale input)
   WheelPair torque;      ///< N·m, finite, within ±max_torque_nm
   ControlMode mode = ControlMode::kPassive;
-  double epsilon = 1.0, lambda = 0.0;
+  double epsilon = 1.0, lambda = 0.0;  ///< ε after the low-pass, λ = 1 − ε
+  double epsilon_raw = 1.0;            ///< this step's ε before it
   std::array<double, kManeuverCount> probabilities{};
   double gain_a = 0.0, gain_b = 0.0;  ///< the gains of this step's law
   ReferenceClass reference_class;
@@ -143,6 +158,7 @@ class ArbitrationController {
   std::shared_ptr<const OccupancyMap> map_;
   Odometry odometry_;
   DisengagementMonitor disengagement_;
+  ConfidenceFilter epsilon_filter_;
   ControlMode mode_ = ControlMode::kPassive;
   std::optional<ClothoidSpline> reference_;
   std::vector<Circle> obstacles_;

@@ -12,6 +12,9 @@
 //   e_β = (θ* + α*) − (θ + α) (wrapped),  ė_β = (ω* + α̇*) − (ω + α̇),
 //                                                  τ_β = a_β e_β + b_β ė_β
 //   τ = λ τ_α + τ_β                                                           (Eq. 4.6)
+//   τ = λ (τ_α + τ_β)        with direction_gate = kLambda (the default; a deviation from
+//                            Eq. 4.6: at full confidence, λ = 0, the robot lets the user
+//                            steer; docs/walker_arbitration.md, "Compliance")
 //   λ = 1 − ε,  a = a0 + a1 λ,  b = b0 + b1 λ  (for τ_α and τ_β alike)        (Eq. 4.7)
 // with the gains used on the real walker as defaults, in the thesis's units; gain_scale turns
 // them into N·m on this actuator (τ_α and τ_β are reported after it). Why 0.03: on the
@@ -21,6 +24,8 @@
 // "Online control", has the measured sweep). τ is clamped to ±max_torque_nm, below
 // the CAN bridge's clamp (deploy/walker/walker_can.yaml: max_torque_nm 0.8), so the bridge
 // never has to clamp. Any non-finite input gives zero torque and `fault`, never a NaN out.
+
+#include <cstdint>
 
 #include "harc/walker_arbitration/odometry.hpp"
 
@@ -47,10 +52,15 @@ struct PdGains {
   double b(double lambda) const { return b0 + b1 * lambda; }
 };
 
+/// What multiplies τ_β: 1 (Eq. 4.6 as written: the direction term pulls whatever ε says) or
+/// λ (it acts only as far as the motion departs from the behavioural map).
+enum class DirectionGate : std::uint8_t { kNone, kLambda };
+
 struct SteeringLawConfig {
   PdGains wheel{25.0, 15.0, 15.0, 10.0};    ///< for e_α (N·m/rad, N·m·s/rad)
   PdGains direction{25.0, 0.0, 25.0, 0.0};  ///< for e_β
-  double gain_scale = 0.03;                 ///< N·m per thesis unit of torque
+  DirectionGate direction_gate = DirectionGate::kLambda;
+  double gain_scale = 0.03;  ///< N·m per thesis unit of torque
   double max_torque_nm = 0.7;
 };
 
