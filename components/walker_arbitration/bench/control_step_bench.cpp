@@ -1,12 +1,15 @@
-// Latency of one ArbitrationController::step (the online control core, items 4-5 of issue 13)
-// in behavioural-map and baseline modes, along a walk that follows an 80 m G2 clothoid
-// reference through a behaviour grid: odometry, projection, reference class, segment from
-// the track, one classifier call, Ackermann, Eq. 4.5-4.7, disengagement monitor.
-//   walker_control_bench [--steps 8000] [--json out.json]
-// The classifier is the tests' FakeClassifier (a rule on the segment's curvature), NOT
-// Net1 + Net2: the nets come from the offline branch, and their own latency is measured
-// there. Wall time and thread CPU time per step; p50 / p99 / max. Then the cost of the step
-// that plans a detour after new obstacles (plan_detour alone).
+// Latency of one ArbitrationController::step (the online control core, items 4-5 of issue 13;
+// target p99 <= 100 us) in behavioural-map and baseline modes, along a walk that follows an
+// 80 m G2 clothoid reference through a behaviour grid: odometry, projection, reference class,
+// segment from the track, one classifier call, the neighbourhood confidence and its filter,
+// Ackermann, Eq. 4.5-4.7, disengagement monitor.
+//   walker_control_bench [--steps 10000] [--json out.json] [--behaviour DIR | --fake]
+// The classifier is Net1 + Net2 (NetManeuverClassifier) loaded from DIR/maneuver_nets.txt
+// (default: the shipped department floor's), and every cell of the grid holds the entries of
+// the busiest cell of DIR/behaviour_grid.txt (the worst case for the neighbourhood's 3 x 3
+// cells); --fake uses the tests' FakeClassifier and four entries per cell instead. Wall time
+// and thread CPU time per step; p50 / p99 / max. Then the cost of the step that plans a
+// detour after new obstacles (plan_detour alone).
 #include <time.h>
 
 #include <algorithm>
@@ -21,6 +24,8 @@
 
 #include "../test/control_test_support.hpp"
 #include "harc/walker_arbitration/arbitration_controller.hpp"
+#include "harc/walker_arbitration/behaviour_grid_io.hpp"
+#include "harc/walker_arbitration/maneuver_nets.hpp"
 
 using namespace harc::walker_arbitration;
 
@@ -43,8 +48,8 @@ struct Result {
 };
 
 Result run(ControlMode mode, const ClothoidSpline& reference,
-           const std::shared_ptr<const BehaviourGrid>& grid, int steps) {
-  testing::FakeClassifier classifier;
+           const std::shared_ptr<const BehaviourGrid>& grid, const ManeuverClassifier& classifier,
+           int steps) {
   ArbitrationController controller({}, classifier, grid, nullptr, {0, 0, 0});
   controller.set_mode(mode);
   controller.set_reference(reference);
@@ -83,12 +88,43 @@ Result run(ControlMode mode, const ClothoidSpline& reference,
 }  // namespace
 
 int main(int argc, char** argv) {
-  int steps = 8000;
-  std::string json;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--steps")) steps = std::max(100, std::atoi(argv[i + 1]));
-    else if (!std::strcmp(argv[i], "--json")) json = argv[i + 1];
+  int steps = 10000;
+  std::string json, behaviour = HARC_BEHAVIOUR_DIR "/department_floor";
+  bool fake = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--fake")) {
+      fake = true;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "%s needs a value\n", argv[i]);
+      return 2;
+    }
+    if (!std::strcmp(argv[i], "--steps")) steps = std::max(100, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--json")) json = argv[++i];
+    else if (!std::strcmp(argv[i], "--behaviour")) behaviour = argv[++i];
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", argv[i]);
+      return 2;
+    }
   }
+  testing::FakeClassifier fake_classifier;
+  std::unique_ptr<NetManeuverClassifier> nets;
+  std::vector<BehaviourEntry> busiest = {{Maneuver::kStraight, 0.0},
+                                         {Maneuver::kLeft, 0.6},
+                                         {Maneuver::kRight, -0.6},
+                                         {Maneuver::kStraight, M_PI}};
+  if (!fake) {
+    nets = NetManeuverClassifier::load(behaviour + "/maneuver_nets.txt");
+    const BehaviourGrid shipped = read_behaviour_grid(behaviour + "/behaviour_grid.txt");
+    for (const auto& cell : shipped.cells)
+      if (cell.size() > busiest.size()) busiest = cell;
+  }
+  const ManeuverClassifier& classifier =
+      fake ? static_cast<const ManeuverClassifier&>(fake_classifier) : *nets;
+  const std::string classifier_name =
+      fake ? "fake (rule on curvature), not Net1+Net2" : "Net1+Net2 from " + behaviour;
+  std::printf("classifier: %s; %zu entries per cell\n\n", classifier_name.c_str(), busiest.size());
   // A gentle slalom along x: waypoints every 2 m, ±1 m.
   std::vector<Point2> points;
   for (int i = 0; i <= 40; ++i)
@@ -99,20 +135,16 @@ int main(int argc, char** argv) {
   grid->width = 90;
   grid->height = 10;
   grid->cells.resize(900);
-  for (std::size_t i = 0; i < grid->cells.size(); ++i)  // a few entries per cell
-    grid->cells[i] = {{Maneuver::kStraight, 0.0},
-                      {Maneuver::kLeft, 0.6},
-                      {Maneuver::kRight, -0.6},
-                      {Maneuver::kStraight, M_PI}};
+  for (auto& cell : grid->cells) cell = busiest;
   std::printf(
       "| mode | p50 µs | p99 µs | max µs | CPU p50 µs | CPU p99 µs | CPU max µs "
       "|\n|---|---|---|---|---|---|---|\n");
   std::string out =
-      "{\n  \"steps\": " + std::to_string(steps) +
-      ",\n  \"classifier\": \"fake (rule on curvature), not Net1+Net2\",\n  \"modes\": [\n";
+      "{\n  \"steps\": " + std::to_string(steps) + ",\n  \"classifier\": \"" + classifier_name +
+      "\",\n  \"entries_per_cell\": " + std::to_string(busiest.size()) + ",\n  \"modes\": [\n";
   bool first = true;
   for (ControlMode m : {ControlMode::kBehaviourMap, ControlMode::kBaseline}) {
-    const Result r = run(m, reference, grid, steps);
+    const Result r = run(m, reference, grid, classifier, steps);
     std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", r.mode.c_str(), r.p50, r.p99,
                 r.max, r.cpu_p50, r.cpu_p99, r.cpu_max);
     char line[256];

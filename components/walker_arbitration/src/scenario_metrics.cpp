@@ -42,6 +42,15 @@ ScenarioResult ScenarioMetrics::result(bool reached) const {
   r.intervention_fraction = static_cast<double>(intervening) / n;
   r.mean_abs_torque_nm = sum / n;
   r.path_length_m = samples_.back().path_length - samples_.front().path_length;
+  std::size_t off = 0;
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    if (!samples_[i].drives_enabled) ++off;
+    if (i > 0 && samples_[i - 1].drives_enabled && !samples_[i].drives_enabled) ++r.drive_stops;
+  }
+  if (!samples_.front().drives_enabled) ++r.drive_stops;
+  if (samples_.size() > 1)
+    r.unguided_s = static_cast<double>(off) * (samples_.back().t - samples_.front().t) /
+                   static_cast<double>(samples_.size() - 1);
   return r;
 }
 
@@ -52,11 +61,12 @@ std::string to_json(const ScenarioResult& r) {
       "{\"reached\": %s, \"time_s\": %.3f, \"collisions\": %u, \"min_clearance_m\": %.4f, "
       "\"intervention_fraction\": %.4f, \"mean_abs_torque_nm\": %.5f, "
       "\"disengagements\": %llu, \"disengagements_in_danger\": %llu, "
-      "\"path_length_m\": %.3f}",
+      "\"path_length_m\": %.3f, \"drive_stops\": %llu, \"unguided_s\": %.2f}",
       r.reached ? "true" : "false", r.time_s, r.collisions, r.min_clearance_m,
       r.intervention_fraction, r.mean_abs_torque_nm,
       static_cast<unsigned long long>(r.disengagements),
-      static_cast<unsigned long long>(r.disengagements_in_danger), r.path_length_m);
+      static_cast<unsigned long long>(r.disengagements_in_danger), r.path_length_m,
+      static_cast<unsigned long long>(r.drive_stops), r.unguided_s);
   return buf;
 }
 

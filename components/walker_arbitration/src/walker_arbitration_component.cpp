@@ -79,6 +79,13 @@ class WalkerArbitrationComponent final : public Component {
         one_of({"neighbourhood", "reference_class"}));
     cc.confidence = confidence == "neighbourhood" ? ConfidenceSource::kNeighbourhood
                                                   : ConfidenceSource::kReferenceClass;
+    cc.neighbourhood.radius_cells = declare_parameter<int>(
+        "confidence_radius_cells", cc.neighbourhood.radius_cells,
+        "neighbourhood confidence: cells around the walker's searched (0: its own)", range(0, 8));
+    cc.neighbourhood.max_heading_mismatch = declare_parameter(
+        "confidence_heading_mismatch_rad", cc.neighbourhood.max_heading_mismatch,
+        "neighbourhood confidence: an entry counts within this of the walker's heading, rad",
+        range(0.0, M_PI));
     cc.epsilon_time_constant_s =
         declare_parameter("epsilon_time_constant_s", cc.epsilon_time_constant_s,
                           "time constant of the low-pass on ε, s (0: none)", range(0.0, 10.0));

@@ -133,6 +133,7 @@ struct Shared {
   std::optional<harc_msgs::msg::WalkerSimTruth> truth;
   double lambda = 0.0;
   bool enabled = false;
+  int64_t wheel_states = 0;
 };
 
 int run(const Args& a) {
@@ -176,6 +177,7 @@ int run(const Args& a) {
                                                         [&](const harc_msgs::msg::WheelState& w) {
                                                           std::lock_guard<std::mutex> l(sh.m);
                                                           sh.enabled = w.enabled();
+                                                          ++sh.wheel_states;
                                                         });
   auto enable = probe.create_client<std_srvs::srv::Trigger>("/can_bridge/enable");
   auto goal_pub =
@@ -225,8 +227,29 @@ int run(const Args& a) {
   wa::ScenarioMetrics metrics;
   int64_t seen_disengagements = 0;
   bool reached = false;
+  // Lockstep: after each 10 ms of simulated time, wait (up to 100 ms of wall time) for the
+  // bridge's wheel state and the arbitration's step of that period, so a loaded machine slows
+  // the simulation down instead of letting the bridge's watchdogs (simulated time) trip.
+  auto wait_for_stack = [&](int64_t states_before, int64_t steps_before) {
+    const auto deadline = std::chrono::steady_clock::now() + 100ms;
+    while (std::chrono::steady_clock::now() < deadline) {
+      {
+        std::lock_guard<std::mutex> l(sh.m);
+        if (sh.wheel_states > states_before && counter("steps") > steps_before) return;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    }
+  };
+  double last_enable_t = -1.0;
   while (harc::to_seconds(now - t0) < a.time_limit) {
+    int64_t states_before = 0;
+    {
+      std::lock_guard<std::mutex> l(sh.m);
+      states_before = sh.wheel_states;
+    }
+    const int64_t steps_before = counter("steps");
     advance(10ms);
+    wait_for_stack(states_before, steps_before);
     wa::ScenarioSample s;
     {
       std::lock_guard<std::mutex> l(sh.m);
@@ -241,6 +264,7 @@ int run(const Args& a) {
       s.path_length = t.path_length();
       s.collisions = t.collisions();
       s.inside_dangerous = t.inside_dangerous();
+      s.drives_enabled = sh.enabled;
       reached = t.user_phase() == 4 &&
                 std::hypot(t.pose().x() - a.goal[0], t.pose().y() - a.goal[1]) < 0.5;
     }
@@ -249,9 +273,15 @@ int run(const Args& a) {
       std::lock_guard<std::mutex> l(sh.m);
       if (!sh.enabled && !stopped_reported) {
         std::cerr << "walker_scenario: the bridge stopped the drives at t = " << s.t
-                  << " s (see its log); the rest of the walk is unguided\n";
+                  << " s (see its log); enabling them again, counted in drive_stops\n";
         stopped_reported = true;
       }
+    }
+    // The operator's part, as walker_goal_sequencer's enable_drives does in simulation: the
+    // drives back on (at most every 0.5 s); the time without them is unguided_s.
+    if (!s.drives_enabled && s.t - last_enable_t >= 0.5) {
+      last_enable_t = s.t;
+      enable.call(std_srvs::srv::Trigger::Request{}, 1s);
     }
     const int64_t d = counter("disengagements");
     for (; seen_disengagements < d; ++seen_disengagements)

@@ -3,6 +3,8 @@
 // simulator's truth and the arbitration's state at a fixed period. Plain values, time passed in.
 //   intervention_fraction = share of samples with max(|τ_r|, |τ_l|) > torque_threshold_nm
 //   mean_abs_torque_nm    = mean over samples of (|τ_r| + |τ_l|) / 2 (the drives' torque)
+//   drive_stops           = times the drives went from enabled to off (the bridge's watchdog
+//                           or a lost heartbeat); unguided_s = time with them off
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -20,6 +22,7 @@ struct ScenarioSample {
   double path_length = 0.0;                      ///< m since the start (truth)
   std::uint32_t collisions = 0;                  ///< contact episodes since the start
   bool inside_dangerous = false;
+  bool drives_enabled = true;
 };
 
 struct ScenarioResult {
@@ -32,6 +35,8 @@ struct ScenarioResult {
   std::uint64_t disengagements = 0;
   std::uint64_t disengagements_in_danger = 0;
   double path_length_m = 0.0;
+  std::uint64_t drive_stops = 0;
+  double unguided_s = 0.0;
 };
 
 class ScenarioMetrics {
@@ -49,7 +54,7 @@ class ScenarioMetrics {
   std::uint64_t disengagements_ = 0, in_danger_ = 0;
 };
 
-/// The result as one JSON object with the key names.
+/// The result as one JSON object with the key names (then drive_stops, unguided_s).
 std::string to_json(const ScenarioResult& r);
 
 }  // namespace harc::walker_arbitration
