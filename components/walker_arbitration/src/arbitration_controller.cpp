@@ -46,6 +46,7 @@ ArbitrationController::ArbitrationController(const ControllerConfig& config,
   HARC_THROW_UNLESS(c.neighbourhood.radius_cells >= 0 && c.neighbourhood.radius_cells <= 8 &&
                         c.neighbourhood.max_heading_mismatch >= 0,
                     c.neighbourhood.radius_cells, c.neighbourhood.max_heading_mismatch);
+  if (grid_) neighbourhood_.emplace(*grid_, c.neighbourhood);
   track_.reserve(kMaxTrackPoses);
 }
 
@@ -147,9 +148,10 @@ void ArbitrationController::behaviour_map_law(const Projection& projection, doub
       out.probabilities = classifier_.classify(segment_features(*segment));
       epsilon = out.probabilities[static_cast<std::size_t>(out.reference_class.maneuver)];
       if (config_.confidence == ConfidenceSource::kNeighbourhood) {
-        if (const auto normal = normal_maneuvers(grid_.get(), {out.pose.x, out.pose.y},
-                                                 out.pose.theta, config_.neighbourhood))
-          epsilon = normal_confidence(*normal, out.probabilities);
+        const auto normal = neighbourhood_ ? neighbourhood_->normal_maneuvers(
+                                                 {out.pose.x, out.pose.y}, out.pose.theta)
+                                           : std::nullopt;
+        if (normal) epsilon = normal_confidence(*normal, out.probabilities);
       }
     }
   }

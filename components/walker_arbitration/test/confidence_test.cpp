@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 using namespace harc::walker_arbitration;
 
@@ -71,6 +72,41 @@ TEST(Confidence, NoAnswerWithoutEntriesNearby) {
   EXPECT_FALSE(normal_maneuvers(&g, {1.5, 1.5}, nan, {}));
   EXPECT_THROW(normal_maneuvers(&g, {1.5, 1.5}, 0.0, {-1, 0.5}), harc::InvalidArgument);
   EXPECT_THROW(normal_maneuvers(&g, {1.5, 1.5}, 0.0, {1, -0.5}), harc::InvalidArgument);
+}
+
+TEST(Confidence, IndexAnswersExactlyAsTheScan) {
+  // Random grids (some cells empty, up to 40 entries, headings anywhere incl. ±π) and random
+  // queries, inside and outside, for radius 0..2 and two bounds.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-4.0, 4.0), pos(-1.0, 9.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    BehaviourGrid g;
+    g.origin = {-0.5, 0.25};
+    g.cell_size = 0.9;
+    g.width = 8;
+    g.height = 7;
+    g.cells.resize(56);
+    for (auto& cell : g.cells) {
+      const int n = static_cast<int>(rng() % 41) - 10;  // ≤ 0: empty
+      for (int i = 0; i < n; ++i)
+        cell.push_back({static_cast<Maneuver>(rng() % 3), i == 0 ? M_PI : angle(rng)});
+    }
+    const NeighbourhoodConfig config{trial % 3, trial < 3 ? M_PI / 4 : 0.2};
+    const NeighbourhoodIndex index(g, config);
+    for (int q = 0; q < 2000; ++q) {
+      const Point2 p{pos(rng), pos(rng)};
+      const double heading = q % 50 == 0 ? -M_PI : angle(rng);
+      const auto scan = normal_maneuvers(&g, p, heading, config);
+      const auto fast = index.normal_maneuvers(p, heading);
+      ASSERT_EQ(scan.has_value(), fast.has_value()) << trial << " " << q;
+      if (scan) {
+        ASSERT_EQ(*scan, *fast) << trial << " " << q;
+      }
+    }
+  }
+  const NeighbourhoodIndex hand(hand_grid(), {});
+  EXPECT_EQ(*hand.normal_maneuvers({1.5, 1.5}, 0.0), (std::array<bool, 3>{false, true, true}));
+  EXPECT_THROW(NeighbourhoodIndex(hand_grid(), {-1, 0.5}), harc::InvalidArgument);
 }
 
 TEST(Confidence, EpsilonSumsTheNormalClasses) {

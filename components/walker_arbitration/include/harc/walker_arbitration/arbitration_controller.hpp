@@ -159,6 +159,7 @@ class ArbitrationController {
   Odometry odometry_;
   DisengagementMonitor disengagement_;
   ConfidenceFilter epsilon_filter_;
+  std::optional<NeighbourhoodIndex> neighbourhood_;  ///< with a grid
   ControlMode mode_ = ControlMode::kPassive;
   std::optional<ClothoidSpline> reference_;
   std::vector<Circle> obstacles_;

@@ -23,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <vector>
 
 #include "harc/walker_arbitration/maneuver.hpp"
 
@@ -39,6 +40,29 @@ struct NeighbourhoodConfig {
 std::optional<std::array<bool, kManeuverCount>> normal_maneuvers(const BehaviourGrid* grid,
                                                                  Point2 p, double heading,
                                                                  const NeighbourhoodConfig& config);
+
+/// normal_maneuvers for one grid and config at O(log n) per query, what the controller calls
+/// every step: per cell, the headings of every entry of its neighbourhood, sorted per class
+/// (built once; the department floor's busiest cells hold 433 entries, 3 × 3 of them would be
+/// ~3900 comparisons a step). The nearest heading on the circle is a sorted neighbour of θ or
+/// one of the two ends. Gives exactly what normal_maneuvers gives (tested on random grids).
+class NeighbourhoodIndex {
+ public:
+  /// @throws InvalidArgument as normal_maneuvers does for a bad config.
+  NeighbourhoodIndex(const BehaviourGrid& grid, const NeighbourhoodConfig& config);
+  std::optional<std::array<bool, kManeuverCount>> normal_maneuvers(Point2 p, double heading) const;
+
+ private:
+  struct Cell {
+    bool any = false;  ///< any entry in the neighbourhood at all
+    std::array<std::vector<double>, kManeuverCount> headings;  ///< wrapped, sorted
+  };
+  Point2 origin_;
+  double cell_size_ = 1.0;
+  int width_ = 0, height_ = 0;
+  double max_mismatch_ = 0.0;
+  std::vector<Cell> cells_;
+};
 
 /// ε = Σ_{c ∈ N} p(c), clamped into [0, 1]; 0 for an empty N or non-finite probabilities.
 double normal_confidence(const std::array<bool, kManeuverCount>& normal,
