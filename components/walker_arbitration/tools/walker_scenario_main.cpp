@@ -7,6 +7,8 @@
 //   walker_scenario --map FILE.yaml --start X,Y,TH --goal X,Y,TH
 //       --user compliant|deviating|opposing --controller map|baseline|passive --seed N
 //       [--behaviour-map DIR] [--json OUT] [--png OUT] [--time-limit S]
+//       [--pace X] (simulated s per wall s at most, default 1: real time; the bridge's
+//        watchdogs run on simulated time, and on a loaded machine a faster pace trips them)
 //       [--set COMPONENT.PARAM:=VALUE]...   (a parameter override, e.g.
 //        walker_arbitration.epsilon_time_constant_s:=0, for measuring a variant)
 // Exit 0 when it ran (whatever the outcome), 2 on bad arguments or files, 1 when the
@@ -43,7 +45,7 @@ constexpr const char* kUsage =
     "usage: walker_scenario --map FILE.yaml --start X,Y,TH --goal X,Y,TH\n"
     "         --user compliant|deviating|opposing --controller map|baseline|passive --seed N\n"
     "         [--behaviour-map DIR] [--json OUT] [--png OUT] [--time-limit S]\n"
-    "         [--set COMPONENT.PARAM:=VALUE]...\n";
+    "         [--pace X] [--set COMPONENT.PARAM:=VALUE]...\n";
 
 struct Args {
   std::string map, user, controller, behaviour_map, json, png;
@@ -51,6 +53,7 @@ struct Args {
   std::array<double, 3> start{}, goal{};
   int seed = -1;
   double time_limit = 180.0;
+  double pace = 1.0;
 };
 
 [[noreturn]] void usage_error(const std::string& why) {
@@ -94,7 +97,12 @@ Args parse(int argc, char** argv) {
     else if (f == "--json") a.json = v;
     else if (f == "--png") a.png = v;
     else if (f == "--set") a.overrides.push_back(v);
-    else if (f == "--seed" || f == "--time-limit") {
+    else if (f == "--pace") {
+      char* end = nullptr;
+      a.pace = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(a.pace >= 0.1 && a.pace <= 10))
+        usage_error("--pace must be in [0.1, 10]");
+    } else if (f == "--seed" || f == "--time-limit") {
       char* end = nullptr;
       const double x = std::strtod(v.c_str(), &end);
       if (v.empty() || *end != '\0' || !std::isfinite(x))
@@ -185,18 +193,20 @@ int run(const Args& a) {
 
   harc::Time now(0);
   ctx.sim_clock()->set(now);
+  // --pace: simulated seconds per wall second at most (the wall time slept per 1 ms step).
+  const auto step_sleep = std::chrono::microseconds(static_cast<int64_t>(1000.0 / a.pace));
   auto advance = [&](harc::Duration d) {
     for (const harc::Time end = now + d; now < end;) {
       now += 1ms;
       ctx.sim_clock()->set(now);
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::this_thread::sleep_for(step_sleep);
     }
   };
   container.start();
   if (!enable.wait_for_service(10s)) throw harc::Error("can_bridge's enable service never came up");
   advance(2s);  // the bridge configures the drives
   bool enabled = false;
-  for (int attempt = 0; attempt < 5 && !enabled; ++attempt) {
+  for (int attempt = 0; attempt < 10 && !enabled; ++attempt) {
     const auto r = enable.call(std_srvs::srv::Trigger::Request{}, 5s);
     advance(500ms);
     std::lock_guard<std::mutex> l(sh.m);
