@@ -16,6 +16,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "can_rig.hpp"
 
@@ -35,14 +37,20 @@ struct Seen {
   int commands = 0;
 };
 
-/// mode: "1" the behavioural map (the shipped one of the map), "2" the baseline.
-void guided_walk(const std::string& mode) {
-  can::testing::CanRig rig(
-      {"walker_can_sim.map:=deploy/maps/crossing_corridors.yaml",
-       "walker_can_sim.start:=[0.8, 3.7, 0.0]", "walker_can_sim.user:=compliant",
-       "walker_can_sim.seed:=3", "walker_arbitration.map:=deploy/maps/crossing_corridors.yaml",
-       "walker_arbitration.start:=[0.8, 3.7, 0.0]", "walker_arbitration.mode:=" + mode},
-      {"walker_arbitration"});
+/// mode: "1" the behavioural map (the shipped one of the map), "2" the baseline; `law`:
+/// extra walker_arbitration overrides.
+void guided_walk(const std::string& mode, const std::vector<std::string>& law = {},
+                 bool expect_guidance = true) {
+  std::vector<std::string> overrides = {
+      "walker_can_sim.map:=deploy/maps/crossing_corridors.yaml",
+      "walker_can_sim.start:=[0.8, 3.7, 0.0]",
+      "walker_can_sim.user:=compliant",
+      "walker_can_sim.seed:=3",
+      "walker_arbitration.map:=deploy/maps/crossing_corridors.yaml",
+      "walker_arbitration.start:=[0.8, 3.7, 0.0]",
+      "walker_arbitration.mode:=" + mode};
+  overrides.insert(overrides.end(), law.begin(), law.end());
+  can::testing::CanRig rig(overrides, {"walker_arbitration"});
   auto& p = rig.probe();
   Seen seen;
   p.create_subscription<harc_msgs::msg::WalkerSimTruth>(
@@ -102,7 +110,9 @@ void guided_walk(const std::string& mode) {
   EXPECT_LT(std::hypot(seen.truth->pose().x() - 3.2, seen.truth->pose().y() - 3.7), 0.35);
   EXPECT_EQ(seen.truth->collisions(), 0U);
   EXPECT_TRUE(seen.enabled_ever);
-  EXPECT_GT(seen.max_motor_torque, 0.01) << "the guidance never reached the casters";
+  if (expect_guidance) {
+    EXPECT_GT(seen.max_motor_torque, 0.01) << "the guidance never reached the casters";
+  }
   // The arbitration's dead reckoning, through the real bridge, follows the true pose.
   EXPECT_LT(std::hypot(seen.odom->pose().x() - seen.truth->pose().x(),
                        seen.odom->pose().y() - seen.truth->pose().y()),
@@ -111,7 +121,16 @@ void guided_walk(const std::string& mode) {
 }
 
 TEST(WalkerArbitrationLoop, BehaviouralMapGuidesACompliantUserToTheGoalOverTheBridge) {
-  guided_walk("1");
+  // The thesis's law as written (ε of the reference class, unfiltered, τ_β in full): it pushes
+  // a compliant user, so "the guidance reached the casters" is checked through the bridge. The
+  // default law lets a compliant user steer (docs/walker_arbitration.md, "Compliance").
+  guided_walk("1", {"walker_arbitration.confidence:=reference_class",
+                    "walker_arbitration.epsilon_time_constant_s:=0",
+                    "walker_arbitration.direction_gate:=none"});
+}
+
+TEST(WalkerArbitrationLoop, DefaultBehaviouralMapLawTakesACompliantUserToTheGoal) {
+  guided_walk("1", {}, /*expect_guidance=*/false);
 }
 
 TEST(WalkerArbitrationLoop, BaselineGuidesACompliantUserToTheGoalOverTheBridge) {
