@@ -115,7 +115,9 @@ if(HARC_BUILD_TESTS)
               "--map;/nonexistent.yaml;--start;1,1,0;--goal;2,2,0;--user;compliant;--controller;map;--seed;1"
               "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--start;1,1;--goal;2,2,0;--user;compliant;--controller;map;--seed;1"
               "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--start;1,1,0;--goal;2,2,0;--user;lazy;--controller;map;--seed;1"
-              "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--start;1,1,0;--goal;2,2,0;--user;compliant;--controller;map;--seed;-4")
+              "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--start;1,1,0;--goal;2,2,0;--user;compliant;--controller;map;--seed;-4"
+              "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--start;1,1,0;--goal;2,2,0;--user;compliant;--controller;map;--seed;1;--pace;0"
+              "--map;${CMAKE_SOURCE_DIR}/deploy/maps/crossing_corridors.yaml;--start;1,1,0;--goal;2,2,0;--user;compliant;--controller;map;--seed;1;--set;nonsense")
     math(EXPR n "${n} + 1")
     set(id case${n})
     add_test(NAME walker_scenario_bad_args.${id}
