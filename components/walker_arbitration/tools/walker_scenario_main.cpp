@@ -7,6 +7,10 @@
 //   walker_scenario --map FILE.yaml --start X,Y,TH --goal X,Y,TH
 //       --user compliant|deviating|opposing --controller map|baseline|passive --seed N
 //       [--behaviour-map DIR] [--json OUT] [--png OUT] [--time-limit S]
+//       [--pace X] (simulated s per wall s at most, default 1: real time; the bridge's
+//        watchdogs run on simulated time, and on a loaded machine a faster pace trips them)
+//       [--set COMPONENT.PARAM:=VALUE]...   (a parameter override, e.g.
+//        walker_arbitration.epsilon_time_constant_s:=0, for measuring a variant)
 // Exit 0 when it ran (whatever the outcome), 2 on bad arguments or files, 1 when the
 // simulated stack itself failed (no bus, no drives).
 #include <harc/base/error.hpp>
@@ -25,6 +29,7 @@
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "../../../bridges/can/test/test_ports.hpp"  // a private bus: a free port range
 #include "harc/walker_arbitration/occupancy_map.hpp"
@@ -39,13 +44,16 @@ namespace {
 constexpr const char* kUsage =
     "usage: walker_scenario --map FILE.yaml --start X,Y,TH --goal X,Y,TH\n"
     "         --user compliant|deviating|opposing --controller map|baseline|passive --seed N\n"
-    "         [--behaviour-map DIR] [--json OUT] [--png OUT] [--time-limit S]\n";
+    "         [--behaviour-map DIR] [--json OUT] [--png OUT] [--time-limit S]\n"
+    "         [--pace X] [--set COMPONENT.PARAM:=VALUE]...\n";
 
 struct Args {
   std::string map, user, controller, behaviour_map, json, png;
+  std::vector<std::string> overrides;  ///< --set, applied after the runner's own
   std::array<double, 3> start{}, goal{};
   int seed = -1;
   double time_limit = 180.0;
+  double pace = 1.0;
 };
 
 [[noreturn]] void usage_error(const std::string& why) {
@@ -88,7 +96,13 @@ Args parse(int argc, char** argv) {
     else if (f == "--behaviour-map") a.behaviour_map = v;
     else if (f == "--json") a.json = v;
     else if (f == "--png") a.png = v;
-    else if (f == "--seed" || f == "--time-limit") {
+    else if (f == "--set") a.overrides.push_back(v);
+    else if (f == "--pace") {
+      char* end = nullptr;
+      a.pace = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(a.pace >= 0.1 && a.pace <= 10))
+        usage_error("--pace must be in [0.1, 10]");
+    } else if (f == "--seed" || f == "--time-limit") {
       char* end = nullptr;
       const double x = std::strtod(v.c_str(), &end);
       if (v.empty() || *end != '\0' || !std::isfinite(x))
@@ -127,6 +141,7 @@ struct Shared {
   std::optional<harc_msgs::msg::WalkerSimTruth> truth;
   double lambda = 0.0;
   bool enabled = false;
+  int64_t wheel_states = 0;
 };
 
 int run(const Args& a) {
@@ -149,6 +164,7 @@ int run(const Args& a) {
     harc::add_parameter_override("walker_arbitration.behaviour_map_dir:=" + a.behaviour_map, p);
   else if (a.controller != "map")  // the shipped map is needed for mode 1 only
     harc::add_parameter_override("walker_arbitration.behaviour_map_dir:=none", p);
+  for (const std::string& o : a.overrides) harc::add_parameter_override(o, p);
   harc::Container container(ctx, p);
   container.add("walker_can_sim");
   container.add("can_bridge");
@@ -169,6 +185,7 @@ int run(const Args& a) {
                                                         [&](const harc_msgs::msg::WheelState& w) {
                                                           std::lock_guard<std::mutex> l(sh.m);
                                                           sh.enabled = w.enabled();
+                                                          ++sh.wheel_states;
                                                         });
   auto enable = probe.create_client<std_srvs::srv::Trigger>("/can_bridge/enable");
   auto goal_pub =
@@ -176,18 +193,20 @@ int run(const Args& a) {
 
   harc::Time now(0);
   ctx.sim_clock()->set(now);
+  // --pace: simulated seconds per wall second at most (the wall time slept per 1 ms step).
+  const auto step_sleep = std::chrono::microseconds(static_cast<int64_t>(1000.0 / a.pace));
   auto advance = [&](harc::Duration d) {
     for (const harc::Time end = now + d; now < end;) {
       now += 1ms;
       ctx.sim_clock()->set(now);
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::this_thread::sleep_for(step_sleep);
     }
   };
   container.start();
   if (!enable.wait_for_service(10s)) throw harc::Error("can_bridge's enable service never came up");
   advance(2s);  // the bridge configures the drives
   bool enabled = false;
-  for (int attempt = 0; attempt < 5 && !enabled; ++attempt) {
+  for (int attempt = 0; attempt < 10 && !enabled; ++attempt) {
     const auto r = enable.call(std_srvs::srv::Trigger::Request{}, 5s);
     advance(500ms);
     std::lock_guard<std::mutex> l(sh.m);
@@ -218,8 +237,29 @@ int run(const Args& a) {
   wa::ScenarioMetrics metrics;
   int64_t seen_disengagements = 0;
   bool reached = false;
+  // Lockstep: after each 10 ms of simulated time, wait (up to 100 ms of wall time) for the
+  // bridge's wheel state and the arbitration's step of that period, so a loaded machine slows
+  // the simulation down instead of letting the bridge's watchdogs (simulated time) trip.
+  auto wait_for_stack = [&](int64_t states_before, int64_t steps_before) {
+    const auto deadline = std::chrono::steady_clock::now() + 100ms;
+    while (std::chrono::steady_clock::now() < deadline) {
+      {
+        std::lock_guard<std::mutex> l(sh.m);
+        if (sh.wheel_states > states_before && counter("steps") > steps_before) return;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    }
+  };
+  double last_enable_t = -1.0;
   while (harc::to_seconds(now - t0) < a.time_limit) {
+    int64_t states_before = 0;
+    {
+      std::lock_guard<std::mutex> l(sh.m);
+      states_before = sh.wheel_states;
+    }
+    const int64_t steps_before = counter("steps");
     advance(10ms);
+    wait_for_stack(states_before, steps_before);
     wa::ScenarioSample s;
     {
       std::lock_guard<std::mutex> l(sh.m);
@@ -234,6 +274,7 @@ int run(const Args& a) {
       s.path_length = t.path_length();
       s.collisions = t.collisions();
       s.inside_dangerous = t.inside_dangerous();
+      s.drives_enabled = sh.enabled;
       reached = t.user_phase() == 4 &&
                 std::hypot(t.pose().x() - a.goal[0], t.pose().y() - a.goal[1]) < 0.5;
     }
@@ -242,9 +283,15 @@ int run(const Args& a) {
       std::lock_guard<std::mutex> l(sh.m);
       if (!sh.enabled && !stopped_reported) {
         std::cerr << "walker_scenario: the bridge stopped the drives at t = " << s.t
-                  << " s (see its log); the rest of the walk is unguided\n";
+                  << " s (see its log); enabling them again, counted in drive_stops\n";
         stopped_reported = true;
       }
+    }
+    // The operator's part, as walker_goal_sequencer's enable_drives does in simulation: the
+    // drives back on (at most every 0.5 s); the time without them is unguided_s.
+    if (!s.drives_enabled && s.t - last_enable_t >= 0.5) {
+      last_enable_t = s.t;
+      enable.call(std_srvs::srv::Trigger::Request{}, 1s);
     }
     const int64_t d = counter("disengagements");
     for (; seen_disengagements < d; ++seen_disengagements)
