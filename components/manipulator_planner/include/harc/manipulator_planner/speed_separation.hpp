@@ -16,7 +16,7 @@
 // the arm's stop deceleration (ur_sim's and URScript's stopj: 4 rad/s²), as a UR controller's
 // own protective stop does. C (intrusion distance), Z_d (the
 // person's position uncertainty) and Z_r (the robot's) are configuration; the numbers and
-// why are in docs/planner.md.
+// why are in docs/manipulator_planner.md.
 //
 // The speed scale (the reactive layer's output): 1 when the separation d is at least
 // S_p + comfort_band_m, 0 (protective stop) at or below S_p, linear in between.
