@@ -37,7 +37,7 @@ target_include_directories(harc_manipulator_control SYSTEM PRIVATE ${OMPL_INCLUD
 
 harc_test(manipulator_control_test
   SOURCES test/speed_separation_test.cpp test/baseline_planners_test.cpp
-          test/planner_loop_test.cpp
+          test/planner_loop_test.cpp test/trajectory_executor_test.cpp
   DEPS harc::manipulator_control)
 if(TARGET manipulator_control_test)
   target_compile_definitions(manipulator_control_test PRIVATE

@@ -15,7 +15,8 @@ robot:
     position_max_deg: [360, 360, 180, 360, 360, 360]
     speed_deg_s: [180, 180, 180, 180, 180, 180]       # UR5e maximum
     acceleration_deg_s2: [80, 80, 80, 80, 80, 80]     # ≈ 1.4 rad/s², URScript movej default
-  home_deg: [-153, -95, 154, 31, -90, 63]
+  # Elbow folded 139.5° (not more: at 154° the wrist capsules touch the upper arm's).
+  home_deg: [-131.8, -92.5, 139.5, 43.0, -90.0, 41.8]
   locations:
     - {name: robot_tray, kind: pick, xyz: [-0.30, 0.95, 0.80], rpy_deg: [180, 0, 0]}
     - {name: robot_output, kind: place, xyz: [0.30, 0.95, 0.80], rpy_deg: [180, 0, 0]}

@@ -72,7 +72,7 @@ struct Seen {
 };
 
 TEST(ManipulatorPlannerIntegration, CompletesATaskBesideTheOperatorWithoutContact) {
-  const mp::Cell cell = mp::load_cell(HARC_CELL_DIR "/thesis_cell.yaml");
+  const mp::Cell cell = mp::load_cell(HARC_CELL_DIR "/shared_table.yaml");
   const mp::CollisionChecker checker(cell);
   const uint16_t rtde = free_port(), primary = free_port(), secondary = free_port(),
                  reverse = free_port(), sender = free_port(), trajectory = free_port(),

@@ -1,4 +1,5 @@
-// Replanning latency on the thesis cell (issue 15 target: p99 ≤ 50 ms): the robot cycles
+// Replanning latency on the evaluation's cell, deploy/cells/shared_table.yaml (issue 15
+// target: p99 ≤ 50 ms; HARC_REPLAN_BENCH_CELL=<file in deploy/cells> for another): the robot cycles
 // tray → shared fixture → output while a synthetic operator (skeleton generator, subject 0)
 // works across the table; every 0.2 s a 3-hypothesis 2 s forecast arrives (the operator's
 // true future, and two variants displaced 0.12 m and slowed, probabilities 0.6 / 0.25 / 0.15)
@@ -13,22 +14,28 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <ctime>
 #include <memory>
+#include <string>
 
 namespace mp = harc::manipulator_planner;
 namespace sk = harc::skeleton;
 
 namespace {
 
+std::string cell_file() {
+  const char* name = std::getenv("HARC_REPLAN_BENCH_CELL");
+  return std::string(HARC_CELL_DIR "/") + (name != nullptr ? name : "shared_table.yaml");
+}
+
 struct Setup {
-  mp::Cell cell = mp::load_cell(HARC_CELL_DIR "/thesis_cell.yaml");
+  mp::Cell cell = mp::load_cell(cell_file());
   mp::CachedRoadmap roadmap;
   sk::Sequence operator_motion;
   Setup() {
     harc::Diagnostics diag;
-    roadmap =
-        mp::load_or_build_roadmap(HARC_CELL_DIR "/thesis_cell.yaml", HARC_CACHE_DIR, {}, diag);
+    roadmap = mp::load_or_build_roadmap(cell_file(), HARC_CACHE_DIR, {}, diag);
     sk::GeneratorConfig g;
     g.seed = 1;
     g.seconds_per_session = 40;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace harc::manipulator_planner {
 namespace {
@@ -74,6 +75,23 @@ ArmModel::ArmModel(const Eigen::Isometry3d& base_in_world, JointLimits limits, T
     capsules_.push_back(
         {"tool", 6,
          Capsule{Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, tool.length), tool.radius}});
+  for (std::size_t i = 0; i < capsules_.size(); ++i)
+    for (std::size_t k = i + kSelfCollisionGap; k < capsules_.size(); ++k)
+      self_pairs_.emplace_back(i, k);
+}
+
+double ArmModel::self_distance(const std::vector<Capsule>& world,
+                               std::pair<std::size_t, std::size_t>* which) const {
+  HARC_THROW_UNLESS(world.size() == capsules_.size(), world.size(), capsules_.size());
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [i, k] : self_pairs_) {
+    const double d = capsule_distance(world[i], world[k]);
+    if (d < best) {
+      best = d;
+      if (which != nullptr) *which = {i, k};
+    }
+  }
+  return best;
 }
 
 Eigen::Isometry3d ArmModel::tcp_in_world(const Joints& q) const {

@@ -86,9 +86,21 @@ struct CollisionChecker::Impl {
   }
 
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> robot(const Joints& q) const {
+    return robot(arm.world_capsules(q));
+  }
+  static std::vector<std::unique_ptr<fcl::CollisionObjectd>> robot(
+      const std::vector<Capsule>& world) {
     std::vector<std::unique_ptr<fcl::CollisionObjectd>> out;
-    for (const Capsule& c : arm.world_capsules(q)) out.push_back(capsule_object(c));
+    for (const Capsule& c : world) out.push_back(capsule_object(c));
     return out;
+  }
+
+  /// The arm against itself (non-adjacent capsules, ArmModel::self_collision_pairs).
+  Separation to_self(const std::vector<Capsule>& world) const {
+    std::pair<std::size_t, std::size_t> pair{0, 0};
+    const double d = arm.self_distance(world, &pair);
+    if (!std::isfinite(d)) return {kInf, "", ""};
+    return {d, arm.capsules()[pair.first].name, "self:" + arm.capsules()[pair.second].name};
   }
 
   bool is_base(std::size_t i) const { return arm.capsules()[i].name == "base"; }
@@ -126,6 +138,13 @@ CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
 CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
 
 Separation CollisionChecker::distance_to_static(const Joints& q) const {
+  const std::vector<Capsule> world = impl_->arm.world_capsules(q);
+  Separation s = impl_->to_static(Impl::robot(world));
+  Separation self = impl_->to_self(world);
+  return self.distance < s.distance ? self : s;
+}
+
+Separation CollisionChecker::distance_to_scene(const Joints& q) const {
   return impl_->to_static(impl_->robot(q));
 }
 
@@ -137,15 +156,20 @@ Separation CollisionChecker::distance_to_human(const Joints& q,
 
 Separation CollisionChecker::distance(const Joints& q, const std::vector<Capsule>& human) const {
   HARC_THROW_UNLESS(finite(human), "human capsules must be finite with radius >= 0");
-  const auto robot = impl_->robot(q);
+  const std::vector<Capsule> world = impl_->arm.world_capsules(q);
+  const auto robot = Impl::robot(world);
   Separation s = impl_->to_static(robot);
+  const Separation self = impl_->to_self(world);
+  if (self.distance < s.distance) s = self;
   Separation h = impl_->to_human(robot, human);
   return h.distance < s.distance ? h : s;
 }
 
 bool CollisionChecker::in_collision(const Joints& q, const std::vector<Capsule>& human) const {
   HARC_THROW_UNLESS(finite(human), "human capsules must be finite with radius >= 0");
-  const auto robot = impl_->robot(q);
+  const std::vector<Capsule> world = impl_->arm.world_capsules(q);
+  if (impl_->arm.self_distance(world) <= 0.0) return true;
+  const auto robot = Impl::robot(world);
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> person;
   person.reserve(human.size());
   for (const Capsule& c : human) person.push_back(capsule_object(c));

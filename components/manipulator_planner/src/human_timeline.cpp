@@ -133,13 +133,28 @@ std::size_t HumanTimeline::slot_at(double t) const {
   return t < slots_[k].t_end ? k : slots_.size();
 }
 
+HumanTimeline::ArmPose HumanTimeline::pose(const Joints& q) const {
+  ArmPose p;
+  p.capsules = arm_->world_capsules(q);
+  p.count = std::min(p.capsules.size(), p.boxes.size());
+  for (std::size_t i = 0; i < p.count; ++i) {
+    p.boxes[i] = bounding_box(p.capsules[i]);
+    p.whole.extend(p.boxes[i]);
+  }
+  for (std::size_t i = p.count; i < p.capsules.size(); ++i)
+    p.whole.extend(bounding_box(p.capsules[i]));
+  return p;
+}
+
 double HumanTimeline::clearance(const Joints& q, std::size_t k) const {
+  return clearance(pose(q), k);
+}
+
+double HumanTimeline::clearance(const ArmPose& arm, std::size_t k) const {
   const TimeSlot& slot = slots_.at(k);
   if (slot.capsules.empty()) return kInf;
-  const std::vector<Capsule> arm = arm_->world_capsules(q);
-  const Eigen::AlignedBox3d arm_box = bounds_of(arm);
   const double near = options_.safety_margin_m + options_.near_band_m;
-  const double whole = box_gap(arm_box, slot.bounds);
+  const double whole = box_gap(arm.whole, slot.bounds);
   if (whole > near) {
     ++box_queries_;
     return whole;
@@ -147,17 +162,14 @@ double HumanTimeline::clearance(const Joints& q, std::size_t k) const {
   // Pair by pair: a box gap is the bound where it is large, the exact capsule distance
   // (geometry.hpp; equal to FCL's, tested) where it is not.
   ++exact_queries_;
-  std::array<Eigen::AlignedBox3d, 16> boxes;
-  const std::size_t n = std::min(arm.size(), boxes.size());
-  for (std::size_t i = 0; i < n; ++i) boxes[i] = bounding_box(arm[i]);
   double best = kInf;
   for (const Capsule& h : slot.capsules) {
     const Eigen::AlignedBox3d hb = bounding_box(h);
-    if (box_gap(arm_box, hb) >= best) continue;
-    for (std::size_t i = 0; i < arm.size(); ++i) {
-      const double g = i < n ? box_gap(boxes[i], hb) : 0.0;
+    if (box_gap(arm.whole, hb) >= best) continue;
+    for (std::size_t i = 0; i < arm.capsules.size(); ++i) {
+      const double g = i < arm.count ? box_gap(arm.boxes[i], hb) : 0.0;
       if (g >= best) continue;
-      best = std::min(best, g > near ? g : capsule_distance(arm[i], h));
+      best = std::min(best, g > near ? g : capsule_distance(arm.capsules[i], h));
     }
   }
   return best;
@@ -166,6 +178,7 @@ double HumanTimeline::clearance(const Joints& q, std::size_t k) const {
 std::vector<SafeInterval> HumanTimeline::safe_intervals(const Joints& q) const {
   std::vector<SafeInterval> out;
   const double margin = options_.safety_margin_m;
+  const ArmPose arm = pose(q);  // once for every slot: the arm does not move here
   bool open = false;
   double known = -kInf;  // a lower bound of the clearance in the current slot
   bool have_bound = false;
@@ -176,7 +189,7 @@ std::vector<SafeInterval> HumanTimeline::safe_intervals(const Joints& q) const {
       if (have_bound && known >= margin) {
         c = known;  // cannot be unsafe here: skip the query
       } else {
-        c = clearance(q, k);
+        c = clearance(arm, k);
       }
     }
     const bool safe = c >= margin;

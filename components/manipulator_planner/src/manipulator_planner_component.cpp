@@ -32,7 +32,7 @@ namespace harc::manipulator_planner {
 class ManipulatorPlannerComponent final : public harc::Component {
  public:
   explicit ManipulatorPlannerComponent(harc::ComponentContext& ctx) : Component(ctx) {
-    const std::string cell_file = declare_parameter("cell_file", HARC_CELL_DIR "/thesis_cell.yaml",
+    const std::string cell_file = declare_parameter("cell_file", HARC_CELL_DIR "/shared_table.yaml",
                                                     "work cell file (YAML)", harc::file_path());
     const std::string planner = declare_parameter("planner", "stop_and_go", "motion planner",
                                                   harc::one_of(planner_names()));

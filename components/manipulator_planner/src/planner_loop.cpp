@@ -1,6 +1,9 @@
 #include "harc/manipulator_planner/planner_loop.hpp"
 
 #include "harc/manipulator_planner/baseline_planners.hpp"
+#include "harc/manipulator_planner/human_timeline.hpp"
+#include "harc/manipulator_planner/motion_bound.hpp"
+#include "harc/manipulator_planner/trajectory_check.hpp"
 
 #include <harc/base/error.hpp>
 
@@ -59,7 +62,8 @@ PlannerLoop::PlannerLoop(const Cell& cell, const CollisionChecker& checker, Moti
       traits_(traits),
       config_(std::move(config)),
       executor_(cell.arm, config_.ssm),
-      legs_(default_task_loop(cell)) {}
+      legs_(default_task_loop(cell)),
+      lever_(lever_arms(cell.arm)) {}
 
 void PlannerLoop::set_tasks(std::vector<TaskLeg> legs) {
   pending_legs_ = legs.empty() ? default_task_loop(cell_) : std::move(legs);
@@ -109,18 +113,22 @@ bool PlannerLoop::remaining_plan_unsafe() const {
          config_.clearance_m;
 }
 
+HumanOccupancy PlannerLoop::occupancy_now(Time now) const {
+  HumanOccupancy occupancy;
+  occupancy.stamp = now;
+  if (traits_.uses_forecast && forecast_fresh_)
+    occupancy = build_occupancy(skeleton_, *forecast_, config_.human);
+  occupancy.present = person_;
+  return occupancy;
+}
+
 void PlannerLoop::plan_leg(Time now, LoopStatus* status, std::optional<Trajectory>* adopted) {
   const TaskLeg& leg = legs_[leg_];
   if (at(executor_.setpoint(), leg.goal, config_.goal_tolerance_rad)) {
     dwell_until_ = now + from_seconds(config_.dwell_s);
     return;
   }
-  HumanOccupancy occupancy;
-  occupancy.stamp = now;
-  if (traits_.uses_forecast && forecast_fresh_) {
-    occupancy = build_occupancy(skeleton_, *forecast_, config_.human);
-  }
-  occupancy.present = person_;
+  const HumanOccupancy occupancy = occupancy_now(now);
   PlanRequest request;
   request.start = executor_.setpoint();
   request.goal = leg.goal;
@@ -132,16 +140,76 @@ void PlannerLoop::plan_leg(Time now, LoopStatus* status, std::optional<Trajector
   latencies_.push_back(r.planning_time_s);
   status->plan_time_s = r.planning_time_s;
   skeleton_checked_ = skeleton_stamp_;
+  if (forecast_) forecast_checked_ = forecast_->stamp;
   last_check_ = now;
   if (r.status == PlanStatus::kSolved && r.trajectory.knots.size() >= 2) {
     r.trajectory.knots.front().q = executor_.setpoint();  // exact continuity
     status->min_predicted_separation_m = r.min_predicted_separation_m;
-    executor_.follow(r.trajectory);
+    executor_.follow(r.trajectory, now);
     *adopted = std::move(r.trajectory);
     return;
   }
   if (r.status != PlanStatus::kWaitOnly) ++status->plan_failures;
   next_attempt_ = now + from_seconds(config_.retry_period_s);
+}
+
+void PlannerLoop::halt_for_replan(Time now, LoopStatus* status) {
+  executor_.halt();
+  halting_for_replan_ = true;
+  last_halt_ = now;
+  ++status->replan_halts;
+}
+
+void PlannerLoop::check_forecast_plan(Time now, LoopStatus* status,
+                                      std::optional<Trajectory>* adopted) {
+  const Trajectory& plan = *executor_.trajectory();
+  const double tau = executor_.progress_s();
+  const HumanOccupancy occupancy = occupancy_now(now);
+  // The rest of the plan as it will run from now (τ now = timeline time 0).
+  const HumanTimeline timeline(cell_.arm, person_.empty() ? nullptr : &occupancy, now, {});
+  const double end = plan.duration() + config_.dwell_s;
+  const TrajectoryCheck check = certify(plan, tau, end, timeline, lever_, -tau);
+  if (check.safe) {
+    status->min_predicted_separation_m = check.min_clearance_m;
+    return;  // hysteresis: a plan that is still certified is kept
+  }
+  // The next rest knot strictly ahead, reached before the danger.
+  std::optional<double> junction;
+  for (const TrajectoryKnot& k : plan.knots) {
+    if (k.t <= tau + 1e-6) continue;
+    if (k.t > check.first_unsafe_t - config_.junction_guard_s) break;
+    if (std::all_of(k.qd.begin(), k.qd.end(), [](double v) { return v == 0.0; })) {
+      junction = k.t;
+      break;
+    }
+  }
+  const bool may_halt = !last_halt_ || age_s(now, *last_halt_) >= config_.halt_hold_off_s;
+  if (!junction) {
+    if (may_halt) halt_for_replan(now, status);
+    return;
+  }
+  PlanRequest request;
+  request.start = plan.at(*junction).q;
+  request.goal = legs_[leg_].goal;
+  request.now = now + from_seconds(*junction - tau);  // on schedule; the executor absorbs lag
+  request.human = person_.empty() ? nullptr : &occupancy;
+  request.budget = config_.plan_budget;
+  PlanResult r = planner_.plan(request);
+  ++status->plans;
+  latencies_.push_back(r.planning_time_s);
+  status->plan_time_s = r.planning_time_s;
+  if ((r.status == PlanStatus::kSolved || r.status == PlanStatus::kWaitOnly) &&
+      r.trajectory.knots.size() >= 2) {
+    r.trajectory.knots.front().q = request.start;
+    r.trajectory.knots.front().qd = {};
+    executor_.splice(*junction, r.trajectory);
+    status->min_predicted_separation_m = r.min_predicted_separation_m;
+    ++status->replan_splices;
+    *adopted = *executor_.trajectory();
+    return;
+  }
+  ++status->plan_failures;
+  if (may_halt) halt_for_replan(now, status);
 }
 
 LoopOutput PlannerLoop::step(Time now, double dt) {
@@ -186,16 +254,22 @@ LoopOutput PlannerLoop::step(Time now, double dt) {
   st.leg = legs_[leg_].location;
 
   // Re-plan checks for planners that follow the person.
-  if (executor_.following() && traits_.replans_on_human && !halting_for_replan_ &&
-      skeleton_stamp_ != skeleton_checked_ &&
-      (!last_check_ || age_s(now, *last_check_) >= config_.replan_period_s)) {
+  const bool check_due = executor_.following() && traits_.replans_on_human &&
+                         !halting_for_replan_ &&
+                         (!last_check_ || age_s(now, *last_check_) >= config_.replan_period_s);
+  if (check_due && traits_.uses_forecast) {
+    const std::optional<Time> stamp =
+        forecast_ ? std::optional<Time>(forecast_->stamp) : std::nullopt;
+    if (stamp != forecast_checked_ || skeleton_stamp_ != skeleton_checked_) {
+      forecast_checked_ = stamp;
+      skeleton_checked_ = skeleton_stamp_;
+      last_check_ = now;
+      check_forecast_plan(now, &st, &out.new_plan);
+    }
+  } else if (check_due && skeleton_stamp_ != skeleton_checked_) {
     skeleton_checked_ = skeleton_stamp_;
     last_check_ = now;
-    if (remaining_plan_unsafe()) {
-      executor_.halt();
-      halting_for_replan_ = true;
-      ++st.replan_halts;
-    }
+    if (remaining_plan_unsafe()) halt_for_replan(now, &st);
   }
   if (halting_for_replan_ && executor_.stopped()) {
     executor_.hold(executor_.setpoint());

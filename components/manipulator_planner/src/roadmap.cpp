@@ -153,7 +153,7 @@ StaticClearance::StaticClearance(const Cell& cell)
   for (const LinkCapsule& c : arm_.capsules()) is_base_.push_back(c.name == "base");
 }
 
-double StaticClearance::lower_bound(const Joints& q, double exact_below) const {
+StaticClearance::Bounds StaticClearance::bounds(const Joints& q, double exact_below) const {
   const std::vector<Capsule> arm = arm_.world_capsules(q);
   double bound = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < arm.size(); ++i) {
@@ -161,7 +161,15 @@ double StaticClearance::lower_bound(const Joints& q, double exact_below) const {
     const Eigen::AlignedBox3d box = bounding_box(arm[i]);
     for (const Eigen::AlignedBox3d& s : static_boxes_) bound = std::min(bound, box_gap(box, s));
   }
-  return bound > exact_below ? bound : checker_.distance_to_static(q).distance;
+  Bounds out;
+  out.self = arm_.self_distance(arm);
+  out.scene = bound > exact_below ? bound : checker_.distance_to_scene(q).distance;
+  return out;
+}
+
+double StaticClearance::lower_bound(const Joints& q, double exact_below) const {
+  const Bounds b = bounds(q, exact_below);
+  return std::min(b.scene, b.self);
 }
 
 bool StaticClearance::valid(const Joints& q, double margin) const {
@@ -179,10 +187,13 @@ bool StaticClearance::motion_valid(const Joints& a, const Joints& b, double marg
   while (true) {
     Joints q{};
     for (std::size_t j = 0; j < 6; ++j) q[j] = s >= 1.0 ? b[j] : a[j] + s * (b[j] - a[j]);
-    const double d = lower_bound(q, exact_below);
-    if (d < margin + min_progress_m) return false;
+    const Bounds d = bounds(q, exact_below);
+    if (std::min(d.scene, d.self) < margin + min_progress_m) return false;
     if (length <= 0.0 || s >= 1.0) return true;
-    s = std::min(1.0, s + (d - margin) / length);
+    // The scene is still: a capsule closes on it at most by the displacement bound. Two arm
+    // capsules may both move, towards each other: their gap closes at most twice as fast.
+    const double budget = std::min(d.scene - margin, (d.self - margin) / 2);
+    s = std::min(1.0, s + budget / length);
   }
 }
 

@@ -77,7 +77,7 @@ std::uint64_t roadmap_key(const std::string& cell_file_content, const RoadmapOpt
   const std::string options =
       str("v", kRoadmapFormatVersion, " nodes=", o.nodes, " k=", o.neighbours, " star=", o.prm_star,
           " seed=", o.seed, " span=", o.sampling_margin_rad, " margin=", o.static_margin_m,
-          " progress=", o.min_progress_m);
+          " progress=", o.min_progress_m, " self_collision=1");
   std::uint64_t h = fnv1a(options.data(), options.size());
   return fnv1a(cell_file_content.data(), cell_file_content.size(), h);
 }

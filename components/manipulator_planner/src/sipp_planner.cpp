@@ -11,10 +11,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <optional>
 #include <queue>
 #include <tuple>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace harc::manipulator_planner {
 namespace {
@@ -29,6 +30,10 @@ struct State {
   std::int64_t parent = -1;
   bool certified = false;  ///< the edge from the parent is proven safe at this departure
 };
+
+std::uint64_t pack(std::uint32_t node, std::uint32_t interval) {
+  return (std::uint64_t{node} << 32) | interval;
+}
 
 bool finite_joints(const Joints& q) {
   return std::all_of(q.begin(), q.end(), [](double v) { return std::isfinite(v); });
@@ -133,12 +138,13 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
   // back with its true arrival. Optimistic arrivals are lower bounds, so the order stays
   // admissible, and edges towards states that are never popped cost nothing.
   std::vector<State> states;
-  std::map<std::pair<std::uint32_t, std::uint32_t>, double> best_certified;
-  std::map<std::pair<std::uint32_t, std::uint32_t>, bool> expanded;
+  // Keyed by (node, interval) packed into 64 bits.
+  std::unordered_map<std::uint64_t, double> best_certified;
+  std::unordered_set<std::uint64_t> expanded;
   using Entry = std::tuple<double, std::int64_t>;  // f, state index (ties: first pushed)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   auto push = [&](State s) {
-    const auto key = std::make_pair(s.node, s.interval);
+    const std::uint64_t key = pack(s.node, s.interval);
     if (expanded.count(key) != 0) return;
     const auto it = best_certified.find(key);
     if (it != best_certified.end() && it->second <= s.arrival) return;
@@ -156,7 +162,7 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
     const auto [f, index] = open.top();
     open.pop();
     State s = states[static_cast<std::size_t>(index)];
-    const auto key = std::make_pair(s.node, s.interval);
+    const std::uint64_t key = pack(s.node, s.interval);
     if (expanded.count(key) != 0) continue;
     if (std::chrono::duration<double>(Clock::now() - wall_start).count() > budget)
       return wait_only(str("no plan within the ", budget * 1e3, " ms budget"));
@@ -195,7 +201,7 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
       const auto best = best_certified.find(key);
       if (best == best_certified.end() || s.arrival < best->second) best_certified[key] = s.arrival;
     }
-    expanded[key] = true;
+    expanded.insert(key);
     if (s.node == graph.goal() && here.end >= s.arrival + options_.goal_hold_s) {
       reached = index;
       break;

@@ -96,7 +96,7 @@ TEST(StopAndGo, PlansEveryLegOfTheTaskLoopWithinLimits) {
 TEST(RrtCurrent, GoesAroundAForearmAcrossTheStraightLineAndKeepsItsClearance) {
   const mp::CollisionChecker checker(cell());
   mp::RrtConfig rc;
-  rc.clearance_m = 0.15;  // the forearm ends 0.2 m from start and goal
+  rc.clearance_m = 0.12;  // the forearm ends > 0.12 m from the arm at start and goal
   mp::RrtCurrentPlanner planner(cell(), checker, rc);
   mp::PlanRequest r;
   r.start = joints_of("robot_tray");
@@ -107,7 +107,7 @@ TEST(RrtCurrent, GoesAroundAForearmAcrossTheStraightLineAndKeepsItsClearance) {
   const Eigen::Vector3d mid =
       cell().arm.tcp_in_world(straight.at(straight.duration() / 2).q).translation();
   mp::HumanOccupancy human;
-  human.present = {{mid + Eigen::Vector3d(0, -0.35, 0), mid + Eigen::Vector3d(0, 0.05, 0), 0.05}};
+  human.present = {{mid + Eigen::Vector3d(0, -0.35, 0), mid + Eigen::Vector3d(0, -0.02, 0), 0.05}};
   r.human = &human;
   ASSERT_FALSE(mp::segment_clear(checker, cell().arm.limits(), r.start, r.goal, &human.present,
                                  planner.config().clearance_m));

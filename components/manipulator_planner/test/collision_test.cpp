@@ -1,6 +1,9 @@
 // FCL distances and contacts on known geometry: capsule pairs at known distances, the arm at
-// home above the table, the tool pushed into the table, a hand at the tool.
+// home above the table, the tool pushed into the table, a hand at the tool, the elbow folded
+// until the wrist meets the upper arm (self-collision).
 #include "harc/manipulator_planner/collision.hpp"
+
+#include "harc/manipulator_planner/roadmap.hpp"
 
 #include <harc/base/error.hpp>
 #include <harc/base/yaml.hpp>
@@ -140,7 +143,7 @@ TEST(Collision, ArmAtHomeAboveTheTable) {
     }
   }
   ASSERT_GT(expected, 0.05);  // home is well clear of the table
-  const mp::Separation s = checker.distance_to_static(cell.home);
+  const mp::Separation s = checker.distance_to_scene(cell.home);
   EXPECT_NEAR(s.distance, expected, 1e-5);  // GJK tolerance for capsule vs box
   EXPECT_EQ(s.robot_part, lowest);
   EXPECT_EQ(s.other, "table");
@@ -157,7 +160,7 @@ TEST(Collision, ToolPushedIntoTheTableCollides) {
         Eigen::Vector3d(0.0, 0.9, table_top(cell) + above), Eigen::Vector3d(M_PI, 0, 0));
     const auto q = cell.arm.closest_solution(tcp, cell.home);
     ASSERT_TRUE(q.has_value()) << above;
-    const mp::Separation s = checker.distance_to_static(*q);
+    const mp::Separation s = checker.distance_to_scene(*q);
     EXPECT_EQ(checker.in_collision(*q, {}), above < 0.045) << above;
     if (above > 0.045) {
       EXPECT_NEAR(s.distance, above - 0.045, 1e-5) << above;
@@ -172,7 +175,8 @@ TEST(Collision, ThesisCellHomeAndLocationsAreClearOfStaticGeometry) {
   const mp::Cell cell = mp::load_cell(kCellDir + "/thesis_cell.yaml");
   const mp::CollisionChecker checker(cell);
   EXPECT_FALSE(checker.in_collision(cell.home, {}));
-  EXPECT_GT(checker.distance_to_static(cell.home).distance, 0.05);
+  EXPECT_GT(checker.distance_to_scene(cell.home).distance, 0.05);
+  EXPECT_GT(checker.distance_to_static(cell.home).distance, 0.02);  // itself included
   for (const mp::Location& l : cell.robot_locations) {
     EXPECT_FALSE(checker.in_collision(l.joints, {})) << l.name;
     // Picking means reaching down to the parts just above the table, but not into it.
@@ -182,10 +186,10 @@ TEST(Collision, ThesisCellHomeAndLocationsAreClearOfStaticGeometry) {
   EXPECT_EQ(checker.distance(cell.home, {}).distance,
             checker.distance_to_static(cell.home).distance);
   // At home the shoulder is nearest the gantry beam it hangs from, not the table.
-  const mp::Separation home = checker.distance_to_static(cell.home);
+  const mp::Separation home = checker.distance_to_scene(cell.home);
   EXPECT_EQ(home.other, "gantry_beam");
   EXPECT_LT(home.distance,
-            mp::CollisionChecker(table_only_cell()).distance_to_static(cell.home).distance);
+            mp::CollisionChecker(table_only_cell()).distance_to_scene(cell.home).distance);
 }
 
 TEST(Collision, RejectsNonFiniteHumanCapsules) {
@@ -196,4 +200,39 @@ TEST(Collision, RejectsNonFiniteHumanCapsules) {
   EXPECT_THROW(checker.in_collision(cell.home, {bad}), harc::InvalidArgument);
   const mp::Capsule negative{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), -0.1};
   EXPECT_THROW(checker.distance_to_human(cell.home, {negative}), harc::InvalidArgument);
+}
+
+TEST(Collision, AFoldedElbowPutsTheWristIntoTheUpperArm) {
+  // Hand-made: shoulder lifting, elbow folded to its +180° limit, so the forearm lies back
+  // along the upper arm (the tubes 0.131 m apart on the elbow axis) and the wrist housings
+  // come back to the shoulder.
+  const mp::Cell cell = mp::load_cell(kCellDir + "/shared_table.yaml");
+  const mp::CollisionChecker checker(cell);
+  const mp::StaticClearance clearance(cell);
+  mp::Joints folded = cell.home;
+  folded[2] = M_PI;
+  const auto world = cell.arm.world_capsules(folded);
+  std::pair<std::size_t, std::size_t> pair;
+  EXPECT_EQ(cell.arm.self_distance(world, &pair), 0.0);
+  const auto& caps = cell.arm.capsules();
+  EXPECT_GE(pair.second - pair.first, mp::ArmModel::kSelfCollisionGap);
+  const mp::Separation s = checker.distance_to_static(folded);
+  EXPECT_EQ(s.distance, 0.0);
+  EXPECT_EQ(s.other.rfind("self:", 0), 0U) << s.other;
+  EXPECT_EQ(s.robot_part, caps[pair.first].name);
+  EXPECT_EQ(s.other, "self:" + caps[pair.second].name);
+  EXPECT_TRUE(checker.in_collision(folded, {}));
+  EXPECT_FALSE(clearance.valid(folded, 0.01));
+  // The scene alone does not see it: the fold is above the table.
+  EXPECT_GT(checker.distance_to_scene(folded).distance, 0.0);
+  // The straight joint motion from home into the fold is rejected, the one half way is not.
+  mp::Joints half = cell.home;
+  half[2] = 0.5 * (cell.home[2] + M_PI) - 0.6;
+  EXPECT_FALSE(clearance.motion_valid(cell.home, folded, 0.01, 0.002));
+  EXPECT_GT(cell.arm.self_distance(cell.arm.world_capsules(half)), 0.01);
+  // Adjacent capsules (sharing a housing) are not pairs; home and the locations are clear.
+  for (const auto& [i, k] : cell.arm.self_collision_pairs()) EXPECT_GE(k - i, 3U);
+  EXPECT_GT(cell.arm.self_distance(cell.arm.world_capsules(cell.home)), 0.02);
+  for (const auto& l : cell.robot_locations)
+    EXPECT_GT(cell.arm.self_distance(cell.arm.world_capsules(l.joints)), 0.02) << l.name;
 }

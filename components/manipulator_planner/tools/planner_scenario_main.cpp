@@ -88,7 +88,7 @@ mps::ScenarioConfig parse(int argc, char** argv, std::string* json, std::string*
   if (kv.count("max-episode-s"))
     c.max_episode_s = number("max-episode-s", kv["max-episode-s"], 1, 36000);
   if (kv.count("budget-ms")) c.plan_budget_s = number("budget-ms", kv["budget-ms"], 1, 10000) / 1e3;
-  c.cell_file = kv.count("cell") ? kv["cell"] : HARC_SOURCE_DIR "/deploy/cells/thesis_cell.yaml";
+  c.cell_file = kv.count("cell") ? kv["cell"] : HARC_SOURCE_DIR "/deploy/cells/shared_table.yaml";
   c.gmm_model = kv.count("model") ? kv["model"]
                                   : HARC_SOURCE_DIR
                     "/components/skeleton_forecaster/models/gmm_default.bin";

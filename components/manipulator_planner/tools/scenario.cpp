@@ -178,8 +178,10 @@ EpisodeMetrics run_episode(const ScenarioConfig& c, const Cell& cell,
   Surprise sp;
   if (c.surprise) {
     sp.start = 2.0 + 10.0 * u01(rng);
+    // Beyond the person's working area (y ≤ 0.85 m in both cells) into the robot's side,
+    // up to the shared fixture's row.
     sp.target =
-        Eigen::Vector3d(-0.35 + 0.7 * u01(rng), 0.75 + 0.10 * u01(rng), 0.85 + 0.1 * u01(rng));
+        Eigen::Vector3d(-0.35 + 0.7 * u01(rng), 0.85 + 0.20 * u01(rng), 0.85 + 0.1 * u01(rng));
     m.surprise_at_s = sp.start;
   }
 
@@ -284,6 +286,7 @@ EpisodeMetrics run_episode(const ScenarioConfig& c, const Cell& cell,
   m.stops = loop.executor_counters().protective_stops;
   m.slowdowns = loop.executor_counters().slowdowns;
   m.replan_halts = status.replan_halts;
+  m.replan_splices = status.replan_splices;
   m.plans = status.plans;
   m.plan_failures = status.plan_failures;
   for (double s : loop.plan_latencies_s()) m.plan_ms.push_back(s * 1e3);
@@ -353,8 +356,8 @@ std::string to_json(const ScenarioConfig& c, const Summary& s) {
     json_number(o, m.min_separation_m);
     o << ", \"time_below_sp_s\": " << m.time_below_sp_s << ", \"stops\": " << m.stops
       << ", \"slowdowns\": " << m.slowdowns << ", \"replan_halts\": " << m.replan_halts
-      << ", \"plans\": " << m.plans << ", \"plan_failures\": " << m.plan_failures
-      << ", \"idle_time_s\": " << m.idle_time_s
+      << ", \"replan_splices\": " << m.replan_splices << ", \"plans\": " << m.plans
+      << ", \"plan_failures\": " << m.plan_failures << ", \"idle_time_s\": " << m.idle_time_s
       << ", \"completion_time_s\": " << m.completion_time_s
       << ", \"tasks_completed\": " << m.tasks_completed
       << ", \"replan_p50_ms\": " << percentile(m.plan_ms, 0.5)

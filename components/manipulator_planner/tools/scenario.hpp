@@ -42,8 +42,9 @@ struct EpisodeMetrics {
   double min_separation_m = 0;
   double time_below_sp_s = 0;  ///< arm moving while closer than S_p
   std::int64_t stops = 0, slowdowns = 0, replan_halts = 0, plans = 0, plan_failures = 0;
-  double idle_time_s = 0;        ///< arm at rest outside the dwell at locations
-  double completion_time_s = 0;  ///< to the last task's place (or the episode's end)
+  std::int64_t replan_splices = 0;  ///< re-plans continued from a rest knot without a stop
+  double idle_time_s = 0;           ///< arm at rest outside the dwell at locations
+  double completion_time_s = 0;     ///< to the last task's place (or the episode's end)
   int tasks_completed = 0;
   double surprise_at_s = -1;  ///< when the surprise reach began (-1: none)
   std::vector<double> plan_ms;

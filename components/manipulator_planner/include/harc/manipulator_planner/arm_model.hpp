@@ -18,6 +18,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace harc::manipulator_planner {
@@ -66,6 +67,22 @@ class ArmModel {
   /// Every capsule of capsules(), placed in the world frame for configuration q.
   std::vector<Capsule> world_capsules(const Joints& q) const;
 
+  /// Pairs (i, k), i < k, of capsules() checked against each other for self-collision: those
+  /// at least kSelfCollisionGap apart in the chain order base … wrist3, tool. Closer ones
+  /// share a joint housing (shoulder–upper arm, upper arm–elbow–forearm, …) and touch by
+  /// construction; the UR5e's physical offsets keep the upper arm and forearm tubes apart
+  /// (0.131 m along the elbow axis), so the folds that do collide are the wrist and tool
+  /// against the upper arm, shoulder and base, and the forearm against the base.
+  const std::vector<std::pair<std::size_t, std::size_t>>& self_collision_pairs() const {
+    return self_pairs_;
+  }
+  static constexpr std::size_t kSelfCollisionGap = 3;
+  /// Smallest surface distance between the self_collision_pairs() of `world`
+  /// (world_capsules(q)); 0 when two of them touch; +inf without pairs. `which`, when
+  /// given, receives the closest pair.
+  double self_distance(const std::vector<Capsule>& world,
+                       std::pair<std::size_t, std::size_t>* which = nullptr) const;
+
   /// Every IK solution for a TCP pose in the world that lies within the joint limits; each
   /// joint takes, among its values θ + 2πk inside the limits, the one closest to `seed`.
   /// Sorted by distance to `seed` (Euclidean in joint space), closest first.
@@ -83,6 +100,7 @@ class ArmModel {
   JointLimits limits_;
   Tool tool_;
   std::vector<LinkCapsule> capsules_;
+  std::vector<std::pair<std::size_t, std::size_t>> self_pairs_;
 };
 
 }  // namespace harc::manipulator_planner

@@ -4,7 +4,9 @@
 // FCL 0.7 (fcl::distance, fcl::collide on fcl::Capsuled / Boxd / Cylinderd; capsule pairs
 // have an exact closed form in FCL, shapes against boxes and cylinders go through GJK, good
 // to about 1e-6 m). The robot's base capsule is left out of the static checks: it is bolted
-// to the mount and cannot move into anything; it counts against the person.
+// to the mount and cannot move into anything; it counts against the person. The static
+// checks include the arm against itself (ArmModel::self_collision_pairs, closed-form
+// capsule distances): a folded wrist touching the upper arm is as invalid as the table.
 //
 // The FCL headers stay in collision.cpp.
 #include "harc/manipulator_planner/cell.hpp"
@@ -32,13 +34,16 @@ class CollisionChecker {
   CollisionChecker(CollisionChecker&&) noexcept;
   CollisionChecker& operator=(CollisionChecker&&) noexcept;
 
-  /// Arm at q against the table and obstacles.
+  /// Arm at q against the table, the obstacles and itself (`other` = "self:<capsule>").
   Separation distance_to_static(const Joints& q) const;
+  /// Arm at q against the table and obstacles only.
+  Separation distance_to_scene(const Joints& q) const;
   /// Arm at q against `human` (capsules in the world frame).
   Separation distance_to_human(const Joints& q, const std::vector<Capsule>& human) const;
   /// The smaller of the two.
   Separation distance(const Joints& q, const std::vector<Capsule>& human) const;
-  /// True when any arm capsule touches the static geometry or a human capsule.
+  /// True when any arm capsule touches the static geometry, another non-adjacent arm capsule
+  /// or a human capsule.
   bool in_collision(const Joints& q, const std::vector<Capsule>& human) const;
 
  private:

@@ -31,6 +31,7 @@
 
 #include <harc/base/time.hpp>
 
+#include <array>
 #include <cstddef>
 #include <limits>
 #include <vector>
@@ -91,6 +92,16 @@ class HumanTimeline {
   std::size_t box_queries() const { return box_queries_; }
 
  private:
+  /// The arm's capsules at one configuration with their boxes (computed once per q).
+  struct ArmPose {
+    std::vector<Capsule> capsules;
+    std::array<Eigen::AlignedBox3d, 16> boxes;
+    std::size_t count = 0;      ///< capsules with a box (all, for the UR5e's 9)
+    Eigen::AlignedBox3d whole;  ///< of every capsule
+  };
+  ArmPose pose(const Joints& q) const;
+  double clearance(const ArmPose& arm, std::size_t slot) const;
+
   const ArmModel* arm_;
   Time zero_;
   TimelineOptions options_;

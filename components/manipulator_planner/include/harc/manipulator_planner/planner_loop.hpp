@@ -13,10 +13,21 @@
 // - forecast older than forecast_timeout_s (or the skeleton stale): planners that use the
 //   forecast get the present capsules only, and the mode is reactive instead of proactive.
 //
-// A new plan starts at rest, so a re-plan while moving first slows the arm to a stop on its
-// path (counted as replan_halts), then plans from there. Planners that re-plan on the
-// person (PlannerTraits::replans_on_human) do so when, at a new skeleton at most every
-// replan_period_s, the rest of the plan comes within clearance_m of the present capsules.
+// Re-planning (PlannerTraits::replans_on_human), at most every replan_period_s:
+// - forecast planners (uses_forecast): at each new forecast the rest of the plan, from τ to
+//   its end plus the dwell, is certified (trajectory_check.hpp) against the new prediction.
+//   While it is certified the plan is kept (hysteresis: a safe plan is never replaced, which
+//   is what stops halt-and-replan storms). When it is not, the loop re-plans from the
+//   plan's next rest knot (every roadmap node of a SIPP or thesis plan is one), which the
+//   arm reaches on the current plan before the first unsafe instant (at least
+//   junction_guard_s before): the new plan is spliced there (TrajectoryExecutor::splice), so
+//   position and velocity stay continuous and the arm does not stop for it. Only when no
+//   rest knot comes first (or no plan is found from it) does the arm brake on its path and
+//   plan from where it stops (replan_halts). After a halt, the next one waits for
+//   halt_hold_off_s (the reactive layer keeps the distance meanwhile).
+// - rrt_current: at a new skeleton, the rest of the plan closer than clearance_m to the
+//   present capsules makes the arm brake and re-plan (it has no prediction to splice
+//   against; a rest-to-rest plan starts at rest).
 #include "harc/manipulator_planner/cell.hpp"
 #include "harc/manipulator_planner/collision.hpp"
 #include "harc/manipulator_planner/human_model.hpp"
@@ -58,10 +69,12 @@ struct PlannerLoopConfig {
   double skeleton_timeout_s = 0.2;
   double forecast_timeout_s = 0.3;
   double max_stale_inflation_m = 1.0;
-  double replan_period_s = 0.2;  ///< at most one re-plan check per this period
-  double retry_period_s = 0.1;   ///< after a plan that found no motion
-  double clearance_m = 0.25;     ///< a re-planning planner's plan is unsafe below this
-  double dwell_s = 0.3;          ///< at a location (gripper open/close)
+  double replan_period_s = 0.2;   ///< at most one re-plan check per this period
+  double retry_period_s = 0.1;    ///< after a plan that found no motion
+  double clearance_m = 0.25;      ///< rrt_current's plan is unsafe below this
+  double junction_guard_s = 0.1;  ///< a splice junction comes this long before the danger
+  double halt_hold_off_s = 1.0;   ///< between two halts for re-planning
+  double dwell_s = 0.3;           ///< at a location (gripper open/close)
   double goal_tolerance_rad = 1e-3;
   std::chrono::duration<double> plan_budget{0.05};
 };
@@ -76,6 +89,7 @@ struct LoopStatus {
   std::string leg;        ///< location of the current leg
   bool dwelling = false;  ///< at a location, gripper working
   std::int64_t legs_completed = 0, plans = 0, plan_failures = 0, replan_halts = 0;
+  std::int64_t replan_splices = 0;  ///< re-plans continued from a rest knot, no stop
 };
 
 struct LoopOutput {
@@ -111,7 +125,11 @@ class PlannerLoop {
  private:
   void update_person(Time now);
   void plan_leg(Time now, LoopStatus* status, std::optional<Trajectory>* adopted);
+  HumanOccupancy occupancy_now(Time now) const;
   bool remaining_plan_unsafe() const;
+  /// Forecast planners: certify the rest of the plan; splice or halt when it fails.
+  void check_forecast_plan(Time now, LoopStatus* status, std::optional<Trajectory>* adopted);
+  void halt_for_replan(Time now, LoopStatus* status);
 
   const Cell& cell_;
   const CollisionChecker& checker_;
@@ -137,6 +155,9 @@ class PlannerLoop {
   bool forecast_fresh_ = false;
 
   bool halting_for_replan_ = false;
+  std::optional<Time> last_halt_;
+  std::optional<Time> forecast_checked_;  // stamp of the forecast the plan was last checked on
+  Joints lever_{};
   std::optional<Time> dwell_until_;
   std::optional<Time> next_attempt_;
   std::optional<Time> last_check_;

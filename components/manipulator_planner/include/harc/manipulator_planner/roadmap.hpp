@@ -4,7 +4,7 @@
 // in it: the time-aware search (sipp_planner.hpp) checks the person on top.
 //
 // - Validity: within the joint limits and CollisionChecker::distance_to_static ≥
-//   static_margin_m (FCL).
+//   static_margin_m (FCL for the table and obstacles, closed form for the arm itself).
 // - Motion validation: conservative advancement along the straight joint line (motion_bound.hpp):
 //   from a configuration with static clearance d the next check is δ = d − margin further in
 //   the weighted joint distance Σ R_m |Δq_m|, so no contact can be skipped whatever the
@@ -17,8 +17,9 @@
 //   seed can be set once per process only); OMPL's linear nearest-neighbour structure (GNAT's
 //   pivots are drawn from OMPL's global RNG). The first samples are home and every robot
 //   location, so they are nodes 0..M-1 and named.
-// - Self-collision of the arm is not checked (the cell's limits and workspace keep the
-//   UR5e's links apart in the sampled box; not proven).
+// - Self-collision: the non-adjacent link capsules (ArmModel::self_collision_pairs) keep the
+//   same margin from each other; along an edge both capsules of a pair may move, so their
+//   gap is spent at twice the displacement bound.
 #include "harc/manipulator_planner/cell.hpp"
 #include "harc/manipulator_planner/collision.hpp"
 
@@ -61,9 +62,15 @@ struct Roadmap {
 class StaticClearance {
  public:
   explicit StaticClearance(const Cell& cell);
-  /// A lower bound of distance_to_static(q): the smallest box gap between the arm's capsules
-  /// (base excluded) and the static shapes when it exceeds `exact_below`, FCL's distance
-  /// otherwise.
+  /// Lower bounds at q of the distance to the table and obstacles (`scene`: the smallest
+  /// box gap between the arm's capsules, base excluded, and the static shapes when it
+  /// exceeds `exact_below`, FCL's distance otherwise) and of the arm to itself (`self`,
+  /// exact).
+  struct Bounds {
+    double scene = 0.0, self = 0.0;
+  };
+  Bounds bounds(const Joints& q, double exact_below) const;
+  /// min(scene, self) of bounds(): a lower bound of distance_to_static(q).
   double lower_bound(const Joints& q, double exact_below) const;
   /// Finite, within limits and ≥ margin from the table and obstacles.
   bool valid(const Joints& q, double margin) const;

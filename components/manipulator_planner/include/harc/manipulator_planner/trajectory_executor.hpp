@@ -18,6 +18,19 @@
 //
 // Counted: protective stops (the scale reaches 0 while following) and slowdowns (it falls
 // below 0.9 after having been 1).
+//
+// Schedule: a plan is timed against the predicted person, so its waits are on the clock.
+// Trajectory::start is the clock time of τ = 0; the executor keeps its own clock (the `now`
+// given to follow(), advanced by each step's dt). While the plan holds still (a stationary
+// segment: both knots at the same configuration, at rest) τ advances with the clock and, when
+// the arm is behind schedule (τ < clock − start, after SSM slowed the motion or the plan was
+// adopted late), catches up inside that wait, never past its end: position stays continuous
+// and the motion after the wait starts no earlier than planned. schedule_lag_s() is what is
+// left behind after that.
+//
+// Continuity: splice() replaces the plan after a junction τ_j ≥ τ with another that starts
+// where the current one is at τ_j, keeping τ and σ: the commanded position and velocity are
+// those the old plan would have given (continuous; a rest-to-rest junction is at rest).
 #include "harc/manipulator_planner/motion_planner.hpp"
 #include "harc/manipulator_planner/speed_separation.hpp"
 
@@ -47,8 +60,16 @@ class TrajectoryExecutor {
 
   /// Starts following `trajectory` from its τ = 0 at the current time scale (a trajectory
   /// that starts at rest may start at once; one that does not is entered with σ = 0).
+  /// `now`: the clock at this call (default: trajectory.start, i.e. on schedule).
   /// @throws InvalidArgument for an empty trajectory or non-increasing knot times
-  void follow(Trajectory trajectory);
+  void follow(Trajectory trajectory, std::optional<Time> now = std::nullopt);
+  /// Keeps the current plan up to τ = `junction` (≥ progress_s()) and continues with
+  /// `continuation` from there: its knot t = 0 is executed at τ = junction, its `start` is the
+  /// clock time planned for that instant. Keeps τ and σ.
+  /// @throws InvalidArgument when not following, for a junction behind τ or past the plan's
+  ///         end, an empty or non-increasing continuation, or one that does not start at the
+  ///         plan's position and velocity at the junction (1e-6 rad, 1e-6 rad/s)
+  void splice(double junction, const Trajectory& continuation);
   /// Slows to a stop on the current path (at the acceleration limits) and stays there; the
   /// caller may follow() a new trajectory from the stopped position once stopped().
   void halt() { halting_ = true; }
@@ -65,6 +86,10 @@ class TrajectoryExecutor {
   bool stopped() const { return time_scale_ == 0.0 || !trajectory_; }
   double progress_s() const { return tau_; }
   double time_scale() const { return time_scale_; }
+  /// The clock (follow()'s `now` plus every step's dt).
+  Time clock() const { return clock_; }
+  /// How far the arm is behind the plan's schedule now, s (0 = on time; ≥ 0 while following).
+  double schedule_lag_s() const;
   const Joints& setpoint() const { return q_; }
   const Joints& setpoint_velocity() const { return qd_; }
   const std::optional<Trajectory>& trajectory() const { return trajectory_; }
@@ -80,6 +105,7 @@ class TrajectoryExecutor {
   bool in_protective_stop_ = false;
   bool slowdown_armed_ = true;
   bool halting_ = false;
+  Time clock_{};
   Joints q_{}, qd_{};
   ExecutorCounters counters_;
 };
