@@ -63,6 +63,22 @@ SippPlanner::SippPlanner(const Cell& cell, Roadmap roadmap, SippOptions options)
   validate(options_);
 }
 
+bool SippPlanner::shortcut_valid(const PlanningGraph& graph, std::uint32_t a, std::uint32_t b,
+                                 double margin) {
+  const std::size_t n = roadmap_.nodes.size();
+  const bool cacheable = a < n && b < n;  // roadmap nodes: the same configurations every plan
+  const std::uint64_t key = (std::uint64_t{std::min(a, b)} << 33) |
+                            (std::uint64_t{std::max(a, b)} << 1) | (margin > 0.0 ? 1U : 0U);
+  if (cacheable) {
+    const auto it = shortcut_cache_.find(key);
+    if (it != shortcut_cache_.end()) return it->second;
+  }
+  const bool ok =
+      static_.motion_valid(graph.q(a), graph.q(b), margin, options_.certify.min_progress_m);
+  if (cacheable && shortcut_cache_.size() < kMaxShortcutCache) shortcut_cache_.emplace(key, ok);
+  return ok;
+}
+
 PlanResult SippPlanner::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
   const auto wall_start = Clock::now();
@@ -246,9 +262,7 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
       std::size_t j = chain.size() - 1;
       for (; j > i + 1; --j) {
         const double margin = i == 0 ? 0.0 : options_.static_margin_m;
-        if (static_.motion_valid(graph.q(chain[i]->node), graph.q(chain[j]->node), margin,
-                                 options_.certify.min_progress_m))
-          break;
+        if (shortcut_valid(graph, chain[i]->node, chain[j]->node, margin)) break;
       }
       path.push_back(chain[j]->node);
       i = j;

@@ -362,7 +362,9 @@ std::string to_json(const ScenarioConfig& c, const Summary& s) {
       << ", \"tasks_completed\": " << m.tasks_completed
       << ", \"replan_p50_ms\": " << percentile(m.plan_ms, 0.5)
       << ", \"replan_p99_ms\": " << percentile(m.plan_ms, 0.99)
-      << ", \"surprise_at_s\": " << m.surprise_at_s << "}";
+      << ", \"surprise_at_s\": " << m.surprise_at_s << ", \"plan_ms\": [";
+    for (std::size_t k = 0; k < m.plan_ms.size(); ++k) o << (k ? ", " : "") << m.plan_ms[k];
+    o << "]}";
   }
   o << "\n  ]\n}\n";
   return o.str();

@@ -21,7 +21,9 @@
 //   every joint within its speed and acceleration limits by construction.
 // - Shortcut: the found path's nodes that a straight statically valid edge can skip are
 //   skipped and the shorter path retimed (earliest certified departures); kept when it
-//   arrives earlier.
+//   arrives earlier. The static check of a shortcut between two roadmap nodes is the same
+//   for every plan, so its answer is cached in the planner (at most kMaxShortcutCache
+//   pairs): near the table the conservative advancement takes hundreds of FCL steps.
 // - Without a solution within the budget or the search space: kWaitOnly holding the start for
 //   as long as it is certified safe (at most the horizon), else kNoSolution.
 #include "harc/manipulator_planner/cell.hpp"
@@ -33,6 +35,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace harc::manipulator_planner {
@@ -58,6 +61,8 @@ struct SearchStats {
   std::size_t distance_queries = 0;  ///< clearance calls answered by FCL
 };
 
+class PlanningGraph;
+
 class SippPlanner : public MotionPlanner {
  public:
   SippPlanner(const Cell& cell, Roadmap roadmap, SippOptions options = {});
@@ -69,6 +74,9 @@ class SippPlanner : public MotionPlanner {
   const SearchStats& last_stats() const { return stats_; }
 
  private:
+  bool shortcut_valid(const PlanningGraph& graph, std::uint32_t a, std::uint32_t b, double margin);
+  static constexpr std::size_t kMaxShortcutCache = 1'000'000;
+
   Cell cell_;
   StaticClearance static_;
   const CollisionChecker& checker_;
@@ -77,6 +85,7 @@ class SippPlanner : public MotionPlanner {
   Joints lever_{};
   std::vector<std::vector<std::uint32_t>> adjacency_;
   SearchStats stats_;
+  std::unordered_map<std::uint64_t, bool> shortcut_cache_;
 };
 
 }  // namespace harc::manipulator_planner
