@@ -168,6 +168,15 @@ void BM_ReplanSippBudget50ms(benchmark::State& state) {
 }
 BENCHMARK(BM_ReplanSippBudget50ms)->Arg(150)->Iterations(1)->Unit(benchmark::kMillisecond);
 
+// The same with a 5 s budget: on the shared machine the wall clock runs 10-20x the thread's
+// CPU time at load 20, so the 50 and 200 ms budgets end most searches early; with this one
+// the searches run to their end and cpu_p50_ms / cpu_p99_ms are the search's own cost.
+void BM_ReplanSippUnbounded(benchmark::State& state) {
+  mp::SippPlanner planner(setup().cell, setup().roadmap.roadmap);
+  run_replans(state, planner, 1.0, std::chrono::milliseconds(5000));
+}
+BENCHMARK(BM_ReplanSippUnbounded)->Arg(150)->Iterations(1)->Unit(benchmark::kMillisecond);
+
 void BM_ReplanThesis(benchmark::State& state) {
   mp::ThesisPlanner planner(setup().cell, setup().roadmap.roadmap);
   run_replans(state, planner);

@@ -35,10 +35,12 @@ bool PlanningGraph::connect(const Joints& start, const Joints& goal,
     std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<long>(take),
                       by_distance.end());
     bool any = false;
-    for (std::size_t i = 0; i < take; ++i) {
+    unsigned linked = 0;
+    for (std::size_t i = 0; i < take && linked < kEnoughLinks; ++i) {
       if (clearance.motion_valid(q(n), q(by_distance[i].second), margin, min_progress_m)) {
         extra_edges_.emplace_back(n, by_distance[i].second);
         any = true;
+        ++linked;
       }
     }
     if (!any)

@@ -18,8 +18,12 @@ class PlanningGraph {
                 const JointLimits& limits)
       : roadmap_(roadmap), adjacency_(adjacency), limits_(limits) {}
 
-  /// Joins start and goal (a configuration equal to a node is that node). False, with the
+  /// Joins start and goal (a configuration equal to a node is that node): each to the first
+  /// kEnoughLinks of its k nearest nodes that a statically valid straight edge reaches
+  /// (nearest first; the static checks of these edges were 84 % of a replan's CPU time when
+  /// all k were tried, the arm being near the table at the locations). False, with the
   /// reason, when either has no statically valid edge into the roadmap.
+  static constexpr unsigned kEnoughLinks = 3;
   bool connect(const Joints& start, const Joints& goal, const StaticClearance& clearance,
                double start_margin, double goal_margin, unsigned k, double min_progress_m,
                std::string* why);
