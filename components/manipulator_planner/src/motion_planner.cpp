@@ -2,8 +2,15 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <ctime>
 
 namespace harc::manipulator_planner {
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 const char* to_string(PlanStatus s) {
   switch (s) {

@@ -82,6 +82,7 @@ bool SippPlanner::shortcut_valid(const PlanningGraph& graph, std::uint32_t a, st
 PlanResult SippPlanner::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
   const auto wall_start = Clock::now();
+  const double cpu_start = thread_cpu_seconds();
   stats_ = {};
   PlanResult result;
   auto finish = [&](PlanStatus status, std::string message) {
@@ -180,7 +181,7 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
     State s = states[static_cast<std::size_t>(index)];
     const std::uint64_t key = pack(s.node, s.interval);
     if (expanded.count(key) != 0) continue;
-    if (std::chrono::duration<double>(Clock::now() - wall_start).count() > budget)
+    if (thread_cpu_seconds() - cpu_start > budget)
       return wait_only(str("no plan within the ", budget * 1e3, " ms budget"));
     const SafeInterval here = intervals_of(s.node)[s.interval];
     if (!s.certified) {

@@ -52,6 +52,7 @@ ThesisPlanner::ThesisPlanner(const Cell& cell, Roadmap roadmap, ThesisPlannerOpt
 PlanResult ThesisPlanner::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
   const auto wall_start = Clock::now();
+  const double cpu_start = thread_cpu_seconds();
   expansions_ = 0;
   PlanResult result;
   result.trajectory.start = request.now;
@@ -142,7 +143,7 @@ PlanResult ThesisPlanner::plan(const PlanRequest& request) {
       }
     }
     if (++expansions_ > options_.max_expansions ||
-        std::chrono::duration<double>(Clock::now() - wall_start).count() > request.budget.count())
+        thread_cpu_seconds() - cpu_start > request.budget.count())
       break;
     // Wait one step.
     if (n.step + 1 <= last_step) {

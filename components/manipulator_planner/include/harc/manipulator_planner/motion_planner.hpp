@@ -48,7 +48,11 @@ struct PlanRequest {
   Time now;  ///< plan start; the human occupancy's stamp is in the same clock
   /// The predicted person (observed capsules + weighted hypotheses); nullptr = no person.
   const HumanOccupancy* human = nullptr;
-  std::chrono::duration<double> budget{0.05};  ///< wall-clock planning budget
+  /// Planning budget in CPU time of the calling thread (thread_cpu_seconds()): on a core of
+  /// its own that is the wall clock; on a loaded machine it keeps what a planner finds
+  /// independent of the load (planner_scenario runs on simulated time), while the wall
+  /// latency, PlanResult::planning_time_s, shows the load.
+  std::chrono::duration<double> budget{0.05};
 };
 
 struct PlanResult {
@@ -58,6 +62,9 @@ struct PlanResult {
   double planning_time_s = 0.0;             ///< wall clock spent
   double min_predicted_separation_m = 0.0;  ///< along the plan, against the prediction used
 };
+
+/// CPU time consumed by the calling thread, s (CLOCK_THREAD_CPUTIME_ID).
+double thread_cpu_seconds();
 
 class MotionPlanner {
  public:
