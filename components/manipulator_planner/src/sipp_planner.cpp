@@ -11,10 +11,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <optional>
 #include <queue>
 #include <tuple>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace harc::manipulator_planner {
 namespace {
@@ -29,6 +30,10 @@ struct State {
   std::int64_t parent = -1;
   bool certified = false;  ///< the edge from the parent is proven safe at this departure
 };
+
+std::uint64_t pack(std::uint32_t node, std::uint32_t interval) {
+  return (std::uint64_t{node} << 32) | interval;
+}
 
 bool finite_joints(const Joints& q) {
   return std::all_of(q.begin(), q.end(), [](double v) { return std::isfinite(v); });
@@ -58,9 +63,26 @@ SippPlanner::SippPlanner(const Cell& cell, Roadmap roadmap, SippOptions options)
   validate(options_);
 }
 
+bool SippPlanner::shortcut_valid(const PlanningGraph& graph, std::uint32_t a, std::uint32_t b,
+                                 double margin) {
+  const std::size_t n = roadmap_.nodes.size();
+  const bool cacheable = a < n && b < n;  // roadmap nodes: the same configurations every plan
+  const std::uint64_t key = (std::uint64_t{std::min(a, b)} << 33) |
+                            (std::uint64_t{std::max(a, b)} << 1) | (margin > 0.0 ? 1U : 0U);
+  if (cacheable) {
+    const auto it = shortcut_cache_.find(key);
+    if (it != shortcut_cache_.end()) return it->second;
+  }
+  const bool ok =
+      static_.motion_valid(graph.q(a), graph.q(b), margin, options_.certify.min_progress_m);
+  if (cacheable && shortcut_cache_.size() < kMaxShortcutCache) shortcut_cache_.emplace(key, ok);
+  return ok;
+}
+
 PlanResult SippPlanner::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
   const auto wall_start = Clock::now();
+  const double cpu_start = thread_cpu_seconds();
   stats_ = {};
   PlanResult result;
   auto finish = [&](PlanStatus status, std::string message) {
@@ -133,12 +155,13 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
   // back with its true arrival. Optimistic arrivals are lower bounds, so the order stays
   // admissible, and edges towards states that are never popped cost nothing.
   std::vector<State> states;
-  std::map<std::pair<std::uint32_t, std::uint32_t>, double> best_certified;
-  std::map<std::pair<std::uint32_t, std::uint32_t>, bool> expanded;
+  // Keyed by (node, interval) packed into 64 bits.
+  std::unordered_map<std::uint64_t, double> best_certified;
+  std::unordered_set<std::uint64_t> expanded;
   using Entry = std::tuple<double, std::int64_t>;  // f, state index (ties: first pushed)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   auto push = [&](State s) {
-    const auto key = std::make_pair(s.node, s.interval);
+    const std::uint64_t key = pack(s.node, s.interval);
     if (expanded.count(key) != 0) return;
     const auto it = best_certified.find(key);
     if (it != best_certified.end() && it->second <= s.arrival) return;
@@ -156,9 +179,9 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
     const auto [f, index] = open.top();
     open.pop();
     State s = states[static_cast<std::size_t>(index)];
-    const auto key = std::make_pair(s.node, s.interval);
+    const std::uint64_t key = pack(s.node, s.interval);
     if (expanded.count(key) != 0) continue;
-    if (std::chrono::duration<double>(Clock::now() - wall_start).count() > budget)
+    if (thread_cpu_seconds() - cpu_start > budget)
       return wait_only(str("no plan within the ", budget * 1e3, " ms budget"));
     const SafeInterval here = intervals_of(s.node)[s.interval];
     if (!s.certified) {
@@ -195,7 +218,7 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
       const auto best = best_certified.find(key);
       if (best == best_certified.end() || s.arrival < best->second) best_certified[key] = s.arrival;
     }
-    expanded[key] = true;
+    expanded.insert(key);
     if (s.node == graph.goal() && here.end >= s.arrival + options_.goal_hold_s) {
       reached = index;
       break;
@@ -240,9 +263,7 @@ PlanResult SippPlanner::plan(const PlanRequest& request) {
       std::size_t j = chain.size() - 1;
       for (; j > i + 1; --j) {
         const double margin = i == 0 ? 0.0 : options_.static_margin_m;
-        if (static_.motion_valid(graph.q(chain[i]->node), graph.q(chain[j]->node), margin,
-                                 options_.certify.min_progress_m))
-          break;
+        if (shortcut_valid(graph, chain[i]->node, chain[j]->node, margin)) break;
       }
       path.push_back(chain[j]->node);
       i = j;
