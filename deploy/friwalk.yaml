@@ -1,5 +1,5 @@
-# The FriWalk as deployed (issue 16): the NUC runs the arbitration (and, once they land, the
-# semantic priors), the BeagleBone Black runs the CAN bridge next to the drives.
+# The FriWalk as deployed (issue 16): the NUC runs the arbitration (and the semantic priors,
+# once the building has a semantic map), the BeagleBone Black runs the CAN bridge.
 #   harc launch deploy/friwalk.yaml --host nuc   /   --host bbb    (one terminal per machine)
 #   harc launch deploy/friwalk.yaml --dry-run                      (what starts where)
 #   harc security policy deploy/friwalk.yaml                       (permissions per enclave)
@@ -40,7 +40,9 @@ processes:
     components: [walker_arbitration]
     parameters: [params/friwalk.yaml]
     respawn: {policy: on_failure, max_restarts: 5, backoff_ms: 500, backoff_max_ms: 8000}
-  # Not built yet (their own issue, in progress in parallel): add them here when they land.
+  # The semantic priors need a semantic map of the building the walker drives in, in the
+  # walker's frame (semantic_map_publisher.map_file, frame_id: map); the shipped one is a
+  # campus, which walker_arbitration would refuse anyway. With such a map, uncomment:
   # - name: semantic
   #   host: nuc
   #   enclave: /friwalk/nuc
