@@ -28,9 +28,9 @@ struct Submove {
 struct Track {
   Vec3 start;
   std::vector<Submove> subs;
-  Vec3 end;             // start + Σ d
-  double free_at = 0;   // end time of the last submovement
-  double last_T = 0.0;  // its duration
+  Vec3 end;                    // start + Σ d
+  double free_at = 0;          // end time of the last submovement
+  double last_duration = 0.0;  // its duration
   Vec3 at(double t) const {
     Vec3 p = start;
     for (const auto& m : subs) {
@@ -126,14 +126,14 @@ class WorkcellPlanner {
     const Vec3 d = goal - h.end;
     const double dist = d.norm();
     const double T = s_.speed * uni(0.8, 1.25) * (base + 0.9 * dist);
-    const double t0 = std::max(t, h.free_at - overlap * h.last_T);
+    const double t0 = std::max(t, h.free_at - overlap * h.last_duration);
     Vec3 side = d.cross(Vec3::UnitZ());
     side = side.norm() > 1e-6 ? side.normalized() : Vec3::UnitX();
     const Vec3 bow = Vec3(0, 0, lift) + side * (curve * dist * uni(-1.0, 1.0));
     h.subs.push_back({t0, t0 + T, d, bow});
     h.end = goal;
     h.free_at = std::max(h.free_at, t0 + T);
-    h.last_T = T;
+    h.last_duration = T;
     return t0 + T;
   }
   double dwell(Track& h, double t, double T) {
@@ -141,7 +141,7 @@ class WorkcellPlanner {
     h.subs.push_back({t, t + T, jitter(Vec3::Zero(), 0.004), Vec3::Zero()});
     h.end += h.subs.back().d;
     h.free_at = t + T;
-    h.last_T = T;
+    h.last_duration = T;
     return t + T;
   }
   double overlap() { return chance(0.6) ? uni(0.1, 0.45) : 0.0; }
@@ -189,7 +189,7 @@ class WorkcellPlanner {
                             (press ? uni(2.0, 3.0) : uni(0.8, 2.2)) / s_.speed});
       dom().end += dom().subs.back().d;
       dom().free_at = t + T;
-      dom().last_T = T;
+      dom().last_duration = T;
       non().free_at = std::max(non().free_at, t + T);
       t += T;
     }
@@ -277,7 +277,7 @@ class WorkcellPlanner {
             {t, t + T, jitter(Vec3::Zero(), 0.01), Vec3::Zero(), uni(0.02, 0.06), uni(0.8, 2.0)});
         k->end += k->subs.back().d;
         k->free_at = t + T;
-        k->last_T = T;
+        k->last_duration = T;
       }
       t += T;
       looks.emplace_back(t - T, uni(-0.8, 0.8));
