@@ -29,7 +29,8 @@ class LauncherNode final : public Component {
   explicit LauncherNode(ComponentContext& ctx) : Component(ctx) {
     requests_ =
         create_publisher<std_msgs::msg::String>(agent_topics::kRequest, agent_topics::request());
-    create_subscription<std_msgs::msg::String>(agent_topics::kAnnounce, agent_topics::announce(),
+    create_subscription<std_msgs::msg::String>(agent_topics::kAnnounce,
+                                               agent_topics::announce_reader(),
                                                [this](const std_msgs::msg::String& m) {
                                                  if (auto a = decode_announcement(m.data())) {
                                                    std::lock_guard<std::mutex> lock(mutex_);
