@@ -81,3 +81,6 @@ endif()
 if(COMMAND harc_finalize)
   harc_finalize()
 endif()
+
+# Install rules and Debian packages (cmake --install, cpack -G DEB): docs/deploy.md "Packages".
+include(${CMAKE_SOURCE_DIR}/tools/packaging/packaging.cmake)

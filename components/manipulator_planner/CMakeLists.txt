@@ -50,8 +50,6 @@ harc_library(harc_manipulator_msg ALIAS harc::manipulator_msg SOURCES src/planne
   DEPS harc::manipulator_control harc::msgs harc::runtime)
 harc_component(manipulator_planner SOURCES src/manipulator_planner_component.cpp
   DEPS harc::manipulator_msg)
-target_compile_definitions(harc_component_manipulator_planner PRIVATE
-  HARC_CELL_DIR="${CMAKE_SOURCE_DIR}/deploy/cells")
 harc_test(manipulator_msg_test SOURCES test/planner_msg_test.cpp DEPS harc::manipulator_msg)
 if(TARGET manipulator_msg_test)
   target_compile_definitions(manipulator_msg_test PRIVATE
@@ -65,7 +63,6 @@ add_executable(planner_scenario tools/planner_scenario_main.cpp tools/scenario.c
 target_link_libraries(planner_scenario PRIVATE harc::manipulator_control harc::skeleton
   harc::ur_driver harc::ur_sim_core ${OpenCV_LIBS})
 target_compile_options(planner_scenario PRIVATE ${HARC_WARNINGS})
-target_compile_definitions(planner_scenario PRIVATE HARC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(HARC_BUILD_TESTS)
   # Exit 2 on bad arguments or files (no episode runs).
   foreach(bad "--episodes;0;--seed;1;--planner;stop_and_go" "--episodes;1;--seed;1;--planner;nope"

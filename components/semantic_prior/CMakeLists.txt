@@ -44,8 +44,6 @@ harc_test(semantic_prior_msg_test SOURCES test/semantic_msg_test.cpp test/prior_
   DEPS harc::semantic_prior_msg)
 harc_component(semantic_map_publisher SOURCES src/semantic_map_publisher_component.cpp
   DEPS harc::semantic_prior_msg)
-target_compile_definitions(harc_component_semantic_map_publisher PRIVATE
-  HARC_SEMANTIC_MAP_DIR="${CMAKE_CURRENT_SOURCE_DIR}/maps")
 
 # --- models (harc_semantic_prior_dl) -----------------------------------------------------
 include(models.cmake)

@@ -22,8 +22,6 @@ foreach(tool semantic_prior_train semantic_prior_predict semantic_prior_evaluate
   target_link_libraries(${tool} PRIVATE harc::semantic_prior_dl harc::introspection_core)
   target_compile_options(${tool} PRIVATE ${HARC_WARNINGS})
 endforeach()
-target_compile_definitions(semantic_prior_predict PRIVATE
-  HARC_SEMANTIC_PRIOR_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 
 # Whole-map inference latency, 256 x 256 and 512 x 512 (docs/benchmarks.md).
 harc_benchmark(semantic_prior_inference_bench SOURCES test/inference_bench.cpp
@@ -36,8 +34,6 @@ endif()
 # The server component (item 6): inference on a worker thread, results cached by map content.
 harc_component(semantic_prior SOURCES src/semantic_prior_component.cpp
   DEPS harc::semantic_prior_dl harc::semantic_prior_msg)
-target_compile_definitions(harc_component_semantic_prior PRIVATE
-  HARC_SEMANTIC_PRIOR_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 harc_test(semantic_inference_worker_test SOURCES test/inference_worker_test.cpp
   DEPS harc::semantic_prior_dl TIMEOUT 60)
 # map publisher -> semantic_prior -> priors, in one process over real DDS (issue 14 tests).

@@ -28,8 +28,6 @@ foreach(tool generate train evaluate ablation plot)
   target_compile_options(skeleton_${tool} PRIVATE ${HARC_WARNINGS})
 endforeach()
 target_link_libraries(skeleton_plot PRIVATE ${OpenCV_LIBS})
-target_compile_definitions(skeleton_evaluate PRIVATE
-  HARC_SKELETON_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 
 harc_test(skeleton_core_test
   SOURCES test/skeleton_test.cpp test/sequence_io_test.cpp test/synthetic_test.cpp test/pca_test.cpp
@@ -41,5 +39,3 @@ harc_test(skeleton_dct_mlp_test SOURCES test/dct_mlp_test.cpp DEPS harc::skeleto
 # Message conversions shared with tools/skeleton_player; then the component.
 harc_library(harc_skeleton_msg ALIAS harc::skeleton_msg SOURCES src/skeleton_msg.cpp DEPS harc::skeleton harc::msgs harc::runtime)
 harc_component(skeleton_forecaster SOURCES src/skeleton_forecaster_component.cpp DEPS harc::skeleton_dl harc::skeleton_msg)
-target_compile_definitions(harc_component_skeleton_forecaster PRIVATE
-  HARC_SKELETON_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")

@@ -176,3 +176,9 @@ if(TARGET harc_component_walker_arbitration)
   set_tests_properties(soak_system PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE
     SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "soak test: OK")
 endif()
+
+# The bridge package installed to a scratch prefix runs from outside the source tree
+# (issue 16 item 5; tools/packaging/packaging.cmake).
+add_test(NAME install_run_system
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_run_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(install_run_system PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)

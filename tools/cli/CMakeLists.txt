@@ -15,4 +15,5 @@ target_sources(harc PRIVATE security_command.cpp deploy_command.cpp agent_comman
 target_link_libraries(harc PRIVATE harc::introspection harc::launch harc::bag)
 
 # Bash completion (subcommands, live topics, services and nodes).
-install(FILES completion/harc.bash DESTINATION share/bash-completion/completions RENAME harc)
+install(FILES completion/harc.bash DESTINATION share/bash-completion/completions RENAME harc
+        COMPONENT bridge)

@@ -17,6 +17,7 @@
 // Services:   ~/enable, ~/disable, ~/fault_reset   std_srvs/Trigger
 // A device file problem is a ConfigError (harc run exits with status 2).
 #include <harc/base/check.hpp>
+#include <harc/base/data_path.hpp>
 #include <harc/base/rate_limit.hpp>
 #include <harc/msg/can.hpp>
 #include <harc/msg/common.hpp>
@@ -40,7 +41,7 @@ class CanBridge final : public Component {
  public:
   explicit CanBridge(ComponentContext& ctx) : Component(ctx) {
     const auto file = declare_parameter<std::string>(
-        "device_file", "deploy/walker/walker_can.yaml",
+        "device_file", data_path("deploy/walker/walker_can.yaml"),
         "CAN device file (nodes, PDO mapping, scaling, limits)", file_path());
     const auto transport = declare_parameter<std::string>(
         "transport", "",

@@ -18,22 +18,20 @@
 #include "harc/manipulator_planner/planner_factory.hpp"
 #include "harc/manipulator_planner/planner_msg.hpp"
 // (keep this order: Eigen-using headers before the runtime's)
+#include <harc/base/data_path.hpp>
 #include <harc/runtime/component.hpp>
 #include <harc/runtime/registry.hpp>
 
 #include <memory>
-
-#ifndef HARC_CELL_DIR
-#define HARC_CELL_DIR "deploy/cells"
-#endif
 
 namespace harc::manipulator_planner {
 
 class ManipulatorPlannerComponent final : public harc::Component {
  public:
   explicit ManipulatorPlannerComponent(harc::ComponentContext& ctx) : Component(ctx) {
-    const std::string cell_file = declare_parameter("cell_file", HARC_CELL_DIR "/shared_table.yaml",
-                                                    "work cell file (YAML)", harc::file_path());
+    const std::string cell_file =
+        declare_parameter("cell_file", harc::data_path("deploy/cells/shared_table.yaml"),
+                          "work cell file (YAML)", harc::file_path());
     const std::string planner = declare_parameter("planner", "stop_and_go", "motion planner",
                                                   harc::one_of(planner_names()));
     const std::string cache_dir = declare_parameter(

@@ -8,6 +8,7 @@
 
 #include "harc/manipulator_planner/planner_factory.hpp"
 
+#include <harc/base/data_path.hpp>
 #include <harc/base/error.hpp>
 
 #include <cstdio>
@@ -16,10 +17,6 @@
 #include <map>
 #include <set>
 #include <string>
-
-#ifndef HARC_SOURCE_DIR
-#define HARC_SOURCE_DIR "."
-#endif
 
 namespace mps = harc::manipulator_planner::scenario;
 
@@ -88,10 +85,10 @@ mps::ScenarioConfig parse(int argc, char** argv, std::string* json, std::string*
   if (kv.count("max-episode-s"))
     c.max_episode_s = number("max-episode-s", kv["max-episode-s"], 1, 36000);
   if (kv.count("budget-ms")) c.plan_budget_s = number("budget-ms", kv["budget-ms"], 1, 10000) / 1e3;
-  c.cell_file = kv.count("cell") ? kv["cell"] : HARC_SOURCE_DIR "/deploy/cells/shared_table.yaml";
-  c.gmm_model = kv.count("model") ? kv["model"]
-                                  : HARC_SOURCE_DIR
-                    "/components/skeleton_forecaster/models/gmm_default.bin";
+  c.cell_file = kv.count("cell") ? kv["cell"] : harc::data_path("deploy/cells/shared_table.yaml");
+  c.gmm_model = kv.count("model")
+                    ? kv["model"]
+                    : harc::data_path("components/skeleton_forecaster/models/gmm_default.bin");
   for (const std::string* f : {&c.cell_file, &c.gmm_model})
     if (!std::ifstream(*f)) throw BadArguments("cannot read " + *f);
   if (kv.count("cache-dir")) c.cache_dir = kv["cache-dir"];

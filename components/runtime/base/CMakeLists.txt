@@ -3,6 +3,7 @@
 # Shared, so that one copy of each exception's typeinfo serves the process and its plugins.
 harc_library(harc_base SHARED ALIAS harc::base
   SOURCES
+    src/data_path.cpp
     src/diagnostics.cpp
     src/error.cpp
     src/file.cpp
@@ -10,6 +11,7 @@ harc_library(harc_base SHARED ALIAS harc::base
     src/yaml.cpp
   DEPS yaml-cpp)
 
+harc_test(base_data_path_test SOURCES test/data_path_test.cpp DEPS harc::base)
 harc_test(base_error_test SOURCES test/error_test.cpp DEPS harc::base)
 harc_test(base_yaml_test SOURCES test/yaml_test.cpp DEPS harc::base)
 harc_test(base_time_test SOURCES test/time_test.cpp DEPS harc::base)

@@ -1,6 +1,8 @@
 #include <harc/runtime/names.hpp>
 #include <harc/runtime/parameters.hpp>
 
+#include <harc/base/data_path.hpp>
+
 #include <harc/base/yaml.hpp>
 
 #include <yaml-cpp/yaml.h>
@@ -66,6 +68,13 @@ std::string describe_node(const YAML::Node& n) {
 
 [[noreturn]] void fail(const std::string& context, const std::string& what) {
   throw ConfigError(context + ": " + what);
+}
+
+// A relative file parameter missing under the current directory resolves under the data
+// root (harc::resolve_data_file), so an installed deployment's relative paths work anywhere.
+ParameterValue resolve_file(ParameterValue value) {
+  if (auto* path = std::get_if<std::string>(&value)) *path = resolve_data_file(*path);
+  return value;
 }
 
 // A file parameter names a readable regular file (or is empty: "none").
@@ -283,6 +292,7 @@ ParameterValue ParameterStore::declare(const ParameterDescriptor& d,
     parse_parameter(to_yaml(default_value), d.type, d.options, context(d.name, "default value"));
   }
   if (d.options.file && !listing_only_) {
+    value = resolve_file(std::move(value));
     check_file(value, context(d.name, it != overrides_.end() ? it->second.source : std::string()));
   }
   entries_[d.name] = Entry{d, value, nullptr, nullptr};
@@ -304,7 +314,10 @@ std::optional<std::string> ParameterStore::set(const std::string& name, const st
       return context(name, "") + " is read-only (it takes effect at start-up)";
     try {
       value = parse_parameter(yaml, e.descriptor.type, e.descriptor.options, context(name, ""));
-      if (e.descriptor.options.file) check_file(value, context(name, ""));
+      if (e.descriptor.options.file) {
+        value = resolve_file(std::move(value));
+        check_file(value, context(name, ""));
+      }
     } catch (const ConfigError& err) {
       return std::string(err.what());
     }

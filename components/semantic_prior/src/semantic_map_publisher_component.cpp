@@ -3,10 +3,11 @@
 //   out: /semantic/map  harc_msgs/SemanticMap  latched (a late subscriber gets the map too);
 //        published on activation and again whenever map_file changes
 //   parameters: map_file (run-time changeable; default: the shipped campus map,
-//        HARC_SEMANTIC_MAP_DIR/campus_demo.yaml), frame_id
+//        components/semantic_prior/maps/campus_demo.yaml under the data root), frame_id
 //   counters: maps_published, map_file_refused
 // A malformed file is a start-up ConfigError (exit 2) naming the file and line or pixel; at
 // run time `harc param set` is refused with that message and the last good map stays latched.
+#include <harc/base/data_path.hpp>
 #include <harc/base/error.hpp>
 #include <harc/msg/semantic.hpp>
 #include <harc/runtime/component.hpp>
@@ -18,17 +19,13 @@
 #include "harc/semantic_prior/semantic_map.hpp"
 #include "harc/semantic_prior/semantic_msg.hpp"
 
-#ifndef HARC_SEMANTIC_MAP_DIR
-#define HARC_SEMANTIC_MAP_DIR "components/semantic_prior/maps"
-#endif
-
 namespace harc::semantic_prior {
 
 class SemanticMapPublisherComponent final : public Component {
  public:
   explicit SemanticMapPublisherComponent(ComponentContext& ctx) : Component(ctx) {
     const std::string file = declare_parameter(
-        "map_file", HARC_SEMANTIC_MAP_DIR "/campus_demo.yaml",
+        "map_file", data_path("components/semantic_prior/maps/campus_demo.yaml"),
         "semantic map YAML (image, resolution, origin, classes); run-time changeable",
         file_path().dynamic());
     frame_id_ = declare_parameter("frame_id", "map", "frame of the map's origin");

@@ -17,6 +17,7 @@
 // go through the cache (prior_cache.hpp), so a republished map is answered at once. A service
 // request whose map is not cached waits for the worker on the executor (the runtime's
 // services answer synchronously), at most service_timeout_s and never past a stop request.
+#include <harc/base/data_path.hpp>
 #include <harc/base/error.hpp>
 #include <harc/msg/semantic.hpp>
 #include <harc/runtime/component.hpp>
@@ -35,9 +36,8 @@
 #include "harc/semantic_prior/prior_cache.hpp"
 #include "harc/semantic_prior/semantic_msg.hpp"
 
-#ifndef HARC_SEMANTIC_PRIOR_MODEL_DIR
+// The shipped model, under the data root (harc::data_path).
 #define HARC_SEMANTIC_PRIOR_MODEL_DIR "components/semantic_prior/models"
-#endif
 
 namespace harc::semantic_prior {
 
@@ -60,7 +60,7 @@ class SemanticPriorComponent final : public Component {
         "service_timeout_s", 10.0, "longest wait of a predict request for its inference, s",
         range(0.1, 120.0)));
     if (listing_only()) return;
-    if (model_dir.empty()) model_dir = HARC_SEMANTIC_PRIOR_MODEL_DIR;
+    if (model_dir.empty()) model_dir = data_path(HARC_SEMANTIC_PRIOR_MODEL_DIR);
     std::filesystem::path model_path(model_dir);
     if (std::filesystem::is_directory(model_path)) model_path /= "model.pt";
     try {

@@ -7,6 +7,7 @@
 //
 // --model: a model file, or a folder holding model.pt (what semantic_prior_train writes); the
 // default is the shipped model. Exit status 2 for a bad command line, map or model file.
+#include <harc/base/data_path.hpp>
 #include <harc/base/error.hpp>
 #include <harc/introspection/cli_args.hpp>
 
@@ -21,6 +22,9 @@
 #include "harc/semantic_prior/inference.hpp"
 #include "harc/semantic_prior/npy.hpp"
 #include "harc/semantic_prior/semantic_map.hpp"
+
+// The shipped model, under the data root (harc::data_path).
+#define HARC_SEMANTIC_PRIOR_MODEL_DIR "components/semantic_prior/models"
 
 namespace sp = harc::semantic_prior;
 namespace fs = std::filesystem;
@@ -43,7 +47,7 @@ int run(const harc::introspection::Args& a) {
   }
   const auto map_path = a.value("--map"), out = a.value("--out");
   if (!map_path || !out) throw harc::UsageError("--map and --out are required");
-  fs::path model_path = a.value("--model").value_or(HARC_SEMANTIC_PRIOR_MODEL_DIR);
+  fs::path model_path = a.value("--model").value_or(harc::data_path(HARC_SEMANTIC_PRIOR_MODEL_DIR));
   if (fs::is_directory(model_path)) model_path /= "model.pt";
   const int threads = static_cast<int>(a.integer("--threads", 1, 1, 256));
   const sp::SemanticMap map = sp::read_semantic_map(*map_path);

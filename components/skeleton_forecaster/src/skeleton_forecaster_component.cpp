@@ -12,14 +12,14 @@
 #include "harc/skeleton/forecaster_factory.hpp"
 #include "harc/skeleton/skeleton_msg.hpp"
 // (keep this order)
+#include <harc/base/data_path.hpp>
 #include <harc/runtime/component.hpp>
 #include <harc/runtime/registry.hpp>
 
 #include <chrono>
 
-#ifndef HARC_SKELETON_MODEL_DIR
+// The committed models, under the data root (harc::data_path).
 #define HARC_SKELETON_MODEL_DIR "components/skeleton_forecaster/models"
-#endif
 
 namespace harc::skeleton {
 
@@ -42,7 +42,8 @@ class SkeletonForecasterComponent final : public harc::Component {
     oc.max_interpolated_frames = declare_parameter(
         "max_interpolated_frames", 3, "missing frames bridged by interpolation; longer gaps reset",
         harc::range(0, 10));
-    if (model.empty()) model = default_model_path(method_name_, HARC_SKELETON_MODEL_DIR);
+    if (model.empty())
+      model = default_model_path(method_name_, harc::data_path(HARC_SKELETON_MODEL_DIR));
     if (listing_only()) return;
     method_ =
         make_forecaster(method_name_, model, threads);  // a bad model file is a start-up error

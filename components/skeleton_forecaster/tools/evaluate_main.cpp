@@ -9,6 +9,8 @@
 // --default 1 adds the row "default": kDefaultMethod with the committed model, built exactly
 // as the skeleton_forecaster component builds it. --ood-preset P scores every method a second
 // time on the test subjects of generator preset P (motion the models were not trained on).
+#include <harc/base/data_path.hpp>
+
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -22,9 +24,8 @@
 #include "harc/skeleton/guarded_forecaster.hpp"
 #include "harc/skeleton/knn.hpp"
 
-#ifndef HARC_SKELETON_MODEL_DIR
+// The committed models, under the data root (harc::data_path).
 #define HARC_SKELETON_MODEL_DIR "components/skeleton_forecaster/models"
-#endif
 
 using namespace harc::skeleton;
 
@@ -155,10 +156,11 @@ static int run(const cli::Args& a) {
     methods.push_back({"dct_mlp", std::shared_ptr<const Forecaster>(make_forecaster(
                                       "dct_mlp", a.str("dct-mlp", ""), a.integer("threads", 1)))});
   if (a.integer("default", 0))
-    methods.push_back(
-        {"default", std::shared_ptr<const Forecaster>(make_forecaster(
-                        kDefaultMethod, default_model_path(kDefaultMethod, HARC_SKELETON_MODEL_DIR),
-                        a.integer("threads", 1)))});
+    methods.push_back({"default", std::shared_ptr<const Forecaster>(make_forecaster(
+                                      kDefaultMethod,
+                                      default_model_path(kDefaultMethod,
+                                                         harc::data_path(HARC_SKELETON_MODEL_DIR)),
+                                      a.integer("threads", 1)))});
 
   std::ostringstream out;
   score(methods, test, every, sigma, synthetic ? &gen : nullptr,

@@ -16,6 +16,7 @@
 // The component never enables the drives (that is /can_bridge/enable). A wheel state older
 // than 50 ms gives no command (the controller's rule; the bridge's watchdog then stops).
 // Refused messages are counted (<topic>_rejected) and logged (rate-limited).
+#include <harc/base/data_path.hpp>
 #include <harc/base/rate_limit.hpp>
 #include <harc/msg/common.hpp>
 #include <harc/msg/semantic.hpp>
@@ -34,9 +35,8 @@
 #include "harc/walker_arbitration/maneuver_nets.hpp"
 #include "harc/walker_arbitration/roadmap.hpp"
 
-#ifndef HARC_BEHAVIOUR_DIR
+// The behavioural maps, one folder per floor map, under the data root (harc::data_path).
 #define HARC_BEHAVIOUR_DIR "deploy/maps/behaviour"
-#endif
 
 namespace harc::walker_arbitration {
 
@@ -54,8 +54,9 @@ class NoClassifier final : public ManeuverClassifier {
 class WalkerArbitrationComponent final : public Component {
  public:
   explicit WalkerArbitrationComponent(ComponentContext& ctx) : Component(ctx) {
-    const auto map_file = declare_parameter<std::string>(
-        "map", "deploy/maps/department_floor.yaml", "map_server YAML of the floor", file_path());
+    const auto map_file =
+        declare_parameter<std::string>("map", data_path("deploy/maps/department_floor.yaml"),
+                                       "map_server YAML of the floor", file_path());
     auto behaviour_dir = declare_parameter<std::string>(
         "behaviour_map_dir", "",
         "maneuver_nets.txt + behaviour_grid.txt; empty: " HARC_BEHAVIOUR_DIR
@@ -105,7 +106,7 @@ class WalkerArbitrationComponent final : public Component {
     map_ = std::make_shared<const OccupancyMap>(OccupancyMap::load(map_file));
     if (behaviour_dir.empty())
       behaviour_dir =
-          std::string(HARC_BEHAVIOUR_DIR) + "/" + std::filesystem::path(map_file).stem().string();
+          data_path(HARC_BEHAVIOUR_DIR) + "/" + std::filesystem::path(map_file).stem().string();
     if (behaviour_dir != "none") {
       try {
         classifier_ = NetManeuverClassifier::load(behaviour_dir + "/maneuver_nets.txt");
