@@ -3,8 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 namespace harc {
@@ -171,6 +175,26 @@ TEST(ParameterStore, RunTimeSetHonoursReadOnlyRangeAndValidator) {
   EXPECT_FALSE(s.set("gain", "4").has_value());
   EXPECT_EQ(seen, 4.0);
   EXPECT_EQ(std::get<double>(*s.get("gain")), 4.0);
+}
+
+// A relative file parameter that the current directory lacks resolves under the data root
+// (harc::resolve_data_file), at declaration and at run time; a missing one stays an error.
+TEST(ParameterStore, RelativeFileParameterFallsBackToTheDataRoot) {
+  const std::string root = "/tmp/harc_params_data_root_" + std::to_string(::getpid());
+  std::filesystem::create_directories(root + "/deploy");
+  std::ofstream(root + "/deploy/a.yaml") << "a: 1\n";
+  std::ofstream(root + "/deploy/b.yaml") << "b: 1\n";
+  ::setenv("HARC_DATA_DIR", root.c_str(), 1);
+  ParameterStore s = store_with("device_file", "deploy/a.yaml");
+  EXPECT_EQ(std::get<std::string>(s.declare(
+                {"device_file", ParameterType::kString, "", file_path().dynamic()}, std::string())),
+            root + "/deploy/a.yaml");
+  EXPECT_FALSE(s.set("device_file", "deploy/b.yaml").has_value());
+  EXPECT_EQ(std::get<std::string>(*s.get("device_file")), root + "/deploy/b.yaml");
+  EXPECT_NE(s.set("device_file", "deploy/none.yaml")->find("file 'deploy/none.yaml'"),
+            std::string::npos);
+  ::unsetenv("HARC_DATA_DIR");
+  std::filesystem::remove_all(root);
 }
 
 TEST(ParameterValue, LeadingZerosAreDecimalAsInYaml12) {
