@@ -4,8 +4,9 @@
 # outside the source tree with HARC_COMPONENT_PATH and HARC_DATA_DIR unset: the plugins must
 # come from <prefix>/lib/harc, the device file from <prefix>/share/harc, both components come
 # up, the bridge configures the simulated drives, and SIGINT stops it within 1 s. Also: the
-# bridge component holds no full-profile plugin, no installed text file names the source or
-# build tree, and every RPATH/RUNPATH is $ORIGIN-relative.
+# bridge component holds no full-profile plugin, no installed file names the source or
+# build tree (binaries stripped, as in the Debian packages), and every RPATH/RUNPATH is
+# $ORIGIN-relative.
 #   install_run_test.sh BUILD_DIR SOURCE_DIR
 set -u
 build=$(readlink -f "$1")
@@ -19,7 +20,7 @@ fail() {
 }
 prefix=$work/usr
 
-cmake --install "$build" --component bridge --prefix "$prefix" >"$work/install.log" 2>&1 ||
+cmake --install "$build" --component bridge --prefix "$prefix" --strip >"$work/install.log" 2>&1 ||
   { cat "$work/install.log"; fail "cmake --install --component bridge failed"; }
 for f in bin/harc lib/harc/can_bridge.so lib/harc/walker_can_sim.so lib/libharc_runtime.so \
   share/harc/deploy/walker/walker_can.yaml share/harc/deploy/walker_sim.yaml; do
@@ -30,8 +31,9 @@ for f in lib/harc/walker_arbitration.so lib/harc/skeleton_forecaster.so \
   [ -e "$prefix/$f" ] && fail "the bridge install holds $f, which belongs to the full package"
 done
 
-# No installed text file names the source tree (the build tree lies inside it, or is named too).
-hits=$(grep -rIl -e "$source" -e "$build" "$prefix")
+# No installed file, text or (stripped, as the Debian packages are) binary, names the source or
+# build tree.
+hits=$(grep -rl -e "$source" -e "$build" "$prefix")
 [ -z "$hits" ] || fail "installed files name the source or build tree: $hits"
 # Every ELF file's RPATH/RUNPATH is $ORIGIN-relative, and at least harc and the plugins have one.
 elves=0

@@ -11,7 +11,8 @@
 # Two install components, one Debian package each: `bridge` -> harc-bridge (what a BeagleBone
 # needs: runtime, `harc`, CAN and UR bridges, the walker and UR simulators, device files and
 # deployments) and `full` -> harc (every other component, tool, model and map; depends on
-# harc-bridge). In the bridge profile everything is `bridge`.
+# harc-bridge). In the bridge profile every plugin is `bridge`, and the full profile's data
+# (behaviour maps, cells, models) is left out.
 #   cmake --install build --component bridge --prefix P
 #   (cd build && cpack -G DEB)
 
@@ -72,12 +73,11 @@ endforeach()
 # the trained models and semantic maps the full components default to.
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/ DESTINATION share/harc/deploy COMPONENT bridge
         PATTERN "behaviour" EXCLUDE PATTERN "cells" EXCLUDE PATTERN "foxglove" EXCLUDE)
-harc_package_component(FALSE component)
-install(DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/maps/behaviour
-        DESTINATION share/harc/deploy/maps COMPONENT ${component})
-install(DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/cells ${CMAKE_SOURCE_DIR}/deploy/foxglove
-        DESTINATION share/harc/deploy COMPONENT ${component})
 if(HARC_PROFILE STREQUAL "full")
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/maps/behaviour
+          DESTINATION share/harc/deploy/maps COMPONENT full)
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/cells ${CMAKE_SOURCE_DIR}/deploy/foxglove
+          DESTINATION share/harc/deploy COMPONENT full)
   foreach(models skeleton_forecaster/models semantic_prior/models semantic_prior/maps)
     get_filename_component(parent components/${models} DIRECTORY)
     install(DIRECTORY ${CMAKE_SOURCE_DIR}/components/${models}
