@@ -261,7 +261,8 @@ void parse_processes(const yaml::Node& n, Deployment* d) {
     p.name = name(*name_node, "process name");
     const std::string what = "process '" + p.name + "'";
     body.allow_keys({"name", "host", "components", "command", "parameters", "args", "env",
-                     "respawn", "depends_on", "stop_timeout_s", "enclave"});
+                     "respawn", "depends_on", "stop_timeout_s", "stop_after_dependents",
+                     "enclave"});
     if (d->find_process(p.name)) fail(*name_node, "process '" + p.name + "' is defined twice");
     const auto host = body.find("host");
     if (host) {
@@ -302,6 +303,7 @@ void parse_processes(const yaml::Node& n, Deployment* d) {
       p.depends_on = bounded_list(*deps, what + " depends_on");
     }
     p.stop_timeout_s = body.get_double("stop_timeout_s", p.stop_timeout_s, 0.1, 600.0);
+    p.stop_after_dependents = body.get_bool("stop_after_dependents", false);
     if (const auto e = body.find("enclave")) {
       p.enclave = e->as_string();
       if (!valid_enclave(p.enclave)) {

@@ -2,6 +2,8 @@
 
 #include "harc/launch/dds_profile.hpp"
 
+#include <algorithm>
+
 namespace harc::launch {
 
 std::string choose_host(const Deployment& d, const std::string& requested, bool all,
@@ -40,7 +42,8 @@ std::vector<ChildSpec> launch_plan(const Deployment& d, const std::string& host,
     s.respawn.policy = RespawnPolicy::kOnFailure;  // the rest cannot discover without it
     out.push_back(std::move(s));
   }
-  for (const auto* p : start_order(d, host)) {
+  const auto order = start_order(d, host);
+  for (const auto* p : order) {
     ChildSpec c;
     c.name = p->name;
     if (!p->components.empty()) {
@@ -66,6 +69,12 @@ std::vector<ChildSpec> launch_plan(const Deployment& d, const std::string& host,
     for (const auto& [k, v] : p->env) c.env[k] = v;
     c.respawn = p->respawn;
     c.stop_timeout_s = p->stop_timeout_s;
+    if (p->stop_after_dependents) {
+      for (const auto* q : order) {
+        if (std::find(q->depends_on.begin(), q->depends_on.end(), p->name) != q->depends_on.end())
+          c.stop_after.push_back(q->name);
+      }
+    }
     out.push_back(std::move(c));
   }
   return out;

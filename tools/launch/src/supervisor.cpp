@@ -78,6 +78,8 @@ struct Supervisor::Child {
   bool finished = false;  // will not run again
   bool last_ok = true;
   std::optional<Clock::time_point> restart_at;
+  std::optional<Clock::time_point> stop_deadline;  // set when the stop signal was sent
+  bool killed = false;                             // SIGKILL sent after the stop timeout
 };
 
 namespace {
@@ -325,6 +327,8 @@ void Supervisor::reap(Clock::time_point now) {
     emit(ev);
     const bool failed = ev.signal != 0 || ev.exit_code != 0;
     c.last_ok = !failed;
+    c.stop_deadline.reset();
+    c.killed = false;
     if (stop_signal_ != 0) {
       c.finished = true;
     } else if (should_respawn(c.spec.respawn, c.restarts, failed)) {
@@ -345,48 +349,11 @@ int Supervisor::run() {
     if (stop_signal_ == 0) start(c);
     pump(0);
   }
-  // Stop state: children_ are signalled from the back; `stopping` is the one being waited on.
-  std::optional<std::size_t> stopping;
-  Clock::time_point stop_deadline;
-  bool killed = false;
   for (;;) {
     const auto now = Clock::now();
     reap(now);
     if (stop_signal_ != 0) {
-      for (auto& c : children_) {
-        if (c.pid <= 0) c.finished = true;  // cancels pending restarts
-        c.restart_at.reset();
-      }
-      if (stopping && children_[*stopping].pid > 0 && now >= stop_deadline && !killed) {
-        kill(-children_[*stopping].pid, SIGKILL);
-        emit({EventKind::kKilled,
-              children_[*stopping].spec.name,
-              children_[*stopping].pid,
-              -1,
-              SIGKILL,
-              0,
-              0,
-              {}});
-        killed = true;
-      }
-      if (!stopping || children_[*stopping].pid <= 0) {
-        // Next still-running child, from the back.
-        std::optional<std::size_t> next;
-        for (std::size_t i = children_.size(); i-- > 0;) {
-          if (children_[i].pid > 0) {
-            next = i;
-            break;
-          }
-        }
-        if (!next) return 0;
-        stopping = next;
-        killed = false;
-        auto& c = children_[*next];
-        kill(-c.pid, stop_signal_);
-        emit({EventKind::kStopping, c.spec.name, c.pid, -1, stop_signal_, 0, 0, {}});
-        stop_deadline =
-            now + std::chrono::milliseconds(static_cast<long long>(c.spec.stop_timeout_s * 1000.0));
-      }
+      if (stop_step(now)) return 0;
     } else {
       bool all_done = true;
       for (auto& c : children_) {
@@ -406,6 +373,36 @@ int Supervisor::run() {
     }
     pump(20);
   }
+}
+
+bool Supervisor::stop_step(Clock::time_point now) {
+  const auto running = [this](const std::string& name) {
+    return std::any_of(children_.begin(), children_.end(),
+                       [&](const Child& c) { return c.spec.name == name && c.pid > 0; });
+  };
+  bool any_running = false;
+  // From the back, so that children signalled in the same step get it in reverse start order.
+  for (std::size_t i = children_.size(); i-- > 0;) {
+    auto& c = children_[i];
+    c.restart_at.reset();  // cancels a pending restart
+    if (c.pid <= 0) {
+      c.finished = true;
+      continue;
+    }
+    any_running = true;
+    if (!c.stop_deadline) {
+      if (std::any_of(c.spec.stop_after.begin(), c.spec.stop_after.end(), running)) continue;
+      kill(-c.pid, stop_signal_);
+      emit({EventKind::kStopping, c.spec.name, c.pid, -1, stop_signal_, 0, 0, {}});
+      c.stop_deadline =
+          now + std::chrono::milliseconds(static_cast<long long>(c.spec.stop_timeout_s * 1000.0));
+    } else if (now >= *c.stop_deadline && !c.killed) {
+      kill(-c.pid, SIGKILL);
+      emit({EventKind::kKilled, c.spec.name, c.pid, -1, SIGKILL, 0, 0, {}});
+      c.killed = true;
+    }
+  }
+  return !any_running;
 }
 
 }  // namespace harc::launch

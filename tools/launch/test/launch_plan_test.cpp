@@ -52,6 +52,20 @@ TEST(LaunchPlan, ServerFirstThenDependencyOrderWithHarcRunCommandLines) {
   EXPECT_EQ(plan[2].env.count("FASTRTPS_DEFAULT_PROFILES_FILE"), 0u);
 }
 
+TEST(LaunchPlan, OnlyAStopAfterDependentsProcessWaitsForItsDependentsOnAStop) {
+  auto d = parse_deployment(kFile);
+  for (const auto& p : launch_plan(d, "nuc", "x.xml", "harc")) EXPECT_TRUE(p.stop_after.empty());
+  std::string file = kFile;
+  file.replace(file.find("    command: [harc, topic, list]"), 0,
+               "    stop_after_dependents: true\n");
+  d = parse_deployment(file);
+  const auto plan = launch_plan(d, "nuc", "x.xml", "harc");
+  ASSERT_EQ(plan.size(), 3u);
+  EXPECT_EQ(plan[1].name, "tool");
+  EXPECT_THAT(plan[1].stop_after, ElementsAre("walker"));  // walker depends_on tool
+  EXPECT_TRUE(plan[2].stop_after.empty());
+}
+
 TEST(LaunchPlan, OtherHostGetsNoServerAndAllGetsEverything) {
   const auto d = parse_deployment(kFile);
   const auto bbb = launch_plan(d, "bbb", "x.xml", "harc");

@@ -13,6 +13,7 @@ namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using ::testing::UnorderedElementsAre;
 using Clock = std::chrono::steady_clock;
 
 TEST(Respawn, DelayDoublesUpToTheCap) {
@@ -196,34 +197,80 @@ TEST(Supervisor, AnOverlongLineIsCutAndSaysSo) {
   EXPECT_EQ(rec.lines.size(), 2u);
 }
 
-TEST(Supervisor, StopForwardsTheSignalInReverseStartOrder) {
-  Recorder rec;
+/// Children that take `exit_delay` to exit after SIGINT; they print "ready" once trapped.
+std::vector<ChildSpec> slow_stoppers(const std::vector<std::string>& names,
+                                     const char* exit_delay) {
   std::vector<ChildSpec> kids;
-  for (const char* n : {"first", "second", "third"}) {
-    kids.push_back(sh(n, std::string("trap 'echo stopping ") + n +
+  for (const auto& n : names) {
+    kids.push_back(sh(n, "trap 'echo stopping " + n + "; sleep " + exit_delay +
                              "; exit 0' INT; echo ready; while :; do sleep 0.02; done"));
   }
-  Supervisor s(kids, rec.options());
-  int rc = -1;
-  std::thread t([&] { rc = s.run(); });
-  ASSERT_TRUE(eventually([&] {
-    return rec.has_line("[first] ready") && rec.has_line("[second] ready") &&
-           rec.has_line("[third] ready");
+  return kids;
+}
+
+struct StopRun {
+  std::vector<Event> events;
+  std::vector<std::string> lines;
+};
+
+/// Runs `kids` until each printed "ready", stops them with SIGINT, returns what it reported.
+StopRun stop_run(std::vector<ChildSpec> kids, int* rc) {
+  Recorder rec;
+  std::vector<std::string> names;
+  for (const auto& k : kids) names.push_back(k.name);
+  Supervisor s(std::move(kids), rec.options());
+  std::thread t([&] { *rc = s.run(); });
+  EXPECT_TRUE(eventually([&] {
+    return std::all_of(names.begin(), names.end(),
+                       [&](const std::string& n) { return rec.has_line("[" + n + "] ready"); });
   }));
   s.request_stop(SIGINT);
   t.join();
+  std::lock_guard<std::mutex> g(rec.m);
+  return {rec.events, rec.lines};
+}
+
+TEST(Supervisor, StopSignalsEveryChildAtOnceInReverseStartOrder) {
+  int rc = -1;
+  // Each child needs 0.3 s to exit: signalled one after the other, the first exit would
+  // come before the second signal.
+  const auto run = stop_run(slow_stoppers({"first", "second", "third"}, "0.3"), &rc);
   EXPECT_EQ(rc, 0);
+  const auto& events = run.events;
   std::vector<std::string> stopping, exits;
-  for (const auto& e : rec.events) {
+  for (const auto& e : events) {
     if (e.kind == EventKind::kStopping) {
       EXPECT_EQ(e.signal, SIGINT);
+      EXPECT_TRUE(exits.empty()) << e.process << " was signalled after an exit";
       stopping.push_back(e.process);
     }
     if (e.kind == EventKind::kExited) exits.push_back(e.process);
   }
   EXPECT_THAT(stopping, ElementsAre("third", "second", "first"));
-  EXPECT_THAT(exits, ElementsAre("third", "second", "first"));
-  EXPECT_TRUE(rec.has_line("[second] stopping second"));
+  EXPECT_THAT(exits, UnorderedElementsAre("third", "second", "first"));
+  // Output written while stopping still arrives.
+  EXPECT_NE(std::find(run.lines.begin(), run.lines.end(), "[second] stopping second"),
+            run.lines.end());
+}
+
+TEST(Supervisor, StopAfterWaitsForTheNamedChildrenToExit) {
+  auto kids = slow_stoppers({"bridge", "sim", "planner"}, "0.2");
+  kids[0].stop_after = {"planner"};  // the bridge outlives what commands it
+  int rc = -1;
+  const auto events = stop_run(std::move(kids), &rc).events;
+  EXPECT_EQ(rc, 0);
+  std::vector<std::string> order;  // "+name" signalled, "-name" exited
+  for (const auto& e : events) {
+    if (e.kind == EventKind::kStopping) order.push_back("+" + e.process);
+    if (e.kind == EventKind::kExited) order.push_back("-" + e.process);
+  }
+  const auto at = [&](const std::string& x) {
+    return std::find(order.begin(), order.end(), x) - order.begin();
+  };
+  ASSERT_EQ(order.size(), 6u);
+  EXPECT_LT(at("-planner"), at("+bridge"));
+  EXPECT_LT(at("+sim"), at("-planner"));  // sim did not wait
+  EXPECT_LT(at("+planner"), at("-sim"));
 }
 
 TEST(Supervisor, ChildIgnoringTheSignalIsKilledAfterItsTimeout) {

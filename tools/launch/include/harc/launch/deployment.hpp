@@ -15,6 +15,7 @@
 //       env: {HARC_LOG: info}
 //       respawn: {policy: on_failure, max_restarts: 3, backoff_ms: 500, backoff_max_ms: 8000}
 //       depends_on: [can]
+//       stop_after_dependents: true        # on a stop, outlive the processes depending on it
 //       enclave: /walker                   # DDS-Security enclave (default /<process name>)
 //   security: {keystore: ../keystore}      # optional: every process runs secured
 //
@@ -102,6 +103,9 @@ struct Process {
   Respawn respawn;
   std::vector<std::string> depends_on;
   double stop_timeout_s = 5.0;  ///< SIGKILL after this long without exiting
+  /// On a stop, signalled only after the processes of its host that depend on it have
+  /// exited (default: every process is signalled at once).
+  bool stop_after_dependents = false;
   /// DDS-Security enclave when the deployment names a keystore; empty: "/<name>".
   std::string enclave;
   int line = 0;

@@ -24,6 +24,7 @@ std::string choose_host(const Deployment& deployment, const std::string& request
 /// every child gets HARC_DOMAIN_ID, HARC_DDS_PROFILE and HARC_HOST (its deployment host),
 /// `command:` children also FASTRTPS_DEFAULT_PROFILES_FILE; with a keystore,
 /// HARC_SECURITY_KEYSTORE and HARC_SECURITY_ENCLAVE (enclave_of()); the process's env wins.
+/// A process with stop_after_dependents stops after its dependents on the same host.
 std::vector<ChildSpec> launch_plan(const Deployment& deployment, const std::string& host,
                                    const std::string& profile_path, const std::string& harc_exe);
 

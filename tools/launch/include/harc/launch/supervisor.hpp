@@ -1,13 +1,16 @@
 #pragma once
 // Process supervisor for `harc launch`: starts children in order, prefixes every output line
 // with the child's name, restarts crashed children per policy with exponential backoff and
-// a limit, forwards SIGINT/SIGTERM and stops children in reverse start order (SIGKILL after
-// each child's stop timeout). POSIX only (fork/exec, process groups, poll).
+// a limit, forwards SIGINT/SIGTERM and stops children (SIGKILL after each child's stop
+// timeout). POSIX only (fork/exec, process groups, poll).
 //
 // Each child runs in its own process group, so a terminal's Ctrl-C reaches only the
-// launcher, which then stops the children one by one in reverse order; the signal goes to
-// the child's whole group (a shell script's own children receive it too). Children get
-// PR_SET_PDEATHSIG=SIGTERM so a killed launcher does not leave orphans.
+// launcher, which then signals every child at once (in reverse start order), so that a stop
+// takes as long as the slowest child, not the sum of all; a child whose spec names
+// `stop_after` is signalled only once those have exited. The signal goes to the child's
+// whole group (a shell script's own children receive it too). Children get
+// PR_SET_PDEATHSIG=SIGTERM (bound to the thread that runs run()), so a killed launcher or
+// agent does not leave orphans.
 #include <chrono>
 #include <functional>
 #include <map>
@@ -36,7 +39,10 @@ struct ChildSpec {
   std::vector<std::string> argv;           ///< argv[0] is looked up in PATH
   std::map<std::string, std::string> env;  ///< added to (overriding) the launcher's env
   Respawn respawn;
-  double stop_timeout_s = 5.0;
+  double stop_timeout_s = 5.0;  ///< SIGKILL this long after the stop signal was sent
+  /// Children (by name) that must have exited before this one is signalled on a stop (a
+  /// process the deployment stops after its dependents); empty: signalled at once.
+  std::vector<std::string> stop_after;
 };
 
 enum class EventKind {
@@ -95,7 +101,7 @@ class Supervisor {
   /// @return 0 after a requested stop or when every child ended with status 0, else 1.
   int run();
 
-  /// Asks run() to stop: `signal` is forwarded to each child in reverse start order.
+  /// Asks run() to stop: `signal` is forwarded to every child at once (see stop_after).
   /// Async-signal-safe; callable from any thread or a signal handler.
   void request_stop(int signal = 15);
 
@@ -110,6 +116,9 @@ class Supervisor {
   struct Child;
   void start(Child& child);
   void reap(std::chrono::steady_clock::time_point now);
+  /// One step of a requested stop: signals what may be signalled, SIGKILLs what passed its
+  /// timeout. @return true when no child runs any more.
+  bool stop_step(std::chrono::steady_clock::time_point now);
   void pump(int timeout_ms);
   void drain(Child& child, bool final);
   void emit(const Event& event);
