@@ -78,7 +78,8 @@ YAML
 ip netns exec "$ns_n" "$HARC" agent --host nuc --runtime-dir "$work/rt_n" >"$work/agent_nuc.log" 2>&1 &
 pids+=($!)
 ip netns exec "$ns_b" "$HARC" agent --host bbb --runtime-dir "$work/rt_b" >"$work/agent_bbb.log" 2>&1 &
-pids+=($!)
+agent_b=$!
+pids+=($agent_b)
 sleep 2  # the agents are up before the launch is timed (as systemd units would be)
 
 t0=$(date +%s%N)
@@ -111,7 +112,8 @@ wait $launcher; echo "--stop: launcher exited with $?"
 [ "$(ip netns pids "$ns_b" | wc -l)" -eq 1 ] || fail "processes left on bbb after --stop: $(ip netns pids "$ns_b")"
 [ "$(ip netns pids "$ns_n" | wc -l)" -eq 1 ] || fail "processes left on nuc after --stop"
 
-# Ctrl-C of the launcher stops them everywhere.
+# Ctrl-C of the launcher stops them everywhere within 1 s: the launcher has exited and no
+# process but the agents is left in either host at that moment.
 ip netns exec "$ns_l" "$HARC" launch "$work/friwalk.yaml" >"$work/launch2.log" 2>&1 &
 launcher=$!
 pids+=($launcher)
@@ -119,10 +121,14 @@ for _ in $(seq 1 200); do grep -q "\[can@bbb\]" "$work/launch2.log" && break; sl
 grep -q "\[can@bbb\]" "$work/launch2.log" || fail "second launch did not start"
 kill -INT $launcher
 t_int=$(date +%s%N)
-wait $launcher
-echo "Ctrl-C: launcher exited with $? after $(( ($(date +%s%N) - t_int) / 1000000 )) ms"
-[ "$(ip netns pids "$ns_b" | wc -l)" -eq 1 ] || fail "processes left on bbb after Ctrl-C"
-[ "$(ip netns pids "$ns_n" | wc -l)" -eq 1 ] || fail "processes left on nuc after Ctrl-C"
+wait $launcher; rc=$?
+ms=$(( ($(date +%s%N) - t_int) / 1000000 ))
+left_b=$(( $(ip netns pids "$ns_b" | wc -l) - 1 )); left_n=$(( $(ip netns pids "$ns_n" | wc -l) - 1 ))
+echo "Ctrl-C: launcher exited with $rc after $ms ms; processes left then: bbb $left_b, nuc $left_n"
+[ $rc -eq 0 ] || fail "Ctrl-C: launcher exited with $rc"
+[ $ms -le 1000 ] || fail "Ctrl-C: the launcher took $ms ms (> 1000 ms)"
+[ $left_b -eq 0 ] || fail "processes left on bbb when the launcher exited: $(ip netns pids "$ns_b")"
+[ $left_n -eq 0 ] || fail "processes left on nuc when the launcher exited"
 
 # A host that lacks a component refuses; the other host is left with nothing running.
 sed 's/components: \[can_bridge\]/components: [can_bridge, no_such_component]/' "$work/friwalk.yaml" > "$work/bad.yaml"
@@ -140,4 +146,26 @@ sed "s/  bbb: {address: $addr_b, role: bridge}/  bbb: {address: $addr_b, role: b
 out=$(ip netns exec "$ns_l" "$HARC" launch "$work/noagent.yaml" --wait 2 2>&1); rc=$?
 echo "no agent: $out"
 [ $rc -eq 2 ] && echo "$out" | grep -q "no agent for host 'spare'" || fail "missing agent: rc $rc: $out"
+
+# kill -9 of the bbb agent mid-launch: its processes die with it (PR_SET_PDEATHSIG), the
+# launcher says which agent it lost, stops nuc's processes and exits 1.
+ip netns exec "$ns_l" "$HARC" launch "$work/friwalk.yaml" >"$work/launch3.log" 2>&1 &
+launcher=$!
+pids+=($launcher)
+for _ in $(seq 1 200); do grep -q "\[walker@nuc\]" "$work/launch3.log" && grep -q "\[can@bbb\]" "$work/launch3.log" && break; sleep 0.05; done
+grep -q "\[can@bbb\]" "$work/launch3.log" || fail "third launch did not start"
+kill -KILL $agent_b
+t_kill=$(date +%s%N)
+for _ in $(seq 1 100); do kill -0 $launcher 2>/dev/null || break; sleep 0.05; done
+kill -0 $launcher 2>/dev/null && fail "the launcher still runs 5 s after the bbb agent died"
+wait $launcher; rc=$?
+ms=$(( ($(date +%s%N) - t_kill) / 1000000 ))
+lost=$(grep "agent of host" "$work/launch3.log")
+left_b=$(ip netns pids "$ns_b" | wc -l); left_n=$(( $(ip netns pids "$ns_n" | wc -l) - 1 ))
+echo "kill -9 of the bbb agent: launcher exited with $rc after $ms ms: $lost; processes left: bbb $left_b, nuc $left_n"
+[ $rc -ne 0 ] || fail "the launcher exited 0 after losing an agent"
+[ "$(echo "$lost" | wc -l)" -eq 1 ] && echo "$lost" | grep -q "agent of host bbb lost (no heartbeat for [0-9.]* s)" ||
+  fail "no single 'agent of host bbb lost' line: $lost"
+[ $left_b -eq 0 ] || fail "the dead agent's processes live on: $(ip netns pids "$ns_b" | xargs -r ps -o pid,args -p)"
+[ $left_n -eq 0 ] || fail "processes left on nuc after the bbb agent was lost"
 echo "agent launch test: OK"

@@ -50,6 +50,8 @@ class AgentNode final : public Component {
                                                  agent_->handle(*r);
                                                });
     announce();
+    // The heartbeat (agent_protocol.hpp): a launcher notices this agent's death by its silence.
+    create_wall_timer(std::chrono::milliseconds(kAgentHeartbeatPeriodMs), [this] { announce(); });
   }
   ~AgentNode() override { stop(); }
   /// Stops the running launch (its processes first, while the topics still exist).

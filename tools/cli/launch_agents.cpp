@@ -13,15 +13,22 @@
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
+#include <sstream>
 
 namespace harc::cli {
 namespace {
 
 using namespace harc::launch;
 using Clock = std::chrono::steady_clock;
+
+/// After a stop was sent, how long the launcher waits for every host's `ended`: it must
+/// itself exit within 1 s of SIGINT, its DDS teardown included.
+constexpr double kStopBoundS = 0.8;
 
 /// The launcher's endpoints: announcements and events in, requests out.
 class LauncherNode final : public Component {
@@ -34,6 +41,7 @@ class LauncherNode final : public Component {
                                                [this](const std_msgs::msg::String& m) {
                                                  if (auto a = decode_announcement(m.data())) {
                                                    std::lock_guard<std::mutex> lock(mutex_);
+                                                   heard_[a->host] = Clock::now();
                                                    agents_[a->host] = *a;
                                                    cv_.notify_all();
                                                  }
@@ -74,6 +82,20 @@ class LauncherNode final : public Component {
     std::lock_guard<std::mutex> lock(mutex_);
     return agents_;
   }
+  /// The first of `hosts` whose agent has not announced itself for `limit_s`, with how long
+  /// it has been silent; nullopt when all were heard within it.
+  std::optional<std::pair<std::string, double>> silent(const std::set<std::string>& hosts,
+                                                       double limit_s) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = Clock::now();
+    for (const auto& h : hosts) {
+      const auto it = heard_.find(h);
+      if (it == heard_.end()) continue;  // never heard: wait_for_agents() reports it
+      const double quiet = std::chrono::duration<double>(now - it->second).count();
+      if (quiet > limit_s) return std::make_pair(h, quiet);
+    }
+    return std::nullopt;
+  }
   /// Events received so far (waiting up to `timeout` for the first).
   std::deque<AgentEvent> take(std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -88,6 +110,7 @@ class LauncherNode final : public Component {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::string, AgentAnnouncement> agents_;
+  std::map<std::string, Clock::time_point> heard_;  ///< host -> its agent's last announcement
   std::deque<AgentEvent> events_;
 };
 
@@ -173,20 +196,24 @@ int launch_through_agents(const Deployment& d, const std::string& path,
   const std::string abs_path = std::filesystem::absolute(path).lexically_normal().string();
   for (const auto& h : hosts) node.send({h, AgentVerb::kStart, id, abs_path, text});
 
-  std::set<std::string> accepted, answered, ended;
+  std::set<std::string> accepted, answered, ended, lost;
   std::string refusal;
   int rc = 0;
   bool stopping = false;
   bool all_accepted_reported = false;
+  Clock::time_point stop_sent{}, stop_deadline{};
   auto stop_all = [&] {
     if (stopping) return;
     stopping = true;
-    for (const auto& h : accepted) node.send({h, AgentVerb::kStop, id, "", ""});
+    stop_sent = Clock::now();
+    stop_deadline = stop_sent + std::chrono::milliseconds(static_cast<int>(kStopBoundS * 1000));
+    for (const auto& h : accepted)
+      if (!lost.count(h)) node.send({h, AgentVerb::kStop, id, "", ""});
   };
   const auto answer_deadline = Clock::now() + std::chrono::duration<double>(o.wait_s);
-  Clock::time_point stop_deadline{};
   while (true) {
-    for (const auto& e : node.take(std::chrono::milliseconds(100))) {
+    // Short, so that a Ctrl-C (a flag; the handler cannot wake the wait) is acted on at once.
+    for (const auto& e : node.take(std::chrono::milliseconds(20))) {
       if (e.launch_id != id) continue;
       switch (e.kind) {
         case AgentEventKind::kAccepted:
@@ -222,16 +249,39 @@ int launch_through_agents(const Deployment& d, const std::string& path,
         if (!answered.count(h)) refusal = "host '" + h + "': its agent did not answer";
       stop_all();
     }
-    if (shutdown_requested() && !stopping) {
+    if (shutdown_requested()) stop_all();
+    // An agent that died (its heartbeat stopped) ends the launch: on-exit shutdown, as
+    // ROS 2 launch's, since the deployment runs only whole.
+    std::set<std::string> watched;
+    for (const auto& h : accepted)
+      if (!lost.count(h) && !ended.count(h)) watched.insert(h);
+    if (const auto quiet = node.silent(watched, o.agent_lost_s)) {
+      lost.insert(quiet->first);
+      std::ostringstream line;
+      line << "harc launch: agent of host " << quiet->first << " lost (no heartbeat for "
+           << std::fixed << std::setprecision(1) << quiet->second << " s); stopping the others\n";
+      std::cerr << line.str();
+      rc = 1;
       stop_all();
     }
-    if (stopping && stop_deadline == Clock::time_point{})
-      stop_deadline = Clock::now() + std::chrono::seconds(20);
     bool all_ended = true;
-    for (const auto& h : accepted) all_ended = all_ended && ended.count(h);
-    if (answered.size() == hosts.size() && all_ended && (stopping || !accepted.empty())) break;
+    for (const auto& h : accepted) all_ended = all_ended && (ended.count(h) || lost.count(h));
+    if (answered.size() == hosts.size() && all_ended && (stopping || !accepted.empty())) {
+      if (stopping && !accepted.empty()) {
+        std::cerr << "[launch] every host reported its processes stopped "
+                  << std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - stop_sent)
+                         .count()
+                  << " ms after the stop\n";
+      }
+      break;
+    }
     if (stopping && Clock::now() > stop_deadline) {
-      std::cerr << "harc launch: some hosts did not report their processes stopped\n";
+      std::string late;
+      for (const auto& h : accepted)
+        if (!ended.count(h) && !lost.count(h)) late += (late.empty() ? "" : ", ") + h;
+      std::cerr << "harc launch: host(s) " << late
+                << " did not report their processes stopped within " << kStopBoundS
+                << " s (their agents go on stopping them)\n";
       rc = 1;
       break;
     }

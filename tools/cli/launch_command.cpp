@@ -28,15 +28,16 @@ using harc::introspection::Args;
 
 constexpr const char* kUsage =
     "usage: harc launch FILE.yaml [--host NAME | --all] [--dry-run] [--runtime-dir DIR]\n"
-    "       harc launch FILE.yaml [--agents] [--status | --stop] [--wait S]\n"
+    "       harc launch FILE.yaml [--agents] [--status | --stop] [--wait S] [--agent-lost S]\n"
     "With several hosts and neither --host nor --all (or with --agents): hands every host its\n"
     "processes through its agent (`harc agent --host NAME` there), prints their merged output\n"
     "as [process@host], Ctrl-C stops them everywhere; --status / --stop address a running\n"
     "launch of this deployment from another terminal; --wait S for agents to answer (5).\n"
+    "An agent silent for --agent-lost S (2) is lost: the others are stopped, exit 1.\n"
     "With --host NAME (or a one-host file): starts the processes the deployment file puts on\n"
     "this host (--all: every host's processes here, for development).\n"
     "Output lines are prefixed with the process name; crashed processes restart per their\n"
-    "respawn policy; SIGINT/SIGTERM stop them in reverse start order.\n"
+    "respawn policy; SIGINT/SIGTERM stop them all at once (stop_after_dependents: later).\n"
     "  --dry-run      print what would start where and the generated DDS profile\n"
     "  --runtime-dir  where the DDS profile is written (default $XDG_RUNTIME_DIR/harc-launch,\n"
     "                 else /tmp/harc-launch-UID); it must be a directory of this user with\n"
@@ -111,7 +112,7 @@ void print_plan(const Deployment& d, const std::string& host, const std::vector<
 int launch_main(const std::vector<std::string>& argv) {
   try {
     Args a(argv, {"--all", "--dry-run", "-h", "--help", "--agents", "--status", "--stop"},
-           {"--host", "--runtime-dir", "--wait"});
+           {"--host", "--runtime-dir", "--wait", "--agent-lost"});
     if (a.flag("-h") || a.flag("--help")) {
       std::cout << kUsage;
       return 0;
@@ -136,6 +137,7 @@ int launch_main(const std::vector<std::string>& argv) {
                : a.flag("--stop") ? AgentLaunchMode::kStop
                                   : AgentLaunchMode::kRun;
       o.wait_s = a.number("--wait", 5.0, 0.1, 600.0);
+      o.agent_lost_s = a.number("--agent-lost", kAgentLostAfterS, 0.5, 600.0);
       return launch_through_agents(d, a.positionals()[0], o);
     }
     std::string host;

@@ -6,12 +6,50 @@
 #include <harc/runtime/signals.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <mutex>
 #include <optional>
+#include <thread>
 
 namespace harc::cli {
 namespace {
+
+/// While the process joins DDS and constructs its components (maps, models: seconds under
+/// load) no executor runs, so nothing has been published or commanded yet; a SIGINT then
+/// ends the process at once instead of after the construction, so that every process stops
+/// within 1 s of SIGINT. done() hands shutdown back to the normal, orderly path.
+class StartupGuard {
+ public:
+  StartupGuard() : thread_([this] { watch(); }) {}
+  ~StartupGuard() { done(); }
+  StartupGuard(const StartupGuard&) = delete;
+  StartupGuard& operator=(const StartupGuard&) = delete;
+  void done() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);  // not while watch() decides to exit
+      finished_ = true;
+    }
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void watch() {
+    while (!finished_) {
+      if (!wait_for_shutdown(std::chrono::milliseconds(20))) continue;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (finished_) return;
+      std::fputs("harc run: stopped during start-up\n", stderr);
+      std::_Exit(0);
+    }
+  }
+
+  std::mutex mutex_;
+  std::atomic<bool> finished_{false};
+  std::thread thread_;
+};
 
 constexpr const char* kUsage =
     "usage: harc run NAME[:INSTANCE]... [options]\n"
@@ -124,13 +162,16 @@ int run_main(const std::vector<std::string>& args) {
   }
   install_shutdown_handlers();
   try {
+    StartupGuard startup;
     Context context(r.context);
     if (r.list) {
+      startup.done();
       std::cout << describe_registered_components(context);
       return 0;
     }
     Container container(context, r.overrides);
     for (const auto& [type, instance] : r.components) container.add(type, instance);
+    startup.done();
     container.start();
     const auto start = std::chrono::steady_clock::now();
     while (!shutdown_requested()) {

@@ -2,7 +2,8 @@
 // What `harc launch` (the launcher) and `harc agent` (one per host) say to each other, as
 // values and their text form. The DDS shell carries the text in std_msgs/String samples on
 // three reliable topics shared by every agent of a domain:
-//   /harc/agent/announce  latched   agent -> anyone    "I am the agent of host H"
+//   /harc/agent/announce  latched   agent -> anyone    "I am the agent of host H", again
+//                                                         every kAgentHeartbeatPeriodMs
 //   /harc/agent/request   reliable  launcher -> agent  start | stop | status
 //   /harc/agent/event     reliable  agent -> launcher  accepted | refused | line | state | ended
 // Text form: the first line names the message ("harc-agent-1 request"), then one field per
@@ -13,6 +14,13 @@
 #include <string>
 
 namespace harc::launch {
+
+/// An agent re-announces itself this often: the heartbeat by which a launcher notices an
+/// agent that died (kill -9, power loss), whatever its DDS lease.
+inline constexpr int kAgentHeartbeatPeriodMs = 250;
+/// A launcher's default for "lost": this long without an announcement of a host's agent
+/// (8 heartbeats: a loaded host's scheduling jitter is not a death).
+inline constexpr double kAgentLostAfterS = 2.0;
 
 /// Largest message accepted (a deployment file of a real robot is a few KiB).
 inline constexpr std::size_t kMaxAgentMessageBytes = 1 << 20;
