@@ -10,8 +10,11 @@
 //   the host's DDS profile is written, the processes are started by a Supervisor (the same
 //   supervision and respawn policies as `harc launch --host`) on a thread of their own, and
 //   every output line and lifecycle event is sent back. One launch at a time.
-// stop: the launch addressed (its id or its deployment's name) is stopped (SIGINT to each
-//   process in reverse start order); `ended` follows when all have stopped.
+// stop: the launch addressed (its id or its deployment's name) is stopped (SIGINT to every
+//   process at once, stop_after_dependents aside: supervisor.hpp); `ended` follows when
+//   all have stopped. The processes die with the agent (PR_SET_PDEATHSIG): an agent killed
+//   -9 leaves none behind, and its silence (agent_protocol.hpp's heartbeat) tells the
+//   launcher.
 // status: one `state` event per process of the running launch.
 #include "harc/launch/agent_protocol.hpp"
 #include "harc/launch/supervisor.hpp"
