@@ -1,6 +1,10 @@
 # Benchmarks: JSON output, results in docs/benchmarks.md.
-if(HARC_ZMQ)
-  harc_benchmark(pubsub_bench SOURCES pubsub_bench.cpp DEPS harc::runtime PkgConfig::ZMQ)
+# Cyclone DDS (tests/system/cyclone's idlc types) is the bench's fifth implementation (#18).
+if(HARC_ZMQ AND TARGET harc_cyclone_system_types)
+  harc_benchmark(pubsub_bench SOURCES pubsub_bench.cpp
+    DEPS harc::runtime PkgConfig::ZMQ harc_cyclone_system_types)
+elseif(HARC_ZMQ)
+  message(WARNING "pubsub_bench needs Cyclone DDS (cyclonedds-dev, cyclonedds-tools): not built")
 endif()
 # DDS torque command -> CAN frame through can_bridge, p50/p99 at 100 Hz and 1 kHz; bridge RSS.
 # With HARC_ZMQ also through the ZeroMQ facade.

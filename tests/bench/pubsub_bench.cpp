@@ -1,20 +1,35 @@
 // Pub/sub latency and throughput: harc against raw Fast DDS (DataWriter/DataReader with the
-// same QoS) and against ZeroMQ PUB/SUB (the old walker's transport), side by side in one run,
-// same process and two processes, for 64 B, 4 KiB and 256 KiB samples; harc both with the
-// default executor hand-over and with inline_when_idle delivery.
+// same QoS), Eclipse Cyclone DDS (libddsc, C API, the same QoS) and ZeroMQ PUB/SUB (the old
+// walker's transport), side by side in one run; harc both with the default executor hand-over
+// and with inline_when_idle delivery.
 //
-//   pubsub_bench [--quick] [--rounds N] [--json FILE]
+//   pubsub_bench [--quick] [--rounds N] [--json FILE]   one-way, same process and two processes,
+//                                                       64 B, 4 KiB, 256 KiB
+//   pubsub_bench --round-trip [--quick] ...              ping/pong across two processes at 1 kHz,
+//                                                       64 B and 4 KiB, with the one-way rows
+//   pubsub_bench --throughput [--quick] ...              64 B across two processes, paced and
+//                                                       as fast as the writer goes
+//   --no-spin   harc's executors block at once (ContextOptions::executor_spin = 0), for a
+//               side-by-side run against the default spin-then-block wait.
+//   --impl NAME only this implementation (for profiling one case; ratios then read 0).
 // Each case runs N rounds (default 3), the implementations interleaved within a round so that
-// machine noise hits all of them alike; the table reports the median round.
-// Latency is one-way, from the publisher's steady clock to the subscriber's (one host, so the
-// clocks are the same). The publisher sends at a fixed rate; lost samples are counted.
+// machine noise hits all of them alike; the table reports the median round (by p50).
+// One-way latency runs from the publisher's steady clock to the subscriber's (one host, so the
+// clocks are the same); a round trip is the pinger's send to its receipt of the echo. The
+// publisher sends at a fixed rate (0: back to back); lost samples are counted, and harc's
+// hand-over drops (dds.samples_dropped_slow_callback) are reported apart from DDS's losses.
+// Cyclone DDS runs with its default configuration (UDP; Debian's build has no shared memory).
 #include <harc/runtime/qos_fastdds.hpp>
 
 #include <harc/msg/system.hpp>
 #include <harc/runtime/testing.hpp>
 
+#include <dds/dds.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -24,9 +39,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <zmq.hpp>
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -38,11 +50,14 @@
 #include <sstream>
 #include <thread>
 
+#include "system.h"  // Cyclone's idlc output for harc's idl/system.idl (BenchPayload_)
+
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 using Payload = harc_msgs::msg::BenchPayload;
 using PayloadType = harc::MessageTraits<Payload>::PubSubType;
+using CyclonePayload = harc_msgs_msg_dds__BenchPayload_;
 
 int64_t steady_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -50,19 +65,42 @@ int64_t steady_ns() {
       .count();
 }
 
-// Same QoS for harc and raw DDS: reliable, keep last 64 (no loss at these rates).
-const harc::Qos kQos = harc::qos::reliable(64);
+double cpu_ms() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return (static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3) +
+         (static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e3);
+}
 
-/// Collects one-way latencies of received samples, thread-safe.
+// Same QoS everywhere: reliable, keep last 64, volatile (no loss at these rates).
+const harc::Qos kQos = harc::qos::reliable(64);
+constexpr int kDepth = 64;
+constexpr uint64_t kWarmup = 50;
+const std::string kPing = "/bench";
+const std::string kPong = "/bench_pong";
+// `harc`: the subscription callback runs on the component's executor (the default);
+// `harc-inline`: SubscriptionOptions::inline_when_idle, on the DDS thread when idle.
+const std::string kHarcInline = "harc-inline";
+const std::vector<std::string> kImpls = {"dds", "cyclone", "harc", "harc-inline", "zmq"};
+bool is_harc(const std::string& impl) { return impl == "harc" || impl == kHarcInline; }
+
+enum class Mode { kSame, kTwoProcess, kRoundTrip };
+const char* mode_name(Mode m) {
+  return m == Mode::kSame ? "same" : m == Mode::kTwoProcess ? "2-proc" : "round-trip";
+}
+
+/// Collects latencies (now - sent_ns) of received samples, thread-safe.
 struct Recorder {
   std::mutex mutex;
   std::vector<double> latency_us;
-  uint64_t received = 0;
+  uint64_t received = 0;  // after warm-up
+  uint64_t last_seq = 0;
   int64_t first_ns = 0, last_ns = 0;
-  void on_sample(uint64_t seq, int64_t sent_ns, uint64_t warmup) {
+  void on_sample(uint64_t seq, int64_t sent_ns) {
     const int64_t now = steady_ns();
     std::lock_guard<std::mutex> lock(mutex);
-    if (seq < warmup) return;
+    last_seq = std::max(last_seq, seq);
+    if (seq < kWarmup) return;
     if (received == 0) first_ns = now;
     last_ns = now;
     ++received;
@@ -71,8 +109,8 @@ struct Recorder {
 };
 
 struct Result {
-  uint64_t sent = 0, received = 0;
-  double p50 = 0, p99 = 0, rate_hz = 0;
+  uint64_t sent = 0, received = 0, handover_dropped = 0;
+  double p50 = 0, p99 = 0, rate_hz = 0, cpu_ms = 0;
 };
 
 Result summarise(Recorder& r, uint64_t sent) {
@@ -93,49 +131,85 @@ Result summarise(Recorder& r, uint64_t sent) {
 }
 
 struct Spec {
-  std::string impl;  // harc | dds | zmq
+  std::string impl;
+  Mode mode = Mode::kSame;
   size_t size = 64;
   uint64_t count = 0;  // measured samples (after warm-up)
   double rate = 0;     // Hz; 0 = as fast as possible
   int domain = 0;
-  int port = 0;
-};
-constexpr uint64_t kWarmup = 50;
-// `harc`: the subscription callback runs on the component's executor (the default);
-// `harc-inline`: SubscriptionOptions::inline_when_idle, on the DDS thread when idle.
-const std::string kHarcInline = "harc-inline";
-bool is_harc(const std::string& impl) { return impl == "harc" || impl == kHarcInline; }
-
-// ---- subscribers -------------------------------------------------------------------------
-
-class Subscriber {
- public:
-  virtual ~Subscriber() = default;
-  virtual bool ready() = 0;
-  Recorder recorder;
+  int port = 0;  // zmq: ping on port, pong on port + 1
 };
 
-class HarcSubscriber final : public Subscriber {
+// ---- one implementation's endpoints in one process ----------------------------------------
+// A Link writes to `out` (when not empty) and reads `in` (when not empty), calling on_sample
+// on the delivering thread; matched() is true once both ends it has see a peer.
+
+using SampleFn = std::function<void(uint64_t seq, int64_t sent_ns)>;
+
+class Link {
  public:
-  HarcSubscriber(harc::Context& ctx, bool inline_when_idle) : container_(ctx) {
-    auto& probe = container_.add_as<harc::testing::Probe>("bench_sub");
-    harc::SubscriptionOptions options;
-    options.inline_when_idle = inline_when_idle;
-    sub_ = probe.create_subscription<Payload>(
-        "/bench", kQos,
-        [this](const Payload& p) { recorder.on_sample(p.seq(), p.sent_ns(), kWarmup); }, options);
-    container_.start();
+  virtual ~Link() = default;
+  virtual void send(uint64_t seq, int64_t sent_ns) = 0;
+  virtual bool matched() = 0;
+  /// Samples the transport delivered that the hand-over dropped (harc only).
+  virtual uint64_t handover_dropped() { return 0; }
+};
+
+class HarcLink final : public Link {
+ public:
+  HarcLink(harc::Context& ctx, bool inline_when_idle, const std::string& out, const std::string& in,
+           size_t size, SampleFn on_sample)
+      : pub_container_(ctx), sub_container_(ctx) {
+    payload_.data().resize(size > 16 ? size - 16 : 0);
+    if (!out.empty()) {
+      auto& probe = pub_container_.add_as<harc::testing::Probe>("bench_pub");
+      pub_ = probe.create_publisher<Payload>(out, kQos);
+    }
+    if (!in.empty()) {
+      sub_probe_ = &sub_container_.add_as<harc::testing::Probe>("bench_sub");
+      harc::SubscriptionOptions options;
+      options.inline_when_idle = inline_when_idle;
+      sub_ = sub_probe_->create_subscription<Payload>(
+          in, kQos, [on_sample](const Payload& p) { on_sample(p.seq(), p.sent_ns()); }, options);
+      sub_container_.start();
+    }
+    has_out_ = !out.empty();
   }
-  bool ready() override { return sub_.matched_count() > 0; }
+  ~HarcLink() override {
+    sub_container_.stop();
+    pub_container_.stop();
+  }
+  void send(uint64_t seq, int64_t sent_ns) override {
+    payload_.seq(seq);
+    payload_.sent_ns(sent_ns);
+    pub_.publish(payload_);
+  }
+  bool matched() override {
+    return (!has_out_ || pub_.matched_count() > 0) && (!sub_probe_ || sub_.matched_count() > 0);
+  }
+  uint64_t handover_dropped() override {
+    if (!sub_probe_) return 0;
+    const auto c = sub_probe_->counters();
+    const auto it = c.find("dds.samples_dropped_slow_callback");
+    return it == c.end() ? 0 : static_cast<uint64_t>(it->second);
+  }
 
  private:
-  harc::Container container_;
+  harc::Container pub_container_, sub_container_;
+  harc::testing::Probe* sub_probe_ = nullptr;
+  harc::Publisher<Payload> pub_;
   harc::Subscription sub_;
+  Payload payload_;
+  bool has_out_ = false;
 };
 
-class RawDds {
+/// Raw Fast DDS with harc's transports (SHM + UDPv4, the same segment size) and QoS.
+class DdsLink final : public Link, public fdds::DataReaderListener {
  public:
-  explicit RawDds(int domain) {
+  DdsLink(int domain, const std::string& out, const std::string& in, size_t size,
+          SampleFn on_sample)
+      : on_sample_(std::move(on_sample)) {
+    payload_.data().resize(size > 16 ? size - 16 : 0);
     auto* f = fdds::DomainParticipantFactory::get_instance();
     fdds::DomainParticipantQos pq;
     f->get_default_participant_qos(pq);
@@ -144,97 +218,208 @@ class RawDds {
     pq.transport().user_transports = {
         shm, std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>()};
     pq.transport().use_builtin_transports = false;
-    participant = f->create_participant(domain, pq);
+    participant_ = f->create_participant(domain, pq);
     fdds::TypeSupport t(new PayloadType());
-    t.register_type(participant);
-    topic = participant->create_topic("rt/bench", t.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    t.register_type(participant_);
+    auto topic = [&](const std::string& name) {
+      if (topics_.count(name) == 0)
+        topics_[name] =
+            participant_->create_topic("rt" + name, t.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+      return topics_[name];
+    };
+    if (!out.empty()) {
+      auto* p = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+      writer_ = p->create_datawriter(topic(out), harc::to_writer_qos(kQos));
+    }
+    if (!in.empty()) {
+      auto* s = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+      reader_ = s->create_datareader(topic(in), harc::to_reader_qos(kQos), this);
+    }
   }
-  ~RawDds() {
-    participant->delete_contained_entities();
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  ~DdsLink() override {
+    if (reader_) reader_->set_listener(nullptr);
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
-  fdds::DomainParticipant* participant;
-  fdds::Topic* topic;
-};
-
-class DdsSubscriber final : public Subscriber, public fdds::DataReaderListener {
- public:
-  DdsSubscriber(RawDds& dds) {
-    auto* s = dds.participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    reader_ = s->create_datareader(dds.topic, harc::to_reader_qos(kQos), this);
+  void send(uint64_t seq, int64_t sent_ns) override {
+    payload_.seq(seq);
+    payload_.sent_ns(sent_ns);
+    writer_->write(&payload_);
   }
-  ~DdsSubscriber() override { reader_->set_listener(nullptr); }
-  bool ready() override {
-    fdds::SubscriptionMatchedStatus st;
-    reader_->get_subscription_matched_status(st);
-    return st.current_count > 0;
+  bool matched() override {
+    fdds::PublicationMatchedStatus ps;
+    if (writer_) writer_->get_publication_matched_status(ps);
+    fdds::SubscriptionMatchedStatus ss;
+    if (reader_) reader_->get_subscription_matched_status(ss);
+    return (!writer_ || ps.current_count > 0) && (!reader_ || ss.current_count > 0);
   }
   void on_data_available(fdds::DataReader* r) override {
     fdds::SampleInfo info;
     while (r->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) recorder.on_sample(sample_.seq(), sample_.sent_ns(), kWarmup);
+      if (info.valid_data) on_sample_(sample_.seq(), sample_.sent_ns());
     }
   }
 
  private:
-  fdds::DataReader* reader_;
-  Payload sample_;
+  SampleFn on_sample_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  std::map<std::string, fdds::Topic*> topics_;
+  fdds::DataWriter* writer_ = nullptr;
+  fdds::DataReader* reader_ = nullptr;
+  Payload payload_, sample_;
 };
 
-std::string zmq_endpoint(const Spec& s, bool same_process) {
-  return same_process ? "inproc://bench" + std::to_string(s.port)
-                      : "tcp://127.0.0.1:" + std::to_string(s.port);
-}
+/// Cyclone DDS through its C API; the type is idlc's from harc's system.idl, the sample is
+/// delivered by a data-available listener on Cyclone's receive thread (as Fast DDS's).
+class CycloneLink final : public Link {
+ public:
+  CycloneLink(int domain, const std::string& out, const std::string& in, size_t size,
+              SampleFn on_sample)
+      : on_sample_(std::move(on_sample)), data_(size > 16 ? size - 16 : 0) {
+    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+    if (participant_ < 0) throw std::runtime_error("cyclone: cannot create participant");
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kDepth);
+    dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+    auto topic = [&](const std::string& name) {
+      return dds_create_topic(participant_, &harc_msgs_msg_dds__BenchPayload__desc,
+                              ("rt" + name).c_str(), nullptr, nullptr);
+    };
+    if (!out.empty()) writer_ = dds_create_writer(participant_, topic(out), q, nullptr);
+    if (!in.empty()) {
+      dds_listener_t* l = dds_create_listener(this);
+      dds_lset_data_available(l, &CycloneLink::on_data);
+      reader_ = dds_create_reader(participant_, topic(in), q, l);
+      dds_delete_listener(l);
+    }
+    dds_delete_qos(q);
+    if (writer_ < 0 || reader_ < 0) throw std::runtime_error("cyclone: cannot create endpoints");
+  }
+  ~CycloneLink() override { dds_delete(participant_); }
+  void send(uint64_t seq, int64_t sent_ns) override {
+    CyclonePayload p{};
+    p.seq = seq;
+    p.sent_ns = sent_ns;
+    p.data._buffer = data_.data();
+    p.data._length = p.data._maximum = static_cast<uint32_t>(data_.size());
+    p.data._release = false;
+    dds_write(writer_, &p);
+  }
+  bool matched() override {
+    dds_publication_matched_status_t ps{};
+    if (writer_) dds_get_publication_matched_status(writer_, &ps);
+    dds_subscription_matched_status_t ss{};
+    if (reader_) dds_get_subscription_matched_status(reader_, &ss);
+    return (!writer_ || ps.current_count > 0) && (!reader_ || ss.current_count > 0);
+  }
+
+ private:
+  static void on_data(dds_entity_t reader, void* arg) {
+    auto* self = static_cast<CycloneLink*>(arg);
+    constexpr int kBatch = 16;
+    for (;;) {
+      void* samples[kBatch] = {nullptr};
+      dds_sample_info_t infos[kBatch];
+      const int n = dds_take(reader, samples, infos, kBatch, kBatch);  // loaned samples
+      if (n <= 0) return;
+      for (int k = 0; k < n; ++k) {
+        if (!infos[k].valid_data) continue;
+        const auto* p = static_cast<const CyclonePayload*>(samples[k]);
+        self->on_sample_(p->seq, p->sent_ns);
+      }
+      dds_return_loan(reader, samples, n);
+    }
+  }
+  SampleFn on_sample_;
+  std::vector<uint8_t> data_;
+  dds_entity_t participant_ = 0, writer_ = 0, reader_ = 0;
+};
 
 struct ZmqHeader {
   uint64_t seq;
   int64_t sent_ns;
 };
 
-class ZmqSubscriber final : public Subscriber {
+/// ZeroMQ PUB (bound) and SUB (connected). PUB/SUB has no matching: the pinger probes with
+/// warm-up sequence numbers until one arrives (or the child reports it got one).
+class ZmqLink final : public Link {
  public:
-  ZmqSubscriber(zmq::context_t& ctx, const std::string& endpoint)
-      : socket_(ctx, zmq::socket_type::sub) {
-    socket_.set(zmq::sockopt::rcvhwm, 0);
-    socket_.set(zmq::sockopt::subscribe, "");
-    socket_.connect(endpoint);
-    thread_ = std::thread([this] { loop(); });
+  ZmqLink(const std::string& out, const std::string& in, size_t size, SampleFn on_sample)
+      : ctx_(1), buf_(std::max(size, sizeof(ZmqHeader))), on_sample_(std::move(on_sample)) {
+    if (!out.empty()) {
+      pub_ = std::make_unique<zmq::socket_t>(ctx_, zmq::socket_type::pub);
+      pub_->set(zmq::sockopt::sndhwm, 0);
+      pub_->bind(out);
+    }
+    if (!in.empty()) {
+      sub_ = std::make_unique<zmq::socket_t>(ctx_, zmq::socket_type::sub);
+      sub_->set(zmq::sockopt::rcvhwm, 0);
+      sub_->set(zmq::sockopt::subscribe, "");
+      sub_->set(zmq::sockopt::rcvtimeo, 50);
+      sub_->connect(in);
+      thread_ = std::thread([this] { loop(); });
+    }
   }
-  ~ZmqSubscriber() override {
+  ~ZmqLink() override {
     stop_ = true;
-    thread_.join();
+    if (thread_.joinable()) thread_.join();
   }
-  // PUB/SUB has no matching: the publisher probes with warm-up messages until one arrives.
-  bool ready() override { return got_any_.load(); }
+  void send(uint64_t seq, int64_t sent_ns) override {
+    const ZmqHeader h{seq, sent_ns};
+    std::memcpy(buf_.data(), &h, sizeof(h));
+    pub_->send(zmq::buffer(buf_), zmq::send_flags::none);
+  }
+  bool matched() override { return !sub_ || got_any_.load(); }
 
  private:
   void loop() {
-    socket_.set(zmq::sockopt::rcvtimeo, 50);
     while (!stop_) {
       zmq::message_t m;
-      if (!socket_.recv(m)) continue;
-      if (m.size() < sizeof(ZmqHeader)) continue;
+      if (!sub_->recv(m) || m.size() < sizeof(ZmqHeader)) continue;
       ZmqHeader h;
       std::memcpy(&h, m.data(), sizeof(h));
       got_any_ = true;
-      recorder.on_sample(h.seq, h.sent_ns, kWarmup);
+      on_sample_(h.seq, h.sent_ns);
     }
   }
-  zmq::socket_t socket_;
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> got_any_{false};
+  zmq::context_t ctx_;
+  std::vector<uint8_t> buf_;
+  SampleFn on_sample_;
+  std::unique_ptr<zmq::socket_t> pub_, sub_;
+  std::atomic<bool> stop_{false}, got_any_{false};
   std::thread thread_;
 };
 
-// ---- publishers --------------------------------------------------------------------------
+/// Builds `impl`'s link; harc's Context is created here and kept in `ctx`.
+std::unique_ptr<Link> make_link(const Spec& s, const std::string& out, const std::string& in,
+                                const std::string& zmq_out, const std::string& zmq_in,
+                                SampleFn on_sample, std::unique_ptr<harc::Context>& ctx,
+                                bool spin) {
+  if (is_harc(s.impl)) {
+    harc::ContextOptions o;
+    o.domain_id = s.domain;
+    o.process_name = "bench";
+    if (!spin) o.executor_spin = std::chrono::microseconds(0);
+    ctx = std::make_unique<harc::Context>(o);
+    return std::make_unique<HarcLink>(*ctx, s.impl == kHarcInline, out, in, s.size,
+                                      std::move(on_sample));
+  }
+  if (s.impl == "dds") return std::make_unique<DdsLink>(s.domain, out, in, s.size, on_sample);
+  if (s.impl == "cyclone")
+    return std::make_unique<CycloneLink>(s.domain, out, in, s.size, on_sample);
+  return std::make_unique<ZmqLink>(zmq_out, zmq_in, s.size, std::move(on_sample));
+}
 
-using SendFn = std::function<void(uint64_t seq)>;
+std::string zmq_tcp(int port) { return "tcp://127.0.0.1:" + std::to_string(port); }
 
-void pace(const Spec& s, const SendFn& send, const std::function<bool()>& ready) {
+// ---- the measuring process ------------------------------------------------------------------
+
+void pace(const Spec& s, Link& link, const std::function<bool()>& ready) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   uint64_t probe = 0;
   while (!ready() && std::chrono::steady_clock::now() < deadline) {
-    if (s.impl == "zmq") send(probe++ % kWarmup);  // warm-up seq numbers are not recorded
+    if (s.impl == "zmq") link.send(probe++ % kWarmup, steady_ns());  // warm-up: not recorded
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let discovery settle both ways
@@ -246,94 +431,52 @@ void pace(const Spec& s, const SendFn& send, const std::function<bool()>& ready)
       next += period;
       std::this_thread::sleep_until(next);
     }
-    send(seq);
+    link.send(seq, steady_ns());
   }
 }
 
-Payload make_payload(size_t size) {
-  Payload p;
-  p.data().resize(size > 16 ? size - 16 : 0);
-  return p;
-}
-
-/// Runs the publisher here and the subscriber in-process or as `sub_argv` child.
-Result run_case(const Spec& s, bool same_process, const std::string& self) {
-  std::unique_ptr<harc::Context> ctx;
-  std::unique_ptr<RawDds> dds;
-  zmq::context_t zctx(1);
-  std::unique_ptr<Subscriber> local;
+/// Runs the publisher (one-way) or pinger (round trip) here; the subscriber in this process
+/// (kSame) or in a child process running `self --role ...`.
+Result run_case(const Spec& s, const std::string& self, bool spin) {
   pid_t child = -1;
   int pipe_fd[2] = {-1, -1};
   std::atomic<bool> child_ready{false};
-  if (!same_process) {
+  if (s.mode != Mode::kSame) {
     if (pipe(pipe_fd) != 0) std::abort();
     child = fork();
     if (child == 0) {
       dup2(pipe_fd[1], 1);
       close(pipe_fd[0]);
-      execl(self.c_str(), self.c_str(), "--role", "sub", s.impl.c_str(),
-            std::to_string(s.size).c_str(), std::to_string(s.count).c_str(),
-            std::to_string(s.domain).c_str(), std::to_string(s.port).c_str(),
+      execl(self.c_str(), self.c_str(), "--role", s.mode == Mode::kRoundTrip ? "pong" : "sub",
+            s.impl.c_str(), std::to_string(s.size).c_str(), std::to_string(s.count).c_str(),
+            std::to_string(s.domain).c_str(), std::to_string(s.port).c_str(), spin ? "1" : "0",
             static_cast<char*>(nullptr));
       _exit(127);
     }
     close(pipe_fd[1]);
   }
-  std::function<bool()> ready;
-  SendFn send;
-  Payload payload = make_payload(s.size);
-  std::vector<uint8_t> zbuf(std::max<size_t>(s.size, sizeof(ZmqHeader)));
-  harc::Publisher<Payload> harc_pub;
-  std::unique_ptr<harc::Container> pub_container;
-  fdds::DataWriter* writer = nullptr;
-  std::unique_ptr<zmq::socket_t> zpub;
-
-  if (is_harc(s.impl)) {
-    harc::ContextOptions o;
-    o.domain_id = s.domain;
-    o.process_name = "bench_pub";
-    ctx = std::make_unique<harc::Context>(o);
-    pub_container = std::make_unique<harc::Container>(*ctx);
-    auto& probe = pub_container->add_as<harc::testing::Probe>("bench_pub");
-    harc_pub = probe.create_publisher<Payload>("/bench", kQos);
-    if (same_process) local = std::make_unique<HarcSubscriber>(*ctx, s.impl == kHarcInline);
-    send = [&](uint64_t seq) {
-      payload.seq(seq);
-      payload.sent_ns(steady_ns());
-      harc_pub.publish(payload);
-    };
-    ready = [&] { return harc_pub.matched_count() > 0 && (!local || local->ready()); };
-  } else if (s.impl == "dds") {
-    dds = std::make_unique<RawDds>(s.domain);
-    auto* p = dds->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    writer = p->create_datawriter(dds->topic, harc::to_writer_qos(kQos));
-    if (same_process) local = std::make_unique<DdsSubscriber>(*dds);
-    send = [&](uint64_t seq) {
-      payload.seq(seq);
-      payload.sent_ns(steady_ns());
-      writer->write(&payload);
-    };
-    ready = [&] {
-      fdds::PublicationMatchedStatus st;
-      writer->get_publication_matched_status(st);
-      return st.current_count > 0 && (!local || local->ready());
-    };
-  } else {
-    zpub = std::make_unique<zmq::socket_t>(zctx, zmq::socket_type::pub);
-    zpub->set(zmq::sockopt::sndhwm, 0);
-    zpub->bind(zmq_endpoint(s, same_process));
-    if (same_process) local = std::make_unique<ZmqSubscriber>(zctx, zmq_endpoint(s, true));
-    send = [&](uint64_t seq) {
-      ZmqHeader h{seq, steady_ns()};
-      std::memcpy(zbuf.data(), &h, sizeof(h));
-      zpub->send(zmq::buffer(zbuf), zmq::send_flags::none);
-    };
-    ready = [&] { return same_process ? local->ready() : child_ready.load(); };
+  Recorder recorder;
+  std::unique_ptr<harc::Context> ctx;
+  std::unique_ptr<Link> link;
+  const SampleFn record = [&recorder](uint64_t seq, int64_t sent) {
+    recorder.on_sample(seq, sent);
+  };
+  switch (s.mode) {
+    case Mode::kSame:
+      link = make_link(s, kPing, kPing, "inproc://bench" + std::to_string(s.port),
+                       "inproc://bench" + std::to_string(s.port), record, ctx, spin);
+      break;
+    case Mode::kTwoProcess:
+      link = make_link(s, kPing, "", zmq_tcp(s.port), "", record, ctx, spin);
+      break;
+    case Mode::kRoundTrip:
+      link = make_link(s, kPing, kPong, zmq_tcp(s.port), zmq_tcp(s.port + 1), record, ctx, spin);
+      break;
   }
 
   std::string child_out;
   std::thread child_reader;
-  if (!same_process) {
+  if (child > 0) {
     child_reader = std::thread([&] {
       char buf[512];
       ssize_t n;
@@ -342,67 +485,102 @@ Result run_case(const Spec& s, bool same_process, const std::string& self) {
         if (child_out.find("ready") != std::string::npos) child_ready = true;
       }
     });
-    // The zmq child says "ready" once it has received a probe; DDS children once matched.
+    // DDS children say "ready" once matched; the zmq child once a probe arrived.
     const auto t0 = std::chrono::steady_clock::now();
     while (s.impl != "zmq" && !child_ready &&
            std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
-  pace(s, send, ready);
+  pace(s, *link, [&] {
+    // A zmq ponger cannot say when it matched; an echo coming back (matched()) shows it.
+    const bool zmq_round_trip = s.impl == "zmq" && s.mode == Mode::kRoundTrip;
+    return link->matched() && (s.mode == Mode::kSame || zmq_round_trip || child_ready);
+  });
   Result r;
-  if (same_process) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // drain
-    r = summarise(local->recorder, s.count);
-    local.reset();
-  } else {
+  if (s.mode == Mode::kTwoProcess) {
     int status = 0;
     waitpid(child, &status, 0);
     child_reader.join();
     close(pipe_fd[0]);
-    std::istringstream in(child_out.substr(child_out.rfind("result")));
-    std::string word;
-    in >> word >> r.received >> r.p50 >> r.p99 >> r.rate_hz;
+    const auto at = child_out.rfind("result");
+    if (at != std::string::npos) {
+      std::istringstream in(child_out.substr(at));
+      std::string word;
+      in >> word >> r.received >> r.p50 >> r.p99 >> r.rate_hz >> r.handover_dropped >> r.cpu_ms;
+    }
     r.sent = s.count;
+  } else {
+    // Drain: the echoes (or local deliveries) of the last samples, up to 2 s.
+    const auto t0 = std::chrono::steady_clock::now();
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lock(recorder.mutex);
+        if (recorder.received >= s.count) break;
+      }
+      if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(2)) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    r = summarise(recorder, s.count);
+    r.handover_dropped = link->handover_dropped();
+    if (child > 0) {
+      int status = 0;
+      waitpid(child, &status, 0);
+      child_reader.join();
+      close(pipe_fd[0]);
+      const auto at = child_out.rfind("result");
+      if (at != std::string::npos) {
+        std::istringstream in(child_out.substr(at));
+        std::string word;
+        Result c;
+        in >> word >> c.received >> c.p50 >> c.p99 >> c.rate_hz >> c.handover_dropped >> c.cpu_ms;
+        r.handover_dropped += c.handover_dropped;
+        r.cpu_ms = c.cpu_ms;  // the ponger's CPU
+      }
+    }
   }
-  if (pub_container) pub_container->stop();
+  link.reset();
   return r;
 }
 
-int run_subscriber(const Spec& s) {
+/// The child: a one-way subscriber ("sub") or an echoing ponger ("pong").
+int run_child(const Spec& s, bool pong, bool spin) {
   std::unique_ptr<harc::Context> ctx;
-  std::unique_ptr<RawDds> dds;
-  zmq::context_t zctx(1);
-  std::unique_ptr<Subscriber> sub;
-  if (is_harc(s.impl)) {
-    harc::ContextOptions o;
-    o.domain_id = s.domain;
-    o.process_name = "bench_sub";
-    ctx = std::make_unique<harc::Context>(o);
-    sub = std::make_unique<HarcSubscriber>(*ctx, s.impl == kHarcInline);
-  } else if (s.impl == "dds") {
-    dds = std::make_unique<RawDds>(s.domain);
-    sub = std::make_unique<DdsSubscriber>(*dds);
-  } else {
-    sub = std::make_unique<ZmqSubscriber>(zctx, zmq_endpoint(s, false));
-  }
+  Recorder recorder;
+  std::atomic<uint64_t> last_seq{0};
+  Link* self = nullptr;
+  const SampleFn handle = [&](uint64_t seq, int64_t sent) {
+    if (pong) {
+      self->send(seq, sent);
+      uint64_t prev = last_seq.load();
+      while (seq > prev && !last_seq.compare_exchange_weak(prev, seq)) {
+      }
+    }
+    recorder.on_sample(seq, sent);
+  };
+  std::unique_ptr<Link> link =
+      pong ? make_link(s, kPong, kPing, zmq_tcp(s.port + 1), zmq_tcp(s.port), handle, ctx, spin)
+           : make_link(s, "", kPing, "", zmq_tcp(s.port), handle, ctx, spin);
+  self = link.get();
   const auto t0 = std::chrono::steady_clock::now();
-  while (!sub->ready() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
+  while (!link->matched() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   std::printf("ready\n");
   std::fflush(stdout);
-  // Wait for the last sample, or for the stream to stop.
+  const double cpu0 = cpu_ms();
+  const auto wall0 = std::chrono::steady_clock::now();
+  // Wait for the last sample, or for the stream to stop for 5 s.
   uint64_t last_seen = 0;
   auto last_change = std::chrono::steady_clock::now();
   for (;;) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     uint64_t n;
     {
-      std::lock_guard<std::mutex> lock(sub->recorder.mutex);
-      n = sub->recorder.received;
+      std::lock_guard<std::mutex> lock(recorder.mutex);
+      n = recorder.received;
     }
-    if (n >= s.count) break;
+    if (n >= s.count || last_seq.load() + 1 >= kWarmup + s.count) break;
     if (n != last_seen) {
       last_seen = n;
       last_change = std::chrono::steady_clock::now();
@@ -410,89 +588,149 @@ int run_subscriber(const Spec& s) {
       break;
     }
   }
-  const Result r = summarise(sub->recorder, s.count);
-  std::printf("result %llu %.3f %.3f %.1f\n", static_cast<unsigned long long>(r.received), r.p50,
-              r.p99, r.rate_hz);
+  if (pong) std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the last echoes
+  const double wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+  Result r = summarise(recorder, s.count);
+  // CPU per second of the measured stream, in ms/s (1000 = one core busy).
+  const double cpu_per_s = (cpu_ms() - cpu0) / std::max(wall_ms, 1.0) * 1e3;
+  std::printf("result %llu %.3f %.3f %.1f %llu %.1f\n", static_cast<unsigned long long>(r.received),
+              r.p50, r.p99, r.rate_hz, static_cast<unsigned long long>(link->handover_dropped()),
+              cpu_per_s);
   std::fflush(stdout);
+  link.reset();
   return 0;
+}
+
+struct Load {
+  size_t size;
+  double rate;
+  uint64_t count;
+  std::vector<Mode> modes;
+};
+
+std::vector<Load> loads_for(const std::string& what, bool quick) {
+  const std::vector<Mode> one_way = {Mode::kSame, Mode::kTwoProcess};
+  const std::vector<Mode> rt = {Mode::kTwoProcess, Mode::kRoundTrip};
+  const std::vector<Mode> two = {Mode::kTwoProcess};
+  if (what == "round-trip")
+    return quick ? std::vector<Load>{{64, 1000, 300, rt}, {4096, 1000, 300, rt}}
+                 : std::vector<Load>{{64, 1000, 3000, rt}, {4096, 1000, 3000, rt}};
+  if (what == "throughput")
+    return quick ? std::vector<Load>{{64, 10000, 5000, two}, {64, 0, 5000, two}}
+                 : std::vector<Load>{
+                       {64, 10000, 30000, two}, {64, 30000, 60000, two}, {64, 0, 60000, two}};
+  return quick ? std::vector<Load>{{64, 500, 300, one_way},
+                                   {4096, 500, 300, one_way},
+                                   {262144, 100, 100, one_way}}
+               : std::vector<Load>{{64, 1000, 3000, one_way},
+                                   {4096, 1000, 3000, one_way},
+                                   {262144, 100, 500, one_way},
+                                   {64, 0, 20000, one_way},
+                                   {4096, 0, 20000, one_way}};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.size() == 7 && args[0] == "--role") {
-    Spec s{args[2], std::stoul(args[3]), std::stoull(args[4]),
-           0,       std::stoi(args[5]),  std::stoi(args[6])};
-    return run_subscriber(s);
+  if (args.size() == 8 && args[0] == "--role") {
+    Spec s;
+    s.impl = args[2];
+    s.size = std::stoul(args[3]);
+    s.count = std::stoull(args[4]);
+    s.domain = std::stoi(args[5]);
+    s.port = std::stoi(args[6]);
+    return run_child(s, args[1] == "pong", args[7] == "1");
   }
-  bool quick = false;
+  bool quick = false, spin = true;
+  std::string what = "one-way", only;
   int rounds = 3;
   std::string json_path;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--quick") quick = true;
+    else if (args[i] == "--round-trip") what = "round-trip";
+    else if (args[i] == "--throughput") what = "throughput";
+    else if (args[i] == "--no-spin") spin = false;
+    else if (args[i] == "--impl" && i + 1 < args.size()) only = args[++i];
     else if (args[i] == "--rounds" && i + 1 < args.size())
       rounds = std::max(1, std::stoi(args[++i]));
     else if (args[i] == "--json" && i + 1 < args.size()) json_path = args[++i];
+    else {
+      std::fprintf(stderr,
+                   "usage: pubsub_bench [--round-trip|--throughput] [--quick] [--rounds N] "
+                   "[--no-spin] [--impl NAME] [--json FILE]\n");
+      return 2;
+    }
   }
-  const std::string self = "/proc/self/exe";
   char exe[4096] = {0};
-  if (readlink(self.c_str(), exe, sizeof(exe) - 1) <= 0) return 1;
-  struct Load {
-    size_t size;
-    double rate;
-    uint64_t count;
-  };
-  const std::vector<Load> loads =
-      quick ? std::vector<Load>{{64, 500, 300}, {4096, 500, 300}, {262144, 100, 100}}
-            : std::vector<Load>{{64, 1000, 3000},
-                                {4096, 1000, 3000},
-                                {262144, 100, 500},
-                                {64, 0, 20000},
-                                {4096, 0, 20000}};
+  if (readlink("/proc/self/exe", exe, sizeof(exe) - 1) <= 0) return 1;
   std::ostringstream json;
   json << "[\n";
-  std::printf("%-11s %-8s %7s %-7s %9s %9s %9s %12s %9s %9s\n", "impl", "size", "rate", "mode",
-              "p50_us", "p99_us", "lost", "recv_rate_hz", "p50/dds", "p99/dds");
+  std::printf("executor spin: %s\n", spin ? "default" : "off (--no-spin)");
+  std::printf("%-11s %-6s %6s %-10s %8s %8s %6s %7s %10s %6s %7s %7s %7s %7s\n", "impl", "size",
+              "rate", "mode", "p50_us", "p99_us", "lost", "hodrop", "recv_hz", "cpu", "p50/dds",
+              "p99/dds", "p50/cyc", "p99/cyc");
   int base_domain = 60 + getpid() % 40;
-  int port = 42000 + getpid() % 1000;
+  int port = 42000 + (getpid() % 500) * 2;
   bool first = true;
-  for (const auto& load : loads) {
-    for (bool same : {true, false}) {
-      std::map<std::string, std::vector<Result>> runs;
-      for (int round = 0; round < rounds; ++round) {
-        for (const std::string impl : {"dds", "harc", "harc-inline", "zmq"}) {
-          Spec s{impl, load.size, load.count, load.rate, base_domain++ % 200, port++};
-          runs[impl].push_back(run_case(s, same, exe));
+  for (const auto& load : loads_for(what, quick)) {
+    std::map<Mode, std::map<std::string, std::vector<Result>>> runs;
+    for (int round = 0; round < rounds; ++round) {
+      for (const Mode mode : load.modes) {
+        for (const std::string& impl : kImpls) {
+          if (!only.empty() && impl != only) continue;
+          Spec s{impl, mode, load.size, load.count, load.rate, base_domain++ % 200, port};
+          port += 2;
+          runs[mode][impl].push_back(run_case(s, exe, spin));
         }
       }
+    }
+    for (const Mode mode : load.modes) {
       std::map<std::string, Result> results;
-      for (auto& [impl, v] : runs) {
+      for (auto& [impl, v] : runs[mode]) {
         // The median round by p50; losses summed over all rounds.
         std::sort(v.begin(), v.end(),
                   [](const Result& a, const Result& b) { return a.p50 < b.p50; });
         Result median = v[v.size() / 2];
-        median.sent = median.received = 0;
+        median.sent = median.received = median.handover_dropped = 0;
         for (const auto& r : v) {
           median.sent += r.sent;
           median.received += r.received;
+          median.handover_dropped += r.handover_dropped;
         }
         results[impl] = median;
       }
-      for (const std::string impl : {"harc", "harc-inline", "dds", "zmq"}) {
-        const Result& r = results[impl];
-        const Result& d = results["dds"];
-        const double q50 = d.p50 > 0 ? r.p50 / d.p50 : 0, q99 = d.p99 > 0 ? r.p99 / d.p99 : 0;
-        std::printf("%-11s %-8zu %7.0f %-7s %9.1f %9.1f %9llu %12.0f %9.2f %9.2f\n", impl.c_str(),
-                    load.size, load.rate, same ? "same" : "2-proc", r.p50, r.p99,
-                    static_cast<unsigned long long>(r.sent - std::min(r.sent, r.received)),
-                    r.rate_hz, q50, q99);
+      const Result none{};
+      const auto find = [&](const std::string& impl) -> const Result& {
+        const auto it = results.find(impl);
+        return it == results.end() ? none : it->second;
+      };
+      const Result& d = find("dds");
+      const Result& c = find("cyclone");
+      auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+      for (const std::string impl : {"harc", "harc-inline", "dds", "cyclone", "zmq"}) {
+        if (results.count(impl) == 0) continue;
+        const Result& r = find(impl);
+        const uint64_t lost = r.sent - std::min(r.sent, r.received);
+        std::printf(
+            "%-11s %-6zu %6.0f %-10s %8.1f %8.1f %6llu %7llu %10.0f %6.0f %7.2f %7.2f "
+            "%7.2f %7.2f\n",
+            impl.c_str(), load.size, load.rate, mode_name(mode), r.p50, r.p99,
+            static_cast<unsigned long long>(lost),
+            static_cast<unsigned long long>(r.handover_dropped), r.rate_hz, r.cpu_ms,
+            ratio(r.p50, d.p50), ratio(r.p99, d.p99), ratio(r.p50, c.p50), ratio(r.p99, c.p99));
         std::fflush(stdout);
         json << (first ? "" : ",\n") << "  {\"impl\": \"" << impl << "\", \"size\": " << load.size
-             << ", \"rate_hz\": " << load.rate << ", \"mode\": \"" << (same ? "same" : "2-proc")
-             << "\", \"p50_us\": " << r.p50 << ", \"p99_us\": " << r.p99 << ", \"sent\": " << r.sent
-             << ", \"received\": " << r.received << ", \"recv_rate_hz\": " << r.rate_hz
-             << ", \"p50_ratio_to_dds\": " << q50 << ", \"p99_ratio_to_dds\": " << q99 << "}";
+             << ", \"rate_hz\": " << load.rate << ", \"mode\": \"" << mode_name(mode)
+             << "\", \"executor_spin\": " << (spin ? "true" : "false") << ", \"p50_us\": " << r.p50
+             << ", \"p99_us\": " << r.p99 << ", \"sent\": " << r.sent
+             << ", \"received\": " << r.received << ", \"handover_dropped\": " << r.handover_dropped
+             << ", \"recv_rate_hz\": " << r.rate_hz << ", \"child_cpu_ms_per_s\": " << r.cpu_ms
+             << ", \"p50_ratio_to_dds\": " << ratio(r.p50, d.p50)
+             << ", \"p99_ratio_to_dds\": " << ratio(r.p99, d.p99)
+             << ", \"p50_ratio_to_cyclone\": " << ratio(r.p50, c.p50)
+             << ", \"p99_ratio_to_cyclone\": " << ratio(r.p99, c.p99) << "}";
         first = false;
       }
     }

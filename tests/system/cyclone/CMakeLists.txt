@@ -31,9 +31,14 @@ add_custom_command(
   DEPENDS ${harc_idl}/system.idl ${harc_idl}/common.idl
   COMMENT "idlc harc's system.idl (Cyclone test peer)"
   VERBATIM)
-add_executable(cyclone_peer cyclone_peer.c cyclone_health.c ${gen}/ros2_types.c ${gen}/system.c)
-target_include_directories(cyclone_peer PRIVATE ${gen})
-target_link_libraries(cyclone_peer PRIVATE CycloneDDS::ddsc)
+# harc's system.idl for libddsc, shared with tests/bench/pubsub_bench (its cyclone impl).
+add_library(harc_cyclone_system_types STATIC ${gen}/system.c)
+target_include_directories(harc_cyclone_system_types PUBLIC ${gen})
+target_link_libraries(harc_cyclone_system_types PUBLIC CycloneDDS::ddsc)
+set_target_properties(harc_cyclone_system_types PROPERTIES C_STANDARD 11
+                      POSITION_INDEPENDENT_CODE ON)
+add_executable(cyclone_peer cyclone_peer.c cyclone_health.c ${gen}/ros2_types.c)
+target_link_libraries(cyclone_peer PRIVATE harc_cyclone_system_types)
 set_target_properties(cyclone_peer PROPERTIES C_STANDARD 11
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
