@@ -98,6 +98,7 @@ void Container::start() {
   activate();
   for (size_t i = threads_.size(); i < components_.size(); ++i) {
     Component* c = components_[i].get();
+    c->executor().set_spin_budget(context_.executor_spin());
     threads_.emplace_back([c] { c->executor().spin(); });
   }
 }

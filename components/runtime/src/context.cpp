@@ -1,4 +1,5 @@
 #include <harc/base/check.hpp>
+#include <harc/base/error.hpp>
 #include <harc/runtime/context.hpp>
 #include <harc/runtime/detail/dds_node.hpp>
 #include <harc/runtime/msg_time.hpp>
@@ -14,6 +15,7 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 
 namespace harc {
@@ -111,6 +113,28 @@ class ClockListener final : public fdds::DataReaderListener {
   SimClock& clock_;
 };
 
+/// Explicit budget, else $HARC_EXECUTOR_SPIN_US, else the default; at most 1 ms (a longer
+/// spin buys nothing at control rates and costs a core).
+std::chrono::microseconds resolve_executor_spin(std::optional<std::chrono::microseconds> spin) {
+  constexpr long long kMaxUs = 1000;
+  std::string source = "executor_spin";
+  if (!spin) {
+    const char* env = std::getenv("HARC_EXECUTOR_SPIN_US");
+    if (env == nullptr || *env == '\0') return Executor::kDefaultSpinBudget;
+    char* end = nullptr;
+    const long long us = std::strtoll(env, &end, 10);
+    if (*end != '\0')
+      throw ConfigError(std::string("HARC_EXECUTOR_SPIN_US: expected microseconds, got '") + env +
+                        "'");
+    spin = std::chrono::microseconds(us);
+    source = "HARC_EXECUTOR_SPIN_US";
+  }
+  if (spin->count() < 0 || spin->count() > kMaxUs)
+    throw ConfigError(source + ": spin budget of " + std::to_string(spin->count()) +
+                      " us out of range [0, " + std::to_string(kMaxUs) + "]");
+  return *spin;
+}
+
 }  // namespace
 
 struct SimClockFeed {
@@ -123,7 +147,8 @@ Context::Context(ContextOptions options)
     : domain_id_(resolve_domain_id(options.domain_id)),
       host_(host_name()),
       process_name_(options.process_name.empty() ? program_name() : options.process_name),
-      pid_(static_cast<int>(getpid())) {
+      pid_(static_cast<int>(getpid())),
+      executor_spin_(resolve_executor_spin(options.executor_spin)) {
   ParticipantOptions po;
   po.domain_id = domain_id_;
   po.name = process_name_;

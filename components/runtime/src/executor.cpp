@@ -29,6 +29,9 @@ void Executor::post(std::function<void()> work) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stop_) return;
     queue_.push_back(std::move(work));
+    has_work_.store(true, std::memory_order_release);
+    // A spinning executor polls has_work_: the futex wake-up is needed only when it blocks.
+    if (blocked_ == 0) return;
   }
   cv_.notify_one();
 }
@@ -112,6 +115,7 @@ size_t Executor::run_ready() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stop_) return 0;
     work.swap(queue_);
+    has_work_.store(false, std::memory_order_relaxed);
     for (auto& [id, t] : timers_) {
       const Time now = t.clock->now();
       if (now >= t.next) {
@@ -156,7 +160,24 @@ std::chrono::steady_clock::duration Executor::time_to_next_timer_locked() const 
   return best;
 }
 
+void Executor::spin_for_work(Duration max_wait) {
+  using Steady = std::chrono::steady_clock;
+  Steady::duration budget = std::min<Steady::duration>(spin_budget_, max_wait);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    budget = std::min(budget, time_to_next_timer_locked());
+  }
+  const auto until = Steady::now() + budget;
+  while (!has_work_.load(std::memory_order_acquire) && !stop_ && Steady::now() < until) {
+    std::this_thread::yield();  // a loaded machine's other threads still get the core
+  }
+}
+
 size_t Executor::spin_once(Duration max_wait) {
+  // Spin only right after work (a burst is likely to continue); an idle executor blocks.
+  if (spin_budget_.count() > 0 && ran_work_.load(std::memory_order_relaxed)) {
+    spin_for_work(max_wait);
+  }
   {
     std::unique_lock<std::mutex> lock(mutex_);
     auto wait = std::min(std::chrono::duration_cast<std::chrono::steady_clock::duration>(max_wait),
@@ -165,11 +186,15 @@ size_t Executor::spin_once(Duration max_wait) {
     for (const auto& [id, t] : timers_) due = due || t.clock->now() >= t.next;
     if (queue_.empty() && !due && !woken_ && !stop_ &&
         wait > std::chrono::steady_clock::duration::zero()) {
+      ++blocked_;
       cv_.wait_for(lock, wait, [this] { return !queue_.empty() || woken_ || stop_; });
+      --blocked_;
     }
     woken_ = false;
   }
-  return run_ready();
+  const size_t ran = run_ready();
+  ran_work_.store(ran > 0, std::memory_order_relaxed);
+  return ran;
 }
 
 void Executor::spin() {

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <time.h>
+
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 namespace harc {
@@ -147,6 +150,68 @@ TEST(Executor, RunIfIdleNeverOverlapsWithTheSpinningThread) {
   }
   spinner.join();
   EXPECT_EQ(overlaps.load(), 0);
+}
+
+// Spin-then-block (issue 18): the spin follows work and never runs while the executor idles.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
+}
+
+TEST(Executor, IdleExecutorBlocksInsteadOfSpinning) {
+  Executor e;
+  e.set_spin_budget(std::chrono::microseconds(1000));  // the largest budget Context allows
+  std::atomic<double> cpu_at_first{-1}, cpu_at_second{-1};
+  std::thread spinner([&] { e.spin(); });
+  e.post([&] { cpu_at_first = thread_cpu_ms(); });
+  std::this_thread::sleep_for(500ms);  // idle: one budget of spin, then blocked
+  e.post([&] { cpu_at_second = thread_cpu_ms(); });
+  const auto t0 = std::chrono::steady_clock::now();
+  while (cpu_at_second < 0 && std::chrono::steady_clock::now() - t0 < 5s)
+    std::this_thread::sleep_for(1ms);
+  e.stop();
+  spinner.join();
+  ASSERT_GE(cpu_at_first.load(), 0);
+  ASSERT_GE(cpu_at_second.load(), 0);
+  // A continuous spinner would burn most of the 500 ms (at least ~70 ms even with 7 threads
+  // sharing the core); spinning once after the work costs at most its 1 ms budget.
+  EXPECT_LT(cpu_at_second - cpu_at_first, 25.0);
+}
+
+// post() skips the wake-up while the executor spins: work posted during the spin, and after it
+// ended and the thread blocked, must both run at once (a lost wake-up would wait 10 s here).
+TEST(Executor, WorkPostedDuringOrAfterTheSpinIsNeverMissed) {
+  for (const auto delay : {0us, 20us, 5000us}) {
+    Executor e;
+    e.set_spin_budget(std::chrono::microseconds(50));
+    e.post([] {});
+    ASSERT_EQ(e.spin_once(0ms), 1u);  // ran work: the next spin_once spins first
+    std::atomic<bool> ran{false};
+    std::thread poster([&] {
+      std::this_thread::sleep_for(delay);
+      e.post([&] { ran = true; });
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!ran) e.spin_once(10s);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 2s) << "delay " << delay.count() << " us";
+    poster.join();
+  }
+}
+
+TEST(Executor, ZeroSpinBudgetBlocksAtOnce) {
+  Executor e;
+  e.set_spin_budget(std::chrono::microseconds(0));
+  EXPECT_EQ(e.spin_budget().count(), 0);
+  e.post([] {});
+  EXPECT_EQ(e.spin_once(0ms), 1u);
+  std::atomic<bool> ran{false};
+  std::thread poster([&] {
+    std::this_thread::sleep_for(5ms);
+    e.post([&] { ran = true; });
+  });
+  while (!ran) e.spin_once(10s);
+  poster.join();
 }
 
 }  // namespace

@@ -9,8 +9,10 @@
 // and ROS 2's `enclave=/;` user data.
 
 #include <harc/runtime/clock.hpp>
+#include <harc/runtime/executor.hpp>
 #include <harc/runtime/participant.hpp>  // resolve_domain_id, resolve_shm_segment_bytes
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -45,6 +47,9 @@ struct ContextOptions {
   std::optional<size_t> shm_segment_bytes;
   /// DDS-Security keystore and enclave; empty: $HARC_SECURITY_KEYSTORE/_ENCLAVE, else off.
   SecurityOptions security;
+  /// Spin-then-block budget of every component executor (Executor::set_spin_budget);
+  /// default: $HARC_EXECUTOR_SPIN_US, else Executor::kDefaultSpinBudget. 0: block at once.
+  std::optional<std::chrono::microseconds> executor_spin;
 };
 
 class Context {
@@ -59,6 +64,7 @@ class Context {
   const std::string& host() const { return host_; }
   const std::string& process_name() const { return process_name_; }
   int pid() const { return pid_; }
+  std::chrono::microseconds executor_spin() const { return executor_spin_; }
 
   const Clock& clock() const { return *clock_; }
   /// The simulated clock when the context runs on simulated time, else nullptr.
@@ -72,6 +78,7 @@ class Context {
   std::string host_;
   std::string process_name_;
   int pid_ = 0;
+  std::chrono::microseconds executor_spin_{0};
   std::unique_ptr<Clock> clock_;
   SimClock* sim_clock_ = nullptr;
   std::unique_ptr<detail::DdsNode> dds_;

@@ -3,6 +3,13 @@
 // so that a component's callbacks never run concurrently. DDS listener threads post() work
 // here; a subscription that opted in may instead run_if_idle() on the delivering thread,
 // still one callback at a time. Tests drive it deterministically with spin_some().
+//
+// Waiting is spin-then-block: right after a spin_once() that ran work, the thread polls for
+// new work for up to spin_budget() (yielding the CPU between polls) before it blocks on the
+// condition variable, so a burst of samples is handed over without a futex wake-up per sample
+// and post() skips notify_one() while the thread is not blocked. An idle executor blocks at
+// once: the spin follows work, never runs continuously (its cost is at most one budget per
+// wake-up). The spin ends early at the next timer's due time, so it delays no timer.
 
 #include <harc/runtime/clock.hpp>
 
@@ -26,6 +33,9 @@ class Executor {
     double callback_max_ms = 0.0;
     uint64_t queue_depth = 0;
   };
+
+  /// Default spin budget after work (measured in docs/benchmarks.md, "#18 latency").
+  static constexpr std::chrono::microseconds kDefaultSpinBudget{30};
 
   Executor();
   ~Executor();
@@ -61,6 +71,10 @@ class Executor {
   bool stopped() const { return stop_.load(); }
   /// Wakes a waiting spin (a simulated clock moved, or stop requested).
   void wake();
+  /// How long spin_once() polls for new work after running some, before blocking; 0: block
+  /// at once. Set before spinning starts (the container sets ContextOptions::executor_spin).
+  void set_spin_budget(std::chrono::microseconds budget) { spin_budget_ = budget; }
+  std::chrono::microseconds spin_budget() const { return spin_budget_; }
 
   Stats take_stats();
 
@@ -74,6 +88,7 @@ class Executor {
   size_t run_ready();
   void record(std::chrono::steady_clock::duration took);
   std::chrono::steady_clock::duration time_to_next_timer_locked() const;
+  void spin_for_work(Duration max_wait);
 
   mutable std::mutex mutex_;
   std::condition_variable cv_;
@@ -82,6 +97,10 @@ class Executor {
   int next_timer_id_ = 0;
   std::atomic<bool> stop_{false};
   bool woken_ = false;
+  int blocked_ = 0;                    // threads waiting on cv_ (post() must notify)
+  std::atomic<bool> has_work_{false};  // queue_ is not empty (polled without the mutex)
+  std::atomic<bool> ran_work_{false};  // the last spin_once() ran callbacks: spin next time
+  std::chrono::microseconds spin_budget_ = kDefaultSpinBudget;
   std::mutex running_;                     // held while callbacks run: one thread at a time
   std::atomic<std::thread::id> runner_{};  // the thread holding running_ (re-entry check)
   std::atomic<bool> run_if_idle_allowed_{false};
