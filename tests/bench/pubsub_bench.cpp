@@ -9,8 +9,8 @@
 //                                                       64 B and 4 KiB, with the one-way rows
 //   pubsub_bench --throughput [--quick] ...              64 B across two processes, paced and
 //                                                       as fast as the writer goes
-//   --no-spin   harc's executors block at once (ContextOptions::executor_spin = 0), for a
-//               side-by-side run against the default spin-then-block wait.
+//   --spin-compare  adds `harc-nospin`: the default hand-over with the executor's
+//               spin-then-block wait off (ContextOptions::executor_spin = 0), interleaved.
 //   --impl NAME only this implementation (for profiling one case; ratios then read 0).
 // Each case runs N rounds (default 3), the implementations interleaved within a round so that
 // machine noise hits all of them alike; the table reports the median round (by p50).
@@ -80,9 +80,14 @@ const std::string kPing = "/bench";
 const std::string kPong = "/bench_pong";
 // `harc`: the subscription callback runs on the component's executor (the default);
 // `harc-inline`: SubscriptionOptions::inline_when_idle, on the DDS thread when idle.
+// `harc-nospin` (--spin-compare): `harc` with ContextOptions::executor_spin = 0.
 const std::string kHarcInline = "harc-inline";
-const std::vector<std::string> kImpls = {"dds", "cyclone", "harc", "harc-inline", "zmq"};
-bool is_harc(const std::string& impl) { return impl == "harc" || impl == kHarcInline; }
+const std::string kHarcNoSpin = "harc-nospin";
+const std::vector<std::string> kReported = {"harc", "harc-nospin", "harc-inline",
+                                            "dds",  "cyclone",     "zmq"};
+bool is_harc(const std::string& impl) {
+  return impl == "harc" || impl == kHarcInline || impl == kHarcNoSpin;
+}
 
 enum class Mode { kSame, kTwoProcess, kRoundTrip };
 const char* mode_name(Mode m) {
@@ -394,13 +399,12 @@ class ZmqLink final : public Link {
 /// Builds `impl`'s link; harc's Context is created here and kept in `ctx`.
 std::unique_ptr<Link> make_link(const Spec& s, const std::string& out, const std::string& in,
                                 const std::string& zmq_out, const std::string& zmq_in,
-                                SampleFn on_sample, std::unique_ptr<harc::Context>& ctx,
-                                bool spin) {
+                                SampleFn on_sample, std::unique_ptr<harc::Context>& ctx) {
   if (is_harc(s.impl)) {
     harc::ContextOptions o;
     o.domain_id = s.domain;
     o.process_name = "bench";
-    if (!spin) o.executor_spin = std::chrono::microseconds(0);
+    if (s.impl == kHarcNoSpin) o.executor_spin = std::chrono::microseconds(0);
     ctx = std::make_unique<harc::Context>(o);
     return std::make_unique<HarcLink>(*ctx, s.impl == kHarcInline, out, in, s.size,
                                       std::move(on_sample));
@@ -437,7 +441,7 @@ void pace(const Spec& s, Link& link, const std::function<bool()>& ready) {
 
 /// Runs the publisher (one-way) or pinger (round trip) here; the subscriber in this process
 /// (kSame) or in a child process running `self --role ...`.
-Result run_case(const Spec& s, const std::string& self, bool spin) {
+Result run_case(const Spec& s, const std::string& self) {
   pid_t child = -1;
   int pipe_fd[2] = {-1, -1};
   std::atomic<bool> child_ready{false};
@@ -449,7 +453,7 @@ Result run_case(const Spec& s, const std::string& self, bool spin) {
       close(pipe_fd[0]);
       execl(self.c_str(), self.c_str(), "--role", s.mode == Mode::kRoundTrip ? "pong" : "sub",
             s.impl.c_str(), std::to_string(s.size).c_str(), std::to_string(s.count).c_str(),
-            std::to_string(s.domain).c_str(), std::to_string(s.port).c_str(), spin ? "1" : "0",
+            std::to_string(s.domain).c_str(), std::to_string(s.port).c_str(),
             static_cast<char*>(nullptr));
       _exit(127);
     }
@@ -464,13 +468,11 @@ Result run_case(const Spec& s, const std::string& self, bool spin) {
   switch (s.mode) {
     case Mode::kSame:
       link = make_link(s, kPing, kPing, "inproc://bench" + std::to_string(s.port),
-                       "inproc://bench" + std::to_string(s.port), record, ctx, spin);
+                       "inproc://bench" + std::to_string(s.port), record, ctx);
       break;
-    case Mode::kTwoProcess:
-      link = make_link(s, kPing, "", zmq_tcp(s.port), "", record, ctx, spin);
-      break;
+    case Mode::kTwoProcess: link = make_link(s, kPing, "", zmq_tcp(s.port), "", record, ctx); break;
     case Mode::kRoundTrip:
-      link = make_link(s, kPing, kPong, zmq_tcp(s.port), zmq_tcp(s.port + 1), record, ctx, spin);
+      link = make_link(s, kPing, kPong, zmq_tcp(s.port), zmq_tcp(s.port + 1), record, ctx);
       break;
   }
 
@@ -544,7 +546,7 @@ Result run_case(const Spec& s, const std::string& self, bool spin) {
 }
 
 /// The child: a one-way subscriber ("sub") or an echoing ponger ("pong").
-int run_child(const Spec& s, bool pong, bool spin) {
+int run_child(const Spec& s, bool pong) {
   std::unique_ptr<harc::Context> ctx;
   Recorder recorder;
   std::atomic<uint64_t> last_seq{0};
@@ -559,8 +561,8 @@ int run_child(const Spec& s, bool pong, bool spin) {
     recorder.on_sample(seq, sent);
   };
   std::unique_ptr<Link> link =
-      pong ? make_link(s, kPong, kPing, zmq_tcp(s.port + 1), zmq_tcp(s.port), handle, ctx, spin)
-           : make_link(s, "", kPing, "", zmq_tcp(s.port), handle, ctx, spin);
+      pong ? make_link(s, kPong, kPing, zmq_tcp(s.port + 1), zmq_tcp(s.port), handle, ctx)
+           : make_link(s, "", kPing, "", zmq_tcp(s.port), handle, ctx);
   self = link.get();
   const auto t0 = std::chrono::steady_clock::now();
   while (!link->matched() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
@@ -634,16 +636,16 @@ std::vector<Load> loads_for(const std::string& what, bool quick) {
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.size() == 8 && args[0] == "--role") {
+  if (args.size() == 7 && args[0] == "--role") {
     Spec s;
     s.impl = args[2];
     s.size = std::stoul(args[3]);
     s.count = std::stoull(args[4]);
     s.domain = std::stoi(args[5]);
     s.port = std::stoi(args[6]);
-    return run_child(s, args[1] == "pong", args[7] == "1");
+    return run_child(s, args[1] == "pong");
   }
-  bool quick = false, spin = true;
+  bool quick = false, spin_compare = false;
   std::string what = "one-way", only;
   int rounds = 3;
   std::string json_path;
@@ -651,7 +653,7 @@ int main(int argc, char** argv) {
     if (args[i] == "--quick") quick = true;
     else if (args[i] == "--round-trip") what = "round-trip";
     else if (args[i] == "--throughput") what = "throughput";
-    else if (args[i] == "--no-spin") spin = false;
+    else if (args[i] == "--spin-compare") spin_compare = true;
     else if (args[i] == "--impl" && i + 1 < args.size()) only = args[++i];
     else if (args[i] == "--rounds" && i + 1 < args.size())
       rounds = std::max(1, std::stoi(args[++i]));
@@ -659,7 +661,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: pubsub_bench [--round-trip|--throughput] [--quick] [--rounds N] "
-                   "[--no-spin] [--impl NAME] [--json FILE]\n");
+                   "[--spin-compare] [--impl NAME] [--json FILE]\n");
       return 2;
     }
   }
@@ -667,10 +669,11 @@ int main(int argc, char** argv) {
   if (readlink("/proc/self/exe", exe, sizeof(exe) - 1) <= 0) return 1;
   std::ostringstream json;
   json << "[\n";
-  std::printf("executor spin: %s\n", spin ? "default" : "off (--no-spin)");
   std::printf("%-11s %-6s %6s %-10s %8s %8s %6s %7s %10s %6s %7s %7s %7s %7s\n", "impl", "size",
               "rate", "mode", "p50_us", "p99_us", "lost", "hodrop", "recv_hz", "cpu", "p50/dds",
               "p99/dds", "p50/cyc", "p99/cyc");
+  std::vector<std::string> impls = {"dds", "cyclone", "harc", "harc-inline", "zmq"};
+  if (spin_compare) impls.insert(impls.begin() + 3, kHarcNoSpin);
   int base_domain = 60 + getpid() % 40;
   int port = 42000 + (getpid() % 500) * 2;
   bool first = true;
@@ -678,11 +681,11 @@ int main(int argc, char** argv) {
     std::map<Mode, std::map<std::string, std::vector<Result>>> runs;
     for (int round = 0; round < rounds; ++round) {
       for (const Mode mode : load.modes) {
-        for (const std::string& impl : kImpls) {
+        for (const std::string& impl : impls) {
           if (!only.empty() && impl != only) continue;
           Spec s{impl, mode, load.size, load.count, load.rate, base_domain++ % 200, port};
           port += 2;
-          runs[mode][impl].push_back(run_case(s, exe, spin));
+          runs[mode][impl].push_back(run_case(s, exe));
         }
       }
     }
@@ -709,7 +712,7 @@ int main(int argc, char** argv) {
       const Result& d = find("dds");
       const Result& c = find("cyclone");
       auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
-      for (const std::string impl : {"harc", "harc-inline", "dds", "cyclone", "zmq"}) {
+      for (const std::string& impl : kReported) {
         if (results.count(impl) == 0) continue;
         const Result& r = find(impl);
         const uint64_t lost = r.sent - std::min(r.sent, r.received);
@@ -723,8 +726,7 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
         json << (first ? "" : ",\n") << "  {\"impl\": \"" << impl << "\", \"size\": " << load.size
              << ", \"rate_hz\": " << load.rate << ", \"mode\": \"" << mode_name(mode)
-             << "\", \"executor_spin\": " << (spin ? "true" : "false") << ", \"p50_us\": " << r.p50
-             << ", \"p99_us\": " << r.p99 << ", \"sent\": " << r.sent
+             << "\", \"p50_us\": " << r.p50 << ", \"p99_us\": " << r.p99 << ", \"sent\": " << r.sent
              << ", \"received\": " << r.received << ", \"handover_dropped\": " << r.handover_dropped
              << ", \"recv_rate_hz\": " << r.rate_hz << ", \"child_cpu_ms_per_s\": " << r.cpu_ms
              << ", \"p50_ratio_to_dds\": " << ratio(r.p50, d.p50)
