@@ -9,9 +9,10 @@
 //                                                       64 B and 4 KiB, with the one-way rows
 //   pubsub_bench --throughput [--quick] ...              64 B across two processes, paced and
 //                                                       as fast as the writer goes
-//   --spin-compare  adds `harc-nospin`: the default hand-over with the executor's
-//               spin-then-block wait off (ContextOptions::executor_spin = 0), interleaved.
-//   --impl NAME only this implementation (for profiling one case; ratios then read 0).
+//   --spin-compare  adds `harc-spin`: the default hand-over with the executor's
+//               spin-then-block wait on (executor_spin = Executor::kSpinBudget), interleaved.
+//   --impl NAME, --mode NAME (same | 2-proc | round-trip), --count N   only this case and N
+//               measured samples per load (for profiling one case; missing ratios read 0).
 // Each case runs N rounds (default 3), the implementations interleaved within a round so that
 // machine noise hits all of them alike; the table reports the median round (by p50).
 // One-way latency runs from the publisher's steady clock to the subscriber's (one host, so the
@@ -80,13 +81,13 @@ const std::string kPing = "/bench";
 const std::string kPong = "/bench_pong";
 // `harc`: the subscription callback runs on the component's executor (the default);
 // `harc-inline`: SubscriptionOptions::inline_when_idle, on the DDS thread when idle.
-// `harc-nospin` (--spin-compare): `harc` with ContextOptions::executor_spin = 0.
+// `harc-spin` (--spin-compare): `harc` with ContextOptions::executor_spin = kSpinBudget.
 const std::string kHarcInline = "harc-inline";
-const std::string kHarcNoSpin = "harc-nospin";
-const std::vector<std::string> kReported = {"harc", "harc-nospin", "harc-inline",
-                                            "dds",  "cyclone",     "zmq"};
+const std::string kHarcSpin = "harc-spin";
+const std::vector<std::string> kReported = {"harc", "harc-spin", "harc-inline",
+                                            "dds",  "cyclone",   "zmq"};
 bool is_harc(const std::string& impl) {
-  return impl == "harc" || impl == kHarcInline || impl == kHarcNoSpin;
+  return impl == "harc" || impl == kHarcInline || impl == kHarcSpin;
 }
 
 enum class Mode { kSame, kTwoProcess, kRoundTrip };
@@ -404,7 +405,7 @@ std::unique_ptr<Link> make_link(const Spec& s, const std::string& out, const std
     harc::ContextOptions o;
     o.domain_id = s.domain;
     o.process_name = "bench";
-    if (s.impl == kHarcNoSpin) o.executor_spin = std::chrono::microseconds(0);
+    if (s.impl == kHarcSpin) o.executor_spin = harc::Executor::kSpinBudget;
     ctx = std::make_unique<harc::Context>(o);
     return std::make_unique<HarcLink>(*ctx, s.impl == kHarcInline, out, in, s.size,
                                       std::move(on_sample));
@@ -646,7 +647,8 @@ int main(int argc, char** argv) {
     return run_child(s, args[1] == "pong");
   }
   bool quick = false, spin_compare = false;
-  std::string what = "one-way", only;
+  std::string what = "one-way", only, only_mode;
+  uint64_t count_override = 0;
   int rounds = 3;
   std::string json_path;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -655,13 +657,16 @@ int main(int argc, char** argv) {
     else if (args[i] == "--throughput") what = "throughput";
     else if (args[i] == "--spin-compare") spin_compare = true;
     else if (args[i] == "--impl" && i + 1 < args.size()) only = args[++i];
+    else if (args[i] == "--mode" && i + 1 < args.size()) only_mode = args[++i];
+    else if (args[i] == "--count" && i + 1 < args.size())
+      count_override = std::max<uint64_t>(1, std::stoull(args[++i]));
     else if (args[i] == "--rounds" && i + 1 < args.size())
       rounds = std::max(1, std::stoi(args[++i]));
     else if (args[i] == "--json" && i + 1 < args.size()) json_path = args[++i];
     else {
       std::fprintf(stderr,
                    "usage: pubsub_bench [--round-trip|--throughput] [--quick] [--rounds N] "
-                   "[--spin-compare] [--impl NAME] [--json FILE]\n");
+                   "[--spin-compare] [--impl NAME] [--mode NAME] [--count N] [--json FILE]\n");
       return 2;
     }
   }
@@ -673,11 +678,18 @@ int main(int argc, char** argv) {
               "rate", "mode", "p50_us", "p99_us", "lost", "hodrop", "recv_hz", "cpu", "p50/dds",
               "p99/dds", "p50/cyc", "p99/cyc");
   std::vector<std::string> impls = {"dds", "cyclone", "harc", "harc-inline", "zmq"};
-  if (spin_compare) impls.insert(impls.begin() + 3, kHarcNoSpin);
+  if (spin_compare) impls.insert(impls.begin() + 3, kHarcSpin);
   int base_domain = 60 + getpid() % 40;
   int port = 42000 + (getpid() % 500) * 2;
   bool first = true;
-  for (const auto& load : loads_for(what, quick)) {
+  for (auto load : loads_for(what, quick)) {
+    if (count_override > 0) load.count = count_override;
+    if (!only_mode.empty()) {
+      std::vector<Mode> kept;
+      for (const Mode m : load.modes)
+        if (mode_name(m) == only_mode) kept.push_back(m);
+      load.modes = kept;
+    }
     std::map<Mode, std::map<std::string, std::vector<Result>>> runs;
     for (int round = 0; round < rounds; ++round) {
       for (const Mode mode : load.modes) {

@@ -4,12 +4,12 @@
 // here; a subscription that opted in may instead run_if_idle() on the delivering thread,
 // still one callback at a time. Tests drive it deterministically with spin_some().
 //
-// Waiting is spin-then-block: right after a spin_once() that ran work, the thread polls for
-// new work for up to spin_budget() (yielding the CPU between polls) before it blocks on the
-// condition variable, so a burst of samples is handed over without a futex wake-up per sample
-// and post() skips notify_one() while the thread is not blocked. An idle executor blocks at
-// once: the spin follows work, never runs continuously (its cost is at most one budget per
-// wake-up). The spin ends early at the next timer's due time, so it delays no timer.
+// Waiting may be spin-then-block (off by default, kDefaultSpinBudget): right after a spin_once()
+// that ran work, the thread polls for new work for up to spin_budget() (yielding the CPU between
+// polls) before it blocks on the condition variable, so a burst of samples is handed over without a
+// futex wake-up per sample and post() skips notify_one() while the thread is not blocked. An idle
+// executor blocks at once: the spin follows work, never runs continuously (its cost is at most one
+// budget per wake-up). The spin ends early at the next timer's due time, so it delays no timer.
 
 #include <harc/runtime/clock.hpp>
 
@@ -34,8 +34,13 @@ class Executor {
     uint64_t queue_depth = 0;
   };
 
-  /// Default spin budget after work (measured in docs/benchmarks.md, "#18 latency").
-  static constexpr std::chrono::microseconds kDefaultSpinBudget{30};
+  /// The spin budget to enable (ContextOptions::executor_spin, $HARC_EXECUTOR_SPIN_US) for a
+  /// consumer of back-to-back bursts; pubsub_bench --spin-compare measures it as `harc-spin`.
+  static constexpr std::chrono::microseconds kSpinBudget{30};
+  /// Off by default: measured (docs/benchmarks.md, "#18 latency"; loaded 2-core machine) no
+  /// gain at 1 kHz, where the next sample is 1 ms away, and 3x the hand-over drops at 10 and
+  /// 30 kHz, where the spinning thread takes CPU the DDS receive thread needs.
+  static constexpr std::chrono::microseconds kDefaultSpinBudget{0};
 
   Executor();
   ~Executor();
