@@ -551,10 +551,11 @@ int run_child(const Spec& s, bool pong) {
   std::unique_ptr<harc::Context> ctx;
   Recorder recorder;
   std::atomic<uint64_t> last_seq{0};
-  Link* self = nullptr;
+  std::atomic<Link*> self{nullptr};  // a zmq probe may arrive before make_link returns
   const SampleFn handle = [&](uint64_t seq, int64_t sent) {
-    if (pong) {
-      self->send(seq, sent);
+    Link* echo = self.load();
+    if (pong && echo != nullptr) {
+      echo->send(seq, sent);
       uint64_t prev = last_seq.load();
       while (seq > prev && !last_seq.compare_exchange_weak(prev, seq)) {
       }
@@ -564,7 +565,7 @@ int run_child(const Spec& s, bool pong) {
   std::unique_ptr<Link> link =
       pong ? make_link(s, kPong, kPing, zmq_tcp(s.port + 1), zmq_tcp(s.port), handle, ctx)
            : make_link(s, "", kPing, "", zmq_tcp(s.port), handle, ctx);
-  self = link.get();
+  self.store(link.get());
   const auto t0 = std::chrono::steady_clock::now();
   while (!link->matched() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

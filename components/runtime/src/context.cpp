@@ -113,8 +113,14 @@ class ClockListener final : public fdds::DataReaderListener {
   SimClock& clock_;
 };
 
-/// Explicit budget, else $HARC_EXECUTOR_SPIN_US, else the default; at most 1 ms (a longer
-/// spin buys nothing at control rates and costs a core).
+}  // namespace
+
+struct SimClockFeed {
+  std::unique_ptr<ClockListener> listener;
+  fdds::DataReader* reader = nullptr;
+  fdds::Topic* topic = nullptr;
+};
+
 std::chrono::microseconds resolve_executor_spin(std::optional<std::chrono::microseconds> spin) {
   constexpr long long kMaxUs = 1000;
   std::string source = "executor_spin";
@@ -134,14 +140,6 @@ std::chrono::microseconds resolve_executor_spin(std::optional<std::chrono::micro
                       " us out of range [0, " + std::to_string(kMaxUs) + "]");
   return *spin;
 }
-
-}  // namespace
-
-struct SimClockFeed {
-  std::unique_ptr<ClockListener> listener;
-  fdds::DataReader* reader = nullptr;
-  fdds::Topic* topic = nullptr;
-};
 
 Context::Context(ContextOptions options)
     : domain_id_(resolve_domain_id(options.domain_id)),

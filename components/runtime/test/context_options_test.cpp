@@ -32,5 +32,28 @@ TEST(ShmSegment, BadValuesAreConfigErrorsNamingTheSource) {
   EXPECT_THROW(resolve_shm_segment_bytes(size_t{1000}), ConfigError);
 }
 
+TEST(ExecutorSpin, ExplicitThenEnvironmentThenDefault) {
+  unsetenv("HARC_EXECUTOR_SPIN_US");
+  EXPECT_EQ(resolve_executor_spin(std::nullopt), Executor::kDefaultSpinBudget);
+  setenv("HARC_EXECUTOR_SPIN_US", "30", 1);
+  EXPECT_EQ(resolve_executor_spin(std::nullopt).count(), 30);
+  EXPECT_EQ(resolve_executor_spin(std::chrono::microseconds(0)).count(), 0);  // explicit wins
+  unsetenv("HARC_EXECUTOR_SPIN_US");
+}
+
+TEST(ExecutorSpin, BadValuesAreConfigErrorsNamingTheSource) {
+  for (const char* bad : {"fast", "30us", "-1", "1001"}) {
+    setenv("HARC_EXECUTOR_SPIN_US", bad, 1);
+    try {
+      resolve_executor_spin(std::nullopt);
+      ADD_FAILURE() << "accepted HARC_EXECUTOR_SPIN_US=" << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("HARC_EXECUTOR_SPIN_US"), std::string::npos) << e.what();
+    }
+  }
+  unsetenv("HARC_EXECUTOR_SPIN_US");
+  EXPECT_THROW(resolve_executor_spin(std::chrono::microseconds(5000)), ConfigError);
+}
+
 }  // namespace
 }  // namespace harc

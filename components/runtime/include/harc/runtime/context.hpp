@@ -52,6 +52,11 @@ struct ContextOptions {
   std::optional<std::chrono::microseconds> executor_spin;
 };
 
+/// ContextOptions::executor_spin resolved: explicit, else $HARC_EXECUTOR_SPIN_US, else
+/// Executor::kDefaultSpinBudget. Throws ConfigError (naming the source) for a value that is not
+/// an integer or lies outside [0, 1000] us (a longer spin buys nothing and costs a core).
+std::chrono::microseconds resolve_executor_spin(std::optional<std::chrono::microseconds> spin);
+
 class Context {
  public:
   /// Creates the participant. Throws ConfigError (bad domain, profile) or DdsError.
