@@ -139,7 +139,7 @@ MethodSummary evaluate(const Forecaster& method, const Dataset& data, int every,
   double nll_sum = 0;
   MethodSummary s;
   s.method = method.name();
-  std::vector<double> all, a05, a1, a2, best, ms;
+  std::vector<double> all, a04, a05, a1, a2, best, ms;
   int top_best = 0;
   for (std::size_t i = 0; i < data.windows.size(); i += static_cast<std::size_t>(every)) {
     const WindowRef& w = data.windows[i];
@@ -153,6 +153,7 @@ MethodSummary evaluate(const Forecaster& method, const Dataset& data, int every,
     auto push_if = [](std::vector<double>& v, double x) {
       if (std::isfinite(x)) v.push_back(x);
     };
+    push_if(a04, window_mpjpe(f.mean, data, w, 11, 11));
     push_if(a05, window_mpjpe(f.mean, data, w, 14, 14));
     push_if(a1, window_mpjpe(f.mean, data, w, 29, 29));
     push_if(a2, window_mpjpe(f.mean, data, w, 59, 59));
@@ -183,6 +184,7 @@ MethodSummary evaluate(const Forecaster& method, const Dataset& data, int every,
   s.std_mm = std::sqrt(var / static_cast<double>(all.size()));
   s.p5_mm = 1000 * quantile(all, 0.05);
   s.p95_mm = 1000 * quantile(all, 0.95);
+  s.at_0_4s_mm = 1000 * mean(a04);
   s.at_0_5s_mm = 1000 * mean(a05);
   s.at_1s_mm = 1000 * mean(a1);
   s.at_2s_mm = 1000 * mean(a2);
@@ -214,9 +216,11 @@ DampedVelocity tune_damped_velocity(const Dataset& val, int every, std::string* 
 
 std::string format_table(const std::vector<MethodSummary>& rows) {
   std::ostringstream o;
-  o << "| method | windows | MPJPE mm | 95 % CI (subjects) | std | p5 | p95 | @0.5 s | @1 s | @2 s "
+  o << "| method | windows | MPJPE mm | 95 % CI (subjects) | std | p5 | p95 | @0.4 s | @0.5 s | @1 "
+       "s "
+       "| @2 s "
        "| K | best-of-K | NLL | top = closest | p50 ms | p99 ms |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[640], ci[64], nll[32];
   for (const auto& r : rows) {
     if (r.ci_hi_mm > 0) std::snprintf(ci, sizeof ci, "%.1f–%.1f", r.ci_lo_mm, r.ci_hi_mm);
@@ -225,11 +229,11 @@ std::string format_table(const std::vector<MethodSummary>& rows) {
     else std::snprintf(nll, sizeof nll, "–");
     std::snprintf(
         buf, sizeof buf,
-        "| %s | %d | %.1f | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %.1f | %s "
+        "| %s | %d | %.1f | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %.1f | %s "
         "| %.0f %% | %.3f | %.3f |\n",
-        r.method.c_str(), r.windows, r.mean_mm, ci, r.std_mm, r.p5_mm, r.p95_mm, r.at_0_5s_mm,
-        r.at_1s_mm, r.at_2s_mm, r.hypotheses, r.best_of_k_mm, nll, 100 * r.top_is_closest, r.p50_ms,
-        r.p99_ms);
+        r.method.c_str(), r.windows, r.mean_mm, ci, r.std_mm, r.p5_mm, r.p95_mm, r.at_0_4s_mm,
+        r.at_0_5s_mm, r.at_1s_mm, r.at_2s_mm, r.hypotheses, r.best_of_k_mm, nll,
+        100 * r.top_is_closest, r.p50_ms, r.p99_ms);
     o << buf;
   }
   return o.str();

@@ -3,7 +3,8 @@
 // multi-hypothesis scores and inference time.
 //   MPJPE (thesis Eq. 5.1) of a window = mean over future frames and tracked joints of the
 //   Euclidean error; the table reports its mean, std, 5th and 95th percentiles over windows,
-//   in mm. "@0.5 s / 1 s / 2 s" are the errors of frames 15, 30 and 60 alone.
+//   in mm. "@0.4 s / 0.5 s / 1 s / 2 s" (the per-horizon curve) are the errors of future
+//   frames 12, 15, 30 and 60 alone.
 //   Mixture NLL: −(1/n) log Σ_k p_k Π_{t,j} N(truth_tj | hyp_k,tj, σ_t² I₃) over the n tracked
 //   joint-frames of a window, nats per joint-frame, with σ_t given per horizon frame (the
 //   evaluator uses zero velocity's RMS error at t on the validation subjects, the same σ for
@@ -23,7 +24,7 @@ struct MethodSummary {
   int windows = 0;
   int hypotheses = 1;
   double mean_mm = 0, std_mm = 0, p5_mm = 0, p95_mm = 0;
-  double at_0_5s_mm = 0, at_1s_mm = 0, at_2s_mm = 0;
+  double at_0_4s_mm = 0, at_0_5s_mm = 0, at_1s_mm = 0, at_2s_mm = 0;
   double best_of_k_mm = 0;    ///< mean over windows of the best hypothesis's MPJPE
   double top_is_closest = 0;  ///< fraction of windows whose most probable hypothesis is the best
   double p50_ms = 0, p99_ms = 0;      ///< predict() wall time
