@@ -8,7 +8,7 @@ harc_library(harc_skeleton ALIAS harc::skeleton
           src/synthetic_workcell.cpp src/dataset.cpp src/baselines.cpp
           src/pca.cpp src/gmm.cpp src/dtw.cpp src/gmr.cpp src/dct.cpp src/segmentation.cpp
           src/gmm_forecaster.cpp src/evaluation.cpp src/online.cpp src/knn.cpp
-          src/guarded_forecaster.cpp
+          src/guarded_forecaster.cpp src/gesture_forecaster.cpp
   DEPS Eigen3::Eigen)
 # -O3 for the dense maths. Not -march=native: Eigen's alignment (and so its allocation ABI)
 # depends on the instruction set, and this library's objects are freed by code compiled

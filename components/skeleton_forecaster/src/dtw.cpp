@@ -164,4 +164,90 @@ DtwKMeansResult dtw_kmeans(const std::vector<Series>& series, int k, int iterati
   return r;
 }
 
+int dtw_band_for(int na, int nb, double fraction) {
+  if (!(fraction > 0) || !std::isfinite(fraction))
+    throw SkeletonError("DTW: band fraction must be > 0");
+  return std::max(1, static_cast<int>(std::ceil(fraction * std::max(na, nb))));
+}
+
+double dtw_normalised(const Series& a, const Series& b, double band_fraction) {
+  const int na = static_cast<int>(a.rows()), nb = static_cast<int>(b.rows());
+  return dtw_distance(a, b, dtw_band_for(na, nb, band_fraction)) / (na + nb);
+}
+
+DtwKMedoidsResult dtw_kmedoids(const std::vector<Series>& series, int k, int iterations,
+                               double band_fraction, std::mt19937_64& rng, int medoid_sample) {
+  const int n = static_cast<int>(series.size());
+  if (k < 1 || n < k)
+    throw SkeletonError("DTW k-medoids: " + std::to_string(n) + " series for " + std::to_string(k) +
+                        " clusters");
+  for (const auto& s : series) check(s, series.front());
+  auto dist = [&](int i, int j) {
+    return dtw_normalised(series[static_cast<std::size_t>(i)], series[static_cast<std::size_t>(j)],
+                          band_fraction);
+  };
+  DtwKMedoidsResult r;
+  // k-means++ seeding: each next medoid drawn with probability ∝ squared distance
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  r.medoids.push_back(pick(rng));
+  std::vector<double> d2(static_cast<std::size_t>(n), kInf);
+  while (static_cast<int>(r.medoids.size()) < k) {
+    double total = 0;
+    for (int i = 0; i < n; ++i) {
+      d2[static_cast<std::size_t>(i)] =
+          std::min(d2[static_cast<std::size_t>(i)], std::pow(dist(i, r.medoids.back()), 2));
+      total += d2[static_cast<std::size_t>(i)];
+    }
+    int chosen = pick(rng);
+    if (total > 0) {
+      double u = std::uniform_real_distribution<double>(0.0, total)(rng);
+      for (int i = 0; i < n; ++i)
+        if ((u -= d2[static_cast<std::size_t>(i)]) <= 0) {
+          chosen = i;
+          break;
+        }
+    }
+    r.medoids.push_back(chosen);
+  }
+  r.labels.assign(static_cast<std::size_t>(n), -1);
+  auto assign = [&] {  // @return whether any label changed
+    bool changed = false;
+    r.inertia = 0;
+    for (int i = 0; i < n; ++i) {
+      double best = kInf;
+      int bl = 0;
+      for (int c = 0; c < k; ++c) {
+        const double d = dist(i, r.medoids[static_cast<std::size_t>(c)]);
+        if (d < best) best = d, bl = c;
+      }
+      changed |= r.labels[static_cast<std::size_t>(i)] != bl;
+      r.labels[static_cast<std::size_t>(i)] = bl;
+      r.inertia += best;
+    }
+    return changed;
+  };
+  assign();
+  for (int it = 0; it < iterations; ++it) {
+    r.iterations = it + 1;
+    // medoid update over a bounded sample of each cluster's members
+    for (int c = 0; c < k; ++c) {
+      std::vector<int> members;
+      for (int i = 0; i < n; ++i)
+        if (r.labels[static_cast<std::size_t>(i)] == c) members.push_back(i);
+      if (members.empty()) continue;
+      std::shuffle(members.begin(), members.end(), rng);
+      if (static_cast<int>(members.size()) > medoid_sample)
+        members.resize(static_cast<std::size_t>(medoid_sample));
+      double best = kInf;
+      for (int cand : members) {
+        double sum = 0;
+        for (int m : members) sum += m == cand ? 0.0 : dist(cand, m);
+        if (sum < best) best = sum, r.medoids[static_cast<std::size_t>(c)] = cand;
+      }
+    }
+    if (!assign()) break;
+  }
+  return r;
+}
+
 }  // namespace harc::skeleton

@@ -37,14 +37,18 @@ std::vector<double> hand_speed(const std::vector<Pose>& poses, double fps, doubl
 
 std::vector<Segment> segment_by_hand_speed(const std::vector<Pose>& poses, double fps,
                                            const SegmentationConfig& cfg) {
+  if (!(cfg.rearm_speed >= cfg.pause_speed))
+    throw SkeletonError("segmentation: rearm_speed must be >= pause_speed");
   const std::vector<double> v = hand_speed(poses, fps, cfg.smoothing_s);
   const int n = static_cast<int>(v.size());
   std::vector<int> cuts;
   const int min_gap = static_cast<int>(std::lround(cfg.min_segment_s * fps));
   double run_left = n > 0 ? v[0] : 0.0;  // highest speed since the last boundary
+  bool armed = true;  // hysteresis: after a boundary, the next needs speed > rearm_speed first
   for (int i = 1; i + 1 < n; ++i) {
     const double x = v[static_cast<std::size_t>(i)];
     run_left = std::max(run_left, x);
+    if (x > cfg.rearm_speed) armed = true;
     if (!(x <= v[static_cast<std::size_t>(i - 1)] && x < v[static_cast<std::size_t>(i + 1)]))
       continue;
     double run_right = x;  // highest speed before the next, deeper valley
@@ -56,8 +60,9 @@ std::vector<Segment> segment_by_hand_speed(const std::vector<Pose>& poses, doubl
     if (!pause && !dip) continue;
     if (!cuts.empty() && i - cuts.back() < min_gap) {
       if (x < v[static_cast<std::size_t>(cuts.back())]) cuts.back() = i;
-    } else if (i >= min_gap && n - i >= min_gap) {
+    } else if (armed && i >= min_gap && n - i >= min_gap) {
       cuts.push_back(i);
+      armed = false;
     }
     run_left = x;
   }

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "harc/skeleton/error.hpp"
 
 using namespace harc::skeleton;
@@ -72,6 +75,55 @@ TEST(Dtw, DtwKMeansGroupsOnePathAtTwoSpeeds) {
   const auto r = dtw_kmeans(s, 2, 10, 6, rng);
   for (std::size_t i = 1; i < s.size(); ++i)
     EXPECT_EQ(r.labels[i] == r.labels[0], shape[i] == shape[0]) << i;
+}
+
+namespace {
+// A 3-D curve sampled at n frames with the time warp u = s − a·sin(2πs) (monotone for a < 0.16).
+Series curve(int n, double warp, int kind = 0) {
+  Series x(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double s = static_cast<double>(i) / (n - 1);
+    const double u = s - warp * std::sin(2 * 3.14159265358979 * s);
+    if (kind == 0) x.row(i) << std::sin(3.14159265358979 * u), u * u, 0.5 * std::cos(2 * u);
+    else x.row(i) << u, 0.3 * std::sin(6 * u), -0.4 * u;
+  }
+  return x;
+}
+}  // namespace
+
+// The generator's speed spread: a copy 0.75 × and 1.35 × as long, non-uniformly warped, is at
+// DTW distance ≈ 0 under the 0.3 band; a lock-step comparison and another path are not.
+TEST(Dtw, ATimeWarpedCopyIsAtDistanceNearZero) {
+  const Series a = curve(40, 0.0);
+  double step = 0;  // mean distance between consecutive samples: the sampling's own error scale
+  for (Eigen::Index i = 1; i < a.rows(); ++i) step += (a.row(i) - a.row(i - 1)).norm();
+  step /= static_cast<double>(a.rows() - 1);
+  for (int n : {30, 54}) {
+    const Series b = curve(n, 0.12);
+    const double warped = dtw_normalised(a, b, 0.3);
+    EXPECT_LT(warped, 0.5 * step) << n << " frames: only the sampling's residual is left";
+    EXPECT_GT(dtw_normalised(a, b, 0.01), 2 * warped) << "a 1-frame band cannot follow the warp";
+    EXPECT_GT(dtw_normalised(a, curve(n, 0.0, 1), 0.3), 10 * warped) << "another path";
+  }
+  EXPECT_EQ(dtw_band_for(40, 54, 0.3), 17);
+  EXPECT_THROW(dtw_band_for(40, 54, 0.0), SkeletonError);
+}
+
+TEST(Dtw, KMedoidsGroupsVariableLengthGesturesByPath) {
+  std::mt19937_64 rng(3);
+  std::vector<Series> s;
+  std::vector<int> kind;
+  for (int rep = 0; rep < 12; ++rep)
+    for (int k = 0; k < 2; ++k) {
+      const int n = 20 + (rep * 7) % 17;  // 20…36 frames: the 0.75–1.35 × spread around 27
+      s.push_back(curve(n, 0.02 * (rep % 6), k));
+      kind.push_back(k);
+    }
+  const auto r = dtw_kmedoids(s, 2, 10, 0.3, rng);
+  ASSERT_EQ(r.medoids.size(), 2u);
+  for (std::size_t i = 1; i < s.size(); ++i)
+    EXPECT_EQ(r.labels[i] == r.labels[0], kind[i] == kind[0]) << i;
+  EXPECT_THROW(dtw_kmedoids(std::vector<Series>(1, s[0]), 2, 5, 0.3, rng), SkeletonError);
 }
 
 TEST(Dtw, RejectsMismatchedSeries) {

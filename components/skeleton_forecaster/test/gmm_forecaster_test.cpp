@@ -7,6 +7,7 @@
 
 #include "harc/skeleton/error.hpp"
 #include "harc/skeleton/evaluation.hpp"
+#include "harc/skeleton/gesture_forecaster.hpp"
 #include "harc/skeleton/guarded_forecaster.hpp"
 #include "harc/skeleton/knn.hpp"
 #include "harc/skeleton/synthetic.hpp"
@@ -270,4 +271,37 @@ TEST(GmmForecaster, BodyCentredFeaturesIgnoreTheCameraYaw) {
   c.canonical_yaw = false;  // without it the features see the turn
   const auto plain = GmmForecaster::train(data().train, c);
   EXPECT_GT((plain->input_features(h) - plain->input_features(turned.data())).norm(), 1e-3);
+}
+
+// Item 2 of issue 19: gestures cut by hand speed, DTW-clustered, one GMM/GMR per cluster.
+TEST(GestureForecaster, ClustersGesturesAndForecastsBetterThanConstantVelocity) {
+  const std::shared_ptr<const GmmForecaster> codec =
+      GmmForecaster::train(data().train, small_cfg(ClusterInit::kKMeans));
+  GestureForecasterConfig cfg;
+  cfg.clusters = 4;
+  cfg.components_per_cluster = 4;
+  cfg.max_gestures = 300;
+  cfg.em_iterations = 30;
+  GestureTrainReport rep;
+  const auto m = GestureForecaster::train(codec, data().train, cfg, &rep);
+  EXPECT_GT(rep.gestures, 20);
+  EXPECT_GT(rep.mean_gesture_s, 0.3);
+  ASSERT_EQ(rep.windows_per_cluster.size(), 4u);
+  EXPECT_GE(m->clusters(), 2);
+  const Forecast f = m->predict(data().test.history(data().test.windows[3]));
+  ASSERT_EQ(f.mean.size(), static_cast<std::size_t>(kHorizon));
+  ASSERT_EQ(f.hypotheses.size(), static_cast<std::size_t>(std::min(3, m->clusters())));
+  double sum = 0;
+  for (std::size_t k = 0; k < f.probabilities.size(); ++k) {
+    sum += f.probabilities[k];
+    if (k > 0) {
+      EXPECT_LE(f.probabilities[k], f.probabilities[k - 1]);
+    }
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+  const double gesture = evaluate(*m, data().test).mean_mm;
+  const double cv = evaluate(ConstantVelocity(3), data().test).mean_mm;
+  EXPECT_LT(gesture, cv) << "gesture " << gesture << " mm, constant velocity " << cv << " mm";
+  cfg.band_fraction = 0;
+  EXPECT_THROW(GestureForecaster::train(codec, data().train, cfg), SkeletonError);
 }

@@ -5,7 +5,10 @@
 // Every tuned baseline is tuned on the validation subjects only: constant-velocity span,
 // damped velocity (span × τ), kNN k. The NLL's σ_t is zero velocity's validation RMS error.
 //   skeleton_evaluate --gmm models/gmm_default.bin [--dct-mlp FILE] [--knn 1] [--default 1]
+//                     [--gesture 1] [--gesture-clusters 8] [--band-fraction 0.3]
 //                     [--ood-preset workcell|thesis] [--every 3] [data options]
+// --gesture 1 trains the gesture-clustered GMM/GMR (gesture_forecaster.hpp, thesis §5.3.1 at
+// full strength) on the training subjects with the --gmm model's features and scores it.
 // --default 1 adds the row "default": kDefaultMethod with the committed model, built exactly
 // as the skeleton_forecaster component builds it. --ood-preset P scores every method a second
 // time on the test subjects of generator preset P (motion the models were not trained on).
@@ -19,6 +22,7 @@
 #include "harc/skeleton/error.hpp"
 #include "harc/skeleton/evaluation.hpp"
 #include "harc/skeleton/forecaster_factory.hpp"
+#include "harc/skeleton/gesture_forecaster.hpp"
 #include "harc/skeleton/guarded_forecaster.hpp"
 #include "harc/skeleton/knn.hpp"
 
@@ -88,12 +92,15 @@ void score(const std::vector<Method>& methods, const Dataset& test, int every,
 }  // namespace
 
 static int run(const cli::Args& a) {
-  a.only(std::string("gmm,dct-mlp,knn,knn-stride,default,ood-preset,every,out,threads,stride,") +
+  a.only(std::string("gmm,dct-mlp,knn,knn-stride,gesture,gesture-clusters,gesture-components,"
+                     "band-fraction,default,ood-preset,every,out,threads,stride,") +
          cli::kDataOptions);
   if (a.has("help")) {
-    std::cout << "usage: skeleton_evaluate [--gmm FILE] [--dct-mlp FILE] [--knn 1] [--default 1] "
-                 "[--ood-preset thesis|workcell] [--every 3] [--out table.md] [--threads 1] "
-                 "[data options]\n";
+    std::cout
+        << "usage: skeleton_evaluate [--gmm FILE] [--dct-mlp FILE] [--knn 1] [--default 1] "
+           "[--gesture 1] [--gesture-clusters 8] [--gesture-components 12] [--band-fraction 0.3] "
+           "[--ood-preset thesis|workcell] [--every 3] [--out table.md] [--threads 1] "
+           "[data options]\n";
     return 0;
   }
   const Split split = cli::load_split(a);
@@ -127,8 +134,11 @@ static int run(const cli::Args& a) {
   if (a.has("gmm")) {
     gmm = GmmForecaster::load(a.str("gmm", ""));
     std::shared_ptr<KnnForecaster> knn;
+    const bool want_gesture = a.integer("gesture", 0) != 0;
+    const Dataset train = a.integer("knn", 0) || want_gesture
+                              ? make_dataset(split.train, a.integer("knn-stride", 4))
+                              : Dataset{};
     if (a.integer("knn", 0)) {
-      const Dataset train = make_dataset(split.train, a.integer("knn-stride", 4));
       knn = std::make_shared<KnnForecaster>(gmm, train, 1);
       int best_k = 1;
       double best_e = std::numeric_limits<double>::infinity();
@@ -143,13 +153,32 @@ static int run(const cli::Args& a) {
       methods.push_back({"knn (k " + std::to_string(best_k) + ")", knn});
     }
     methods.push_back({"gmm", gmm});
+    if (want_gesture) {
+      GestureForecasterConfig gc;
+      gc.clusters = a.integer("gesture-clusters", gc.clusters);
+      gc.components_per_cluster = a.integer("gesture-components", gc.components_per_cluster);
+      gc.band_fraction = a.num("band-fraction", gc.band_fraction);
+      GestureTrainReport rep;
+      std::shared_ptr<const GestureForecaster> g = GestureForecaster::train(gmm, train, gc, &rep);
+      std::cout << "gesture forecaster: " << rep.gestures << " gestures (mean "
+                << rep.mean_gesture_s << " s), " << rep.gestures_clustered << " DTW-clustered into "
+                << gc.clusters << " (band " << gc.band_fraction
+                << " × length), windows per cluster";
+      for (int n : rep.windows_per_cluster) std::cout << ' ' << n;
+      std::cout << "; clustering " << rep.seconds_clustering << " s, EM " << rep.seconds_em
+                << " s\n";
+      char label[96];
+      std::snprintf(label, sizeof label, "gesture_gmm (%d × %d)", g->clusters(),
+                    gc.components_per_cluster);
+      methods.push_back({label, g});
+    }
     if (gmm->guard().enabled)
       methods.push_back({"gmm_guarded", std::make_shared<GuardedForecaster>(gmm)});
     if (gmm->guard().enabled && knn)
       methods.push_back({"knn_guarded", std::make_shared<GuardedForecaster>(
                                             std::shared_ptr<const KnnForecaster>(knn))});
-  } else if (a.integer("knn", 0)) {
-    throw SkeletonError("--knn 1 needs --gmm FILE (it uses the GMM's features)");
+  } else if (a.integer("knn", 0) || a.integer("gesture", 0)) {
+    throw SkeletonError("--knn 1 and --gesture 1 need --gmm FILE (they use the GMM's features)");
   }
   if (a.has("dct-mlp"))
     methods.push_back({"dct_mlp", std::shared_ptr<const Forecaster>(make_forecaster(

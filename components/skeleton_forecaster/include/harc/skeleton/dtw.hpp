@@ -38,4 +38,29 @@ struct DtwKMeansResult {
 DtwKMeansResult dtw_kmeans(const std::vector<Series>& series, int k, int iterations, int band,
                            std::mt19937_64& rng);
 
+/// Sakoe-Chiba radius for two series of na and nb frames: `fraction` of the longer one
+/// (rounded up, ≥ 1). The band is centred on the scaled diagonal, so a uniform speed change
+/// (the generator's 0.75–1.35 × per subject) costs nothing; the radius absorbs the speed
+/// changing within a gesture.
+int dtw_band_for(int na, int nb, double fraction);
+
+struct DtwKMedoidsResult {
+  std::vector<int> labels;   ///< one per series, in [0, k)
+  std::vector<int> medoids;  ///< index of each cluster's medoid in the input
+  double inertia = 0.0;      ///< sum of normalised DTW costs to the assigned medoid
+  int iterations = 0;
+};
+
+/// DTW distance normalised by the two lengths, cost / (na + nb): comparable across gestures
+/// of different durations.
+double dtw_normalised(const Series& a, const Series& b, double band_fraction);
+
+/// K-medoids under dtw_normalised for series of different lengths (gestures): k-means++
+/// seeding, assignment to the nearest medoid, and per cluster the member with the least total
+/// distance to (at most `medoid_sample` of) its members becomes the new medoid.
+/// Cost: O(iterations · n · k + k · medoid_sample²) DTWs.
+/// @throws SkeletonError for fewer series than k, k < 1, or different feature counts.
+DtwKMedoidsResult dtw_kmedoids(const std::vector<Series>& series, int k, int iterations,
+                               double band_fraction, std::mt19937_64& rng, int medoid_sample = 60);
+
 }  // namespace harc::skeleton

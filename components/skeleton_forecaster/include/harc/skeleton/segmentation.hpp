@@ -2,7 +2,8 @@
 // Gesture segmentation on hand speed (thesis §5.3.1, Fig. 5.2): gesture transitions are where
 // the hands' velocity changes abruptly — in practice the near-stops between reach, transport
 // and return. The speed of the faster hand (wrists), smoothed, is cut at its local minima that
-// lie below `pause_speed` or below `dip_ratio` × the peaks on both sides.
+// lie below `pause_speed` or below `dip_ratio` × the peaks on both sides; with hysteresis:
+// after a boundary the next one needs the speed to exceed `rearm_speed` first.
 #include <vector>
 
 #include "harc/skeleton/skeleton.hpp"
@@ -12,6 +13,9 @@ namespace harc::skeleton {
 struct SegmentationConfig {
   double smoothing_s = 0.1;   ///< moving-average window of the speed, s
   double pause_speed = 0.08;  ///< m/s: a minimum below this is a boundary
+  /// m/s: after a boundary no other is made until the speed has exceeded this (hysteresis:
+  /// a jittering hand in a pause, below rearm_speed, gives one boundary, not one per wobble)
+  double rearm_speed = 0.15;
   double dip_ratio =
       0.35;  ///< a minimum below this fraction of both neighbouring peaks is a boundary
   double min_segment_s = 0.3;  ///< boundaries closer than this are merged (the slower minimum wins)
