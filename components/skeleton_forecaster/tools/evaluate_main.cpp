@@ -154,22 +154,38 @@ static int run(const cli::Args& a) {
     }
     methods.push_back({"gmm", gmm});
     if (want_gesture) {
-      GestureForecasterConfig gc;
-      gc.clusters = a.integer("gesture-clusters", gc.clusters);
-      gc.components_per_cluster = a.integer("gesture-components", gc.components_per_cluster);
-      gc.band_fraction = a.num("band-fraction", gc.band_fraction);
-      GestureTrainReport rep;
-      std::shared_ptr<const GestureForecaster> g = GestureForecaster::train(gmm, train, gc, &rep);
-      std::cout << "gesture forecaster: " << rep.gestures << " gestures (mean "
-                << rep.mean_gesture_s << " s), " << rep.gestures_clustered << " DTW-clustered into "
-                << gc.clusters << " (band " << gc.band_fraction
-                << " × length), windows per cluster";
-      for (int n : rep.windows_per_cluster) std::cout << ' ' << n;
-      std::cout << "; clustering " << rep.seconds_clustering << " s, EM " << rep.seconds_em
-                << " s\n";
+      // clusters × components per cluster: given, or chosen on the validation subjects
+      // (9 configurations, as the GMM's own ablation chose its settings on validation)
+      std::vector<std::pair<int, int>> grid;
+      if (a.has("gesture-clusters") || a.has("gesture-components"))
+        grid.emplace_back(a.integer("gesture-clusters", 8), a.integer("gesture-components", 12));
+      else
+        for (int c : {4, 8, 16})
+          for (int k : {6, 12, 25}) grid.emplace_back(c, k);
+      std::shared_ptr<const GestureForecaster> g;
+      GestureForecasterConfig chosen;
+      double best_v = std::numeric_limits<double>::infinity();
+      for (const auto& [clusters, components] : grid) {
+        GestureForecasterConfig gc;
+        gc.clusters = clusters;
+        gc.components_per_cluster = components;
+        gc.band_fraction = a.num("band-fraction", gc.band_fraction);
+        GestureTrainReport rep;
+        std::shared_ptr<const GestureForecaster> cand =
+            GestureForecaster::train(gmm, train, gc, &rep);
+        const double v = grid.size() > 1 ? evaluate(*cand, val, 2).mean_mm : 0.0;
+        std::cout << "gesture forecaster " << clusters << " clusters × " << components
+                  << " components: " << rep.gestures << " gestures (mean " << rep.mean_gesture_s
+                  << " s), " << rep.gestures_clustered << " DTW-clustered (band "
+                  << gc.band_fraction << " × length), windows per cluster";
+        for (int n : rep.windows_per_cluster) std::cout << ' ' << n;
+        std::cout << "; clustering " << rep.seconds_clustering << " s, EM " << rep.seconds_em
+                  << " s; validation MPJPE " << v << " mm\n";
+        if (v < best_v) best_v = v, g = cand, chosen = gc;
+      }
       char label[96];
-      std::snprintf(label, sizeof label, "gesture_gmm (%d × %d)", g->clusters(),
-                    gc.components_per_cluster);
+      std::snprintf(label, sizeof label, "gesture_gmm (%d × %d)", chosen.clusters,
+                    chosen.components_per_cluster);
       methods.push_back({label, g});
     }
     if (gmm->guard().enabled)
