@@ -214,6 +214,18 @@ DampedVelocity tune_damped_velocity(const Dataset& val, int every, std::string* 
   return DampedVelocity(best_span, best_tau);
 }
 
+double separation_auc(std::vector<double> pos, std::vector<double> neg) {
+  if (pos.empty() || neg.empty()) throw SkeletonError("separation_auc: empty sample");
+  std::sort(neg.begin(), neg.end());
+  double wins = 0;
+  for (double p : pos) {
+    const auto lo = std::lower_bound(neg.begin(), neg.end(), p);
+    const auto hi = std::upper_bound(lo, neg.end(), p);
+    wins += static_cast<double>(lo - neg.begin()) + 0.5 * static_cast<double>(hi - lo);
+  }
+  return wins / (static_cast<double>(pos.size()) * static_cast<double>(neg.size()));
+}
+
 std::string format_table(const std::vector<MethodSummary>& rows) {
   std::ostringstream o;
   o << "| method | windows | MPJPE mm | 95 % CI (subjects) | std | p5 | p95 | @0.4 s | @0.5 s | @1 "

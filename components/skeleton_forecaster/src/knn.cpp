@@ -39,6 +39,19 @@ void KnnForecaster::set_k(int k) {
   k_ = k;
 }
 
+double KnnForecaster::neighbour_distance(const Pose* history) const {
+  const Eigen::VectorXd q = (codec_->input_features(history) - mean_).array() * inv_std_.array();
+  Eigen::VectorXd d2 = norm2_ - 2.0 * (x_.transpose() * q);
+  d2.array() += q.squaredNorm();
+  const int k = std::min<int>(k_, static_cast<int>(d2.size()));
+  std::vector<double> v(d2.data(), d2.data() + d2.size());
+  std::nth_element(v.begin(), v.begin() + (k - 1), v.end());
+  std::sort(v.begin(), v.begin() + k);
+  double sum = 0;
+  for (int i = 0; i < k; ++i) sum += std::sqrt(std::max(0.0, v[static_cast<std::size_t>(i)]));
+  return sum / k / std::sqrt(static_cast<double>(q.size()));
+}
+
 Forecast KnnForecaster::predict(const Pose* history) const {
   const Eigen::VectorXd q = (codec_->input_features(history) - mean_).array() * inv_std_.array();
   // ‖x_i − q‖² = ‖x_i‖² − 2 x_i·q + ‖q‖²; the last term is the same for every i

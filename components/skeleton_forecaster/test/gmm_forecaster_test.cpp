@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <sstream>
 
@@ -142,6 +143,20 @@ TEST(KnnForecaster, OneNeighbourOfATrainingWindowIsItsOwnFutureAndKAveragesThem)
   const Forecast g = knn.predict(h);
   for (int k = 0; k < kHorizon; ++k) EXPECT_LT((g.mean[k] - all[k]).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_THROW(knn.set_k(0), SkeletonError);
+  // novelty: a stored window is at distance 0 from itself; a person lying on their side is far
+  knn.set_k(1);
+  EXPECT_LT(knn.neighbour_distance(h), 1e-6);
+  std::vector<Pose> side(h, h + kObserved);
+  for (Pose& p : side) p = Pose(p * Eigen::AngleAxisd(1.5, Eigen::Vector3d::UnitY()).matrix());
+  EXPECT_GT(knn.neighbour_distance(side.data()), 1.0);
+}
+
+TEST(Evaluation, SeparationAucCountsOrderedPairsAndHalfTies) {
+  EXPECT_DOUBLE_EQ(separation_auc({3, 4}, {1, 2}), 1.0);
+  EXPECT_DOUBLE_EQ(separation_auc({1, 2}, {3, 4}), 0.0);
+  EXPECT_DOUBLE_EQ(separation_auc({2}, {1, 2, 3}), 0.5);  // 1 win, 1 tie, 1 loss
+  EXPECT_DOUBLE_EQ(separation_auc({1, 3}, {2, 2}), 0.5);
+  EXPECT_THROW(separation_auc({}, {1}), SkeletonError);
 }
 
 TEST(GuardedForecaster, TrustsFamiliarInputAndFallsBackOnUnfamiliarInput) {

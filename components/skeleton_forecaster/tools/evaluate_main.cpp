@@ -12,7 +12,9 @@
 // --default 1 adds the row "default": kDefaultMethod with the committed model, built exactly
 // as the skeleton_forecaster component builds it. --ood-preset P scores every method a second
 // time on the test subjects of generator preset P (motion the models were not trained on).
+#include <algorithm>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -89,6 +91,47 @@ void score(const std::vector<Method>& methods, const Dataset& test, int every,
   }
 }
 
+// How well each novelty score tells the other generator's windows from the test windows of
+// this one (AUC), and what a threshold at the validation windows' 98 % quantile flags.
+std::string ood_detection(const GmmForecaster& gmm, const KnnForecaster* knn, const Dataset& val,
+                          const Dataset& test, const Dataset& ood, int every) {
+  struct Score {
+    std::string name;
+    std::function<double(const Pose*)> f;  // higher = more novel
+  };
+  std::vector<Score> scores{{"GMM unfamiliarity −log p(x_I)/d_I (the guard's)",
+                             [&](const Pose* h) { return -gmm.familiarity(h); }}};
+  if (knn)
+    scores.push_back({"kNN neighbour distance (k " + std::to_string(knn->k()) + ")",
+                      [knn](const Pose* h) { return knn->neighbour_distance(h); }});
+  auto collect = [](const Dataset& d, const Score& sc, int step) {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < d.windows.size(); i += static_cast<std::size_t>(step))
+      v.push_back(sc.f(d.history(d.windows[i])));
+    return v;
+  };
+  std::ostringstream o;
+  o << "\nOut-of-distribution detection (positives: the other generator's test windows; "
+       "negatives: this generator's test windows; threshold: 98 % quantile on validation):\n\n"
+       "| score | AUC | other generator flagged | test flagged |\n|---|---|---|---|\n";
+  for (const Score& sc : scores) {
+    const std::vector<double> v = collect(val, sc, 2), t = collect(test, sc, every),
+                              x = collect(ood, sc, every);
+    const double thr = quantile(v, 0.98);
+    auto frac = [thr](const std::vector<double>& s) {
+      return 100.0 *
+             static_cast<double>(
+                 std::count_if(s.begin(), s.end(), [thr](double y) { return y > thr; })) /
+             static_cast<double>(s.size());
+    };
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "| %s | %.3f | %.1f %% | %.1f %% |\n", sc.name.c_str(),
+                  separation_auc(x, t), frac(x), frac(t));
+    o << buf;
+  }
+  return o.str();
+}
+
 }  // namespace
 
 static int run(const cli::Args& a) {
@@ -131,6 +174,7 @@ static int run(const cli::Args& a) {
   std::snprintf(dv, sizeof dv, "damped_velocity (span %d, τ %.0f)", damped.span(), damped.tau());
   methods.push_back({dv, std::make_shared<DampedVelocity>(damped)});
   std::shared_ptr<const GmmForecaster> gmm;
+  std::shared_ptr<const KnnForecaster> knn_for_ood;
   if (a.has("gmm")) {
     gmm = GmmForecaster::load(a.str("gmm", ""));
     std::shared_ptr<KnnForecaster> knn;
@@ -150,6 +194,7 @@ static int run(const cli::Args& a) {
         if (e < best_e) best_e = e, best_k = k;
       }
       knn->set_k(best_k);
+      knn_for_ood = knn;
       methods.push_back({"knn (k " + std::to_string(best_k) + ")", knn});
     }
     methods.push_back({"gmm", gmm});
@@ -218,6 +263,7 @@ static int run(const cli::Args& a) {
           std::string("test subjects of the '") + to_string(other.preset) +
               "' generator (not trained on)",
           out);
+    if (gmm) out << ood_detection(*gmm, knn_for_ood.get(), val, test, ood, every);
   }
   std::cout << out.str();
   if (a.has("out")) std::ofstream(a.str("out", "")) << out.str();

@@ -66,6 +66,12 @@ GroupResult summarise(const std::vector<WindowScore>& scores, const Dataset& dat
 /// frames on `val` (every `every`-th window); appends one line per configuration to *log.
 DampedVelocity tune_damped_velocity(const Dataset& val, int every, std::string* log = nullptr);
 
+/// Area under the ROC curve of a score that should be higher on `positive` than on `negative`
+/// samples: P(score_pos > score_neg) + ½ P(equal) (Mann-Whitney U / (n_p n_n)); 0.5 = no
+/// separation, 1 = perfect. Used to measure out-of-distribution detectors.
+/// @throws SkeletonError when either set is empty.
+double separation_auc(std::vector<double> positive, std::vector<double> negative);
+
 /// Markdown table, one row per method.
 std::string format_table(const std::vector<MethodSummary>& rows);
 

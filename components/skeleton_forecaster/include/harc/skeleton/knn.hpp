@@ -23,6 +23,10 @@ class KnnForecaster final : public Forecaster {
   KnnForecaster(std::shared_ptr<const GmmForecaster> codec, const Dataset& train, int k);
   std::string name() const override { return "knn"; }
   Forecast predict(const Pose* history) const override;
+  /// Novelty of a history: mean Euclidean distance of its standardised x_I to its k nearest
+  /// stored windows, divided by √d_I (so ≈ 1 for a typical in-distribution query far from its
+  /// neighbours' spread; grows with how unlike the training windows it is).
+  double neighbour_distance(const Pose* history) const;
   void set_k(int k);
   int k() const { return k_; }
   int stored() const { return static_cast<int>(x_.cols()); }
