@@ -6,7 +6,10 @@
 // damped velocity (span × τ), kNN k. The NLL's σ_t is zero velocity's validation RMS error.
 //   skeleton_evaluate --gmm models/gmm_default.bin [--dct-mlp FILE] [--knn 1] [--default 1]
 //                     [--gesture 1] [--gesture-clusters 8] [--band-fraction 0.3]
-//                     [--ood-preset workcell|thesis] [--every 3] [data options]
+//                     [--ood-preset workcell|thesis] [--ood-only 1] [--knn-k 40] [--every 3]
+//                     [data options]
+// --ood-only 1 prints only the out-of-distribution detection table (AUC and flag rates of the
+// GMM familiarity and the kNN neighbour distance); --knn-k fixes k instead of tuning it.
 // --gesture 1 trains the gesture-clustered GMM/GMR (gesture_forecaster.hpp, thesis §5.3.1 at
 // full strength) on the training subjects with the --gmm model's features and scores it.
 // --default 1 adds the row "default": kDefaultMethod with the committed model, built exactly
@@ -135,15 +138,17 @@ std::string ood_detection(const GmmForecaster& gmm, const KnnForecaster* knn, co
 }  // namespace
 
 static int run(const cli::Args& a) {
-  a.only(std::string("gmm,dct-mlp,knn,knn-stride,gesture,gesture-clusters,gesture-components,"
-                     "band-fraction,default,ood-preset,every,out,threads,stride,") +
-         cli::kDataOptions);
+  a.only(
+      std::string(
+          "gmm,dct-mlp,knn,knn-stride,knn-k,ood-only,gesture,gesture-clusters,gesture-components,"
+          "band-fraction,default,ood-preset,every,out,threads,stride,") +
+      cli::kDataOptions);
   if (a.has("help")) {
-    std::cout
-        << "usage: skeleton_evaluate [--gmm FILE] [--dct-mlp FILE] [--knn 1] [--default 1] "
-           "[--gesture 1] [--gesture-clusters 8] [--gesture-components 12] [--band-fraction 0.3] "
-           "[--ood-preset thesis|workcell] [--every 3] [--out table.md] [--threads 1] "
-           "[data options]\n";
+    std::cout << "usage: skeleton_evaluate [--gmm FILE] [--dct-mlp FILE] [--knn 1] [--default 1] "
+                 "[--knn-k 40] [--ood-only 1] [--gesture 1] [--gesture-clusters 8] "
+                 "[--gesture-components 12] [--band-fraction 0.3] "
+                 "[--ood-preset thesis|workcell] [--every 3] [--out table.md] [--threads 1] "
+                 "[data options]\n";
     return 0;
   }
   const Split split = cli::load_split(a);
@@ -186,7 +191,9 @@ static int run(const cli::Args& a) {
       knn = std::make_shared<KnnForecaster>(gmm, train, 1);
       int best_k = 1;
       double best_e = std::numeric_limits<double>::infinity();
-      for (int k : {1, 5, 10, 20, 40, 80, 160, 320}) {
+      std::vector<int> ks{1, 5, 10, 20, 40, 80, 160, 320};
+      if (a.has("knn-k")) ks = {a.integer("knn-k", 40)};  // fixed (e.g. the k chosen before)
+      for (int k : ks) {
         knn->set_k(k);
         const double e = evaluate(*knn, val, 2).mean_mm;
         std::cout << "kNN k " << k << " (" << knn->stored()
@@ -251,18 +258,21 @@ static int run(const cli::Args& a) {
                         a.integer("threads", 1)))});
 
   std::ostringstream out;
-  score(methods, test, every, sigma, synthetic ? &gen : nullptr,
-        "test subjects (" + std::to_string(split.test.size()) + " sequences, every " +
-            std::to_string(every) + "th window)",
-        out);
+  const bool ood_only = a.integer("ood-only", 0) != 0;  // only the OOD-detection table
+  if (!ood_only)
+    score(methods, test, every, sigma, synthetic ? &gen : nullptr,
+          "test subjects (" + std::to_string(split.test.size()) + " sequences, every " +
+              std::to_string(every) + "th window)",
+          out);
   if (a.has("ood-preset")) {
     GeneratorConfig other = gen;
     other.preset = parse_preset(a.str("ood-preset", ""));
     const Dataset ood = make_dataset(split_by_subject(generate_dataset(other)).test, stride);
-    score(methods, ood, every, sigma, &other,
-          std::string("test subjects of the '") + to_string(other.preset) +
-              "' generator (not trained on)",
-          out);
+    if (!ood_only)
+      score(methods, ood, every, sigma, &other,
+            std::string("test subjects of the '") + to_string(other.preset) +
+                "' generator (not trained on)",
+            out);
     if (gmm) out << ood_detection(*gmm, knn_for_ood.get(), val, test, ood, every);
   }
   std::cout << out.str();
