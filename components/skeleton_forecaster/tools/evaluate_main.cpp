@@ -146,7 +146,7 @@ static int run(const cli::Args& a) {
   if (a.has("help")) {
     std::cout << "usage: skeleton_evaluate [--gmm FILE] [--dct-mlp FILE] [--knn 1] [--default 1] "
                  "[--knn-k 40] [--ood-only 1] [--gesture 1] [--gesture-clusters 8] "
-                 "[--gesture-components 12] [--band-fraction 0.3] "
+                 "[--gesture-components 6] [--band-fraction 0.3] "
                  "[--ood-preset thesis|workcell] [--every 3] [--out table.md] [--threads 1] "
                  "[data options]\n";
     return 0;
@@ -210,7 +210,7 @@ static int run(const cli::Args& a) {
       // (9 configurations, as the GMM's own ablation chose its settings on validation)
       std::vector<std::pair<int, int>> grid;
       if (a.has("gesture-clusters") || a.has("gesture-components"))
-        grid.emplace_back(a.integer("gesture-clusters", 8), a.integer("gesture-components", 12));
+        grid.emplace_back(a.integer("gesture-clusters", 8), a.integer("gesture-components", 6));
       else
         for (int c : {4, 8, 16})
           for (int k : {6, 12, 25}) grid.emplace_back(c, k);

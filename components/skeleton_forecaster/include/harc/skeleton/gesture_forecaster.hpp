@@ -22,12 +22,13 @@
 namespace harc::skeleton {
 
 struct GestureForecasterConfig {
-  int clusters = 8;                 ///< gesture clusters (DTW k-medoids)
-  int components_per_cluster = 12;  ///< GMM components per cluster (at most; fewer if small)
-  double band_fraction = 0.3;       ///< Sakoe-Chiba radius / longer gesture's frames
-  int dtw_subsample = 3;            ///< gesture series take every n-th frame
-  int max_gesture_frames = 150;     ///< longer gestures (idle) are cut to their first 5 s
-  int max_gestures = 1500;          ///< gestures clustered (random sample; the rest assigned)
+  int clusters = 8;                ///< gesture clusters (DTW k-medoids)
+  int components_per_cluster = 6;  ///< GMM components per cluster (at most; fewer if small)
+  // 8 × 6: the best of {4, 8, 16} × {6, 12, 25} on the seed-7 validation subjects
+  double band_fraction = 0.3;    ///< Sakoe-Chiba radius / longer gesture's frames
+  int dtw_subsample = 3;         ///< gesture series take every n-th frame
+  int max_gesture_frames = 150;  ///< longer gestures (idle) are cut to their first 5 s
+  int max_gestures = 1500;       ///< gestures clustered (random sample; the rest assigned)
   int kmedoid_iterations = 8;
   int max_windows_per_cluster = 1500;
   double reg = 1e-2;  ///< covariance regularisation (as GmmForecasterConfig::reg)
