@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <sstream>
 
 #include "harc/skeleton/error.hpp"
 #include "harc/skeleton/evaluation.hpp"
+#include "harc/skeleton/gesture_forecaster.hpp"
 #include "harc/skeleton/guarded_forecaster.hpp"
 #include "harc/skeleton/knn.hpp"
 #include "harc/skeleton/synthetic.hpp"
@@ -141,6 +143,20 @@ TEST(KnnForecaster, OneNeighbourOfATrainingWindowIsItsOwnFutureAndKAveragesThem)
   const Forecast g = knn.predict(h);
   for (int k = 0; k < kHorizon; ++k) EXPECT_LT((g.mean[k] - all[k]).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_THROW(knn.set_k(0), SkeletonError);
+  // novelty: a stored window is at distance 0 from itself; a person lying on their side is far
+  knn.set_k(1);
+  EXPECT_LT(knn.neighbour_distance(h), 1e-6);
+  std::vector<Pose> side(h, h + kObserved);
+  for (Pose& p : side) p = Pose(p * Eigen::AngleAxisd(1.5, Eigen::Vector3d::UnitY()).matrix());
+  EXPECT_GT(knn.neighbour_distance(side.data()), 1.0);
+}
+
+TEST(Evaluation, SeparationAucCountsOrderedPairsAndHalfTies) {
+  EXPECT_DOUBLE_EQ(separation_auc({3, 4}, {1, 2}), 1.0);
+  EXPECT_DOUBLE_EQ(separation_auc({1, 2}, {3, 4}), 0.0);
+  EXPECT_DOUBLE_EQ(separation_auc({2}, {1, 2, 3}), 0.5);  // 1 win, 1 tie, 1 loss
+  EXPECT_DOUBLE_EQ(separation_auc({1, 3}, {2, 2}), 0.5);
+  EXPECT_THROW(separation_auc({}, {1}), SkeletonError);
 }
 
 TEST(GuardedForecaster, TrustsFamiliarInputAndFallsBackOnUnfamiliarInput) {
@@ -270,4 +286,37 @@ TEST(GmmForecaster, BodyCentredFeaturesIgnoreTheCameraYaw) {
   c.canonical_yaw = false;  // without it the features see the turn
   const auto plain = GmmForecaster::train(data().train, c);
   EXPECT_GT((plain->input_features(h) - plain->input_features(turned.data())).norm(), 1e-3);
+}
+
+// Item 2 of issue 19: gestures cut by hand speed, DTW-clustered, one GMM/GMR per cluster.
+TEST(GestureForecaster, ClustersGesturesAndForecastsBetterThanConstantVelocity) {
+  const std::shared_ptr<const GmmForecaster> codec =
+      GmmForecaster::train(data().train, small_cfg(ClusterInit::kKMeans));
+  GestureForecasterConfig cfg;
+  cfg.clusters = 4;
+  cfg.components_per_cluster = 4;
+  cfg.max_gestures = 300;
+  cfg.em_iterations = 30;
+  GestureTrainReport rep;
+  const auto m = GestureForecaster::train(codec, data().train, cfg, &rep);
+  EXPECT_GT(rep.gestures, 20);
+  EXPECT_GT(rep.mean_gesture_s, 0.3);
+  ASSERT_EQ(rep.windows_per_cluster.size(), 4u);
+  EXPECT_GE(m->clusters(), 2);
+  const Forecast f = m->predict(data().test.history(data().test.windows[3]));
+  ASSERT_EQ(f.mean.size(), static_cast<std::size_t>(kHorizon));
+  ASSERT_EQ(f.hypotheses.size(), static_cast<std::size_t>(std::min(3, m->clusters())));
+  double sum = 0;
+  for (std::size_t k = 0; k < f.probabilities.size(); ++k) {
+    sum += f.probabilities[k];
+    if (k > 0) {
+      EXPECT_LE(f.probabilities[k], f.probabilities[k - 1]);
+    }
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+  const double gesture = evaluate(*m, data().test).mean_mm;
+  const double cv = evaluate(ConstantVelocity(3), data().test).mean_mm;
+  EXPECT_LT(gesture, cv) << "gesture " << gesture << " mm, constant velocity " << cv << " mm";
+  cfg.band_fraction = 0;
+  EXPECT_THROW(GestureForecaster::train(codec, data().train, cfg), SkeletonError);
 }

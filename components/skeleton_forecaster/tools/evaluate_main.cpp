@@ -5,13 +5,21 @@
 // Every tuned baseline is tuned on the validation subjects only: constant-velocity span,
 // damped velocity (span × τ), kNN k. The NLL's σ_t is zero velocity's validation RMS error.
 //   skeleton_evaluate --gmm models/gmm_default.bin [--dct-mlp FILE] [--knn 1] [--default 1]
-//                     [--ood-preset workcell|thesis] [--every 3] [data options]
+//                     [--gesture 1] [--gesture-clusters 8] [--band-fraction 0.3]
+//                     [--ood-preset workcell|thesis] [--ood-only 1] [--knn-k 40] [--every 3]
+//                     [data options]
+// --ood-only 1 prints only the out-of-distribution detection table (AUC and flag rates of the
+// GMM familiarity and the kNN neighbour distance); --knn-k fixes k instead of tuning it.
+// --gesture 1 trains the gesture-clustered GMM/GMR (gesture_forecaster.hpp, thesis §5.3.1 at
+// full strength) on the training subjects with the --gmm model's features and scores it.
 // --default 1 adds the row "default": kDefaultMethod with the committed model, built exactly
 // as the skeleton_forecaster component builds it. --ood-preset P scores every method a second
 // time on the test subjects of generator preset P (motion the models were not trained on).
 #include <harc/base/data_path.hpp>
 
+#include <algorithm>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -21,6 +29,7 @@
 #include "harc/skeleton/error.hpp"
 #include "harc/skeleton/evaluation.hpp"
 #include "harc/skeleton/forecaster_factory.hpp"
+#include "harc/skeleton/gesture_forecaster.hpp"
 #include "harc/skeleton/guarded_forecaster.hpp"
 #include "harc/skeleton/knn.hpp"
 
@@ -86,13 +95,59 @@ void score(const std::vector<Method>& methods, const Dataset& test, int every,
   }
 }
 
+// How well each novelty score tells the other generator's windows from the test windows of
+// this one (AUC), and what a threshold at the validation windows' 98 % quantile flags.
+std::string ood_detection(const GmmForecaster& gmm, const KnnForecaster* knn, const Dataset& val,
+                          const Dataset& test, const Dataset& ood, int every) {
+  struct Score {
+    std::string name;
+    std::function<double(const Pose*)> f;  // higher = more novel
+  };
+  std::vector<Score> scores{{"GMM unfamiliarity −log p(x_I)/d_I (the guard's)",
+                             [&](const Pose* h) { return -gmm.familiarity(h); }}};
+  if (knn)
+    scores.push_back({"kNN neighbour distance (k " + std::to_string(knn->k()) + ")",
+                      [knn](const Pose* h) { return knn->neighbour_distance(h); }});
+  auto collect = [](const Dataset& d, const Score& sc, int step) {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < d.windows.size(); i += static_cast<std::size_t>(step))
+      v.push_back(sc.f(d.history(d.windows[i])));
+    return v;
+  };
+  std::ostringstream o;
+  o << "\nOut-of-distribution detection (positives: the other generator's test windows; "
+       "negatives: this generator's test windows; threshold: 98 % quantile on validation):\n\n"
+       "| score | AUC | other generator flagged | test flagged |\n|---|---|---|---|\n";
+  for (const Score& sc : scores) {
+    const std::vector<double> v = collect(val, sc, 2), t = collect(test, sc, every),
+                              x = collect(ood, sc, every);
+    const double thr = quantile(v, 0.98);
+    auto frac = [thr](const std::vector<double>& s) {
+      return 100.0 *
+             static_cast<double>(
+                 std::count_if(s.begin(), s.end(), [thr](double y) { return y > thr; })) /
+             static_cast<double>(s.size());
+    };
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "| %s | %.3f | %.1f %% | %.1f %% |\n", sc.name.c_str(),
+                  separation_auc(x, t), frac(x), frac(t));
+    o << buf;
+  }
+  return o.str();
+}
+
 }  // namespace
 
 static int run(const cli::Args& a) {
-  a.only(std::string("gmm,dct-mlp,knn,knn-stride,default,ood-preset,every,out,threads,stride,") +
-         cli::kDataOptions);
+  a.only(
+      std::string(
+          "gmm,dct-mlp,knn,knn-stride,knn-k,ood-only,gesture,gesture-clusters,gesture-components,"
+          "band-fraction,default,ood-preset,every,out,threads,stride,") +
+      cli::kDataOptions);
   if (a.has("help")) {
     std::cout << "usage: skeleton_evaluate [--gmm FILE] [--dct-mlp FILE] [--knn 1] [--default 1] "
+                 "[--knn-k 40] [--ood-only 1] [--gesture 1] [--gesture-clusters 8] "
+                 "[--gesture-components 6] [--band-fraction 0.3] "
                  "[--ood-preset thesis|workcell] [--every 3] [--out table.md] [--threads 1] "
                  "[data options]\n";
     return 0;
@@ -125,15 +180,21 @@ static int run(const cli::Args& a) {
   std::snprintf(dv, sizeof dv, "damped_velocity (span %d, τ %.0f)", damped.span(), damped.tau());
   methods.push_back({dv, std::make_shared<DampedVelocity>(damped)});
   std::shared_ptr<const GmmForecaster> gmm;
+  std::shared_ptr<const KnnForecaster> knn_for_ood;
   if (a.has("gmm")) {
     gmm = GmmForecaster::load(a.str("gmm", ""));
     std::shared_ptr<KnnForecaster> knn;
+    const bool want_gesture = a.integer("gesture", 0) != 0;
+    const Dataset train = a.integer("knn", 0) || want_gesture
+                              ? make_dataset(split.train, a.integer("knn-stride", 4))
+                              : Dataset{};
     if (a.integer("knn", 0)) {
-      const Dataset train = make_dataset(split.train, a.integer("knn-stride", 4));
       knn = std::make_shared<KnnForecaster>(gmm, train, 1);
       int best_k = 1;
       double best_e = std::numeric_limits<double>::infinity();
-      for (int k : {1, 5, 10, 20, 40, 80, 160, 320}) {
+      std::vector<int> ks{1, 5, 10, 20, 40, 80, 160, 320};
+      if (a.has("knn-k")) ks = {a.integer("knn-k", 40)};  // fixed (e.g. the k chosen before)
+      for (int k : ks) {
         knn->set_k(k);
         const double e = evaluate(*knn, val, 2).mean_mm;
         std::cout << "kNN k " << k << " (" << knn->stored()
@@ -141,16 +202,52 @@ static int run(const cli::Args& a) {
         if (e < best_e) best_e = e, best_k = k;
       }
       knn->set_k(best_k);
+      knn_for_ood = knn;
       methods.push_back({"knn (k " + std::to_string(best_k) + ")", knn});
     }
     methods.push_back({"gmm", gmm});
+    if (want_gesture) {
+      // clusters × components per cluster: given, or chosen on the validation subjects
+      // (9 configurations, as the GMM's own ablation chose its settings on validation)
+      std::vector<std::pair<int, int>> grid;
+      if (a.has("gesture-clusters") || a.has("gesture-components"))
+        grid.emplace_back(a.integer("gesture-clusters", 8), a.integer("gesture-components", 6));
+      else
+        for (int c : {4, 8, 16})
+          for (int k : {6, 12, 25}) grid.emplace_back(c, k);
+      std::shared_ptr<const GestureForecaster> g;
+      GestureForecasterConfig chosen;
+      double best_v = std::numeric_limits<double>::infinity();
+      for (const auto& [clusters, components] : grid) {
+        GestureForecasterConfig gc;
+        gc.clusters = clusters;
+        gc.components_per_cluster = components;
+        gc.band_fraction = a.num("band-fraction", gc.band_fraction);
+        GestureTrainReport rep;
+        std::shared_ptr<const GestureForecaster> cand =
+            GestureForecaster::train(gmm, train, gc, &rep);
+        const double v = grid.size() > 1 ? evaluate(*cand, val, 2).mean_mm : 0.0;
+        std::cout << "gesture forecaster " << clusters << " clusters × " << components
+                  << " components: " << rep.gestures << " gestures (mean " << rep.mean_gesture_s
+                  << " s), " << rep.gestures_clustered << " DTW-clustered (band "
+                  << gc.band_fraction << " × length), windows per cluster";
+        for (int n : rep.windows_per_cluster) std::cout << ' ' << n;
+        std::cout << "; clustering " << rep.seconds_clustering << " s, EM " << rep.seconds_em
+                  << " s; validation MPJPE " << v << " mm\n";
+        if (v < best_v) best_v = v, g = cand, chosen = gc;
+      }
+      char label[96];
+      std::snprintf(label, sizeof label, "gesture_gmm (%d × %d)", chosen.clusters,
+                    chosen.components_per_cluster);
+      methods.push_back({label, g});
+    }
     if (gmm->guard().enabled)
       methods.push_back({"gmm_guarded", std::make_shared<GuardedForecaster>(gmm)});
     if (gmm->guard().enabled && knn)
       methods.push_back({"knn_guarded", std::make_shared<GuardedForecaster>(
                                             std::shared_ptr<const KnnForecaster>(knn))});
-  } else if (a.integer("knn", 0)) {
-    throw SkeletonError("--knn 1 needs --gmm FILE (it uses the GMM's features)");
+  } else if (a.integer("knn", 0) || a.integer("gesture", 0)) {
+    throw SkeletonError("--knn 1 and --gesture 1 need --gmm FILE (they use the GMM's features)");
   }
   if (a.has("dct-mlp"))
     methods.push_back({"dct_mlp", std::shared_ptr<const Forecaster>(make_forecaster(
@@ -163,18 +260,22 @@ static int run(const cli::Args& a) {
                                       a.integer("threads", 1)))});
 
   std::ostringstream out;
-  score(methods, test, every, sigma, synthetic ? &gen : nullptr,
-        "test subjects (" + std::to_string(split.test.size()) + " sequences, every " +
-            std::to_string(every) + "th window)",
-        out);
+  const bool ood_only = a.integer("ood-only", 0) != 0;  // only the OOD-detection table
+  if (!ood_only)
+    score(methods, test, every, sigma, synthetic ? &gen : nullptr,
+          "test subjects (" + std::to_string(split.test.size()) + " sequences, every " +
+              std::to_string(every) + "th window)",
+          out);
   if (a.has("ood-preset")) {
     GeneratorConfig other = gen;
     other.preset = parse_preset(a.str("ood-preset", ""));
     const Dataset ood = make_dataset(split_by_subject(generate_dataset(other)).test, stride);
-    score(methods, ood, every, sigma, &other,
-          std::string("test subjects of the '") + to_string(other.preset) +
-              "' generator (not trained on)",
-          out);
+    if (!ood_only)
+      score(methods, ood, every, sigma, &other,
+            std::string("test subjects of the '") + to_string(other.preset) +
+                "' generator (not trained on)",
+            out);
+    if (gmm) out << ood_detection(*gmm, knn_for_ood.get(), val, test, ood, every);
   }
   std::cout << out.str();
   if (a.has("out")) std::ofstream(a.str("out", "")) << out.str();
