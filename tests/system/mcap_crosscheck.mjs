@@ -6,12 +6,10 @@
 // EXPECTED.json: {"channels": {"/topic": {"schema": "pkg/msg/T", "schema_encoding": "ros2idl",
 //                 "message_encoding": "cdr", "count": N, "schema_contains": "struct T"}}}
 // Exits 0 and prints "mcap cross-check: OK ..." when everything matches, 1 otherwise.
-import { createRequire } from "node:module";
 import { readFileSync } from "node:fs";
-import { open } from "node:fs/promises";
+import { openIndexed, requireNpm } from "./mcap_reader.mjs";
 
-const require = createRequire(process.env.MCAP_NODE_MODULES + "/");
-const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
+const { McapStreamReader } = requireNpm("@mcap/core");
 
 const [file, expectedFile] = process.argv.slice(2);
 const expected = JSON.parse(readFileSync(expectedFile, "utf8"));
@@ -19,16 +17,7 @@ const problems = [];
 const check = (ok, what) => { if (!ok) problems.push(what); };
 
 // 1. Indexed: summary section, chunk indexes, message indexes.
-const handle = await open(file, "r");
-const readable = {
-  size: async () => BigInt((await handle.stat()).size),
-  read: async (offset, size) => {
-    const buf = new Uint8Array(Number(size));
-    await handle.read(buf, 0, Number(size), Number(offset));
-    return buf;
-  },
-};
-const indexed = await McapIndexedReader.Initialize({ readable });
+const { reader: indexed, close } = await openIndexed(file);
 const byTopic = new Map();
 for (const ch of indexed.channelsById.values()) byTopic.set(ch.topic, ch);
 const indexedCounts = new Map();
@@ -36,7 +25,7 @@ for await (const msg of indexed.readMessages()) {
   const topic = indexed.channelsById.get(msg.channelId).topic;
   indexedCounts.set(topic, (indexedCounts.get(topic) ?? 0) + 1);
 }
-await handle.close();
+await close();
 
 // 2. Streamed: every record in order, chunk CRCs validated.
 const stream = new McapStreamReader({ validateCrcs: true });

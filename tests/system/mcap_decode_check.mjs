@@ -9,15 +9,12 @@
 // payload up to 4 (Fast DDS's serialized payload length). Any error, any channel without a
 // schema, any data byte that differs fails the check.
 //   node mcap_decode_check.mjs FILE.mcap [MIN_CHANNELS]
-import { createRequire } from "node:module";
-import { open } from "node:fs/promises";
+import { openIndexed, requireNpm } from "./mcap_reader.mjs";
 
-const require = createRequire(process.env.MCAP_NODE_MODULES + "/");
-const { McapIndexedReader } = require("@mcap/core");
-const { parse } = require("@foxglove/rosmsg");
-const { parseRos2idl } = require("@foxglove/ros2idl-parser");
-const { MessageReader, MessageWriter } = require("@foxglove/rosmsg2-serialization");
-const { CdrWriter } = require("@foxglove/cdr");  // the instance MessageWriter uses
+const { parse } = requireNpm("@foxglove/rosmsg");
+const { parseRos2idl } = requireNpm("@foxglove/ros2idl-parser");
+const { MessageReader, MessageWriter } = requireNpm("@foxglove/rosmsg2-serialization");
+const { CdrWriter } = requireNpm("@foxglove/cdr");  // the instance MessageWriter uses
 
 // Where the writer pads: CdrWriter.align fills [offset, offset + padding) with zeros.
 let padRanges = null;
@@ -42,16 +39,7 @@ function dataBytesDiffer(recorded, again, pads) {
 
 const [file, minChannelsArg] = process.argv.slice(2);
 const minChannels = Number(minChannelsArg ?? 1);
-const handle = await open(file, "r");
-const readable = {
-  size: async () => BigInt((await handle.stat()).size),
-  read: async (offset, size) => {
-    const buf = new Uint8Array(Number(size));
-    await handle.read(buf, 0, Number(size), Number(offset));
-    return buf;
-  },
-};
-const reader = await McapIndexedReader.Initialize({ readable });
+const { reader, close } = await openIndexed(file);
 const problems = [];
 const readers = new Map();  // channel id -> {reader, writer} | null (broken schema, reported)
 for (const ch of reader.channelsById.values()) {
@@ -101,7 +89,7 @@ for await (const msg of reader.readMessages()) {
     if (problems.length > 50) break;
   }
 }
-await handle.close();
+await close();
 for (const ch of reader.channelsById.values()) {
   if (readers.get(ch.id) && !decoded.get(ch.topic)) {
     const n = reader.statistics?.channelMessageCounts.get(ch.id) ?? 0n;
