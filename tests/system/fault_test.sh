@@ -16,32 +16,13 @@ id=$(( $$ % 200 + 20 ))
 ns_n=harc_fn_$$; ns_b=harc_fb_$$
 addr_n=10.233.$id.1; addr_b=10.233.$id.2
 domain=$(( 30 + $$ % 100 ))
-work=$(mktemp -d /tmp/harc_fault.XXXXXX)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null; done
-  sleep 1
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; wait "$p" 2>/dev/null; done
-  for ns in "$ns_n" "$ns_b"; do
-    for p in $(ip netns pids "$ns" 2>/dev/null); do kill -KILL "$p" 2>/dev/null; done
-    ip netns del "$ns" 2>/dev/null
-  done
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*"; for f in "$work"/*.log; do echo "--- $f"; grep -v "I heard" "$f" | tail -25; done; exit 1; }
-if [ "$(id -u)" -ne 0 ] || ! command -v ip >/dev/null; then
-  echo "SKIP: network namespaces need root and iproute2 (ip netns)"; exit 77
-fi
-if ! ip netns add "$ns_n" 2>"$work/netns.err"; then
-  echo "SKIP: ip netns is not permitted here: $(cat "$work/netns.err")"; exit 77
-fi
-ip netns add "$ns_b" || fail "netns"
-ip link add "fn$$" type veth peer name "fb$$" || fail "veth"
-ip link set "fn$$" netns "$ns_n" && ip link set "fb$$" netns "$ns_b" || fail "move veth"
-ip -n "$ns_n" addr add "$addr_n/24" dev "fn$$" && ip -n "$ns_b" addr add "$addr_b/24" dev "fb$$"
-for ns in "$ns_n" "$ns_b"; do ip -n "$ns" link set lo up; done
-ip -n "$ns_n" link set "fn$$" multicast off up && ip -n "$ns_b" link set "fb$$" multicast off up
+. "$(dirname "$0")/lib.sh"
+start_work fault
+stop_grace_s=1
+fail_skip="I heard"
+require_netns "$ns_n"
+add_netns "$ns_b"
+veth_pair "$ns_n" "fn$$" "$addr_n" "$ns_b" "fb$$" "$addr_b"
 
 bus=udp-bus:127.0.0.1:$(( 33000 + ($$ % 1000) * 8 ))/8
 cat > "$work/fault.yaml" <<YAML

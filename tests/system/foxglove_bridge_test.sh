@@ -9,15 +9,9 @@ set -u
 HARC=$(readlink -f "$1"); CHECK=$2
 export HARC_DOMAIN_ID=$(( 100 + $$ % 30 ))
 export FOXGLOVE_HARC=$HARC
-work=$(mktemp -d /tmp/harc_foxglove.XXXXXX)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() { echo "FAIL $*"; for f in "$work"/*.log; do echo "--- $f"; tail -20 "$f"; done; exit 1; }
+. "$(dirname "$0")/lib.sh"
+start_work foxglove
+fail() { echo "FAIL $*"; dump_logs 20; exit 1; }
 
 port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
 # From the repository root: the bridge's default device file is deploy/walker/walker_can.yaml.

@@ -9,31 +9,19 @@ set -u
 HARC=$(readlink -f "$1"); CHECK=$(readlink -f "$2"); SIM=$(readlink -f "$3")
 domain=$(( 100 + $$ % 60 ))
 export HARC_DOMAIN_ID=$domain
-work=$(mktemp -d /tmp/harc_mcap_sim.XXXXXX)
-launch=
-trap '[ -n "$launch" ] && { kill -INT $launch 2>/dev/null; wait $launch 2>/dev/null; }; [ -n "${KEEP_BAG:-}" ] && cp "$work/sim.mcap" "$KEEP_BAG"; rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib.sh"
+start_work mcap_sim
+trap '[ -n "${KEEP_BAG:-}" ] && cp "$work/sim.mcap" "$KEEP_BAG"; cleanup' EXIT
 fail() { echo "FAIL: $*"; [ -f "$work/launch.log" ] && tail -20 "$work/launch.log"; exit 1; }
-sed "s/^domain_id: .*/domain_id: $domain/" "$SIM" > "$work/sim.yaml"
-ln -s "$(dirname "$SIM")/params" "$work/params"   # parameter files are relative to it
-"$HARC" launch "$work/sim.yaml" --all --runtime-dir "$work/launch" > "$work/launch.log" 2>&1 &
-launch=$!
-components=$(grep -oE 'components: \[[^]]*\]' "$SIM" | tr ',' '\n' | grep -c .)
-up=0
-for _ in $(seq 60); do
-  if "$HARC" topic info /harc/health --wait 1 2>/dev/null | grep -q "^Publisher count: $components$"; then
-    up=1; break
-  fi
-done
-[ $up = 1 ] || fail "the $components components of the simulated stack did not all come up in 60 s"
-"$HARC" topic echo /ur/joint_states -n 1 --wait 5 --timeout 20 > /dev/null 2>&1 \
-  || fail "the simulated stack did not start streaming /ur/joint_states"
+start_sim_stack "$SIM"
+wait_for_sim_stack "$SIM" 60
 "$HARC" bag record -a -o "$work/sim.mcap" --duration 4 --wait 2 > "$work/record.log" 2>&1
 record_rc=$?
 grep -q "^recorded [0-9]* messages on" "$work/record.log" || { cat "$work/record.log"; fail "bag record failed"; }
 # Exit 1 with best-effort samples lost in DDS on a loaded machine is not what this test is
 # about (decoding is); say it and go on.
 [ $record_rc = 0 ] || grep "^recorded" "$work/record.log"
-kill -INT $launch; wait $launch; launch=
+kill -INT $sim_pid; wait $sim_pid; pids=()
 node "$CHECK" "$work/sim.mcap" 12 || fail "Foxglove's decoders rejected the recording"
 
 # Play it back onto the (now empty) domain: /walker/wheels/state comes out again.

@@ -18,17 +18,10 @@
 set -u
 HARC=$(readlink -f "$1")
 INTRUDER=$(readlink -f "$2")
-work=$(mktemp -d /tmp/harc_security.XXXXXX)
 domain=$(( 140 + $$ % 80 ))
 bus_port=$(( 30000 + ($$ % 2000) * 8 ))
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*"; for f in "$work"/*.log; do echo "--- $f"; tail -25 "$f"; done; exit 1; }
+. "$(dirname "$0")/lib.sh"
+start_work security
 export HARC_DOMAIN_ID=$domain
 unset HARC_SECURITY_KEYSTORE HARC_SECURITY_ENCLAVE
 ks=$work/ks

@@ -12,27 +12,16 @@ seconds=${2:-30}
 warmup=10
 ns=harc_soak_$$
 domain=$(( 180 + $$ % 40 ))
-work=$(mktemp -d /tmp/harc_soak.XXXXXX)
-launcher=""
-cleanup() {
-  [ -n "$launcher" ] && kill -INT "$launcher" 2>/dev/null && wait "$launcher" 2>/dev/null
-  for p in $(ip netns pids "$ns" 2>/dev/null); do kill -KILL "$p" 2>/dev/null; done
-  ip netns del "$ns" 2>/dev/null
-  rm -rf "$work"
-}
-trap cleanup EXIT
+. "$(dirname "$0")/lib.sh"
+start_work soak
 fail() { echo "FAIL: $*"; tail -30 "$work/launch.log"; exit 1; }
-if [ "$(id -u)" -ne 0 ] || ! command -v ip >/dev/null; then
-  echo "SKIP: network namespaces need root and iproute2 (ip netns)"; exit 77
-fi
-if ! ip netns add "$ns" 2>"$work/netns.err"; then
-  echo "SKIP: ip netns is not permitted here: $(cat "$work/netns.err")"; exit 77
-fi
+require_netns "$ns"
 ip -n "$ns" link set lo multicast on up
 ip -n "$ns" route add 224.0.0.0/4 dev lo
 sed "s/^domain_id: .*/domain_id: $domain/; s#params/#$PWD/deploy/params/#" deploy/sim.yaml > "$work/sim.yaml"
 ip netns exec "$ns" "$HARC" launch "$work/sim.yaml" --all --runtime-dir "$work/rt" >"$work/launch.log" 2>&1 &
 launcher=$!
+pids+=("$launcher")
 sleep $warmup
 rss() { awk '/^VmRSS/ { print $2 }' "/proc/$1/status" 2>/dev/null; }
 declare -A start name

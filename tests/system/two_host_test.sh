@@ -19,36 +19,13 @@ ns_a=harc_a_$$; ns_b=harc_b_$$
 veth_a=hva$$; veth_b=hvb$$
 addr_a=10.231.$id.1; addr_b=10.231.$id.2
 domain=$(( 100 + $$ % 100 ))
-work=$(mktemp -d /tmp/harc_two_host.XXXXXX)
-pids=()
-
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null; done
-  sleep 1
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; wait "$p" 2>/dev/null; done
-  ip netns del "$ns_a" 2>/dev/null
-  ip netns del "$ns_b" 2>/dev/null
-  rm -rf "$work"
-}
-trap cleanup EXIT
-
-fail() { echo "FAIL: $*"; for f in "$work"/*.log; do echo "--- $f"; tail -30 "$f"; done; exit 1; }
-
-if [ "$(id -u)" -ne 0 ] || ! command -v ip >/dev/null; then
-  echo "SKIP: network namespaces need root and iproute2 (ip netns)"; exit 77
-fi
-if ! ip netns add "$ns_a" 2>"$work/netns.err"; then
-  echo "SKIP: ip netns is not permitted here: $(cat "$work/netns.err")"; exit 77
-fi
-ip netns add "$ns_b" || fail "ip netns add $ns_b"
-ip link add "$veth_a" type veth peer name "$veth_b" || fail "veth pair"
-ip link set "$veth_a" netns "$ns_a" && ip link set "$veth_b" netns "$ns_b" || fail "move veth"
-for x in a b; do
-  ns=ns_$x; veth=veth_$x; addr=addr_$x
-  ip -n "${!ns}" addr add "${!addr}/24" dev "${!veth}" || fail "address on ${!veth}"
-  ip -n "${!ns}" link set "${!veth}" multicast off up || fail "link up ${!veth}"
-  ip -n "${!ns}" link set lo up || fail "lo up"
-done
+. "$(dirname "$0")/lib.sh"
+start_work two_host
+stop_grace_s=1
+fail_tail=30
+require_netns "$ns_a"
+add_netns "$ns_b"
+veth_pair "$ns_a" "$veth_a" "$addr_a" "$ns_b" "$veth_b" "$addr_b"
 
 cat > "$work/two_host.yaml" <<YAML
 name: netns_two_host

@@ -11,17 +11,11 @@
 #    `harc topic echo`; `harc topic info` still knows the talker's type.
 set -u
 HARC=$(readlink -f "$1"); PEER=$(readlink -f "$2"); SIM=$(readlink -f "$3")
+. "$(dirname "$0")/../lib.sh"
 cd "$(dirname "$SIM")/.."  # deployment files name their parameter files from the repository root
 domain=$(( 150 + $$ % 20 ))
 export HARC_DOMAIN_ID=$domain
-work=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
+start_work cyclone
 failures=0
 ok() { echo "ok: $*"; }
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
@@ -37,23 +31,8 @@ rejections() {
 }
 
 # --- 1. the simulated stack ----------------------------------------------------------------
-sed "s/^domain_id: .*/domain_id: $domain/" "$SIM" > "$work/sim.yaml"
-# Parameter files are named relative to the deployment file: the copy sees the originals.
-ln -s "$(dirname "$SIM")/params" "$work/params"
-"$HARC" launch "$work/sim.yaml" --all --runtime-dir "$work/launch" > "$work/launch.log" 2>&1 &
-pids+=($!)
-# Wait until the UR bridge streams (the last process to come up does so within seconds).
-# Up means: all six components report health, and the UR bridge streams.
-components=$(grep -oE 'components: \[[^]]*\]' "$SIM" | tr ',' '\n' | grep -c .)
-up=0
-for _ in $(seq 30); do
-  if "$HARC" topic info /harc/health --wait 1 2>/dev/null | grep -q "^Publisher count: $components$"; then
-    up=1; break
-  fi
-done
-[ $up = 1 ] || fail "the $components components of the simulated stack did not all come up in 30 s"
-"$HARC" topic echo /ur/joint_states -n 1 --wait 5 --timeout 20 > /dev/null 2>&1 \
-  || fail "the simulated stack did not start streaming /ur/joint_states"
+start_sim_stack "$SIM"
+wait_for_sim_stack "$SIM" 30
 
 # Discovery, seen by both implementations at the same time.
 cyclone discover discover "$domain" 4 - | grep -v ' rt/_harc/type_information .*' > "$work/cyclone.eps" &
