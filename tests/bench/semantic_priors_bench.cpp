@@ -13,6 +13,7 @@
 // --transport udp: both processes use a Fast DDS profile with UDPv4 only (two hosts' case);
 // --shm-kib: both processes' shared-memory segment (harc's default 8192).
 #include <harc/base/error.hpp>
+#include <harc/base/tool_main.hpp>
 #include <harc/msg/semantic.hpp>
 #include <harc/runtime/testing.hpp>
 
@@ -165,131 +166,128 @@ int64_t stamp_ns(const builtin_interfaces::msg::Time& t) {
   return int64_t{t.sec()} * 1'000'000'000 + t.nanosec();
 }
 
+int run(int argc, char** argv) {
+  Options o = parse(argc, argv);
+  if (o.server) return run_server(o);
+  o.domain = harc::testing::unique_domain_id();
+  if (o.transport == "udp") o.profile = write_udp_profile();
+
+  int to_child[2];
+  if (pipe(to_child) != 0) throw harc::IoError("pipe failed");
+  const pid_t child = fork();
+  if (child == 0) {
+    dup2(to_child[0], 0);
+    close(to_child[1]);
+    std::vector<std::string> args{argv[0],
+                                  "--role",
+                                  "server",
+                                  "--domain",
+                                  std::to_string(o.domain),
+                                  "--shm-kib",
+                                  std::to_string(o.shm_kib)};
+    if (!o.profile.empty()) {
+      args.push_back("--profile");
+      args.push_back(o.profile);
+    }
+    std::vector<char*> cargs;
+    for (auto& a : args) cargs.push_back(a.data());
+    cargs.push_back(nullptr);
+    execv(argv[0], cargs.data());
+    _exit(127);
+  }
+  close(to_child[0]);
+
+  harc::Context ctx(context_options(o, "bench_map_client"));
+  harc::Container c(ctx);
+  auto& probe = c.add_as<harc::testing::Probe>("bench_map_client");
+  std::mutex m;
+  std::map<int64_t, std::chrono::steady_clock::time_point> arrived;  // map stamp -> arrival
+  std::size_t priors_bytes = 0;
+  probe.create_subscription<harc_msgs::msg::PriorLayers>(
+      "/semantic/priors", harc::qos::latched(), [&](const harc_msgs::msg::PriorLayers& p) {
+        const auto now = std::chrono::steady_clock::now();
+        std::lock_guard<std::mutex> l(m);
+        arrived[stamp_ns(p.header().stamp())] = now;
+        priors_bytes = 12 * p.occupancy().size();
+      });
+  auto pub =
+      probe.create_publisher<harc_msgs::msg::SemanticMap>("/semantic/map", harc::qos::latched());
+  c.start();
+  auto wait_until = [](const std::function<bool()>& done, double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+      if (done()) return true;
+      std::this_thread::sleep_for(1ms);
+    }
+    return done();
+  };
+  if (!wait_until([&] { return pub.matched_count() >= 1; }, 30.0))
+    throw harc::DdsError("the server process never matched /semantic/map");
+
+  // One map through: the server's first inference also warms libtorch up.
+  auto send = [&](const sp::SemanticMap& map) -> std::optional<double> {
+    const harc::Time stamp = probe.now();
+    const int64_t key = stamp.nanoseconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    pub.publish(sp::map_to_msg(map, stamp, "map"));
+    const bool got = wait_until(
+        [&] {
+          std::lock_guard<std::mutex> l(m);
+          return arrived.count(key) > 0;
+        },
+        o.timeout_s);
+    if (!got) return std::nullopt;
+    std::lock_guard<std::mutex> l(m);
+    return std::chrono::duration<double, std::milli>(arrived[key] - t0).count();
+  };
+  std::printf("semantic_priors_bench: transport %s, SHM segment %d KiB, %d rounds\n",
+              o.transport.c_str(), o.shm_kib, o.rounds);
+  std::printf(
+      "| map | map bytes | priors bytes | uncached p50 ms | uncached max ms | lost | "
+      "cached p50 ms | cached p90 ms | cached max ms | lost |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
+  std::ostringstream json;
+  json << "{\"transport\": \"" << o.transport << "\", \"shm_kib\": " << o.shm_kib
+       << ", \"rounds\": " << o.rounds << ", \"maps\": [";
+  bool first = true;
+  for (int side : o.sides) {
+    sp::SemanticMap map = campus_of_side(side);
+    map.origin.x = -1.0;
+    send(map);  // warm-up, not counted
+    Stats uncached, cached;
+    for (int r = 0; r < o.rounds; ++r) {
+      map.origin.x = 1000.0 + r;  // a new cache key, the same inference work
+      if (auto ms = send(map)) uncached.ms.push_back(*ms);
+      else ++uncached.lost;
+      if (auto ms = send(map)) cached.ms.push_back(*ms);
+      else ++cached.lost;
+    }
+    const std::size_t map_bytes = static_cast<std::size_t>(side) * side;
+    std::printf("| %d x %d | %zu | %zu | %.1f | %.1f | %d | %.2f | %.2f | %.2f | %d |\n", side,
+                side, map_bytes, priors_bytes, uncached.quantile(0.5), uncached.max(),
+                uncached.lost, cached.quantile(0.5), cached.quantile(0.9), cached.max(),
+                cached.lost);
+    std::fflush(stdout);
+    json << (first ? "" : ", ") << "{\"side\": " << side
+         << ", \"uncached_p50_ms\": " << uncached.quantile(0.5)
+         << ", \"uncached_max_ms\": " << uncached.max() << ", \"uncached_lost\": " << uncached.lost
+         << ", \"cached_p50_ms\": " << cached.quantile(0.5)
+         << ", \"cached_p90_ms\": " << cached.quantile(0.9)
+         << ", \"cached_max_ms\": " << cached.max() << ", \"cached_lost\": " << cached.lost << "}";
+    first = false;
+  }
+  json << "]}\n";
+  c.stop();
+  close(to_child[1]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  if (!o.profile.empty()) std::remove(o.profile.c_str());
+  if (!o.json.empty()) std::ofstream(o.json) << json.str();
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    Options o = parse(argc, argv);
-    if (o.server) return run_server(o);
-    o.domain = harc::testing::unique_domain_id();
-    if (o.transport == "udp") o.profile = write_udp_profile();
-
-    int to_child[2];
-    if (pipe(to_child) != 0) throw harc::IoError("pipe failed");
-    const pid_t child = fork();
-    if (child == 0) {
-      dup2(to_child[0], 0);
-      close(to_child[1]);
-      std::vector<std::string> args{argv[0],
-                                    "--role",
-                                    "server",
-                                    "--domain",
-                                    std::to_string(o.domain),
-                                    "--shm-kib",
-                                    std::to_string(o.shm_kib)};
-      if (!o.profile.empty()) {
-        args.push_back("--profile");
-        args.push_back(o.profile);
-      }
-      std::vector<char*> cargs;
-      for (auto& a : args) cargs.push_back(a.data());
-      cargs.push_back(nullptr);
-      execv(argv[0], cargs.data());
-      _exit(127);
-    }
-    close(to_child[0]);
-
-    harc::Context ctx(context_options(o, "bench_map_client"));
-    harc::Container c(ctx);
-    auto& probe = c.add_as<harc::testing::Probe>("bench_map_client");
-    std::mutex m;
-    std::map<int64_t, std::chrono::steady_clock::time_point> arrived;  // map stamp -> arrival
-    std::size_t priors_bytes = 0;
-    probe.create_subscription<harc_msgs::msg::PriorLayers>(
-        "/semantic/priors", harc::qos::latched(), [&](const harc_msgs::msg::PriorLayers& p) {
-          const auto now = std::chrono::steady_clock::now();
-          std::lock_guard<std::mutex> l(m);
-          arrived[stamp_ns(p.header().stamp())] = now;
-          priors_bytes = 12 * p.occupancy().size();
-        });
-    auto pub =
-        probe.create_publisher<harc_msgs::msg::SemanticMap>("/semantic/map", harc::qos::latched());
-    c.start();
-    auto wait_until = [](const std::function<bool()>& done, double seconds) {
-      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-      while (std::chrono::steady_clock::now() < end) {
-        if (done()) return true;
-        std::this_thread::sleep_for(1ms);
-      }
-      return done();
-    };
-    if (!wait_until([&] { return pub.matched_count() >= 1; }, 30.0))
-      throw harc::DdsError("the server process never matched /semantic/map");
-
-    // One map through: the server's first inference also warms libtorch up.
-    auto send = [&](const sp::SemanticMap& map) -> std::optional<double> {
-      const harc::Time stamp = probe.now();
-      const int64_t key = stamp.nanoseconds();
-      const auto t0 = std::chrono::steady_clock::now();
-      pub.publish(sp::map_to_msg(map, stamp, "map"));
-      const bool got = wait_until(
-          [&] {
-            std::lock_guard<std::mutex> l(m);
-            return arrived.count(key) > 0;
-          },
-          o.timeout_s);
-      if (!got) return std::nullopt;
-      std::lock_guard<std::mutex> l(m);
-      return std::chrono::duration<double, std::milli>(arrived[key] - t0).count();
-    };
-    std::printf("semantic_priors_bench: transport %s, SHM segment %d KiB, %d rounds\n",
-                o.transport.c_str(), o.shm_kib, o.rounds);
-    std::printf(
-        "| map | map bytes | priors bytes | uncached p50 ms | uncached max ms | lost | "
-        "cached p50 ms | cached p90 ms | cached max ms | lost |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n");
-    std::ostringstream json;
-    json << "{\"transport\": \"" << o.transport << "\", \"shm_kib\": " << o.shm_kib
-         << ", \"rounds\": " << o.rounds << ", \"maps\": [";
-    bool first = true;
-    for (int side : o.sides) {
-      sp::SemanticMap map = campus_of_side(side);
-      map.origin.x = -1.0;
-      send(map);  // warm-up, not counted
-      Stats uncached, cached;
-      for (int r = 0; r < o.rounds; ++r) {
-        map.origin.x = 1000.0 + r;  // a new cache key, the same inference work
-        if (auto ms = send(map)) uncached.ms.push_back(*ms);
-        else ++uncached.lost;
-        if (auto ms = send(map)) cached.ms.push_back(*ms);
-        else ++cached.lost;
-      }
-      const std::size_t map_bytes = static_cast<std::size_t>(side) * side;
-      std::printf("| %d x %d | %zu | %zu | %.1f | %.1f | %d | %.2f | %.2f | %.2f | %d |\n", side,
-                  side, map_bytes, priors_bytes, uncached.quantile(0.5), uncached.max(),
-                  uncached.lost, cached.quantile(0.5), cached.quantile(0.9), cached.max(),
-                  cached.lost);
-      std::fflush(stdout);
-      json << (first ? "" : ", ") << "{\"side\": " << side
-           << ", \"uncached_p50_ms\": " << uncached.quantile(0.5)
-           << ", \"uncached_max_ms\": " << uncached.max()
-           << ", \"uncached_lost\": " << uncached.lost
-           << ", \"cached_p50_ms\": " << cached.quantile(0.5)
-           << ", \"cached_p90_ms\": " << cached.quantile(0.9)
-           << ", \"cached_max_ms\": " << cached.max() << ", \"cached_lost\": " << cached.lost
-           << "}";
-      first = false;
-    }
-    json << "]}\n";
-    c.stop();
-    close(to_child[1]);
-    int status = 0;
-    waitpid(child, &status, 0);
-    if (!o.profile.empty()) std::remove(o.profile.c_str());
-    if (!o.json.empty()) std::ofstream(o.json) << json.str();
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "semantic_priors_bench: %s\n", e.what());
-    return harc::exit_status_for(e);
-  }
+  return harc::run_tool("semantic_priors_bench", "", [&] { return run(argc, argv); });
 }

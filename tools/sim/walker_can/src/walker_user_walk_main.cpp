@@ -10,6 +10,7 @@
 // lane offset) for plots. Exit 2 on bad arguments
 // or files.
 #include <harc/base/error.hpp>
+#include <harc/base/tool_main.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -156,11 +157,8 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace harc::walker_can_sim
 
+// The usage text travels in the UsageErrors that need it (above), so none is added here.
 int main(int argc, char** argv) {
-  try {
-    return harc::walker_can_sim::run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "walker_user_walk: " << e.what() << "\n";
-    return harc::exit_status_for(e);
-  }
+  return harc::run_tool("walker_user_walk", "",
+                        [&] { return harc::walker_can_sim::run(argc, argv); });
 }
