@@ -12,7 +12,12 @@ target_include_directories(harc_semantic_prior_dl SYSTEM PRIVATE ${TORCH_INCLUDE
 
 harc_test(semantic_models_test
   SOURCES test/model_test.cpp test/train_test.cpp test/inference_test.cpp
+          test/shipped_model_regression_test.cpp
   DEPS harc::semantic_prior_dl TIMEOUT 60)
+if(TARGET semantic_models_test)
+  target_compile_definitions(semantic_models_test PRIVATE
+    HARC_SEMANTIC_PRIOR_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()
 
 # The tools: trainer, whole-map prediction and held-out evaluation (the shipped model in models/ by default).
 add_executable(semantic_prior_train tools/train_main.cpp)

@@ -3,8 +3,14 @@
 #include <harc/base/check.hpp>
 #include <harc/base/error.hpp>
 
+#include <malloc.h>
+
 #include <cmath>
 #include <cstring>
+
+// OpenBLAS's own thread count (libtorch's set_num_threads does not reach it). Weak: a BLAS
+// other than OpenBLAS behind libblas.so.3 leaves it null, and its threads as they are.
+extern "C" void openblas_set_num_threads(int num_threads) __attribute__((weak));
 
 #include "model_internal.hpp"
 
@@ -76,6 +82,23 @@ struct VitImpl : NetImpl {
   torch::Tensor tokens(const torch::Tensor& onehot) {
     return embed(onehot).flatten(2).transpose(1, 2) + pos;  // B x T x D
   }
+  // The patch embedding of a one-hot patch is a sum of one weight column per pixel: token =
+  // bias + sum over the patch's pixels (y, x) of W[:, class(y, x), y, x]. Computed as an
+  // embedding bag (a gather-and-sum over a (C p p) x D table) it costs p^2 D adds a token
+  // instead of the conv's C p^2 D multiply-adds, and no B x C x S x S one-hot tensor.
+  torch::Tensor tokens_from_labels(const torch::Tensor& labels) {
+    const auto b = labels.size(0);
+    const std::int64_t pp = static_cast<std::int64_t>(patch) * patch;
+    const auto table = embed->weight.permute({1, 2, 3, 0}).reshape({classes * pp, dim});
+    const auto pixel = torch::arange(pp, torch::kLong).view({1, 1, 1, patch, patch});
+    const auto bags =
+        (labels.to(torch::kLong).view({b, grid, patch, grid, patch}).permute({0, 1, 3, 2, 4}) * pp +
+         pixel)
+            .reshape({b * grid * grid, pp});  // one bag of p^2 rows a token
+    const auto summed = torch::nn::functional::embedding_bag(
+        bags, table, torch::nn::functional::EmbeddingBagFuncOptions().mode(torch::kSum));
+    return (summed + embed->bias).view({b, grid * grid, dim}) + pos;  // B x T x D
+  }
   torch::Tensor encode(torch::Tensor x) {
     for (auto& b : encoder) x = b->forward(x);
     return enc_norm(x);
@@ -94,7 +117,12 @@ struct VitImpl : NetImpl {
   }
 
   PriorTensors forward_priors(const torch::Tensor& onehot) override {
-    const auto z = decode(encode(tokens(onehot)));
+    return heads_of(decode(encode(tokens(onehot))));
+  }
+  PriorTensors predict_priors(const torch::Tensor& labels, int /*classes*/) override {
+    return heads_of(decode(encode(tokens_from_labels(labels))));
+  }
+  PriorTensors heads_of(const torch::Tensor& z) {
     const auto occ_logits = unpatchify(occ_head(z), 1);
     const auto b = occ_logits.size(0);
     return {torch::softmax(occ_logits.reshape({b, -1}), 1).view_as(occ_logits),
@@ -232,6 +260,10 @@ torch::Tensor meta_of(const ModelConfig& c) {
 
 }  // namespace
 
+PriorTensors NetImpl::predict_priors(const torch::Tensor& labels, int classes) {
+  return forward_priors(one_hot(labels, classes));
+}
+
 NetImpl::Reconstruction NetImpl::forward_reconstruction(const torch::Tensor& /*onehot*/,
                                                         double /*mask_ratio*/) {
   throw InvalidArgument("masked reconstruction (MAE pre-training) needs a ViT model");
@@ -325,9 +357,27 @@ void PriorModel::save(const std::string& path) const {
   }
 }
 
+namespace {
+
+// Process-wide settings for inference on this CPU, measured with semantic_prior_inference_bench
+// (docs/semantic_prior.md, "Whole-map inference speed"):
+//  - OpenBLAS's pthreads pool is sized like libtorch's: its idle workers spin in sched_yield
+//    on a loaded 2-core machine (a third of the profile);
+//  - glibc keeps the ~10 MB of activations a forward pass frees (mmap threshold 32 MiB, trim
+//    threshold 256 MiB) instead of returning them to the kernel and page-faulting them back
+//    on the next batch (page faults and zeroing were half of the profile; 2.5-4x the time).
+void configure_cpu_inference(int threads) {
+  torch::set_num_threads(threads);
+  if (openblas_set_num_threads != nullptr) openblas_set_num_threads(threads);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+}
+
+}  // namespace
+
 PriorModel PriorModel::load(const std::string& path, int threads) {
   HARC_THROW_UNLESS(threads >= 1, threads);
-  torch::set_num_threads(threads);
+  configure_cpu_inference(threads);
   torch::serialize::InputArchive ar;
   torch::Tensor meta;
   try {
@@ -377,8 +427,12 @@ PriorCrops PriorModel::predict(const CropBatch& crops) const {
   HARC_THROW_UNLESS(crops.crop == impl_->cfg.crop, crops.crop, impl_->cfg.crop);
   torch::NoGradGuard no_grad;
   impl_->net->eval();
-  const auto out =
-      impl_->net->forward_priors(internal::one_hot(internal::to_tensor(crops), impl_->cfg.classes));
+  const auto labels = internal::to_tensor(crops);
+  const int max_label = labels.max().item<int>();
+  if (max_label >= impl_->cfg.classes)
+    throw InvalidArgument(
+        str("crop holds class ", max_label, ", the model has ", impl_->cfg.classes, " classes"));
+  const auto out = impl_->net->predict_priors(labels, impl_->cfg.classes);
   PriorCrops p;
   p.n = crops.n;
   p.crop = crops.crop;

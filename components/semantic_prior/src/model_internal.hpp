@@ -20,6 +20,9 @@ struct PriorTensors {
 /// masked).
 struct NetImpl : torch::nn::Module {
   virtual PriorTensors forward_priors(const torch::Tensor& onehot) = 0;
+  /// Inference from class indices (B x S x S, uint8, each < classes): the same priors as
+  /// forward_priors(one_hot(labels)); the ViT overrides it to skip the one-hot tensor.
+  virtual PriorTensors predict_priors(const torch::Tensor& labels, int classes);
   struct Reconstruction {
     torch::Tensor logits, masked;
   };

@@ -80,7 +80,9 @@ class PriorModel {
   PriorModel(PriorModel&&) noexcept;
   PriorModel& operator=(PriorModel&&) noexcept;
 
-  /// @param threads libtorch intra-op threads (process-wide setting).
+  /// @param threads libtorch intra-op threads and OpenBLAS threads (process-wide settings);
+  /// also raises glibc's mmap and trim thresholds for the process (see model.cpp: activations
+  /// freed by one forward pass are reused by the next instead of page-faulted back).
   /// @throws harc::ConfigError naming the file for a missing, unreadable or foreign file.
   static PriorModel load(const std::string& path, int threads = 1);
   /// @throws harc::IoError when the file cannot be written.
