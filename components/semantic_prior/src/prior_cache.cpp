@@ -24,13 +24,13 @@ void mix_value(std::uint64_t& h, T v) {
   mix(h, &v, sizeof v);
 }
 
-bool same_key(const SemanticMap& a, const SemanticMap& b) {
+}  // namespace
+
+bool same_map_key(const SemanticMap& a, const SemanticMap& b) {
   return a.width == b.width && a.height == b.height && a.resolution == b.resolution &&
          a.origin.x == b.origin.x && a.origin.y == b.origin.y && a.origin.yaw == b.origin.yaw &&
          a.cells == b.cells;
 }
-
-}  // namespace
 
 std::uint64_t map_content_hash(const SemanticMap& map, int stride) {
   std::uint64_t h = kFnvOffset;
@@ -53,7 +53,7 @@ std::list<PriorCache::Entry>::iterator PriorCache::locate(const SemanticMap& map
                                                           std::uint64_t hash) {
   const auto [first, last] = index_.equal_range(hash);
   for (auto it = first; it != last; ++it) {
-    if (it->second->stride == stride && same_key(it->second->map, map)) return it->second;
+    if (it->second->stride == stride && same_map_key(it->second->map, map)) return it->second;
   }
   return lru_.end();
 }

@@ -7,16 +7,19 @@
 //   parameters: model_dir (a folder holding model.pt, or a model file; empty: the shipped
 //        model in HARC_SEMANTIC_PRIOR_MODEL_DIR), stride (px between crops, 1..crop, run-time
 //        changeable: the latest map is predicted again), threads (libtorch), cache_size,
-//        service_timeout_s, max_cells (a larger map is refused with the reason: its priors,
+//        predict_wait_s, max_cells (a larger map is refused with the reason: its priors,
 //        12 bytes a cell, would be a sample of over 12 MiB at the default 2^20)
 //   health: counters maps_received, map_rejected, cache_hits, cache_misses, inferences,
 //        inference_failed, inference_abandoned, superseded, busy_refused, priors_published,
-//        predict_requests, predict_refused, predict_timeouts; gauges inference_last_us and
+//        predict_requests, predict_refused, predict_busy; gauges inference_last_us and
 //        inference_p50_us (over the last 64 inferences).
 // Inference runs on an InferenceWorker thread; results come back to the executor (post) and
-// go through the cache (prior_cache.hpp), so a republished map is answered at once. A service
-// request whose map is not cached waits for the worker on the executor (the runtime's
-// services answer synchronously), at most service_timeout_s and never past a stop request.
+// go through the cache (prior_cache.hpp), so a republished map is answered at once.
+// The runtime's services answer synchronously, so a predict request for a map not cached
+// must not wait for its inference on the executor: it starts the inference (or joins the one
+// already running for the same map and stride), waits at most predict_wait_s (0.05 s: a
+// small map's inference finishes within it), and otherwise answers success false, "busy:
+// ... retry"; the finished inference lands in the cache, so the retry is answered at once.
 #include <harc/base/error.hpp>
 #include <harc/msg/semantic.hpp>
 #include <harc/runtime/component.hpp>
@@ -24,6 +27,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <filesystem>
 #include <future>
@@ -56,9 +60,10 @@ class SemanticPriorComponent final : public Component {
         "max_cells", 1 << 20,
         "largest map served, cells (priors are 12 B a cell: 2^20 = 1024 x 1024, 12 MiB)",
         range(1, static_cast<double>(kMaxGridCells)));
-    service_timeout_ = from_seconds(declare_parameter(
-        "service_timeout_s", 10.0, "longest wait of a predict request for its inference, s",
-        range(0.1, 120.0)));
+    predict_wait_ = from_seconds(declare_parameter(
+        "predict_wait_s", 0.05,
+        "longest a predict request for an uncached map holds the executor, s; then: busy, retry",
+        range(0.0, 0.5)));
     if (listing_only()) return;
     if (model_dir.empty()) model_dir = HARC_SEMANTIC_PRIOR_MODEL_DIR;
     std::filesystem::path model_path(model_dir);
@@ -163,10 +168,8 @@ class SemanticPriorComponent final : public Component {
     cache_->insert(map, stride, o.priors);
     recent_ms_.push_back(o.milliseconds);
     if (recent_ms_.size() > kLatencyWindow) recent_ms_.pop_front();
-    std::vector<double> sorted(recent_ms_.begin(), recent_ms_.end());
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     set_gauge("inference_last_us", static_cast<int64_t>(o.milliseconds * 1e3));
-    set_gauge("inference_p50_us", static_cast<int64_t>(sorted[sorted.size() / 2] * 1e3));
+    set_gauge("inference_p50_us", static_cast<int64_t>(recent_p50_ms() * 1e3));
   }
 
   void publish(const PriorMaps& priors, const SemanticMap& map, const Header& header) {
@@ -192,25 +195,16 @@ class SemanticPriorComponent final : public Component {
       count("cache_hits");
     } else {
       count("cache_misses");
-      auto promise = std::make_shared<std::promise<InferenceOutcome>>();
-      std::future<InferenceOutcome> result = promise->get_future();
-      InferenceJob job;
-      job.map = *map;
-      job.config.stride = stride;
-      job.done = [promise](InferenceOutcome o) { promise->set_value(std::move(o)); };
-      if (worker_->submit(std::move(job)) != InferenceWorker::Submitted::kQueued)
-        return refuse("busy: the inference queue is full");
-      // Wait in short slices: a stop request (SIGINT) ends the wait within one slice.
-      const auto deadline = std::chrono::steady_clock::now() + service_timeout_;
-      while (result.wait_for(std::chrono::milliseconds(20)) != std::future_status::ready) {
-        if (executor().stopped()) return refuse("shutting down");
-        if (std::chrono::steady_clock::now() > deadline) {
-          count("predict_timeouts");
-          return refuse("inference took longer than service_timeout_s");
-        }
+      const auto result = predict_in_flight(*map, stride);
+      if (!result) return refuse("busy: the inference queue is full; retry");
+      if (result->wait_for(predict_wait_) != std::future_status::ready) {
+        count("predict_busy");  // not refused: the retry gets the priors
+        rep.success(false);
+        rep.message(str("busy: this map's inference is under way (p50 ",
+                        std::lround(recent_p50_ms()), " ms a map); retry"));
+        return rep;
       }
-      const InferenceOutcome o = result.get();
-      on_inferred(o, *map, stride);
+      const InferenceOutcome& o = result->get();
       if (!o.priors) return refuse(o.abandoned ? "inference abandoned" : o.error);
       priors = o.priors;
     }
@@ -218,6 +212,41 @@ class SemanticPriorComponent final : public Component {
     rep.message(str(map->width, " x ", map->height, ", stride ", stride));
     rep.priors(priors_to_msg(*priors, *map, req.semantic_map().header()));
     return rep;
+  }
+
+  /// The result of the inference of `map` at `stride` for predict requests: the one already
+  /// running, or a new one; nullopt when the worker's queue is full. A finished inference is
+  /// booked (on_inferred: counters, cache) on the executor and leaves the in-flight list.
+  std::optional<std::shared_future<InferenceOutcome>> predict_in_flight(const SemanticMap& map,
+                                                                        int stride) {
+    for (const auto& f : in_flight_)
+      if (f.stride == stride && same_map_key(*f.map, map)) return f.result;
+    auto promise = std::make_shared<std::promise<InferenceOutcome>>();
+    InFlight entry{std::make_shared<const SemanticMap>(map), stride, promise->get_future().share(),
+                   ++in_flight_ids_};
+    InferenceJob job;
+    job.map = map;
+    job.config.stride = stride;
+    job.done = [this, promise, entry](InferenceOutcome o) {
+      promise->set_value(o);
+      executor().post([this, entry, o = std::move(o)] {
+        on_inferred(o, *entry.map, entry.stride);
+        in_flight_.erase(std::remove_if(in_flight_.begin(), in_flight_.end(),
+                                        [&](const InFlight& f) { return f.id == entry.id; }),
+                         in_flight_.end());
+      });
+    };
+    if (worker_->submit(std::move(job)) != InferenceWorker::Submitted::kQueued) return std::nullopt;
+    in_flight_.push_back(entry);
+    return entry.result;
+  }
+
+  /// The median of the last kLatencyWindow inference times, ms (0 before the first).
+  double recent_p50_ms() const {
+    if (recent_ms_.empty()) return 0.0;
+    std::vector<double> sorted(recent_ms_.begin(), recent_ms_.end());
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    return sorted[sorted.size() / 2];
   }
 
   std::optional<std::string> over_limit(const SemanticMap& map) const {
@@ -236,12 +265,22 @@ class SemanticPriorComponent final : public Component {
 
   static constexpr std::size_t kLatencyWindow = 64;
 
+  /// A predict request's inference under way (executor thread only).
+  struct InFlight {
+    std::shared_ptr<const SemanticMap> map;
+    int stride = 0;
+    std::shared_future<InferenceOutcome> result;
+    std::uint64_t id = 0;
+  };
+
   std::unique_ptr<InferenceWorker> worker_;
   std::unique_ptr<PriorCache> cache_;
   int crop_ = 64;
   int stride_ = 32;
   std::int64_t max_cells_ = 1 << 20;
-  Duration service_timeout_ = std::chrono::seconds(10);
+  Duration predict_wait_ = std::chrono::milliseconds(50);
+  std::vector<InFlight> in_flight_;
+  std::uint64_t in_flight_ids_ = 0;
   std::shared_ptr<const SemanticMap> latest_;
   Header latest_header_;
   std::uint64_t latest_id_ = 0;

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "harc/semantic_prior/inference.hpp"
@@ -56,6 +57,22 @@ void expect_layers_near(const PriorMaps& got, const PriorMaps& want) {
     ASSERT_NEAR(got.occupancy.values[i], want.occupancy.values[i], 1e-6f) << "cell " << i;
     ASSERT_NEAR(got.stop.values[i], want.stop.values[i], 1e-5f) << "cell " << i;
     ASSERT_NEAR(got.speed.values[i], want.speed.values[i], 1e-5f) << "cell " << i;
+  }
+}
+
+/// Calls the predict service until it answers other than "busy: ... retry" (the server's
+/// answer while the map's inference runs); counts the busy answers in `busy`.
+std::optional<harc_msgs::srv::Predict::Response> predict_until_answered(
+    harc::Client<harc_msgs::srv::Predict>& client, const harc_msgs::srv::Predict::Request& req,
+    int* busy = nullptr) {
+  const auto end = std::chrono::steady_clock::now() + 60s;
+  for (;;) {
+    auto rep = client.call(req, 30s);
+    if (!rep || rep->success() || rep->message().rfind("busy: ", 0) != 0 ||
+        std::chrono::steady_clock::now() > end)
+      return rep;
+    if (busy != nullptr) ++*busy;
+    std::this_thread::sleep_for(20ms);
   }
 }
 
@@ -185,7 +202,8 @@ TEST_F(SemanticPriorIntegration, PredictServiceAnswersAndRefusesMalformedMaps) {
   ASSERT_TRUE(client.wait_for_service(10s));
   harc_msgs::srv::Predict::Request req;
   req.semantic_map(map_to_msg(map_b_, Time(42'000'000'000), "campus"));
-  auto rep = client.call(req, 30s);
+  int busy = 0;  // a loaded machine may take longer than predict_wait_s for this one crop
+  auto rep = predict_until_answered(client, req, &busy);
   ASSERT_TRUE(rep);
   ASSERT_TRUE(rep->success()) << rep->message();
   EXPECT_EQ(rep->priors().header().frame_id(), "campus");
@@ -213,7 +231,52 @@ TEST_F(SemanticPriorIntegration, PredictServiceAnswersAndRefusesMalformedMaps) {
   EXPECT_FALSE(rep->success());
   EXPECT_NE(rep->message().find("class layer holds 10 cells"), std::string::npos) << rep->message();
   EXPECT_EQ(server.counters()["predict_refused"], 2);
-  EXPECT_EQ(server.counters()["predict_requests"], 4);
+  EXPECT_EQ(server.counters()["predict_busy"], busy);
+  EXPECT_EQ(server.counters()["predict_requests"], 4 + busy);
+  c.stop();
+}
+
+// A predict request for a map not cached does not hold the executor for its inference: with
+// predict_wait_s 0 it is answered "busy: ... retry" at once (the old server waited for the
+// priors), the executor goes on serving (a malformed request is answered meanwhile), and the
+// retries join the one inference instead of starting others; the priors are the library's.
+TEST_F(SemanticPriorIntegration, PredictAnswersBusyInsteadOfWaitingForTheInference) {
+  Context ctx(harc::testing::test_context_options());
+  ParameterOverrides params;
+  add_parameter_override("semantic_prior.predict_wait_s:=0", params);
+  Container c(ctx, params);
+  Component& server = c.add("semantic_prior");
+  auto& probe = c.add_as<Probe>("probe");
+  auto client = probe.create_client<harc_msgs::srv::Predict>("/semantic_prior/predict");
+  c.start();
+  ASSERT_TRUE(client.wait_for_service(10s));
+  const SemanticMap map = campus_corner(128, 0, 0);  // 9 crops at stride 32
+  harc_msgs::srv::Predict::Request req;
+  req.semantic_map(map_to_msg(map, Time(7'000'000'000), "campus"));
+  auto rep = client.call(req, 30s);
+  ASSERT_TRUE(rep);
+  EXPECT_FALSE(rep->success());
+  EXPECT_EQ(rep->message().rfind("busy: this map's inference is under way", 0), 0u)
+      << rep->message();
+  harc_msgs::srv::Predict::Request bad = req;
+  bad.semantic_map().classes().resize(10);
+  const auto bad_rep = client.call(bad, 30s);
+  ASSERT_TRUE(bad_rep);
+  EXPECT_NE(bad_rep->message().find("class layer holds 10 cells"), std::string::npos);
+  int busy = 1;
+  rep = predict_until_answered(client, req, &busy);
+  ASSERT_TRUE(rep);
+  ASSERT_TRUE(rep->success()) << rep->message();
+  std::string why;
+  const auto got = priors_from_msg(rep->priors(), &why);
+  ASSERT_TRUE(got) << why;
+  expect_layers_near(*got, reference_priors(map));
+  EXPECT_EQ(server.counters()["predict_busy"], busy);
+  // booked on the executor after the reply that used it, at the latest
+  EXPECT_TRUE(wait_for([&] { return server.counters()["inferences"] >= 1; }, 10s));
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(server.counters()["inferences"], 1);
+  EXPECT_EQ(server.counters()["predict_refused"], 1);
   c.stop();
 }
 

@@ -21,6 +21,8 @@ namespace harc::semantic_prior {
 
 /// FNV-1a 64 over width, height, resolution, origin, `stride` and every cell.
 std::uint64_t map_content_hash(const SemanticMap& map, int stride);
+/// The cache's key comparison: the same geometry (size, resolution, origin) and cells.
+bool same_map_key(const SemanticMap& a, const SemanticMap& b);
 
 class PriorCache {
  public:
