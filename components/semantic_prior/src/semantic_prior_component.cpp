@@ -6,7 +6,7 @@
 //        the request, success false and the reason for a refused map
 //   parameters: model_dir (a folder holding model.pt, or a model file; empty: the shipped
 //        model in HARC_SEMANTIC_PRIOR_MODEL_DIR), stride (px between crops, 1..crop, run-time
-//        changeable: the latest map is predicted again), threads (libtorch), cache_size,
+//        changeable: the latest map is predicted again), threads (libtorch, BLAS), cache_size,
 //        predict_wait_s, max_cells (a larger map is refused with the reason: its priors,
 //        12 bytes a cell, would be a sample of over 12 MiB at the default 2^20)
 //   health: counters maps_received, map_rejected, cache_hits, cache_misses, inferences,
@@ -53,7 +53,8 @@ class SemanticPriorComponent final : public Component {
                                               "the shipped " HARC_SEMANTIC_PRIOR_MODEL_DIR);
     stride_ = declare_parameter("stride", 32, "px between crop origins, 1..crop (run time)",
                                 range(1, 1024).dynamic());
-    const int threads = declare_parameter("threads", 1, "libtorch intra-op threads", range(1, 16));
+    const int threads =
+        declare_parameter("threads", 1, "libtorch and OpenBLAS threads", range(1, 16));
     const int cache_size =
         declare_parameter("cache_size", 8, "whole-map results kept, by map content", range(1, 64));
     max_cells_ = declare_parameter(
