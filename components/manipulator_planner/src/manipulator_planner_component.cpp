@@ -87,6 +87,7 @@ class ManipulatorPlannerComponent final : public harc::Component {
     PlannerSetup setup;
     setup.cell_file = cell_file;
     setup.cache_dir = cache_dir;
+    setup.ssm = lc.ssm;  // the planners' clearance follows the reactive layer's S_p
     auto named = make_planner(planner, *cell_, *checker_, setup);
     planner_ = std::move(named.planner);
     loop_ = std::make_unique<PlannerLoop>(*cell_, *checker_, *planner_, named.traits, lc);

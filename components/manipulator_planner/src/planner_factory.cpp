@@ -3,6 +3,7 @@
 #include "harc/manipulator_planner/baseline_planners.hpp"
 #include "harc/manipulator_planner/roadmap_cache.hpp"
 #include "harc/manipulator_planner/sipp_planner.hpp"
+#include "harc/manipulator_planner/speed_separation.hpp"
 #include "harc/manipulator_planner/thesis_planner.hpp"
 
 #include <harc/base/diagnostics.hpp>
@@ -23,9 +24,19 @@ NamedPlanner make_planner(const std::string& name, const Cell& cell,
     Diagnostics diagnostics;
     CachedRoadmap cached =
         load_or_build_roadmap(setup.cell_file, setup.cache_dir, RoadmapOptions{}, diagnostics);
-    if (name == "harc")
-      out.planner = std::make_unique<SippPlanner>(cell, std::move(cached.roadmap));
-    else out.planner = std::make_unique<ThesisPlanner>(cell, std::move(cached.roadmap));
+    // The clearance the reactive layer lets the arm keep moving at (see planning_clearance).
+    TimelineOptions timeline;
+    timeline.safety_margin_m = planning_clearance(setup.ssm);
+    if (name == "harc") {
+      SippOptions options;
+      options.timeline = timeline;
+      out.planner = std::make_unique<SippPlanner>(cell, std::move(cached.roadmap), options);
+      out.traits.retreats = true;  // harc's own: the thesis and the baselines wait
+    } else {
+      ThesisPlannerOptions options;
+      options.timeline = timeline;
+      out.planner = std::make_unique<ThesisPlanner>(cell, std::move(cached.roadmap), options);
+    }
     out.traits.uses_forecast = true;
     out.traits.replans_on_human = true;
   } else if (name == "stop_and_go") {

@@ -33,21 +33,44 @@ double stopping_time(const JointLimits& limits, const Joints& qd, double braking
   return t;
 }
 
-ProtectiveSeparation protective_separation(const ArmModel& arm, const Joints& q, const Joints& qd,
-                                           const SsmConfig& c) {
+namespace {
+
+void check_config(const SsmConfig& c) {
+  // Written as "x >= 0" so that NaN fails too.
   HARC_THROW_UNLESS(c.human_speed_m_s >= 0 && c.reaction_time_s >= 0 && c.intrusion_m >= 0 &&
                         c.human_uncertainty_m >= 0 && c.robot_uncertainty_m >= 0 &&
-                        c.comfort_band_m > 0 && c.braking_deceleration_rad_s2 > 0,
+                        c.comfort_band_m > 0 && c.braking_deceleration_rad_s2 > 0 &&
+                        std::isfinite(c.human_speed_m_s + c.reaction_time_s + c.intrusion_m +
+                                      c.human_uncertainty_m + c.robot_uncertainty_m),
                     c.human_speed_m_s, c.reaction_time_s, c.intrusion_m, c.human_uncertainty_m,
                     c.robot_uncertainty_m, c.comfort_band_m);
+}
+
+}  // namespace
+
+double protective_separation_at_rest(const SsmConfig& c) {
+  check_config(c);
+  return c.human_speed_m_s * c.reaction_time_s + c.intrusion_m + c.human_uncertainty_m +
+         c.robot_uncertainty_m;
+}
+
+double planning_clearance(const SsmConfig& c) {
+  HARC_THROW_UNLESS(c.planning_band_m >= 0 && c.planning_band_m <= 1, c.planning_band_m);
+  return protective_separation_at_rest(c) + c.planning_band_m;
+}
+
+ProtectiveSeparation protective_separation(const ArmModel& arm, const Joints& q, const Joints& qd,
+                                           const SsmConfig& c) {
+  check_config(c);
   ProtectiveSeparation s;
   s.robot_speed_m_s = arm_point_speed(arm, q, qd);
   s.stopping_time_s = stopping_time(arm.limits(), qd, c.braking_deceleration_rad_s2);
   s.human_term_m = c.human_speed_m_s * (c.reaction_time_s + s.stopping_time_s);
   s.reaction_term_m = s.robot_speed_m_s * c.reaction_time_s;
   s.stopping_term_m = s.robot_speed_m_s * s.stopping_time_s / 2;
-  s.total_m = s.human_term_m + s.reaction_term_m + s.stopping_term_m + c.intrusion_m +
-              c.human_uncertainty_m + c.robot_uncertainty_m;
+  // S_p at rest holds v_h·T_r + C + Z_d + Z_r; the rest is what the motion adds.
+  s.total_m = protective_separation_at_rest(c) + c.human_speed_m_s * s.stopping_time_s +
+              s.reaction_term_m + s.stopping_term_m;
   return s;
 }
 
@@ -60,8 +83,7 @@ double ssm_time_scale(const ArmModel& arm, const Joints& q, const Joints& qd_pat
                       double separation_m, const SsmConfig& c) {
   if (!(separation_m >= 0)) return 0.0;  // NaN
   const ProtectiveSeparation full = protective_separation(arm, q, qd_path, c);
-  const double a = c.human_speed_m_s * c.reaction_time_s + c.intrusion_m + c.human_uncertainty_m +
-                   c.robot_uncertainty_m;
+  const double a = protective_separation_at_rest(c);
   if (separation_m <= a) return 0.0;
   if (separation_m >= full.total_m + c.comfort_band_m) return 1.0;
   const double b =

@@ -20,6 +20,11 @@
 //
 // The speed scale (the reactive layer's output): 1 when the separation d is at least
 // S_p + comfort_band_m, 0 (protective stop) at or below S_p, linear in between.
+//
+// S_p at rest (v_r = 0, T_s = 0) is v_h·T_r + C + Z_d + Z_r: below it the executor stops
+// whatever the speed (ssm_time_scale). A forecast planner that keeps less than that from the
+// predicted person plans motions the reactive layer stops on, so its clearance is derived
+// here (planning_clearance), from the same configuration, not set on its own.
 #include "harc/manipulator_planner/arm_model.hpp"
 
 namespace harc::manipulator_planner {
@@ -34,6 +39,9 @@ struct SsmConfig {
   /// b: joint deceleration allowed when braking for the person, rad/s² (stopj's 4 rad/s²);
   /// a joint whose planning acceleration is higher brakes at that instead.
   double braking_deceleration_rad_s2 = 4.0;
+  /// Forecast planners keep S_p at rest + this from the predicted person (planning_clearance):
+  /// room for the slowdown ramp so a plan the forecast certifies is not slowed to a stop.
+  double planning_band_m = 0.05;
 };
 
 /// The parts of S_p, for reports and tests.
@@ -56,6 +64,16 @@ double stopping_time(const JointLimits& limits, const Joints& qd, double braking
 /// @throws InvalidArgument for a negative or non-finite configuration value
 ProtectiveSeparation protective_separation(const ArmModel& arm, const Joints& q, const Joints& qd,
                                            const SsmConfig& config);
+
+/// S_p of an arm at rest: v_h·T_r + C + Z_d + Z_r (m), the separation at or below which the
+/// executor's protective stop holds the arm at any speed (ssm_time_scale's A).
+/// @throws InvalidArgument for a negative or non-finite configuration value
+double protective_separation_at_rest(const SsmConfig& config);
+
+/// The clearance forecast planners (harc, thesis) keep from the predicted person and the loop
+/// certifies plans with: protective_separation_at_rest + planning_band_m.
+/// @throws InvalidArgument as protective_separation_at_rest, or for a negative band
+double planning_clearance(const SsmConfig& config);
 
 /// The reactive layer's speed scale in [0, 1] for separation `separation_m` and S_p.
 double ssm_speed_scale(double separation_m, double protective_m, const SsmConfig& config);
