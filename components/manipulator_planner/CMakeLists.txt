@@ -32,12 +32,14 @@ target_include_directories(harc_manipulator_planner SYSTEM PRIVATE ${OMPL_INCLUD
 harc_library(harc_manipulator_control ALIAS harc::manipulator_control
   SOURCES src/speed_separation.cpp src/trajectory_executor.cpp src/time_parameterization.cpp
           src/baseline_planners.cpp src/planner_loop.cpp src/planner_factory.cpp
+          src/retreat.cpp
   DEPS harc::manipulator_planner PRIVATE_DEPS ${HARC_OMPL_LIBRARY})
 target_include_directories(harc_manipulator_control SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 harc_test(manipulator_control_test
   SOURCES test/speed_separation_test.cpp test/baseline_planners_test.cpp
           test/planner_loop_test.cpp test/trajectory_executor_test.cpp
+          test/retreat_test.cpp
   DEPS harc::manipulator_control)
 if(TARGET manipulator_control_test)
   target_compile_definitions(manipulator_control_test PRIVATE

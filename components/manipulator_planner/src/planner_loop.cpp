@@ -3,6 +3,8 @@
 #include "harc/manipulator_planner/baseline_planners.hpp"
 #include "harc/manipulator_planner/human_timeline.hpp"
 #include "harc/manipulator_planner/motion_bound.hpp"
+#include "harc/manipulator_planner/speed_separation.hpp"
+#include "harc/manipulator_planner/time_parameterization.hpp"
 #include "harc/manipulator_planner/trajectory_check.hpp"
 
 #include <harc/base/error.hpp>
@@ -166,7 +168,10 @@ void PlannerLoop::check_forecast_plan(Time now, LoopStatus* status,
   const double tau = executor_.progress_s();
   const HumanOccupancy occupancy = occupancy_now(now);
   // The rest of the plan as it will run from now (τ now = timeline time 0).
-  const HumanTimeline timeline(cell_.arm, person_.empty() ? nullptr : &occupancy, now, {});
+  // The planners' clearance (planner_factory.hpp), so a fresh plan is also a certified one.
+  TimelineOptions options;
+  options.safety_margin_m = planning_clearance(config_.ssm);
+  const HumanTimeline timeline(cell_.arm, person_.empty() ? nullptr : &occupancy, now, options);
   const double end = plan.duration() + config_.dwell_s;
   const TrajectoryCheck check = certify(plan, tau, end, timeline, lever_, -tau);
   if (check.safe) {
@@ -212,6 +217,37 @@ void PlannerLoop::check_forecast_plan(Time now, LoopStatus* status,
   if (may_halt) halt_for_replan(now, status);
 }
 
+void PlannerLoop::retreat_if_reached(Time now, LoopStatus* status) {
+  if (person_.empty()) return;
+  if (executor_.retreating()) {
+    // The arm must move away: brake when this step brought it closer than the last.
+    const double before = checker_.distance_to_human(previous_setpoint_, person_).distance;
+    if (status->separation_m < before - 1e-6) {
+      executor_.halt();
+      halting_for_replan_ = true;
+      ++status->retreats_braked;
+    }
+    return;
+  }
+  if (!executor_.stopped() || halting_for_replan_ || !travelled_ ||
+      !(status->separation_m < protective_separation_at_rest(config_.ssm)) ||
+      (next_retreat_check_ && now < *next_retreat_check_))
+    return;
+  next_retreat_check_ = now + from_seconds(config_.retry_period_s);
+  const double tau = executor_.following() ? executor_.progress_s() : travelled_tau_;
+  // Only from where the arm is on that plan (not after a braked retreat left it).
+  if (!at(travelled_->at(tau).q, executor_.setpoint(), 1e-6)) return;
+  const RetreatPath path = retreat_path(checker_, *travelled_, tau, person_, config_.retreat);
+  if (path.waypoints.size() < 2) return;
+  Trajectory back = rest_to_rest(
+      path.waypoints, retreat_limits(cell_.arm.limits(), config_.retreat), executor_.clock());
+  executor_.retreat(std::move(back), executor_.clock());
+  travelled_tau_ = path.to_tau_s;
+  dwell_until_.reset();  // the leg is driven again after the retreat
+  next_attempt_.reset();
+  ++status->retreats;
+}
+
 LoopOutput PlannerLoop::step(Time now, double dt) {
   LoopOutput out;
   LoopStatus& st = status_;
@@ -254,8 +290,8 @@ LoopOutput PlannerLoop::step(Time now, double dt) {
   st.leg = legs_[leg_].location;
 
   // Re-plan checks for planners that follow the person.
-  const bool check_due = executor_.following() && traits_.replans_on_human &&
-                         !halting_for_replan_ &&
+  const bool check_due = executor_.following() && !executor_.retreating() &&
+                         traits_.replans_on_human && !halting_for_replan_ &&
                          (!last_check_ || age_s(now, *last_check_) >= config_.replan_period_s);
   if (check_due && traits_.uses_forecast) {
     const std::optional<Time> stamp =
@@ -276,17 +312,23 @@ LoopOutput PlannerLoop::step(Time now, double dt) {
     halting_for_replan_ = false;
     next_attempt_.reset();
   }
+  if (traits_.retreats) retreat_if_reached(now, &st);
   if (!executor_.following() && !dwell_until_ && (!next_attempt_ || now >= *next_attempt_))
     plan_leg(now, &st, &out.new_plan);
 
+  if (out.new_plan) travelled_ = executor_.trajectory();
+  const bool on_plan = executor_.following() && !executor_.retreating();
+  previous_setpoint_ = executor_.setpoint();
   const ExecutorStep s = executor_.step(dt, st.separation_m);
+  if (on_plan) travelled_tau_ = s.finished ? travelled_->duration() : executor_.progress_s();
   if (s.finished && out.new_plan == std::nullopt && !dwell_until_ && !executor_.following() &&
       at(s.q, legs_[leg_].goal, config_.goal_tolerance_rad))
     dwell_until_ = now + from_seconds(config_.dwell_s);
   st.ssm_scale = s.ssm_scale;
   st.dwelling = dwell_until_.has_value();
   st.protective_m = s.protective.total_m;
-  const bool protective_stop = executor_.following() && s.ssm_scale == 0.0;
+  const bool protective_stop =
+      executor_.following() && !executor_.retreating() && s.ssm_scale == 0.0;
   st.mode = protective_stop                            ? PlannerMode::kStopped
             : traits_.uses_forecast && forecast_fresh_ ? PlannerMode::kProactive
                                                        : PlannerMode::kReactive;

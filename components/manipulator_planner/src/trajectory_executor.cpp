@@ -46,6 +46,14 @@ void TrajectoryExecutor::follow(Trajectory trajectory, std::optional<Time> now) 
   trajectory_ = std::move(trajectory);
   tau_ = 0.0;
   halting_ = false;
+  retreating_ = false;
+}
+
+void TrajectoryExecutor::retreat(Trajectory trajectory, Time now) {
+  follow(std::move(trajectory), now);
+  retreating_ = true;
+  in_protective_stop_ = false;
+  ++counters_.retreats;
 }
 
 void TrajectoryExecutor::splice(double junction, const Trajectory& continuation) {
@@ -90,6 +98,7 @@ void TrajectoryExecutor::hold(const Joints& q) {
   tau_ = 0.0;
   time_scale_ = 0.0;
   halting_ = false;
+  retreating_ = false;
 }
 
 ExecutorStep TrajectoryExecutor::step(double dt, double separation_m, double max_scale) {
@@ -110,21 +119,23 @@ ExecutorStep TrajectoryExecutor::step(double dt, double separation_m, double max
   const TrajectoryKnot behind = trajectory_->at(std::max(0.0, tau_ - kH));
   const double span = tau_ + kH - std::max(0.0, tau_ - kH);
   out.ssm_scale = ssm_time_scale(arm_, q_, here.qd, separation_m, config_);
-  if (out.ssm_scale == 0.0 && !in_protective_stop_) {
-    in_protective_stop_ = true;
-    ++counters_.protective_stops;
-  } else if (in_protective_stop_ && out.ssm_scale >= resume_scale_) {
-    in_protective_stop_ = false;
+  if (!retreating_) {  // backing away is neither a protective stop nor a slowdown
+    if (out.ssm_scale == 0.0 && !in_protective_stop_) {
+      in_protective_stop_ = true;
+      ++counters_.protective_stops;
+    } else if (in_protective_stop_ && out.ssm_scale >= resume_scale_) {
+      in_protective_stop_ = false;
+    }
+    if (out.ssm_scale < 0.9 && slowdown_armed_) {
+      ++counters_.slowdowns;
+      slowdown_armed_ = false;
+    } else if (out.ssm_scale >= 1.0) {
+      slowdown_armed_ = true;
+    }
   }
-  if (out.ssm_scale < 0.9 && slowdown_armed_) {
-    ++counters_.slowdowns;
-    slowdown_armed_ = false;
-  } else if (out.ssm_scale >= 1.0) {
-    slowdown_armed_ = true;
-  }
-  const double target = halting_ || in_protective_stop_
-                            ? 0.0
-                            : std::clamp(std::min(out.ssm_scale, max_scale), 0.0, 1.0);
+  const double target = halting_ || in_protective_stop_ ? 0.0
+                        : retreating_                   ? 1.0
+                                      : std::clamp(std::min(out.ssm_scale, max_scale), 0.0, 1.0);
   const double s = time_scale_;
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
@@ -166,6 +177,7 @@ ExecutorStep TrajectoryExecutor::step(double dt, double separation_m, double max
     out.finished = true;
     trajectory_.reset();
     time_scale_ = 0.0;
+    retreating_ = false;
   }
   out.q = q_;
   out.qd = qd_;

@@ -3,6 +3,7 @@
 //   [--surprise]
 //                    [--json OUT] [--png OUT] [--tasks N] [--cell FILE] [--model FILE]
 //                    [--max-episode-s S] [--budget-ms MS] [--cache-dir DIR]
+//                    [--planning-band-m M] [--no-retreat]
 // Prints the totals; exit 0 when it ran, 2 on bad arguments or files, 1 on a run-time failure.
 #include "scenario.hpp"
 
@@ -28,7 +29,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: planner_scenario --episodes N --seed S --planner NAME [--surprise] [--json OUT]\n"
     "                        [--png OUT] [--tasks N] [--cell FILE] [--model FILE]\n"
-    "                        [--max-episode-s S] [--budget-ms MS] [--cache-dir DIR]\n";
+    "                        [--max-episode-s S] [--budget-ms MS] [--cache-dir DIR]\n"
+    "                        [--planning-band-m M] [--no-retreat]\n";
 
 struct BadArguments : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -56,10 +58,10 @@ long integer(const std::string& key, const std::string& text, long lo, long hi) 
 }
 
 mps::ScenarioConfig parse(int argc, char** argv, std::string* json, std::string* png) {
-  static const std::set<std::string> flags{"surprise"};
-  static const std::set<std::string> valued{"episodes",      "seed",      "planner",  "json",
-                                            "png",           "tasks",     "cell",     "model",
-                                            "max-episode-s", "budget-ms", "cache-dir"};
+  static const std::set<std::string> flags{"surprise", "no-retreat"};
+  static const std::set<std::string> valued{
+      "episodes", "seed",  "planner",       "json",      "png",       "tasks",
+      "cell",     "model", "max-episode-s", "budget-ms", "cache-dir", "planning-band-m"};
   std::map<std::string, std::string> kv;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -84,10 +86,13 @@ mps::ScenarioConfig parse(int argc, char** argv, std::string* json, std::string*
   for (const auto& n : harc::manipulator_planner::planner_names()) known = known || n == c.planner;
   if (!known) throw BadArguments("--planner " + c.planner + ": unknown planner");
   c.surprise = kv.count("surprise") != 0;
+  c.retreat = kv.count("no-retreat") == 0;
   if (kv.count("tasks")) c.tasks = static_cast<int>(integer("tasks", kv["tasks"], 1, 1000));
   if (kv.count("max-episode-s"))
     c.max_episode_s = number("max-episode-s", kv["max-episode-s"], 1, 36000);
   if (kv.count("budget-ms")) c.plan_budget_s = number("budget-ms", kv["budget-ms"], 1, 10000) / 1e3;
+  if (kv.count("planning-band-m"))
+    c.planning_band_m = number("planning-band-m", kv["planning-band-m"], 0, 1);
   c.cell_file = kv.count("cell") ? kv["cell"] : HARC_SOURCE_DIR "/deploy/cells/shared_table.yaml";
   c.gmm_model = kv.count("model") ? kv["model"]
                                   : HARC_SOURCE_DIR

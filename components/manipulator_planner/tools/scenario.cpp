@@ -189,9 +189,12 @@ EpisodeMetrics run_episode(const ScenarioConfig& c, const Cell& cell,
   setup.cell_file = c.cell_file;
   setup.cache_dir = c.cache_dir;
   setup.seed = static_cast<std::uint32_t>(seed);
-  NamedPlanner named = make_planner(c.planner, cell, checker, setup);
   PlannerLoopConfig lc;
   lc.plan_budget = duration<double>(c.plan_budget_s);
+  lc.ssm.planning_band_m = c.planning_band_m;
+  setup.ssm = lc.ssm;
+  NamedPlanner named = make_planner(c.planner, cell, checker, setup);
+  named.traits.retreats = named.traits.retreats && c.retreat;
   PlannerLoop loop(cell, checker, *named.planner, named.traits, lc);
   sk::OnlineForecaster online(method);
   const HumanModelConfig truth_model;
@@ -287,6 +290,7 @@ EpisodeMetrics run_episode(const ScenarioConfig& c, const Cell& cell,
   m.slowdowns = loop.executor_counters().slowdowns;
   m.replan_halts = status.replan_halts;
   m.replan_splices = status.replan_splices;
+  m.retreats = status.retreats;
   m.plans = status.plans;
   m.plan_failures = status.plan_failures;
   for (double s : loop.plan_latencies_s()) m.plan_ms.push_back(s * 1e3);
@@ -318,6 +322,7 @@ Summary run(const ScenarioConfig& c) {
     s.time_below_sp_s += m.time_below_sp_s;
     s.idle_time_s += m.idle_time_s;
     s.stops += m.stops;
+    s.retreats += m.retreats;
     s.slowdowns += m.slowdowns;
     s.tasks_completed += m.tasks_completed;
     if (m.tasks_completed == c.tasks) {
@@ -343,7 +348,10 @@ std::string to_json(const ScenarioConfig& c, const Summary& s) {
     << ",\n  \"collisions_moving\": " << s.collisions_moving << ",\n  \"min_separation_m\": ";
   json_number(o, s.min_separation_m);
   o << ",\n  \"time_below_sp_s\": " << s.time_below_sp_s << ",\n  \"stops\": " << s.stops
-    << ",\n  \"slowdowns\": " << s.slowdowns << ",\n  \"idle_time_s\": " << s.idle_time_s
+    << ",\n  \"slowdowns\": " << s.slowdowns << ",\n  \"retreats\": " << s.retreats
+    << ",\n  \"planning_band_m\": " << c.planning_band_m
+    << ",\n  \"retreat\": " << (c.retreat ? "true" : "false")
+    << ",\n  \"idle_time_s\": " << s.idle_time_s
     << ",\n  \"completion_time_s\": " << s.completion_time_s
     << ",\n  \"replan_p50_ms\": " << s.replan_p50_ms
     << ",\n  \"replan_p99_ms\": " << s.replan_p99_ms
@@ -356,8 +364,9 @@ std::string to_json(const ScenarioConfig& c, const Summary& s) {
     json_number(o, m.min_separation_m);
     o << ", \"time_below_sp_s\": " << m.time_below_sp_s << ", \"stops\": " << m.stops
       << ", \"slowdowns\": " << m.slowdowns << ", \"replan_halts\": " << m.replan_halts
-      << ", \"replan_splices\": " << m.replan_splices << ", \"plans\": " << m.plans
-      << ", \"plan_failures\": " << m.plan_failures << ", \"idle_time_s\": " << m.idle_time_s
+      << ", \"replan_splices\": " << m.replan_splices << ", \"retreats\": " << m.retreats
+      << ", \"plans\": " << m.plans << ", \"plan_failures\": " << m.plan_failures
+      << ", \"idle_time_s\": " << m.idle_time_s
       << ", \"completion_time_s\": " << m.completion_time_s
       << ", \"tasks_completed\": " << m.tasks_completed
       << ", \"replan_p50_ms\": " << percentile(m.plan_ms, 0.5)

@@ -32,6 +32,8 @@ struct ScenarioConfig {
   int tasks = 3;                ///< pick-and-place cycles per episode
   double max_episode_s = 90.0;  ///< simulated; unfinished tasks count as not completed
   double plan_budget_s = 0.05;
+  double planning_band_m = 0.05;  ///< SsmConfig::planning_band_m (harc, thesis)
+  bool retreat = true;            ///< false: harc waits like the others (ablation)
 };
 
 struct EpisodeMetrics {
@@ -43,6 +45,7 @@ struct EpisodeMetrics {
   double time_below_sp_s = 0;  ///< arm moving while closer than S_p
   std::int64_t stops = 0, slowdowns = 0, replan_halts = 0, plans = 0, plan_failures = 0;
   std::int64_t replan_splices = 0;  ///< re-plans continued from a rest knot without a stop
+  std::int64_t retreats = 0;        ///< backed away from a person inside S_p at rest (harc)
   double idle_time_s = 0;           ///< arm at rest outside the dwell at locations
   double completion_time_s = 0;     ///< to the last task's place (or the episode's end)
   int tasks_completed = 0;
@@ -57,7 +60,7 @@ struct Summary {
   std::vector<EpisodeMetrics> episodes;
   int collisions = 0, collisions_moving = 0;
   double min_separation_m = 0, time_below_sp_s = 0, idle_time_s = 0, completion_time_s = 0;
-  std::int64_t stops = 0, slowdowns = 0;
+  std::int64_t stops = 0, slowdowns = 0, retreats = 0;
   double replan_p50_ms = 0, replan_p99_ms = 0;
   int tasks_completed = 0;
 };

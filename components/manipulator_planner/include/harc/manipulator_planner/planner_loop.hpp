@@ -28,10 +28,18 @@
 // - rrt_current: at a new skeleton, the rest of the plan closer than clearance_m to the
 //   present capsules makes the arm brake and re-plan (it has no prediction to splice
 //   against; a rest-to-rest plan starts at rest).
+//
+// Retreat (PlannerTraits::retreats): when the arm is at rest (a protective stop, a wait, a
+// dwell) and the person's present capsules come within S_p at rest of it, the arm backs
+// away along the plan it came by (retreat.hpp), at most every retry_period_s; a dwell is
+// given up (the leg is driven again afterwards). The retreat is braked as soon as a step
+// brings the arm closer to the person than the step before; after it the loop plans the leg
+// again from where the arm is.
 #include "harc/manipulator_planner/cell.hpp"
 #include "harc/manipulator_planner/collision.hpp"
 #include "harc/manipulator_planner/human_model.hpp"
 #include "harc/manipulator_planner/motion_planner.hpp"
+#include "harc/manipulator_planner/retreat.hpp"
 #include "harc/manipulator_planner/trajectory_executor.hpp"
 
 #include <chrono>
@@ -48,6 +56,7 @@ const char* to_string(PlannerMode m);
 struct PlannerTraits {
   bool uses_forecast = false;     ///< plans against the forecast occupancy (harc, thesis)
   bool replans_on_human = false;  ///< re-plans when the person makes the plan unsafe
+  bool retreats = false;          ///< backs away from a person inside S_p at rest
 };
 
 /// One motion of the task loop: to a robot location's joints.
@@ -77,6 +86,7 @@ struct PlannerLoopConfig {
   double dwell_s = 0.3;           ///< at a location (gripper open/close)
   double goal_tolerance_rad = 1e-3;
   std::chrono::duration<double> plan_budget{0.05};
+  RetreatConfig retreat;
 };
 
 struct LoopStatus {
@@ -89,7 +99,9 @@ struct LoopStatus {
   std::string leg;        ///< location of the current leg
   bool dwelling = false;  ///< at a location, gripper working
   std::int64_t legs_completed = 0, plans = 0, plan_failures = 0, replan_halts = 0;
-  std::int64_t replan_splices = 0;  ///< re-plans continued from a rest knot, no stop
+  std::int64_t replan_splices = 0;   ///< re-plans continued from a rest knot, no stop
+  std::int64_t retreats = 0;         ///< retreats begun
+  std::int64_t retreats_braked = 0;  ///< of those, braked because the arm came closer
 };
 
 struct LoopOutput {
@@ -130,6 +142,8 @@ class PlannerLoop {
   /// Forecast planners: certify the rest of the plan; splice or halt when it fails.
   void check_forecast_plan(Time now, LoopStatus* status, std::optional<Trajectory>* adopted);
   void halt_for_replan(Time now, LoopStatus* status);
+  /// Starts, checks or brakes a retreat (see above).
+  void retreat_if_reached(Time now, LoopStatus* status);
 
   const Cell& cell_;
   const CollisionChecker& checker_;
@@ -163,6 +177,11 @@ class PlannerLoop {
   std::optional<Time> last_check_;
   LoopStatus status_;
   std::vector<double> latencies_;
+  // The plan last followed (not a retreat) and where on it the arm is, for retreats.
+  std::optional<Trajectory> travelled_;
+  double travelled_tau_ = 0.0;
+  std::optional<Time> next_retreat_check_;
+  Joints previous_setpoint_{};
 };
 
 }  // namespace harc::manipulator_planner

@@ -28,6 +28,10 @@
 // and the motion after the wait starts no earlier than planned. schedule_lag_s() is what is
 // left behind after that.
 //
+// Retreat: retreat() follows a trajectory that moves the arm away from the person
+// (retreat.hpp) without the reactive layer's scale: inside S_p that scale is 0, and backing
+// away is the point. halt() still stops it; it ends at the trajectory's end.
+//
 // Continuity: splice() replaces the plan after a junction τ_j ≥ τ with another that starts
 // where the current one is at τ_j, keeping τ and σ: the commanded position and velocity are
 // those the old plan would have given (continuous; a rest-to-rest junction is at rest).
@@ -51,6 +55,7 @@ struct ExecutorStep {
 struct ExecutorCounters {
   std::int64_t protective_stops = 0;
   std::int64_t slowdowns = 0;
+  std::int64_t retreats = 0;  ///< retreat() calls
 };
 
 class TrajectoryExecutor {
@@ -63,6 +68,9 @@ class TrajectoryExecutor {
   /// `now`: the clock at this call (default: trajectory.start, i.e. on schedule).
   /// @throws InvalidArgument for an empty trajectory or non-increasing knot times
   void follow(Trajectory trajectory, std::optional<Time> now = std::nullopt);
+  /// Follows `trajectory` (starting at rest, where the arm is) as a retreat: at full time
+  /// scale whatever the separation, see above. @throws InvalidArgument as follow()
+  void retreat(Trajectory trajectory, Time now);
   /// Keeps the current plan up to τ = `junction` (≥ progress_s()) and continues with
   /// `continuation` from there: its knot t = 0 is executed at τ = junction, its `start` is the
   /// clock time planned for that instant. Keeps τ and σ.
@@ -83,6 +91,7 @@ class TrajectoryExecutor {
   ExecutorStep step(double dt, double separation_m, double max_scale = 1.0);
 
   bool following() const { return trajectory_.has_value(); }
+  bool retreating() const { return retreating_; }
   bool stopped() const { return time_scale_ == 0.0 || !trajectory_; }
   double progress_s() const { return tau_; }
   double time_scale() const { return time_scale_; }
@@ -105,6 +114,7 @@ class TrajectoryExecutor {
   bool in_protective_stop_ = false;
   bool slowdown_armed_ = true;
   bool halting_ = false;
+  bool retreating_ = false;
   Time clock_{};
   Joints q_{}, qd_{};
   ExecutorCounters counters_;
