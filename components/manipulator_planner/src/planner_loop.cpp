@@ -168,9 +168,11 @@ void PlannerLoop::check_forecast_plan(Time now, LoopStatus* status,
   const double tau = executor_.progress_s();
   const HumanOccupancy occupancy = occupancy_now(now);
   // The rest of the plan as it will run from now (τ now = timeline time 0).
-  // The planners' clearance (planner_factory.hpp), so a fresh plan is also a certified one.
+  // Kept while it keeps S_p at rest (below that the executor would stop on it); planned with
+  // planning_clearance, S_p at rest + planning_band_m: the band is the hysteresis that keeps a
+  // plan hugging the planning margin from failing at every small change of the forecast.
   TimelineOptions options;
-  options.safety_margin_m = planning_clearance(config_.ssm);
+  options.safety_margin_m = protective_separation_at_rest(config_.ssm);
   const HumanTimeline timeline(cell_.arm, person_.empty() ? nullptr : &occupancy, now, options);
   const double end = plan.duration() + config_.dwell_s;
   const TrajectoryCheck check = certify(plan, tau, end, timeline, lever_, -tau);

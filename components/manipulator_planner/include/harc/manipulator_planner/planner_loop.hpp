@@ -15,7 +15,9 @@
 //
 // Re-planning (PlannerTraits::replans_on_human), at most every replan_period_s:
 // - forecast planners (uses_forecast): at each new forecast the rest of the plan, from τ to
-//   its end plus the dwell, is certified (trajectory_check.hpp) against the new prediction.
+//   its end plus the dwell, is certified (trajectory_check.hpp) against the new prediction
+//   with S_p at rest as the margin (the planners plan with planning_clearance, larger by
+//   SsmConfig::planning_band_m: hysteresis).
 //   While it is certified the plan is kept (hysteresis: a safe plan is never replaced, which
 //   is what stops halt-and-replan storms). When it is not, the loop re-plans from the
 //   plan's next rest knot (every roadmap node of a SIPP or thesis plan is one), which the
