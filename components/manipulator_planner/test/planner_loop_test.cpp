@@ -196,7 +196,14 @@ TEST(PlannerLoop, AForecastPlannerSplicesItsReplanAtTheNextRestKnotWithoutAHalt)
   mp::PlannerTraits traits;
   traits.uses_forecast = true;
   traits.replans_on_human = true;
-  mp::PlannerLoop loop(cell(), checker, planner, traits, {});
+  // The loop certifies at S_p at rest; this geometry (hand on the tray, retreat 0.4 rad away)
+  // is laid out for 0.05 m of it: v_h·T_r = 0, Z_d + Z_r = 0.05 m.
+  mp::PlannerLoopConfig config;
+  config.ssm.reaction_time_s = 0.0;
+  config.ssm.human_uncertainty_m = 0.04;
+  config.ssm.robot_uncertainty_m = 0.01;
+  ASSERT_NEAR(mp::protective_separation_at_rest(config.ssm), 0.05, 1e-12);
+  mp::PlannerLoop loop(cell(), checker, planner, traits, config);
   const double dt = 0.002;
   Time now = Time::from_seconds(3);
   mp::Joints q = cell().home;
