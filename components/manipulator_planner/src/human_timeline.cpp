@@ -39,6 +39,8 @@ void validate(const TimelineOptions& o) {
   HARC_THROW_UNLESS(o.beyond_slot_s > 0.0 && o.beyond_slot_s <= 1.0, o.beyond_slot_s);
   HARC_THROW_UNLESS(o.end_s > 0.0 && o.end_s <= 60.0, o.end_s);
   HARC_THROW_UNLESS(o.near_band_m >= 0.0, o.near_band_m);
+  HARC_THROW_UNLESS(o.near_s > 0.0, o.near_s);  // +inf allowed
+  HARC_THROW_UNLESS(o.far_margin_m >= 0.0 && o.far_margin_m <= 1.0, o.far_margin_m);
 }
 
 HumanTimeline::HumanTimeline(const ArmModel& arm, const HumanOccupancy* human, Time zero,
@@ -175,15 +177,20 @@ double HumanTimeline::clearance(const ArmPose& arm, std::size_t k) const {
   return best;
 }
 
+double HumanTimeline::margin(std::size_t k) const {
+  const bool far = k < slots_.size() && slots_[k].t_begin >= options_.near_s;
+  return far ? std::min(options_.far_margin_m, options_.safety_margin_m) : options_.safety_margin_m;
+}
+
 std::vector<SafeInterval> HumanTimeline::safe_intervals(const Joints& q) const {
   std::vector<SafeInterval> out;
-  const double margin = options_.safety_margin_m;
   const ArmPose arm = pose(q);  // once for every slot: the arm does not move here
   bool open = false;
   double known = -kInf;  // a lower bound of the clearance in the current slot
   bool have_bound = false;
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     const TimeSlot& s = slots_[k];
+    const double margin = this->margin(k);
     double c = kInf;
     if (!s.capsules.empty()) {
       if (have_bound && known >= margin) {

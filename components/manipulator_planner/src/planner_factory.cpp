@@ -25,8 +25,7 @@ NamedPlanner make_planner(const std::string& name, const Cell& cell,
     CachedRoadmap cached =
         load_or_build_roadmap(setup.cell_file, setup.cache_dir, RoadmapOptions{}, diagnostics);
     // The clearance the reactive layer lets the arm keep moving at (see planning_clearance).
-    TimelineOptions timeline;
-    timeline.safety_margin_m = planning_clearance(setup.ssm);
+    const TimelineOptions timeline = forecast_timeline_options(setup.ssm, true);
     if (name == "harc") {
       SippOptions options;
       options.timeline = timeline;

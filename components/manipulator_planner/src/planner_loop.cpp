@@ -56,6 +56,14 @@ std::vector<TaskLeg> default_task_loop(const Cell& cell) {
   return legs;
 }
 
+TimelineOptions forecast_timeline_options(const SsmConfig& ssm, bool planning) {
+  TimelineOptions options;
+  options.safety_margin_m = planning ? planning_clearance(ssm) : protective_separation_at_rest(ssm);
+  options.near_s = ssm.planning_near_s;
+  options.far_margin_m = ssm.planning_far_margin_m;
+  return options;
+}
+
 PlannerLoop::PlannerLoop(const Cell& cell, const CollisionChecker& checker, MotionPlanner& planner,
                          PlannerTraits traits, PlannerLoopConfig config)
     : cell_(cell),
@@ -171,9 +179,8 @@ void PlannerLoop::check_forecast_plan(Time now, LoopStatus* status,
   // Kept while it keeps S_p at rest (below that the executor would stop on it); planned with
   // planning_clearance, S_p at rest + planning_band_m: the band is the hysteresis that keeps a
   // plan hugging the planning margin from failing at every small change of the forecast.
-  TimelineOptions options;
-  options.safety_margin_m = protective_separation_at_rest(config_.ssm);
-  const HumanTimeline timeline(cell_.arm, person_.empty() ? nullptr : &occupancy, now, options);
+  const HumanTimeline timeline(cell_.arm, person_.empty() ? nullptr : &occupancy, now,
+                               forecast_timeline_options(config_.ssm, false));
   const double end = plan.duration() + config_.dwell_s;
   const TrajectoryCheck check = certify(plan, tau, end, timeline, lever_, -tau);
   if (check.safe) {

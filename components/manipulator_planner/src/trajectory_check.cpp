@@ -30,7 +30,6 @@ TrajectoryCheck certify(const Trajectory& traj, double t0, double t1, const Huma
   TrajectoryCheck out;
   if (t1 < t0) return out;
   const auto& slots = timeline.slots();
-  const double margin = timeline.options().safety_margin_m;
   const auto& knots = traj.knots;
   // The segment containing t: knots[seg] ≤ t < knots[seg + 1]; outside the knots the arm holds.
   auto segment_end_and_speed = [&](double t, double* seg_end) {
@@ -61,6 +60,8 @@ TrajectoryCheck certify(const Trajectory& traj, double t0, double t1, const Huma
       if (++out.evaluations > options.max_evaluations) return fail(t);
       const double d = timeline.clearance(traj.at(t).q, k);
       out.min_clearance_m = std::min(out.min_clearance_m, d);
+      // margin(k) never grows with k, so a budget against it holds into later slots.
+      const double margin = timeline.margin(k);
       if (d < margin) return fail(t);
       budget = d - margin;
     }

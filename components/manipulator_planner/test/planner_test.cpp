@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace mp = harc::manipulator_planner;
@@ -60,6 +61,34 @@ TEST(SafeIntervals, HandMadeTimeline) {
   const mp::HumanTimeline ignored(cell().arm, &unlikely, harc::Time(0), o);
   EXPECT_EQ(ignored.counted_hypotheses(), 0);
   EXPECT_EQ(ignored.safe_intervals(q).size(), 1u);
+}
+
+TEST(SafeIntervals, TheFarMarginAppliesFromNearSOn) {
+  const mp::Joints q = cell().home;
+  const double dt = 1.0 / 30;
+  // A ball 0.2 m beside the TCP for the whole horizon.
+  const mp::HumanOccupancy occ = occupancy(60, dt, [&](int) {
+    return std::vector<mp::Capsule>{sphere(tcp(q) + Eigen::Vector3d(0.2, 0, 0), 0.05)};
+  });
+  mp::TimelineOptions o;
+  const double c = mp::HumanTimeline(cell().arm, &occ, harc::Time(0), o).clearance(q, 0);
+  ASSERT_GT(c, 0.02);
+  // Inside the near margin until near_s, outside the far one after: safe from near_s on.
+  o.safety_margin_m = c + 0.01;
+  o.far_margin_m = c - 0.01;
+  o.near_s = 0.5;
+  const mp::HumanTimeline timeline(cell().arm, &occ, harc::Time(0), o);
+  EXPECT_DOUBLE_EQ(timeline.margin(0), c + 0.01);
+  EXPECT_DOUBLE_EQ(timeline.margin(timeline.slots().size() - 1), c - 0.01);
+  const auto iv = timeline.safe_intervals(q);
+  ASSERT_EQ(iv.size(), 1u);
+  EXPECT_NEAR(iv[0].begin, 0.5, dt + 1e-9);
+  EXPECT_GE(iv[0].begin, 0.5 - 1e-9);
+  // The default (near_s = +inf) keeps one margin throughout: safe only past the horizon.
+  o.near_s = std::numeric_limits<double>::infinity();
+  const auto one = mp::HumanTimeline(cell().arm, &occ, harc::Time(0), o).safe_intervals(q);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_NEAR(one[0].begin, 60 * dt, 1e-9);
 }
 
 TEST(SafeIntervals, DriftSkippingAgreesWithEverySlotQueried) {

@@ -3,7 +3,7 @@
 //   [--surprise]
 //                    [--json OUT] [--png OUT] [--tasks N] [--cell FILE] [--model FILE]
 //                    [--max-episode-s S] [--budget-ms MS] [--cache-dir DIR]
-//                    [--planning-band-m M] [--no-retreat]
+//                    [--planning-band-m M] [--planning-near-s S] [--no-retreat]
 // Prints the totals; exit 0 when it ran, 2 on bad arguments or files, 1 on a run-time failure.
 #include "scenario.hpp"
 
@@ -30,7 +30,7 @@ constexpr const char* kUsage =
     "usage: planner_scenario --episodes N --seed S --planner NAME [--surprise] [--json OUT]\n"
     "                        [--png OUT] [--tasks N] [--cell FILE] [--model FILE]\n"
     "                        [--max-episode-s S] [--budget-ms MS] [--cache-dir DIR]\n"
-    "                        [--planning-band-m M] [--no-retreat]\n";
+    "                        [--planning-band-m M] [--planning-near-s S] [--no-retreat]\n";
 
 struct BadArguments : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -91,6 +91,8 @@ mps::ScenarioConfig parse(int argc, char** argv, std::string* json, std::string*
   if (kv.count("max-episode-s"))
     c.max_episode_s = number("max-episode-s", kv["max-episode-s"], 1, 36000);
   if (kv.count("budget-ms")) c.plan_budget_s = number("budget-ms", kv["budget-ms"], 1, 10000) / 1e3;
+  if (kv.count("planning-near-s"))
+    c.planning_near_s = number("planning-near-s", kv["planning-near-s"], 0.01, 60);
   if (kv.count("planning-band-m"))
     c.planning_band_m = number("planning-band-m", kv["planning-band-m"], 0, 1);
   c.cell_file = kv.count("cell") ? kv["cell"] : HARC_SOURCE_DIR "/deploy/cells/shared_table.yaml";

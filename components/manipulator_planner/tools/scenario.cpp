@@ -192,6 +192,7 @@ EpisodeMetrics run_episode(const ScenarioConfig& c, const Cell& cell,
   PlannerLoopConfig lc;
   lc.plan_budget = duration<double>(c.plan_budget_s);
   lc.ssm.planning_band_m = c.planning_band_m;
+  lc.ssm.planning_near_s = c.planning_near_s;
   setup.ssm = lc.ssm;
   NamedPlanner named = make_planner(c.planner, cell, checker, setup);
   named.traits.retreats = named.traits.retreats && c.retreat;
@@ -350,8 +351,9 @@ std::string to_json(const ScenarioConfig& c, const Summary& s) {
   o << ",\n  \"time_below_sp_s\": " << s.time_below_sp_s << ",\n  \"stops\": " << s.stops
     << ",\n  \"slowdowns\": " << s.slowdowns << ",\n  \"retreats\": " << s.retreats
     << ",\n  \"planning_band_m\": " << c.planning_band_m
-    << ",\n  \"retreat\": " << (c.retreat ? "true" : "false")
-    << ",\n  \"idle_time_s\": " << s.idle_time_s
+    << ",\n  \"retreat\": " << (c.retreat ? "true" : "false") << ",\n  \"planning_near_s\": ";
+  json_number(o, c.planning_near_s);
+  o << ",\n  \"idle_time_s\": " << s.idle_time_s
     << ",\n  \"completion_time_s\": " << s.completion_time_s
     << ",\n  \"replan_p50_ms\": " << s.replan_p50_ms
     << ",\n  \"replan_p99_ms\": " << s.replan_p99_ms

@@ -16,6 +16,7 @@
 #include "harc/manipulator_planner/cell.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,8 @@ struct ScenarioConfig {
   double max_episode_s = 90.0;  ///< simulated; unfinished tasks count as not completed
   double plan_budget_s = 0.05;
   double planning_band_m = 0.05;  ///< SsmConfig::planning_band_m (harc, thesis)
-  bool retreat = true;            ///< false: harc waits like the others (ablation)
+  double planning_near_s = std::numeric_limits<double>::infinity();  ///< SsmConfig's
+  bool retreat = true;  ///< false: harc waits like the others (ablation)
 };
 
 struct EpisodeMetrics {

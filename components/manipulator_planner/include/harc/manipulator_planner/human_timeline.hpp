@@ -48,6 +48,11 @@ struct TimelineOptions {
   double beyond_slot_s = 0.1;    ///< slot length beyond the horizon (kInflate)
   double end_s = 8.0;            ///< s after zero: the end of what kInflate claims to know
   double near_band_m = 0.25;     ///< box gaps below margin + this go to FCL
+  /// Slots beginning at or after near_s keep only min(far_margin_m, safety_margin_m) (+inf:
+  /// one margin throughout): the loop re-certifies at every forecast, so the far future
+  /// need not keep the near future's stop distance yet (margin(k) never grows with k).
+  double near_s = std::numeric_limits<double>::infinity();
+  double far_margin_m = 0.05;
 };
 /// @throws InvalidArgument for a threshold outside [0, 1], a negative margin or speed,
 ///         slot or end times ≤ 0
@@ -84,7 +89,9 @@ class HumanTimeline {
 
   /// Lower bound on the arm's distance at q to slot k's capsules (+inf when it has none).
   double clearance(const Joints& q, std::size_t slot) const;
-  /// Maximal intervals in which q is safe (clearance ≥ margin in every slot), in time order.
+  /// The margin slot k must keep (safety_margin_m, or the far margin past near_s).
+  double margin(std::size_t slot) const;
+  /// Maximal intervals in which q is safe (clearance ≥ margin(k) in every slot), in time order.
   std::vector<SafeInterval> safe_intervals(const Joints& q) const;
 
   /// Distance queries made so far (clearance calls answered by FCL / by boxes alone).

@@ -40,6 +40,7 @@
 #include "harc/manipulator_planner/cell.hpp"
 #include "harc/manipulator_planner/collision.hpp"
 #include "harc/manipulator_planner/human_model.hpp"
+#include "harc/manipulator_planner/human_timeline.hpp"
 #include "harc/manipulator_planner/motion_planner.hpp"
 #include "harc/manipulator_planner/retreat.hpp"
 #include "harc/manipulator_planner/trajectory_executor.hpp"
@@ -72,6 +73,10 @@ struct TaskLeg {
 /// taken in turn (thesis cell: tray → output, tray → shared fixture, …).
 /// @throws ConfigError when the cell has no robot pick or no robot place location
 std::vector<TaskLeg> default_task_loop(const Cell& cell);
+
+/// The timeline options forecast planners plan with (`planning`: planning_clearance) and the
+/// loop re-certifies with (S_p at rest), both from `ssm` (speed_separation.hpp).
+TimelineOptions forecast_timeline_options(const SsmConfig& ssm, bool planning);
 
 struct PlannerLoopConfig {
   SsmConfig ssm;

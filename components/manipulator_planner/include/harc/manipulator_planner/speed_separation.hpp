@@ -27,6 +27,8 @@
 // here (planning_clearance), from the same configuration, not set on its own.
 #include "harc/manipulator_planner/arm_model.hpp"
 
+#include <limits>
+
 namespace harc::manipulator_planner {
 
 struct SsmConfig {
@@ -42,6 +44,10 @@ struct SsmConfig {
   /// Forecast planners keep S_p at rest + this from the predicted person (planning_clearance):
   /// room for the slowdown ramp so a plan the forecast certifies is not slowed to a stop.
   double planning_band_m = 0.05;
+  /// Forecast time (s) after which planners and the loop's re-certification keep only
+  /// planning_far_margin_m (+inf: S_p-derived margins over the whole horizon, the default).
+  double planning_near_s = std::numeric_limits<double>::infinity();
+  double planning_far_margin_m = 0.05;
 };
 
 /// The parts of S_p, for reports and tests.
