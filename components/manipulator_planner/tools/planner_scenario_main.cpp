@@ -60,8 +60,9 @@ long integer(const std::string& key, const std::string& text, long lo, long hi) 
 mps::ScenarioConfig parse(int argc, char** argv, std::string* json, std::string* png) {
   static const std::set<std::string> flags{"surprise", "no-retreat"};
   static const std::set<std::string> valued{
-      "episodes", "seed",  "planner",       "json",      "png",       "tasks",
-      "cell",     "model", "max-episode-s", "budget-ms", "cache-dir", "planning-band-m"};
+      "episodes",       "seed",  "planner",       "json",      "png",       "tasks",
+      "cell",           "model", "max-episode-s", "budget-ms", "cache-dir", "planning-band-m",
+      "planning-near-s"};
   std::map<std::string, std::string> kv;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
