@@ -1,5 +1,7 @@
 #include "harc/walker_can_sim/simulated_user.hpp"
 
+#include "harc/walker_arbitration/steering_law.hpp"
+
 #include <harc/base/check.hpp>
 
 #include <algorithm>
@@ -193,12 +195,17 @@ UserAction SimulatedUser::act(const UserObservation& obs, double dt) {
       std::fabs(eta) > M_PI / 2 ? std::copysign(kappa_max, eta) : 2.0 * std::sin(eta) / lookahead;
   kappa = std::clamp(kappa, -kappa_max, kappa_max);
   intent_.curvature = kappa;
-  const double side[2] = {1.0, -1.0};  // the right caster is outside a left turn
-  for (int i = 0; i < 2; ++i) {
-    intent_.alpha_wanted[i] =
-        std::clamp(std::atan(wheelbase_ * kappa / (1.0 + side[i] * kappa * track_ / 2.0)),
-                   -params_.alpha_max, params_.alpha_max);
-  }
+  // Eq. U5 with the quadrant kept past |κ| W/2 = 1 (the turning centre between the casters,
+  // reachable at full lock): the plain atan flipped the inner caster's sign there, so a user
+  // steering hard left turned the walker right (route 3 of the department floor).
+  walker_arbitration::WalkerGeometry geometry;
+  geometry.wheelbase = wheelbase_;
+  geometry.front_track = track_;
+  geometry.max_steering = params_.alpha_max;
+  const walker_arbitration::WheelPair casters =
+      walker_arbitration::ackermann_angles(kappa, geometry);
+  intent_.alpha_wanted[0] = casters.right;
+  intent_.alpha_wanted[1] = casters.left;
 
   // The opposing user's fight: from the first clear push, for fight_s_, then not again on
   // this trip.

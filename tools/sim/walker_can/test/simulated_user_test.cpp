@@ -78,6 +78,19 @@ TEST(SimulatedUser, CompliantUserReachesTheGoalUnguidedOnBothShippedMaps) {
   }
 }
 
+// Route 3 of tools/walker_evaluate starts facing a desk 0.25 m ahead of the walker's front:
+// the way out is the tightest left turn, |κ| W/2 > 1, where Eq. U5 must keep both casters
+// turned left (a plain atan turned the inner one right, and seeds 2-4 drove into the desk).
+TEST(SimulatedUser, LeavesAStartFacingADeskAtFullLockTheRightWay) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Outcome o = walk(kDepartment, {4.0, 12.0, -M_PI / 2}, {20.0, 7.0, 0.0},
+                           UserBehaviour::kCompliant, seed);
+    EXPECT_TRUE(o.arrived) << "ended at (" << o.end.x << ", " << o.end.y << ")";
+    EXPECT_EQ(o.collisions, 0U);
+  }
+}
+
 TEST(SimulatedUser, CompliantUserWalksALaneOfItsOwn) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const Outcome o =

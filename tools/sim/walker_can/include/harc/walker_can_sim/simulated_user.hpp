@@ -12,7 +12,7 @@
 // κ = 2 sin η / ℓ_d (Eq. U4; |η| > π/2: the tightest turn to its side). Where it is tight a
 // person looks closer and steers more precisely: ℓ_d = max(ℓ_min, ℓ₀ min(1, c / c_tight)),
 // c the walker's clearance now. Each caster's wanted
-// angle is Ackermann's, α*_r = atan(L κ / (1 + κ W/2)), α*_l = atan(L κ / (1 − κ W/2)) (Eq. U5),
+// angle is Ackermann's, α*_r = atan2(L κ, 1 + κ W/2), α*_l = atan2(L κ, 1 − κ W/2) (Eq. U5),
 // limited to ±alpha_max.
 // Hands: on each caster τ_h = s (k (α* − α) − d α̇) − c τ̃ (Eq. U6), limited to ±hand_max,
 // where τ̃ is the motor torque the user feels (first-order lag, reaction time t_r), the
