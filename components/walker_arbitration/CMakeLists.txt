@@ -17,7 +17,7 @@ harc_library(harc_walker_arbitration ALIAS harc::walker_arbitration
           # reference projection, the exceptions and the controller tying them together
           src/odometry.cpp src/steering_law.cpp src/baseline.cpp src/reference_tracking.cpp
           src/obstacle_detour.cpp src/disengagement.cpp src/semantic_priors.cpp
-          src/arbitration_controller.cpp src/confidence.cpp
+          src/arbitration_controller.cpp src/confidence.cpp src/clearance_guard.cpp
   PRIVATE_DEPS Eigen3::Eigen ${OpenCV_LIBS} ${HARC_OMPL_LIBRARY})
 # OMPL's headers (and the Boost ones they pull in) stay inside roadmap.cpp.
 target_include_directories(harc_walker_arbitration SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
@@ -70,6 +70,7 @@ harc_test(walker_control_test
   SOURCES test/odometry_test.cpp test/steering_law_test.cpp test/reference_tracking_test.cpp
           test/obstacle_detour_test.cpp test/disengagement_test.cpp
           test/arbitration_controller_test.cpp test/confidence_test.cpp
+          test/clearance_guard_test.cpp
   DEPS harc::walker_arbitration harc::walker_can_sim)
 harc_benchmark(walker_control_bench SOURCES bench/control_step_bench.cpp
   DEPS harc::walker_arbitration)
@@ -81,6 +82,15 @@ harc_benchmark(walker_gain_sweep SOURCES bench/gain_sweep.cpp
   DEPS harc::walker_arbitration harc::walker_can_sim)
 harc_benchmark(walker_lane_probe SOURCES bench/lane_probe.cpp
   DEPS harc::walker_arbitration harc::walker_can_sim)
+if(HARC_PROFILE STREQUAL "full")  # harc::walker_world_sim (tools/sim/walker_can) is full-only
+  # The guided walk without DDS, for tuning on seeds >= 1000 (bench/loop_probe.cpp).
+  harc_benchmark(walker_loop_probe SOURCES bench/loop_probe.cpp
+    DEPS harc::walker_arbitration harc::walker_world_sim harc::canopen)
+  if(TARGET walker_loop_probe)
+    target_compile_definitions(walker_loop_probe PRIVATE
+      HARC_BEHAVIOUR_DIR="${CMAKE_SOURCE_DIR}/deploy/maps/behaviour")
+  endif()
+endif()
 
 # The component (issue 13 item 7): message conversions in their own library (tested), then
 # the thin DDS shell around ArbitrationController.

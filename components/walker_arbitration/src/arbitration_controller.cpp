@@ -1,5 +1,6 @@
 #include "harc/walker_arbitration/arbitration_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -289,6 +290,17 @@ ControllerOutput ArbitrationController::step(const ControllerInput& in, Time now
   out.engaged = disengagement_.update(o, now);
   out.opposing = disengagement_.opposing();
   if (!out.engaged) out.torque = {};
+  if (mode_ == ControlMode::kBehaviourMap && map_) {
+    const ClearanceTorque guard =
+        clearance_torque(*map_, out.pose, out.v, in.wheels.alpha, in.alpha_rate,
+                         config_.odometry.geometry, config_.clearance);
+    out.guarded = guard.active;
+    if (guard.active) {
+      const double limit = config_.law.max_torque_nm;
+      out.torque = {std::clamp(guard.torque.right, -limit, limit),
+                    std::clamp(guard.torque.left, -limit, limit)};
+    }
+  }
   last_torque_ = out.torque;
   return out;
 }

@@ -3,7 +3,8 @@
 // Parameters: map (map_server YAML), behaviour_map_dir (maneuver_nets.txt + behaviour_grid.txt;
 //   empty: deploy/maps/behaviour/<map name>; "none": no behavioural map, mode 1 refused), mode
 //   (0 passive, 1 behavioural map, 2 baseline), start [x, y, θ], gain_scale, max_torque_nm,
-//   roadmap_seed, replan_lateral_m.
+//   roadmap_seed, replan_lateral_m, clearance_guard (+ clearance_margin_m, clearance_horizon_s,
+//   clearance_torque_nm: the clearance guard of mode 1, clearance_guard.hpp).
 // Topics in:  /walker/wheels/state     harc_msgs/WheelState                  sensor
 //             /walker/goal             harc_msgs/WalkerGoal                  latched
 //             /walker/pose_fix         geometry_msgs/PoseWithCovarianceStamped  reliable
@@ -94,6 +95,18 @@ class WalkerArbitrationComponent final : public Component {
         "what multiplies τ_β: lambda (τ = λ(τ_α + τ_β)) or none (Eq. 4.6 as written)",
         one_of({"lambda", "none"}));
     cc.law.direction_gate = gate == "lambda" ? DirectionGate::kLambda : DirectionGate::kNone;
+    cc.clearance.enabled = declare_parameter(
+        "clearance_guard", cc.clearance.enabled,
+        "mode 1: steer off a turn that would touch a wall, whatever λ (clearance_guard.hpp)");
+    cc.clearance.margin_m = declare_parameter(
+        "clearance_margin_m", cc.clearance.margin_m,
+        "clearance guard: the clearance the present arc must keep, m", range(0.0, 1.0));
+    cc.clearance.horizon_s =
+        declare_parameter("clearance_horizon_s", cc.clearance.horizon_s,
+                          "clearance guard: the look-ahead, s of travel", range(0.1, 5.0));
+    cc.clearance.max_torque_nm =
+        declare_parameter("clearance_torque_nm", cc.clearance.max_torque_nm,
+                          "clearance guard: its torque clamp, N·m", range(0.0, 0.8));
     const int seed =
         declare_parameter<int>("roadmap_seed", 1, "PRM sampling seed", range(0, 2147483647));
     replan_lateral_ = declare_parameter("replan_lateral_m", 1.5,

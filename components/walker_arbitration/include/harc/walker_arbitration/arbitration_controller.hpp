@@ -21,7 +21,10 @@
 //     λ = 1 − ε, Ackermann targets, Eq. 4.5–4.7 (steering_law.hpp; τ_β gated by λ by
 //     default); baseline: baseline.hpp;
 //  8. sustained opposition disengages guidance (disengagement.hpp; never in a dangerous
-//     cell, from the map's layer or the stairs prior): zero torque while disengaged.
+//     cell, from the map's layer or the stairs prior): zero torque while disengaged;
+//  9. behavioural-map mode with a map: while the present turn would touch a wall within the
+//     look-ahead, the clearance guard's torque (clearance_guard.hpp) replaces the law's,
+//     whatever λ and the engagement say (safety, not behaviour), clamped to ±max_torque_nm.
 // The classifier is only borrowed: it must outlive the controller.
 
 #include <array>
@@ -33,6 +36,7 @@
 #include <harc/base/time.hpp>
 
 #include "harc/walker_arbitration/baseline.hpp"
+#include "harc/walker_arbitration/clearance_guard.hpp"
 #include "harc/walker_arbitration/confidence.hpp"
 #include "harc/walker_arbitration/disengagement.hpp"
 #include "harc/walker_arbitration/maneuver.hpp"
@@ -72,6 +76,7 @@ struct ControllerConfig {
   DetourConfig detour;
   DisengagementConfig disengagement;
   PriorConfig priors;
+  ClearanceGuardConfig clearance;
   ProjectionWindow projection;
   double stale_after_s = 0.05;
   double min_speed = 0.05;                 ///< m/s: below, κ* is used instead of ω*/v
@@ -111,6 +116,7 @@ struct ControllerOutput {
   bool stale = false, fault = false, no_reference = false, at_goal = false;
   bool engaged = true, opposing = false, in_danger = false, detour_active = false, blocked = false,
        clamped = false;
+  bool guarded = false;  ///< the clearance guard's torque replaced the law's this step
 };
 
 struct ControllerCounters {
