@@ -142,6 +142,8 @@ struct Shared {
   double lambda = 0.0;
   bool enabled = false;
   int64_t wheel_states = 0;
+  int64_t torque_cmds = 0;     ///< /walker/wheels/torque_cmd messages seen
+  harc::Time last_torque_cmd;  ///< simulated time of the latest
 };
 
 int run(const Args& a) {
@@ -187,6 +189,12 @@ int run(const Args& a) {
                                                           sh.enabled = w.enabled();
                                                           ++sh.wheel_states;
                                                         });
+  probe.create_subscription<harc_msgs::msg::SteeringTorque>(
+      "/walker/wheels/torque_cmd", harc::qos::sensor(), [&](const harc_msgs::msg::SteeringTorque&) {
+        std::lock_guard<std::mutex> l(sh.m);
+        ++sh.torque_cmds;
+        sh.last_torque_cmd = ctx.sim_clock()->now();
+      });
   auto enable = probe.create_client<std_srvs::srv::Trigger>("/can_bridge/enable");
   auto goal_pub =
       probe.create_publisher<harc_msgs::msg::WalkerGoal>("/walker/goal", harc::qos::latched());
@@ -233,13 +241,14 @@ int run(const Args& a) {
     std::this_thread::sleep_for(1ms);
   }
   const harc::Time t0 = now;
-  bool stopped_reported = false;
+  bool was_enabled = true;
   wa::ScenarioMetrics metrics;
   int64_t seen_disengagements = 0;
   bool reached = false;
   // Lockstep: after each 10 ms of simulated time, wait (up to 100 ms of wall time) for the
   // bridge's wheel state and the arbitration's step of that period, so a loaded machine slows
   // the simulation down instead of letting the bridge's watchdogs (simulated time) trip.
+  int64_t lockstep_timeouts = 0;
   auto wait_for_stack = [&](int64_t states_before, int64_t steps_before) {
     const auto deadline = std::chrono::steady_clock::now() + 100ms;
     while (std::chrono::steady_clock::now() < deadline) {
@@ -249,6 +258,7 @@ int run(const Args& a) {
       }
       std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
+    ++lockstep_timeouts;
   };
   double last_enable_t = -1.0;
   while (harc::to_seconds(now - t0) < a.time_limit) {
@@ -281,11 +291,20 @@ int run(const Args& a) {
     metrics.add(s);
     {
       std::lock_guard<std::mutex> l(sh.m);
-      if (!sh.enabled && !stopped_reported) {
+      // Every stop, with what tells its cause apart (docs/walker_arbitration.md, "Drive
+      // stops"): a lockstep that gave up waiting lets simulated time run ahead of the stack;
+      // commands the probe saw up to the stop mean the bridge lost the stream in wall time
+      // (the control QoS's liveliness lease), not in simulated time.
+      if (!sh.enabled && was_enabled) {
         std::cerr << "walker_scenario: the bridge stopped the drives at t = " << s.t
-                  << " s (see its log); enabling them again, counted in drive_stops\n";
-        stopped_reported = true;
+                  << " s (see its log): lockstep timeouts so far " << lockstep_timeouts
+                  << ", last torque command seen "
+                  << harc::to_seconds(now - sh.last_torque_cmd) * 1e3
+                  << " ms of simulated time before, stale wheel states "
+                  << counter("wheel_state_stale") << "; enabling them again, counted in "
+                  << "drive_stops\n";
       }
+      was_enabled = sh.enabled;
     }
     // The operator's part, as walker_goal_sequencer's enable_drives does in simulation: the
     // drives back on (at most every 0.5 s); the time without them is unguided_s.
