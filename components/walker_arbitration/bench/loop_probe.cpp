@@ -19,6 +19,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "harc/can/device_file.hpp"
 #include "harc/can/walker_drives.hpp"
@@ -45,6 +46,8 @@ wa::Pose2 pose_arg(const char* text) {
 struct Outcome {
   bool reached = false;
   double time_s = 0.0, min_clearance = 0.0, abs_torque = 0.0, guard_share = 0.0;
+  double intervention = 0.0;  ///< share of steps with max |τ| > 0.05 N·m (walker_scenario's)
+  std::uint64_t disengagements = 0;
   std::uint32_t collisions = 0;
 };
 
@@ -100,6 +103,8 @@ Outcome walk(const wa::OccupancyMap& map, std::shared_ptr<const wa::OccupancyMap
     ++steps;
     out.abs_torque += 0.5 * (std::fabs(o.torque.right) + std::fabs(o.torque.left));
     if (o.guarded) ++guarded;
+    if (std::max(std::fabs(o.torque.right), std::fabs(o.torque.left)) > 0.05)
+      out.intervention += 1.0;
     if (trace) {
       const auto& s = world.world();
       *trace << seed << ',' << t.count() * 1e-9 << ',' << s.pose.x << ',' << s.pose.y << ','
@@ -115,6 +120,8 @@ Outcome walk(const wa::OccupancyMap& map, std::shared_ptr<const wa::OccupancyMap
   out.min_clearance = world.world().min_clearance;
   out.abs_torque /= std::max(1, steps);
   out.guard_share = static_cast<double>(guarded) / std::max(1, steps);
+  out.intervention /= std::max(1, steps);
+  out.disengagements = controller.counters().disengagements;
   return out;
 }
 
@@ -123,7 +130,8 @@ Outcome walk(const wa::OccupancyMap& map, std::shared_ptr<const wa::OccupancyMap
 int main(int argc, char** argv) try {
   std::string map_file, user = "compliant", trace_file;
   wa::Pose2 start, goal;
-  int mode = 1, seed_from = 1000, seed_to = 1003;
+  int mode = 1;
+  std::vector<int> seeds;
   double limit = 120.0;
   wa::ControllerConfig config;
   for (int i = 1; i + 1 < argc || (i < argc && (!std::strcmp(argv[i], "--no-guard") ||
@@ -140,8 +148,15 @@ int main(int argc, char** argv) try {
     else if (f == "--goal") goal = pose_arg(v);
     else if (f == "--user") user = v;
     else if (f == "--mode") mode = std::atoi(v);
-    else if (f == "--seeds") std::sscanf(v, "%d-%d", &seed_from, &seed_to);
-    else if (f == "--limit") limit = std::atof(v);
+    else if (f == "--seeds") {
+      // A-B, or a comma list of seeds and ranges (walker_evaluate's routes: seed mod 4).
+      std::stringstream list(v);
+      for (std::string part; std::getline(list, part, ',');) {
+        int a = 0, b = 0;
+        const int n = std::sscanf(part.c_str(), "%d-%d", &a, &b);
+        for (int x = a; n >= 1 && x <= (n == 2 ? b : a); ++x) seeds.push_back(x);
+      }
+    } else if (f == "--limit") limit = std::atof(v);
     else if (f == "--guard-torque") config.clearance.max_torque_nm = std::atof(v);
     else if (f == "--guard-margin") config.clearance.margin_m = std::atof(v);
     else if (f == "--guard-horizon") config.clearance.horizon_s = std::atof(v);
@@ -174,13 +189,17 @@ int main(int argc, char** argv) try {
   int reached = 0, n = 0;
   std::uint32_t collisions = 0;
   double torque = 0.0;
-  for (int seed = seed_from; seed <= seed_to; ++seed, ++n) {
+  if (seeds.empty()) seeds = {1000, 1001, 1002, 1003};
+  for (const int seed : seeds) {
+    ++n;
     const Outcome o = walk(*map, map, roadmap, *classifier, grid, config, mode, start, goal,
                            ws::parse_user_behaviour(user), static_cast<std::uint64_t>(seed), limit,
                            trace_file.empty() ? nullptr : &trace);
-    std::printf("%d %s %.2f s collisions %u min_clearance %.3f mean|tau| %.4f guard %.3f\n", seed,
-                o.reached ? "reached" : "NOT", o.time_s, o.collisions, o.min_clearance,
-                o.abs_torque, o.guard_share);
+    std::printf(
+        "%d %s %.2f s collisions %u min_clearance %.3f mean|tau| %.4f guard %.3f intervention "
+        "%.3f disengagements %llu\n",
+        seed, o.reached ? "reached" : "NOT", o.time_s, o.collisions, o.min_clearance, o.abs_torque,
+        o.guard_share, o.intervention, static_cast<unsigned long long>(o.disengagements));
     reached += o.reached;
     collisions += o.collisions;
     torque += o.abs_torque;
