@@ -12,11 +12,12 @@
 //       [--set COMPONENT.PARAM:=VALUE]...   (a parameter override, e.g.
 //        walker_arbitration.epsilon_time_constant_s:=0, for measuring a variant)
 // Exit 0 when it ran (whatever the outcome), 2 on bad arguments or files, 1 when the
-// simulated stack itself failed (no bus, no drives).
+// simulated stack itself failed (no bus, no drives), 130 when SIGINT/SIGTERM stopped it.
 #include <harc/base/error.hpp>
 #include <harc/msg/common.hpp>
 #include <harc/msg/walker.hpp>
 #include <harc/runtime/container.hpp>
+#include <harc/runtime/signals.hpp>
 #include <harc/runtime/testing.hpp>
 
 #include <atomic>
@@ -149,6 +150,7 @@ struct Shared {
 int run(const Args& a) {
   // Bad files are exit 2 before anything starts (the components would say the same later).
   const wa::OccupancyMap map = wa::OccupancyMap::load(a.map);
+  harc::install_shutdown_handlers();  // SIGINT/SIGTERM: stop within a step, exit 130
   harc::Context ctx(harc::testing::test_context_options(harc::ClockType::kSimulated));
   const uint16_t port = harc::can::testing::free_port_range(8);
   if (port == 0) throw harc::Error("no free UDP port range for the private CAN bus");
@@ -204,7 +206,7 @@ int run(const Args& a) {
   // --pace: simulated seconds per wall second at most (the wall time slept per 1 ms step).
   const auto step_sleep = std::chrono::microseconds(static_cast<int64_t>(1000.0 / a.pace));
   auto advance = [&](harc::Duration d) {
-    for (const harc::Time end = now + d; now < end;) {
+    for (const harc::Time end = now + d; now < end && !harc::shutdown_requested();) {
       now += 1ms;
       ctx.sim_clock()->set(now);
       std::this_thread::sleep_for(step_sleep);
@@ -214,11 +216,15 @@ int run(const Args& a) {
   if (!enable.wait_for_service(10s)) throw harc::Error("can_bridge's enable service never came up");
   advance(2s);  // the bridge configures the drives
   bool enabled = false;
-  for (int attempt = 0; attempt < 10 && !enabled; ++attempt) {
+  for (int attempt = 0; attempt < 10 && !enabled && !harc::shutdown_requested(); ++attempt) {
     const auto r = enable.call(std_srvs::srv::Trigger::Request{}, 5s);
     advance(500ms);
     std::lock_guard<std::mutex> l(sh.m);
     enabled = r && r->success() && sh.enabled;
+  }
+  if (harc::shutdown_requested()) {
+    container.stop();
+    return 130;
   }
   if (!enabled) throw harc::Error("the drives never enabled");
 
@@ -235,7 +241,9 @@ int run(const Args& a) {
     const auto it = c.find(name);
     return it == c.end() ? int64_t{0} : it->second;
   };
-  for (int i = 0; i < 5000 && counter("plans") + counter("plan_failed") == 0; ++i) {
+  for (int i = 0;
+       i < 5000 && counter("plans") + counter("plan_failed") == 0 && !harc::shutdown_requested();
+       ++i) {
     now += 1ms;
     ctx.sim_clock()->set(now);
     std::this_thread::sleep_for(1ms);
@@ -261,7 +269,7 @@ int run(const Args& a) {
     ++lockstep_timeouts;
   };
   double last_enable_t = -1.0;
-  while (harc::to_seconds(now - t0) < a.time_limit) {
+  while (harc::to_seconds(now - t0) < a.time_limit && !harc::shutdown_requested()) {
     int64_t states_before = 0;
     {
       std::lock_guard<std::mutex> l(sh.m);
@@ -327,7 +335,7 @@ int run(const Args& a) {
     if (!out) throw harc::IoError("cannot write " + a.json);
   }
   if (!a.png.empty()) wa::write_scenario_png(map, metrics.samples(), {a.goal[0], a.goal[1]}, a.png);
-  return 0;
+  return harc::shutdown_requested() ? 130 : 0;  // interrupted: the partial outcome, exit 130
 }
 
 }  // namespace
