@@ -12,11 +12,12 @@
 //       [--set COMPONENT.PARAM:=VALUE]...   (a parameter override, e.g.
 //        walker_arbitration.epsilon_time_constant_s:=0, for measuring a variant)
 // Exit 0 when it ran (whatever the outcome), 2 on bad arguments or files, 1 when the
-// simulated stack itself failed (no bus, no drives).
+// simulated stack itself failed (no bus, no drives), 130 when SIGINT/SIGTERM stopped it.
 #include <harc/base/error.hpp>
 #include <harc/msg/common.hpp>
 #include <harc/msg/walker.hpp>
 #include <harc/runtime/container.hpp>
+#include <harc/runtime/signals.hpp>
 #include <harc/runtime/testing.hpp>
 
 #include <atomic>
@@ -142,11 +143,14 @@ struct Shared {
   double lambda = 0.0;
   bool enabled = false;
   int64_t wheel_states = 0;
+  int64_t torque_cmds = 0;     ///< /walker/wheels/torque_cmd messages seen
+  harc::Time last_torque_cmd;  ///< simulated time of the latest
 };
 
 int run(const Args& a) {
   // Bad files are exit 2 before anything starts (the components would say the same later).
   const wa::OccupancyMap map = wa::OccupancyMap::load(a.map);
+  harc::install_shutdown_handlers();  // SIGINT/SIGTERM: stop within a step, exit 130
   harc::Context ctx(harc::testing::test_context_options(harc::ClockType::kSimulated));
   const uint16_t port = harc::can::testing::free_port_range(8);
   if (port == 0) throw harc::Error("no free UDP port range for the private CAN bus");
@@ -187,6 +191,12 @@ int run(const Args& a) {
                                                           sh.enabled = w.enabled();
                                                           ++sh.wheel_states;
                                                         });
+  probe.create_subscription<harc_msgs::msg::SteeringTorque>(
+      "/walker/wheels/torque_cmd", harc::qos::sensor(), [&](const harc_msgs::msg::SteeringTorque&) {
+        std::lock_guard<std::mutex> l(sh.m);
+        ++sh.torque_cmds;
+        sh.last_torque_cmd = ctx.sim_clock()->now();
+      });
   auto enable = probe.create_client<std_srvs::srv::Trigger>("/can_bridge/enable");
   auto goal_pub =
       probe.create_publisher<harc_msgs::msg::WalkerGoal>("/walker/goal", harc::qos::latched());
@@ -196,7 +206,7 @@ int run(const Args& a) {
   // --pace: simulated seconds per wall second at most (the wall time slept per 1 ms step).
   const auto step_sleep = std::chrono::microseconds(static_cast<int64_t>(1000.0 / a.pace));
   auto advance = [&](harc::Duration d) {
-    for (const harc::Time end = now + d; now < end;) {
+    for (const harc::Time end = now + d; now < end && !harc::shutdown_requested();) {
       now += 1ms;
       ctx.sim_clock()->set(now);
       std::this_thread::sleep_for(step_sleep);
@@ -206,11 +216,15 @@ int run(const Args& a) {
   if (!enable.wait_for_service(10s)) throw harc::Error("can_bridge's enable service never came up");
   advance(2s);  // the bridge configures the drives
   bool enabled = false;
-  for (int attempt = 0; attempt < 10 && !enabled; ++attempt) {
+  for (int attempt = 0; attempt < 10 && !enabled && !harc::shutdown_requested(); ++attempt) {
     const auto r = enable.call(std_srvs::srv::Trigger::Request{}, 5s);
     advance(500ms);
     std::lock_guard<std::mutex> l(sh.m);
     enabled = r && r->success() && sh.enabled;
+  }
+  if (harc::shutdown_requested()) {
+    container.stop();
+    return 130;
   }
   if (!enabled) throw harc::Error("the drives never enabled");
 
@@ -227,19 +241,22 @@ int run(const Args& a) {
     const auto it = c.find(name);
     return it == c.end() ? int64_t{0} : it->second;
   };
-  for (int i = 0; i < 5000 && counter("plans") + counter("plan_failed") == 0; ++i) {
+  for (int i = 0;
+       i < 5000 && counter("plans") + counter("plan_failed") == 0 && !harc::shutdown_requested();
+       ++i) {
     now += 1ms;
     ctx.sim_clock()->set(now);
     std::this_thread::sleep_for(1ms);
   }
   const harc::Time t0 = now;
-  bool stopped_reported = false;
+  bool was_enabled = true;
   wa::ScenarioMetrics metrics;
   int64_t seen_disengagements = 0;
   bool reached = false;
   // Lockstep: after each 10 ms of simulated time, wait (up to 100 ms of wall time) for the
   // bridge's wheel state and the arbitration's step of that period, so a loaded machine slows
   // the simulation down instead of letting the bridge's watchdogs (simulated time) trip.
+  int64_t lockstep_timeouts = 0;
   auto wait_for_stack = [&](int64_t states_before, int64_t steps_before) {
     const auto deadline = std::chrono::steady_clock::now() + 100ms;
     while (std::chrono::steady_clock::now() < deadline) {
@@ -249,9 +266,10 @@ int run(const Args& a) {
       }
       std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
+    ++lockstep_timeouts;
   };
   double last_enable_t = -1.0;
-  while (harc::to_seconds(now - t0) < a.time_limit) {
+  while (harc::to_seconds(now - t0) < a.time_limit && !harc::shutdown_requested()) {
     int64_t states_before = 0;
     {
       std::lock_guard<std::mutex> l(sh.m);
@@ -281,11 +299,20 @@ int run(const Args& a) {
     metrics.add(s);
     {
       std::lock_guard<std::mutex> l(sh.m);
-      if (!sh.enabled && !stopped_reported) {
+      // Every stop, with what tells its cause apart (docs/walker_arbitration.md, "Drive
+      // stops"): a lockstep that gave up waiting lets simulated time run ahead of the stack;
+      // commands the probe saw up to the stop mean the bridge lost the stream in wall time
+      // (the control QoS's liveliness lease), not in simulated time.
+      if (!sh.enabled && was_enabled) {
         std::cerr << "walker_scenario: the bridge stopped the drives at t = " << s.t
-                  << " s (see its log); enabling them again, counted in drive_stops\n";
-        stopped_reported = true;
+                  << " s (see its log): lockstep timeouts so far " << lockstep_timeouts
+                  << ", last torque command seen "
+                  << harc::to_seconds(now - sh.last_torque_cmd) * 1e3
+                  << " ms of simulated time before, stale wheel states "
+                  << counter("wheel_state_stale") << "; enabling them again, counted in "
+                  << "drive_stops\n";
       }
+      was_enabled = sh.enabled;
     }
     // The operator's part, as walker_goal_sequencer's enable_drives does in simulation: the
     // drives back on (at most every 0.5 s); the time without them is unguided_s.
@@ -308,7 +335,7 @@ int run(const Args& a) {
     if (!out) throw harc::IoError("cannot write " + a.json);
   }
   if (!a.png.empty()) wa::write_scenario_png(map, metrics.samples(), {a.goal[0], a.goal[1]}, a.png);
-  return 0;
+  return harc::shutdown_requested() ? 130 : 0;  // interrupted: the partial outcome, exit 130
 }
 
 }  // namespace
