@@ -681,7 +681,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> impls = {"dds", "cyclone", "harc", "harc-inline", "zmq"};
   if (spin_compare) impls.insert(impls.begin() + 3, kHarcSpin);
   int base_domain = 60 + getpid() % 40;
-  int port = 42000 + (getpid() % 500) * 2;
+  // ZeroMQ ports below Linux's ephemeral range (32768-60999): a port in it can be taken at
+  // any moment as the local end of an outgoing connection (CI failed binding one).
+  constexpr int kPortWindow = 2000;
+  const int port_base = 22000 + (getpid() % 5) * kPortWindow;
+  int port_index = 0;
   bool first = true;
   for (auto load : loads_for(what, quick)) {
     if (count_override > 0) load.count = count_override;
@@ -696,8 +700,8 @@ int main(int argc, char** argv) {
       for (const Mode mode : load.modes) {
         for (const std::string& impl : impls) {
           if (!only.empty() && impl != only) continue;
+          const int port = port_base + (2 * port_index++) % kPortWindow;  // ping, pong = +1
           Spec s{impl, mode, load.size, load.count, load.rate, base_domain++ % 200, port};
-          port += 2;
           runs[mode][impl].push_back(run_case(s, exe));
         }
       }

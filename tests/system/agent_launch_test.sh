@@ -50,7 +50,7 @@ for x in l n b; do
 done
 export HARC_DOMAIN_ID=$domain
 
-bus=udp-bus:127.0.0.1:$(( 31000 + ($$ % 1000) * 8 ))/8
+bus=udp-bus:127.0.0.1:$(( 10000 + ($$ % 500) * 8 ))/8
 cat > "$work/friwalk.yaml" <<YAML
 name: netns_friwalk
 domain_id: $domain

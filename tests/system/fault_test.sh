@@ -24,7 +24,7 @@ require_netns "$ns_n"
 add_netns "$ns_b"
 veth_pair "$ns_n" "fn$$" "$addr_n" "$ns_b" "fb$$" "$addr_b"
 
-bus=udp-bus:127.0.0.1:$(( 33000 + ($$ % 1000) * 8 ))/8
+bus=udp-bus:127.0.0.1:$(( 14000 + ($$ % 500) * 8 ))/8
 cat > "$work/fault.yaml" <<YAML
 name: netns_fault
 domain_id: $domain

@@ -57,7 +57,7 @@ cd "$work/elsewhere" || fail "cd"
 export XDG_RUNTIME_DIR=$work
 export HARC_DOMAIN_ID=${HARC_TEST_DOMAIN_ID:-57}
 # A private user-space CAN bus: the default port may be in use by another run on this machine.
-bus=udp-bus:127.0.0.1:$((41000 + ($$ % 1000) * 8))/8
+bus=udp-bus:127.0.0.1:$((28000 + ($$ % 500) * 8))/8
 env -u HARC_COMPONENT_PATH -u HARC_DATA_DIR -u LD_LIBRARY_PATH \
   "$prefix/bin/harc" run can_bridge walker_can_sim \
   -p "can_bridge.transport:=$bus" -p "walker_can_sim.transport:=$bus" >"$work/out.log" 2>&1 &

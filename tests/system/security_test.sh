@@ -19,7 +19,7 @@ set -u
 HARC=$(readlink -f "$1")
 INTRUDER=$(readlink -f "$2")
 domain=$(( 140 + $$ % 80 ))
-bus_port=$(( 30000 + ($$ % 2000) * 8 ))
+bus_port=$(( 24000 + ($$ % 500) * 8 ))
 . "$(dirname "$0")/lib.sh"
 start_work security
 export HARC_DOMAIN_ID=$domain
