@@ -40,7 +40,10 @@ const char* state_name(uint64_t s) {
   }
 }
 
-std::map<std::string, NodeView> collect(const Args& a, const std::string& tool) {
+/// The nodes on the domain with their health. `wanted` (node info): discovery goes on until
+/// that node is among them too, since the others may all have reported before it is seen.
+std::map<std::string, NodeView> collect(const Args& a, const std::string& tool,
+                                        const std::string& wanted = "") {
   SessionOptions so;
   so.domain_id = a.domain();
   so.tool_name = tool;
@@ -72,14 +75,16 @@ std::map<std::string, NodeView> collect(const Args& a, const std::string& tool) 
     if (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(500)) return false;
     std::lock_guard<std::mutex> g(m);
     bool any = false;
+    bool found = wanted.empty();
     for (const auto& [guid, p] : graph.participants()) {
       if (p.is_tool) continue;
       for (const auto& c : p.components) {
         any = true;
+        found = found || c == wanted;
         if (!health.count(c)) return false;
       }
     }
-    return any;
+    return any && found;
   });
   const auto g = s.graph();
   sub.reset();
@@ -163,7 +168,7 @@ int info(const Args& a) {
   if (a.positionals().size() != 2) throw UsageError("node info needs exactly one NAME");
   std::string name = a.positionals()[1];
   if (!name.empty() && name[0] == '/') name = name.substr(1);
-  const auto nodes = collect(a, "harc node info");
+  const auto nodes = collect(a, "harc node info", name);
   auto it = nodes.find(name);
   if (it == nodes.end()) {
     std::vector<std::string> names;
