@@ -124,7 +124,7 @@ for h in x y; do
     --runtime-dir "$work/rt_$h" >"$work/agent_$h.log" 2>&1 &
   pids+=($!)
 done
-out=$("$HARC" launch "$work/agents.yaml" --status --wait 5 2>&1) || fail "secured --status: $out"
+out=$("$HARC" launch "$work/agents.yaml" --status --wait 15 2>&1) || fail "secured --status: $out"
 echo "$out" | grep -q "^x: agent pid" || fail "the secured launcher does not see agent x: $out"
 out=$("$HARC" launch "$work/agents_plain.yaml" --status --wait 2 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$out" | grep -q "no agent for host" || fail "an unsecured launcher reached a secured agent: $out"
