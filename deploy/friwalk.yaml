@@ -25,11 +25,13 @@ hosts:
   bbb: {address: 192.168.50.20, role: bridge}
 processes:
   # BeagleBone (bridge profile: runtime + bridges, 512 MB): SocketCAN on DCAN1, the drives'
-  # device file, a 1 MiB shared-memory segment (small samples only).
+  # device file, a 1 MiB shared-memory segment (small samples only), every thread SCHED_FIFO
+  # 50 (`harc run --realtime`: the command path's p99 is scheduling delay under load,
+  # docs/benchmarks.md "Real-time scheduling"; the agent runs as root or with LimitRTPRIO).
   - name: can
     host: bbb
     enclave: /friwalk/bbb
-    env: {HARC_SHM_SEGMENT_KIB: "1024"}
+    env: {HARC_SHM_SEGMENT_KIB: "1024", HARC_REALTIME_PRIORITY: "50"}
     components: [can_bridge]
     parameters: [params/friwalk.yaml]
     respawn: {policy: on_failure, max_restarts: 5, backoff_ms: 500, backoff_max_ms: 8000}

@@ -17,10 +17,11 @@ discovery:
 hosts:
   nuc: {address: 192.168.50.11, role: compute}
 processes:
+  # The 500 Hz servo path: every thread SCHED_FIFO 50 (`harc run --realtime`).
   - name: ur
     host: nuc
     enclave: /ur5e_cell/bridge
-    env: {HARC_SHM_SEGMENT_KIB: "1024"}
+    env: {HARC_SHM_SEGMENT_KIB: "1024", HARC_REALTIME_PRIORITY: "50"}
     components: [ur_bridge]
     parameters: [params/ur5e_cell.yaml]
     respawn: {policy: on_failure, max_restarts: 5, backoff_ms: 500, backoff_max_ms: 8000}

@@ -3,9 +3,13 @@
 // process of its own, `harc run can_bridge` (whose resident memory is reported too).
 //
 //   can_bridge_bench [--quick] [--json FILE] [--only two|same|zmq|hop] [--secure]
+//                    [--realtime N]
 // --secure: the two-process path runs twice in the same invocation, unsecured and then with
 // DDS-Security (PKI-DH, access control, AES-GCM encryption of data and discovery; a fresh
 // keystore in a temporary directory), so that their ratio is measured under one load.
+// --realtime N: the two-process path runs once more with both processes SCHED_FIFO at
+// priority N (the bridge through `harc run`'s $HARC_REALTIME_PRIORITY, the benchmark's own
+// threads, publisher and simulator, through the same call), side by side with the default.
 // The walker simulator (walker_can_sim) keeps the drives enabled; a sniffer node on the same
 // user-space CAN bus timestamps each RPDO1 of the right drive (steady clock, same host as the
 // publisher). Each command carries a new torque (1 per mille steps, inside the slew limit) so
@@ -32,9 +36,13 @@
 #include <functional>
 #include <mutex>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "../../bridges/can/test/test_ports.hpp"
+#include "harc/base/realtime.hpp"
 #include "harc/can/transport_pump.hpp"
 #include "harc/can/udp_transport.hpp"
 #include "harc/security/keystore.hpp"
@@ -284,7 +292,7 @@ Result bus_hop(uint16_t base, double rate_hz, std::size_t n) {
 // can_bridge` (which loads only the can_bridge plugin), with the deployment's 1 MiB
 // shared-memory segment (HARC_SHM_SEGMENT_KIB, see deploy/sim.yaml).
 pid_t start_bridge_process(const std::string& bus, int domain,
-                           const harc::SecurityOptions& security = {}) {
+                           const harc::SecurityOptions& security = {}, int realtime = 0) {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::string harc = (exe.parent_path().parent_path() / "bin" / "harc").string();
@@ -292,6 +300,7 @@ pid_t start_bridge_process(const std::string& bus, int domain,
   if (pid != 0) return pid;
   setenv("HARC_DOMAIN_ID", std::to_string(domain).c_str(), 1);
   setenv("HARC_SHM_SEGMENT_KIB", "1024", 0);
+  setenv("HARC_REALTIME_PRIORITY", std::to_string(realtime).c_str(), 1);
   if (security.enabled()) {
     setenv("HARC_SECURITY_KEYSTORE", security.keystore.c_str(), 1);
     setenv("HARC_SECURITY_ENCLAVE", security.enclave.c_str(), 1);
@@ -312,6 +321,7 @@ void print(const Result& r) {
 
 int main(int argc, char** argv) {
   bool quick = false, secure = false;
+  int realtime = 0;
   std::string json, only;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
@@ -319,6 +329,14 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc)
       only = argv[++i];  // two|same|zmq|hop
     else if (std::strcmp(argv[i], "--json") == 0 && i + 1 < argc) json = argv[++i];
+    else if (std::strcmp(argv[i], "--realtime") == 0 && i + 1 < argc)
+      realtime = harc::parse_realtime_priority(argv[++i], "--realtime");
+    else {
+      std::fprintf(stderr,
+                   "usage: can_bridge_bench [--quick] [--json FILE] [--only two|same|zmq|hop] "
+                   "[--secure] [--realtime N]\n");
+      return 2;
+    }
   }
   const std::size_t n100 = quick ? 300 : 1000, n1k = quick ? 2000 : 10000;
   const int domain = harc::testing::unique_domain_id();
@@ -328,11 +346,14 @@ int main(int argc, char** argv) {
 
   // The bridge in a process of its own, as deployed; `label` names the figures.
   auto run_two = [&](const std::string& label, int dom, const harc::SecurityOptions& bench_sec,
-                     const harc::SecurityOptions& bridge_sec) {
+                     const harc::SecurityOptions& bridge_sec, int priority = 0) {
     const uint16_t base2 = harc::can::testing::free_port_range(8);
     const std::string bus2 = "udp-bus:127.0.0.1:" + std::to_string(base2) + "/8";
-    const pid_t child = start_bridge_process(bus2, dom, bridge_sec);
+    const pid_t child = start_bridge_process(bus2, dom, bridge_sec, priority);
     if (child <= 0) return;
+    // The benchmark's threads (participant, simulator, sniffer) are created below, by this
+    // thread: they inherit its policy.
+    harc::set_process_realtime_priority(priority);
     {
       Bench b(bus2, false, dom, "", bench_sec);
       if (!b.enable()) {
@@ -349,11 +370,16 @@ int main(int argc, char** argv) {
         hwm = rss_kib(child, "VmHWM:");
       }
     }
+    harc::set_process_realtime_priority(0);
     kill(child, SIGTERM);
     waitpid(child, nullptr, 0);
   };
   if (only.empty() || only == "two") {
     run_two("bridge in its own process", (domain + 1) % 233, {}, {});
+  }
+  if (realtime > 0 && (only.empty() || only == "two")) {
+    run_two("SCHED_FIFO " + std::to_string(realtime) + ", own process", (domain + 4) % 233, {}, {},
+            realtime);
   }
   std::string keystore;
   if (secure) {
@@ -366,6 +392,10 @@ int main(int argc, char** argv) {
     harc::security::create_enclave(keystore, "/bridge");
     run_two("secured, own process", (domain + 3) % 233, {keystore, "/bench"},
             {keystore, "/bridge"});
+    if (realtime > 0) {
+      run_two("secured, SCHED_FIFO " + std::to_string(realtime) + ", own process",
+              (domain + 5) % 233, {keystore, "/bench"}, {keystore, "/bridge"}, realtime);
+    }
     std::filesystem::remove_all(keystore);
   }
 
@@ -417,15 +447,22 @@ int main(int argc, char** argv) {
   }
 
   for (const auto& r : results) print(r);
-  // The cost of security, from the same run: secured over unsecured, per rate.
-  for (const auto& sec : results) {
-    if (sec.name != "secured, own process" || sec.matched == 0) continue;
-    for (const auto& plain : results) {
-      if (plain.name == "bridge in its own process" && plain.rate_hz == sec.rate_hz &&
-          plain.matched > 0 && plain.p50_us > 0 && plain.p99_us > 0) {
-        std::printf("secured/unsecured at %.0f Hz: p50 x%.2f (%+.1f us), p99 x%.2f (%+.1f us)\n",
-                    sec.rate_hz, sec.p50_us / plain.p50_us, sec.p50_us - plain.p50_us,
-                    sec.p99_us / plain.p99_us, sec.p99_us - plain.p99_us);
+  // The cost of security and of default scheduling, from the same run, per rate.
+  const std::string fifo = "SCHED_FIFO " + std::to_string(realtime) + ", own process";
+  const std::vector<std::pair<std::string, std::string>> ratios = {
+      {"secured, own process", "bridge in its own process"},
+      {"secured, " + fifo, fifo},
+      {fifo, "bridge in its own process"}};
+  for (const auto& [over, under] : ratios) {
+    for (const auto& a : results) {
+      if (a.name != over || a.matched == 0) continue;
+      for (const auto& b : results) {
+        if (b.name == under && b.rate_hz == a.rate_hz && b.matched > 0 && b.p50_us > 0 &&
+            b.p99_us > 0) {
+          std::printf("%s / %s at %.0f Hz: p50 x%.2f (%+.1f us), p99 x%.2f (%+.1f us)\n",
+                      over.c_str(), under.c_str(), a.rate_hz, a.p50_us / b.p50_us,
+                      a.p50_us - b.p50_us, a.p99_us / b.p99_us, a.p99_us - b.p99_us);
+        }
       }
     }
   }

@@ -1,4 +1,5 @@
 // harc run NAME[:INSTANCE]... [options]: runs registered components in one process.
+#include <harc/base/realtime.hpp>
 #include <harc/base/yaml.hpp>
 #include <harc/cli/command.hpp>
 #include <harc/runtime/container.hpp>
@@ -67,6 +68,8 @@ constexpr const char* kUsage =
     "  --log-level L        debug | info | warn | error\n"
     "  --keystore DIR       DDS-Security keystore (default $HARC_SECURITY_KEYSTORE)\n"
     "  --enclave /NAME      enclave in it (default $HARC_SECURITY_ENCLAVE); both or neither\n"
+    "  --realtime N         every thread SCHED_FIFO at priority N, 1-99; 0 = normal\n"
+    "                       (default $HARC_REALTIME_PRIORITY; needs CAP_SYS_NICE)\n"
     "  --list               print every registered component and its parameters\n";
 
 struct RunArgs {
@@ -74,6 +77,7 @@ struct RunArgs {
   ParameterOverrides overrides;
   ContextOptions context;
   std::optional<double> duration;
+  std::optional<int> realtime_priority;
   bool list = false;
 };
 
@@ -103,6 +107,7 @@ RunArgs parse(const std::vector<std::string>& args) {
     else if (a == "--log-level") Logger::set_threshold(parse_log_level(value(i)));
     else if (a == "--keystore") r.context.security.keystore = value(i);
     else if (a == "--enclave") r.context.security.enclave = value(i);
+    else if (a == "--realtime") r.realtime_priority = parse_realtime_priority(value(i), a);
     else if (a == "--duration") {
       const std::string& v = value(i);
       const auto s = yaml::parse_double(v);  // finite only: "nan" would never stop
@@ -141,6 +146,7 @@ RunArgs parse(const std::vector<std::string>& args) {
                         "' (not run in this process and not a registered component)");
     }
   }
+  if (!r.realtime_priority) r.realtime_priority = realtime_priority_from_environment();
   if (!r.list && r.components.empty()) throw ConfigError("no component named");
   for (const auto& [type, inst] : r.components) r.context.component_names.push_back(inst);
   return r;
@@ -156,6 +162,8 @@ int run_main(const std::vector<std::string>& args) {
   RunArgs r;
   try {
     r = parse(args);
+    // Before any thread exists (the participant's, the executors'): they inherit it.
+    if (r.realtime_priority) set_process_realtime_priority(*r.realtime_priority);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "harc run: %s\n", e.what());
     return 2;

@@ -1,6 +1,6 @@
 # harc::base — what every core, tool and the runtime share, without DDS: the exception
 # hierarchy and check macros, time, the strict YAML reader, bounded file input, diagnostics, rate limits,
-# the tools' main wrapper.
+# the tools' main wrapper, real-time scheduling of a process.
 # Shared, so that one copy of each exception's typeinfo serves the process and its plugins.
 harc_library(harc_base SHARED ALIAS harc::base
   SOURCES
@@ -9,6 +9,7 @@ harc_library(harc_base SHARED ALIAS harc::base
     src/error.cpp
     src/file.cpp
     src/rate_limit.cpp
+    src/realtime.cpp
     src/tool_main.cpp
     src/yaml.cpp
   DEPS yaml-cpp)
@@ -20,3 +21,4 @@ harc_test(base_time_test SOURCES test/time_test.cpp DEPS harc::base)
 harc_test(base_diagnostics_test SOURCES test/diagnostics_test.cpp DEPS harc::base)
 harc_test(base_rate_limit_test SOURCES test/rate_limit_test.cpp DEPS harc::base)
 harc_test(base_tool_main_test SOURCES test/tool_main_test.cpp DEPS harc::base)
+harc_test(base_realtime_test SOURCES test/realtime_test.cpp DEPS harc::base)

@@ -1,5 +1,7 @@
 #include "harc/launch/systemd_unit.hpp"
 
+#include <harc/base/realtime.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -70,6 +72,9 @@ std::string systemd_unit(const Deployment& d, const std::string& host,
   }
   u << "WorkingDirectory=" << o.working_dir << "\n";
   if (!o.user.empty()) u << "User=" << o.user << "\n";
+  // A process of the deployment may ask for SCHED_FIFO ($HARC_REALTIME_PRIORITY); a unit
+  // with User= has no CAP_SYS_NICE, so the limit grants it (no effect for root).
+  u << "LimitRTPRIO=" << kMaxRealtimePriority << "\n";
   u << "KillSignal=SIGINT\n"
     << "TimeoutStopSec=" << static_cast<long>(std::ceil(stop_s)) + 5 << "\n"
     << "Restart=on-failure\n"

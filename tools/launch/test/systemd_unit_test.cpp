@@ -26,6 +26,7 @@ processes:
   EXPECT_THAT(unit, HasSubstr("TimeoutStopSec=13\n"));
   EXPECT_THAT(unit, HasSubstr("KillSignal=SIGINT\n"));
   EXPECT_THAT(unit, HasSubstr("User=harc\n"));
+  EXPECT_THAT(unit, HasSubstr("LimitRTPRIO=99\n"));  // the bridge's HARC_REALTIME_PRIORITY
   EXPECT_THAT(unit, HasSubstr("WorkingDirectory=/opt/harc\n"));
   EXPECT_THROW(systemd_unit(d, "nope", o), DeploymentError);
   EXPECT_THROW(systemd_unit(d, "spare", o), DeploymentError);  // runs nothing
