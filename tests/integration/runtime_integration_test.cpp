@@ -263,6 +263,54 @@ TEST(RuntimeIntegration, InlineSubscriptionRunsWhenIdleAndQueuesWhenBusy) {
   EXPECT_EQ(overlaps.load(), 0);
 }
 
+// The hand-over queue holds the reader's depth; what does not fit stays in the DDS reader's
+// history (its own depth) and is taken once the executor has made room: a busy component
+// gets every sample DDS could keep, in order, none dropped by harc's queue.
+TEST(RuntimeIntegration, ABusyExecutorLeavesTheBacklogInTheReaderNotDropped) {
+  Context ctx(testing::test_context_options());
+  Container c(ctx);
+  auto& pub_side = c.add_as<testing::Probe>("pub_side");
+  auto& sub_side = c.add_as<testing::Probe>("sub_side");
+  constexpr int kDepth = 8;
+  auto pub = pub_side.create_publisher<std_msgs::msg::String>("/backlog", qos::reliable(kDepth));
+  std::mutex m;
+  std::vector<std::string> seen;
+  auto sub = sub_side.create_subscription<std_msgs::msg::String>(
+      "/backlog", qos::reliable(kDepth), [&](const std_msgs::msg::String& msg) {
+        std::lock_guard<std::mutex> lock(m);
+        seen.push_back(msg.data());
+      });
+  c.activate();
+  ASSERT_TRUE(c.spin_until([&] { return pub.matched_count() > 0 && sub.matched_count() > 0; }, 5s));
+  std::atomic<bool> busy{false}, release{false};
+  sub_side.executor().post([&] {
+    busy = true;
+    while (!release) std::this_thread::sleep_for(1ms);
+  });
+  std::thread spinner([&] { sub_side.executor().spin_once(5s); });
+  while (!busy) std::this_thread::yield();
+  std::vector<std::string> sent;
+  for (int i = 0; i < 2 * kDepth; ++i) {
+    std_msgs::msg::String msg;
+    msg.data("s" + std::to_string(i));
+    sent.push_back(msg.data());
+    pub.publish(msg);
+    std::this_thread::sleep_for(2ms);  // each delivered before the next: nothing overwritten
+  }
+  std::this_thread::sleep_for(50ms);
+  release = true;
+  spinner.join();
+  ASSERT_TRUE(c.spin_until(
+      [&] {
+        std::lock_guard<std::mutex> lock(m);
+        return seen.size() >= sent.size();
+      },
+      5s));
+  std::lock_guard<std::mutex> lock(m);
+  EXPECT_EQ(seen, sent);
+  EXPECT_GE(sub_side.counters()["dds.handover_backlog"], 1);
+}
+
 // A handle kept past its component's end must not reach into the destroyed component: DDS
 // events (a missed deadline on a control topic here) keep arriving for the kept writer.
 TEST(RuntimeIntegration, HandlesOutlivingTheirComponentAreHarmless) {

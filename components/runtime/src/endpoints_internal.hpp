@@ -153,33 +153,15 @@ class ReaderImpl final : public Reader,
   // Samples are taken here, on the DDS thread that delivered them (taking later from the
   // executor thread contends with the delivery path for the reader's lock: measured +70 us
   // per sample), and handed to the executor with the sample already decoded. Component code
-  // still runs only on the executor. The hand-over queue keeps the reader's history depth:
-  // with keep-last N, a component that falls behind loses the oldest samples, as DDS would.
+  // still runs only on the executor. The hand-over queue holds the reader's history depth;
+  // when it is full the rest stays in the DDS reader's history (keep-last N there, exactly as
+  // for a raw reader whose listener is slow) and drain() takes it once it has made room: the
+  // hand-over itself never drops a sample that DDS delivered.
   void on_data_available(fdds::DataReader* reader) override {
     const auto guard = env_.guard();
     if (!guard.owns_lock()) return;
     data_since_deadline_ = true;
-    bool post = false;
-    for (;;) {
-      std::unique_ptr<Sample> sample = reuse_sample();
-      fdds::SampleInfo info;
-      if (reader->take_next_sample(sample->get(), &info) != ReturnCode_t::RETCODE_OK) {
-        recycle(std::move(sample));
-        break;
-      }
-      if (!info.valid_data) {
-        recycle(std::move(sample));
-        continue;
-      }
-      std::lock_guard<std::mutex> lock(pending_mutex_);
-      if (qos_.depth > 0 && pending_.size() >= static_cast<size_t>(qos_.depth)) {
-        pending_.pop_front();
-        env_.count("dds.samples_dropped_slow_callback", 1);
-      }
-      pending_.push_back(Pending{std::move(sample), info});
-      post = post || !drain_pending_;
-      drain_pending_ = true;
-    }
+    const bool post = take_available(reader);
     if (!post) return;
     if (options_.inline_when_idle && env_.executor.run_if_idle([this] { drain(); })) return;
     env_.executor.post([weak = weak_from_this()] {
@@ -233,22 +215,76 @@ class ReaderImpl final : public Reader,
     fdds::SampleInfo info;
   };
 
-  void drain() {
-    std::deque<Pending> batch;
-    {
-      std::lock_guard<std::mutex> lock(pending_mutex_);
-      batch.swap(pending_);
-      drain_pending_ = false;
-    }
-    for (auto& p : batch) {
-      try {
-        callback_(p.sample->get(), p.info);
-      } catch (const std::exception& e) {
-        // A throwing callback must not kill the executor or lose the following samples.
-        env_.logger.error("callback on ", topic_name_, " threw: ", e.what());
-        env_.count("callback_exceptions", 1);
+  /// Moves samples from the reader's history into the hand-over queue until the history is
+  /// empty or the queue holds `depth`; returns whether the executor must be told (the queue
+  /// had no drain pending). Called by the DDS thread and, for a backlog, by drain(). One
+  /// taker at a time keeps the order; the other never waits for it (the DDS thread holds the
+  /// reader's lock while it runs the listener, and a take in drain() waits for that lock):
+  /// it leaves `retake_`, and the holder takes again after letting go.
+  bool take_available(fdds::DataReader* reader) {
+    bool post = false;
+    for (;;) {
+      std::unique_lock<std::mutex> take_lock(take_mutex_, std::try_to_lock);
+      if (!take_lock.owns_lock()) {
+        retake_ = true;
+        return post;
       }
-      recycle(std::move(p.sample));
+      post = take_while_room(reader) || post;
+      take_lock.unlock();
+      if (!retake_.exchange(false)) return post;
+    }
+  }
+  bool take_while_room(fdds::DataReader* reader) {
+    bool post = false;
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lock(pending_mutex_);
+        if (qos_.depth > 0 && pending_.size() >= static_cast<size_t>(qos_.depth)) {
+          if (!backlog_) env_.count("dds.handover_backlog", 1);
+          backlog_ = true;
+          return post;
+        }
+      }
+      std::unique_ptr<Sample> sample = reuse_sample();
+      fdds::SampleInfo info;
+      if (reader->take_next_sample(sample->get(), &info) != ReturnCode_t::RETCODE_OK) {
+        recycle(std::move(sample));
+        return post;
+      }
+      if (!info.valid_data) {
+        recycle(std::move(sample));
+        continue;
+      }
+      std::lock_guard<std::mutex> lock(pending_mutex_);
+      pending_.push_back(Pending{std::move(sample), info});
+      post = post || !drain_pending_;
+      drain_pending_ = true;
+    }
+  }
+
+  void drain() {
+    for (;;) {
+      std::deque<Pending> batch;
+      bool backlog = false;
+      {
+        std::lock_guard<std::mutex> lock(pending_mutex_);
+        batch.swap(pending_);
+        drain_pending_ = false;
+        backlog = std::exchange(backlog_, false);
+      }
+      for (auto& p : batch) {
+        try {
+          callback_(p.sample->get(), p.info);
+        } catch (const std::exception& e) {
+          // A throwing callback must not kill the executor or lose the following samples.
+          env_.logger.error("callback on ", topic_name_, " threw: ", e.what());
+          env_.count("callback_exceptions", 1);
+        }
+        recycle(std::move(p.sample));
+      }
+      // Samples left in the DDS history while the queue was full raise no new
+      // on_data_available: take them here, then run them.
+      if (!backlog || !take_available(reader_)) return;
     }
   }
 
@@ -279,11 +315,14 @@ class ReaderImpl final : public Reader,
   fdds::Topic* topic_ = nullptr;
   fdds::TopicDataType* dds_type_ = nullptr;
   fdds::DataReader* reader_ = nullptr;
+  std::mutex take_mutex_;
+  std::atomic<bool> retake_{false};
   std::mutex pending_mutex_;
   std::deque<Pending> pending_;
   std::mutex pool_mutex_;
   std::vector<std::unique_ptr<Sample>> pool_;
   bool drain_pending_ = false;  // guarded by pending_mutex_
+  bool backlog_ = false;        // guarded by pending_mutex_: samples left in the DDS history
   std::atomic<bool> data_since_deadline_{false};
 };
 
