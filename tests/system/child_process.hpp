@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <mutex>
 #include <optional>
@@ -68,6 +69,11 @@ class ChildProcess {
       const pid_t r = waitpid(pid_, &status, WNOHANG);
       if (r == pid_) {
         exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        // The exit can be seen before the reader has drained the pipe: wait (bounded: a
+        // grandchild may hold the pipe open) for its end, so output() has the last lines.
+        const auto drain_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+        while (!eof_ && std::chrono::steady_clock::now() < drain_deadline)
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
         break;
       }
       if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
@@ -95,7 +101,10 @@ class ChildProcess {
     char buf[4096];
     for (;;) {
       const ssize_t n = read(fd_, buf, sizeof(buf));
-      if (n <= 0) return;
+      if (n <= 0) {
+        eof_ = true;
+        return;
+      }
       std::lock_guard<std::mutex> lock(mutex_);
       output_.append(buf, static_cast<size_t>(n));
     }
@@ -107,6 +116,7 @@ class ChildProcess {
   mutable std::mutex mutex_;
   std::string output_;
   std::optional<int> exit_code_;
+  std::atomic<bool> eof_{false};
 };
 
 }  // namespace harc::test
