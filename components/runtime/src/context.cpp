@@ -1,4 +1,5 @@
 #include <harc/base/check.hpp>
+#include <harc/base/env.hpp>
 #include <harc/base/error.hpp>
 #include <harc/runtime/context.hpp>
 #include <harc/runtime/detail/dds_node.hpp>
@@ -125,14 +126,9 @@ std::chrono::microseconds resolve_executor_spin(std::optional<std::chrono::micro
   constexpr long long kMaxUs = 1000;
   std::string source = "executor_spin";
   if (!spin) {
-    const char* env = std::getenv("HARC_EXECUTOR_SPIN_US");
-    if (env == nullptr || *env == '\0') return Executor::kDefaultSpinBudget;
-    char* end = nullptr;
-    const long long us = std::strtoll(env, &end, 10);
-    if (*end != '\0')
-      throw ConfigError(std::string("HARC_EXECUTOR_SPIN_US: expected microseconds, got '") + env +
-                        "'");
-    spin = std::chrono::microseconds(us);
+    const auto us = env_integer("HARC_EXECUTOR_SPIN_US", "microseconds");
+    if (!us) return Executor::kDefaultSpinBudget;
+    spin = std::chrono::microseconds(*us);
     source = "HARC_EXECUTOR_SPIN_US";
   }
   if (spin->count() < 0 || spin->count() > kMaxUs)

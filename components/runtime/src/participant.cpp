@@ -1,6 +1,7 @@
 #include <harc/runtime/participant.hpp>
 
 #include <harc/base/check.hpp>
+#include <harc/base/env.hpp>
 #include <harc/runtime/dds_time.hpp>
 
 #include <harc/msg/type_registry.hpp>
@@ -21,41 +22,34 @@ namespace harc {
 namespace fdds = eprosima::fastdds::dds;
 
 int resolve_domain_id(std::optional<int> explicit_id) {
-  int id = 0;
+  long long id = 0;  // wide: a huge $HARC_DOMAIN_ID must not wrap into range
   if (explicit_id) {
     id = *explicit_id;
-  } else if (const char* env = std::getenv("HARC_DOMAIN_ID"); env != nullptr && *env != '\0') {
-    char* end = nullptr;
-    const long v = std::strtol(env, &end, 10);
-    if (*end != '\0')
-      throw ConfigError(std::string("HARC_DOMAIN_ID: expected an integer, got '") + env + "'");
-    id = static_cast<int>(v);
+  } else if (const auto env = env_integer("HARC_DOMAIN_ID", "an integer")) {
+    id = *env;
   }
   if (id < 0 || id > 232)
     throw ConfigError("domain id " + std::to_string(id) + " out of range [0, 232]");
-  return id;
+  return static_cast<int>(id);
 }
 
 std::optional<size_t> resolve_shm_segment_bytes(std::optional<size_t> explicit_bytes) {
+  constexpr size_t kMin = 64u << 10, kMax = size_t{1} << 30;
   std::optional<size_t> bytes = explicit_bytes;
   std::string source = "shm_segment_bytes";
+  const auto out_of_range = [&source](long long kib) {
+    return ConfigError(source + ": shared-memory segment of " + std::to_string(kib) +
+                       " KiB out of range [64 KiB, 1 GiB]");
+  };
   if (!bytes) {
-    const char* env = std::getenv("HARC_SHM_SEGMENT_KIB");
-    if (env == nullptr || *env == '\0') return std::nullopt;
-    char* end = nullptr;
-    const long long kib = std::strtoll(env, &end, 10);
-    if (*end != '\0' || kib < 0) {
-      throw ConfigError(std::string("HARC_SHM_SEGMENT_KIB: expected a size in KiB, got '") + env +
-                        "'");
-    }
-    bytes = static_cast<size_t>(kib) * 1024;
+    const auto kib = env_integer("HARC_SHM_SEGMENT_KIB", "a size in KiB");
+    if (!kib) return std::nullopt;
     source = "HARC_SHM_SEGMENT_KIB";
+    // Checked in KiB: a negative or huge value must not wrap into range as bytes.
+    if (*kib < 0 || *kib > static_cast<long long>(kMax >> 10)) throw out_of_range(*kib);
+    bytes = static_cast<size_t>(*kib) << 10;
   }
-  constexpr size_t kMin = 64u << 10, kMax = size_t{1} << 30;
-  if (*bytes < kMin || *bytes > kMax) {
-    throw ConfigError(source + ": shared-memory segment of " + std::to_string(*bytes / 1024) +
-                      " KiB out of range [64 KiB, 1 GiB]");
-  }
+  if (*bytes < kMin || *bytes > kMax) throw out_of_range(static_cast<long long>(*bytes >> 10));
   return bytes;
 }
 
