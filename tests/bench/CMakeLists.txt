@@ -1,7 +1,10 @@
 # Benchmarks: JSON output, results in docs/benchmarks.md.
 # Cyclone DDS (tests/system/cyclone's idlc types) is the bench's fifth implementation (#18).
+# thread_wakeups: per-thread context switches from /proc (pubsub_bench --threads).
+harc_test(bench_thread_wakeups_test SOURCES thread_wakeups_test.cpp thread_wakeups.cpp
+  DEPS harc::base)
 if(HARC_ZMQ AND TARGET harc_cyclone_system_types)
-  harc_benchmark(pubsub_bench SOURCES pubsub_bench.cpp
+  harc_benchmark(pubsub_bench SOURCES pubsub_bench.cpp thread_wakeups.cpp
     DEPS harc::runtime PkgConfig::ZMQ harc_cyclone_system_types)
 elseif(HARC_ZMQ)
   message(WARNING "pubsub_bench needs Cyclone DDS (cyclonedds-dev, cyclonedds-tools): not built")
