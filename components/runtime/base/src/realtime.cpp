@@ -1,10 +1,10 @@
 #include <sched.h>
+#include <harc/base/env.hpp>
 #include <harc/base/error.hpp>
 #include <harc/base/realtime.hpp>
 #include <harc/base/yaml.hpp>
 
 #include <cerrno>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -54,9 +54,9 @@ int parse_realtime_priority(const std::string& text, const std::string& what) {
 }
 
 std::optional<int> realtime_priority_from_environment() {
-  const char* env = std::getenv("HARC_REALTIME_PRIORITY");
-  if (env == nullptr || *env == '\0') return std::nullopt;
-  return parse_realtime_priority(env, "$HARC_REALTIME_PRIORITY");
+  const auto value = env_integer("HARC_REALTIME_PRIORITY", "a SCHED_FIFO priority in [0, 99]");
+  if (!value) return std::nullopt;
+  return parse_realtime_priority(std::to_string(*value), "HARC_REALTIME_PRIORITY");
 }
 
 }  // namespace harc
