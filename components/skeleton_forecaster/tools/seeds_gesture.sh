@@ -4,17 +4,14 @@
 # workcell cross-layout test, data seeds 7 (the committed GMM, every 3rd window), 8 and 9
 # (a GMM trained as seeds_canonical.sh does, every 6th window); training seed 1.
 # Run from the worktree root after building skeleton_train and skeleton_evaluate.
-set -x
-mkdir -p build/fc_runs
-B=build/bin; R=build/fc_runs
-t() { /usr/bin/time -f "%e s wall" "$@"; }
+source "$(dirname "$0")/seeds_lib.sh"
 for cfg in "7 3" "8 6" "9 6"; do
   set -- $cfg; ds=$1; every=$2
   gmm=components/skeleton_forecaster/models/gmm_default.bin
   if [ $ds != 7 ]; then
     gmm=$R/cgmm_wc_s${ds}_g1.bin
-    [ -f $gmm ] || t nice -n 10 $B/skeleton_train --method gmm --preset workcell --seed $ds --gmm-seed 1 --out $gmm > $R/train_cgmm_s${ds}_g1.log 2>&1
+    [ -f $gmm ] || train_gmm c $ds 1
   fi
-  t nice -n 10 $B/skeleton_evaluate --preset workcell --seed $ds --gmm $gmm --knn 1 --gesture 1 --every $every --out $R/eval_g_s${ds}_g1.md > $R/eval_g_s${ds}_g1.log 2>&1
+  evaluate eval_g_s${ds}_g1 $ds $gmm --gesture 1 --every $every
 done
 echo ALL DONE
