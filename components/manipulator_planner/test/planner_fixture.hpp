@@ -1,6 +1,6 @@
 #pragma once
-// Shared by the planner tests: the thesis cell, a small seeded roadmap of it (built once per
-// test process), and hand-made occupancies.
+// Shared by the planner and control-loop tests: the thesis cell, a small seeded roadmap of it
+// (built once per test process, only if asked for), hand-made occupancies and a reaching person.
 #include "harc/manipulator_planner/cell.hpp"
 #include "harc/manipulator_planner/human_model.hpp"
 #include "harc/manipulator_planner/roadmap.hpp"
@@ -53,3 +53,18 @@ inline mp::HumanOccupancy occupancy(int n, double dt,
 
 inline Eigen::Vector3d tcp(const mp::Joints& q) { return cell().arm.tcp_in_world(q).translation(); }
 inline const Eigen::Vector3d kFar(10.0, 10.0, 10.0);
+
+/// A person standing still with the right hand at `hand` and every other joint 0.6 m behind
+/// it, at 1.2 m height (a reaching arm), all joints tracked.
+inline mp::ObservedSkeleton person_with_hand_at(const Eigen::Vector3d& hand) {
+  mp::ObservedSkeleton s;
+  for (int j = 0; j < harc::skeleton::kJoints; ++j) {
+    s.position.row(j) = Eigen::Vector3d(hand.x(), hand.y() - 0.6, 1.2).transpose();
+    s.tracking[static_cast<std::size_t>(j)] = harc::skeleton::Tracking::kTracked;
+  }
+  for (int j : {harc::skeleton::kHandR, harc::skeleton::kHandTipR, harc::skeleton::kWristR,
+                harc::skeleton::kThumbR})
+    s.position.row(j) = hand.transpose();
+  s.position.row(harc::skeleton::kElbowR) = (hand + Eigen::Vector3d(0, -0.3, 0)).transpose();
+  return s;
+}

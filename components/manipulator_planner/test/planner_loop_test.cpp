@@ -8,6 +8,8 @@
 #include "harc/manipulator_planner/baseline_planners.hpp"
 #include "harc/manipulator_planner/time_parameterization.hpp"
 
+#include "planner_fixture.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,27 +20,6 @@ namespace mp = harc::manipulator_planner;
 using harc::Time;
 
 namespace {
-
-const std::string kCellDir = HARC_CELL_DIR;
-
-const mp::Cell& cell() {
-  static const mp::Cell c = mp::load_cell(kCellDir + "/thesis_cell.yaml");
-  return c;
-}
-
-/// A person standing still with the right hand at `hand` (every other joint 0.6 m behind).
-mp::ObservedSkeleton person_with_hand_at(const Eigen::Vector3d& hand) {
-  mp::ObservedSkeleton s;
-  for (int j = 0; j < harc::skeleton::kJoints; ++j) {
-    s.position.row(j) = Eigen::Vector3d(hand.x(), hand.y() - 0.6, 1.2).transpose();
-    s.tracking[static_cast<std::size_t>(j)] = harc::skeleton::Tracking::kTracked;
-  }
-  for (int j : {harc::skeleton::kHandR, harc::skeleton::kHandTipR, harc::skeleton::kWristR,
-                harc::skeleton::kThumbR})
-    s.position.row(j) = hand.transpose();
-  s.position.row(harc::skeleton::kElbowR) = (hand + Eigen::Vector3d(0, -0.3, 0)).transpose();
-  return s;
-}
 
 TEST(PlannerLoop, CompletesTheTaskLoopWithoutAPerson) {
   const mp::CollisionChecker checker(cell());

@@ -8,6 +8,8 @@
 #include "harc/manipulator_planner/speed_separation.hpp"
 #include "harc/manipulator_planner/time_parameterization.hpp"
 
+#include "planner_fixture.hpp"
+
 #include <harc/base/error.hpp>
 
 #include <gtest/gtest.h>
@@ -19,28 +21,9 @@ using harc::Time;
 
 namespace {
 
-const mp::Cell& cell() {
-  static const mp::Cell c = mp::load_cell(std::string(HARC_CELL_DIR) + "/thesis_cell.yaml");
-  return c;
-}
-
 const mp::Joints& tray() {
   static const mp::Joints q = mp::default_task_loop(cell()).front().goal;
   return q;
-}
-
-/// A person with every joint at `hand` but the hips, 0.6 m behind it (a reaching arm).
-mp::ObservedSkeleton person_reaching_to(const Eigen::Vector3d& hand) {
-  mp::ObservedSkeleton s;
-  for (int j = 0; j < harc::skeleton::kJoints; ++j) {
-    s.position.row(j) = Eigen::Vector3d(hand.x(), hand.y() - 0.6, 1.2).transpose();
-    s.tracking[static_cast<std::size_t>(j)] = harc::skeleton::Tracking::kTracked;
-  }
-  for (int j : {harc::skeleton::kHandR, harc::skeleton::kHandTipR, harc::skeleton::kWristR,
-                harc::skeleton::kThumbR})
-    s.position.row(j) = hand.transpose();
-  s.position.row(harc::skeleton::kElbowR) = (hand + Eigen::Vector3d(0, -0.3, 0)).transpose();
-  return s;
 }
 
 std::vector<mp::Capsule> capsules_of(const mp::ObservedSkeleton& s) {
@@ -57,11 +40,11 @@ mp::ObservedSkeleton hand_beyond_tray(const mp::CollisionChecker& checker, doubl
   for (int i = 0; i < 40; ++i) {
     const double mid = 0.5 * (lo + hi);
     const double d =
-        checker.distance_to_human(tray(), capsules_of(person_reaching_to(at + away * mid)))
+        checker.distance_to_human(tray(), capsules_of(person_with_hand_at(at + away * mid)))
             .distance;
     (d < gap ? lo : hi) = mid;
   }
-  return person_reaching_to(at + away * hi);
+  return person_with_hand_at(at + away * hi);
 }
 
 TEST(Retreat, BacksAlongTheTravelledPathAndGainsClearance) {
