@@ -43,6 +43,47 @@ Eigen::MatrixXd accumulate(const Series& a, const Series& b, int band) {
     }
   return D;
 }
+
+// k-means++ draw (Arthur & Vassilvitskii 2007): index i with probability weight[i] / Σ weight,
+// or a uniform `pick` when every weight is 0. Both clusterings seed through this, so a seed
+// gives the same draws in either.
+int draw_by_weight(const std::vector<double>& weight, std::uniform_int_distribution<int>& pick,
+                   std::mt19937_64& rng) {
+  double total = 0;
+  for (double w : weight) total += w;
+  int chosen = pick(rng);
+  if (total > 0) {
+    double u = std::uniform_real_distribution<double>(0.0, total)(rng);
+    for (std::size_t i = 0; i < weight.size(); ++i)
+      if ((u -= weight[i]) <= 0) {
+        chosen = static_cast<int>(i);
+        break;
+      }
+  }
+  return chosen;
+}
+
+// Assignment step shared by both clusterings: each of the n series to the nearest of k
+// centres by `distance(series, centre)`, ties to the lower centre. Writes labels and
+// inertia (the sum of the chosen distances); @return whether any label changed.
+template <typename Distance>
+bool assign_to_nearest(int n, int k, const Distance& distance, std::vector<int>& labels,
+                       double& inertia) {
+  bool changed = false;
+  inertia = 0;
+  for (int i = 0; i < n; ++i) {
+    double best = kInf;
+    int nearest = 0;
+    for (int c = 0; c < k; ++c) {
+      const double d = distance(i, c);
+      if (d < best) best = d, nearest = c;
+    }
+    changed |= labels[static_cast<std::size_t>(i)] != nearest;
+    labels[static_cast<std::size_t>(i)] = nearest;
+    inertia += best;
+  }
+  return changed;
+}
 }  // namespace
 
 DtwAlignment dtw_align(const Series& a, const Series& b, int band) {
@@ -104,41 +145,19 @@ DtwKMeansResult dtw_kmeans(const std::vector<Series>& series, int k, int iterati
     d2[static_cast<std::size_t>(i)] =
         std::pow(dtw_distance(series[static_cast<std::size_t>(i)], r.centroids[0], band), 2);
   while (static_cast<int>(r.centroids.size()) < k) {
-    double total = 0;
-    for (double v : d2) total += v;
-    int chosen = pick(rng);
-    if (total > 0) {
-      double u = std::uniform_real_distribution<double>(0.0, total)(rng);
-      for (int i = 0; i < n; ++i) {
-        u -= d2[static_cast<std::size_t>(i)];
-        if (u <= 0) {
-          chosen = i;
-          break;
-        }
-      }
-    }
-    r.centroids.push_back(series[static_cast<std::size_t>(chosen)]);
+    r.centroids.push_back(series[static_cast<std::size_t>(draw_by_weight(d2, pick, rng))]);
     for (int i = 0; i < n; ++i)
       d2[static_cast<std::size_t>(i)] = std::min(
           d2[static_cast<std::size_t>(i)],
           std::pow(dtw_distance(series[static_cast<std::size_t>(i)], r.centroids.back(), band), 2));
   }
   r.labels.assign(static_cast<std::size_t>(n), -1);
+  auto to_centroid = [&](int i, int c) {
+    return dtw_distance(series[static_cast<std::size_t>(i)],
+                        r.centroids[static_cast<std::size_t>(c)], band);
+  };
   for (int it = 0; it < iterations; ++it) {
-    bool changed = false;
-    r.inertia = 0;
-    for (int i = 0; i < n; ++i) {
-      double best = kInf;
-      int bl = 0;
-      for (int c = 0; c < k; ++c) {
-        const double dd = dtw_distance(series[static_cast<std::size_t>(i)],
-                                       r.centroids[static_cast<std::size_t>(c)], band);
-        if (dd < best) best = dd, bl = c;
-      }
-      if (r.labels[static_cast<std::size_t>(i)] != bl) changed = true;
-      r.labels[static_cast<std::size_t>(i)] = bl;
-      r.inertia += best;
-    }
+    const bool changed = assign_to_nearest(n, k, to_centroid, r.labels, r.inertia);
     r.iterations = it + 1;
     if (!changed) break;
     // DBA: each centroid frame becomes the mean of the member frames aligned to it
@@ -192,40 +211,14 @@ DtwKMedoidsResult dtw_kmedoids(const std::vector<Series>& series, int k, int ite
   r.medoids.push_back(pick(rng));
   std::vector<double> d2(static_cast<std::size_t>(n), kInf);
   while (static_cast<int>(r.medoids.size()) < k) {
-    double total = 0;
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n; ++i)
       d2[static_cast<std::size_t>(i)] =
           std::min(d2[static_cast<std::size_t>(i)], std::pow(dist(i, r.medoids.back()), 2));
-      total += d2[static_cast<std::size_t>(i)];
-    }
-    int chosen = pick(rng);
-    if (total > 0) {
-      double u = std::uniform_real_distribution<double>(0.0, total)(rng);
-      for (int i = 0; i < n; ++i)
-        if ((u -= d2[static_cast<std::size_t>(i)]) <= 0) {
-          chosen = i;
-          break;
-        }
-    }
-    r.medoids.push_back(chosen);
+    r.medoids.push_back(draw_by_weight(d2, pick, rng));
   }
   r.labels.assign(static_cast<std::size_t>(n), -1);
-  auto assign = [&] {  // @return whether any label changed
-    bool changed = false;
-    r.inertia = 0;
-    for (int i = 0; i < n; ++i) {
-      double best = kInf;
-      int bl = 0;
-      for (int c = 0; c < k; ++c) {
-        const double d = dist(i, r.medoids[static_cast<std::size_t>(c)]);
-        if (d < best) best = d, bl = c;
-      }
-      changed |= r.labels[static_cast<std::size_t>(i)] != bl;
-      r.labels[static_cast<std::size_t>(i)] = bl;
-      r.inertia += best;
-    }
-    return changed;
-  };
+  auto to_medoid = [&](int i, int c) { return dist(i, r.medoids[static_cast<std::size_t>(c)]); };
+  auto assign = [&] { return assign_to_nearest(n, k, to_medoid, r.labels, r.inertia); };
   assign();
   for (int it = 0; it < iterations; ++it) {
     r.iterations = it + 1;
