@@ -8,6 +8,7 @@
 // Exit status 2 for a bad command line or a malformed data set file.
 
 #include <harc/base/error.hpp>
+#include <harc/base/tool_main.hpp>
 #include <harc/base/yaml.hpp>
 
 #include <filesystem>
@@ -102,11 +103,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "semantic_baseline_evaluate: " << e.what() << "\n";
-    if (dynamic_cast<const harc::UsageError*>(&e) != nullptr) std::cerr << kUsage;
-    return harc::exit_status_for(e);
-  }
+  return harc::run_tool("semantic_baseline_evaluate", kUsage, [&] { return run(argc, argv); });
 }

@@ -8,6 +8,7 @@
 // others are made. Exit status 2 for a bad command line, 1 for anything else that fails.
 
 #include <harc/base/error.hpp>
+#include <harc/base/tool_main.hpp>
 #include <harc/base/yaml.hpp>
 
 #include <chrono>
@@ -171,11 +172,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "semantic_campus_generate: " << e.what() << "\n";
-    if (dynamic_cast<const harc::UsageError*>(&e) != nullptr) std::cerr << kUsage;
-    return harc::exit_status_for(e);
-  }
+  return harc::run_tool("semantic_campus_generate", kUsage, [&] { return run(argc, argv); });
 }

@@ -9,6 +9,7 @@
 // command line or a malformed file (the message names the file and line or pixel).
 
 #include <harc/base/error.hpp>
+#include <harc/base/tool_main.hpp>
 #include <harc/base/yaml.hpp>
 
 #include <iostream>
@@ -82,11 +83,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "semantic_ground_truth: " << e.what() << "\n";
-    if (dynamic_cast<const harc::UsageError*>(&e) != nullptr) std::cerr << kUsage;
-    return harc::exit_status_for(e);
-  }
+  return harc::run_tool("semantic_ground_truth", kUsage, [&] { return run(argc, argv); });
 }

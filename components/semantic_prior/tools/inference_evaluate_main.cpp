@@ -8,6 +8,7 @@
 // The occupancy is compared over the whole map, stop and speed on the ground truth's mask
 // (metrics.hpp). Exit status 2 for a bad command line, data set or model file.
 #include <harc/base/error.hpp>
+#include <harc/base/tool_main.hpp>
 #include <harc/introspection/cli_args.hpp>
 
 #include <chrono>
@@ -102,17 +103,11 @@ int run(const harc::introspection::Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return harc::run_tool("semantic_prior_evaluate", kUsage, [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     const harc::introspection::Args a(
         args, {"--help", "-h"},
         {"--data", "--holdout", "--model", "--stride", "--threads", "--out"});
     return run(a);
-  } catch (const harc::UsageError& e) {
-    std::cerr << "semantic_prior_evaluate: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "semantic_prior_evaluate: " << e.what() << "\n";
-    return harc::exit_status_for(e);
-  }
+  });
 }

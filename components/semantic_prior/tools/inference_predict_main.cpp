@@ -9,6 +9,7 @@
 // default is the shipped model. Exit status 2 for a bad command line, map or model file.
 #include <harc/base/data_path.hpp>
 #include <harc/base/error.hpp>
+#include <harc/base/tool_main.hpp>
 #include <harc/introspection/cli_args.hpp>
 
 #include <chrono>
@@ -81,16 +82,10 @@ int run(const harc::introspection::Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return harc::run_tool("semantic_prior_predict", kUsage, [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     const harc::introspection::Args a(args, {"--help", "-h"},
                                       {"--map", "--model", "--out", "--stride", "--threads"});
     return run(a);
-  } catch (const harc::UsageError& e) {
-    std::cerr << "semantic_prior_predict: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "semantic_prior_predict: " << e.what() << "\n";
-    return harc::exit_status_for(e);
-  }
+  });
 }

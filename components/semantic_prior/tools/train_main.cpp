@@ -11,6 +11,7 @@
 // after every epoch; --resume continues from them exactly) and train_log.csv. Exit status 2
 // for a bad command line, data set or model option, 1 for anything else.
 #include <harc/base/error.hpp>
+#include <harc/base/tool_main.hpp>
 #include <harc/introspection/cli_args.hpp>
 
 #include <algorithm>
@@ -213,7 +214,7 @@ int run(const harc::introspection::Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return harc::run_tool("semantic_prior_train", kUsage, [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     const harc::introspection::Args a(
         args, {"--help", "-h", "--resume"},
@@ -223,11 +224,5 @@ int main(int argc, char** argv) {
          "--fcn-stem",     "--lr",     "--batch",   "--warmup",        "--patience",
          "--weight-decay", "--stride", "--holdout", "--threads"});
     return run(a);
-  } catch (const harc::UsageError& e) {
-    std::cerr << "semantic_prior_train: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "semantic_prior_train: " << e.what() << "\n";
-    return harc::exit_status_for(e);
-  }
+  });
 }

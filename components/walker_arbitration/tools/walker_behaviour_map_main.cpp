@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "harc/base/error.hpp"
+#include "harc/base/tool_main.hpp"
 #include "harc/introspection/cli_args.hpp"
 #include "harc/walker_arbitration/behaviour_grid_io.hpp"
 #include "harc/walker_arbitration/behaviour_map_render.hpp"
@@ -191,17 +192,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   std::string command_line = "walker_behaviour_map";
   for (const std::string& s : args) command_line += " " + s;
-  try {
+  return harc::run_tool("walker_behaviour_map", kUsage, [&] {
     const harc::introspection::Args a(
         args, {"-h", "--help", "--quiet"},
         {"--map", "--out", "--seed", "--paths", "--epochs", "--patience", "--density",
          "--clearance", "--stride", "--threshold", "--max-segments"});
     return run(a, command_line);
-  } catch (const harc::UsageError& e) {
-    std::cerr << "walker_behaviour_map: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "walker_behaviour_map: " << e.what() << "\n";
-    return harc::exit_status_for(e);
-  }
+  });
 }

@@ -14,6 +14,7 @@
 // Exit 0 when it ran (whatever the outcome), 2 on bad arguments or files, 1 when the
 // simulated stack itself failed (no bus, no drives), 130 when SIGINT/SIGTERM stopped it.
 #include <harc/base/error.hpp>
+#include <harc/base/tool_main.hpp>
 #include <harc/msg/common.hpp>
 #include <harc/msg/walker.hpp>
 #include <harc/runtime/container.hpp>
@@ -342,19 +343,14 @@ int run(const Args& a) {
 
 int main(int argc, char** argv) {
   const Args a = parse(argc, argv);
-  try {
-    return run(a);
-  } catch (const harc::ConfigError& e) {
-    std::cerr << "walker_scenario: " << e.what() << "\n";
-    return 2;
-  } catch (const harc::IoError& e) {  // also unreadable files
-    std::cerr << "walker_scenario: " << e.what() << "\n";
-    return 2;
-  } catch (const harc::FormatError& e) {
-    std::cerr << "walker_scenario: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "walker_scenario: " << e.what() << "\n";
-    return 1;
-  }
+  // Its command line is checked above (parse exits 2 itself), so no usage follows an error.
+  return harc::run_tool("walker_scenario", "", [&] {
+    try {
+      return run(a);
+    } catch (const harc::IoError& e) {  // a file it cannot read or write is a bad file: 2
+      throw harc::ConfigError(e.what());
+    } catch (const harc::FormatError& e) {  // and so is one it cannot decode
+      throw harc::ConfigError(e.what());
+    }
+  });
 }
