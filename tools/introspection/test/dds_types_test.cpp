@@ -1,5 +1,6 @@
 // The printing path against real generated code: messages serialized by fastddsgen's
-// PubSubTypes decode through the DynamicType built from the linked TypeObjects.
+// PubSubTypes decode through the DynamicType built from the linked TypeObjects; and harc's
+// types write zero padding, so a payload (and a bag) depends on the message alone.
 #include "harc/introspection/dds_types.hpp"
 
 #include <gmock/gmock.h>
@@ -7,8 +8,13 @@
 #include <harc/msg/common.hpp>
 #include <harc/msg/system.hpp>
 #include <harc/msg/type_registry.hpp>
+#include <harc/runtime/testing.hpp>
 
 #include "harc/introspection/cdr_codec.hpp"
+#include "harc/introspection/session.hpp"
+
+#include <cstring>
+#include <mutex>
 
 namespace harc::introspection {
 namespace {
@@ -89,6 +95,117 @@ TEST(DdsTypes, EveryHarcTypeResolvesAndRoundTripsItsZeroValue) {
     EXPECT_EQ(encode_cdr_yaml(*desc, "{}").size(), p.length) << wire;
     type->deleteData(sample);
     EXPECT_FALSE(schema_text(wire).empty()) << wire;
+  }
+}
+
+// A DataWriter serializes into pooled payload buffers that still hold earlier samples; one
+// filled with 0xAA stands for such a buffer. Fast CDR steps over alignment padding without
+// writing it, so the bytes equal harc's generic encoder's (which writes zero padding) only
+// because every harc type zeroes the payload first (harc/msg/zeroed_padding.hpp).
+std::vector<uint8_t> serialize_into_used_buffer(eprosima::fastdds::dds::TopicDataType& type,
+                                                void* sample) {
+  SerializedPayload_t p(type.getSerializedSizeProvider(sample)());
+  std::memset(p.data, 0xAA, p.max_size);
+  EXPECT_TRUE(type.serialize(sample, &p));
+  return std::vector<uint8_t>(p.data, p.data + p.length);
+}
+
+TEST(DdsTypes, GeneratedCodeAloneLeavesOldBytesInThePadding) {
+  // Why the wrapper exists: the empty frame_id ends at byte 17 (4 encapsulation + 8 stamp +
+  // 4 length + 1 terminator); the name sequence's length is aligned to byte 20.
+  sensor_msgs::msg::JointState js;
+  sensor_msgs::msg::dds_::JointState_PubSubType generated;
+  const auto bytes = serialize_into_used_buffer(generated, &js);
+  ASSERT_GE(bytes.size(), 20u);
+  EXPECT_EQ(bytes[17], 0xAA);
+  MessageTraits<sensor_msgs::msg::JointState>::PubSubType harc_type;
+  EXPECT_EQ(serialize_into_used_buffer(harc_type, &js)[17], 0);
+}
+
+TEST(DdsTypes, EveryHarcTypeWritesZeroPaddingIntoAUsedBuffer) {
+  int types = 0;
+  for (const auto& [wire, entry] : msg::TypeRegistry::instance().entries()) {
+    const auto desc = describe(linked_dynamic_type(wire));
+    auto type = entry.make_type();
+    void* sample = type->createData();
+    EXPECT_EQ(serialize_into_used_buffer(*type, sample), encode_cdr_yaml(*desc, "{}")) << wire;
+    type->deleteData(sample);
+    ++types;
+  }
+  EXPECT_GE(types, 30);
+  // A value with padding after strings and before 8-byte members, through MessageTraits.
+  const std::string wire = MessageTraits<sensor_msgs::msg::JointState>::kTypeName;
+  const auto desc = describe(linked_dynamic_type(wire));
+  sensor_msgs::msg::JointState js;
+  js.header().frame_id("arm");
+  js.name({"a", "bcd"});
+  js.position({0.5, -1.25});
+  js.effort({3.0});
+  MessageTraits<sensor_msgs::msg::JointState>::PubSubType t;
+  EXPECT_EQ(serialize_into_used_buffer(t, &js),
+            encode_cdr_yaml(*desc,
+                            "header: {frame_id: arm}\nname: [a, bcd]\nposition: [0.5, -1.25]\n"
+                            "effort: [3.0]\n"));
+}
+
+// What a bag records is the payload as the writer serialized it. Long strings sent before
+// stay in the writer's pooled buffers (history depth 1: two buffers take turns); the short
+// samples sent after them must still carry zeros in their padding, i.e. equal harc's generic
+// encoding of the same value, byte for byte.
+TEST(DdsTypes, AWritersPayloadsCarryNoBytesOfEarlierSamples) {
+  const std::string wire = MessageTraits<sensor_msgs::msg::JointState>::kTypeName;
+  const auto desc = describe(linked_dynamic_type(wire));
+  Context ctx(harc::testing::test_context_options());
+  Container c(ctx);
+  auto& probe = c.add_as<harc::testing::Probe>("padding_writer");
+  auto pub =
+      probe.create_publisher<sensor_msgs::msg::JointState>("/padding_check", qos::reliable(1));
+  SessionOptions o;
+  o.domain_id = harc::testing::unique_domain_id();
+  o.tool_name = "harc dds_types_test";
+  Session session(o);
+  std::mutex mutex;
+  std::vector<RawBytes> received;
+  auto sub = session.subscribe("rt/padding_check", wire, qos::reliable(100), [&](RawSample&& s) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    received.push_back(std::move(s.data));
+  });
+  auto count = [&] {
+    const std::lock_guard<std::mutex> lock(mutex);
+    return received.size();
+  };
+  ASSERT_TRUE(c.spin_until([&] { return pub.matched_count() > 0; }, 10s));
+  sensor_msgs::msg::JointState long_strings, short_strings;
+  long_strings.header().frame_id(std::string(200, 'x'));
+  long_strings.name({std::string(100, 'y'), std::string(100, 'z')});
+  long_strings.position({1.0, 2.0, 3.0});
+  short_strings.header().frame_id("a");  // padding at bytes 18-19 and 30-31
+  short_strings.name({"b"});
+  short_strings.position({0.5});
+  short_strings.effort({2.0});
+  const std::string long_yaml = "header: {frame_id: " + std::string(200, 'x') + "}\nname: [" +
+                                std::string(100, 'y') + ", " + std::string(100, 'z') +
+                                "]\nposition: [1.0, 2.0, 3.0]\n";
+  const std::string short_yaml =
+      "header: {frame_id: a}\nname: [b]\nposition: [0.5]\neffort: [2.0]\n";
+  std::vector<RawBytes> expected;
+  for (int round = 0; round < 4; ++round) {
+    for (auto* m : {&long_strings, &short_strings}) {
+      pub.publish(*m);
+      expected.push_back(encode_cdr_yaml(*desc, m == &long_strings ? long_yaml : short_yaml));
+      ASSERT_TRUE(c.spin_until([&] { return count() == expected.size(); }, 10s))
+          << "sample " << expected.size() << " did not arrive";
+    }
+  }
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    // Over a transport the payload arrives rounded up to 4 bytes with zeros (the RTPS
+    // submessage alignment); within the process it arrives as serialized.
+    RawBytes got = received[i];
+    while (got.size() > expected[i].size() && got.size() - expected[i].size() <= 3 &&
+           got.back() == 0)
+      got.pop_back();
+    EXPECT_EQ(got, expected[i]) << "sample " << i << " of " << received[i].size() << " bytes";
   }
 }
 
