@@ -6,7 +6,8 @@
 // evaluation (that is walker_scenario, as deployed); a probe of the same loop.
 //   walker_loop_probe --map FILE.yaml --start X,Y,TH --goal X,Y,TH --user U --mode 0|1|2
 //       --seeds A-B [--limit S] [--no-guard] [--guard-torque N] [--guard-margin M]
-//       [--guard-horizon S] [--guard-stiffness K] [--trace FILE.csv]
+//       [--guard-horizon S] [--guard-stiffness K] [--guard-min-horizon M] [--accel-tc S]
+//       [--trace FILE.csv]
 // One line per seed (reached, time, collisions, min clearance, mean |τ|, guard share), then
 // the totals.
 #include <harc/base/error.hpp>
@@ -107,11 +108,21 @@ Outcome walk(const wa::OccupancyMap& map, std::shared_ptr<const wa::OccupancyMap
       out.intervention += 1.0;
     if (trace) {
       const auto& s = world.world();
+      // The guard's view of the truth (pose from the simulator, not odometry): how much of a
+      // miss is the prediction and how much the pose.
+      const wa::ClearanceTorque truth_guard =
+          wa::clearance_torque(map, s.pose, s.v, o.accel, in.wheels.alpha, in.alpha_rate,
+                               config.odometry.geometry, config.clearance);
       *trace << seed << ',' << t.count() * 1e-9 << ',' << s.pose.x << ',' << s.pose.y << ','
              << s.pose.theta << ',' << o.pose.x << ',' << o.pose.y << ',' << s.v << ','
              << s.clearance << ',' << s.collisions << ',' << o.lambda << ',' << o.torque.right
              << ',' << o.torque.left << ',' << o.guarded << ','
-             << static_cast<int>(world.user().intent().phase) << '\n';
+             << static_cast<int>(world.user().intent().phase) << ',' << in.wheels.alpha[0] << ','
+             << in.wheels.alpha[1] << ',' << world.user().intent().alpha_wanted[0] << ','
+             << world.user().intent().alpha_wanted[1] << ',' << world.last_action().hand_torque[0]
+             << ',' << world.last_action().hand_torque[1] << ',' << o.pose.theta << ','
+             << truth_guard.present_clearance << ',' << truth_guard.present_kappa << ','
+             << truth_guard.guard_kappa << '\n';
     }
   }
   out.reached = world.user().arrived();
@@ -161,6 +172,8 @@ int main(int argc, char** argv) try {
     else if (f == "--guard-margin") config.clearance.margin_m = std::atof(v);
     else if (f == "--guard-horizon") config.clearance.horizon_s = std::atof(v);
     else if (f == "--guard-stiffness") config.clearance.stiffness = std::atof(v);
+    else if (f == "--guard-min-horizon") config.clearance.min_horizon_m = std::atof(v);
+    else if (f == "--accel-tc") config.accel_time_constant_s = std::atof(v);
     else if (f == "--trace") trace_file = v;
     else {
       std::fprintf(stderr, "unknown argument %s\n", f.c_str());
@@ -184,7 +197,8 @@ int main(int argc, char** argv) try {
   if (!trace_file.empty()) {
     trace.open(trace_file);
     trace << "seed,t,x,y,theta,odom_x,odom_y,v,clearance,collisions,lambda,tau_r,tau_l,guard,"
-             "phase\n";
+             "phase,alpha_r,alpha_l,want_r,want_l,hand_r,hand_l,odom_theta,truth_arc_clearance,"
+             "present_kappa,guard_kappa\n";
   }
   int reached = 0, n = 0;
   std::uint32_t collisions = 0;

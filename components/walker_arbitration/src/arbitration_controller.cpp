@@ -32,9 +32,9 @@ ArbitrationController::ArbitrationController(const ControllerConfig& config,
   HARC_THROW_UNLESS(c.stale_after_s > 0 && c.min_speed > 0 && c.max_heading_mismatch >= 0 &&
                         c.track_spacing > 0 &&
                         c.track_spacing * kMaxTrackPoses > 2 * kSegmentLength &&
-                        c.goal_tolerance >= 0 && c.max_rate_dt > 0,
+                        c.goal_tolerance >= 0 && c.max_rate_dt > 0 && c.accel_time_constant_s >= 0,
                     c.stale_after_s, c.min_speed, c.max_heading_mismatch, c.track_spacing,
-                    c.goal_tolerance, c.max_rate_dt);
+                    c.goal_tolerance, c.max_rate_dt, c.accel_time_constant_s);
   HARC_THROW_UNLESS(c.law.max_torque_nm > 0 && c.baseline.max_torque_nm > 0 &&
                         c.baseline.lookahead > 0 && c.law.gain_scale > 0 &&
                         c.baseline.gain_scale > 0 && std::isfinite(c.law.gain_scale) &&
@@ -104,6 +104,17 @@ const ControllerCounters& ArbitrationController::counters() const {
   counters_.disengagements = disengagement_.disengagements();
   counters_.suppressed_in_danger = disengagement_.suppressed_in_danger();
   return counters_;
+}
+
+void ArbitrationController::update_accel(double speed, double dt) {
+  if (last_speed_ && dt <= config_.max_rate_dt) {
+    const double raw = std::clamp((speed - *last_speed_) / dt, -kMaxAccel, kMaxAccel);
+    const double tc = config_.accel_time_constant_s;
+    accel_ += (tc > 0.0 ? 1.0 - std::exp(-dt / tc) : 1.0) * (raw - accel_);
+  } else {
+    accel_ = 0.0;  // the first reading, or after a gap: no difference to take
+  }
+  last_speed_ = speed;
 }
 
 void ArbitrationController::plan_around_obstacles(ControllerOutput& out) {
@@ -221,6 +232,8 @@ ControllerOutput ArbitrationController::step(const ControllerInput& in, Time now
   out.pose = odometry_.pose();
   out.v = odometry_.speed();
   out.omega = odometry_.yaw_rate();
+  if (dt > 0.0) update_accel(out.v, dt);
+  out.accel = accel_;
   if (out.v < -config_.min_speed) track_.clear();  // a segment is forward travel only
   if (track_.empty() || std::hypot(out.pose.x - track_.back().x, out.pose.y - track_.back().y) >=
                             config_.track_spacing) {
@@ -292,7 +305,7 @@ ControllerOutput ArbitrationController::step(const ControllerInput& in, Time now
   if (!out.engaged) out.torque = {};
   if (mode_ == ControlMode::kBehaviourMap && map_) {
     const ClearanceTorque guard =
-        clearance_torque(*map_, out.pose, out.v, in.wheels.alpha, in.alpha_rate,
+        clearance_torque(*map_, out.pose, out.v, out.accel, in.wheels.alpha, in.alpha_rate,
                          config_.odometry.geometry, config_.clearance);
     out.guarded = guard.active;
     if (guard.active) {

@@ -53,6 +53,19 @@ struct Rig {
   }
 };
 
+TEST(Controller, AccelerationIsTheLowPassedChangeOfOdometrySpeed) {
+  // Steady 0.8 m/s, then braking at 0.5 m/s²: the clearance guard's Eq. C4 needs a, from
+  // encoder counts (quantised: the low-pass, T = 0.2 s, keeps it within a few 0.1 m/s²).
+  Rig rig;
+  double v = 0.8;
+  for (int k = 0; k < 100; ++k) rig.step(v);
+  EXPECT_NEAR(rig.step(v).accel, 0.0, 0.1);
+  ControllerOutput o;
+  for (int k = 0; k < 100; ++k) o = rig.step(v -= 0.005);
+  EXPECT_NEAR(o.accel, -0.5, 0.1);
+  EXPECT_LE(std::fabs(o.accel), kMaxAccel);
+}
+
 TEST(Controller, StaleWheelStateGivesNoCommand) {
   Rig rig;
   rig.controller->set_mode(ControlMode::kBehaviourMap);

@@ -22,9 +22,10 @@
 //     default); baseline: baseline.hpp;
 //  8. sustained opposition disengages guidance (disengagement.hpp; never in a dangerous
 //     cell, from the map's layer or the stairs prior): zero torque while disengaged;
-//  9. behavioural-map mode with a map: while the present turn would touch a wall within the
-//     look-ahead, the clearance guard's torque (clearance_guard.hpp) replaces the law's,
-//     whatever λ and the engagement say (safety, not behaviour), clamped to ±max_torque_nm.
+//  9. behavioural-map mode with a map: while the present turn would close in on a wall within
+//     the look-ahead (travel from the speed and the low-passed acceleration), the clearance
+//     guard's torque (clearance_guard.hpp) replaces the law's, whatever λ and the engagement
+//     say (safety, not behaviour), clamped to ±max_torque_nm.
 // The classifier is only borrowed: it must outlive the controller.
 
 #include <array>
@@ -52,6 +53,9 @@ namespace harc::walker_arbitration {
 /// The longest reference accepted, m: a whole-path projection (a new reference, a walker
 /// outside the window) samples it every 5 cm, ~40 000 evaluations, a few ms.
 constexpr double kMaxReferenceLength = 2000.0;
+/// The largest acceleration magnitude believed, m/s² (a walker pushed by a person): a raw
+/// difference of odometry speeds beyond it (an encoder glitch) is clamped to it.
+constexpr double kMaxAccel = 5.0;
 
 /// The values of harc_msgs SetMode (idl/walker.idl).
 enum class ControlMode : std::uint8_t { kPassive = 0, kBehaviourMap = 1, kBaseline = 2 };
@@ -88,6 +92,8 @@ struct ControllerConfig {
   ConfidenceSource confidence = ConfidenceSource::kNeighbourhood;
   NeighbourhoodConfig neighbourhood;
   double epsilon_time_constant_s = 0.5;  ///< T of the low-pass on ε (0: none)
+  /// T of the low-pass on the walker's acceleration (the clearance guard's Eq. C4), s.
+  double accel_time_constant_s = 0.2;
 };
 
 struct ControllerInput {
@@ -111,6 +117,7 @@ struct ControllerOutput {
   WheelPair alpha_target;
   Pose2 pose;  ///< odometry, map frame
   double v = 0.0, omega = 0.0;
+  double accel = 0.0;            ///< m/s², from odometry's speed, low-passed, within ±kMaxAccel
   int cell_x = -1, cell_y = -1;  ///< behaviour grid cell (−1 outside or without a grid)
   // flags
   bool stale = false, fault = false, no_reference = false, at_goal = false;
@@ -155,6 +162,7 @@ class ArbitrationController {
 
  private:
   void plan_around_obstacles(ControllerOutput& out);
+  void update_accel(double speed, double dt);
   void behaviour_map_law(const Projection& projection, double omega_target, double kappa_at_rest,
                          double dt, const ControllerInput& in, ControllerOutput& out);
 
@@ -179,6 +187,8 @@ class ArbitrationController {
   std::optional<Time> last_stamp_;
   std::optional<WheelPair> last_alpha_target_;
   WheelPair last_torque_;
+  std::optional<double> last_speed_;  ///< odometry's speed at the last new reading
+  double accel_ = 0.0;                ///< low-passed, m/s²
   mutable ControllerCounters counters_;
 };
 
