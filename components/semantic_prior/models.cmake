@@ -6,6 +6,7 @@ find_package(Torch REQUIRED)
 
 harc_library(harc_semantic_prior_dl ALIAS harc::semantic_prior_dl
   SOURCES src/model.cpp src/train.cpp src/inference.cpp src/inference_worker.cpp
+          src/inference_process.cpp
   DEPS harc::semantic_prior PRIVATE_DEPS ${TORCH_LIBRARIES})
 # Torch's headers are not -Wshadow/-Wpedantic clean; they are system headers here.
 target_include_directories(harc_semantic_prior_dl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -3,14 +3,9 @@
 #include <harc/base/check.hpp>
 #include <harc/base/error.hpp>
 
-#include <malloc.h>
-
 #include <cmath>
 #include <cstring>
-
-// OpenBLAS's own thread count (libtorch's set_num_threads does not reach it). Weak: a BLAS
-// other than OpenBLAS behind libblas.so.3 leaves it null, and its threads as they are.
-extern "C" void openblas_set_num_threads(int num_threads) __attribute__((weak));
+#include <mutex>
 
 #include "model_internal.hpp"
 
@@ -83,21 +78,35 @@ struct VitImpl : NetImpl {
     return embed(onehot).flatten(2).transpose(1, 2) + pos;  // B x T x D
   }
   // The patch embedding of a one-hot patch is a sum of one weight column per pixel: token =
-  // bias + sum over the patch's pixels (y, x) of W[:, class(y, x), y, x]. Computed as an
-  // embedding bag (a gather-and-sum over a (C p p) x D table) it costs p^2 D adds a token
-  // instead of the conv's C p^2 D multiply-adds, and no B x C x S x S one-hot tensor.
+  // bias + sum over the patch's pixels (y, x) of W[:, class(y, x), y, x], a gather-and-sum
+  // over a (C p p) x D table: p^2 D adds a token instead of the conv's C p^2 D multiply-adds,
+  // and no B x C x S x S one-hot tensor. A plain loop rather than ATen's embedding_bag, which
+  // (built without fbgemm) calls a BLAS axpy per table row: 12 % of a whole-map inference
+  // (docs/semantic_prior.md). The rows are summed in the same order, so the sums are the same.
+  // @pre every label < classes (predict() checks).
   torch::Tensor tokens_from_labels(const torch::Tensor& labels) {
-    const auto b = labels.size(0);
+    const std::int64_t b = labels.size(0), side = static_cast<std::int64_t>(grid) * patch;
     const std::int64_t pp = static_cast<std::int64_t>(patch) * patch;
-    const auto table = embed->weight.permute({1, 2, 3, 0}).reshape({classes * pp, dim});
-    const auto pixel = torch::arange(pp, torch::kLong).view({1, 1, 1, patch, patch});
-    const auto bags =
-        (labels.to(torch::kLong).view({b, grid, patch, grid, patch}).permute({0, 1, 3, 2, 4}) * pp +
-         pixel)
-            .reshape({b * grid * grid, pp});  // one bag of p^2 rows a token
-    const auto summed = torch::nn::functional::embedding_bag(
-        bags, table, torch::nn::functional::EmbeddingBagFuncOptions().mode(torch::kSum));
-    return (summed + embed->bias).view({b, grid * grid, dim}) + pos;  // B x T x D
+    const auto table =
+        embed->weight.permute({1, 2, 3, 0}).reshape({classes * pp, dim}).contiguous();
+    const auto lab = labels.contiguous();
+    auto sums = torch::zeros({b, static_cast<std::int64_t>(grid) * grid, dim});
+    const std::uint8_t* in = lab.data_ptr<std::uint8_t>();
+    const float* rows = table.data_ptr<float>();
+    float* out = sums.data_ptr<float>();
+    for (std::int64_t n = 0; n < b; ++n)
+      for (std::int64_t gy = 0; gy < grid; ++gy)
+        for (std::int64_t gx = 0; gx < grid; ++gx) {
+          float* __restrict token = out + ((n * grid + gy) * grid + gx) * dim;
+          for (std::int64_t y = 0; y < patch; ++y) {
+            const std::uint8_t* px = in + (n * side + gy * patch + y) * side + gx * patch;
+            for (std::int64_t x = 0; x < patch; ++x) {
+              const float* __restrict row = rows + (px[x] * pp + y * patch + x) * dim;
+              for (std::int64_t d = 0; d < dim; ++d) token[d] += row[d];
+            }
+          }
+        }
+    return sums + embed->bias + pos;  // B x T x D
   }
   torch::Tensor encode(torch::Tensor x) {
     for (auto& b : encoder) x = b->forward(x);
@@ -331,7 +340,7 @@ void validate(const ModelConfig& c) {
 PriorModel::PriorModel(const ModelConfig& cfg, std::uint64_t seed) {
   validate(cfg);
   torch::manual_seed(seed);
-  impl_ = std::make_unique<Impl>(Impl{cfg, internal::make_net(cfg)});
+  impl_ = std::make_unique<Impl>(cfg, internal::make_net(cfg));
 }
 PriorModel::PriorModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 PriorModel::~PriorModel() = default;
@@ -357,27 +366,7 @@ void PriorModel::save(const std::string& path) const {
   }
 }
 
-namespace {
-
-// Process-wide settings for inference on this CPU, measured with semantic_prior_inference_bench
-// (docs/semantic_prior.md, "Whole-map inference speed"):
-//  - OpenBLAS's pthreads pool is sized like libtorch's: its idle workers spin in sched_yield
-//    on a loaded 2-core machine (a third of the profile);
-//  - glibc keeps the ~10 MB of activations a forward pass frees (mmap threshold 32 MiB, trim
-//    threshold 256 MiB) instead of returning them to the kernel and page-faulting them back
-//    on the next batch (page faults and zeroing were half of the profile; 2.5-4x the time).
-void configure_cpu_inference(int threads) {
-  torch::set_num_threads(threads);
-  if (openblas_set_num_threads != nullptr) openblas_set_num_threads(threads);
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
-}
-
-}  // namespace
-
-PriorModel PriorModel::load(const std::string& path, int threads) {
-  HARC_THROW_UNLESS(threads >= 1, threads);
-  configure_cpu_inference(threads);
+PriorModel PriorModel::load(const std::string& path) {
   torch::serialize::InputArchive ar;
   torch::Tensor meta;
   try {
@@ -412,7 +401,7 @@ PriorModel PriorModel::load(const std::string& path, int threads) {
   } catch (const ConfigError& e) {
     throw ConfigError("model file " + path + ": " + e.what());
   }
-  auto impl = std::make_unique<Impl>(Impl{cfg, internal::make_net(cfg)});
+  auto impl = std::make_unique<Impl>(cfg, internal::make_net(cfg));
   try {
     impl->net->load(ar);
   } catch (const c10::Error& e) {
@@ -426,7 +415,12 @@ PriorModel PriorModel::load(const std::string& path, int threads) {
 PriorCrops PriorModel::predict(const CropBatch& crops) const {
   HARC_THROW_UNLESS(crops.crop == impl_->cfg.crop, crops.crop, impl_->cfg.crop);
   torch::NoGradGuard no_grad;
-  impl_->net->eval();
+  {
+    // Concurrent predict() calls (predict_map's workers) read the mode; at most the first
+    // after construction or training switches it.
+    const std::lock_guard<std::mutex> lock(impl_->mode_mutex);
+    if (impl_->net->is_training()) impl_->net->eval();
+  }
   const auto labels = internal::to_tensor(crops);
   const int max_label = labels.max().item<int>();
   if (max_label >= impl_->cfg.classes)

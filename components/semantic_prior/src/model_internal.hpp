@@ -4,6 +4,9 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
+#include <utility>
 
 #include "harc/semantic_prior/model.hpp"
 
@@ -41,8 +44,10 @@ torch::Tensor to_tensor(const CropBatch& crops);
 namespace harc::semantic_prior {
 
 struct PriorModel::Impl {
+  Impl(const ModelConfig& c, std::shared_ptr<internal::NetImpl> n) : cfg(c), net(std::move(n)) {}
   ModelConfig cfg;
   std::shared_ptr<internal::NetImpl> net;
+  std::mutex mode_mutex;  ///< guards net's train/eval switch in predict()
 };
 
 }  // namespace harc::semantic_prior

@@ -6,15 +6,19 @@
 //        the request, success false and the reason for a refused map
 //   parameters: model_dir (a folder holding model.pt, or a model file; empty: the shipped
 //        model in HARC_SEMANTIC_PRIOR_MODEL_DIR), stride (px between crops, 1..crop, run-time
-//        changeable: the latest map is predicted again), threads (libtorch, BLAS), cache_size,
+//        changeable: the latest map is predicted again), threads (the crops of a map are split over
+//        this many threads), cache_size,
 //        predict_wait_s, max_cells (a larger map is refused with the reason: its priors,
 //        12 bytes a cell, would be a sample of over 12 MiB at the default 2^20)
 //   health: counters maps_received, map_rejected, cache_hits, cache_misses, inferences,
 //        inference_failed, inference_abandoned, superseded, busy_refused, priors_published,
 //        predict_requests, predict_refused, predict_busy; gauges inference_last_us and
 //        inference_p50_us (over the last 64 inferences).
-// Inference runs on an InferenceWorker thread; results come back to the executor (post) and
-// go through the cache (prior_cache.hpp), so a republished map is answered at once.
+// Inference runs on an InferenceWorker thread (and `threads` - 1 helpers it starts per map);
+// results come back to the executor (post) and go through the cache (prior_cache.hpp), so a
+// republished map is answered at once. Start-up applies the process-wide inference settings
+// (inference_process.hpp: libtorch and OpenBLAS single-threaded per call, glibc's allocator
+// thresholds) before the model is loaded: they are this process's, not the model loader's.
 // The runtime's services answer synchronously, so a predict request for a map not cached
 // must not wait for its inference on the executor: it starts the inference (or joins the one
 // already running for the same map and stride), waits at most predict_wait_s (0.05 s: a
@@ -36,6 +40,7 @@
 #include <optional>
 #include <vector>
 
+#include "harc/semantic_prior/inference_process.hpp"
 #include "harc/semantic_prior/inference_worker.hpp"
 #include "harc/semantic_prior/prior_cache.hpp"
 #include "harc/semantic_prior/semantic_msg.hpp"
@@ -53,8 +58,10 @@ class SemanticPriorComponent final : public Component {
                                               "the shipped " HARC_SEMANTIC_PRIOR_MODEL_DIR);
     stride_ = declare_parameter("stride", 32, "px between crop origins, 1..crop (run time)",
                                 range(1, 1024).dynamic());
-    const int threads =
-        declare_parameter("threads", 1, "libtorch and OpenBLAS threads", range(1, 16));
+    inference_.workers = declare_parameter(
+        "threads", kDefaultInferenceThreads,
+        "threads a map's crops are split over (each runs libtorch single-threaded)",
+        range(1, kMaxInferenceWorkers));
     const int cache_size =
         declare_parameter("cache_size", 8, "whole-map results kept, by map content", range(1, 64));
     max_cells_ = declare_parameter(
@@ -69,8 +76,9 @@ class SemanticPriorComponent final : public Component {
     if (model_dir.empty()) model_dir = data_path(HARC_SEMANTIC_PRIOR_MODEL_DIR);
     std::filesystem::path model_path(model_dir);
     if (std::filesystem::is_directory(model_path)) model_path /= "model.pt";
+    apply_inference_process_settings(InferenceProcessSettings{});
     try {
-      worker_ = std::make_unique<InferenceWorker>(PriorModel::load(model_path.string(), threads));
+      worker_ = std::make_unique<InferenceWorker>(PriorModel::load(model_path.string()));
     } catch (const Error& e) {  // a missing or foreign model file is a configuration error
       parameter_error("model_dir", e.what());
     }
@@ -132,7 +140,7 @@ class SemanticPriorComponent final : public Component {
     count("cache_misses");
     InferenceJob job;
     job.map = map;
-    job.config.stride = stride_;
+    job.config = inference_config(stride_);
     job.supersedes = true;
     const std::uint64_t id = latest_id_;
     const int stride = stride_;
@@ -227,7 +235,7 @@ class SemanticPriorComponent final : public Component {
                    ++in_flight_ids_};
     InferenceJob job;
     job.map = map;
-    job.config.stride = stride;
+    job.config = inference_config(stride);
     job.done = [this, promise, entry](InferenceOutcome o) {
       promise->set_value(o);
       executor().post([this, entry, o = std::move(o)] {
@@ -240,6 +248,12 @@ class SemanticPriorComponent final : public Component {
     if (worker_->submit(std::move(job)) != InferenceWorker::Submitted::kQueued) return std::nullopt;
     in_flight_.push_back(entry);
     return entry.result;
+  }
+
+  InferenceConfig inference_config(int stride) const {
+    InferenceConfig c = inference_;
+    c.stride = stride;
+    return c;
   }
 
   /// The median of the last kLatencyWindow inference times, ms (0 before the first).
@@ -278,6 +292,7 @@ class SemanticPriorComponent final : public Component {
   std::unique_ptr<PriorCache> cache_;
   int crop_ = 64;
   int stride_ = 32;
+  InferenceConfig inference_;  ///< workers and batch; the stride is stride_
   std::int64_t max_cells_ = 1 << 20;
   Duration predict_wait_ = std::chrono::milliseconds(50);
   std::vector<InFlight> in_flight_;

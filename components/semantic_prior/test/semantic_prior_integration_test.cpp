@@ -45,7 +45,7 @@ SemanticMap campus_corner(int side, int row0, int col0) {
 
 /// What semantic_prior_predict computes for `map` (the same library call; its default stride).
 PriorMaps reference_priors(const SemanticMap& map, int stride = 32) {
-  const PriorModel model = PriorModel::load(kModel, 1);
+  const PriorModel model = PriorModel::load(kModel);
   InferenceConfig cfg;
   cfg.stride = stride;
   return predict_map(map, model, cfg);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <tuple>
 
 #include "harc/semantic_prior/inference.hpp"
 #include "harc/semantic_prior/model.hpp"
@@ -44,14 +45,23 @@ void expect_subsample_near(const FloatGrid& got, const std::string& name, double
 
 TEST(ShippedModel, WholeMapPriorsEqualTheOriginalImplementation) {
   const SemanticMap map = read_semantic_map(kDir + "/maps/campus_demo.yaml");
-  const PriorModel model = PriorModel::load(kDir + "/models/model.pt", 1);
-  InferenceConfig cfg;
-  cfg.stride = 32;
-  const PriorMaps p = predict_map(map, model, cfg);
-  expect_subsample_near(p.occupancy, "occupancy", 1.0 / static_cast<double>(map.cells.size()),
-                        1e-5);
-  expect_subsample_near(p.stop, "stop", 1.0, 1e-5);
-  expect_subsample_near(p.speed, "speed", 1.0, 1e-5);
+  const PriorModel model = PriorModel::load(kDir + "/models/model.pt");
+  // The original's way (one thread, 32 crops a call, every crop predicted) and the server's
+  // (crops over two threads, 64 a call, uniform crops once per class).
+  for (const auto& [workers, batch, share] : {std::tuple{1, 32, false}, std::tuple{2, 64, true}}) {
+    SCOPED_TRACE(::testing::Message()
+                 << workers << " workers, batch " << batch << ", sharing " << share);
+    InferenceConfig cfg;
+    cfg.stride = 32;
+    cfg.workers = workers;
+    cfg.batch = batch;
+    cfg.share_uniform_crops = share;
+    const PriorMaps p = predict_map(map, model, cfg);
+    expect_subsample_near(p.occupancy, "occupancy", 1.0 / static_cast<double>(map.cells.size()),
+                          1e-5);
+    expect_subsample_near(p.stop, "stop", 1.0, 1e-5);
+    expect_subsample_near(p.speed, "speed", 1.0, 1e-5);
+  }
 }
 
 }  // namespace

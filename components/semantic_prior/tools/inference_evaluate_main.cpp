@@ -3,7 +3,7 @@
 // std over the scenes, and each model's improvement over the first one.
 //
 //   semantic_prior_evaluate --data DIR --holdout LAYOUT --model NAME=DIR|FILE [--model ...]
-//                           [--stride 32] [--threads 1] [--out results.md]
+//                           [--stride 32] [--threads 2] [--out results.md]
 //
 // The occupancy is compared over the whole map, stop and speed on the ground truth's mask
 // (metrics.hpp). Exit status 2 for a bad command line, data set or model file.
@@ -23,6 +23,7 @@
 #include "harc/semantic_prior/dataset.hpp"
 #include "harc/semantic_prior/evaluation.hpp"
 #include "harc/semantic_prior/inference.hpp"
+#include "harc/semantic_prior/inference_process.hpp"
 #include "harc/semantic_prior/metrics.hpp"
 
 namespace sp = harc::semantic_prior;
@@ -44,7 +45,9 @@ int run(const harc::introspection::Args& a) {
   const auto model_args = a.values("--model");
   if (!data || !holdout || model_args.empty())
     throw harc::UsageError("--data, --holdout and --model are required");
-  const int threads = static_cast<int>(a.integer("--threads", 1, 1, 256));
+  const int threads = static_cast<int>(
+      a.integer("--threads", sp::kDefaultInferenceThreads, 1, sp::kMaxInferenceWorkers));
+  sp::apply_inference_process_settings(sp::InferenceProcessSettings{});
   std::vector<std::pair<std::string, sp::PriorModel>> models;
   for (const auto& m : model_args) {
     const auto eq = m.find('=');
@@ -52,7 +55,7 @@ int run(const harc::introspection::Args& a) {
       throw harc::UsageError("--model " + m + ": want NAME=DIR or NAME=FILE");
     fs::path p = m.substr(eq + 1);
     if (fs::is_directory(p)) p /= "model.pt";
-    models.emplace_back(m.substr(0, eq), sp::PriorModel::load(p.string(), threads));
+    models.emplace_back(m.substr(0, eq), sp::PriorModel::load(p.string()));
   }
   const fs::path root(*data);
   const sp::DatasetIndex index = sp::read_dataset_index((root / "index.yaml").string());
@@ -68,6 +71,7 @@ int run(const harc::introspection::Args& a) {
       sp::InferenceConfig cfg;
       cfg.stride =
           static_cast<int>(a.integer("--stride", model.config().crop / 2, 1, model.config().crop));
+      cfg.workers = threads;
       const auto t0 = std::chrono::steady_clock::now();
       const sp::PriorMaps q = sp::predict_map(map, model, cfg);
       const double ms =

@@ -3,7 +3,7 @@
 // over the map; prints the inference time.
 //
 //   semantic_prior_predict --map MAP.yaml [--model DIR|FILE] --out DIR [--stride 32]
-//                          [--threads 1]
+//                          [--threads 2]
 //
 // --model: a model file, or a folder holding model.pt (what semantic_prior_train writes); the
 // default is the shipped model. Exit status 2 for a bad command line, map or model file.
@@ -20,6 +20,7 @@
 
 #include "harc/semantic_prior/heatmap.hpp"
 #include "harc/semantic_prior/inference.hpp"
+#include "harc/semantic_prior/inference_process.hpp"
 #include "harc/semantic_prior/npy.hpp"
 #include "harc/semantic_prior/semantic_map.hpp"
 
@@ -38,7 +39,7 @@ constexpr const char* kUsage =
     "            " HARC_SEMANTIC_PRIOR_MODEL_DIR
     "/model.pt)\n"
     "  --stride  px between crop origins, 1..crop (default crop / 2)\n"
-    "  --threads libtorch intra-op threads (default 1)\n";
+    "  --threads threads the crops are split over (default 2)\n";
 
 int run(const harc::introspection::Args& a) {
   if (a.flag("--help") || a.flag("-h")) {
@@ -49,10 +50,13 @@ int run(const harc::introspection::Args& a) {
   if (!map_path || !out) throw harc::UsageError("--map and --out are required");
   fs::path model_path = a.value("--model").value_or(harc::data_path(HARC_SEMANTIC_PRIOR_MODEL_DIR));
   if (fs::is_directory(model_path)) model_path /= "model.pt";
-  const int threads = static_cast<int>(a.integer("--threads", 1, 1, 256));
+  const int threads = static_cast<int>(
+      a.integer("--threads", sp::kDefaultInferenceThreads, 1, sp::kMaxInferenceWorkers));
+  sp::apply_inference_process_settings(sp::InferenceProcessSettings{});
   const sp::SemanticMap map = sp::read_semantic_map(*map_path);
-  const sp::PriorModel model = sp::PriorModel::load(model_path.string(), threads);
+  const sp::PriorModel model = sp::PriorModel::load(model_path.string());
   sp::InferenceConfig cfg;
+  cfg.workers = threads;
   cfg.stride =
       static_cast<int>(a.integer("--stride", model.config().crop / 2, 1, model.config().crop));
   const auto t0 = std::chrono::steady_clock::now();

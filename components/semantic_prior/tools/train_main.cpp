@@ -186,7 +186,7 @@ int run(const harc::introspection::Args& a) {
     pc.warmup_epochs = std::min(tc.warmup_epochs, pc.epochs - 1);
     const fs::path done = o / "pretrained.pt";
     if (resume && fs::exists(done)) {
-      model = sp::PriorModel::load(done.string(), tc.threads);
+      model = sp::PriorModel::load(done.string());
       std::cout << "pretrain: done before, loaded " << done.string() << std::endl;
     } else {
       std::cout << "pretrain: " << pre_train.n << " crops from " << d.unlabelled.size()

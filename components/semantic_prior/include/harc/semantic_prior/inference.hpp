@@ -5,7 +5,15 @@
 // The occupancy map is then normalised to sum 1 over the map (a likelihood, like the ground
 // truth). A map narrower or shorter than a crop is padded by repeating its border pixels.
 // libtorch-free: the predictor is any function from crops to priors (PriorModel::predict, or an
-// identity stand-in in tests).
+// identity stand-in in tests) that answers each crop from that crop alone.
+//
+// Two ways to do less work, neither changing what is computed beyond float rounding (measured:
+// docs/semantic_prior.md, "Whole-map inference speed"):
+//  - crops of one class throughout are predicted once per class and the answer added at each
+//    of their origins (a predictor answers identical crops identically);
+//  - the crops are split over `workers` threads, each calling the predictor (which must then be
+//    thread-safe, as PriorModel::predict is) and summing into its own buffers; the buffers are
+//    added in worker order, so the result does not depend on the threads' timing.
 #include <harc/base/error.hpp>
 
 #include <atomic>
@@ -26,10 +34,14 @@ struct PriorMaps {
   FloatGrid speed;      ///< m/s
 };
 
+constexpr int kMaxInferenceWorkers = 16;
+
 struct InferenceConfig {
   int crop = 64;    ///< crop side, px (the model's)
   int stride = 32;  ///< px between crop origins, 1..crop
-  int batch = 32;   ///< crops per predictor call
+  int batch = 32;   ///< crops per predictor call, >= 1
+  int workers = 1;  ///< threads the crops are split over, 1..16 (1: the calling thread only)
+  bool share_uniform_crops = true;  ///< predict a crop of one class throughout once per class
 };
 
 using CropPredictor = std::function<PriorCrops(const CropBatch&)>;
@@ -42,7 +54,8 @@ std::vector<int> crop_origins(int size, int crop, int stride);
 void extract_crop(const SemanticMap& map, int row0, int col0, int crop, std::uint8_t* out);
 
 /// @throws harc::InvalidArgument for an invalid map (validate()), a bad config, or a
-/// predictor answering with another crop count or size.
+/// predictor answering with another crop count or size; whatever the predictor throws (on
+/// any worker) is rethrown here after every worker has stopped.
 PriorMaps predict_map(const SemanticMap& map, const CropPredictor& predict,
                       const InferenceConfig& cfg);
 

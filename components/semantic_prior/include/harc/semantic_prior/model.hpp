@@ -80,15 +80,15 @@ class PriorModel {
   PriorModel(PriorModel&&) noexcept;
   PriorModel& operator=(PriorModel&&) noexcept;
 
-  /// @param threads libtorch intra-op threads and OpenBLAS threads (process-wide settings);
-  /// also raises glibc's mmap and trim thresholds for the process (see model.cpp: activations
-  /// freed by one forward pass are reused by the next instead of page-faulted back).
+  /// Reads a model file; changes no process state (thread counts and allocator settings are
+  /// the process owner's: inference_process.hpp).
   /// @throws harc::ConfigError naming the file for a missing, unreadable or foreign file.
-  static PriorModel load(const std::string& path, int threads = 1);
+  static PriorModel load(const std::string& path);
   /// @throws harc::IoError when the file cannot be written.
   void save(const std::string& path) const;
 
-  /// Inference (no gradient, no masking).
+  /// Inference (no gradient, no masking). Safe to call from several threads at once (as
+  /// predict_map's workers do) while no thread trains the model.
   /// @throws harc::InvalidArgument for a crop of another size or a class index >= classes.
   PriorCrops predict(const CropBatch& crops) const;
 
