@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -100,6 +101,14 @@ sp::SemanticMap map_of_side(int side, const std::string& map_file) {
   return m;
 }
 
+// CPU time of the whole process (every thread), ms: the work, which load does not inflate as
+// it does wall time (a second worker adds no work, only a second core's share of it).
+double process_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 double largest_difference(const sp::PriorMaps& got, const sp::PriorMaps& want) {
   const double floor = 1.0 / static_cast<double>(want.occupancy.size());
   double worst = 0.0;
@@ -169,7 +178,7 @@ int main(int argc, char** argv) {
   for (int side : sides) {
     const sp::SemanticMap map = map_of_side(side, map_file);
     const std::size_t crops = sp::crop_origins(side, model.config().crop, stride).size();
-    std::vector<std::vector<double>> ms(vs.size());
+    std::vector<std::vector<double>> ms(vs.size()), cpu_ms(vs.size());
     std::vector<long> crops_predicted(vs.size());
     std::vector<double> difference(vs.size(), 0.0);
     sp::PriorMaps reference;
@@ -179,10 +188,12 @@ int main(int argc, char** argv) {
       cfg.crop = model.config().crop;
       cfg.stride = stride;
       predicted = 0;
+      const double cpu0 = process_cpu_ms();
       const auto t0 = std::chrono::steady_clock::now();
       const sp::PriorMaps p = sp::predict_map(map, predict, cfg);
       const double t =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const double cpu = process_cpu_ms() - cpu0;
       if (!record) {  // warm-up: the priors to compare with
         crops_predicted[v] = predicted;
         if (v == 0) reference = p;
@@ -190,6 +201,7 @@ int main(int argc, char** argv) {
         return;
       }
       ms[v].push_back(t);
+      cpu_ms[v].push_back(cpu);
     };
     for (std::size_t v = 0; v < vs.size(); ++v) time_variant(v, false);
     for (int r = 0; r < runs; ++r)
@@ -197,19 +209,20 @@ int main(int argc, char** argv) {
     std::printf("\n%d x %d map, %zu crops, load average after: %s\n", side, side, crops * crops,
                 load_average().c_str());
     std::printf(
-        "| variant | crops predicted | p50 ms | p90 ms | max ms | largest difference |\n"
-        "|---|---|---|---|---|---|\n");
+        "| variant | crops predicted | p50 ms | p90 ms | max ms | CPU p50 ms | largest "
+        "difference |\n|---|---|---|---|---|---|---|\n");
     for (std::size_t v = 0; v < vs.size(); ++v) {
-      std::printf("| %s | %ld | %.1f | %.1f | %.1f | %.2g |\n", vs[v].name.c_str(),
+      std::printf("| %s | %ld | %.1f | %.1f | %.1f | %.1f | %.2g |\n", vs[v].name.c_str(),
                   crops_predicted[v], quantile(ms[v], 0.5), quantile(ms[v], 0.9),
-                  quantile(ms[v], 1.0), difference[v]);
+                  quantile(ms[v], 1.0), quantile(cpu_ms[v], 0.5), difference[v]);
       char buf[512];
       std::snprintf(buf, sizeof buf,
                     "%s    {\"side\": %d, \"variant\": \"%s\", \"crops\": %zu, \"predicted\": %ld, "
-                    "\"p50_ms\": %.2f, \"p90_ms\": %.2f, \"max_ms\": %.2f, \"difference\": %.3g}",
+                    "\"p50_ms\": %.2f, \"p90_ms\": %.2f, \"max_ms\": %.2f, \"cpu_p50_ms\": %.2f, "
+                    "\"difference\": %.3g}",
                     out.back() == '\n' ? "" : ",\n", side, vs[v].name.c_str(), crops * crops,
                     crops_predicted[v], quantile(ms[v], 0.5), quantile(ms[v], 0.9),
-                    quantile(ms[v], 1.0), difference[v]);
+                    quantile(ms[v], 1.0), quantile(cpu_ms[v], 0.5), difference[v]);
       out += buf;
     }
     std::fflush(stdout);

@@ -212,10 +212,12 @@ TEST_F(SemanticPriorIntegration, PredictServiceAnswersAndRefusesMalformedMaps) {
   const auto got = priors_from_msg(rep->priors(), &why);
   ASSERT_TRUE(got) << why;
   expect_layers_near(*got, reference_priors(map_b_));
-  // asked again: from the cache
+  // asked again: from the cache (a retry after "busy" may already have been a cache hit)
+  const auto hits_before = server.counters()["cache_hits"];
+  EXPECT_LE(hits_before, busy > 0 ? 1 : 0);
   rep = client.call(req, 30s);
   ASSERT_TRUE(rep && rep->success());
-  EXPECT_EQ(server.counters()["cache_hits"], 1);
+  EXPECT_EQ(server.counters()["cache_hits"], hits_before + 1);
   EXPECT_EQ(server.counters()["inferences"], 1);
 
   harc_msgs::srv::Predict::Request bad = req;

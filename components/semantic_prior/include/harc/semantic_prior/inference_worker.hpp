@@ -1,8 +1,9 @@
 #pragma once
 // Whole-map inference on a thread of its own, so that the semantic_prior component's executor
-// stays responsive while a map is predicted (~0.2 s for 256 x 256, ~1 s for 512 x 512 on this
-// machine). Jobs run one at a time in submission order; each job's `done` is called on the
-// worker thread with the priors or the reason there are none.
+// stays responsive while a map is predicted (~70 ms of CPU for 256 x 256, ~0.3 s for 512 x 512
+// on this machine; predict_map spreads it over the job's InferenceConfig::workers). Jobs run one at
+// a time in submission order; each job's `done` is called on the worker thread with the priors or
+// the reason there are none.
 //
 // Bounded: at most kMaxPending jobs wait (submit() refuses more). A job submitted with
 // `supersedes` replaces a waiting job that also had it (a newer /semantic/map makes the older
