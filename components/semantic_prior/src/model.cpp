@@ -84,6 +84,14 @@ struct VitImpl : NetImpl {
   // (built without fbgemm) calls a BLAS axpy per table row: 12 % of a whole-map inference
   // (docs/semantic_prior.md). The rows are summed in the same order, so the sums are the same.
   // @pre every label < classes (predict() checks).
+  // token[d] += row[d] for d < n, in blocks of 8 that -O2 vectorises (its cost model leaves
+  // a loop of unknown length scalar); the same adds as the plain loop.
+  static void add_row(float* __restrict token, const float* __restrict row, std::int64_t n) {
+    std::int64_t d = 0;
+    for (; d + 8 <= n; d += 8)
+      for (int k = 0; k < 8; ++k) token[d + k] += row[d + k];
+    for (; d < n; ++d) token[d] += row[d];
+  }
   torch::Tensor tokens_from_labels(const torch::Tensor& labels) {
     const std::int64_t b = labels.size(0), side = static_cast<std::int64_t>(grid) * patch;
     const std::int64_t pp = static_cast<std::int64_t>(patch) * patch;
@@ -102,7 +110,7 @@ struct VitImpl : NetImpl {
             const std::uint8_t* px = in + (n * side + gy * patch + y) * side + gx * patch;
             for (std::int64_t x = 0; x < patch; ++x) {
               const float* __restrict row = rows + (px[x] * pp + y * patch + x) * dim;
-              for (std::int64_t d = 0; d < dim; ++d) token[d] += row[d];
+              add_row(token, row, dim);
             }
           }
         }
