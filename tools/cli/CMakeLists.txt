@@ -2,7 +2,8 @@
 # it loads by name (lib/harc/<name>.so, see tools/cmake/harc.cmake).
 add_executable(harc
   main.cpp
-  run_command.cpp)
+  run_command.cpp
+  stop_deadline.cpp)
 target_include_directories(harc PRIVATE include)
 target_link_libraries(harc PRIVATE harc::runtime)
 target_compile_options(harc PRIVATE ${HARC_WARNINGS})

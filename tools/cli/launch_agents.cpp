@@ -1,6 +1,7 @@
 #include <harc/base/file.hpp>
 #include <harc/cli/agent_topics.hpp>
 #include <harc/cli/launch_agents.hpp>
+#include <harc/cli/stop_deadline.hpp>
 #include <harc/launch/agent_protocol.hpp>
 #include <harc/launch/systemd_unit.hpp>
 #include <harc/msg/common.hpp>
@@ -249,7 +250,12 @@ int launch_through_agents(const Deployment& d, const std::string& path,
         if (!answered.count(h)) refusal = "host '" + h + "': its agent did not answer";
       stop_all();
     }
-    if (shutdown_requested()) stop_all();
+    if (shutdown_requested()) {
+      // The wait for "ended" is bounded above; this bounds the launcher's own DDS teardown
+      // after it, which a starved CPU can stretch past the 1 s SIGINT standard.
+      arm_stop_deadline(std::chrono::milliseconds(950), "harc launch", 1);
+      stop_all();
+    }
     // An agent that died (its heartbeat stopped) ends the launch: on-exit shutdown, as
     // ROS 2 launch's, since the deployment runs only whole.
     std::set<std::string> watched;

@@ -1,6 +1,7 @@
 // harc run NAME[:INSTANCE]... [options]: runs registered components in one process.
 #include <harc/base/yaml.hpp>
 #include <harc/cli/command.hpp>
+#include <harc/cli/stop_deadline.hpp>
 #include <harc/runtime/container.hpp>
 #include <harc/runtime/names.hpp>
 #include <harc/runtime/signals.hpp>
@@ -50,6 +51,10 @@ class StartupGuard {
   std::atomic<bool> finished_{false};
   std::thread thread_;
 };
+
+/// The orderly stop's share of the 1 s SIGINT standard (stop_deadline.hpp); the rest is
+/// for the signal to arrive (through an agent) and the exit itself.
+constexpr std::chrono::milliseconds kStopBudget{600};
 
 constexpr const char* kUsage =
     "usage: harc run NAME[:INSTANCE]... [options]\n"
@@ -182,6 +187,7 @@ int run_main(const std::vector<std::string>& args) {
       }
       wait_for_shutdown(100ms);
     }
+    if (shutdown_requested()) arm_stop_deadline(kStopBudget, "harc run");
     container.stop();
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "harc run: %s\n", e.what());

@@ -90,6 +90,22 @@ void on_signal(int sig) {
   if (auto* s = g_forward.load()) s->request_stop(sig);
 }
 
+/// In a forked child before exec: every disposition back to SIG_DFL (exec keeps SIG_IGN, and
+/// an agent started in the background by a shell ignores SIGINT and SIGQUIT), then an empty
+/// mask (exec keeps the mask too), so that the program starts as from a login shell and
+/// a signal that arrived meanwhile takes its default action now. Async-signal-safe.
+void reset_signals_for_exec() {
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  for (int s = 1; s < NSIG; ++s) {
+    if (s != SIGKILL && s != SIGSTOP) sigaction(s, &dfl, nullptr);  // EINVAL for the rest
+  }
+  sigset_t none;
+  sigemptyset(&none);
+  sigprocmask(SIG_SETMASK, &none, nullptr);
+}
+
 void set_nonblocking_cloexec(int fd) {
   fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
   fcntl(fd, F_SETFD, FD_CLOEXEC);
@@ -209,13 +225,18 @@ void Supervisor::start(Child& c) {
   }
   fcntl(status[1], F_SETFD, FD_CLOEXEC);
   const pid_t parent = getpid();
+  // Every signal stays blocked across fork until the child has reset its dispositions: a
+  // stop signalled at once must neither run this process's handlers in the child (they
+  // would write to our wake pipe and the child would exec as if never signalled) nor be lost.
+  sigset_t all, previous;
+  sigfillset(&all);
+  pthread_sigmask(SIG_SETMASK, &all, &previous);
   const pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(127);  // the launcher died before prctl took effect
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
+    reset_signals_for_exec();
     dup2(out[1], 1);
     dup2(err[1], 2);
     close(out[0]);
@@ -228,6 +249,7 @@ void Supervisor::start(Child& c) {
     [[maybe_unused]] auto n = write(status[1], &e, sizeof e);
     _exit(127);
   }
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   close(out[1]);
   close(err[1]);
   close(status[1]);

@@ -303,6 +303,38 @@ TEST(Supervisor, StopCancelsAPendingRestart) {
   EXPECT_EQ(rec.count(EventKind::kStarted, "flaky"), 1);
 }
 
+// A child must start with no signal blocked and none ignored, whatever the supervising
+// thread had: exec keeps both, and a child that inherited a blocked or ignored SIGINT
+// cannot be stopped by it. The child reports its own state from /proc.
+TEST(Supervisor, ChildStartsWithNoSignalBlockedOrIgnored) {
+  sigset_t block, previous;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  sigaddset(&block, SIGUSR1);
+  ASSERT_EQ(pthread_sigmask(SIG_BLOCK, &block, &previous), 0);
+  struct sigaction ignore {
+  }, old_quit{}, old_hup{};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGQUIT, &ignore, &old_quit);  // as a shell's background job has it
+  sigaction(SIGHUP, &ignore, &old_hup);
+  Recorder rec;
+  ChildSpec c;
+  c.name = "status";
+  c.argv = {"grep", "-E", "^Sig(Blk|Ign):", "/proc/self/status"};
+  Supervisor s({c}, rec.options());
+  const int rc = s.run();
+  sigaction(SIGQUIT, &old_quit, nullptr);
+  sigaction(SIGHUP, &old_hup, nullptr);
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  EXPECT_EQ(rc, 0);
+  EXPECT_TRUE(rec.has_line("[status] SigBlk:\t0000000000000000"))
+      << ::testing::PrintToString(rec.lines);
+  EXPECT_TRUE(rec.has_line("[status] SigIgn:\t0000000000000000"))
+      << ::testing::PrintToString(rec.lines);
+}
+
 TEST(Supervisor, DescribeReadsLikeALogLine) {
   Event e{EventKind::kRestartScheduled, "walker", 12, -1, 0, 2, 400, {}};
   EXPECT_EQ(describe(e, 5), "walker: restart 2/5 in 400 ms");

@@ -10,7 +10,9 @@
 // `stop_after` is signalled only once those have exited. The signal goes to the child's
 // whole group (a shell script's own children receive it too). Children get
 // PR_SET_PDEATHSIG=SIGTERM (bound to the thread that runs run()), so a killed launcher or
-// agent does not leave orphans.
+// agent does not leave orphans. A child starts with every signal at its default disposition
+// and none blocked (exec keeps SIG_IGN and the mask: a background shell's ignored SIGINT, or
+// a supervising thread's mask, would otherwise make it deaf to the stop).
 #include <chrono>
 #include <functional>
 #include <map>
