@@ -112,8 +112,9 @@ wait $launcher; echo "--stop: launcher exited with $?"
 [ "$(ip netns pids "$ns_b" | wc -l)" -eq 1 ] || fail "processes left on bbb after --stop: $(ip netns pids "$ns_b")"
 [ "$(ip netns pids "$ns_n" | wc -l)" -eq 1 ] || fail "processes left on nuc after --stop"
 
-# Ctrl-C of the launcher stops them everywhere: the launcher exits within 1 s, and no
-# process but the agents is left in either host then (or, under load, soon after: reported).
+# Ctrl-C of the launcher stops them everywhere: the launcher exits within 1 s, and every
+# process but the agents is gone within 1.5 s (the SIGINT standard: each process within 1 s
+# of its own SIGINT, which comes through the agent; `harc run` bounds its orderly stop).
 ip netns exec "$ns_l" "$HARC" launch "$work/friwalk.yaml" >"$work/launch2.log" 2>&1 &
 launcher=$!
 pids+=($launcher)
@@ -127,19 +128,18 @@ left_b=$(( $(ip netns pids "$ns_b" | wc -l) - 1 )); left_n=$(( $(ip netns pids "
 echo "Ctrl-C: launcher exited with $rc after $ms ms; processes left then: bbb $left_b, nuc $left_n"
 [ $left_b -eq 0 ] || ps -o pid=,args= -p "$(ip netns pids "$ns_b" | paste -sd,)"
 [ $ms -le 1000 ] || fail "Ctrl-C: the launcher took $ms ms (> 1000 ms)"
-# Exit 1 means a host had not reported "ended" within the launcher's 0.8 s; its agent goes on
-# stopping it (and kills it after its stop timeout). Seen in CI and here: a can_bridge that
-# gets SIGINT while it configures the drives can take seconds to exit (not yet fixed), so
-# the processes must be gone within 8 s, and the time is reported.
+# Exit 1: a host had not reported "ended" within the launcher's 0.8 s (its processes must
+# still be gone within 1.5 s).
 [ $rc -eq 0 ] || [ $rc -eq 1 ] || fail "Ctrl-C: launcher exited with $rc"
-for _ in $(seq 1 160); do
+while [ $(( ($(date +%s%N) - t_int) / 1000000 )) -lt 1500 ]; do
   [ "$(ip netns pids "$ns_b" | wc -l)" -eq 1 ] && [ "$(ip netns pids "$ns_n" | wc -l)" -eq 1 ] && break
-  sleep 0.05
+  sleep 0.02
 done
 all_ms=$(( ($(date +%s%N) - t_int) / 1000000 ))
 [ "$(ip netns pids "$ns_b" | wc -l)" -eq 1 ] || fail "processes left on bbb $all_ms ms after Ctrl-C: $(ps -o pid=,args= -p "$(ip netns pids "$ns_b" | paste -sd,)")"
 [ "$(ip netns pids "$ns_n" | wc -l)" -eq 1 ] || fail "processes left on nuc $all_ms ms after Ctrl-C"
-[ $rc -eq 0 ] || echo "Ctrl-C: every process gone $all_ms ms after Ctrl-C (over the 1 s standard)"
+echo "Ctrl-C: every process gone $all_ms ms after Ctrl-C"
+grep "orderly stop took longer" "$work/launch2.log" "$work"/agent_*.log && echo "(a stop deadline cut a teardown short)"
 
 # A host that lacks a component refuses; the other host is left with nothing running.
 sed 's/components: \[can_bridge\]/components: [can_bridge, no_such_component]/' "$work/friwalk.yaml" > "$work/bad.yaml"
