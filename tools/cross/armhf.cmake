@@ -20,6 +20,9 @@ set(HARC_CROSS_TRIPLET arm-linux-gnueabihf)
 set(CMAKE_C_COMPILER ${HARC_CROSS_TRIPLET}-gcc)
 set(CMAKE_CXX_COMPILER ${HARC_CROSS_TRIPLET}-g++)
 set(CMAKE_LIBRARY_ARCHITECTURE ${HARC_CROSS_TRIPLET})
+# GCC notes on ARM that passing some iterators changed ABI in GCC 7.1 (-Wpsabi): every object
+# here and in Debian's armhf libraries is built by GCC >= 7, so the note is noise.
+set(CMAKE_CXX_FLAGS_INIT -Wno-psabi)
 
 # CMAKE_LIBRARY_ARCHITECTURE alone points find_library and find_package at
 # /usr/lib/arm-linux-gnueabihf (never the build machine's /usr/lib/x86_64-linux-gnu), and the

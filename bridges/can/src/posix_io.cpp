@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdint>
 
@@ -46,6 +47,9 @@ int64_t steady_now_ns() {
 void enable_rx_timestamps(int fd) {
   const int on = 1;
   if (::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0) {
+    // Every Linux kernel since 2.6.22 has the option; user-mode emulators may not (qemu-arm
+    // 7.2 answers ENOPROTOOPT): there, datagrams carry their read time (arrival_steady_ns).
+    if (errno == ENOPROTOOPT) return;
     throw TransportError("setsockopt(SO_TIMESTAMPNS): " + errno_text(errno));
   }
 }

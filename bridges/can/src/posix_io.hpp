@@ -26,8 +26,9 @@ void set_nonblocking(int fd);
 /// Now on the steady clock, in ns: the clock of CanFrame::timestamp_ns.
 int64_t steady_now_ns();
 
-/// Asks the kernel to stamp each received datagram or frame (SO_TIMESTAMPNS).
-/// @throws TransportError.
+/// Asks the kernel to stamp each received datagram or frame (SO_TIMESTAMPNS). Where the
+/// option does not exist (ENOPROTOOPT: qemu-user, not a real kernel) nothing is stamped and
+/// arrival_steady_ns() gives the read time. @throws TransportError on any other failure.
 void enable_rx_timestamps(int fd);
 
 /// When the message `msg` (from recvmsg) reached the kernel, on the steady clock: its
