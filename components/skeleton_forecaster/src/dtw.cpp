@@ -94,9 +94,10 @@ DtwAlignment dtw_align(const Series& a, const Series& b, int band) {
   r.cost = D(i, j);
   r.path.emplace_back(i, j);
   while (i > 0 || j > 0) {
-    double best = kInf;
-    int bi = i, bj = j;
-    if (i > 0 && j > 0 && D(i - 1, j - 1) <= best) best = D(i - 1, j - 1), bi = i - 1, bj = j - 1;
+    // Every step moves toward (0, 0), the diagonal first, even when the band leaves no finite
+    // neighbour (a band too narrow for the lengths: cost +inf), so the walk always ends.
+    int bi = i > 0 ? i - 1 : i, bj = j > 0 ? j - 1 : j;
+    double best = D(bi, bj);
     if (i > 0 && D(i - 1, j) < best) best = D(i - 1, j), bi = i - 1, bj = j;
     if (j > 0 && D(i, j - 1) < best) best = D(i, j - 1), bi = i, bj = j - 1;
     i = bi, j = bj;

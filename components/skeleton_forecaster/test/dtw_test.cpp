@@ -54,6 +54,20 @@ TEST(Dtw, SakoeChibaBandForbidsLargeShifts) {
   for (const auto& [i, j] : dtw_align(a, b, 1).path) EXPECT_LE(std::abs(i - j), 1);
 }
 
+TEST(Dtw, ABandTooNarrowToConnectEndsWithInfiniteCostNotAnEndlessWalk) {
+  // na = 5, nb = 3, band 0: only (0,0), (2,1), (4,2) are allowed and none is reachable from
+  // the previous. The walk back used to stall at j = 0 and grow its path until bad_alloc.
+  const Series a = col({0, 1, 2, 3, 4});
+  const Series b = col({0, 2, 4});
+  const auto r = dtw_align(a, b, 0);
+  EXPECT_TRUE(std::isinf(r.cost));
+  EXPECT_TRUE(std::isinf(dtw_distance(a, b, 0)));
+  ASSERT_FALSE(r.path.empty());
+  EXPECT_EQ(r.path.front(), std::make_pair(0, 0));
+  EXPECT_EQ(r.path.back(), std::make_pair(4, 2));
+  EXPECT_LE(r.path.size(), 7u);  // at most na + nb - 1 steps
+}
+
 TEST(Dtw, DtwKMeansGroupsOnePathAtTwoSpeeds) {
   // two shapes (a bump and a ramp), each at a slow and a fast speed, with noise
   std::mt19937_64 rng(4);

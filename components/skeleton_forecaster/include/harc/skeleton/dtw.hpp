@@ -20,6 +20,8 @@ struct DtwAlignment {
 
 /// @param band Sakoe-Chiba radius in frames around the (scaled) diagonal; < 0: unconstrained.
 ///        Cell (i, j) is allowed when |i − j·(na−1)/(nb−1)| ≤ band.
+///        A band too narrow to connect (0, 0) to the end gives cost +inf (and a path that
+///        still runs corner to corner), never an endless walk.
 /// @throws SkeletonError for empty series or different feature counts.
 DtwAlignment dtw_align(const Series& a, const Series& b, int band);
 /// Cost only (no path), same definition as dtw_align(a, b, band).cost.
