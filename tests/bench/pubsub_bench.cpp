@@ -28,7 +28,8 @@
 // One-way latency runs from the publisher's steady clock to the subscriber's (one host, so the
 // clocks are the same); a round trip is the pinger's send to its receipt of the echo. The
 // publisher sends at a fixed rate (0: back to back); lost samples are counted, and harc's
-// hand-over drops (dds.samples_dropped_slow_callback) are reported apart from DDS's losses.
+// hand-over backlog episodes (dds.handover_backlog: the queue was full and samples waited in the
+// DDS history; the hand-over drops none) are reported apart from DDS's losses.
 // Cyclone DDS runs with its default configuration (UDP; Debian's build has no shared memory).
 #include "thread_wakeups.hpp"
 
@@ -160,7 +161,7 @@ struct Recorder {
 };
 
 struct Result {
-  uint64_t sent = 0, received = 0, handover_dropped = 0;
+  uint64_t sent = 0, received = 0, handover_backlog = 0;
   double p50 = 0, p99 = 0, rate_hz = 0, cpu_ms = 0;
   int data_sharing = -1;  // the child's foreign data-sharing segments; -1: not a Fast DDS link
 };
@@ -206,7 +207,7 @@ class Link {
   virtual void send(uint64_t seq, int64_t sent_ns) = 0;
   virtual bool matched() = 0;
   /// Samples the transport delivered that the hand-over dropped (harc only).
-  virtual uint64_t handover_dropped() { return 0; }
+  virtual uint64_t handover_backlog() { return 0; }
   /// Fast DDS: how many data-sharing segments of other participants this process maps (> 0:
   /// data-sharing carries this link's samples); -1 for the other implementations.
   virtual int data_sharing_segments() { return -1; }
@@ -244,10 +245,10 @@ class HarcLink final : public Link {
   bool matched() override {
     return (!has_out_ || pub_.matched_count() > 0) && (!sub_probe_ || sub_.matched_count() > 0);
   }
-  uint64_t handover_dropped() override {
+  uint64_t handover_backlog() override {
     if (!sub_probe_) return 0;
     const auto c = sub_probe_->counters();
-    const auto it = c.find("dds.samples_dropped_slow_callback");
+    const auto it = c.find("dds.handover_backlog");
     return it == c.end() ? 0 : static_cast<uint64_t>(it->second);
   }
 
@@ -565,7 +566,7 @@ struct Child {
     if (at != std::string::npos) {
       std::istringstream in(out.substr(at));
       std::string word;
-      in >> word >> c.received >> c.p50 >> c.p99 >> c.rate_hz >> c.handover_dropped >> c.cpu_ms >>
+      in >> word >> c.received >> c.p50 >> c.p99 >> c.rate_hz >> c.handover_backlog >> c.cpu_ms >>
           c.data_sharing;
     }
     return c;
@@ -694,10 +695,10 @@ Result run_case(const Spec& s, const std::string& self) {
     r.sent = s.count;
   } else {
     r = summarise(recorder, s.count);
-    r.handover_dropped = link->handover_dropped();
+    r.handover_backlog = link->handover_backlog();
     if (child.pid > 0) {
       const Result c = child.finish();
-      r.handover_dropped += c.handover_dropped;
+      r.handover_backlog += c.handover_backlog;
       r.cpu_ms = c.cpu_ms;  // the ponger's CPU
       r.data_sharing = c.data_sharing;
     }
@@ -770,7 +771,7 @@ int run_child(const Spec& s, bool pong) {
   const double cpu_per_s = (cpu_ms() - cpu0) / std::max(wall_ms, 1.0) * 1e3;
   std::printf("result %llu %.3f %.3f %.1f %llu %.1f %d\n",
               static_cast<unsigned long long>(r.received), r.p50, r.p99, r.rate_hz,
-              static_cast<unsigned long long>(link->handover_dropped()), cpu_per_s,
+              static_cast<unsigned long long>(link->handover_backlog()), cpu_per_s,
               link->data_sharing_segments());
   std::fflush(stdout);
   std::this_thread::sleep_for(std::chrono::milliseconds(s.linger_ms));
@@ -901,7 +902,7 @@ int main(int argc, char** argv) {
   std::ostringstream json;
   json << "[\n";
   std::printf("%-11s %-6s %6s %-10s %8s %8s %6s %7s %10s %6s %7s %7s %7s %7s %3s\n", "impl", "size",
-              "rate", "mode", "p50_us", "p99_us", "lost", "hodrop", "recv_hz", "cpu", "p50/dds",
+              "rate", "mode", "p50_us", "p99_us", "lost", "backlog", "recv_hz", "cpu", "p50/dds",
               "p99/dds", "p50/cyc", "p99/cyc", "ds");
   std::vector<std::string> impls = {"dds", "cyclone", "harc", "harc-inline", "zmq"};
   if (spin_compare) impls.insert(impls.begin() + 3, kHarcSpin);
@@ -943,11 +944,11 @@ int main(int argc, char** argv) {
         std::sort(v.begin(), v.end(),
                   [](const Result& a, const Result& b) { return a.p50 < b.p50; });
         Result median = v[v.size() / 2];
-        median.sent = median.received = median.handover_dropped = 0;
+        median.sent = median.received = median.handover_backlog = 0;
         for (const auto& r : v) {
           median.sent += r.sent;
           median.received += r.received;
-          median.handover_dropped += r.handover_dropped;
+          median.handover_backlog += r.handover_backlog;
           median.data_sharing = std::min(median.data_sharing, r.data_sharing);  // all rounds
         }
         results[impl] = median;
@@ -972,13 +973,13 @@ int main(int argc, char** argv) {
             "%7.2f %7.2f %3d\n",
             impl.c_str(), load.size, load.rate, mode_name(mode), r.p50, r.p99,
             static_cast<unsigned long long>(lost),
-            static_cast<unsigned long long>(r.handover_dropped), r.rate_hz, r.cpu_ms, row.p50_dds,
+            static_cast<unsigned long long>(r.handover_backlog), r.rate_hz, r.cpu_ms, row.p50_dds,
             row.p99_dds, row.p50_cyc, row.p99_cyc, r.data_sharing);
         std::fflush(stdout);
         json << (first ? "" : ",\n") << "  {\"impl\": \"" << impl << "\", \"size\": " << load.size
              << ", \"rate_hz\": " << load.rate << ", \"mode\": \"" << mode_name(mode)
              << "\", \"p50_us\": " << r.p50 << ", \"p99_us\": " << r.p99 << ", \"sent\": " << r.sent
-             << ", \"received\": " << r.received << ", \"handover_dropped\": " << r.handover_dropped
+             << ", \"received\": " << r.received << ", \"handover_backlog\": " << r.handover_backlog
              << ", \"recv_rate_hz\": " << r.rate_hz << ", \"child_cpu_ms_per_s\": " << r.cpu_ms
              << ", \"data_sharing_segments\": " << r.data_sharing
              << ", \"p50_ratio_to_dds\": " << row.p50_dds
