@@ -55,8 +55,11 @@ int parse_realtime_priority(const std::string& text, const std::string& what) {
 
 std::optional<int> realtime_priority_from_environment() {
   const auto value = env_integer("HARC_REALTIME_PRIORITY", "a SCHED_FIFO priority in [0, 99]");
-  if (!value) return std::nullopt;
-  return parse_realtime_priority(std::to_string(*value), "HARC_REALTIME_PRIORITY");
+  if (value && (*value < 0 || *value > kMaxRealtimePriority)) {
+    throw ConfigError("HARC_REALTIME_PRIORITY: expected a SCHED_FIFO priority in [0, 99], got " +
+                      std::to_string(*value));
+  }
+  return value ? std::optional<int>(static_cast<int>(*value)) : std::nullopt;
 }
 
 }  // namespace harc
